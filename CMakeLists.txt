@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.22)
+project(octoclear VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the benchmarks and the planner budgets assume an optimised build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(OCTOCLEAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OCTOCLEAR_BUILD_TESTS "Build the tests" ON)
+option(OCTOCLEAR_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+if(OCTOCLEAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(OctoclearDependencies)
+
+set(OCTOCLEAR_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(OCTOCLEAR_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/datasets)
+# Recorded clouds live outside the repository (never committed); tests skip when absent.
+set(OCTOCLEAR_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder holding datasets/real and pddl/ipc (read-only test data)")
+
+# Dependency order (one-directional):
+#   world_model <- perception
+#   world_model <- motion <- tamp
+#   apps depends on all of them.
+add_subdirectory(world_model)
+add_subdirectory(perception)
+add_subdirectory(motion)
+add_subdirectory(tamp)
+add_subdirectory(apps)
+
+if(OCTOCLEAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

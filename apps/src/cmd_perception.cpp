@@ -1,0 +1,6 @@
+// Placeholder until this subcommand group lands; replaced by its owner.
+#include "command.h"
+
+namespace octoclear::apps {
+void registerPerceptionCommands(CLI::App& /*app*/, Runner& /*run*/) {}
+}  // namespace octoclear::apps

@@ -1,0 +1,12 @@
+# tamp: the embedded PDDL task planner, the clearance domain, pose generation, Algorithm 1,
+# baselines and the plan validator.
+file(GLOB_RECURSE TAMP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(octoclear_tamp ${TAMP_SOURCES})
+add_library(octoclear::tamp ALIAS octoclear_tamp)
+target_include_directories(octoclear_tamp PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(octoclear_tamp
+  PUBLIC octoclear::world_model octoclear::motion
+  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(octoclear_tamp PRIVATE
+  OCTOCLEAR_TAMP_DOMAIN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/domains")

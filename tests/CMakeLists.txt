@@ -1,0 +1,54 @@
+# Tests: GoogleTest through CTest, one executable per module and kind.
+#   tests/<module>/unit/*.cpp         -> octoclear_<module>_unit_tests         (label: unit)
+#   tests/<module>/integration/*.cpp  -> octoclear_<module>_integration_tests  (label: integration)
+#   tests/regression/*.cpp            -> octoclear_regression_tests            (label: regression)
+#   tests/bench/*.cpp                 -> bench_<name> (Google Benchmark; not run by ctest)
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(OCTOCLEAR_TEST_DEFINITIONS
+  OCTOCLEAR_SOURCE_DIR="${OCTOCLEAR_SOURCE_DIR}"
+  OCTOCLEAR_DATASETS_DIR="${OCTOCLEAR_DATASETS_DIR}"
+  OCTOCLEAR_SHARED_DIR="${OCTOCLEAR_SHARED_DIR}"
+  OCTOCLEAR_BINARY="$<TARGET_FILE:octoclear>")
+
+add_library(octoclear_test_support INTERFACE)
+target_include_directories(octoclear_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(octoclear_test_support INTERFACE ${OCTOCLEAR_TEST_DEFINITIONS})
+
+function(octoclear_add_test_suite name label)
+  file(GLOB sources CONFIGURE_DEPENDS ${ARGN})
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE
+    octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
+    octoclear_test_support GTest::gtest GTest::gtest_main GTest::gmock
+    nlohmann_json::nlohmann_json Threads::Threads)
+  add_dependencies(${name} octoclear)
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS ${label} ENVIRONMENT "OCTOCLEAR_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endfunction()
+
+foreach(module world_model perception motion tamp apps)
+  octoclear_add_test_suite(octoclear_${module}_unit_tests unit
+    ${CMAKE_CURRENT_SOURCE_DIR}/${module}/unit/*.cpp)
+  octoclear_add_test_suite(octoclear_${module}_integration_tests integration
+    ${CMAKE_CURRENT_SOURCE_DIR}/${module}/integration/*.cpp)
+endforeach()
+octoclear_add_test_suite(octoclear_regression_tests regression
+  ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
+
+if(OCTOCLEAR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  foreach(src ${bench_sources})
+    get_filename_component(stem ${src} NAME_WE)
+    add_executable(${stem} ${src})
+    target_link_libraries(${stem} PRIVATE
+      octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
+      octoclear_test_support benchmark::benchmark nlohmann_json::nlohmann_json)
+  endforeach()
+endif()

@@ -76,7 +76,10 @@ class CloudRoundTrip : public ::testing::TestWithParam<std::tuple<CloudFormat, b
 TEST_P(CloudRoundTrip, SaveThenLoadGivesTheSameCloudAndTheSameBytes) {
   const auto [format, organized, color, label] = GetParam();
   const bool ply = format == CloudFormat::PlyAscii || format == CloudFormat::PlyBinary;
-  const fs::path dir = octoclear::test::scratchDir("cloud_round_trip");
+  // One scratch folder per case: ctest runs the cases in parallel.
+  const fs::path dir = octoclear::test::scratchDir(
+      "cloud_round_trip_" + std::to_string(static_cast<int>(format)) + (organized ? "o" : "u") +
+      (color ? "c" : "") + (label ? "l" : ""));
   const fs::path file = dir / (ply ? "c.ply" : "c.pcd");
   const PointCloud cloud = makeCloud(organized, color, label);
   saveCloud(file, cloud, format);

@@ -102,6 +102,10 @@ struct GeneratorInfo {
   std::uint64_t seed = 0;
   int requested_objects = 0;
   double min_gap_m = 0.0;
+  std::vector<std::string> shapes;   ///< shape kinds drawn from: "cylinder", "box"
+  std::string target_choice = "auto"; ///< "auto" (picked from the seed) or "given"
+  std::string noise_model = "none";  ///< depth noise of the cloud: "kinect" or "none"
+  std::string cloud_file;            ///< the cloud rendered with it, beside scene.json ("" none)
 };
 
 /// What perception recorded about how it reached the scene.

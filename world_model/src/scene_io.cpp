@@ -1,0 +1,710 @@
+#include "octoclear/world_model/scene_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <utility>
+
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+#include "octoclear/world_model/footprint.h"
+
+namespace octoclear::world_model {
+namespace {
+
+// ordered_json keeps the file's key order (for messages) and our own order when writing.
+using Json = nlohmann::ordered_json;
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string shortDump(const Json& j) {
+  std::string s;
+  try {
+    s = j.dump(-1, ' ', false, Json::error_handler_t::replace);
+  } catch (...) {
+    s = "<unprintable>";
+  }
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+std::string typeName(const Json& j) {
+  if (j.is_null()) return "null";
+  if (j.is_boolean()) return "a boolean";
+  if (j.is_number_integer()) return "an integer";
+  if (j.is_number()) return "a number";
+  if (j.is_string()) return "a string";
+  if (j.is_array()) return "an array";
+  return "an object";
+}
+
+/// Where a message points: the file, and the object when inside one.
+struct Context {
+  std::string source;
+  std::string object;  // "object 3", or "" outside objects
+};
+
+[[noreturn]] void fail(const Context& ctx, const std::string& field, const std::string& what) {
+  std::string msg = ctx.source + ": ";
+  if (!ctx.object.empty()) msg += ctx.object + ", ";
+  msg += "field '" + field + "': " + what;
+  throw Error(msg);
+}
+
+/// Reads one JSON object: every field it asks for must be there, with the right type, and
+/// finish() rejects whatever was not asked for.
+class Reader {
+ public:
+  Reader(const Json& j, std::string path, Context ctx) : j_(j), path_(std::move(path)), ctx_(std::move(ctx)) {
+    if (!j_.is_object())
+      fail(ctx_, path_.empty() ? "(top level)" : path_, "expected a JSON object, got " + typeName(j_));
+  }
+
+  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const Context& context() const { return ctx_; }
+  void setObject(const std::string& object) { ctx_.object = object; }
+  bool has(const std::string& key) const { return j_.contains(key); }
+
+  const Json& required(const std::string& key) {
+    used_.insert(key);
+    auto it = j_.find(key);
+    if (it == j_.end()) fail(ctx_, field(key), "missing (required)");
+    return *it;
+  }
+
+  double number(const std::string& key) {
+    const Json& v = required(key);
+    if (!v.is_number()) fail(ctx_, field(key), "expected a number, got " + typeName(v) + " " + shortDump(v));
+    return v.get<double>();
+  }
+
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    const Json& v = required(key);
+    return integerValue(v, field(key), lo, hi);
+  }
+
+  std::int64_t integerValue(const Json& v, const std::string& f, std::int64_t lo, std::int64_t hi) const {
+    if (!v.is_number_integer()) fail(ctx_, f, "expected an integer, got " + typeName(v) + " " + shortDump(v));
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
+      fail(ctx_, f, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shortDump(v));
+    const std::int64_t x = v.get<std::int64_t>();
+    if (x < lo || x > hi)
+      fail(ctx_, f, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shortDump(v));
+    return x;
+  }
+
+  std::uint64_t unsignedInteger(const std::string& key) {
+    const Json& v = required(key);
+    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0))
+      fail(ctx_, field(key), "expected a non-negative integer, got " + shortDump(v));
+    return v.get<std::uint64_t>();
+  }
+
+  std::string string(const std::string& key) {
+    const Json& v = required(key);
+    if (!v.is_string()) fail(ctx_, field(key), "expected a string, got " + typeName(v) + " " + shortDump(v));
+    return v.get<std::string>();
+  }
+
+  const Json& array(const std::string& key) {
+    const Json& v = required(key);
+    if (!v.is_array()) fail(ctx_, field(key), "expected an array, got " + typeName(v) + " " + shortDump(v));
+    return v;
+  }
+
+  /// A field that may be null (absent values of optional parts are written as null).
+  bool isNull(const std::string& key) { return required(key).is_null(); }
+
+  Reader child(const std::string& key) { return Reader(required(key), field(key), ctx_); }
+
+  void finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+      if (used_.count(it.key())) continue;
+      std::string allowed;
+      for (const auto& k : used_) allowed += (allowed.empty() ? "" : ", ") + k;
+      fail(ctx_, field(it.key()), "unknown field (expected only: " + allowed + ")");
+    }
+  }
+
+ private:
+  const Json& j_;
+  std::string path_;
+  Context ctx_;
+  std::set<std::string> used_;
+};
+
+std::vector<double> numbers(const Reader& r, const Json& arr, const std::string& f, std::size_t n) {
+  if (!arr.is_array() || arr.size() != n)
+    fail(r.context(), f, "expected an array of " + std::to_string(n) + " numbers, got " + shortDump(arr));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!arr[i].is_number())
+      fail(r.context(), f + "[" + std::to_string(i) + "]", "expected a number, got " + shortDump(arr[i]));
+    out.push_back(arr[i].get<double>());
+  }
+  return out;
+}
+
+Pose readPose(Reader r) {
+  Pose X = Pose::Identity();
+  const std::vector<double> t = numbers(r, r.array("translation_m"), r.field("translation_m"), 3);
+  X.translation() = Vec3(t[0], t[1], t[2]);
+  const Json& rot = r.array("rotation");
+  if (rot.size() != 3)
+    fail(r.context(), r.field("rotation"), "expected 3 rows of 3 numbers (row-major rotation matrix), got " + shortDump(rot));
+  for (int i = 0; i < 3; ++i) {
+    const std::vector<double> row = numbers(r, rot[i], r.field("rotation") + "[" + std::to_string(i) + "]", 3);
+    for (int k = 0; k < 3; ++k) X.matrix()(i, k) = row[k];
+  }
+  r.finish();
+  return X;
+}
+
+Json writePose(const Pose& X) {
+  Json j;
+  j["translation_m"] = Json::array({X.translation().x(), X.translation().y(), X.translation().z()});
+  Json rot = Json::array();
+  for (int i = 0; i < 3; ++i) rot.push_back(Json::array({X.matrix()(i, 0), X.matrix()(i, 1), X.matrix()(i, 2)}));
+  j["rotation"] = rot;
+  return j;
+}
+
+Shape readShape(Reader r) {
+  const std::string type = r.string("type");
+  Shape s;
+  if (type == "cylinder") {
+    s.type = ShapeType::Cylinder;
+    s.radius_m = r.number("radius_m");
+  } else if (type == "box") {
+    s.type = ShapeType::Box;
+    s.size_x_m = r.number("size_x_m");
+    s.size_y_m = r.number("size_y_m");
+  } else {
+    fail(r.context(), r.field("type"), "unknown shape type '" + type + "' (expected \"cylinder\" or \"box\")");
+  }
+  s.height_m = r.number("height_m");
+  r.finish();
+  return s;
+}
+
+Json writeShape(const Shape& s) {
+  Json j;
+  if (s.type == ShapeType::Cylinder) {
+    j["type"] = "cylinder";
+    j["radius_m"] = s.radius_m;
+  } else {
+    j["type"] = "box";
+    j["size_x_m"] = s.size_x_m;
+    j["size_y_m"] = s.size_y_m;
+  }
+  j["height_m"] = s.height_m;
+  return j;
+}
+
+Table readTable(Reader r) {
+  Table t;
+  t.length_m = r.number("length_m");
+  t.width_m = r.number("width_m");
+  t.height_m = r.number("height_m");
+  t.thickness_m = r.number("thickness_m");
+  const Json& poly = r.array("support_polygon_W");
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const std::vector<double> p = numbers(r, poly[i], r.field("support_polygon_W") + "[" + std::to_string(i) + "]", 2);
+    t.support_polygon_W.emplace_back(p[0], p[1]);
+  }
+  r.finish();
+  return t;
+}
+
+Json writeTable(const Table& t) {
+  Json j;
+  j["length_m"] = t.length_m;
+  j["width_m"] = t.width_m;
+  j["height_m"] = t.height_m;
+  j["thickness_m"] = t.thickness_m;
+  Json poly = Json::array();
+  for (const Vec2& p : t.support_polygon_W) poly.push_back(Json::array({p.x(), p.y()}));
+  j["support_polygon_W"] = poly;
+  return j;
+}
+
+MovableObject readObject(const Json& j, const std::string& path, const Context& ctx) {
+  Reader r(j, path, ctx);
+  MovableObject o;
+  o.id = static_cast<int>(r.integer("id", 0, std::numeric_limits<int>::max()));
+  r.setObject("object " + std::to_string(o.id));
+  o.name = r.string("name");
+  o.shape = readShape(r.child("shape"));
+  o.X_WO = readPose(r.child("X_WO"));
+  {
+    Reader c = r.child("color");
+    o.color.r = static_cast<std::uint8_t>(c.integer("r", 0, 255));
+    o.color.g = static_cast<std::uint8_t>(c.integer("g", 0, 255));
+    o.color.b = static_cast<std::uint8_t>(c.integer("b", 0, 255));
+    c.finish();
+  }
+  o.point_count = static_cast<int>(r.integer("point_count", 0, std::numeric_limits<int>::max()));
+  o.confidence = r.number("confidence");
+  o.fit_residual_m = r.number("fit_residual_m");
+  r.finish();
+  return o;
+}
+
+Json writeObject(const MovableObject& o) {
+  Json j;
+  j["id"] = o.id;
+  j["name"] = o.name;
+  j["shape"] = writeShape(o.shape);
+  j["X_WO"] = writePose(o.X_WO);
+  j["color"] = Json{{"r", o.color.r}, {"g", o.color.g}, {"b", o.color.b}};
+  j["point_count"] = o.point_count;
+  j["confidence"] = o.confidence;
+  j["fit_residual_m"] = o.fit_residual_m;
+  return j;
+}
+
+RobotPlacement readRobot(Reader r) {
+  RobotPlacement p;
+  {
+    Reader b = r.child("base");
+    p.base.x = b.number("x_m");
+    p.base.y = b.number("y_m");
+    p.base.yaw = b.number("yaw_rad");
+    b.finish();
+  }
+  p.urdf = r.string("urdf");
+  p.torso_lift_m = r.number("torso_lift_m");
+  r.finish();
+  return p;
+}
+
+Json writeRobot(const RobotPlacement& p) {
+  Json j;
+  j["base"] = Json{{"x_m", p.base.x}, {"y_m", p.base.y}, {"yaw_rad", p.base.yaw}};
+  j["urdf"] = p.urdf;
+  j["torso_lift_m"] = p.torso_lift_m;
+  return j;
+}
+
+Camera readCamera(Reader r) {
+  Camera c;
+  c.width_px = static_cast<int>(r.integer("width_px", 1, 1 << 16));
+  c.height_px = static_cast<int>(r.integer("height_px", 1, 1 << 16));
+  c.fx = r.number("fx");
+  c.fy = r.number("fy");
+  c.cx = r.number("cx");
+  c.cy = r.number("cy");
+  c.min_range_m = r.number("min_range_m");
+  c.max_range_m = r.number("max_range_m");
+  c.X_WC = readPose(r.child("X_WC"));
+  r.finish();
+  return c;
+}
+
+Json writeCamera(const Camera& c) {
+  Json j;
+  j["width_px"] = c.width_px;
+  j["height_px"] = c.height_px;
+  j["fx"] = c.fx;
+  j["fy"] = c.fy;
+  j["cx"] = c.cx;
+  j["cy"] = c.cy;
+  j["min_range_m"] = c.min_range_m;
+  j["max_range_m"] = c.max_range_m;
+  j["X_WC"] = writePose(c.X_WC);
+  return j;
+}
+
+std::vector<std::string> readStrings(Reader& r, const std::string& key) {
+  const Json& a = r.array(key);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_string())
+      fail(r.context(), r.field(key) + "[" + std::to_string(i) + "]", "expected a string, got " + shortDump(a[i]));
+    out.push_back(a[i].get<std::string>());
+  }
+  return out;
+}
+
+GeneratorInfo readGenerator(Reader r) {
+  GeneratorInfo g;
+  g.preset = r.string("preset");
+  g.seed = r.unsignedInteger("seed");
+  g.requested_objects = static_cast<int>(r.integer("requested_objects", 0, std::numeric_limits<int>::max()));
+  g.min_gap_m = r.number("min_gap_m");
+  g.shapes = readStrings(r, "shapes");
+  g.target_choice = r.string("target_choice");
+  g.noise_model = r.string("noise_model");
+  g.cloud_file = r.string("cloud_file");
+  r.finish();
+  return g;
+}
+
+Json writeGenerator(const GeneratorInfo& g) {
+  Json j;
+  j["preset"] = g.preset;
+  j["seed"] = g.seed;
+  j["requested_objects"] = g.requested_objects;
+  j["min_gap_m"] = g.min_gap_m;
+  j["shapes"] = g.shapes;
+  j["target_choice"] = g.target_choice;
+  j["noise_model"] = g.noise_model;
+  j["cloud_file"] = g.cloud_file;
+  return j;
+}
+
+PerceptionInfo readPerception(Reader r) {
+  PerceptionInfo p;
+  p.cloud_file = r.string("cloud_file");
+  p.X_WS = readPose(r.child("X_WS"));
+  const std::vector<double> plane = numbers(r, r.array("table_plane_S"), r.field("table_plane_S"), 4);
+  p.table_plane_S = Eigen::Vector4d(plane[0], plane[1], plane[2], plane[3]);
+  p.unknown_fraction = r.number("unknown_fraction");
+  p.warnings = readStrings(r, "warnings");
+  r.finish();
+  return p;
+}
+
+Json writePerception(const PerceptionInfo& p) {
+  Json j;
+  j["cloud_file"] = p.cloud_file;
+  j["X_WS"] = writePose(p.X_WS);
+  j["table_plane_S"] = Json::array({p.table_plane_S[0], p.table_plane_S[1], p.table_plane_S[2], p.table_plane_S[3]});
+  j["unknown_fraction"] = p.unknown_fraction;
+  j["warnings"] = p.warnings;
+  return j;
+}
+
+bool isScalar(const Json& j) { return !j.is_object() && !j.is_array(); }
+
+// Pretty printer: 2-space indent, arrays of scalars on one line. Scalars use nlohmann's
+// shortest round-trip number form, so every double parses back bit-identical.
+void emit(const Json& j, int indent, std::string& out) {
+  if (j.is_object()) {
+    if (j.empty()) {
+      out += "{}";
+      return;
+    }
+    if (j.size() <= 4 && std::all_of(j.begin(), j.end(), isScalar)) {  // {"r": 1, "g": 2, "b": 3}
+      out += "{";
+      bool first = true;
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        if (!first) out += ", ";
+        first = false;
+        out += Json(it.key()).dump() + ": " + it.value().dump();
+      }
+      out += "}";
+      return;
+    }
+    out += "{\n";
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (!first) out += ",\n";
+      first = false;
+      out.append(static_cast<std::size_t>(indent + 2), ' ');
+      out += Json(it.key()).dump();
+      out += ": ";
+      emit(it.value(), indent + 2, out);
+    }
+    out += "\n";
+    out.append(static_cast<std::size_t>(indent), ' ');
+    out += "}";
+  } else if (j.is_array()) {
+    if (j.empty()) {
+      out += "[]";
+      return;
+    }
+    if (std::all_of(j.begin(), j.end(), isScalar)) {
+      out += "[";
+      for (std::size_t i = 0; i < j.size(); ++i) {
+        if (i) out += ", ";
+        out += j[i].dump();
+      }
+      out += "]";
+      return;
+    }
+    out += "[\n";
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      if (i) out += ",\n";
+      out.append(static_cast<std::size_t>(indent + 2), ' ');
+      emit(j[i], indent + 2, out);
+    }
+    out += "\n";
+    out.append(static_cast<std::size_t>(indent), ' ');
+    out += "]";
+  } else {
+    out += j.dump();
+  }
+}
+
+// ---- validation -----------------------------------------------------------------------------
+
+class Validator {
+ public:
+  Validator(const std::string& source, const SceneValidationOptions& opt) : opt_(opt) { ctx_.source = source; }
+
+  void setObject(const std::string& object) { ctx_.object = object; }
+
+  void finite(const std::string& field, double v) {
+    if (!std::isfinite(v)) fail(ctx_, field, "must be a finite number, got " + num(v));
+  }
+  void positive(const std::string& field, double v) {
+    finite(field, v);
+    if (!(v > 0.0)) fail(ctx_, field, "must be > 0, got " + num(v));
+  }
+  void nonNegative(const std::string& field, double v) {
+    finite(field, v);
+    if (v < 0.0) fail(ctx_, field, "must be >= 0, got " + num(v));
+  }
+  void pose(const std::string& field, const Pose& X) {
+    for (int i = 0; i < 3; ++i) finite(field + ".translation_m[" + std::to_string(i) + "]", X.translation()[i]);
+    const Eigen::Matrix3d R = X.linear();
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) finite(field + ".rotation[" + std::to_string(i) + "][" + std::to_string(k) + "]", R(i, k));
+    const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (ortho > 1e-6 || R.determinant() < 0.0)
+      fail(ctx_, field + ".rotation",
+           "must be a rotation matrix (orthonormal, determinant +1); |R^T R - I| = " + num(ortho) +
+               ", det = " + num(R.determinant()));
+  }
+
+  const Context& context() const { return ctx_; }
+  const SceneValidationOptions& options() const { return opt_; }
+
+ private:
+  Context ctx_;
+  SceneValidationOptions opt_;
+};
+
+void validateTable(Validator& v, const Table& t) {
+  v.positive("table.length_m", t.length_m);
+  v.positive("table.width_m", t.width_m);
+  v.positive("table.height_m", t.height_m);
+  v.positive("table.thickness_m", t.thickness_m);
+  const auto& poly = t.support_polygon_W;
+  if (poly.empty()) return;
+  const std::string f = "table.support_polygon_W";
+  if (poly.size() < 3)
+    fail(v.context(), f, "needs at least 3 vertices (or none for the whole rectangle), got " + std::to_string(poly.size()));
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    v.finite(f + "[" + std::to_string(i) + "][0]", poly[i].x());
+    v.finite(f + "[" + std::to_string(i) + "][1]", poly[i].y());
+    const double tol = 1e-6;
+    if (std::abs(poly[i].x()) > 0.5 * t.length_m + tol || std::abs(poly[i].y()) > 0.5 * t.width_m + tol)
+      fail(v.context(), f + "[" + std::to_string(i) + "]",
+           "vertex (" + num(poly[i].x()) + ", " + num(poly[i].y()) + ") lies outside the table rectangle ±" +
+               num(0.5 * t.length_m) + " x ±" + num(0.5 * t.width_m));
+  }
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[(i + 1) % poly.size()];
+    const Vec2& c = poly[(i + 2) % poly.size()];
+    const double cross = (b - a).x() * (c - b).y() - (b - a).y() * (c - b).x();
+    if (!(cross > 0.0))
+      fail(v.context(), f + "[" + std::to_string((i + 1) % poly.size()) + "]",
+           "the polygon must be convex and counter-clockwise (turn at this vertex is " +
+               std::string(cross == 0.0 ? "straight" : "clockwise") + ")");
+  }
+}
+
+void validateCamera(Validator& v, const Camera& c) {
+  if (c.width_px <= 0) fail(v.context(), "camera.width_px", "must be > 0, got " + std::to_string(c.width_px));
+  if (c.height_px <= 0) fail(v.context(), "camera.height_px", "must be > 0, got " + std::to_string(c.height_px));
+  v.positive("camera.fx", c.fx);
+  v.positive("camera.fy", c.fy);
+  v.finite("camera.cx", c.cx);
+  v.finite("camera.cy", c.cy);
+  v.positive("camera.min_range_m", c.min_range_m);
+  v.positive("camera.max_range_m", c.max_range_m);
+  if (!(c.max_range_m > c.min_range_m))
+    fail(v.context(), "camera.max_range_m",
+         "must be greater than min_range_m = " + num(c.min_range_m) + ", got " + num(c.max_range_m));
+  v.pose("camera.X_WC", c.X_WC);
+}
+
+void validateObjects(Validator& v, const Scene& s) {
+  const SceneValidationOptions& opt = v.options();
+  std::vector<std::pair<int, std::size_t>> seen;  // (id, index)
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const MovableObject& o = s.objects[i];
+    const std::string at = "objects[" + std::to_string(i) + "]";
+    v.setObject("object " + std::to_string(o.id));
+    if (o.id < 0) fail(v.context(), at + ".id", "must be >= 0, got " + std::to_string(o.id));
+    for (const auto& [id, index] : seen)
+      if (id == o.id)
+        fail(v.context(), at + ".id",
+             "duplicate id " + std::to_string(o.id) + " (also objects[" + std::to_string(index) + "]); ids must be unique");
+    seen.emplace_back(o.id, i);
+    if (o.name.empty()) fail(v.context(), at + ".name", "must not be empty");
+    if (o.shape.type == ShapeType::Cylinder) {
+      v.positive(at + ".shape.radius_m", o.shape.radius_m);
+    } else {
+      v.positive(at + ".shape.size_x_m", o.shape.size_x_m);
+      v.positive(at + ".shape.size_y_m", o.shape.size_y_m);
+    }
+    v.positive(at + ".shape.height_m", o.shape.height_m);
+    v.pose(at + ".X_WO", o.X_WO);
+    if (!isUpright(o, opt.upright_tolerance_rad))
+      fail(v.context(), at + ".X_WO.rotation",
+           "the object must stand upright (its z axis along W's +z); its axis is " +
+               num(std::acos(std::clamp(o.X_WO.linear()(2, 2), -1.0, 1.0))) + " rad from vertical");
+    v.nonNegative(at + ".point_count", o.point_count);
+    v.finite(at + ".confidence", o.confidence);
+    if (o.confidence < 0.0 || o.confidence > 1.0)
+      fail(v.context(), at + ".confidence", "must be in [0, 1], got " + num(o.confidence));
+    v.nonNegative(at + ".fit_residual_m", o.fit_residual_m);
+    const double bottom = o.X_WO.translation().z() - 0.5 * o.shape.height_m;
+    if (std::abs(bottom) > opt.resting_tolerance_m)
+      fail(v.context(), at + ".X_WO.translation_m",
+           "z = " + num(o.X_WO.translation().z()) + " puts the object's bottom at z = " + num(bottom) +
+               ", not on the table top (z = 0); an object on the table has z = height_m / 2 = " +
+               num(0.5 * o.shape.height_m));
+    const double margin = supportMargin(s.table, o);
+    if (margin < -opt.support_tolerance_m)
+      fail(v.context(), at + ".X_WO.translation_m",
+           "the object at (" + num(o.X_WO.translation().x()) + ", " + num(o.X_WO.translation().y()) +
+               ") stands off the table: its footprint sticks out of the support region by " + num(-margin) + " m");
+  }
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) {
+      const double c = footprintClearance(s.objects[i], s.objects[k]);
+      if (c < -opt.overlap_tolerance_m) {
+        v.setObject("object " + std::to_string(s.objects[i].id));
+        fail(v.context(), "objects[" + std::to_string(i) + "].X_WO.translation_m",
+             "overlaps object " + std::to_string(s.objects[k].id) + " (objects[" + std::to_string(k) + "]) by " +
+                 num(-c) + " m; objects must not intersect");
+      }
+    }
+  }
+  v.setObject("");
+}
+
+}  // namespace
+
+void validateScene(const Scene& s, const std::string& source, const SceneValidationOptions& options) {
+  Validator v(source, options);
+  validateTable(v, s.table);
+  v.finite("robot.base.x_m", s.robot.base.x);
+  v.finite("robot.base.y_m", s.robot.base.y);
+  v.finite("robot.base.yaw_rad", s.robot.base.yaw);
+  v.nonNegative("robot.torso_lift_m", s.robot.torso_lift_m);
+  if (s.camera) validateCamera(v, *s.camera);
+  validateObjects(v, s);
+  if (s.target_id && !s.findObject(*s.target_id))
+    fail(v.context(), "target_id", "names object " + std::to_string(*s.target_id) + ", which is not in 'objects'");
+  if (s.generator) {
+    if (s.generator->requested_objects < 0)
+      fail(v.context(), "generator.requested_objects", "must be >= 0");
+    v.nonNegative("generator.min_gap_m", s.generator->min_gap_m);
+  }
+  if (s.perception) {
+    v.pose("perception.X_WS", s.perception->X_WS);
+    for (int i = 0; i < 4; ++i) v.finite("perception.table_plane_S[" + std::to_string(i) + "]", s.perception->table_plane_S[i]);
+    v.finite("perception.unknown_fraction", s.perception->unknown_fraction);
+    if (s.perception->unknown_fraction < 0.0 || s.perception->unknown_fraction > 1.0)
+      fail(v.context(), "perception.unknown_fraction", "must be in [0, 1], got " + num(s.perception->unknown_fraction));
+  }
+}
+
+Scene sceneFromJson(const std::string& text, const std::string& source, const SceneValidationOptions& options) {
+  // Duplicate keys are silently merged by JSON parsers; a scene file with two "radius_m" is
+  // almost surely a mistake, so they are rejected here while parsing.
+  struct Frame {
+    std::string key_of_object;
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> stack;
+  std::string last_key;
+  Json::parser_callback_t cb = [&](int /*depth*/, nlohmann::detail::parse_event_t event, Json& parsed) {
+    using E = nlohmann::detail::parse_event_t;
+    if (event == E::object_start) {
+      stack.push_back({last_key, {}});
+    } else if (event == E::object_end) {
+      if (!stack.empty()) stack.pop_back();
+    } else if (event == E::key) {
+      last_key = parsed.get<std::string>();
+      if (!stack.empty() && !stack.back().keys.insert(last_key).second)
+        throw Error(source + ": duplicate key '" + last_key + "'" +
+                    (stack.back().key_of_object.empty() ? std::string(" at the top level")
+                                                        : " inside '" + stack.back().key_of_object + "'"));
+    }
+    return true;
+  };
+  Json root;
+  try {
+    root = Json::parse(text, cb);
+  } catch (const Json::parse_error& e) {
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    throw Error(source + ": not valid JSON: " + what);
+  }
+  Context ctx{source, ""};
+  if (!root.is_object()) fail(ctx, "(top level)", "expected a JSON object, got " + typeName(root));
+  // The format comes first: a file of another kind should say so, not list missing fields.
+  {
+    auto it = root.find("format");
+    if (it == root.end())
+      fail(ctx, "format", std::string("missing; expected \"") + kSceneFormat + "\" (is this an octoclear scene file?)");
+    if (!it->is_string() || it->get<std::string>() != kSceneFormat)
+      fail(ctx, "format",
+           "unsupported format " + shortDump(*it) + "; this version of octoclear reads \"" + kSceneFormat + "\"");
+  }
+  Reader r(root, "", ctx);
+  r.required("format");
+  Scene s;
+  s.table = readTable(r.child("table"));
+  s.robot = readRobot(r.child("robot"));
+  if (!r.isNull("camera")) s.camera = readCamera(r.child("camera"));
+  if (!r.isNull("target_id"))
+    s.target_id = static_cast<int>(r.integer("target_id", 0, std::numeric_limits<int>::max()));
+  const Json& objs = r.array("objects");
+  for (std::size_t i = 0; i < objs.size(); ++i)
+    s.objects.push_back(readObject(objs[i], "objects[" + std::to_string(i) + "]", ctx));
+  if (!r.isNull("generator")) s.generator = readGenerator(r.child("generator"));
+  if (!r.isNull("perception")) s.perception = readPerception(r.child("perception"));
+  s.static_map_file = r.string("static_map_file");
+  r.finish();
+  validateScene(s, source, options);
+  return s;
+}
+
+std::string sceneToJson(const Scene& s) {
+  Json j;
+  j["format"] = kSceneFormat;
+  j["target_id"] = s.target_id ? Json(*s.target_id) : Json(nullptr);
+  j["table"] = writeTable(s.table);
+  j["robot"] = writeRobot(s.robot);
+  j["camera"] = s.camera ? writeCamera(*s.camera) : Json(nullptr);
+  Json objs = Json::array();
+  for (const auto& o : s.objects) objs.push_back(writeObject(o));
+  j["objects"] = objs;
+  j["generator"] = s.generator ? writeGenerator(*s.generator) : Json(nullptr);
+  j["perception"] = s.perception ? writePerception(*s.perception) : Json(nullptr);
+  j["static_map_file"] = s.static_map_file;
+  std::string out;
+  try {
+    emit(j, 0, out);
+  } catch (const Json::exception& e) {
+    throw Error(std::string("cannot write the scene as JSON (a name or string that is not valid UTF-8?): ") + e.what());
+  }
+  out += "\n";
+  return out;
+}
+
+Scene loadScene(const std::filesystem::path& path, const SceneValidationOptions& options) {
+  return sceneFromJson(readFile(path), path.string(), options);
+}
+
+void saveScene(const std::filesystem::path& path, const Scene& scene) {
+  writeFileAtomic(path, sceneToJson(scene));
+}
+
+}  // namespace octoclear::world_model

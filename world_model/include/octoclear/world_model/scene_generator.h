@@ -1,0 +1,72 @@
+#pragma once
+/// Random cluttered table scenes: upright cylinders and boxes of household size placed at
+/// random on the table, without overlap, with a minimum gap and wholly on the table, plus the
+/// robot's base placement, its head camera and a target. Deterministic: the same config gives
+/// the same Scene on every run (own uniform/normal conversions over std::mt19937_64).
+/// Placement is sequential, so a scene with N objects begins with the N' < N objects of the
+/// same seed's smaller scene.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "octoclear/world_model/robot_conventions.h"
+#include "octoclear/world_model/scene.h"
+
+namespace octoclear::world_model {
+
+/// A closed interval [min_m, max_m] in metres that a size is drawn from uniformly.
+struct SizeRange {
+  double min_m = 0.0;
+  double max_m = 0.0;
+};
+
+/// Everything the generator needs. Start from generatorPreset(name) and override fields.
+struct GeneratorConfig {
+  std::string preset = "default";   ///< recorded in the scene; the numbers below are what count
+  int objects = 25;                 ///< how many objects to place, >= 0
+  std::uint64_t seed = 1;           ///< every random choice derives from it
+  std::vector<ShapeType> shapes = {ShapeType::Cylinder, ShapeType::Box};  ///< drawn uniformly
+  std::optional<int> target_id;     ///< the target's id; nullopt: auto (picked from the seed)
+
+  Table table;                      ///< the table (rectangle; its support polygon stays empty)
+  double min_gap_m = 0.02;          ///< smallest horizontal gap between two objects' footprints
+  double edge_margin_m = 0.02;      ///< smallest distance of a footprint to the table's edge
+  SizeRange cylinder_radius_m{0.025, 0.045};
+  SizeRange cylinder_height_m{0.08, 0.25};
+  SizeRange box_size_x_m{0.05, 0.12};  ///< the box's long side (object x)
+  SizeRange box_size_y_m{0.04, 0.08};  ///< the box's short side (object y), graspable across
+  SizeRange box_height_m{0.06, 0.22};
+  /// Random positions tried for one object before giving up on the whole scene.
+  int max_attempts_per_object = 2000;
+  /// Auto target: chosen among objects whose centre has y >= this fraction of the table's
+  /// half width (the far side from the robot), or among all when none does.
+  double auto_target_min_y_fraction = 0.0;
+  double robot_standoff_m = kBaseStandoffFromTableEdge_m;  ///< base centre to the near table edge
+  Camera camera;                    ///< intrinsics and ranges; X_WC is set to the head camera
+};
+
+/// The preset names, in a stable order: "default", "paper".
+std::vector<std::string> generatorPresetNames();
+
+/// The config of a named preset (see docs/scenes.md for the numbers and why):
+/// - "default": 25 objects, cylinders and boxes, 1.6 x 0.9 m table, gap 2 cm.
+/// - "paper": the paper's experiment (15 to 40 cylinders of household size on a 1.2 x 0.7 m
+///   table, gap 2 cm), 40 objects by default.
+/// Throws octoclear::Error for an unknown name, listing the known ones.
+GeneratorConfig generatorPreset(const std::string& name);
+
+/// Parses "cylinder" / "box" (case-sensitive). Throws octoclear::Error otherwise.
+ShapeType shapeTypeFromName(const std::string& name);
+/// "cylinder" or "box".
+std::string shapeTypeName(ShapeType type);
+
+/// Generates a scene: ids 0..N-1, names "object<id>", z = height / 2 (standing on the table
+/// top), boxes at a random yaw, colours from a household palette; the robot from
+/// defaultRobotPlacement, the camera at the head camera looking at the table centre; the
+/// target as configured; GeneratorInfo filled (noise_model and cloud_file are left for the
+/// caller that renders the cloud). Throws octoclear::Error for an invalid config, a target id
+/// out of range, or when the objects cannot be fitted (saying how many fitted).
+Scene generateScene(const GeneratorConfig& config);
+
+}  // namespace octoclear::world_model

@@ -83,7 +83,10 @@ int runSceneGenerate(const SceneGenerateOptions& opt) {
                   std::to_string(config.objects - 1));
     config.target_id = id;
   }
-  if (opt.min_gap_m) config.min_gap_m = *opt.min_gap_m;
+  if (opt.min_gap_m) {
+    if (!(*opt.min_gap_m >= 0.0)) throw Error("--min-gap: must be >= 0 metres, got " + std::to_string(*opt.min_gap_m));
+    config.min_gap_m = *opt.min_gap_m;
+  }
   if (opt.width_px <= 0 || opt.height_px <= 0)
     throw Error("--camera-width/--camera-height: must be > 0 pixels");
   if (!(opt.fx > 0.0) || !(opt.fy > 0.0)) throw Error("--fx/--fy: focal lengths must be > 0 pixels");

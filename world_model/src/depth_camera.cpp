@@ -157,33 +157,12 @@ std::uint8_t shade(std::uint8_t c, double f) {
   return static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
 }
 
-// Counter-based standard normals: pixels 2m and 2m + 1 take the two values of one Box-Muller
-// draw keyed by (seed, m), so the noise of a pixel does not depend on the order pixels are
-// visited, and one log/sqrt/sin/cos serves two pixels.
-class PixelNoise {
- public:
-  explicit PixelNoise(std::uint64_t key) : key_(key) {}
-  double normal(std::uint64_t pixel) {
-    const std::uint64_t pair = pixel >> 1;
-    if (pair != cached_pair_) {
-      const std::uint64_t h1 = detail::splitMix64(key_ ^ (pair * 0xD1B54A32D192ED03ull));
-      const std::uint64_t h2 = detail::splitMix64(h1);
-      const double u1 = (static_cast<double>(h1 >> 11) + 0.5) * (1.0 / 9007199254740992.0);  // (0, 1)
-      const double u2 = static_cast<double>(h2 >> 11) * (1.0 / 9007199254740992.0);
-      const double r = std::sqrt(-2.0 * std::log(u1));
-      const double a = 2.0 * M_PI * u2;
-      values_[0] = r * std::cos(a);
-      values_[1] = r * std::sin(a);
-      cached_pair_ = pair;
-    }
-    return values_[pixel & 1];
-  }
-
- private:
-  std::uint64_t key_;
-  std::uint64_t cached_pair_ = ~std::uint64_t{0};
-  double values_[2] = {0.0, 0.0};
-};
+// Counter-based standard normal per pixel: keyed by (seed, pixel index), so the noise of a
+// pixel does not depend on the order pixels are visited.
+double pixelNormal(std::uint64_t key, std::uint64_t pixel) {
+  std::uint64_t state = key ^ (pixel * 0xD1B54A32D192ED03ull);
+  return detail::ZigguratNormal::instance()(state);
+}
 
 }  // namespace
 
@@ -244,7 +223,7 @@ PointCloud renderDepthCloud(const Scene& scene, const DepthCameraConfig& config)
   const Vec3 table_lo(-0.5 * table.length_m, -0.5 * table.width_m, -table.thickness_m);
   const Vec3 table_hi(0.5 * table.length_m, 0.5 * table.width_m, 0.0);
   const double floor_z = -table.height_m;
-  PixelNoise pixel_noise(detail::splitMix64(config.seed ^ 0x6E6F697365ull));
+  const std::uint64_t noise_key = detail::splitMix64(config.seed ^ 0x6E6F697365ull);
   const bool noisy = config.noise != DepthNoiseModel::None;
 
   PointCloud cloud;
@@ -293,7 +272,7 @@ PointCloud renderDepthCloud(const Scene& scene, const DepthCameraConfig& config)
       if (!(hit.t < kInf)) continue;
       const std::size_t index = static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width_px) + static_cast<std::size_t>(u);
       double z = hit.t;
-      if (noisy) z += depthNoiseSigma(config, hit.t) * pixel_noise.normal(index);
+      if (noisy) z += depthNoiseSigma(config, hit.t) * pixelNormal(noise_key, index);
       if (z < cam.min_range_m || z > cam.max_range_m) continue;
       CloudPoint& pt = cloud.points[index];
       pt.x = static_cast<float>(xc * z);

@@ -2,6 +2,7 @@
 // Deterministic random numbers with the same sequence on every platform: std::mt19937_64's
 // output is fixed by the standard, but the std distributions are not, so the conversions to
 // uniform and normal variates are written here.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -15,6 +16,62 @@ inline std::uint64_t splitMix64(std::uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
 }
+
+/// Standard normal variates by the ziggurat method (Marsaglia and Tsang, "The Ziggurat Method
+/// for Generating Random Variables", J. Statistical Software 5(8), 2000; 128 layers, their
+/// constants R and V), drawing 64-bit words from a SplitMix64 counter `state`. About 99 % of
+/// draws cost one hash, a compare and a multiply; the distribution is exact.
+class ZigguratNormal {
+ public:
+  static constexpr int kLayers = 128;
+  static constexpr double kR = 3.442619855899;       // start of the tail
+  static constexpr double kV = 9.91256303526217e-3;  // area of each layer
+
+  ZigguratNormal() {
+    auto f = [](double x) { return std::exp(-0.5 * x * x); };
+    x_[0] = kV / f(kR);
+    x_[1] = kR;
+    for (int i = 1; i < kLayers - 1; ++i) x_[i + 1] = std::sqrt(-2.0 * std::log(f(x_[i]) + kV / x_[i]));
+    x_[kLayers] = 0.0;
+    for (int i = 0; i <= kLayers; ++i) f_[i] = f(x_[i]);
+  }
+
+  /// One N(0, 1) draw; advances `state`.
+  double operator()(std::uint64_t& state) const {
+    for (;;) {
+      state = splitMix64(state);
+      const int i = static_cast<int>(state & (kLayers - 1));
+      const double u = static_cast<double>(state >> 11) * (2.0 / 9007199254740992.0) - 1.0;  // [-1, 1)
+      const double x = u * x_[i];
+      if (std::abs(x) < x_[i + 1]) return x;  // wholly inside the layer below
+      if (i == 0) {                           // the tail beyond R (Marsaglia 1964)
+        double t, y;
+        do {
+          state = splitMix64(state);
+          t = -std::log(unit(state)) / kR;
+          state = splitMix64(state);
+          y = -std::log(unit(state));
+        } while (2.0 * y < t * t);
+        return u < 0.0 ? -(kR + t) : kR + t;
+      }
+      state = splitMix64(state);
+      const double y = f_[i] + unit(state) * (f_[i + 1] - f_[i]);
+      if (y < std::exp(-0.5 * x * x)) return x;
+    }
+  }
+
+  /// The shared instance (tables built once).
+  static const ZigguratNormal& instance() {
+    static const ZigguratNormal z;
+    return z;
+  }
+
+ private:
+  // Uniform in (0, 1]: never 0, so log() is finite.
+  static double unit(std::uint64_t h) { return (static_cast<double>(h >> 11) + 1.0) * (1.0 / 9007199254740992.0); }
+  std::array<double, kLayers + 1> x_{};
+  std::array<double, kLayers + 1> f_{};
+};
 
 class Rng {
  public:

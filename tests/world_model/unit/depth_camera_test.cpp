@@ -193,7 +193,8 @@ TEST(DepthCamera, NoiseStatisticsMatchTheModel) {
     cfg.seed = 11;
     const wm::PointCloud cloud = wm::renderDepthCloud(s, cfg);
     double sum = 0.0, sum2 = 0.0;
-    std::size_t n = 0;
+    std::size_t n = 0, beyond2 = 0, beyond3 = 0;
+    const double sigma = 0.0012 + 0.0019 * (depth - 0.4) * (depth - 0.4);
     for (std::uint32_t v = 0; v < cloud.height; ++v) {
       for (std::uint32_t u = 0; u < cloud.width; ++u) {
         const wm::CloudPoint& p = cloud.at(u, v);
@@ -202,17 +203,21 @@ TEST(DepthCamera, NoiseStatisticsMatchTheModel) {
         sum += e;
         sum2 += e * e;
         ++n;
+        beyond2 += std::abs(e) > 2.0 * sigma ? 1 : 0;
+        beyond3 += std::abs(e) > 3.0 * sigma ? 1 : 0;
         // The point moved along its ray.
         EXPECT_NEAR(p.x / p.z, (u - 319.5) / 525.0, 1e-6);
       }
     }
     ASSERT_GT(n, 100000u);
-    const double sigma = 0.0012 + 0.0019 * (depth - 0.4) * (depth - 0.4);
     EXPECT_DOUBLE_EQ(wm::depthNoiseSigma(cfg, depth), sigma);
     const double mean = sum / n;
     const double sd = std::sqrt(sum2 / n - mean * mean);
     EXPECT_NEAR(mean, 0.0, 5.0 * sigma / std::sqrt(static_cast<double>(n))) << "depth " << depth;
     EXPECT_NEAR(sd / sigma, 1.0, 0.02) << "depth " << depth;
+    // Gaussian tails: P(|e| > 2 sigma) = 4.55 %, P(|e| > 3 sigma) = 0.27 %.
+    EXPECT_NEAR(static_cast<double>(beyond2) / n, 0.0455, 0.003) << "depth " << depth;
+    EXPECT_NEAR(static_cast<double>(beyond3) / n, 0.0027, 0.0006) << "depth " << depth;
   }
 }
 

@@ -30,6 +30,18 @@ std::vector<wm::ShapeType> parseShapes(const std::string& list) {
   return shapes;
 }
 
+// CLI11 would wrap "-1" into 2^64 - 1 for an unsigned option; seeds must be written as they are.
+CLI::Validator unsignedInteger() {
+  return CLI::Validator(
+      [](std::string& s) {
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 20 ||
+            (s.size() == 20 && s > "18446744073709551615"))
+          return "expected an unsigned integer (0 to 18446744073709551615), got '" + s + "'";
+        return std::string();
+      },
+      "UINT64");
+}
+
 struct CloudOutput {
   wm::CloudFormat format;
   std::string file;
@@ -87,8 +99,9 @@ int runSceneGenerate(const SceneGenerateOptions& opt) {
     if (!(*opt.min_gap_m >= 0.0)) throw Error("--min-gap: must be >= 0 metres, got " + std::to_string(*opt.min_gap_m));
     config.min_gap_m = *opt.min_gap_m;
   }
-  if (opt.width_px <= 0 || opt.height_px <= 0)
-    throw Error("--camera-width/--camera-height: must be > 0 pixels");
+  if (opt.width_px <= 0 || opt.height_px <= 0 || opt.width_px > 16384 || opt.height_px > 16384)
+    throw Error("--camera-width/--camera-height: must be in [1, 16384] pixels, got " + std::to_string(opt.width_px) +
+                " x " + std::to_string(opt.height_px));
   if (!(opt.fx > 0.0) || !(opt.fy > 0.0)) throw Error("--fx/--fy: focal lengths must be > 0 pixels");
   config.camera.width_px = opt.width_px;
   config.camera.height_px = opt.height_px;
@@ -172,7 +185,8 @@ void registerSceneCommands(CLI::App& app, Runner& run) {
   gen->add_option("--preset", opt->preset, "Scene preset: " + presets + " (default: default)");
   CLI::Option* o_objects = gen->add_option(
       "--objects", *objects, "Number of objects, >= 0 (default: the preset's, 25 for default, 40 for paper)");
-  gen->add_option("--seed", opt->seed, "Random seed for placement, target and noise, unsigned 64-bit (default: 1)");
+  gen->add_option("--seed", opt->seed, "Random seed for placement, target and noise, unsigned 64-bit (default: 1)")
+      ->check(unsignedInteger());
   CLI::Option* o_shapes = gen->add_option(
       "--shapes", *shapes, "Comma-separated shapes to draw from: cylinder,box (default: the preset's; paper: cylinder)");
   gen->add_option("--target", opt->target, "Target object id, or 'auto' to pick one in the far half from the seed (default: auto)");
@@ -201,7 +215,8 @@ void registerSceneCommands(CLI::App& app, Runner& run) {
   auto rseed = std::make_shared<std::uint64_t>(0);
   render->add_option("--scene", ropt->scene, "Input scene.json (required)")->required()->check(CLI::ExistingFile);
   CLI::Option* o_rseed =
-      render->add_option("--seed", *rseed, "Noise seed, unsigned 64-bit (default: the scene's generator seed, else 1)");
+      render->add_option("--seed", *rseed, "Noise seed, unsigned 64-bit (default: the scene's generator seed, else 1)")
+          ->check(unsignedInteger());
   render->add_option("--noise", ropt->noise, "Depth noise model: kinect or none (default: kinect)")
       ->check(CLI::IsMember({"kinect", "none"}));
   render->add_option("--format", ropt->format, "Cloud file format: pcd, pcd-ascii, pcd-compressed, ply, ply-ascii (default: pcd)")

@@ -132,6 +132,8 @@ TEST(SceneCli, BadFlagsExitWithCode2) {
       {"scene generate --target first --out " + quoted(out), "--target"},
       {"scene generate --min-gap -0.1 --out " + quoted(out), "--min-gap"},
       {"scene generate --fx 0 --out " + quoted(out), "--fx"},
+      {"scene generate --seed -1 --out " + quoted(out), "--seed"},
+      {"scene generate --camera-width 100000 --out " + quoted(out), "--camera-width"},
       {"scene generate --preset paper --objects 500 --out " + quoted(out), "fitted"},
   };
   for (const auto& c : cases) {

@@ -1,0 +1,191 @@
+#pragma once
+/// Motion planning (OMPL inside) for the TAMP loop: arm motions in joint space with the base
+/// fixed, straight-line approach/retreat along the grasp axis, base moves on the floor, and the
+/// paper's key query: reach(object) tells which movable objects block every way to grasp it.
+/// Every call returns a status; none throws for an expected failure (only for misuse, such as
+/// an unknown object id or a wrongly sized joint vector).
+///
+/// Typical TAMP use: one CollisionWorld per scene, one MotionPlanner on it; between calls move,
+/// remove, attach or detach objects in the world; call reach() / place() many times.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "octoclear/motion/collision_world.h"
+#include "octoclear/motion/grasps.h"
+#include "octoclear/motion/robot_model.h"
+
+namespace octoclear::motion {
+
+enum class PlanStatus {
+  Solved,             ///< a collision-free path (or: found, with blockers = none)
+  NoIk,               ///< no (collision-free w.r.t. table/self/map) IK solution for any goal
+  StartInCollision,   ///< the start collides with the table, itself or the static map
+  GoalInCollision,    ///< every goal configuration collides with a fixed obstacle
+  Timeout,            ///< the time budget ran out without a path
+  Blocked,            ///< paths exist only through movable objects (see blocking ids)
+};
+/// "Solved", "NoIk", ...
+const char* toString(PlanStatus status);
+
+/// A joint-space path of the arm, base fixed (waypoints: arm joints; first = start).
+struct ArmPath {
+  std::vector<JointVector> waypoints;
+  /// Sum of joint-space distances between waypoints (rad/m, continuous joints wrapped).
+  double length() const;
+  bool empty() const { return waypoints.empty(); }
+};
+
+/// Planner settings.
+struct PlannerConfig {
+  std::string planner = "RRTConnect";  ///< OMPL planner: RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL
+  double time_limit_s = 1.0;           ///< per planning call
+  bool simplify = true;                ///< shortcut + smooth the found path
+  double simplify_time_s = 0.02;
+  std::uint64_t seed = 1;              ///< OMPL's RNG is seeded with this before every call
+  double max_step_m = 0.005;           ///< densest link displacement between collision checks
+  double approach_step_m = 0.005;      ///< Cartesian step of straight-line approach/retreat
+  IkConfig ik;                         ///< IK for goals
+  /// Range of the tree planners (0: OMPL's default).
+  double range = 0.0;
+};
+
+/// A plan between configurations with the base fixed.
+struct ArmPlanRequest {
+  JointVector start;                   ///< arm joints
+  std::vector<JointVector> goals;      ///< any of these; or use goal_pose
+  std::optional<Pose> goal_pose_W;     ///< TCP goal in W (solved with collision-aware IK)
+  CheckOptions check;                  ///< what counts as an obstacle
+};
+
+struct ArmPlanResult {
+  PlanStatus status = PlanStatus::Timeout;
+  ArmPath path;                        ///< start .. goal when Solved
+  double planning_time_s = 0.0;
+};
+
+/// A straight TCP line (approach or retreat), densely checked.
+struct LinearResult {
+  PlanStatus status = PlanStatus::NoIk;  ///< Solved, NoIk (IK failed along the line), Blocked
+                                         ///< (a fixed obstacle on the line), StartInCollision
+  ArmPath path;                          ///< from the start configuration to the end pose
+  std::vector<int> object_ids;           ///< movable objects touched along it (not fatal)
+};
+
+/// Request of the key query: can the gripper reach a grasp of `object_id`, and if not, what blocks?
+struct ReachRequest {
+  int object_id = -1;
+  GraspFamilies families = GraspFamilies::Side;
+  GraspConfig grasp_config;
+  std::vector<Grasp> grasps;       ///< explicit candidates; when empty, generated from the families
+  std::optional<JointVector> start;  ///< arm start; default: the robot's home
+  int paths_per_grasp = 2;         ///< planned paths per grasp (different seeds) when blocked
+  /// First try to plan around the movable objects with this budget per grasp (0 = skip).
+  double avoid_time_s = 0.05;
+  /// Check the approach (pre-grasp -> grasp) with the fingers open; the target may touch them.
+  bool include_approach = true;
+};
+
+/// What one candidate grasp gave.
+struct GraspReport {
+  Grasp grasp;
+  PlanStatus status = PlanStatus::NoIk;
+  std::vector<int> blocking_ids;   ///< movable objects on its best path (approach included)
+  double path_length = 0.0;
+};
+
+struct ReachResult {
+  PlanStatus status = PlanStatus::NoIk;  ///< Solved (free path), Blocked (names blockers),
+                                         ///< NoIk, StartInCollision, GoalInCollision, Timeout
+  std::vector<int> blocking_ids;   ///< of the chosen path, ascending (empty when Solved)
+  std::optional<Grasp> grasp;      ///< chosen grasp (Solved or Blocked)
+  ArmPath arm_path;                ///< start -> pre-grasp (joint space)
+  ArmPath approach_path;           ///< pre-grasp -> grasp (straight TCP line)
+  /// arm_path followed by approach_path (one trajectory; the pre-grasp is not repeated).
+  ArmPath fullPath() const;
+  std::vector<GraspReport> per_grasp;  ///< every candidate, in candidate order
+  int motion_planner_calls = 0;
+  double planning_time_s = 0.0;
+};
+
+/// Request for a put-down: carry the held object to a put-down pose on the table.
+struct PlaceRequest {
+  Pose X_WO_goal = Pose::Identity();  ///< object centre at the put-down (upright on the table)
+  std::optional<JointVector> start;   ///< default: the robot's home
+  /// Extra yaw alternatives of the object about its axis tried at the goal (radians, added to
+  /// the goal's yaw; the first entry 0 is the goal itself).
+  std::vector<double> yaw_alternatives = {0.0};
+  int paths_per_goal = 2;
+  double avoid_time_s = 0.05;
+  double lift_m = 0.0;                ///< retreat height after release (0: no retreat)
+  bool include_descent = true;        ///< plan to a pre-place above and go straight down
+  double descent_m = 0.05;            ///< pre-place height above the put-down
+};
+
+struct PlaceResult {
+  PlanStatus status = PlanStatus::NoIk;
+  std::vector<int> blocking_ids;
+  Pose X_WO = Pose::Identity();       ///< the chosen put-down pose of the object
+  ArmPath arm_path;                   ///< start -> pre-place
+  ArmPath descent_path;               ///< pre-place -> place
+  ArmPath fullPath() const;
+  int motion_planner_calls = 0;
+  double planning_time_s = 0.0;
+};
+
+/// A base move on the floor (SE(2)), arm fixed.
+struct BasePlanRequest {
+  Pose2D start;
+  Pose2D goal;
+  JointVector arm;                     ///< arm held at this configuration (default: home)
+  /// Bounds of x and y, metres in W. Default: the table grown by 1.5 m on every side.
+  std::optional<std::pair<Vec2, Vec2>> bounds;
+  bool check_objects = false;          ///< also avoid movable objects (the arm tucked is above them)
+};
+
+struct BasePlanResult {
+  PlanStatus status = PlanStatus::Timeout;
+  std::vector<Pose2D> path;
+  double planning_time_s = 0.0;
+};
+
+/// Plans on a CollisionWorld; keeps no state between calls except scratch buffers, so the
+/// world may be changed freely between calls. Not thread-safe (one planner per thread).
+class MotionPlanner {
+ public:
+  /// The planner keeps a reference to `world`, which must outlive it.
+  /// Throws octoclear::Error for an unknown planner name.
+  MotionPlanner(CollisionWorld& world, PlannerConfig config = {});
+  ~MotionPlanner();
+
+  const PlannerConfig& config() const { return config_; }
+  void setConfig(const PlannerConfig& config);
+  CollisionWorld& world() { return world_; }
+
+  /// Collision-aware IK for a TCP pose in W (table, self, map, and what options say).
+  /// The solution is in result.q when result.status == IkStatus::Solved.
+  IkResult ik(const Pose& X_WT, const JointVector& q_seed, const CheckOptions& options) const;
+
+  /// Joint-space plan with the base fixed.
+  ArmPlanResult planArm(const ArmPlanRequest& request);
+  /// Straight TCP line from the TCP pose of q_start to X_WT_end (same orientation change
+  /// interpolated), densely checked against fixed obstacles; objects touched are listed.
+  LinearResult planLinear(const JointVector& q_start, const Pose& X_WT_end,
+                          const CheckOptions& options);
+  /// The key query (see ReachRequest). Throws octoclear::Error for an unknown object id.
+  ReachResult reach(const ReachRequest& request);
+  /// Put-down of the held object (throws octoclear::Error when nothing is held).
+  PlaceResult place(const PlaceRequest& request);
+  /// Base move (SE(2)); the whole robot is checked against the table and the map.
+  BasePlanResult planBase(const BasePlanRequest& request);
+
+  /// Names accepted by PlannerConfig::planner.
+  static std::vector<std::string> plannerNames();
+
+ private:
+  CollisionWorld& world_;
+  PlannerConfig config_;
+};
+
+}  // namespace octoclear::motion

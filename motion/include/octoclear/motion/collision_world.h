@@ -28,6 +28,9 @@ struct CollisionConfig {
   double padding_m = 0.0;
   /// The finger links may touch the object being grasped (only ever the target).
   bool allow_target_finger_contact = true;
+  /// The held object's collision shape is this much shorter at its bottom and its top, so an
+  /// object standing on the table (or being set down on it) does not count as touching it.
+  double held_object_vertical_tolerance_m = 0.005;
 };
 
 /// What to check in a query.

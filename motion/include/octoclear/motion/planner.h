@@ -67,8 +67,9 @@ struct ArmPlanResult {
 
 /// A straight TCP line (approach or retreat), densely checked.
 struct LinearResult {
-  PlanStatus status = PlanStatus::NoIk;  ///< Solved, NoIk (IK failed along the line), Blocked
-                                         ///< (a fixed obstacle on the line), StartInCollision
+  PlanStatus status = PlanStatus::NoIk;  ///< Solved, NoIk (IK failed along the line),
+                                         ///< GoalInCollision (a fixed obstacle on the line),
+                                         ///< StartInCollision
   ArmPath path;                          ///< from the start configuration to the end pose
   std::vector<int> object_ids;           ///< movable objects touched along it (not fatal)
 };
@@ -85,6 +86,9 @@ struct ReachRequest {
   double avoid_time_s = 0.05;
   /// Check the approach (pre-grasp -> grasp) with the fingers open; the target may touch them.
   bool include_approach = true;
+  /// Stop at the first grasp (in candidate order) with a collision-free path; false: evaluate
+  /// every grasp and return the shortest free one.
+  bool stop_at_first_free = true;
 };
 
 /// What one candidate grasp gave.
@@ -118,7 +122,7 @@ struct PlaceRequest {
   std::vector<double> yaw_alternatives = {0.0};
   int paths_per_goal = 2;
   double avoid_time_s = 0.05;
-  double lift_m = 0.0;                ///< retreat height after release (0: no retreat)
+  double lift_m = 0.05;               ///< first lift the object straight up this much (0: no lift)
   bool include_descent = true;        ///< plan to a pre-place above and go straight down
   double descent_m = 0.05;            ///< pre-place height above the put-down
 };
@@ -127,8 +131,10 @@ struct PlaceResult {
   PlanStatus status = PlanStatus::NoIk;
   std::vector<int> blocking_ids;
   Pose X_WO = Pose::Identity();       ///< the chosen put-down pose of the object
-  ArmPath arm_path;                   ///< start -> pre-place
-  ArmPath descent_path;               ///< pre-place -> place
+  ArmPath lift_path;                  ///< start -> lifted (straight up), empty when lift_m = 0
+  ArmPath arm_path;                   ///< lifted -> pre-place
+  ArmPath descent_path;               ///< pre-place -> place (straight down)
+  /// lift, arm and descent paths joined (shared endpoints not repeated).
   ArmPath fullPath() const;
   int motion_planner_calls = 0;
   double planning_time_s = 0.0;

@@ -154,6 +154,13 @@ class RobotModel {
   /// For arm joint i: an upper bound of the distance from its axis to any collision point of
   /// the links it moves (the held object adds its own extent), metres.
   const std::vector<double>& armJointReach() const { return arm_joint_reach_; }
+  /// For arm joint i: an upper bound of the distance from its axis to the TCP, metres.
+  const std::vector<double>& armJointTcpDistance() const { return arm_joint_tcp_distance_; }
+  /// Pose of the TCP in the arm tip link's frame.
+  const Pose& tcpInTip() const { return X_tip_T_; }
+  /// Index of the arm base / tip link.
+  int armBaseLink() const { return arm_base_link_; }
+  int armTipLink() const { return arm_tip_link_; }
 
  private:
   RobotModel() = default;
@@ -169,6 +176,8 @@ class RobotModel {
   std::vector<bool> arm_continuous_;
   std::vector<int> arm_links_;
   std::vector<double> arm_joint_reach_;
+  std::vector<double> arm_joint_tcp_distance_;
+  std::vector<int> chain_joints_;       // all joints from arm base to tip (fixed included)
   std::vector<std::uint8_t> disabled_;  // link x link
   std::vector<int> topo_joints_;        // joints in parent-before-child order
   Pose X_tip_T_ = Pose::Identity();     // TCP in arm tip link frame

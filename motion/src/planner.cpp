@@ -1,0 +1,800 @@
+// MotionPlanner: OMPL arm planning, straight-line approaches, reach/place with blocker reports,
+// SE(2) base moves.
+#include "octoclear/motion/planner.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/kpiece/BKPIECE1.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/geometric/planners/sbl/SBL.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::motion {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+const char* toString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Solved: return "Solved";
+    case PlanStatus::NoIk: return "NoIk";
+    case PlanStatus::StartInCollision: return "StartInCollision";
+    case PlanStatus::GoalInCollision: return "GoalInCollision";
+    case PlanStatus::Timeout: return "Timeout";
+    case PlanStatus::Blocked: return "Blocked";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double jointDistance(const RobotModel& r, const JointVector& a, const JointVector& b) {
+  double s = 0.0;
+  for (int i = 0; i < r.armDof(); ++i) {
+    const double d = r.armContinuous()[i] ? wrapAngle(b[i] - a[i]) : b[i] - a[i];
+    s += d * d;
+  }
+  return std::sqrt(s);
+}
+
+JointVector lerp(const RobotModel& r, const JointVector& a, const JointVector& b, double t) {
+  JointVector q = a;
+  for (int i = 0; i < r.armDof(); ++i) {
+    const double d = r.armContinuous()[i] ? wrapAngle(b[i] - a[i]) : b[i] - a[i];
+    q[i] = a[i] + t * d;
+    if (r.armContinuous()[i]) q[i] = wrapAngle(q[i]);
+  }
+  return q;
+}
+
+// Silences OMPL's console (library code never prints) for the lifetime of the object.
+class QuietOmpl {
+ public:
+  QuietOmpl() : previous_(ompl::msg::getOutputHandler()) { ompl::msg::noOutputHandler(); }
+  ~QuietOmpl() { ompl::msg::useOutputHandler(previous_); }
+
+ private:
+  ompl::msg::OutputHandler* previous_;
+};
+
+// Reseeds OMPL's seed generator: every RNG created afterwards (samplers, planners) is
+// deterministic for `seed` (OMPL takes 32-bit seeds > 0).
+void seedOmpl(std::uint64_t seed) {
+  const auto s = static_cast<std::uint_fast32_t>((seed ^ (seed >> 32)) & 0x7fffffffu);
+  ompl::RNG::setSeed(s == 0 ? 1u : s);
+}
+
+void toState(const JointVector& q, ob::State* s) {
+  auto* rs = s->as<ob::RealVectorStateSpace::StateType>();
+  for (int i = 0; i < q.size(); ++i) rs->values[i] = q[i];
+}
+JointVector fromState(const ob::State* s, int n) {
+  const auto* rs = s->as<ob::RealVectorStateSpace::StateType>();
+  JointVector q(n);
+  for (int i = 0; i < n; ++i) q[i] = rs->values[i];
+  return q;
+}
+
+// Motion validator: interpolates with the world's displacement bound (as checkPath does).
+class ArmMotionValidator : public ob::MotionValidator {
+ public:
+  ArmMotionValidator(const ob::SpaceInformationPtr& si, const CollisionWorld& world, CheckOptions options,
+                     double max_step_m)
+      : ob::MotionValidator(si), world_(world), options_(std::move(options)), max_step_m_(max_step_m) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    std::pair<ob::State*, double> last(nullptr, 0.0);
+    return checkMotion(s1, s2, last);
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    const int n = world_.robot().armDof();
+    const JointVector a = fromState(s1, n), b = fromState(s2, n);
+    const int steps = world_.interpolationSteps(a, b, max_step_m_);
+    for (int k = 1; k <= steps; ++k) {
+      const JointVector q = lerp(world_.robot(), a, b, double(k) / steps);
+      if (!world_.isFree(q, options_)) {
+        last.second = double(k - 1) / steps;
+        if (last.first) toState(lerp(world_.robot(), a, b, last.second), last.first);
+        ++invalid_;
+        return false;
+      }
+    }
+    ++valid_;
+    return true;
+  }
+
+ private:
+  const CollisionWorld& world_;
+  CheckOptions options_;
+  double max_step_m_;
+};
+
+ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si, double range) {
+  ob::PlannerPtr p;
+  if (name == "RRTConnect") {
+    auto x = std::make_shared<og::RRTConnect>(si);
+    if (range > 0) x->setRange(range);
+    p = x;
+  } else if (name == "RRT") {
+    auto x = std::make_shared<og::RRT>(si);
+    if (range > 0) x->setRange(range);
+    p = x;
+  } else if (name == "RRTstar") {
+    auto x = std::make_shared<og::RRTstar>(si);
+    if (range > 0) x->setRange(range);
+    p = x;
+  } else if (name == "PRM") {
+    p = std::make_shared<og::PRM>(si);
+  } else if (name == "KPIECE1") {
+    p = std::make_shared<og::KPIECE1>(si);
+  } else if (name == "BKPIECE1") {
+    p = std::make_shared<og::BKPIECE1>(si);
+  } else if (name == "LBKPIECE1") {
+    p = std::make_shared<og::LBKPIECE1>(si);
+  } else if (name == "EST") {
+    p = std::make_shared<og::EST>(si);
+  } else if (name == "SBL") {
+    p = std::make_shared<og::SBL>(si);
+  }
+  return p;
+}
+
+// Greedy shortcutting: from each kept waypoint jump to the farthest one reachable directly.
+template <class Valid>
+std::vector<JointVector> shortcut(const std::vector<JointVector>& path, Valid&& motionValid) {
+  if (path.size() <= 2) return path;
+  std::vector<JointVector> out = {path.front()};
+  size_t i = 0;
+  while (i + 1 < path.size()) {
+    size_t next = i + 1;
+    for (size_t j = path.size() - 1; j > i + 1; --j)
+      if (motionValid(path[i], path[j])) {
+        next = j;
+        break;
+      }
+    out.push_back(path[next]);
+    i = next;
+  }
+  return out;
+}
+
+CheckOptions fixedOnly(const CheckOptions& base) {
+  CheckOptions o = base;
+  o.movable_objects = false;
+  return o;
+}
+
+}  // namespace
+
+double ArmPath::length() const {
+  double s = 0.0;
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    s += (waypoints[i] - waypoints[i - 1]).norm();  // continuous wrap handled by planners' output
+  }
+  return s;
+}
+
+static ArmPath joinPaths(std::initializer_list<const ArmPath*> parts) {
+  ArmPath out;
+  for (const ArmPath* p : parts) {
+    for (size_t i = 0; i < p->waypoints.size(); ++i) {
+      if (i == 0 && !out.waypoints.empty() && (out.waypoints.back() - p->waypoints[0]).norm() < 1e-9) continue;
+      out.waypoints.push_back(p->waypoints[i]);
+    }
+  }
+  return out;
+}
+
+ArmPath ReachResult::fullPath() const { return joinPaths({&arm_path, &approach_path}); }
+ArmPath PlaceResult::fullPath() const { return joinPaths({&lift_path, &arm_path, &descent_path}); }
+
+std::vector<std::string> MotionPlanner::plannerNames() {
+  return {"RRTConnect", "RRT", "RRTstar", "PRM", "KPIECE1", "BKPIECE1", "LBKPIECE1", "EST", "SBL"};
+}
+
+MotionPlanner::MotionPlanner(CollisionWorld& world, PlannerConfig config) : world_(world), config_(config) {
+  setConfig(config);
+}
+MotionPlanner::~MotionPlanner() = default;
+
+void MotionPlanner::setConfig(const PlannerConfig& config) {
+  auto names = plannerNames();
+  if (std::find(names.begin(), names.end(), config.planner) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw Error("planner \"" + config.planner + "\" is unknown; expected one of " + list);
+  }
+  if (!(config.time_limit_s > 0.0)) throw Error("planner time_limit_s must be > 0");
+  if (!(config.max_step_m > 0.0)) throw Error("planner max_step_m must be > 0");
+  if (!(config.approach_step_m > 0.0)) throw Error("planner approach_step_m must be > 0");
+  config_ = config;
+}
+
+IkResult MotionPlanner::ik(const Pose& X_WT, const JointVector& q_seed, const CheckOptions& options) const {
+  const Pose X_AT = world_.armBaseInWorld().inverse() * X_WT;
+  CheckOptions o = options;
+  o.first_only = true;
+  return solveIk(world_.robot(), X_AT, q_seed, config_.ik,
+                 [&](const JointVector& q) { return world_.isFree(q, o); });
+}
+
+ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
+  const auto t0 = Clock::now();
+  ArmPlanResult result;
+  const RobotModel& robot = world_.robot();
+  const int n = robot.armDof();
+  if (request.start.size() != n)
+    throw Error("planArm: start has " + std::to_string(request.start.size()) + " values, the arm " + std::to_string(n));
+  CheckOptions opts = request.check;
+  opts.first_only = true;
+  if (!world_.isFree(request.start, opts)) {
+    result.status = PlanStatus::StartInCollision;
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  std::vector<JointVector> goals;
+  bool any_goal = false;
+  for (const auto& g : request.goals) {
+    if (g.size() != n) throw Error("planArm: a goal has " + std::to_string(g.size()) + " values, the arm " + std::to_string(n));
+    any_goal = true;
+    if (world_.isFree(g, opts)) goals.push_back(g);
+  }
+  if (request.goal_pose_W) {
+    any_goal = true;
+    IkResult ikr = ik(*request.goal_pose_W, request.start, opts);
+    if (ikr.status == IkStatus::Solved) goals.push_back(ikr.q);
+    else if (ikr.rejected_by_filter == 0 && goals.empty()) {
+      result.status = PlanStatus::NoIk;
+      result.planning_time_s = secondsSince(t0);
+      return result;
+    }
+  }
+  if (!any_goal) throw Error("planArm: no goal (give goals or goal_pose_W)");
+  if (goals.empty()) {
+    result.status = PlanStatus::GoalInCollision;
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  auto motionValid = [&](const JointVector& a, const JointVector& b) {
+    const int steps = world_.interpolationSteps(a, b, config_.max_step_m);
+    for (int k = 1; k <= steps; ++k)
+      if (!world_.isFree(lerp(robot, a, b, double(k) / steps), opts)) return false;
+    return true;
+  };
+  // Direct connection first (common in open space; also deterministic and cheapest).
+  for (const auto& g : goals)
+    if (motionValid(request.start, g)) {
+      result.status = PlanStatus::Solved;
+      result.path.waypoints = {request.start, g};
+      result.planning_time_s = secondsSince(t0);
+      return result;
+    }
+  QuietOmpl quiet;
+  seedOmpl(config_.seed);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+  ob::RealVectorBounds bounds(n);
+  const JointVector lo = robot.armLower(), hi = robot.armUpper();
+  for (int i = 0; i < n; ++i) {
+    bounds.setLow(i, lo[i]);
+    bounds.setHigh(i, hi[i]);
+  }
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([&](const ob::State* s) { return world_.isFree(fromState(s, n), opts); });
+  si->setMotionValidator(std::make_shared<ArmMotionValidator>(si, world_, opts, config_.max_step_m));
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  {
+    ob::ScopedState<> s(space);
+    toState(request.start, s.get());
+    pdef->addStartState(s);
+  }
+  auto goal = std::make_shared<ob::GoalStates>(si);
+  for (const auto& g : goals) {
+    ob::ScopedState<> s(space);
+    toState(g, s.get());
+    goal->addState(s);
+  }
+  pdef->setGoal(goal);
+  ob::PlannerPtr planner = makePlanner(config_.planner, si, config_.range);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const double budget = std::max(1e-3, config_.time_limit_s - secondsSince(t0));
+  ob::PlannerStatus st = planner->solve(ob::timedPlannerTerminationCondition(budget));
+  if (st != ob::PlannerStatus::EXACT_SOLUTION) {
+    result.status = PlanStatus::Timeout;
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::vector<JointVector> wps;
+  for (std::size_t i = 0; i < path->getStateCount(); ++i) wps.push_back(fromState(path->getState(i), n));
+  if (config_.simplify) wps = shortcut(wps, motionValid);
+  result.status = PlanStatus::Solved;
+  result.path.waypoints = std::move(wps);
+  result.planning_time_s = secondsSince(t0);
+  return result;
+}
+
+LinearResult MotionPlanner::planLinear(const JointVector& q_start, const Pose& X_WT_end, const CheckOptions& options) {
+  LinearResult result;
+  const RobotModel& robot = world_.robot();
+  CheckOptions fixed = fixedOnly(options);
+  fixed.first_only = true;
+  if (!world_.isFree(q_start, fixed)) {
+    result.status = PlanStatus::StartInCollision;
+    return result;
+  }
+  const Pose X_WA = world_.armBaseInWorld();
+  const Pose X_AS = robot.tcpInArmBase(q_start);
+  const Pose X_AE = X_WA.inverse() * X_WT_end;
+  const double dist = (X_AE.translation() - X_AS.translation()).norm();
+  const double ang = Eigen::AngleAxisd(X_AE.linear() * X_AS.linear().transpose()).angle();
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::max(dist / config_.approach_step_m, ang / 0.05))));
+  const Eigen::Quaterniond qs(X_AS.linear()), qe(X_AE.linear());
+  IkConfig ikc = config_.ik;
+  ikc.max_restarts = 0;  // follow the line from the previous solution; no jumps
+  std::vector<JointVector> wps = {q_start};
+  JointVector q = q_start;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = double(k) / steps;
+    Pose X = Pose::Identity();
+    X.translation() = (1 - t) * X_AS.translation() + t * X_AE.translation();
+    X.linear() = qs.slerp(t, qe).toRotationMatrix();
+    IkResult r = solveIk(robot, X, q, ikc);
+    if (r.status != IkStatus::Solved || jointDistance(robot, q, r.q) > 0.35) {
+      result.status = PlanStatus::NoIk;
+      return result;
+    }
+    q = r.q;
+    wps.push_back(q);
+  }
+  PathCheckReport rep = world_.checkPath(wps, options, config_.max_step_m);
+  if (rep.fixed_obstacle) {
+    result.status = PlanStatus::GoalInCollision;
+    return result;
+  }
+  result.status = PlanStatus::Solved;
+  result.object_ids = rep.object_ids;
+  result.path.waypoints = std::move(wps);
+  return result;
+}
+
+namespace {
+// Merges two ascending id lists.
+std::vector<int> unite(std::vector<int> a, const std::vector<int>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  std::sort(a.begin(), a.end());
+  a.erase(std::unique(a.begin(), a.end()), a.end());
+  return a;
+}
+// Status of a set of failed candidates: the most informative one wins.
+PlanStatus aggregate(const std::vector<PlanStatus>& s) {
+  auto has = [&](PlanStatus x) { return std::find(s.begin(), s.end(), x) != s.end(); };
+  if (has(PlanStatus::Timeout)) return PlanStatus::Timeout;
+  if (has(PlanStatus::GoalInCollision)) return PlanStatus::GoalInCollision;
+  return PlanStatus::NoIk;
+}
+}  // namespace
+
+ReachResult MotionPlanner::reach(const ReachRequest& request) {
+  const auto t0 = Clock::now();
+  ReachResult result;
+  const RobotModel& robot = world_.robot();
+  const world_model::MovableObject& target = world_.object(request.object_id);  // throws when unknown
+  std::vector<Grasp> candidates = request.grasps;
+  if (candidates.empty()) {
+    GraspConfig gc = request.grasp_config;
+    gc.max_opening_m = std::min(gc.max_opening_m, robot.config().gripper_max_opening_m);
+    candidates = generateGrasps(target, request.families, gc);
+  }
+  const JointVector start = request.start ? *request.start : robot.home();
+  if (start.size() != robot.armDof())
+    throw Error("reach: start has " + std::to_string(start.size()) + " values, the arm " + std::to_string(robot.armDof()));
+  CheckOptions fixed;
+  fixed.movable_objects = false;
+  fixed.first_only = true;
+  CheckOptions objects;
+  objects.ignore_object_ids = {request.object_id};
+  if (!world_.isFree(start, fixed)) {
+    result.status = PlanStatus::StartInCollision;
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  const PlannerConfig saved = config_;
+  struct Cand {
+    bool ok = false;
+    std::vector<int> blockers;
+    double length = 0.0;
+    ArmPath arm, approach;
+  };
+  std::vector<Cand> cands(candidates.size());
+  std::vector<PlanStatus> failures;
+  result.per_grasp.resize(candidates.size());
+  auto better = [](const Cand& a, const Cand& b) {  // a better than b
+    if (!b.ok) return a.ok;
+    if (!a.ok) return false;
+    if (a.blockers.size() != b.blockers.size()) return a.blockers.size() < b.blockers.size();
+    return a.length < b.length - 1e-12;
+  };
+  std::vector<JointVector> pre_q(candidates.size());
+  std::vector<bool> pre_ok(candidates.size(), false);
+  std::vector<std::vector<int>> approach_blockers(candidates.size());
+  bool found_free = false;
+  // Phase 1: per grasp, IK + approach, then plan with the movable objects ignored and report
+  // what the path touches.
+  for (size_t gi = 0; gi < candidates.size() && !(found_free && request.stop_at_first_free); ++gi) {
+    const Grasp& g = candidates[gi];
+    GraspReport& gr = result.per_grasp[gi];
+    gr.grasp = g;
+    IkResult pre = ik(g.X_WP, start, fixed);
+    if (pre.status != IkStatus::Solved) {
+      gr.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
+      failures.push_back(gr.status);
+      continue;
+    }
+    ArmPath approach;
+    if (request.include_approach) {
+      LinearResult lin = planLinear(pre.q, g.X_WT, objects);
+      ++result.motion_planner_calls;
+      if (lin.status != PlanStatus::Solved) {
+        gr.status = lin.status;
+        failures.push_back(gr.status);
+        continue;
+      }
+      approach = lin.path;
+      approach_blockers[gi] = lin.object_ids;
+    } else {
+      approach.waypoints = {pre.q};
+    }
+    pre_q[gi] = pre.q;
+    pre_ok[gi] = true;
+    Cand best;
+    PlanStatus last = PlanStatus::Timeout;
+    for (int k = 0; k < std::max(1, request.paths_per_grasp); ++k) {
+      PlannerConfig c = saved;
+      c.seed = saved.seed + 7919ull * gi + 104729ull * k;
+      config_ = c;
+      ArmPlanRequest ar;
+      ar.start = start;
+      ar.goals = {pre.q};
+      ar.check = fixed;
+      ArmPlanResult pr = planArm(ar);
+      ++result.motion_planner_calls;
+      last = pr.status;
+      if (pr.status != PlanStatus::Solved) continue;
+      PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, config_.max_step_m);
+      Cand cand;
+      cand.ok = true;
+      cand.blockers = unite(rep.object_ids, approach_blockers[gi]);
+      cand.arm = pr.path;
+      cand.approach = approach;
+      cand.length = pr.path.length() + approach.length();
+      if (better(cand, best)) best = cand;
+      if (best.ok && best.blockers.empty()) break;
+      if (pr.path.waypoints.size() == 2 && k == 0 && rep.object_ids.empty()) break;
+    }
+    config_ = saved;
+    if (!best.ok) {
+      gr.status = last;
+      failures.push_back(last);
+      continue;
+    }
+    gr.status = best.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
+    gr.blocking_ids = best.blockers;
+    gr.path_length = best.length;
+    cands[gi] = best;
+    if (best.blockers.empty()) found_free = true;
+  }
+  // Phase 2: nothing free yet: try to plan around the movable objects for grasps whose approach
+  // is free, within a small budget each.
+  if (!found_free && request.avoid_time_s > 0.0) {
+    for (size_t gi = 0; gi < candidates.size(); ++gi) {
+      if (!pre_ok[gi] || !approach_blockers[gi].empty()) continue;
+      CheckOptions with = objects;
+      with.first_only = true;
+      PlannerConfig c = saved;
+      c.time_limit_s = request.avoid_time_s;
+      c.seed = saved.seed + 31337ull + 7919ull * gi;
+      config_ = c;
+      ArmPlanRequest ar;
+      ar.start = start;
+      ar.goals = {pre_q[gi]};
+      ar.check = with;
+      ArmPlanResult pr = planArm(ar);
+      ++result.motion_planner_calls;
+      config_ = saved;
+      if (pr.status != PlanStatus::Solved) continue;
+      Cand cand;
+      cand.ok = true;
+      cand.arm = pr.path;
+      cand.approach = cands[gi].approach.empty() ? ArmPath{} : cands[gi].approach;
+      if (cand.approach.empty()) {
+        LinearResult lin = planLinear(pre_q[gi], candidates[gi].X_WT, objects);
+        cand.approach = lin.path;
+      }
+      cand.length = cand.arm.length() + cand.approach.length();
+      cands[gi] = cand;
+      GraspReport& gr = result.per_grasp[gi];
+      gr.status = PlanStatus::Solved;
+      gr.blocking_ids.clear();
+      gr.path_length = cand.length;
+      found_free = true;
+      if (request.stop_at_first_free) break;
+    }
+  }
+  config_ = saved;
+  int best = -1;
+  for (size_t gi = 0; gi < cands.size(); ++gi)
+    if (cands[gi].ok && (best < 0 || better(cands[gi], cands[best]))) best = static_cast<int>(gi);
+  // grasps never evaluated (stopped early) keep their grasp but no status change
+  for (size_t gi = 0; gi < candidates.size(); ++gi) result.per_grasp[gi].grasp = candidates[gi];
+  if (best < 0) {
+    result.status = candidates.empty() ? PlanStatus::NoIk : aggregate(failures);
+  } else {
+    const Cand& c = cands[best];
+    result.status = c.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
+    result.blocking_ids = c.blockers;
+    result.grasp = candidates[best];
+    result.arm_path = c.arm;
+    result.approach_path = c.approach;
+  }
+  result.planning_time_s = secondsSince(t0);
+  return result;
+}
+
+PlaceResult MotionPlanner::place(const PlaceRequest& request) {
+  const auto t0 = Clock::now();
+  PlaceResult result;
+  const RobotModel& robot = world_.robot();
+  if (!world_.heldObject()) throw Error("place: nothing is held (attach an object first)");
+  const HeldObject held = *world_.heldObject();
+  const JointVector start = request.start ? *request.start : robot.home();
+  if (start.size() != robot.armDof())
+    throw Error("place: start has " + std::to_string(start.size()) + " values, the arm " + std::to_string(robot.armDof()));
+  CheckOptions fixed;
+  fixed.movable_objects = false;
+  fixed.first_only = true;
+  CheckOptions objects;
+  if (!world_.isFree(start, fixed)) {
+    result.status = PlanStatus::StartInCollision;
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  ArmPath lift;
+  JointVector q0 = start;
+  std::vector<int> lift_blockers;
+  if (request.lift_m > 0.0) {
+    Pose X = world_.tcpInWorld(start);
+    X.translation().z() += request.lift_m;
+    LinearResult lin = planLinear(start, X, objects);
+    ++result.motion_planner_calls;
+    if (lin.status != PlanStatus::Solved) {
+      result.status = lin.status == PlanStatus::GoalInCollision ? PlanStatus::StartInCollision : lin.status;
+      result.planning_time_s = secondsSince(t0);
+      return result;
+    }
+    lift = lin.path;
+    lift_blockers = lin.object_ids;
+    q0 = lift.waypoints.back();
+  }
+  const PlannerConfig saved = config_;
+  struct Cand {
+    bool ok = false;
+    std::vector<int> blockers;
+    double length = 0.0;
+    ArmPath arm, descent;
+    Pose X_WO;
+  };
+  Cand best;
+  std::vector<PlanStatus> failures;
+  const std::vector<double> yaws = request.yaw_alternatives.empty() ? std::vector<double>{0.0} : request.yaw_alternatives;
+  for (size_t yi = 0; yi < yaws.size(); ++yi) {
+    Pose X_WO = request.X_WO_goal;
+    X_WO.linear() = Eigen::AngleAxisd(yaws[yi], Vec3::UnitZ()).toRotationMatrix() * X_WO.linear();
+    const Pose X_WT = X_WO * held.X_TO.inverse();
+    Pose X_WP = X_WT;
+    if (request.include_descent) X_WP.translation().z() += request.descent_m;
+    IkResult pre = ik(X_WP, q0, fixed);
+    if (pre.status != IkStatus::Solved) {
+      failures.push_back(pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk);
+      continue;
+    }
+    ArmPath descent;
+    std::vector<int> descent_blockers;
+    if (request.include_descent) {
+      LinearResult lin = planLinear(pre.q, X_WT, objects);
+      ++result.motion_planner_calls;
+      if (lin.status != PlanStatus::Solved) {
+        failures.push_back(lin.status);
+        continue;
+      }
+      descent = lin.path;
+      descent_blockers = lin.object_ids;
+    }
+    for (int k = 0; k < std::max(1, request.paths_per_goal); ++k) {
+      PlannerConfig c = saved;
+      c.seed = saved.seed + 7919ull * yi + 104729ull * k;
+      config_ = c;
+      ArmPlanRequest ar;
+      ar.start = q0;
+      ar.goals = {pre.q};
+      ar.check = fixed;
+      ArmPlanResult pr = planArm(ar);
+      ++result.motion_planner_calls;
+      config_ = saved;
+      if (pr.status != PlanStatus::Solved) {
+        failures.push_back(pr.status);
+        continue;
+      }
+      PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, saved.max_step_m);
+      Cand cand;
+      cand.ok = true;
+      cand.blockers = unite(unite(rep.object_ids, descent_blockers), lift_blockers);
+      cand.arm = pr.path;
+      cand.descent = descent;
+      cand.X_WO = X_WO;
+      cand.length = pr.path.length() + descent.length();
+      const bool improves = !best.ok || cand.blockers.size() < best.blockers.size() ||
+                            (cand.blockers.size() == best.blockers.size() && cand.length < best.length - 1e-12);
+      if (improves) best = cand;
+      if (best.blockers.empty()) break;
+    }
+    if (best.ok && best.blockers.empty()) break;
+    if (request.avoid_time_s > 0.0 && descent_blockers.empty() && lift_blockers.empty()) {
+      PlannerConfig c = saved;
+      c.time_limit_s = request.avoid_time_s;
+      c.seed = saved.seed + 31337ull + 7919ull * yi;
+      config_ = c;
+      ArmPlanRequest ar;
+      ar.start = q0;
+      ar.goals = {pre.q};
+      ar.check = objects;
+      ArmPlanResult pr = planArm(ar);
+      ++result.motion_planner_calls;
+      config_ = saved;
+      if (pr.status == PlanStatus::Solved) {
+        best.ok = true;
+        best.blockers.clear();
+        best.arm = pr.path;
+        best.descent = descent;
+        best.X_WO = X_WO;
+        best.length = pr.path.length() + descent.length();
+        break;
+      }
+    }
+  }
+  config_ = saved;
+  if (!best.ok) {
+    result.status = aggregate(failures);
+  } else {
+    result.status = best.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
+    result.blocking_ids = best.blockers;
+    result.X_WO = best.X_WO;
+    result.lift_path = lift;
+    result.arm_path = best.arm;
+    result.descent_path = best.descent;
+  }
+  result.planning_time_s = secondsSince(t0);
+  return result;
+}
+
+BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
+  const auto t0 = Clock::now();
+  BasePlanResult result;
+  const RobotModel& robot = world_.robot();
+  const JointVector arm = request.arm.size() > 0 ? request.arm : robot.home();
+  if (arm.size() != robot.armDof()) throw Error("planBase: arm has the wrong number of values");
+  CheckOptions opts;
+  opts.movable_objects = request.check_objects;
+  if (!world_.baseFree(request.start, arm, opts)) {
+    result.status = PlanStatus::StartInCollision;
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  if (!world_.baseFree(request.goal, arm, opts)) {
+    result.status = PlanStatus::GoalInCollision;
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  Vec2 lo, hi;
+  if (request.bounds) {
+    lo = request.bounds->first;
+    hi = request.bounds->second;
+  } else {
+    const auto& t = world_.table();
+    lo = Vec2(-t.length_m / 2 - 1.5, -t.width_m / 2 - 1.5);
+    hi = -lo;
+  }
+  const double step = 0.02;  // m (and rad) between checks along base motions
+  auto motionValid = [&](const Pose2D& a, const Pose2D& b) {
+    const double d = std::hypot(b.x - a.x, b.y - a.y) + std::abs(wrapAngle(b.yaw - a.yaw));
+    const int n = std::max(1, static_cast<int>(std::ceil(d / step)));
+    for (int k = 1; k <= n; ++k) {
+      const double t = double(k) / n;
+      Pose2D p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), wrapAngle(a.yaw + t * wrapAngle(b.yaw - a.yaw))};
+      if (!world_.baseFree(p, arm, opts)) return false;
+    }
+    return true;
+  };
+  if (motionValid(request.start, request.goal)) {
+    result.status = PlanStatus::Solved;
+    result.path = {request.start, request.goal};
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  QuietOmpl quiet;
+  seedOmpl(config_.seed);
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  ob::RealVectorBounds b(2);
+  b.setLow(0, lo.x());
+  b.setLow(1, lo.y());
+  b.setHigh(0, hi.x());
+  b.setHigh(1, hi.y());
+  space->setBounds(b);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  auto toPose = [](const ob::State* s) {
+    const auto* se = s->as<ob::SE2StateSpace::StateType>();
+    return Pose2D{se->getX(), se->getY(), se->getYaw()};
+  };
+  si->setStateValidityChecker([&](const ob::State* s) { return world_.baseFree(toPose(s), arm, opts); });
+  si->setStateValidityCheckingResolution(step / space->getMaximumExtent());
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<ob::SE2StateSpace> s(space), g(space);
+  s->setXY(request.start.x, request.start.y);
+  s->setYaw(request.start.yaw);
+  g->setXY(request.goal.x, request.goal.y);
+  g->setYaw(request.goal.yaw);
+  pdef->setStartAndGoalStates(s, g);
+  ob::PlannerPtr planner = makePlanner(config_.planner, si, config_.range);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const double budget = std::max(1e-3, config_.time_limit_s - secondsSince(t0));
+  if (planner->solve(ob::timedPlannerTerminationCondition(budget)) != ob::PlannerStatus::EXACT_SOLUTION) {
+    result.status = PlanStatus::Timeout;
+    result.planning_time_s = secondsSince(t0);
+    return result;
+  }
+  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::vector<Pose2D> poses;
+  for (std::size_t i = 0; i < path->getStateCount(); ++i) poses.push_back(toPose(path->getState(i)));
+  // greedy shortcut with our own dense check
+  std::vector<Pose2D> out = {poses.front()};
+  size_t i = 0;
+  while (i + 1 < poses.size()) {
+    size_t next = i + 1;
+    for (size_t j = poses.size() - 1; j > i + 1; --j)
+      if (motionValid(poses[i], poses[j])) {
+        next = j;
+        break;
+      }
+    out.push_back(poses[next]);
+    i = next;
+  }
+  result.status = PlanStatus::Solved;
+  result.path = out;
+  result.planning_time_s = secondsSince(t0);
+  return result;
+}
+
+}  // namespace octoclear::motion

@@ -1,0 +1,45 @@
+#pragma once
+// Shared fixtures for the motion tests: the PR2-like robot at its default place beside the
+// default table, and helpers to build hand-made scenes.
+#include <memory>
+
+#include "octoclear/motion/collision_world.h"
+#include "octoclear/motion/robot_model.h"
+#include "octoclear_test_paths.h"
+
+namespace octoclear::test {
+
+inline std::shared_ptr<const motion::RobotModel> pr2() {
+  static auto model = motion::RobotModel::load(datasetsDir() / "robots" / "pr2_like.json");
+  return model;
+}
+
+/// The robot on the -y side of the default 1.6 x 0.9 m table, facing +y.
+inline Pose2D defaultBase() { return Pose2D{0.0, -0.85, M_PI / 2}; }
+
+inline world_model::MovableObject cylinder(int id, double x, double y, double radius, double height) {
+  world_model::MovableObject o;
+  o.id = id;
+  o.name = "object" + std::to_string(id);
+  o.shape = world_model::Shape::cylinder(radius, height);
+  o.X_WO = poseFromXYZYaw(x, y, height / 2, 0.0);
+  return o;
+}
+
+inline world_model::MovableObject box(int id, double x, double y, double sx, double sy, double h, double yaw = 0.0) {
+  world_model::MovableObject o;
+  o.id = id;
+  o.name = "object" + std::to_string(id);
+  o.shape = world_model::Shape::box(sx, sy, h);
+  o.X_WO = poseFromXYZYaw(x, y, h / 2, yaw);
+  return o;
+}
+
+inline motion::CollisionWorld defaultWorld(double torso = 0.2) {
+  motion::CollisionWorld w(pr2(), world_model::Table{});
+  w.setBase(defaultBase());
+  w.setTorso(torso);
+  return w;
+}
+
+}  // namespace octoclear::test

@@ -7,6 +7,7 @@
 ///
 /// Typical TAMP use: one CollisionWorld per scene, one MotionPlanner on it; between calls move,
 /// remove, attach or detach objects in the world; call reach() / place() many times.
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -119,7 +120,7 @@ struct PlaceRequest {
   std::optional<JointVector> start;   ///< default: the robot's home
   /// Extra yaw alternatives of the object about its axis tried at the goal (radians, added to
   /// the goal's yaw; the first entry 0 is the goal itself).
-  std::vector<double> yaw_alternatives = {0.0};
+  std::vector<double> yaw_alternatives = {0.0, M_PI / 3, -M_PI / 3, 2 * M_PI / 3, -2 * M_PI / 3, M_PI};
   int paths_per_goal = 2;
   double avoid_time_s = 0.05;
   double lift_m = 0.05;               ///< first lift the object straight up this much (0: no lift)

@@ -280,7 +280,8 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
       if (!world_.isFree(lerp(robot, a, b, double(k) / steps), opts)) return false;
     return true;
   };
-  // Direct connection first (common in open space; also deterministic and cheapest).
+  // Direct connection first (common in open space; also deterministic and cheapest), then
+  // through the robot's ready pose.
   for (const auto& g : goals)
     if (motionValid(request.start, g)) {
       result.status = PlanStatus::Solved;
@@ -288,6 +289,18 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
       result.planning_time_s = secondsSince(t0);
       return result;
     }
+  if (!robot.config().ready.empty()) {
+    JointVector ready(n);
+    for (int i = 0; i < n; ++i) ready[i] = robot.config().ready[i];
+    if (world_.isFree(ready, opts) && motionValid(request.start, ready))
+      for (const auto& g : goals)
+        if (motionValid(ready, g)) {
+          result.status = PlanStatus::Solved;
+          result.path.waypoints = {request.start, ready, g};
+          result.planning_time_s = secondsSince(t0);
+          return result;
+        }
+  }
   QuietOmpl quiet;
   seedOmpl(config_.seed);
   auto space = std::make_shared<ob::RealVectorStateSpace>(n);
@@ -508,8 +521,12 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
   // Phase 2: nothing free yet: try to plan around the movable objects for grasps whose approach
   // is free, within a small budget each.
   if (!found_free && request.avoid_time_s > 0.0) {
-    for (size_t gi = 0; gi < candidates.size(); ++gi) {
-      if (!pre_ok[gi] || !approach_blockers[gi].empty()) continue;
+    std::vector<size_t> order;
+    for (size_t gi = 0; gi < candidates.size(); ++gi)
+      if (pre_ok[gi] && approach_blockers[gi].empty()) order.push_back(gi);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return better(cands[a], cands[b]); });
+    if (static_cast<int>(order.size()) > request.avoid_max_grasps) order.resize(std::max(0, request.avoid_max_grasps));
+    for (size_t gi : order) {
       CheckOptions with = objects;
       with.first_only = true;
       PlannerConfig c = saved;

@@ -108,7 +108,7 @@ RobotConfig loadRobotConfig(const std::filesystem::path& config_path) {
   }
   if (!j.is_object()) throw Error("robot config " + source + ": expected a JSON object");
   static const std::vector<std::string> known = {"format", "urdf", "arm", "tcp", "gripper", "camera_link",
-                                                 "torso_joint", "home", "disable_collisions"};
+                                                 "torso_joint", "home", "ready", "disable_collisions"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       throw Error(fieldError(source, it.key(), "unknown field"));
@@ -141,6 +141,7 @@ RobotConfig loadRobotConfig(const std::filesystem::path& config_path) {
   if (j.contains("camera_link")) c.camera_link = needString(j, "camera_link", source, "", true);
   if (j.contains("torso_joint")) c.torso_joint = needString(j, "torso_joint", source, "", true);
   if (j.contains("home")) c.home = needVector(j, "home", source, "", -1);
+  if (j.contains("ready")) c.ready = needVector(j, "ready", source, "", -1);
   if (j.contains("disable_collisions")) {
     const json& d = j["disable_collisions"];
     if (!d.is_array()) throw Error(fieldError(source, "disable_collisions", "expected an array of [link, link]"));
@@ -348,6 +349,9 @@ void RobotModel::finalize(const std::string& source) {
   if (!c.home.empty() && static_cast<int>(c.home.size()) != armDof())
     throw Error("robot config for " + source + ": field \"home\": expected " + std::to_string(armDof()) +
                 " values (one per arm joint), got " + std::to_string(c.home.size()));
+  if (!c.ready.empty() && static_cast<int>(c.ready.size()) != armDof())
+    throw Error("robot config for " + source + ": field \"ready\": expected " + std::to_string(armDof()) +
+                " values (one per arm joint), got " + std::to_string(c.ready.size()));
   if (!c.home.empty()) {
     for (int i = 0; i < armDof(); ++i) {
       const JointInfo& j = joints_[arm_joints_[i]];
@@ -596,6 +600,18 @@ IkResult solveIk(const RobotModel& robot, const Pose& X_AT, const JointVector& q
   std::vector<bool> prismatic(n);
   for (int i = 0; i < n; ++i) prismatic[i] = joints[robot.armJoints()[i]].type == JointType::Prismatic;
   const double lambda2 = config.damping * config.damping;
+  // Out of reach of the whole chain: no restart can help.
+  {
+    Pose X0 = Pose::Identity();
+    for (int ji : chain) {
+      X0 = X0 * joints[ji].X_PJ;
+      if (ji == robot.armJoints()[0]) break;
+    }
+    bool has_prismatic = false;
+    for (int i = 0; i < n; ++i) has_prismatic = has_prismatic || prismatic[i];
+    if (!has_prismatic && (X_AT.translation() - X0.translation()).norm() > robot.armJointTcpDistance()[0] + 1e-6)
+      return result;
+  }
   for (int attempt = 0; attempt <= config.max_restarts; ++attempt) {
     JointVector q(n);
     if (attempt == 0) q = robot.clampToLimits(q_seed);
@@ -631,6 +647,7 @@ IkResult solveIk(const RobotModel& robot, const Pose& X_AT, const JointVector& q
       }
       // limit the step
       const double pn = e_p.norm(), rn = e_r.norm();
+      if (it == 25 && (pn > 0.05 || rn > 0.5)) break;  // not converging from this start: restart
       if (pn > 0.1) e_p *= 0.1 / pn;
       if (rn > 0.4) e_r *= 0.4 / rn;
       for (int i = 0; i < n; ++i) {

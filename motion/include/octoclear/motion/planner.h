@@ -45,7 +45,10 @@ struct PlannerConfig {
   bool simplify = true;                ///< shortcut + smooth the found path
   double simplify_time_s = 0.02;
   std::uint64_t seed = 1;              ///< OMPL's RNG is seeded with this before every call
-  double max_step_m = 0.005;           ///< densest link displacement between collision checks
+  /// Bound on any robot point's displacement between collision checks along a motion, metres.
+  /// 1 cm: a link at least 1 cm thick cannot pass a 1 cm obstacle between two checks (the
+  /// bound is conservative; real displacements are smaller).
+  double max_step_m = 0.01;
   double approach_step_m = 0.005;      ///< Cartesian step of straight-line approach/retreat
   IkConfig ik;                         ///< IK for goals
   /// Range of the tree planners (0: OMPL's default).
@@ -82,9 +85,11 @@ struct ReachRequest {
   GraspConfig grasp_config;
   std::vector<Grasp> grasps;       ///< explicit candidates; when empty, generated from the families
   std::optional<JointVector> start;  ///< arm start; default: the robot's home
-  int paths_per_grasp = 2;         ///< planned paths per grasp (different seeds) when blocked
-  /// First try to plan around the movable objects with this budget per grasp (0 = skip).
-  double avoid_time_s = 0.05;
+  int paths_per_grasp = 1;         ///< planned paths per grasp (different seeds) while blocked
+  /// When no path is free: try to plan around the movable objects, with this budget per grasp
+  /// (0 = skip), for the `avoid_max_grasps` grasps with the fewest blockers.
+  double avoid_time_s = 0.02;
+  int avoid_max_grasps = 2;
   /// Check the approach (pre-grasp -> grasp) with the fingers open; the target may touch them.
   bool include_approach = true;
   /// Stop at the first grasp (in candidate order) with a collision-free path; false: evaluate
@@ -121,8 +126,8 @@ struct PlaceRequest {
   /// Extra yaw alternatives of the object about its axis tried at the goal (radians, added to
   /// the goal's yaw; the first entry 0 is the goal itself).
   std::vector<double> yaw_alternatives = {0.0, M_PI / 3, -M_PI / 3, 2 * M_PI / 3, -2 * M_PI / 3, M_PI};
-  int paths_per_goal = 2;
-  double avoid_time_s = 0.05;
+  int paths_per_goal = 1;
+  double avoid_time_s = 0.02;
   double lift_m = 0.05;               ///< first lift the object straight up this much (0: no lift)
   bool include_descent = true;        ///< plan to a pre-place above and go straight down
   double descent_m = 0.05;            ///< pre-place height above the put-down

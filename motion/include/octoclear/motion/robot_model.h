@@ -72,6 +72,9 @@ struct RobotConfig {
   std::string camera_link;              ///< "" when the robot has no camera
   std::string torso_joint;              ///< "" when there is none
   std::vector<double> home;             ///< arm joint values of the home (tucked) pose
+  /// Optional arm joint values of a "ready" pose (hand raised in front, clear of the table):
+  /// planners first try start -> ready -> goal as straight joint-space segments.
+  std::vector<double> ready;
   std::vector<std::pair<std::string, std::string>> disable_collisions;  ///< extra link pairs
   double base_footprint_radius_m = 0.0;  ///< informative; the base links' geometry is checked
 };

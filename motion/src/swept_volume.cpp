@@ -104,8 +104,10 @@ void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_mo
   const double r = into.resolution();
   const RobotModel& robot = world.robot();
   // Samples no more than one voxel apart; inflating by half a voxel closes the gaps.
-  const std::vector<JointVector> samples = world.densify(path.waypoints, r);
-  const double e = config.padding_m + 0.5 * r;
+  const int samples = 0;
+  if (config.sample_spacing_m < 0.0) throw Error("sweep: sample_spacing_m must be >= 0");
+  const double spacing = config.sample_spacing_m > 0.0 ? config.sample_spacing_m : r;
+  const double e = config.padding_m + 0.5 * spacing;
   std::vector<int> links = robot.armLinks();
   const auto& held = world.heldObject();
   CollisionPrimitive held_prim;
@@ -121,17 +123,93 @@ void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_mo
     }
   }
   std::vector<Placed> prims;
-  prims.reserve(samples.size() * 16);
+  prims.reserve(512);
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const auto& q : samples) {
+  // Geometry of one configuration (arm primitives and the held object), world poses.
+  struct Geo {
+    const CollisionPrimitive* prim;
+    Pose X;
+    double radius;  // bounding radius about the primitive's centre
+  };
+  auto geometryAt = [&](const JointVector& q) {
+    std::vector<Geo> g;
     const std::vector<Pose> X = world.linkPosesWorld(q);
     for (int l : links)
-      for (const auto& c : robot.links()[l].collision) prims.push_back(place(c, X[l] * c.X_LG, e));
+      for (const auto& c : robot.links()[l].collision) {
+        const double rad = c.type == PrimitiveType::Box ? 0.5 * c.size_m.norm()
+                           : c.type == PrimitiveType::Sphere ? c.radius_m
+                                                             : std::hypot(c.radius_m, 0.5 * c.length_m);
+        g.push_back({&c, X[l] * c.X_LG, rad});
+      }
     if (held && config.include_held_object) {
       const Pose X_WT = X[robot.armTipLink()] * robot.tcpInTip();
-      prims.push_back(place(held_prim, X_WT * held->X_TO, e));
+      const double rad = held_prim.type == PrimitiveType::Box ? 0.5 * held_prim.size_m.norm()
+                                                              : std::hypot(held_prim.radius_m, 0.5 * held_prim.length_m);
+      g.push_back({&held_prim, X_WT * held->X_TO, rad});
+    }
+    return g;
+  };
+  // Largest displacement of any point of the geometry between two configurations (exact up to
+  // the rotation term, which bounds the chord by angle * radius).
+  auto displacement = [](const std::vector<Geo>& a, const std::vector<Geo>& b) {
+    double d = 0.0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const double ang = Eigen::AngleAxisd(a[i].X.linear().transpose() * b[i].X.linear()).angle();
+      d = std::max(d, (a[i].X.translation() - b[i].X.translation()).norm() + ang * a[i].radius);
+    }
+    return d;
+  };
+  // Global samples: no point moves more than `spacing` between consecutive ones.
+  const std::vector<JointVector>& wps = path.waypoints;
+  std::vector<std::vector<Geo>> global;
+  global.push_back(geometryAt(wps[0]));
+  for (size_t i = 1; i < wps.size(); ++i) {
+    const JointVector& qa = wps[i - 1];
+    const JointVector& qb = wps[i];
+    std::vector<Geo> g_end = geometryAt(qb);
+    int n = std::max(1, static_cast<int>(std::ceil(displacement(global.back(), g_end) / spacing)));
+    for (int attempt = 0; attempt < 6; ++attempt) {
+      std::vector<std::vector<Geo>> gs;
+      gs.reserve(n);  // `last` points into gs: no reallocation
+      const std::vector<Geo>* last = &global.back();
+      bool ok = true;
+      for (int k = 1; k <= n && ok; ++k) {
+        JointVector q = qa;
+        for (int j = 0; j < robot.armDof(); ++j) {
+          const double dq = robot.armContinuous()[j] ? wrapAngle(qb[j] - qa[j]) : qb[j] - qa[j];
+          q[j] = qa[j] + dq * double(k) / n;
+        }
+        gs.push_back(k == n ? g_end : geometryAt(q));
+        if (displacement(*last, gs.back()) > spacing * 1.0000001) ok = false;
+        last = &gs.back();
+      }
+      if (ok || attempt == 5) {
+        for (auto& g : gs) global.push_back(std::move(g));
+        break;
+      }
+      n *= 2;
     }
   }
+  // Per primitive, emit only the samples it needs: a pose is skipped while the primitive's next
+  // pose is still within `spacing` of the last emitted one (so emitted poses stay <= spacing
+  // apart). Slow links (shoulder, upper arm) are rasterised far less often than the gripper.
+  auto moved = [](const Geo& a, const Geo& b) {
+    const double ang = Eigen::AngleAxisd(a.X.linear().transpose() * b.X.linear()).angle();
+    return (a.X.translation() - b.X.translation()).norm() + ang * a.radius;
+  };
+  const size_t np = global.front().size();
+  for (size_t p = 0; p < np; ++p) {
+    const Geo* last = &global[0][p];
+    prims.push_back(place(*last->prim, last->X, e));
+    for (size_t k = 1; k < global.size(); ++k) {
+      const bool final_sample = k + 1 == global.size();
+      if (final_sample || moved(*last, global[k + 1][p]) > spacing * 1.0000001) {
+        last = &global[k][p];
+        prims.push_back(place(*last->prim, last->X, e));
+      }
+    }
+  }
+  (void)samples;
   for (const auto& p : prims) {
     lo = lo.cwiseMin(p.lo);
     hi = hi.cwiseMax(p.hi);
@@ -147,10 +225,15 @@ void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_mo
     const int iy0 = static_cast<int>(std::floor(p.lo.y() / r)), iy1 = static_cast<int>(std::floor(p.hi.y() / r));
     for (int ix = ix0; ix <= ix1; ++ix) {
       const double x = (ix + 0.5) * r;
+      bool entered = false;  // the projection of a convex primitive is convex: hits are one run
       for (int iy = iy0; iy <= iy1; ++iy) {
         const double y = (iy + 0.5) * r;
         double z0, z1;
-        if (!verticalHit(p, x, y, z0, z1)) continue;
+        if (!verticalHit(p, x, y, z0, z1)) {
+          if (entered) break;
+          continue;
+        }
+        entered = true;
         int kz0 = static_cast<int>(std::ceil(z0 / r - 0.5)), kz1 = static_cast<int>(std::floor(z1 / r - 0.5));
         kz0 = std::max(kz0, k0.z());
         kz1 = std::min(kz1, k1.z());

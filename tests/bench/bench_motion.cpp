@@ -15,7 +15,19 @@
 using namespace octoclear;
 using namespace octoclear::motion;
 namespace wm = octoclear::world_model;
-using Clock = std::chrono::steady_clock;
+#include <ctime>
+// Per-call times are thread CPU time: the machine is shared, so wall time mostly measures the
+// other processes (the summary also prints wall time for the whole loop).
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  }
+};
+inline double elapsedMs(double t0) { return (Clock::now() - t0) * 1e3; }
+inline double elapsedUs(double t0) { return (Clock::now() - t0) * 1e6; }
 
 namespace {
 
@@ -79,7 +91,7 @@ void BM_IkSideGraspSuccess(benchmark::State& state) {
       fixed.movable_objects = false;
       const auto t0 = Clock::now();
       const IkResult r = p.ik(g.X_WT, robot()->home(), fixed);
-      times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      times.push_back(elapsedUs(t0));
       ++tried;
       if (r.status == IkStatus::Solved) ++solved;
     }
@@ -108,7 +120,7 @@ ReachSet& reachSet(CollisionWorld& w) {
     rr.object_id = id;
     const auto t0 = Clock::now();
     ReachResult r = p.reach(rr);
-    set.times_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    set.times_ms.push_back(elapsedMs(t0));
     set.results.push_back(std::move(r));
   }
   return set;
@@ -154,7 +166,7 @@ void BM_ConfigCheck40PlusOctoMap(benchmark::State& state) {
       for (const auto& q : qs) {
         const auto t0 = Clock::now();
         const bool f = w.isFree(q);
-        per_call_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        per_call_us.push_back(elapsedUs(t0));
         free += f;
       }
   }
@@ -174,7 +186,7 @@ void BM_SweepTrajectory1cm(benchmark::State& state) {
       if (!r.grasp) continue;
       const auto t0 = Clock::now();
       const wm::VoxelSet v = sweepArmPath(w, r.fullPath());
-      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      ms.push_back(elapsedMs(t0));
       voxels.push_back(static_cast<double>(v.count()));
     }
   }
@@ -183,6 +195,26 @@ void BM_SweepTrajectory1cm(benchmark::State& state) {
   state.counters["trajectories"] = ms.size();
 }
 BENCHMARK(BM_SweepTrajectory1cm)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_SweepTrajectory1cmSpacing2cm(benchmark::State& state) {
+  CollisionWorld& w = world40();
+  ReachSet& set = reachSet(w);
+  SweepConfig sc;
+  sc.sample_spacing_m = 0.02;
+  std::vector<double> ms, voxels;
+  for (auto _ : state) {
+    for (const auto& r : set.results) {
+      if (!r.grasp) continue;
+      const auto t0 = Clock::now();
+      const wm::VoxelSet v = sweepArmPath(w, r.fullPath(), sc);
+      ms.push_back(elapsedMs(t0));
+      voxels.push_back(static_cast<double>(v.count()));
+    }
+  }
+  state.counters["sweep_median_ms"] = median(ms);
+  state.counters["voxels_median"] = median(voxels);
+}
+BENCHMARK(BM_SweepTrajectory1cmSpacing2cm)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_VoxelShapeQuery(benchmark::State& state) {
   CollisionWorld& w = world40();

@@ -13,9 +13,13 @@ struct SweepConfig {
   /// object when there is one. Base, torso and head are not swept (they stay still).
   bool include_held_object = true;
   /// Robot geometry inflation, metres (>= 0). The sweep is conservative anyway: samples are
-  /// taken so that no point moves more than one voxel between them, and a voxel counts when it
-  /// overlaps a primitive inflated by half the sample spacing.
+  /// taken so that no point moves more than sample_spacing_m between them, and a voxel counts
+  /// when its centre lies in a primitive inflated by half the sample spacing.
   double padding_m = 0.0;
+  /// Largest displacement of any robot point between two samples, metres (0: one voxel).
+  /// The geometry is inflated by half of it, so the sweep stays conservative; larger spacing
+  /// is faster and slightly fatter.
+  double sample_spacing_m = 0.0;
 };
 
 /// Sweeps the arm along `path` (base and other variables as set in `world`) into a VoxelSet at

@@ -20,10 +20,15 @@ struct Placed {
   double half_len;  // cylinder (inflated)
   Pose X;           // world pose
   Vec3 lo, hi;      // world AABB
+  Vec3 ex, ey, ez;  // world x, y, z axes expressed in the primitive frame (rows of R)
 };
 
 Placed place(const CollisionPrimitive& p, const Pose& X, double e) {
-  Placed out{p.type, Vec3::Zero(), 0.0, 0.0, X, Vec3::Zero(), Vec3::Zero()};
+  Placed out{p.type, Vec3::Zero(), 0.0, 0.0, X, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  const Eigen::Matrix3d Rt = X.linear().transpose();
+  out.ex = Rt.col(0);
+  out.ey = Rt.col(1);
+  out.ez = Rt.col(2);
   Vec3 ext;
   const Eigen::Matrix3d& R = X.linear();
   switch (p.type) {
@@ -60,9 +65,8 @@ bool verticalHit(const Placed& p, double x, double y, double& z0, double& z1) {
     return true;
   }
   // line p(t) = (x, y, c.z + t) in the primitive frame: o + t d
-  const Eigen::Matrix3d Rt = p.X.linear().transpose();
-  const Vec3 o = Rt * Vec3(x - c.x(), y - c.y(), 0.0);
-  const Vec3 d = Rt.col(2);
+  const Vec3 o = (x - c.x()) * p.ex + (y - c.y()) * p.ey;
+  const Vec3& d = p.ez;
   double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
   auto slab = [&](double oo, double dd, double h) {
     if (std::abs(dd) < 1e-12) return std::abs(oo) <= h;

@@ -5,6 +5,7 @@
 
 #include "motion_fixtures.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/robot_conventions.h"
 
 namespace octoclear::motion {
 namespace {
@@ -58,6 +59,19 @@ TEST(RobotModel, CameraMatchesTheSyntheticCamera) {
       if (pan == 0.0 && tilt == 0.0) EXPECT_NEAR(X[r->cameraLink()].linear().col(2).x(), 1.0, 1e-9);
     }
   }
+}
+
+TEST(RobotModel, CameraLinkIsWhereTheSceneGeneratorRendersFrom) {
+  world_model::Table table;
+  world_model::RobotPlacement placement = world_model::defaultRobotPlacement(table);
+  placement.base.x = 0.2;
+  placement.base.yaw = 1.3;
+  CollisionWorld w(test::pr2(), table);
+  w.setBase(placement.base);
+  w.setTorso(0.0);
+  const auto X = w.linkPosesWorld(test::pr2()->home());
+  const Vec3 expected = world_model::headCameraPosition(table, placement);
+  EXPECT_LT((X[test::pr2()->cameraLink()].translation() - expected).norm(), 1e-9);
 }
 
 TEST(RobotModel, IkRoundTripsRandomConfigurations) {

@@ -1,0 +1,272 @@
+// Sweeping the arm along a path into a VoxelSet: samples no more than one voxel apart, each
+// primitive rasterised column by column (vertical line / primitive intersection) into a dense
+// scratch grid over the sweep's bounds, then read out in key order.
+#include "octoclear/motion/swept_volume.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::motion {
+namespace {
+
+struct Placed {
+  PrimitiveType type;
+  Vec3 half;        // box (inflated)
+  double radius;    // cylinder/sphere (inflated)
+  double half_len;  // cylinder (inflated)
+  Pose X;           // world pose
+  Vec3 lo, hi;      // world AABB
+  Vec3 ex, ey, ez;  // world x, y, z axes expressed in the primitive frame (rows of R)
+};
+
+Placed place(const CollisionPrimitive& p, const Pose& X, double e) {
+  Placed out{p.type, Vec3::Zero(), 0.0, 0.0, X, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  const Eigen::Matrix3d Rt = X.linear().transpose();
+  out.ex = Rt.col(0);
+  out.ey = Rt.col(1);
+  out.ez = Rt.col(2);
+  Vec3 ext;
+  const Eigen::Matrix3d& R = X.linear();
+  switch (p.type) {
+    case PrimitiveType::Box:
+      out.half = 0.5 * p.size_m + Vec3::Constant(e);
+      ext = R.cwiseAbs() * out.half;
+      break;
+    case PrimitiveType::Cylinder: {
+      out.radius = p.radius_m + e;
+      out.half_len = 0.5 * p.length_m + e;
+      const Vec3 a = R.col(2);
+      for (int i = 0; i < 3; ++i) ext[i] = out.radius * std::sqrt(std::max(0.0, 1 - a[i] * a[i])) + out.half_len * std::abs(a[i]);
+      break;
+    }
+    case PrimitiveType::Sphere:
+      out.radius = p.radius_m + e;
+      ext = Vec3::Constant(out.radius);
+      break;
+  }
+  out.lo = X.translation() - ext;
+  out.hi = X.translation() + ext;
+  return out;
+}
+
+// z interval where the vertical line through (x, y) is inside the primitive; false when none.
+bool verticalHit(const Placed& p, double x, double y, double& z0, double& z1) {
+  const Vec3 c = p.X.translation();
+  if (p.type == PrimitiveType::Sphere) {
+    const double d2 = (x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y());
+    if (d2 > p.radius * p.radius) return false;
+    const double h = std::sqrt(p.radius * p.radius - d2);
+    z0 = c.z() - h;
+    z1 = c.z() + h;
+    return true;
+  }
+  // line p(t) = (x, y, c.z + t) in the primitive frame: o + t d
+  const Vec3 o = (x - c.x()) * p.ex + (y - c.y()) * p.ey;
+  const Vec3& d = p.ez;
+  double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+  auto slab = [&](double oo, double dd, double h) {
+    if (std::abs(dd) < 1e-12) return std::abs(oo) <= h;
+    double a = (-h - oo) / dd, b = (h - oo) / dd;
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    return t0 <= t1;
+  };
+  if (p.type == PrimitiveType::Box) {
+    if (!slab(o.x(), d.x(), p.half.x()) || !slab(o.y(), d.y(), p.half.y()) || !slab(o.z(), d.z(), p.half.z())) return false;
+  } else {
+    if (!slab(o.z(), d.z(), p.half_len)) return false;
+    const double A = d.x() * d.x() + d.y() * d.y();
+    const double B = 2 * (o.x() * d.x() + o.y() * d.y());
+    const double C = o.x() * o.x() + o.y() * o.y() - p.radius * p.radius;
+    if (A < 1e-12) {
+      if (C > 0) return false;
+    } else {
+      const double disc = B * B - 4 * A * C;
+      if (disc < 0) return false;
+      const double s = std::sqrt(disc);
+      t0 = std::max(t0, (-B - s) / (2 * A));
+      t1 = std::min(t1, (-B + s) / (2 * A));
+      if (t0 > t1) return false;
+    }
+  }
+  z0 = c.z() + t0;
+  z1 = c.z() + t1;
+  return true;
+}
+
+}  // namespace
+
+void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_model::VoxelSet& into,
+                      const SweepConfig& config) {
+  if (config.padding_m < 0.0) throw Error("sweep: padding_m must be >= 0");
+  if (path.waypoints.empty()) return;
+  const double r = into.resolution();
+  const RobotModel& robot = world.robot();
+  // Samples no more than one voxel apart; inflating by half a voxel closes the gaps.
+  const int samples = 0;
+  if (config.sample_spacing_m < 0.0) throw Error("sweep: sample_spacing_m must be >= 0");
+  const double spacing = config.sample_spacing_m > 0.0 ? config.sample_spacing_m : r;
+  const double e = config.padding_m + 0.5 * spacing;
+  std::vector<int> links = robot.armLinks();
+  const auto& held = world.heldObject();
+  CollisionPrimitive held_prim;
+  if (held && config.include_held_object) {
+    const auto& s = held->object.shape;
+    if (s.type == world_model::ShapeType::Cylinder) {
+      held_prim.type = PrimitiveType::Cylinder;
+      held_prim.radius_m = s.radius_m;
+      held_prim.length_m = s.height_m;
+    } else {
+      held_prim.type = PrimitiveType::Box;
+      held_prim.size_m = Vec3(s.size_x_m, s.size_y_m, s.height_m);
+    }
+  }
+  std::vector<Placed> prims;
+  prims.reserve(512);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  // Geometry of one configuration (arm primitives and the held object), world poses.
+  struct Geo {
+    const CollisionPrimitive* prim;
+    Pose X;
+    double radius;  // bounding radius about the primitive's centre
+  };
+  auto geometryAt = [&](const JointVector& q) {
+    std::vector<Geo> g;
+    const std::vector<Pose> X = world.linkPosesWorld(q);
+    for (int l : links)
+      for (const auto& c : robot.links()[l].collision) {
+        const double rad = c.type == PrimitiveType::Box ? 0.5 * c.size_m.norm()
+                           : c.type == PrimitiveType::Sphere ? c.radius_m
+                                                             : std::hypot(c.radius_m, 0.5 * c.length_m);
+        g.push_back({&c, X[l] * c.X_LG, rad});
+      }
+    if (held && config.include_held_object) {
+      const Pose X_WT = X[robot.armTipLink()] * robot.tcpInTip();
+      const double rad = held_prim.type == PrimitiveType::Box ? 0.5 * held_prim.size_m.norm()
+                                                              : std::hypot(held_prim.radius_m, 0.5 * held_prim.length_m);
+      g.push_back({&held_prim, X_WT * held->X_TO, rad});
+    }
+    return g;
+  };
+  // Largest displacement of any point of the geometry between two configurations (exact up to
+  // the rotation term, which bounds the chord by angle * radius).
+  auto displacement = [](const std::vector<Geo>& a, const std::vector<Geo>& b) {
+    double d = 0.0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const double ang = Eigen::AngleAxisd(a[i].X.linear().transpose() * b[i].X.linear()).angle();
+      d = std::max(d, (a[i].X.translation() - b[i].X.translation()).norm() + ang * a[i].radius);
+    }
+    return d;
+  };
+  // Global samples: no point moves more than `spacing` between consecutive ones.
+  const std::vector<JointVector>& wps = path.waypoints;
+  std::vector<std::vector<Geo>> global;
+  global.push_back(geometryAt(wps[0]));
+  for (size_t i = 1; i < wps.size(); ++i) {
+    const JointVector& qa = wps[i - 1];
+    const JointVector& qb = wps[i];
+    std::vector<Geo> g_end = geometryAt(qb);
+    int n = std::max(1, static_cast<int>(std::ceil(displacement(global.back(), g_end) / spacing)));
+    for (int attempt = 0; attempt < 6; ++attempt) {
+      std::vector<std::vector<Geo>> gs;
+      gs.reserve(n);  // `last` points into gs: no reallocation
+      const std::vector<Geo>* last = &global.back();
+      bool ok = true;
+      for (int k = 1; k <= n && ok; ++k) {
+        JointVector q = qa;
+        for (int j = 0; j < robot.armDof(); ++j) {
+          const double dq = robot.armContinuous()[j] ? wrapAngle(qb[j] - qa[j]) : qb[j] - qa[j];
+          q[j] = qa[j] + dq * double(k) / n;
+        }
+        gs.push_back(k == n ? g_end : geometryAt(q));
+        if (displacement(*last, gs.back()) > spacing * 1.0000001) ok = false;
+        last = &gs.back();
+      }
+      if (ok || attempt == 5) {
+        for (auto& g : gs) global.push_back(std::move(g));
+        break;
+      }
+      n *= 2;
+    }
+  }
+  // Per primitive, emit only the samples it needs: a pose is skipped while the primitive's next
+  // pose is still within `spacing` of the last emitted one (so emitted poses stay <= spacing
+  // apart). Slow links (shoulder, upper arm) are rasterised far less often than the gripper.
+  auto moved = [](const Geo& a, const Geo& b) {
+    const double ang = Eigen::AngleAxisd(a.X.linear().transpose() * b.X.linear()).angle();
+    return (a.X.translation() - b.X.translation()).norm() + ang * a.radius;
+  };
+  const size_t np = global.front().size();
+  for (size_t p = 0; p < np; ++p) {
+    const Geo* last = &global[0][p];
+    prims.push_back(place(*last->prim, last->X, e));
+    for (size_t k = 1; k < global.size(); ++k) {
+      const bool final_sample = k + 1 == global.size();
+      if (final_sample || moved(*last, global[k + 1][p]) > spacing * 1.0000001) {
+        last = &global[k][p];
+        prims.push_back(place(*last->prim, last->X, e));
+      }
+    }
+  }
+  (void)samples;
+  for (const auto& p : prims) {
+    lo = lo.cwiseMin(p.lo);
+    hi = hi.cwiseMax(p.hi);
+  }
+  if (prims.empty()) return;
+  const Eigen::Vector3i k0((lo / r).array().floor().cast<int>()), k1((hi / r).array().floor().cast<int>());
+  const Eigen::Vector3i dim = k1 - k0 + Eigen::Vector3i::Ones();
+  const std::size_t cells = std::size_t(dim.x()) * dim.y() * dim.z();
+  if (cells > 400'000'000ull) throw Error("sweep: the path spans too large a region for resolution " + std::to_string(r));
+  std::vector<std::uint8_t> grid(cells, 0);
+  for (const auto& p : prims) {
+    const int ix0 = static_cast<int>(std::floor(p.lo.x() / r)), ix1 = static_cast<int>(std::floor(p.hi.x() / r));
+    const int iy0 = static_cast<int>(std::floor(p.lo.y() / r)), iy1 = static_cast<int>(std::floor(p.hi.y() / r));
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const double x = (ix + 0.5) * r;
+      bool entered = false;  // the projection of a convex primitive is convex: hits are one run
+      for (int iy = iy0; iy <= iy1; ++iy) {
+        const double y = (iy + 0.5) * r;
+        double z0, z1;
+        if (!verticalHit(p, x, y, z0, z1)) {
+          if (entered) break;
+          continue;
+        }
+        entered = true;
+        int kz0 = static_cast<int>(std::ceil(z0 / r - 0.5)), kz1 = static_cast<int>(std::floor(z1 / r - 0.5));
+        kz0 = std::max(kz0, k0.z());
+        kz1 = std::min(kz1, k1.z());
+        if (kz0 > kz1) continue;
+        std::uint8_t* col = grid.data() + (std::size_t(ix - k0.x()) * dim.y() + (iy - k0.y())) * dim.z();
+        std::memset(col + (kz0 - k0.z()), 1, std::size_t(kz1 - kz0 + 1));
+      }
+    }
+  }
+  std::vector<std::uint64_t> keys;
+  for (int ix = 0; ix < dim.x(); ++ix)
+    for (int iy = 0; iy < dim.y(); ++iy) {
+      const std::uint8_t* col = grid.data() + (std::size_t(ix) * dim.y() + iy) * dim.z();
+      for (int iz = 0; iz < dim.z(); ++iz)
+        if (col[iz]) keys.push_back(world_model::VoxelSet::pack(ix + k0.x(), iy + k0.y(), iz + k0.z()));
+    }
+  if (into.empty()) {
+    into.assignSortedPacked(std::move(keys));
+  } else {
+    world_model::VoxelSet add(r);
+    add.assignSortedPacked(std::move(keys));
+    into.unite(add);
+  }
+}
+
+world_model::VoxelSet sweepArmPath(const CollisionWorld& world, const ArmPath& path, const SweepConfig& config) {
+  world_model::VoxelSet set(config.resolution_m);
+  sweepArmPathInto(world, path, set, config);
+  return set;
+}
+
+}  // namespace octoclear::motion

@@ -1,0 +1,584 @@
+// FF-family search on a grounded task: bitset states in one pool with an open-addressing
+// hash table, successor generation indexed by a precondition fact, the FF heuristic on a
+// relaxed planning graph (negative conditions compiled into "not p" facts) with helpful
+// actions, enforced hill-climbing, greedy best-first search and A*.
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <queue>
+
+#include "ground_data.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::tamp::pddl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Word = std::uint64_t;
+constexpr int kInf = std::numeric_limits<int>::max() / 4;
+
+inline bool test(const Word* s, int f) { return (s[f >> 6] >> (f & 63)) & 1u; }
+inline void set(Word* s, int f) { s[f >> 6] |= Word{1} << (f & 63); }
+inline void clr(Word* s, int f) { s[f >> 6] &= ~(Word{1} << (f & 63)); }
+
+// All states, packed; deduplicated by a hash table.
+class StateRegistry {
+ public:
+  explicit StateRegistry(std::size_t words) : w_(words) { table_.assign(1024, -1); }
+  std::size_t words() const { return w_; }
+  std::size_t size() const { return n_; }
+  const Word* get(int id) const { return &pool_[static_cast<std::size_t>(id) * w_]; }
+  std::size_t bytes() const { return pool_.capacity() * sizeof(Word) + table_.size() * sizeof(int); }
+  // Returns (id, inserted).
+  std::pair<int, bool> insert(const Word* s) {
+    if ((n_ + 1) * 2 > table_.size()) grow();
+    std::size_t h = hash(s) & (table_.size() - 1);
+    while (table_[h] >= 0) {
+      if (std::memcmp(get(table_[h]), s, w_ * sizeof(Word)) == 0) return {table_[h], false};
+      h = (h + 1) & (table_.size() - 1);
+    }
+    const int id = static_cast<int>(n_++);
+    pool_.insert(pool_.end(), s, s + w_);
+    table_[h] = id;
+    return {id, true};
+  }
+
+ private:
+  std::size_t w_;
+  std::size_t n_ = 0;
+  std::vector<Word> pool_;
+  std::vector<int> table_;
+  std::size_t hash(const Word* s) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (std::size_t i = 0; i < w_; ++i) {
+      h ^= s[i] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h *= 0xff51afd7ed558ccdull;
+    }
+    return static_cast<std::size_t>(h ^ (h >> 33));
+  }
+  void grow() {
+    std::vector<int> t(table_.size() * 2, -1);
+    for (std::size_t id = 0; id < n_; ++id) {
+      std::size_t h = hash(get(static_cast<int>(id))) & (t.size() - 1);
+      while (t[h] >= 0) h = (h + 1) & (t.size() - 1);
+      t[h] = static_cast<int>(id);
+    }
+    table_.swap(t);
+  }
+};
+
+// Relaxed operator: one per action (unconditional effects) and one per conditional effect.
+struct RelaxedOp {
+  std::vector<int> pre;  // relaxed fact ids
+  std::vector<int> eff;
+  int action;
+};
+
+class Heuristic {
+ public:
+  explicit Heuristic(const GroundTaskData& t) : t_(t) {
+    nf_ = static_cast<int>(t.fact_names.size());
+    neg_of_.assign(nf_, -1);
+    auto need_neg = [&](int f) {
+      if (neg_of_[f] < 0) {
+        neg_of_[f] = nf_ + static_cast<int>(neg_facts_.size());
+        neg_facts_.push_back(f);
+      }
+    };
+    for (const auto& a : t.actions) {
+      for (int f : a.pre.neg) need_neg(f);
+      for (const auto& c : a.conditional)
+        for (int f : c.condition.neg) need_neg(f);
+    }
+    for (int f : t.goal.neg) need_neg(f);
+    nrf_ = nf_ + static_cast<int>(neg_facts_.size());
+    auto relax = [&](const GroundCondition& c, std::vector<int>& out) {
+      for (int f : c.pos) out.push_back(f);
+      for (int f : c.neg) out.push_back(neg_of_[f]);
+    };
+    auto effs = [&](const std::vector<int>& add, const std::vector<int>& del, std::vector<int>& out) {
+      for (int f : add) out.push_back(f);
+      for (int f : del)
+        if (neg_of_[f] >= 0) out.push_back(neg_of_[f]);
+    };
+    for (std::size_t a = 0; a < t.actions.size(); ++a) {
+      const auto& act = t.actions[a];
+      RelaxedOp op;
+      op.action = static_cast<int>(a);
+      relax(act.pre, op.pre);
+      effs(act.add, act.del, op.eff);
+      ops_.push_back(op);  // even with no effects: keeps op index == action index
+      for (const auto& c : act.conditional) {
+        RelaxedOp co;
+        co.action = static_cast<int>(a);
+        relax(act.pre, co.pre);
+        relax(c.condition, co.pre);
+        std::sort(co.pre.begin(), co.pre.end());
+        co.pre.erase(std::unique(co.pre.begin(), co.pre.end()), co.pre.end());
+        effs(c.add, c.del, co.eff);
+        if (!co.eff.empty()) ops_.push_back(co);
+      }
+    }
+    relax(t.goal, goal_);
+    pre_of_.assign(nrf_, {});
+    adders_.assign(nrf_, {});
+    for (std::size_t o = 0; o < ops_.size(); ++o) {
+      for (int f : ops_[o].pre) pre_of_[f].push_back(static_cast<int>(o));
+      for (int f : ops_[o].eff) adders_[f].push_back(static_cast<int>(o));
+      if (ops_[o].pre.empty()) no_pre_.push_back(static_cast<int>(o));
+    }
+    layer_.assign(nrf_, kInf);
+    achiever_.assign(nrf_, -1);
+    counter_.assign(ops_.size(), 0);
+    op_level_.assign(ops_.size(), kInf);
+    marked_.assign(nrf_, 0);
+    used_.assign(t.actions.size(), 0);
+    helpful_mark_.assign(t.actions.size(), 0);
+  }
+
+  // Builds the relaxed planning graph from `s` until the goal is reached. Returns false on a
+  // dead end (some goal fact unreachable).
+  bool graph(const Word* s) {
+    std::fill(layer_.begin(), layer_.end(), kInf);
+    std::fill(op_level_.begin(), op_level_.end(), kInf);
+    for (std::size_t o = 0; o < ops_.size(); ++o) counter_[o] = static_cast<int>(ops_[o].pre.size());
+    cur_.clear();
+    for (int f = 0; f < nf_; ++f)
+      if (test(s, f)) { layer_[f] = 0; cur_.push_back(f); }
+    for (std::size_t i = 0; i < neg_facts_.size(); ++i)
+      if (!test(s, neg_facts_[i])) { layer_[nf_ + i] = 0; cur_.push_back(nf_ + static_cast<int>(i)); }
+    int goals_left = 0;
+    for (int g : goal_) goals_left += layer_[g] == 0 ? 0 : 1;
+    fired_.clear();
+    for (int o : no_pre_) fired_.push_back(o);
+    int level = 0;
+    while (goals_left > 0) {
+      for (int f : cur_)
+        for (int o : pre_of_[f])
+          if (--counter_[o] == 0) fired_.push_back(o);
+      if (fired_.empty()) return false;
+      next_.clear();
+      for (int o : fired_) {
+        op_level_[o] = level;
+        for (int f : ops_[o].eff)
+          if (layer_[f] == kInf) {
+            layer_[f] = level + 1;
+            achiever_[f] = o;
+            next_.push_back(f);
+          }
+      }
+      fired_.clear();
+      if (next_.empty()) return false;
+      for (int g : goal_)
+        if (layer_[g] == level + 1) --goals_left;
+      cur_.swap(next_);
+      ++level;
+    }
+    return true;
+  }
+
+  int hmax(const Word* s) {
+    if (!graph(s)) return kInf;
+    int h = 0;
+    for (int g : goal_) h = std::max(h, layer_[g]);
+    return h;
+  }
+
+  // hFF; fills `helpful` (sorted action ids) when non-null.
+  int hff(const Word* s, std::vector<int>* helpful) {
+    if (!graph(s)) return kInf;
+    ++stamp_;
+    int h = 0;
+    std::vector<std::vector<int>>& buckets = buckets_;
+    int top = 0;
+    for (int g : goal_) top = std::max(top, layer_[g]);
+    if (static_cast<int>(buckets.size()) <= top) buckets.resize(top + 1);
+    for (int i = 0; i <= top; ++i) buckets[i].clear();
+    for (int g : goal_)
+      if (layer_[g] > 0 && marked_[g] != stamp_) { marked_[g] = stamp_; buckets[layer_[g]].push_back(g); }
+    g1_.clear();
+    for (int i = top; i > 0; --i) {
+      for (std::size_t k = 0; k < buckets[i].size(); ++k) {
+        const int g = buckets[i][k];
+        if (i == 1) g1_.push_back(g);
+        // Achiever: among adders at level i-1, the one with the smallest difficulty (sum of
+        // precondition layers), ties by index (FF's choice).
+        int best = achiever_[g];
+        int best_diff = difficulty(best);
+        for (int o : adders_[g]) {
+          if (op_level_[o] != i - 1 || o == best) continue;
+          const int d = difficulty(o);
+          if (d < best_diff || (d == best_diff && o < best)) { best = o; best_diff = d; }
+        }
+        const RelaxedOp& op = ops_[best];
+        if (used_[op.action] != stamp_) { used_[op.action] = stamp_; ++h; }
+        for (int p : op.pre)
+          if (layer_[p] > 0 && marked_[p] != stamp_) {
+            marked_[p] = stamp_;
+            buckets[layer_[p]].push_back(p);
+          }
+        // Facts the chosen op adds are achieved too (at this and the previous layer).
+        for (int f : op.eff) marked_[f] = stamp_;
+      }
+    }
+    if (helpful) {
+      helpful->clear();
+      ++hstamp_;
+      for (int g : g1_)
+        for (int o : adders_[g])
+          if (op_level_[o] == 0 && helpful_mark_[ops_[o].action] != hstamp_) {
+            helpful_mark_[ops_[o].action] = hstamp_;
+            helpful->push_back(ops_[o].action);
+          }
+      std::sort(helpful->begin(), helpful->end());
+    }
+    return h;
+  }
+
+ private:
+  const GroundTaskData& t_;
+  int nf_ = 0, nrf_ = 0;
+  std::vector<int> neg_of_, neg_facts_, goal_, no_pre_;
+  std::vector<RelaxedOp> ops_;
+  std::vector<std::vector<int>> pre_of_, adders_, buckets_;
+  std::vector<int> layer_, achiever_, counter_, op_level_, cur_, next_, fired_, g1_;
+  std::vector<int> marked_, used_, helpful_mark_;
+  int stamp_ = 0, hstamp_ = 0;
+  int difficulty(int o) const {
+    int d = 0;
+    for (int p : ops_[o].pre) d += layer_[p];
+    return d;
+  }
+};
+
+class Searcher {
+ public:
+  Searcher(const GroundTaskData& t, const SearchConfig& c, Clock::time_point start)
+      : t_(t), c_(c), start_(start), reg_((t.fact_names.size() + 63) / 64 + (t.fact_names.empty() ? 1 : 0)),
+        h_(t) {
+    deadline_ = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.timeout_s));
+    const std::size_t n = t.actions.size();
+    by_fact_.assign(t.fact_names.size(), {});
+    for (std::size_t a = 0; a < n; ++a) {
+      const auto& pre = t.actions[a].pre.pos;
+      if (pre.empty()) always_.push_back(static_cast<int>(a));
+      else by_fact_[pre[0]].push_back(static_cast<int>(a));
+    }
+    tmp_.assign(reg_.words(), 0);
+  }
+
+  SolveResult run(const std::vector<int>& init) {
+    SolveResult r;
+    std::vector<Word> s0(reg_.words(), 0);
+    for (int f : init) set(s0.data(), f);
+    const int root = reg_.insert(s0.data()).first;
+    parent_.push_back(-1);
+    via_.push_back(-1);
+    g_.push_back(0);
+    std::vector<int> helpful;
+    const int h0 = h_.hff(reg_.get(root), &helpful);
+    ++stats_.evaluated;
+    stats_.initial_h = h0 >= kInf ? -1 : h0;
+    if (h0 >= kInf) {
+      r.status = SolveStatus::Unsolvable;
+      r.message = "the goal is not reachable even when delete effects are ignored";
+      return finish(r);
+    }
+    int goal_state = -1;
+    if (c_.planner == "ff") {
+      goal_state = ehc(root, h0, r);
+      if (r.status == SolveStatus::Timeout || r.status == SolveStatus::OutOfMemory) return finish(r);
+      if (goal_state < 0) stats_.ehc_failed = true;
+    }
+    if (goal_state < 0) {
+      if (c_.planner == "astar") goal_state = astar(root, r);
+      else goal_state = gbfs(root, h0, r);
+      if (goal_state < 0) return finish(r);
+    }
+    // Reconstruct.
+    std::vector<int> acts;
+    if (ehc_done_) {
+      acts = ehc_path_;
+    } else {
+      for (int s = goal_state; parent_[s] >= 0; s = parent_[s]) acts.push_back(via_[s]);
+      std::reverse(acts.begin(), acts.end());
+    }
+    for (int a : acts) {
+      const auto& ga = t_.actions[a];
+      if (ga.name == "__goal") continue;
+      r.plan.push_back({ga.name, ga.args});
+    }
+    r.status = SolveStatus::Solved;
+    return finish(r);
+  }
+
+ private:
+  const GroundTaskData& t_;
+  const SearchConfig& c_;
+  Clock::time_point start_, deadline_;
+  StateRegistry reg_;
+  Heuristic h_;
+  SearchStats stats_;
+  std::vector<std::vector<int>> by_fact_;
+  std::vector<int> always_;
+  std::vector<Word> tmp_;
+  std::vector<int> parent_, via_, g_;
+  std::vector<int> ehc_path_;
+  bool ehc_done_ = false;
+
+  SolveResult& finish(SolveResult& r) {
+    r.stats = stats_;
+    r.stats.grounded_actions = t_.actions.size();
+    r.stats.grounded_facts = t_.fact_names.size();
+    return r;
+  }
+  bool isGoal(const Word* s) const {
+    for (int f : t_.goal.pos) if (!test(s, f)) return false;
+    for (int f : t_.goal.neg) if (test(s, f)) return false;
+    return true;
+  }
+  bool applicable(const GroundAction& a, const Word* s) const {
+    for (int f : a.pre.pos) if (!test(s, f)) return false;
+    for (int f : a.pre.neg) if (test(s, f)) return false;
+    return true;
+  }
+  void applicableActions(const Word* s, std::vector<int>& out) const {
+    out.clear();
+    for (int a : always_) if (applicable(t_.actions[a], s)) out.push_back(a);
+    const std::size_t w = reg_.words();
+    for (std::size_t i = 0; i < w; ++i) {
+      Word bits = s[i];
+      while (bits) {
+        const int b = __builtin_ctzll(bits);
+        bits &= bits - 1;
+        const int f = static_cast<int>(i * 64 + b);
+        if (f >= static_cast<int>(by_fact_.size())) break;
+        for (int a : by_fact_[f]) if (applicable(t_.actions[a], s)) out.push_back(a);
+      }
+    }
+    std::sort(out.begin(), out.end());
+  }
+  // Successor of s by a; returns (id, new).
+  std::pair<int, bool> successor(int sid, int a) {
+    const Word* s = reg_.get(sid);
+    std::copy(s, s + reg_.words(), tmp_.begin());
+    const auto& ga = t_.actions[a];
+    fire_.clear();
+    for (std::size_t c = 0; c < ga.conditional.size(); ++c) {
+      const auto& ce = ga.conditional[c];
+      bool ok = true;
+      for (int f : ce.condition.pos) if (!test(s, f)) { ok = false; break; }
+      if (ok) for (int f : ce.condition.neg) if (test(s, f)) { ok = false; break; }
+      if (ok) fire_.push_back(static_cast<int>(c));
+    }
+    for (int f : ga.del) clr(tmp_.data(), f);
+    for (int c : fire_) for (int f : ga.conditional[c].del) clr(tmp_.data(), f);
+    for (int f : ga.add) set(tmp_.data(), f);
+    for (int c : fire_) for (int f : ga.conditional[c].add) set(tmp_.data(), f);
+    auto res = reg_.insert(tmp_.data());
+    ++stats_.generated;
+    if (res.second) {
+      parent_.push_back(sid);
+      via_.push_back(a);
+      g_.push_back(g_[sid] + 1);
+    }
+    return res;
+  }
+  std::vector<int> fire_;
+
+  bool outOfBudget(SolveResult& r) {
+    if ((stats_.expanded & 63) != 0) return false;
+    if (Clock::now() > deadline_) {
+      r.status = SolveStatus::Timeout;
+      r.message = "no plan within the time budget of " + std::to_string(c_.timeout_s) + " s";
+      return true;
+    }
+    const std::size_t bytes = reg_.bytes() + parent_.capacity() * 12 + extra_bytes_;
+    if (bytes > c_.memory_limit_mb * 1024ull * 1024ull) {
+      r.status = SolveStatus::OutOfMemory;
+      r.message = "the search exceeded its memory budget of " + std::to_string(c_.memory_limit_mb) + " MiB";
+      return true;
+    }
+    return false;
+  }
+  std::size_t extra_bytes_ = 0;
+
+  // Enforced hill-climbing with helpful actions. Returns the goal state or -1 (stuck, or a
+  // budget ran out: r.status says which).
+  int ehc(int root, int h0, SolveResult& r) {
+    int cur = root;
+    int hcur = h0;
+    std::vector<int> helpful, acts;
+    std::vector<int> path;  // actions so far
+    while (hcur > 0) {
+      // Breadth-first search from cur over helpful successors for a state with smaller h.
+      struct Node { int state; int parent; int action; };
+      std::vector<Node> nodes{{cur, -1, -1}};
+      std::vector<std::vector<int>> node_helpful;
+      std::vector<char> visited_mark;
+      std::vector<int> visited{cur};
+      auto seen = [&](int s) {
+        if (static_cast<std::size_t>(s) >= visited_mark.size()) visited_mark.resize(reg_.size() + 1024, 0);
+        return visited_mark[s] != 0;
+      };
+      auto mark = [&](int s) { seen(s); visited_mark[s] = 1; };
+      mark(cur);
+      h_.hff(reg_.get(cur), &helpful);
+      ++stats_.evaluated;
+      node_helpful.push_back(helpful);
+      int found = -1, hfound = 0;
+      for (std::size_t qi = 0; qi < nodes.size() && found < 0; ++qi) {
+        ++stats_.expanded;
+        if (outOfBudget(r)) return -1;
+        const int s = nodes[qi].state;
+        std::vector<int> hs = std::move(node_helpful[qi]);
+        for (int a : hs) {
+          auto [child, fresh] = successor(s, a);
+          (void)fresh;
+          if (seen(child)) continue;
+          mark(child);
+          std::vector<int> ch;
+          const int hc = h_.hff(reg_.get(child), &ch);
+          ++stats_.evaluated;
+          if (hc >= kInf) continue;
+          nodes.push_back({child, static_cast<int>(qi), a});
+          node_helpful.push_back(std::move(ch));
+          if (hc < hcur) {
+            found = static_cast<int>(nodes.size()) - 1;
+            hfound = hc;
+            break;
+          }
+        }
+      }
+      if (found < 0) return -1;
+      acts.clear();
+      for (int n = found; nodes[n].parent >= 0; n = nodes[n].parent) acts.push_back(nodes[n].action);
+      std::reverse(acts.begin(), acts.end());
+      path.insert(path.end(), acts.begin(), acts.end());
+      cur = nodes[found].state;
+      hcur = hfound;
+    }
+    if (!isGoal(reg_.get(cur))) return -1;
+    ehc_path_ = path;
+    ehc_done_ = true;
+    return cur;
+  }
+
+  // Greedy best-first search on hFF, helpful successors first (ties: insertion order).
+  int gbfs(int root, int h0, SolveResult& r) {
+    // key: (h, not helpful, order)
+    using Entry = std::tuple<int, std::uint64_t, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    std::uint64_t order = 0;
+    std::vector<char> closed(reg_.size(), 0);
+    std::vector<char> queued(reg_.size() + 1024, 0);
+    queued[root] = 1;
+    open.push({h0, order++, root});
+    std::vector<int> acts, helpful;
+    while (!open.empty()) {
+      auto [h, ord, s] = open.top();
+      open.pop();
+      (void)h; (void)ord;
+      if (static_cast<std::size_t>(s) >= closed.size()) closed.resize(reg_.size() + 1024, 0);
+      if (closed[s]) continue;
+      closed[s] = 1;
+      if (isGoal(reg_.get(s))) return s;
+      ++stats_.expanded;
+      extra_bytes_ = open.size() * sizeof(Entry);
+      if (outOfBudget(r)) return -1;
+      applicableActions(reg_.get(s), acts);
+      for (int a : acts) {
+        auto [child, fresh] = successor(s, a);
+        (void)fresh;
+        if (static_cast<std::size_t>(child) >= queued.size()) queued.resize(reg_.size() + 1024, 0);
+        if (queued[child]) continue;
+        queued[child] = 1;
+        const int hc = h_.hff(reg_.get(child), nullptr);
+        ++stats_.evaluated;
+        if (hc >= kInf) continue;
+        open.push({hc, order++, child});
+      }
+    }
+    r.status = SolveStatus::Unsolvable;
+    r.message = "the complete search exhausted the reachable state space";
+    return -1;
+  }
+
+  int astar(int root, SolveResult& r) {
+    const bool blind = c_.astar_heuristic == "blind";
+    auto H = [&](int s) {
+      ++stats_.evaluated;
+      if (blind) return isGoal(reg_.get(s)) ? 0 : 1;
+      return h_.hmax(reg_.get(s));
+    };
+    using Entry = std::tuple<int, int, std::uint64_t, int>;  // f, h, order, state
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    std::uint64_t order = 0;
+    std::vector<int> hval(1, H(root));
+    std::vector<char> closed(1, 0);
+    if (hval[0] >= kInf) {
+      r.status = SolveStatus::Unsolvable;
+      r.message = "the goal is not reachable even when delete effects are ignored";
+      return -1;
+    }
+    open.push({hval[0], hval[0], order++, root});
+    std::vector<int> acts;
+    while (!open.empty()) {
+      auto [f, h, ord, s] = open.top();
+      open.pop();
+      (void)ord;
+      if (closed[s] || f != g_[s] + h) continue;
+      closed[s] = 1;
+      if (isGoal(reg_.get(s))) return s;
+      ++stats_.expanded;
+      extra_bytes_ = open.size() * sizeof(Entry) + hval.size() * 5;
+      if (outOfBudget(r)) return -1;
+      applicableActions(reg_.get(s), acts);
+      for (int a : acts) {
+        const int gs = g_[s];
+        auto [child, fresh] = successor(s, a);
+        if (fresh) {
+          hval.push_back(H(child));
+          closed.push_back(0);
+        } else if (gs + 1 < g_[child]) {
+          g_[child] = gs + 1;
+          parent_[child] = s;
+          via_[child] = a;
+          closed[child] = 0;
+        } else {
+          continue;
+        }
+        if (hval[child] >= kInf) continue;
+        open.push({g_[child] + hval[child], hval[child], order++, child});
+      }
+    }
+    r.status = SolveStatus::Unsolvable;
+    r.message = "A* exhausted the reachable state space";
+    return -1;
+  }
+};
+
+}  // namespace
+
+SolveResult searchGrounded(const GroundTaskData& task, const std::vector<int>& init, const SearchConfig& config,
+                           Clock::time_point start) {
+  if (config.planner != "ff" && config.planner != "gbfs" && config.planner != "astar")
+    throw Error("unknown planner '" + config.planner + "' (expected ff, gbfs, astar or external)");
+  if (config.planner == "astar" && config.astar_heuristic != "hmax" && config.astar_heuristic != "blind")
+    throw Error("unknown A* heuristic '" + config.astar_heuristic + "' (expected hmax or blind)");
+  const auto t0 = Clock::now();
+  SolveResult r;
+  if (task.goal_impossible) {
+    r.status = SolveStatus::Unsolvable;
+    r.message = "the goal is false in every reachable state (grounding)";
+    r.stats.grounded_actions = task.actions.size();
+    r.stats.grounded_facts = task.fact_names.size();
+  } else {
+    Searcher s(task, config, start);
+    r = s.run(init);
+  }
+  r.stats.search_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace octoclear::tamp::pddl

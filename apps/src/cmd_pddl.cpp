@@ -23,6 +23,7 @@ struct SolveOptions {
   std::string domain, problem, planner = "ff", plan_file, external, heuristic = "hmax";
   double timeout_s = 60.0;
   std::size_t memory_mb = 2048;
+  std::size_t plateau = pddl::SearchConfig{}.ehc_plateau_limit;
   bool overwrite = false;
 };
 
@@ -64,6 +65,7 @@ int runSolve(const SolveOptions& o) {
   c.memory_limit_mb = o.memory_mb;
   c.external_command = o.external;
   c.astar_heuristic = o.heuristic;
+  c.ehc_plateau_limit = o.plateau;
   if (o.planner == "external" && o.external.empty())
     throw Error("--planner external needs --external \"COMMAND {domain} {problem}\"");
   pddl::SolveResult r = pddl::solve(d, p, c);
@@ -232,6 +234,9 @@ void registerPddlCommands(CLI::App& app, Runner& run) {
   solve->add_option("--memory", so->memory_mb, "Memory budget for the search's states, MiB (default: 2048)");
   solve->add_option("--heuristic", so->heuristic, "Heuristic of --planner astar: hmax or blind (default: hmax)")
       ->check(CLI::IsMember({"hmax", "blind"}));
+  solve->add_option("--ehc-plateau-limit", so->plateau,
+                    "ff: states one hill-climbing step may expand before best-first search takes over; 0 = no limit (default: " +
+                        std::to_string(pddl::SearchConfig{}.ehc_plateau_limit) + ")");
   solve->add_option("--plan", so->plan_file, "Also write the plan to this file (default: none)");
   solve->add_option("--external", so->external,
                     "Command template for --planner external, with {domain} {problem} {plan}, e.g. "

@@ -132,6 +132,8 @@ class Heuristic {
     counter_.assign(ops_.size(), 0);
     op_level_.assign(ops_.size(), kInf);
     marked_.assign(nrf_, 0);
+    tstamp_.assign(nrf_, 0);
+    tstep_.assign(nrf_, 0);
     used_.assign(t.actions.size(), 0);
     helpful_mark_.assign(t.actions.size(), 0);
   }
@@ -197,6 +199,8 @@ class Heuristic {
     for (int g : goal_)
       if (layer_[g] > 0 && marked_[g] != stamp_) { marked_[g] = stamp_; buckets[layer_[g]].push_back(g); }
     g1_.clear();
+    // Backward extraction by layers; each subgoal gets its cheapest achiever of the previous
+    // layer; h counts the distinct actions chosen.
     for (int i = top; i > 0; --i) {
       for (std::size_t k = 0; k < buckets[i].size(); ++k) {
         const int g = buckets[i][k];
@@ -217,8 +221,6 @@ class Heuristic {
             marked_[p] = stamp_;
             buckets[layer_[p]].push_back(p);
           }
-        // Facts the chosen op adds are achieved too (at this and the previous layer).
-        for (int f : op.eff) marked_[f] = stamp_;
       }
     }
     if (helpful) {
@@ -242,7 +244,7 @@ class Heuristic {
   std::vector<RelaxedOp> ops_;
   std::vector<std::vector<int>> pre_of_, adders_, buckets_;
   std::vector<int> layer_, achiever_, counter_, op_level_, cur_, next_, fired_, g1_;
-  std::vector<int> marked_, used_, helpful_mark_;
+  std::vector<int> marked_, used_, helpful_mark_, tstamp_, tstep_;
   int stamp_ = 0, hstamp_ = 0;
   int difficulty(int o) const {
     int d = 0;
@@ -292,7 +294,7 @@ class Searcher {
     }
     if (goal_state < 0) {
       if (c_.planner == "astar") goal_state = astar(root, r);
-      else goal_state = gbfs(root, h0, r);
+      else goal_state = gbfs(root, h0, r, c_.planner == "ff" ? 5 : 0);
       if (goal_state < 0) return finish(r);
     }
     // Reconstruct.
@@ -303,6 +305,7 @@ class Searcher {
       for (int s = goal_state; parent_[s] >= 0; s = parent_[s]) acts.push_back(via_[s]);
       std::reverse(acts.begin(), acts.end());
     }
+    acts = eliminateRedundant(init, acts);
     for (int a : acts) {
       const auto& ga = t_.actions[a];
       if (ga.name == "__goal") continue;
@@ -386,6 +389,54 @@ class Searcher {
   }
   std::vector<int> fire_;
 
+  // Applies `a` to the state in `w` (conditions evaluated on the state before).
+  void applyTo(std::vector<Word>& w, int a) {
+    const auto& ga = t_.actions[a];
+    fire_.clear();
+    for (std::size_t c = 0; c < ga.conditional.size(); ++c) {
+      const auto& ce = ga.conditional[c];
+      bool ok = true;
+      for (int f : ce.condition.pos) if (!test(w.data(), f)) { ok = false; break; }
+      if (ok) for (int f : ce.condition.neg) if (test(w.data(), f)) { ok = false; break; }
+      if (ok) fire_.push_back(static_cast<int>(c));
+    }
+    for (int f : ga.del) clr(w.data(), f);
+    for (int c : fire_) for (int f : ga.conditional[c].del) clr(w.data(), f);
+    for (int f : ga.add) set(w.data(), f);
+    for (int c : fire_) for (int f : ga.conditional[c].add) set(w.data(), f);
+  }
+  // Action elimination (Nakhost & Mueller 2010): drop step i together with the later steps
+  // that become inapplicable without it, when the rest still reaches the goal; repeat.
+  std::vector<int> eliminateRedundant(const std::vector<int>& init, std::vector<int> plan) {
+    std::vector<Word> s0(reg_.words(), 0);
+    for (int f : init) set(s0.data(), f);
+    bool changed = true;
+    while (changed && Clock::now() < deadline_) {
+      changed = false;
+      std::vector<Word> prefix = s0;  // state before step i
+      for (std::size_t i = 0; i < plan.size(); ++i) {
+        std::vector<Word> w = prefix;
+        std::vector<char> keep(plan.size(), 1);
+        keep[i] = 0;
+        for (std::size_t j = i + 1; j < plan.size(); ++j) {
+          if (applicable(t_.actions[plan[j]], w.data())) applyTo(w, plan[j]);
+          else keep[j] = 0;
+        }
+        if (isGoal(w.data())) {
+          std::vector<int> shorter;
+          for (std::size_t j = 0; j < plan.size(); ++j)
+            if (keep[j]) shorter.push_back(plan[j]);
+          plan.swap(shorter);
+          changed = true;
+          --i;  // re-examine the step now at position i (prefix is unchanged)
+          continue;
+        }
+        applyTo(prefix, plan[i]);
+      }
+    }
+    return plan;
+  }
+
   bool outOfBudget(SolveResult& r) {
     if ((stats_.expanded & 63) != 0) return false;
     if (Clock::now() > deadline_) {
@@ -428,6 +479,8 @@ class Searcher {
       node_helpful.push_back(helpful);
       int found = -1, hfound = 0;
       for (std::size_t qi = 0; qi < nodes.size() && found < 0; ++qi) {
+        // A plateau this wide is searched better by the complete best-first search.
+        if (c_.ehc_plateau_limit > 0 && qi >= c_.ehc_plateau_limit) return -1;
         ++stats_.expanded;
         if (outOfBudget(r)) return -1;
         const int s = nodes[qi].state;
@@ -464,21 +517,22 @@ class Searcher {
     return cur;
   }
 
-  // Greedy best-first search on hFF, helpful successors first (ties: insertion order).
-  int gbfs(int root, int h0, SolveResult& r) {
-    // key: (h, not helpful, order)
-    using Entry = std::tuple<int, std::uint64_t, int>;
+  // Best-first search on hFF: greedy (weight 0: key h) or, as FF's complete fallback, weighted
+  // (key g + weight * h). Ties: smaller h, then insertion order.
+  int gbfs(int root, int h0, SolveResult& r, int weight) {
+    using Entry = std::tuple<long, int, std::uint64_t, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
     std::uint64_t order = 0;
     std::vector<char> closed(reg_.size(), 0);
     std::vector<char> queued(reg_.size() + 1024, 0);
     queued[root] = 1;
-    open.push({h0, order++, root});
+    auto key = [&](int s, int h) { return weight > 0 ? static_cast<long>(g_[s]) + static_cast<long>(weight) * h : h; };
+    open.push({key(root, h0), h0, order++, root});
     std::vector<int> acts, helpful;
     while (!open.empty()) {
-      auto [h, ord, s] = open.top();
+      auto [k, h, ord, s] = open.top();
       open.pop();
-      (void)h; (void)ord;
+      (void)k; (void)h; (void)ord;
       if (static_cast<std::size_t>(s) >= closed.size()) closed.resize(reg_.size() + 1024, 0);
       if (closed[s]) continue;
       closed[s] = 1;
@@ -496,7 +550,7 @@ class Searcher {
         const int hc = h_.hff(reg_.get(child), nullptr);
         ++stats_.evaluated;
         if (hc >= kInf) continue;
-        open.push({hc, order++, child});
+        open.push({key(child, hc), hc, order++, child});
       }
     }
     r.status = SolveStatus::Unsolvable;

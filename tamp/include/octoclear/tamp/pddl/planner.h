@@ -22,7 +22,11 @@ struct SearchConfig {
   double timeout_s = 60.0;            ///< wall-clock budget for grounding + search, seconds
   std::size_t memory_limit_mb = 2048; ///< budget for the search's state storage, MiB
   std::uint64_t seed = 0;             ///< reserved: the search makes no random choice
-  std::string astar_heuristic = "hmax";  ///< for "astar": "hmax" (admissible) or "blind"
+  std::string astar_heuristic = "hmax";
+  /// For "ff": hill-climbing gives up, and the complete best-first search (f = g + 5 h, as
+  /// FF's) starts from the initial state, when one breadth-first search for a better state
+  /// expands this many states (0 = no limit, FF's behaviour).
+  std::size_t ehc_plateau_limit = 20000;  ///< for "astar": "hmax" (admissible) or "blind"
   /// For "external": command template with {domain} {problem} {plan} placeholders, e.g.
   /// "ff -o {domain} -f {problem}" or "fast-downward.py --plan-file {plan} {domain} {problem}
   /// --search 'lazy_greedy([ff()])'". Run through /bin/sh.

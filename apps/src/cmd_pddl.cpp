@@ -33,11 +33,8 @@ struct BenchOptions {
   bool overwrite = false;
 };
 
-int exitFor(pddl::SolveStatus s) {
-  return s == pddl::SolveStatus::Solved ? kExitOk
-         : s == pddl::SolveStatus::Error ? kExitInternalError
-                                         : kExitNoResult;
-}
+// Solved -> 0; no plan, timeout, out of memory, external planner failure -> 1.
+int exitFor(pddl::SolveStatus s) { return s == pddl::SolveStatus::Solved ? kExitOk : kExitNoResult; }
 
 void printStats(const pddl::SolveResult& r) {
   const auto& s = r.stats;

@@ -438,7 +438,6 @@ class Searcher {
   }
 
   bool outOfBudget(SolveResult& r) {
-    if ((stats_.expanded & 63) != 0) return false;
     if (Clock::now() > deadline_) {
       r.status = SolveStatus::Timeout;
       r.message = "no plan within the time budget of " + std::to_string(c_.timeout_s) + " s";
@@ -493,6 +492,7 @@ class Searcher {
           std::vector<int> ch;
           const int hc = h_.hff(reg_.get(child), &ch);
           ++stats_.evaluated;
+          if ((stats_.evaluated & 15) == 0 && outOfBudget(r)) return -1;
           if (hc >= kInf) continue;
           nodes.push_back({child, static_cast<int>(qi), a});
           node_helpful.push_back(std::move(ch));
@@ -549,6 +549,7 @@ class Searcher {
         queued[child] = 1;
         const int hc = h_.hff(reg_.get(child), nullptr);
         ++stats_.evaluated;
+        if ((stats_.evaluated & 15) == 0 && outOfBudget(r)) return -1;
         if (hc >= kInf) continue;
         open.push({key(child, hc), hc, order++, child});
       }

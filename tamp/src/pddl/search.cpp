@@ -3,6 +3,7 @@
 // relaxed planning graph (negative conditions compiled into "not p" facts) with helpful
 // actions, enforced hill-climbing, greedy best-first search and A*.
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <queue>
@@ -76,7 +77,7 @@ struct RelaxedOp {
 
 class Heuristic {
  public:
-  explicit Heuristic(const GroundTaskData& t) : t_(t) {
+  Heuristic(const GroundTaskData& t, bool ff_marking) : t_(t), mark_mode_(ff_marking ? 1 : 0) {
     nf_ = static_cast<int>(t.fact_names.size());
     neg_of_.assign(nf_, -1);
     auto need_neg = [&](int f) {
@@ -204,6 +205,7 @@ class Heuristic {
     for (int i = top; i > 0; --i) {
       for (std::size_t k = 0; k < buckets[i].size(); ++k) {
         const int g = buckets[i][k];
+        if (mark_mode_ == 1 && tstamp_[g] == stamp_ && (tstep_[g] == i || tstep_[g] == i + 1)) continue;
         if (i == 1) g1_.push_back(g);
         // Achiever: among adders at level i-1, the one with the smallest difficulty (sum of
         // precondition layers), ties by index (FF's choice).
@@ -218,8 +220,14 @@ class Heuristic {
         if (used_[op.action] != stamp_) { used_[op.action] = stamp_; ++h; }
         for (int p : op.pre)
           if (layer_[p] > 0 && marked_[p] != stamp_) {
+            if (mark_mode_ == 1 && tstamp_[p] == stamp_ && tstep_[p] == i) continue;
             marked_[p] = stamp_;
             buckets[layer_[p]].push_back(p);
+          }
+        if (mark_mode_ != 0)
+          for (int f : op.eff) {
+            tstamp_[f] = stamp_;
+            tstep_[f] = i;
           }
       }
     }
@@ -246,6 +254,10 @@ class Heuristic {
   std::vector<int> layer_, achiever_, counter_, op_level_, cur_, next_, fired_, g1_;
   std::vector<int> marked_, used_, helpful_mark_, tstamp_, tstep_;
   int stamp_ = 0, hstamp_ = 0;
+  // 1: FF's extraction (facts added by a chosen action count as true at that layer and the
+  // one below); 0: every subgoal gets its own achiever (more informed on some domains, e.g.
+  // depots, used by the complete fallback search).
+  int mark_mode_;
   int difficulty(int o) const {
     int d = 0;
     for (int p : ops_[o].pre) d += layer_[p];
@@ -257,7 +269,7 @@ class Searcher {
  public:
   Searcher(const GroundTaskData& t, const SearchConfig& c, Clock::time_point start)
       : t_(t), c_(c), start_(start), reg_((t.fact_names.size() + 63) / 64 + (t.fact_names.empty() ? 1 : 0)),
-        h_(t) {
+        h_(t, true), hb_(t, false) {
     deadline_ = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.timeout_s));
     const std::size_t n = t.actions.size();
     by_fact_.assign(t.fact_names.size(), {});
@@ -288,8 +300,13 @@ class Searcher {
     }
     int goal_state = -1;
     if (c_.planner == "ff") {
-      goal_state = ehc(root, h0, r);
+      goal_state = ehc(root, h0, r, h_);
       if (r.status == SolveStatus::Timeout || r.status == SolveStatus::OutOfMemory) return finish(r);
+      if (goal_state < 0) {
+        // Second try with the other relaxed-plan extraction, whose plateaus differ.
+        goal_state = ehc(root, hb_.hff(reg_.get(root), nullptr), r, hb_);
+        if (r.status == SolveStatus::Timeout || r.status == SolveStatus::OutOfMemory) return finish(r);
+      }
       if (goal_state < 0) stats_.ehc_failed = true;
     }
     if (goal_state < 0) {
@@ -320,7 +337,8 @@ class Searcher {
   const SearchConfig& c_;
   Clock::time_point start_, deadline_;
   StateRegistry reg_;
-  Heuristic h_;
+  Heuristic h_;   // FF's hFF, for hill-climbing and its helpful actions
+  Heuristic hb_;  // the variant for the complete best-first search
   SearchStats stats_;
   std::vector<std::vector<int>> by_fact_;
   std::vector<int> always_;
@@ -455,7 +473,7 @@ class Searcher {
 
   // Enforced hill-climbing with helpful actions. Returns the goal state or -1 (stuck, or a
   // budget ran out: r.status says which).
-  int ehc(int root, int h0, SolveResult& r) {
+  int ehc(int root, int h0, SolveResult& r, Heuristic& heur) {
     int cur = root;
     int hcur = h0;
     std::vector<int> helpful, acts;
@@ -473,7 +491,7 @@ class Searcher {
       };
       auto mark = [&](int s) { seen(s); visited_mark[s] = 1; };
       mark(cur);
-      h_.hff(reg_.get(cur), &helpful);
+      heur.hff(reg_.get(cur), &helpful);
       ++stats_.evaluated;
       node_helpful.push_back(helpful);
       int found = -1, hfound = 0;
@@ -490,7 +508,7 @@ class Searcher {
           if (seen(child)) continue;
           mark(child);
           std::vector<int> ch;
-          const int hc = h_.hff(reg_.get(child), &ch);
+          const int hc = heur.hff(reg_.get(child), &ch);
           ++stats_.evaluated;
           if ((stats_.evaluated & 15) == 0 && outOfBudget(r)) return -1;
           if (hc >= kInf) continue;
@@ -526,6 +544,7 @@ class Searcher {
     std::vector<char> closed(reg_.size(), 0);
     std::vector<char> queued(reg_.size() + 1024, 0);
     queued[root] = 1;
+    h0 = hb_.hff(reg_.get(root), nullptr);
     auto key = [&](int s, int h) { return weight > 0 ? static_cast<long>(g_[s]) + static_cast<long>(weight) * h : h; };
     open.push({key(root, h0), h0, order++, root});
     std::vector<int> acts, helpful;
@@ -547,7 +566,7 @@ class Searcher {
         if (static_cast<std::size_t>(child) >= queued.size()) queued.resize(reg_.size() + 1024, 0);
         if (queued[child]) continue;
         queued[child] = 1;
-        const int hc = h_.hff(reg_.get(child), nullptr);
+        const int hc = hb_.hff(reg_.get(child), nullptr);
         ++stats_.evaluated;
         if ((stats_.evaluated & 15) == 0 && outOfBudget(r)) return -1;
         if (hc >= kInf) continue;

@@ -26,7 +26,7 @@ struct SearchConfig {
   /// For "ff": hill-climbing gives up, and the complete best-first search (f = g + 5 h, as
   /// FF's) starts from the initial state, when one breadth-first search for a better state
   /// expands this many states (0 = no limit, FF's behaviour).
-  std::size_t ehc_plateau_limit = 20000;  ///< for "astar": "hmax" (admissible) or "blind"
+  std::size_t ehc_plateau_limit = 5000;  ///< for "astar": "hmax" (admissible) or "blind"
   /// For "external": command template with {domain} {problem} {plan} placeholders, e.g.
   /// "ff -o {domain} -f {problem}" or "fast-downward.py --plan-file {plan} {domain} {problem}
   /// --search 'lazy_greedy([ff()])'". Run through /bin/sh.

@@ -1,7 +1,8 @@
 #pragma once
 /// The embedded planner: FF-style search (enforced hill-climbing with helpful actions on the
-/// FF relaxed-plan heuristic, then complete greedy best-first search when hill-climbing gets
-/// stuck), A* for short plans on small problems, and an adapter for external planners.
+/// FF relaxed-plan heuristic, then a complete weighted best-first search when hill-climbing
+/// gets stuck; plans are shortened by action elimination), A* for short plans on small
+/// problems, and an adapter for external planners.
 /// Expected outcomes (no plan, timeout, out of memory) are SolveStatus values, never
 /// exceptions; bad input throws octoclear::Error.
 #include <cstddef>
@@ -15,18 +16,19 @@ namespace octoclear::tamp::pddl {
 
 /// How to search. Every field has a default.
 struct SearchConfig {
-  /// "ff" (EHC + helpful actions, then greedy best-first search), "gbfs" (only the complete
-  /// greedy best-first search with hFF), "astar" (A*, see `astar_heuristic`), or "external"
+  /// "ff" (hill-climbing + helpful actions, then weighted best-first search), "gbfs" (only the
+  /// complete greedy best-first search with hFF), "astar" (A*, see `astar_heuristic`), or "external"
   /// (runs `external_command`, see external_planner.h).
   std::string planner = "ff";
   double timeout_s = 60.0;            ///< wall-clock budget for grounding + search, seconds
   std::size_t memory_limit_mb = 2048; ///< budget for the search's state storage, MiB
   std::uint64_t seed = 0;             ///< reserved: the search makes no random choice
-  std::string astar_heuristic = "hmax";
-  /// For "ff": hill-climbing gives up, and the complete best-first search (f = g + 5 h, as
-  /// FF's) starts from the initial state, when one breadth-first search for a better state
-  /// expands this many states (0 = no limit, FF's behaviour).
-  std::size_t ehc_plateau_limit = 5000;  ///< for "astar": "hmax" (admissible) or "blind"
+  std::string astar_heuristic = "hmax";  ///< for "astar": "hmax" (admissible) or "blind"
+  /// For "ff": a hill-climbing run gives up when one breadth-first search for a better state
+  /// expands this many states (0 = no limit). "ff" runs hill-climbing with FF's relaxed plan,
+  /// then with the per-subgoal-achiever variant, then the complete best-first search
+  /// (f = g + 5 h, FF's weights) from the initial state.
+  std::size_t ehc_plateau_limit = 5000;
   /// For "external": command template with {domain} {problem} {plan} placeholders, e.g.
   /// "ff -o {domain} -f {problem}" or "fast-downward.py --plan-file {plan} {domain} {problem}
   /// --search 'lazy_greedy([ff()])'". Run through /bin/sh.

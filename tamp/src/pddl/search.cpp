@@ -128,6 +128,19 @@ class Heuristic {
       for (int f : ops_[o].eff) adders_[f].push_back(static_cast<int>(o));
       if (ops_[o].pre.empty()) no_pre_.push_back(static_cast<int>(o));
     }
+    // Flat (CSR) copies of the hot arrays of graph().
+    pre_count_.resize(ops_.size());
+    eff_begin_.assign(1, 0);
+    for (std::size_t o = 0; o < ops_.size(); ++o) {
+      pre_count_[o] = static_cast<int>(ops_[o].pre.size());
+      eff_flat_.insert(eff_flat_.end(), ops_[o].eff.begin(), ops_[o].eff.end());
+      eff_begin_.push_back(static_cast<int>(eff_flat_.size()));
+    }
+    pre_of_begin_.assign(1, 0);
+    for (int f = 0; f < nrf_; ++f) {
+      pre_of_flat_.insert(pre_of_flat_.end(), pre_of_[f].begin(), pre_of_[f].end());
+      pre_of_begin_.push_back(static_cast<int>(pre_of_flat_.size()));
+    }
     layer_.assign(nrf_, kInf);
     achiever_.assign(nrf_, -1);
     counter_.assign(ops_.size(), 0);
@@ -144,7 +157,7 @@ class Heuristic {
   bool graph(const Word* s) {
     std::fill(layer_.begin(), layer_.end(), kInf);
     std::fill(op_level_.begin(), op_level_.end(), kInf);
-    for (std::size_t o = 0; o < ops_.size(); ++o) counter_[o] = static_cast<int>(ops_[o].pre.size());
+    std::copy(pre_count_.begin(), pre_count_.end(), counter_.begin());
     cur_.clear();
     for (int f = 0; f < nf_; ++f)
       if (test(s, f)) { layer_[f] = 0; cur_.push_back(f); }
@@ -157,18 +170,22 @@ class Heuristic {
     int level = 0;
     while (goals_left > 0) {
       for (int f : cur_)
-        for (int o : pre_of_[f])
+        for (int k = pre_of_begin_[f], e = pre_of_begin_[f + 1]; k < e; ++k) {
+          const int o = pre_of_flat_[k];
           if (--counter_[o] == 0) fired_.push_back(o);
+        }
       if (fired_.empty()) return false;
       next_.clear();
       for (int o : fired_) {
         op_level_[o] = level;
-        for (int f : ops_[o].eff)
+        for (int k = eff_begin_[o], e = eff_begin_[o + 1]; k < e; ++k) {
+          const int f = eff_flat_[k];
           if (layer_[f] == kInf) {
             layer_[f] = level + 1;
             achiever_[f] = o;
             next_.push_back(f);
           }
+        }
       }
       fired_.clear();
       if (next_.empty()) return false;
@@ -253,6 +270,7 @@ class Heuristic {
   std::vector<std::vector<int>> pre_of_, adders_, buckets_;
   std::vector<int> layer_, achiever_, counter_, op_level_, cur_, next_, fired_, g1_;
   std::vector<int> marked_, used_, helpful_mark_, tstamp_, tstep_;
+  std::vector<int> pre_count_, eff_begin_, eff_flat_, pre_of_begin_, pre_of_flat_;
   int stamp_ = 0, hstamp_ = 0;
   // 1: FF's extraction (facts added by a chosen action count as true at that layer and the
   // one below); 0: every subgoal gets its own achiever (more informed on some domains, e.g.

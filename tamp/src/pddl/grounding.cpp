@@ -124,6 +124,7 @@ class Grounder {
           if (!unify(sc, sc.join[j].second, atoms_[aid].second, bind)) continue;
           std::vector<bool> done(sc.join.size(), false);
           done[j] = true;
+          limit_ = aid;  // semi-naive: join only with atoms processed so far
           join(s, bind, done, 1);
         }
       }
@@ -206,6 +207,7 @@ class Grounder {
   std::vector<std::unordered_map<std::string, bool>> seen_bindings_;
   std::vector<std::vector<std::vector<int>>> accepted_;
   std::vector<int> fact_of_atom_;
+  int limit_ = 0;
 
   static std::string key(int pred, const std::vector<int>& args) {
     std::string k;
@@ -406,17 +408,22 @@ class Grounder {
       if (ground[i] < 0) all = false; else if (first_bound < 0) first_bound = static_cast<int>(i);
     }
     if (all) {
-      if (atom_ids_.count(key(pred, ground))) join(s, bind, done, ndone + 1);
+      auto it = atom_ids_.find(key(pred, ground));
+      if (it != atom_ids_.end() && it->second <= limit_) join(s, bind, done, ndone + 1);
     } else {
       const std::vector<int>& cands = first_bound >= 0 ? index_[pred][first_bound][ground[first_bound]] : by_pred_[pred];
       // Candidates may grow while we recurse (new atoms are only added after the binding is
       // final, which happens inside); iterate by index over a snapshot size.
       const std::size_t n = cands.size();
+      std::vector<int> fresh;
       for (std::size_t c = 0; c < n; ++c) {
         const int aid = cands[c];
-        std::vector<int> saved = bind;
+        if (aid > limit_) break;  // ids increase along every list
+        fresh.clear();
+        for (std::size_t i = 0; i < pattern.size(); ++i)
+          if (pattern[i] < 0 && bind[-pattern[i] - 1] < 0) fresh.push_back(-pattern[i] - 1);
         if (unify(sc, pattern, atoms_[aid].second, bind)) join(s, bind, done, ndone + 1);
-        bind = saved;
+        for (int f : fresh) bind[f] = -1;
       }
     }
     done[best] = false;

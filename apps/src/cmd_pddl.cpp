@@ -139,7 +139,7 @@ int runBench(const BenchOptions& o) {
   std::sort(dirs.begin(), dirs.end());
   std::ostringstream tsv;
   tsv << "domain\tproblem\tstatus\tlength\ttime_s\tvalid\tff_status\tff_length\tff_time_s\n";
-  struct Tot { int n = 0, solved = 0, ff_solved = 0, both = 0; long len = 0, ff_len = 0; double t = 0, ff_t = 0; int missed = 0; };
+  struct Tot { int n = 0, solved = 0, ff_solved = 0, both = 0; long len = 0, ff_len = 0; double t = 0, ff_t = 0, t_on_ff = 0; int missed = 0; };
   std::map<std::string, Tot> tot;
   Tot all;
   for (const auto& dir : dirs) {
@@ -190,18 +190,20 @@ int runBench(const BenchOptions& o) {
         x->solved += ok;
         x->ff_solved += ffok;
         x->t += t;
-        if (ffok) x->ff_t += rr.time_s;
+        if (ffok) { x->ff_t += rr.time_s; x->t_on_ff += t; }
         if (ffok && !ok) ++x->missed;
         if (ok && ffok) { ++x->both; x->len += static_cast<long>(len); x->ff_len += rr.length; }
       }
     }
   }
   std::ostringstream md;
-  md << "| domain | problems | solved | FF solved | missed (FF solved, we did not) | length (both solved) | FF length | time s | FF time s |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+  md << "| domain | problems | solved | FF solved | missed (FF solved, we did not) | length (both solved) | FF length | "
+        "time s (all) | time s (FF-solved problems) | FF time s |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& n, const Tot& x) {
     md << "| " << n << " | " << x.n << " | " << x.solved << " | " << x.ff_solved << " | " << x.missed << " | " << x.len
-       << " | " << x.ff_len << " | " << std::fixed << std::setprecision(2) << x.t << " | " << x.ff_t << " |\n";
+       << " | " << x.ff_len << " | " << std::fixed << std::setprecision(2) << x.t << " | " << x.t_on_ff << " | " << x.ff_t
+       << " |\n";
   };
   for (const auto& [n, x] : tot) row(n, x);
   row("**total**", all);

@@ -222,8 +222,8 @@ class Heuristic {
     for (int i = top; i > 0; --i) {
       for (std::size_t k = 0; k < buckets[i].size(); ++k) {
         const int g = buckets[i][k];
+        if (i == 1) g1_.push_back(g);  // FF: helpful actions come from every layer-1 subgoal
         if (mark_mode_ == 1 && tstamp_[g] == stamp_ && (tstep_[g] == i || tstep_[g] == i + 1)) continue;
-        if (i == 1) g1_.push_back(g);
         // Achiever: among adders at level i-1, the one with the smallest difficulty (sum of
         // precondition layers), ties by index (FF's choice).
         int best = achiever_[g];

@@ -16,17 +16,7 @@ using Binding = std::map<std::string, std::string>;
 
 class Evaluator {
  public:
-  Evaluator(const Domain& d, const Problem& p) : d_(d), objs_(d, p) {
-    for (const auto& pr : d.predicates) {
-      bool changes = false;
-      std::function<void(const Effect&)> scan = [&](const Effect& e) {
-        if ((e.kind == EffectKind::Add || e.kind == EffectKind::Delete) && e.atom.predicate == pr.name) changes = true;
-        for (const auto& c : e.children) scan(c);
-      };
-      for (const auto& a : d.actions) scan(a.effect);
-      (void)changes;
-    }
-  }
+  Evaluator(const Domain& d, const Problem& p) : objs_(d, p) {}
   const ObjectTable& objects() const { return objs_; }
 
   Atom ground(const Atom& a, const Binding& b) const {
@@ -138,7 +128,6 @@ class Evaluator {
   }
 
  private:
-  const Domain& d_;
   ObjectTable objs_;
 };
 

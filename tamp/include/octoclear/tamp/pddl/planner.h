@@ -28,7 +28,7 @@ struct SearchConfig {
   /// expands this many states (0 = no limit). "ff" runs hill-climbing with FF's relaxed plan,
   /// then with the per-subgoal-achiever variant, then the complete best-first search
   /// (f = g + 5 h, FF's weights) from the initial state.
-  std::size_t ehc_plateau_limit = 5000;
+  std::size_t ehc_plateau_limit = 50000;
   /// For "external": command template with {domain} {problem} {plan} placeholders, e.g.
   /// "ff -o {domain} -f {problem}" or "fast-downward.py --plan-file {plan} {domain} {problem}
   /// --search 'lazy_greedy([ff()])'". Run through /bin/sh.

@@ -1,0 +1,135 @@
+#pragma once
+/// Perception: from a tabletop point cloud to the Scene model (table, objects with fitted
+/// upright cylinders or boxes, the world frame W, the sensor pose), per-point labels in the
+/// ground-truth scheme (0 none, 1 table, 2 + k object k) and an OccupancyMap whose voxels know
+/// their owners.
+///
+/// Pipeline: invalid points and range crop -> normals -> candidate planes (RANSAC on a
+/// subsample) -> the supporting table (the plane with objects standing on it, not the largest)
+/// -> support region (convex hull, minimum-area rectangle -> W) -> points above the support
+/// region -> smooth patches (distance + normal angle on the image grid when the cloud is
+/// organized, on a k-nearest-neighbour graph otherwise) merged across convex junctions
+/// (convexity between patch centroids and normals, as in LCCP) -> one upright shape per segment.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "octoclear/world_model/occupancy_map.h"
+#include "octoclear/world_model/point_cloud.h"
+#include "octoclear/world_model/scene.h"
+
+namespace octoclear::perception {
+
+/// Every tunable of perceive(), typed, with units in the names. Defaults are tuned for
+/// Kinect-class RGB-D clouds of a tabletop at 0.5 to 2.5 m.
+struct PerceptionConfig {
+  // Input.
+  double min_range_m = 0.2;   ///< points nearer the sensor than this are dropped
+  double max_range_m = 4.0;   ///< points farther than this are dropped
+  /// Sensor origin in the cloud's frame S; unset: the cloud's VIEWPOINT translation.
+  std::optional<Vec3> sensor_origin_S;
+  std::size_t max_points = 2000000;  ///< larger clouds are refused (Error)
+
+  // Table plane.
+  double plane_sample_leaf_m = 0.02;      ///< voxel size of the subsample RANSAC runs on
+  double plane_distance_m = 0.015;        ///< RANSAC inlier distance
+  int plane_max_candidates = 6;           ///< planes extracted one after another
+  double plane_min_fraction = 0.03;       ///< of the subsample, for a plane to count
+  int ransac_iterations = 300;            ///< per plane
+  unsigned ransac_seed = 1;               ///< RANSAC is seeded: same cloud, same result
+  /// Optional "up" direction in S to prefer (e.g. 0,0,1 for a z-up cloud); unset: none.
+  std::optional<Vec3> up_hint_S;
+  double up_hint_max_angle_deg = 35.0;    ///< planes farther from up_hint_S are rejected
+  double table_inlier_m = 0.012;          ///< full-resolution table inlier band (|distance|)
+  double table_default_height_m = 0.74;   ///< when no floor is seen below the table
+  double floor_min_drop_m = 0.3;          ///< a parallel plane this far below is a floor
+  double floor_max_drop_m = 1.3;
+
+  // Objects.
+  double object_min_height_m = 0.010;     ///< points lower than this above the table are table
+  double object_max_height_m = 0.60;      ///< points higher are ignored (people, shelves)
+  double hull_margin_m = 0.0;             ///< object foot points may lie this far outside
+  double neighbour_distance_m = 0.008;    ///< base 3D distance for neighbours to connect
+  double neighbour_distance_per_m2 = 0.006; ///< + this * range^2 (noise grows with range)
+  double smooth_angle_deg = 14.0;         ///< neighbours connect when normals differ less
+  double convex_tolerance_deg = 12.0;     ///< patches merge when convex or this near parallel
+  int min_patch_points = 30;              ///< smaller patches join their best neighbour
+  int min_junction_edges = 3;             ///< patches closer than this count are not adjacent
+  int min_object_points = 60;             ///< smaller segments are dropped (label 0)
+  int normal_window_px = 3;               ///< organized normals: half window, pixels
+  int normal_knn = 12;                    ///< unorganized normals / graph: neighbours
+  double color_max_distance = 0.0;        ///< RGB distance (0..441) that splits patches; 0: off
+
+  // Shapes.
+  double default_box_depth_m = 0.06;      ///< depth of a box seen from one face only
+  double max_cylinder_radius_m = 0.15;
+  double cylinder_preference = 1.15;      ///< cylinder chosen when its residual <= box * this
+
+  // OctoMap.
+  double map_resolution_m = 0.01;
+  double map_margin_m = 0.15;             ///< the traced box extends the table region by this
+  bool fill_object_volumes = true;        ///< mark each object's unseen inside as its own
+
+  // Robot base.
+  double robot_standoff_m = 0.45;         ///< base centre outside the table edge nearest the camera
+};
+
+/// Reads a config from JSON: an object whose keys are the field names above (any subset;
+/// vectors as [x, y, z]). Unknown keys, wrong types and out-of-range values are errors naming
+/// `source`, the field and the value. Throws octoclear::Error.
+PerceptionConfig perceptionConfigFromJson(const std::string& text,
+                                          const std::string& source = "config");
+/// Reads `path` with perceptionConfigFromJson. Throws octoclear::Error.
+PerceptionConfig loadPerceptionConfig(const std::filesystem::path& path);
+/// Checks ranges (positive sizes, min < max, ...). Throws octoclear::Error naming the field.
+void validateConfig(const PerceptionConfig& config);
+
+/// Outcome of perceive().
+enum class PerceptionStatus {
+  Ok,          ///< table and at least one object
+  NoObjects,   ///< a table, nothing on it: empty scene plus a warning
+  NoTable,     ///< no supporting plane: scene holds defaults, labels all 0
+  NoPoints,    ///< no finite point inside the range
+};
+const char* toString(PerceptionStatus s);
+
+/// Wall time of each stage, milliseconds.
+struct StageTimings {
+  double preprocess_ms = 0, normals_ms = 0, table_ms = 0, segmentation_ms = 0, shapes_ms = 0,
+         octomap_ms = 0, total_ms = 0;
+};
+
+/// A pair of objects that may be one physical object split, or two merged: what is known to
+/// still go wrong, reported rather than hidden.
+struct MergeReport {
+  int object_id = 0;
+  std::string reason;  ///< e.g. "footprint 0.31 x 0.12 m larger than the largest expected"
+};
+
+struct PerceptionResult {
+  PerceptionStatus status = PerceptionStatus::NoPoints;
+  world_model::Scene scene;          ///< scene.perception always set
+  std::vector<std::int32_t> labels;  ///< one per input point, original order; GT scheme
+  world_model::OccupancyMap map;     ///< W frame; empty when there is no table
+  StageTimings timings;
+  std::vector<MergeReport> suspected_merges;
+  std::size_t finite_points = 0;
+  std::size_t table_points = 0;
+  bool organized_path = false;       ///< the image-grid segmentation was used
+};
+
+/// Runs the pipeline on a cloud in frame S (a camera frame, or any frame whose VIEWPOINT or
+/// config.sensor_origin_S gives the sensor origin). Expected outcomes (nothing on the table,
+/// no table) are statuses; throws octoclear::Error only for a bad config or a cloud larger than
+/// config.max_points or with inconsistent width x height.
+PerceptionResult perceive(const world_model::PointCloud& cloud, const PerceptionConfig& config);
+
+/// Draws perception.png: left the camera image of the cloud (organized clouds by pixel,
+/// others projected with the scene's camera) with the table and every object outlined and
+/// numbered; right a top view of the table with the fitted shapes. Throws Error when the file
+/// cannot be written.
+void writePerceptionImage(const std::filesystem::path& path, const world_model::PointCloud& cloud,
+                          const PerceptionResult& result);
+
+}  // namespace octoclear::perception

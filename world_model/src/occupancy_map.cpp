@@ -1,0 +1,373 @@
+#include "octoclear/world_model/occupancy_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::world_model {
+namespace {
+
+octomap::point3d toOcto(const Vec3& p) {
+  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                          static_cast<float>(p.z()));
+}
+
+// Clips the segment a->b to the box; false when it misses the box.
+bool clipSegment(const Vec3& a, const Vec3& b, const AlignedBox3& box, Vec3& a_out, Vec3& b_out) {
+  double t0 = 0.0, t1 = 1.0;
+  const Vec3 d = b - a;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-12) {
+      if (a[i] < box.min[i] || a[i] > box.max[i]) return false;
+      continue;
+    }
+    double ta = (box.min[i] - a[i]) / d[i];
+    double tb = (box.max[i] - a[i]) / d[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  a_out = a + t0 * d;
+  b_out = a + t1 * d;
+  return true;
+}
+
+// Owner priority on ties: objects (lower id first) over the table over unassigned.
+int tieRank(int owner) { return owner >= 2 ? 1000000 - owner : owner; }
+int betterOwner(int owner_a, int count_a, int owner_b, int count_b) {
+  if (count_a != count_b) return count_a > count_b ? owner_a : owner_b;
+  return tieRank(owner_a) >= tieRank(owner_b) ? owner_a : owner_b;
+}
+
+}  // namespace
+
+OccupancyMap::OccupancyMap(double resolution_m) {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
+    throw Error("occupancy map: resolution_m must be > 0 (got " + std::to_string(resolution_m) +
+                ")");
+  }
+  tree_ = std::make_shared<octomap::OcTree>(resolution_m);
+}
+
+void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vector<int>& labels,
+                               const Vec3& sensor_origin_W, const OccupancyMapConfig& config) {
+  if (!labels.empty() && labels.size() != points_W.size()) {
+    throw Error("occupancy map: " + std::to_string(labels.size()) + " labels for " +
+                std::to_string(points_W.size()) + " points (expected one label per point)");
+  }
+  if (std::abs(config.resolution_m - tree_->getResolution()) > 1e-12) {
+    throw Error("occupancy map: config.resolution_m " + std::to_string(config.resolution_m) +
+                " differs from the map's resolution " + std::to_string(tree_->getResolution()));
+  }
+  octomap::OcTree& tree = *tree_;
+  const double res = tree.getResolution();
+  // End voxels with owner votes.
+  struct Votes {
+    std::vector<std::pair<int, int>> counts;  // owner, count
+    void add(int owner) {
+      for (auto& c : counts) {
+        if (c.first == owner) {
+          ++c.second;
+          return;
+        }
+      }
+      counts.emplace_back(owner, 1);
+    }
+    int best() const {
+      int o = counts.front().first, n = counts.front().second;
+      for (std::size_t i = 1; i < counts.size(); ++i) {
+        const int b = betterOwner(o, n, counts[i].first, counts[i].second);
+        if (b != o) {
+          o = counts[i].first;
+          n = counts[i].second;
+        }
+      }
+      return o;
+    }
+  };
+  std::unordered_map<octomap::OcTreeKey, Votes, octomap::OcTreeKey::KeyHash> ends;
+  ends.reserve(points_W.size() / 4 + 16);
+  for (std::size_t i = 0; i < points_W.size(); ++i) {
+    const Vec3& p = points_W[i];
+    if (!p.allFinite()) continue;
+    if ((p - sensor_origin_W).norm() > config.max_range_m) continue;
+    octomap::OcTreeKey key;
+    if (!tree.coordToKeyChecked(toOcto(p), key)) continue;
+    ends[key].add(labels.empty() ? kOwnerUnassigned : labels[i]);
+  }
+
+  // Free space: rays from the sensor to each end voxel's centre, clipped to the ray box. A
+  // dense bit grid over the box deduplicates the keys.
+  AlignedBox3 box = config.ray_box_W;
+  if (box.empty()) {
+    box.min = box.max = sensor_origin_W;
+    for (const auto& e : ends) {
+      const octomap::point3d c = tree.keyToCoord(e.first);
+      const Vec3 v(c.x(), c.y(), c.z());
+      box.min = box.min.cwiseMin(v);
+      box.max = box.max.cwiseMax(v);
+    }
+  }
+  octomap::OcTreeKey kmin, kmax;
+  const bool box_ok = tree.coordToKeyChecked(toOcto(box.min), kmin) &&
+                      tree.coordToKeyChecked(toOcto(box.max), kmax);
+  const std::size_t nx = box_ok ? kmax[0] - kmin[0] + 1 : 0;
+  const std::size_t ny = box_ok ? kmax[1] - kmin[1] + 1 : 0;
+  const std::size_t nz = box_ok ? kmax[2] - kmin[2] + 1 : 0;
+  const std::size_t cells = nx * ny * nz;
+  if (box_ok && cells > 0 && cells <= 400u * 1000u * 1000u) {
+    std::vector<std::uint8_t> free_grid(cells, 0);
+    octomap::KeyRay ray;
+    // Iterate the end voxels in key order so the result does not depend on hashing.
+    std::vector<octomap::OcTreeKey> end_keys;
+    end_keys.reserve(ends.size());
+    for (const auto& e : ends) end_keys.push_back(e.first);
+    std::sort(end_keys.begin(), end_keys.end(), KeyLess());
+    for (const auto& k : end_keys) {
+      const octomap::point3d c = tree.keyToCoord(k);
+      const Vec3 end(c.x(), c.y(), c.z());
+      Vec3 a, b;
+      if (!clipSegment(sensor_origin_W, end, box, a, b)) continue;
+      if (!tree.computeRayKeys(toOcto(a), toOcto(b), ray)) continue;
+      for (const auto& rk : ray) {
+        if (rk[0] < kmin[0] || rk[0] > kmax[0] || rk[1] < kmin[1] || rk[1] > kmax[1] ||
+            rk[2] < kmin[2] || rk[2] > kmax[2]) {
+          continue;
+        }
+        free_grid[(static_cast<std::size_t>(rk[2] - kmin[2]) * ny + (rk[1] - kmin[1])) * nx +
+                  (rk[0] - kmin[0])] = 1;
+      }
+    }
+    octomap::OcTreeKey k;
+    for (std::size_t z = 0; z < nz; ++z) {
+      for (std::size_t y = 0; y < ny; ++y) {
+        for (std::size_t x = 0; x < nx; ++x) {
+          if (!free_grid[(z * ny + y) * nx + x]) continue;
+          k[0] = static_cast<octomap::key_type>(kmin[0] + x);
+          k[1] = static_cast<octomap::key_type>(kmin[1] + y);
+          k[2] = static_cast<octomap::key_type>(kmin[2] + z);
+          if (ends.count(k)) continue;
+          tree.updateNode(k, false, true);
+        }
+      }
+    }
+  }
+  (void)res;
+  std::vector<std::pair<octomap::OcTreeKey, int>> occupied;
+  occupied.reserve(ends.size());
+  for (const auto& e : ends) occupied.emplace_back(e.first, e.second.best());
+  std::sort(occupied.begin(), occupied.end(),
+            [](const auto& a, const auto& b) { return KeyLess()(a.first, b.first); });
+  for (const auto& [key, owner] : occupied) {
+    tree.updateNode(key, true, true);
+    const octomap::OcTreeNode* n = tree.search(key);
+    if (n && tree.isNodeOccupied(n)) {
+      owners_[key] = owner;
+    } else {
+      owners_.erase(key);
+    }
+  }
+  tree.updateInnerOccupancy();
+}
+
+std::size_t OccupancyMap::fillObjectVolume(const UprightVolume& v, int owner) {
+  octomap::OcTree& tree = *tree_;
+  const double res = tree.getResolution();
+  const double r_xy = v.cylinder ? v.radius_m
+                                 : 0.5 * std::hypot(v.size_x_m, v.size_y_m);
+  const Vec3 c = v.X_WO.translation();
+  const Pose X_OW = v.X_WO.inverse();
+  std::size_t marked = 0;
+  const double h = 0.5 * v.height_m;
+  for (double z = c.z() - h + 0.5 * res; z < c.z() + h; z += res) {
+    for (double y = c.y() - r_xy; y <= c.y() + r_xy; y += res) {
+      for (double x = c.x() - r_xy; x <= c.x() + r_xy; x += res) {
+        const Vec3 p_O = X_OW * Vec3(x, y, z);
+        const bool inside =
+            v.cylinder ? std::hypot(p_O.x(), p_O.y()) <= v.radius_m
+                       : std::abs(p_O.x()) <= 0.5 * v.size_x_m && std::abs(p_O.y()) <= 0.5 * v.size_y_m;
+        if (!inside) continue;
+        octomap::OcTreeKey key;
+        if (!tree.coordToKeyChecked(toOcto(Vec3(x, y, z)), key)) continue;
+        if (tree.search(key) != nullptr) continue;  // observed: free stays free, hits keep owner
+        tree.updateNode(key, true, true);
+        owners_[key] = owner;
+        ++marked;
+      }
+    }
+  }
+  tree.updateInnerOccupancy();
+  return marked;
+}
+
+Occupancy OccupancyMap::state(const Vec3& p_W) const {
+  octomap::OcTreeKey key;
+  if (!p_W.allFinite() || !tree_->coordToKeyChecked(toOcto(p_W), key)) return Occupancy::Unknown;
+  const octomap::OcTreeNode* n = tree_->search(key);
+  if (!n) return Occupancy::Unknown;
+  return tree_->isNodeOccupied(n) ? Occupancy::Occupied : Occupancy::Free;
+}
+
+int OccupancyMap::owner(const Vec3& p_W) const {
+  octomap::OcTreeKey key;
+  if (!p_W.allFinite() || !tree_->coordToKeyChecked(toOcto(p_W), key)) return -1;
+  const octomap::OcTreeNode* n = tree_->search(key);
+  if (!n || !tree_->isNodeOccupied(n)) return -1;
+  const auto it = owners_.find(key);
+  return it == owners_.end() ? kOwnerUnassigned : it->second;
+}
+
+double OccupancyMap::unknownFraction(const AlignedBox3& box_W) const {
+  if (box_W.empty()) return 0.0;
+  octomap::OcTreeKey kmin, kmax;
+  if (!tree_->coordToKeyChecked(toOcto(box_W.min), kmin) ||
+      !tree_->coordToKeyChecked(toOcto(box_W.max), kmax)) {
+    return 1.0;
+  }
+  std::size_t total = 0, unknown = 0;
+  octomap::OcTreeKey k;
+  for (unsigned z = kmin[2]; z <= kmax[2]; ++z) {
+    for (unsigned y = kmin[1]; y <= kmax[1]; ++y) {
+      for (unsigned x = kmin[0]; x <= kmax[0]; ++x) {
+        k[0] = static_cast<octomap::key_type>(x);
+        k[1] = static_cast<octomap::key_type>(y);
+        k[2] = static_cast<octomap::key_type>(z);
+        ++total;
+        if (tree_->search(k) == nullptr) ++unknown;
+      }
+    }
+  }
+  return total ? static_cast<double>(unknown) / static_cast<double>(total) : 0.0;
+}
+
+std::size_t OccupancyMap::countOwned(int owner) const {
+  std::size_t n = 0;
+  for (const auto& e : owners_) n += e.second == owner ? 1 : 0;
+  return n;
+}
+
+std::shared_ptr<octomap::OcTree> OccupancyMap::staticTree(const std::set<int>& removed_object_ids,
+                                                          bool unknown_as_occupied,
+                                                          const AlignedBox3& bbox_W) const {
+  auto out = std::make_shared<octomap::OcTree>(*tree_);
+  const float free_logodds = out->getClampingThresMinLog();
+  const float occ_logodds = out->getClampingThresMaxLog();
+  std::set<int> removed_owners;
+  for (int id : removed_object_ids) removed_owners.insert(ownerOfObject(id));
+  for (const auto& [key, owner] : owners_) {
+    if (removed_owners.count(owner)) out->setNodeValue(key, free_logodds, true);
+  }
+  if (unknown_as_occupied && !bbox_W.empty()) {
+    octomap::OcTreeKey kmin, kmax;
+    if (out->coordToKeyChecked(toOcto(bbox_W.min), kmin) &&
+        out->coordToKeyChecked(toOcto(bbox_W.max), kmax)) {
+      octomap::OcTreeKey k;
+      for (unsigned z = kmin[2]; z <= kmax[2]; ++z) {
+        for (unsigned y = kmin[1]; y <= kmax[1]; ++y) {
+          for (unsigned x = kmin[0]; x <= kmax[0]; ++x) {
+            k[0] = static_cast<octomap::key_type>(x);
+            k[1] = static_cast<octomap::key_type>(y);
+            k[2] = static_cast<octomap::key_type>(z);
+            if (tree_->search(k) == nullptr) out->setNodeValue(k, occ_logodds, true);
+          }
+        }
+      }
+    }
+  }
+  out->updateInnerOccupancy();
+  out->prune();
+  return out;
+}
+
+std::filesystem::path OccupancyMap::ownersPath(const std::filesystem::path& path) {
+  return std::filesystem::path(path.string() + ".owners");
+}
+
+void OccupancyMap::save(const std::filesystem::path& path) const {
+  writeViaTemporary(path, [&](const std::filesystem::path& tmp) {
+    if (!tree_->writeBinaryConst(tmp.string())) {
+      throw Error("cannot write the OctoMap to " + tmp.string());
+    }
+  });
+  std::string text;
+  text.reserve(owners_.size() * 32 + 64);
+  char line[128];
+  std::snprintf(line, sizeof line, "octoclear.owners/1\nresolution %.9g\nvoxels %zu\n",
+                tree_->getResolution(), owners_.size());
+  text += line;
+  for (const auto& [key, owner] : owners_) {
+    const octomap::point3d c = tree_->keyToCoord(key);
+    std::snprintf(line, sizeof line, "%.5f %.5f %.5f %d\n", c.x(), c.y(), c.z(), owner);
+    text += line;
+  }
+  writeFileAtomic(ownersPath(path), text);
+}
+
+OccupancyMap OccupancyMap::load(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string() + ": cannot open the OctoMap file");
+  auto tree = std::make_shared<octomap::OcTree>(0.01);
+  if (!tree->readBinary(in)) {
+    throw Error(path.string() + ": not a readable OctoMap binary tree (.bt) file");
+  }
+  OccupancyMap map(tree->getResolution());
+  map.tree_ = tree;
+  const std::filesystem::path side = ownersPath(path);
+  if (std::filesystem::exists(side)) {
+    std::istringstream s(readFile(side));
+    std::string magic, word;
+    double res = 0.0;
+    std::size_t n = 0;
+    std::getline(s, magic);
+    if (magic != "octoclear.owners/1") {
+      throw Error(side.string() + ": line 1: expected 'octoclear.owners/1', got '" + magic + "'");
+    }
+    if (!(s >> word >> res) || word != "resolution" || std::abs(res - tree->getResolution()) > 1e-9) {
+      throw Error(side.string() + ": line 2: expected 'resolution " +
+                  std::to_string(tree->getResolution()) + "' matching the .bt file");
+    }
+    if (!(s >> word >> n) || word != "voxels") {
+      throw Error(side.string() + ": line 3: expected 'voxels <count>'");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      double x, y, z;
+      int owner;
+      if (!(s >> x >> y >> z >> owner)) {
+        throw Error(side.string() + ": line " + std::to_string(4 + i) +
+                    ": expected '<x> <y> <z> <label>' (" + std::to_string(n) + " voxels declared)");
+      }
+      octomap::OcTreeKey key;
+      if (!tree->coordToKeyChecked(toOcto(Vec3(x, y, z)), key)) {
+        throw Error(side.string() + ": line " + std::to_string(4 + i) + ": voxel outside the map");
+      }
+      map.owners_[key] = owner;
+    }
+  } else {
+    for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+      if (!tree->isNodeOccupied(*it)) continue;
+      // Expand pruned leaves into full-resolution keys.
+      const double size = it.getSize();
+      const double res = tree->getResolution();
+      const octomap::point3d c = it.getCoordinate();
+      const int n = static_cast<int>(std::lround(size / res));
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          for (int k = 0; k < n; ++k) {
+            const Vec3 p(c.x() - 0.5 * size + (i + 0.5) * res, c.y() - 0.5 * size + (j + 0.5) * res,
+                         c.z() - 0.5 * size + (k + 0.5) * res);
+            octomap::OcTreeKey key;
+            if (tree->coordToKeyChecked(toOcto(p), key)) map.owners_[key] = kOwnerUnassigned;
+          }
+    }
+  }
+  return map;
+}
+
+}  // namespace octoclear::world_model

@@ -55,6 +55,8 @@ struct PerceptionConfig {
   double smooth_angle_deg = 14.0;         ///< neighbours connect when normals differ less
   double convex_tolerance_deg = 12.0;     ///< patches merge when convex or this near parallel
   int min_patch_points = 30;              ///< smaller patches join their best neighbour
+  double max_curvature = 0.04;            ///< points more curved (PCA, 0..1/3) are creases
+  int junction_depth = 4;                 ///< graph steps around a junction judged for convexity
   int min_junction_edges = 3;             ///< patches closer than this count are not adjacent
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels

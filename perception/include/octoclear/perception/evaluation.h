@@ -1,0 +1,48 @@
+#pragma once
+/// Scoring a segmentation against ground-truth labels: per ground-truth object the
+/// best-matching predicted segment's point IoU, objects found (IoU >= 0.5), over- and
+/// under-segmentation counts. Predicted labels are in the ground-truth scheme (0 none,
+/// 1 table, 2 + k object k); ground truth in one of the schemes below.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace octoclear::perception {
+
+/// How ground-truth labels name objects.
+enum class GtScheme {
+  Objects,     ///< 0 none, 1 table, 2 + k object k (the generator's clouds)
+  MosdParts,   ///< mOSD raw labels: 1-9 table, >= 20 one visible part each
+  MosdObjects, ///< mOSD labels merged per object: label / 10 >= 2
+};
+
+/// One ground-truth object (or part) and its best-matching segment.
+struct ObjectMatch {
+  int gt_label = 0;        ///< in the chosen scheme (mOSD objects: label / 10)
+  int gt_points = 0;
+  int best_segment = -1;   ///< predicted label, -1 when no segment overlaps
+  double iou = 0.0;        ///< point IoU with the best segment
+  bool found = false;      ///< iou >= 0.5
+  int segments_overlapping = 0;  ///< predicted segments with >= 50 % of their points on it
+};
+
+struct SegmentationScore {
+  std::vector<ObjectMatch> objects;  ///< ground-truth objects with >= min_gt_points points
+  int predicted_segments = 0;
+  int over_segmented = 0;   ///< gt objects covered by >= 2 segments (each >= 50 % on it, >= 20 points)
+  int under_segmented = 0;  ///< segments holding >= 20 % of each of >= 2 gt objects
+  double mean_iou = 0.0;    ///< over `objects`; 0 when none
+  double found_fraction = 0.0;
+};
+
+/// Scores `predicted` against `ground_truth` (same size, one per point). Ground-truth objects
+/// with fewer than `min_gt_points` points are left out. Throws octoclear::Error on a size
+/// mismatch.
+SegmentationScore scoreSegmentation(const std::vector<std::int32_t>& ground_truth,
+                                    const std::vector<std::int32_t>& predicted, GtScheme scheme,
+                                    int min_gt_points = 1);
+
+/// The object key of a ground-truth label in a scheme (-1: not an object).
+int gtObjectKey(std::int32_t label, GtScheme scheme);
+
+}  // namespace octoclear::perception

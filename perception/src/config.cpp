@@ -1,0 +1,182 @@
+#include <functional>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "octoclear/perception/perception.h"
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::perception {
+namespace {
+
+using nlohmann::json;
+using Setter = std::function<void(PerceptionConfig&, const json&, const std::string& where)>;
+
+std::string show(const json& v) { return v.dump(); }
+
+Setter num(double PerceptionConfig::*f) {
+  return [f](PerceptionConfig& c, const json& v, const std::string& where) {
+    if (!v.is_number()) throw Error(where + ": expected a number, got " + show(v));
+    c.*f = v.get<double>();
+  };
+}
+Setter integer(int PerceptionConfig::*f) {
+  return [f](PerceptionConfig& c, const json& v, const std::string& where) {
+    if (!v.is_number_integer()) throw Error(where + ": expected an integer, got " + show(v));
+    c.*f = v.get<int>();
+  };
+}
+Setter boolean(bool PerceptionConfig::*f) {
+  return [f](PerceptionConfig& c, const json& v, const std::string& where) {
+    if (!v.is_boolean()) throw Error(where + ": expected true or false, got " + show(v));
+    c.*f = v.get<bool>();
+  };
+}
+Setter vec(std::optional<Vec3> PerceptionConfig::*f) {
+  return [f](PerceptionConfig& c, const json& v, const std::string& where) {
+    if (v.is_null()) {
+      c.*f = std::nullopt;
+      return;
+    }
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
+      throw Error(where + ": expected [x, y, z] (metres) or null, got " + show(v));
+    }
+    c.*f = Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  };
+}
+
+const std::map<std::string, Setter>& fields() {
+  static const std::map<std::string, Setter> f = {
+      {"min_range_m", num(&PerceptionConfig::min_range_m)},
+      {"max_range_m", num(&PerceptionConfig::max_range_m)},
+      {"sensor_origin_S", vec(&PerceptionConfig::sensor_origin_S)},
+      {"max_points", [](PerceptionConfig& c, const json& v, const std::string& where) {
+         if (!v.is_number_unsigned()) throw Error(where + ": expected a positive integer, got " + show(v));
+         c.max_points = v.get<std::size_t>();
+       }},
+      {"plane_sample_leaf_m", num(&PerceptionConfig::plane_sample_leaf_m)},
+      {"plane_distance_m", num(&PerceptionConfig::plane_distance_m)},
+      {"plane_max_candidates", integer(&PerceptionConfig::plane_max_candidates)},
+      {"plane_min_fraction", num(&PerceptionConfig::plane_min_fraction)},
+      {"ransac_iterations", integer(&PerceptionConfig::ransac_iterations)},
+      {"ransac_seed", [](PerceptionConfig& c, const json& v, const std::string& where) {
+         if (!v.is_number_unsigned()) throw Error(where + ": expected an integer >= 0, got " + show(v));
+         c.ransac_seed = v.get<unsigned>();
+       }},
+      {"up_hint_S", vec(&PerceptionConfig::up_hint_S)},
+      {"up_hint_max_angle_deg", num(&PerceptionConfig::up_hint_max_angle_deg)},
+      {"table_inlier_m", num(&PerceptionConfig::table_inlier_m)},
+      {"table_default_height_m", num(&PerceptionConfig::table_default_height_m)},
+      {"floor_min_drop_m", num(&PerceptionConfig::floor_min_drop_m)},
+      {"floor_max_drop_m", num(&PerceptionConfig::floor_max_drop_m)},
+      {"object_min_height_m", num(&PerceptionConfig::object_min_height_m)},
+      {"object_max_height_m", num(&PerceptionConfig::object_max_height_m)},
+      {"hull_margin_m", num(&PerceptionConfig::hull_margin_m)},
+      {"neighbour_distance_m", num(&PerceptionConfig::neighbour_distance_m)},
+      {"neighbour_distance_per_m2", num(&PerceptionConfig::neighbour_distance_per_m2)},
+      {"smooth_angle_deg", num(&PerceptionConfig::smooth_angle_deg)},
+      {"convex_tolerance_deg", num(&PerceptionConfig::convex_tolerance_deg)},
+      {"min_patch_points", integer(&PerceptionConfig::min_patch_points)},
+      {"min_junction_edges", integer(&PerceptionConfig::min_junction_edges)},
+      {"max_curvature", num(&PerceptionConfig::max_curvature)},
+      {"junction_depth", integer(&PerceptionConfig::junction_depth)},
+      {"min_object_points", integer(&PerceptionConfig::min_object_points)},
+      {"normal_window_px", integer(&PerceptionConfig::normal_window_px)},
+      {"normal_knn", integer(&PerceptionConfig::normal_knn)},
+      {"color_max_distance", num(&PerceptionConfig::color_max_distance)},
+      {"default_box_depth_m", num(&PerceptionConfig::default_box_depth_m)},
+      {"max_cylinder_radius_m", num(&PerceptionConfig::max_cylinder_radius_m)},
+      {"cylinder_preference", num(&PerceptionConfig::cylinder_preference)},
+      {"map_resolution_m", num(&PerceptionConfig::map_resolution_m)},
+      {"map_margin_m", num(&PerceptionConfig::map_margin_m)},
+      {"fill_object_volumes", boolean(&PerceptionConfig::fill_object_volumes)},
+      {"robot_standoff_m", num(&PerceptionConfig::robot_standoff_m)},
+  };
+  return f;
+}
+
+void require(bool ok, const std::string& field, double value, const std::string& expected) {
+  if (!ok) {
+    throw Error("perception config: " + field + " = " + std::to_string(value) + ": expected " + expected);
+  }
+}
+
+}  // namespace
+
+void validateConfig(const PerceptionConfig& c) {
+  require(c.min_range_m >= 0, "min_range_m", c.min_range_m, ">= 0");
+  require(c.max_range_m > c.min_range_m, "max_range_m", c.max_range_m, "> min_range_m");
+  require(c.max_points > 0, "max_points", static_cast<double>(c.max_points), "> 0");
+  require(c.plane_sample_leaf_m > 0.001 && c.plane_sample_leaf_m < 0.5, "plane_sample_leaf_m",
+          c.plane_sample_leaf_m, "in (0.001, 0.5) m");
+  require(c.plane_distance_m > 0, "plane_distance_m", c.plane_distance_m, "> 0 m");
+  require(c.plane_max_candidates >= 1 && c.plane_max_candidates <= 50, "plane_max_candidates",
+          c.plane_max_candidates, "in [1, 50]");
+  require(c.plane_min_fraction > 0 && c.plane_min_fraction < 1, "plane_min_fraction",
+          c.plane_min_fraction, "in (0, 1)");
+  require(c.ransac_iterations >= 1, "ransac_iterations", c.ransac_iterations, ">= 1");
+  require(c.up_hint_max_angle_deg > 0 && c.up_hint_max_angle_deg <= 90, "up_hint_max_angle_deg",
+          c.up_hint_max_angle_deg, "in (0, 90] degrees");
+  if (c.up_hint_S) require(c.up_hint_S->norm() > 1e-9, "up_hint_S", 0.0, "a non-zero vector");
+  require(c.table_inlier_m > 0, "table_inlier_m", c.table_inlier_m, "> 0 m");
+  require(c.table_default_height_m > 0, "table_default_height_m", c.table_default_height_m, "> 0 m");
+  require(c.floor_max_drop_m > c.floor_min_drop_m, "floor_max_drop_m", c.floor_max_drop_m, "> floor_min_drop_m");
+  require(c.object_min_height_m > 0, "object_min_height_m", c.object_min_height_m, "> 0 m");
+  require(c.object_max_height_m > c.object_min_height_m, "object_max_height_m", c.object_max_height_m,
+          "> object_min_height_m");
+  require(c.neighbour_distance_m > 0, "neighbour_distance_m", c.neighbour_distance_m, "> 0 m");
+  require(c.neighbour_distance_per_m2 >= 0, "neighbour_distance_per_m2", c.neighbour_distance_per_m2, ">= 0");
+  require(c.smooth_angle_deg > 0 && c.smooth_angle_deg < 90, "smooth_angle_deg", c.smooth_angle_deg,
+          "in (0, 90) degrees");
+  require(c.convex_tolerance_deg >= 0 && c.convex_tolerance_deg < 90, "convex_tolerance_deg",
+          c.convex_tolerance_deg, "in [0, 90) degrees");
+  require(c.min_patch_points >= 1, "min_patch_points", c.min_patch_points, ">= 1");
+  require(c.max_curvature > 0 && c.max_curvature <= 1.0 / 3.0, "max_curvature", c.max_curvature, "in (0, 1/3]");
+  require(c.junction_depth >= 1 && c.junction_depth <= 20, "junction_depth", c.junction_depth, "in [1, 20]");
+  require(c.min_junction_edges >= 1, "min_junction_edges", c.min_junction_edges, ">= 1");
+  require(c.min_object_points >= 1, "min_object_points", c.min_object_points, ">= 1");
+  require(c.normal_window_px >= 1 && c.normal_window_px <= 10, "normal_window_px", c.normal_window_px, "in [1, 10]");
+  require(c.normal_knn >= 4 && c.normal_knn <= 100, "normal_knn", c.normal_knn, "in [4, 100]");
+  require(c.color_max_distance >= 0, "color_max_distance", c.color_max_distance, ">= 0 (0: off)");
+  require(c.default_box_depth_m > 0, "default_box_depth_m", c.default_box_depth_m, "> 0 m");
+  require(c.max_cylinder_radius_m > 0, "max_cylinder_radius_m", c.max_cylinder_radius_m, "> 0 m");
+  require(c.cylinder_preference > 0, "cylinder_preference", c.cylinder_preference, "> 0");
+  require(c.map_resolution_m >= 0.002 && c.map_resolution_m <= 0.5, "map_resolution_m", c.map_resolution_m,
+          "in [0.002, 0.5] m");
+  require(c.map_margin_m >= 0, "map_margin_m", c.map_margin_m, ">= 0 m");
+  require(c.robot_standoff_m >= 0, "robot_standoff_m", c.robot_standoff_m, ">= 0 m");
+}
+
+PerceptionConfig perceptionConfigFromJson(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw Error(source + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw Error(source + ": expected a JSON object of perception settings");
+  PerceptionConfig c;
+  const auto& f = fields();
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const auto s = f.find(it.key());
+    if (s == f.end()) {
+      std::string known;
+      for (const auto& [k, v] : f) known += (known.empty() ? "" : ", ") + k;
+      throw Error(source + ": unknown field '" + it.key() + "' (known: " + known + ")");
+    }
+    s->second(c, it.value(), source + ": field '" + it.key() + "'");
+  }
+  try {
+    validateConfig(c);
+  } catch (const Error& e) {
+    throw Error(source + ": " + e.what());
+  }
+  return c;
+}
+
+PerceptionConfig loadPerceptionConfig(const std::filesystem::path& path) {
+  return perceptionConfigFromJson(readFile(path), path.string());
+}
+
+}  // namespace octoclear::perception

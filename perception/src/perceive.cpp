@@ -1,0 +1,1042 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <random>
+#include <unordered_set>
+
+#include <Eigen/Eigenvalues>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "geometry2d.h"
+#include "octoclear/perception/perception.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::perception {
+namespace {
+
+using world_model::CloudPoint;
+using world_model::PointCloud;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Axial noise of Kinect-class sensors, sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 metres
+// (C. V. Nguyen, S. Izadi, D. Lovell, "Modeling Kinect Sensor Noise for Improved 3D
+// Reconstruction and Tracking", 3DIMPVT 2012).
+double kinectSigma(double z) { return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4); }
+
+struct Plane {
+  Vec3 n = Vec3::UnitZ();  // unit, towards the sensor
+  double d = 0.0;          // n.p + d = 0
+  double dist(const Vec3& p) const { return n.dot(p) + d; }
+};
+
+// Least-squares plane through points (PCA).
+bool fitPlane(const std::vector<Vec3>& pts, Plane& out) {
+  if (pts.size() < 3) return false;
+  Vec3 c = Vec3::Zero();
+  for (const auto& p : pts) c += p;
+  c /= static_cast<double>(pts.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) C += (p - c) * (p - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  out.n = es.eigenvectors().col(0).normalized();
+  out.d = -out.n.dot(c);
+  return true;
+}
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int x) {
+    while (p[x] != x) {
+      p[x] = p[p[x]];
+      x = p[x];
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (a < b) p[b] = a; else p[a] = b;
+  }
+};
+
+// Voxel subsample: one point (the first in order) per voxel; deterministic.
+std::vector<int> voxelSubsample(const std::vector<Vec3>& pts, const std::vector<int>& idx,
+                                double leaf) {
+  std::unordered_set<std::int64_t> cells;
+  cells.reserve(idx.size() / 4 + 16);
+  std::vector<int> out;
+  for (int i : idx) {
+    const Vec3& p = pts[i];
+    const std::int64_t x = static_cast<std::int64_t>(std::floor(p.x() / leaf)) & 0x1FFFFF;
+    const std::int64_t y = static_cast<std::int64_t>(std::floor(p.y() / leaf)) & 0x1FFFFF;
+    const std::int64_t z = static_cast<std::int64_t>(std::floor(p.z() / leaf)) & 0x1FFFFF;
+    if (cells.insert((x << 42) | (y << 21) | z).second) out.push_back(i);  // first point wins
+  }
+  return out;
+}
+
+// Seeded RANSAC for one plane on pts[idx]; returns inlier positions into idx.
+bool ransacPlane(const std::vector<Vec3>& pts, const std::vector<int>& idx, double thr,
+                 int iterations, std::mt19937& rng, Plane& best, std::vector<int>& inliers) {
+  if (idx.size() < 50) return false;
+  std::uniform_int_distribution<std::size_t> pick(0, idx.size() - 1);
+  std::size_t best_count = 0;
+  for (int it = 0; it < iterations; ++it) {
+    const Vec3& a = pts[idx[pick(rng)]];
+    const Vec3& b = pts[idx[pick(rng)]];
+    const Vec3& c = pts[idx[pick(rng)]];
+    Vec3 n = (b - a).cross(c - a);
+    if (n.norm() < 1e-9) continue;
+    n.normalize();
+    const double d = -n.dot(a);
+    std::size_t count = 0;
+    for (int i : idx) count += std::abs(n.dot(pts[i]) + d) < thr ? 1 : 0;
+    if (count > best_count) {
+      best_count = count;
+      best.n = n;
+      best.d = d;
+    }
+  }
+  if (best_count < 3) return false;
+  for (int refine = 0; refine < 2; ++refine) {
+    std::vector<Vec3> in;
+    for (int i : idx)
+      if (std::abs(best.dist(pts[i])) < thr) in.push_back(pts[i]);
+    Plane p;
+    if (!fitPlane(in, p)) break;
+    best = p;
+  }
+  inliers.clear();
+  for (std::size_t k = 0; k < idx.size(); ++k)
+    if (std::abs(best.dist(pts[idx[k]])) < thr) inliers.push_back(static_cast<int>(k));
+  return true;
+}
+
+struct PlaneCandidate {
+  Plane plane;
+  std::vector<int> inliers;  // indices into pts (largest connected piece)
+  std::vector<Vec2> hull;    // in the plane's 2D basis
+  Vec3 e1, e2;               // plane basis
+  Vec3 origin;               // a point on the plane
+  double score = 0.0;
+  std::size_t objects = 0;
+};
+
+Vec2 toPlane2D(const PlaneCandidate& c, const Vec3& p) {
+  const Vec3 q = p - c.origin;
+  return Vec2(q.dot(c.e1), q.dot(c.e2));
+}
+
+// Largest Euclidean cluster of the given points (kd-tree, tolerance tol).
+std::vector<int> largestCluster(const std::vector<Vec3>& pts, const std::vector<int>& idx, double tol) {
+  if (idx.empty()) return {};
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+  pc->resize(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const Vec3& p = pts[idx[k]];
+    (*pc)[k] = pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                             static_cast<float>(p.z()));
+  }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(pc);
+  std::vector<int> comp(idx.size(), -1);
+  std::vector<int> nn;
+  std::vector<float> d2;
+  int ncomp = 0;
+  std::vector<int> sizes;
+  for (std::size_t s = 0; s < idx.size(); ++s) {
+    if (comp[s] >= 0) continue;
+    std::vector<int> stack{static_cast<int>(s)};
+    comp[s] = ncomp;
+    int size = 0;
+    while (!stack.empty()) {
+      const int q = stack.back();
+      stack.pop_back();
+      ++size;
+      tree.radiusSearch((*pc)[q], tol, nn, d2);
+      for (int r : nn) {
+        if (comp[r] < 0) {
+          comp[r] = ncomp;
+          stack.push_back(r);
+        }
+      }
+    }
+    sizes.push_back(size);
+    ++ncomp;
+  }
+  const int best = static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  std::vector<int> out;
+  for (std::size_t k = 0; k < idx.size(); ++k)
+    if (comp[k] == best) out.push_back(idx[k]);
+  return out;
+}
+
+// A raster of a convex polygon's signed distance, 1 cm cells, for fast point-in-region tests.
+struct PolygonRaster {
+  Vec2 lo = Vec2::Zero();
+  double cell = 0.01;
+  int nx = 0, ny = 0;
+  std::vector<float> sd;
+  PolygonRaster(const std::vector<Vec2>& poly, double margin, double cell_m) : cell(cell_m) {
+    Vec2 mn(1e9, 1e9), mx(-1e9, -1e9);
+    for (const auto& q : poly) {
+      mn = mn.cwiseMin(q);
+      mx = mx.cwiseMax(q);
+    }
+    lo = mn - Vec2::Constant(margin + cell);
+    nx = static_cast<int>(std::ceil((mx.x() - mn.x() + 2 * (margin + cell)) / cell)) + 1;
+    ny = static_cast<int>(std::ceil((mx.y() - mn.y() + 2 * (margin + cell)) / cell)) + 1;
+    if (poly.size() < 3 || nx <= 0 || ny <= 0 || static_cast<double>(nx) * ny > 4e7) {
+      nx = ny = 0;
+      return;
+    }
+    sd.resize(static_cast<std::size_t>(nx) * ny);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        sd[static_cast<std::size_t>(j) * nx + i] = static_cast<float>(
+            detail::polygonSignedDistance(poly, lo + Vec2((i + 0.5) * cell, (j + 0.5) * cell)));
+  }
+  double at(const Vec2& q) const {
+    const int i = static_cast<int>(std::floor((q.x() - lo.x()) / cell));
+    const int j = static_cast<int>(std::floor((q.y() - lo.y()) / cell));
+    if (i < 0 || j < 0 || i >= nx || j >= ny) return 1e9;
+    return sd[static_cast<std::size_t>(j) * nx + i];
+  }
+};
+
+void planeBasis(const Vec3& n, Vec3& e1, Vec3& e2) {
+  const Vec3 a = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  e1 = n.cross(a).normalized();
+  e2 = n.cross(e1).normalized();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shapes.
+
+struct FittedShape {
+  world_model::Shape shape;
+  Pose X_WO = Pose::Identity();
+  double residual_m = 0.0;
+};
+
+bool fitCircle(const std::vector<Vec2>& q, Vec2& c, double& r) {
+  if (q.size() < 5) return false;
+  // Kasa algebraic fit: x^2 + y^2 + D x + E y + F = 0.
+  Vec2 m = Vec2::Zero();
+  for (const auto& p : q) m += p;
+  m /= static_cast<double>(q.size());
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (const auto& p0 : q) {
+    const Vec2 p = p0 - m;
+    const Eigen::Vector3d row(p.x(), p.y(), 1.0);
+    A += row * row.transpose();
+    b += row * (-(p.squaredNorm()));
+  }
+  const Eigen::Vector3d s = A.ldlt().solve(b);
+  if (!s.allFinite()) return false;
+  c = Vec2(-s(0) / 2, -s(1) / 2);
+  const double r2 = c.squaredNorm() - s(2);
+  if (!(r2 > 0)) return false;
+  r = std::sqrt(r2);
+  c += m;
+  // Gauss-Newton on the geometric distance.
+  for (int it = 0; it < 15; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+    for (const auto& p : q) {
+      const Vec2 d = p - c;
+      const double dn = d.norm();
+      if (dn < 1e-9) continue;
+      const double res = dn - r;
+      const Eigen::Vector3d J(-d.x() / dn, -d.y() / dn, -1.0);
+      JtJ += J * J.transpose();
+      Jtr += J * res;
+    }
+    const Eigen::Vector3d delta = JtJ.ldlt().solve(-Jtr);
+    if (!delta.allFinite()) break;
+    c += delta.head<2>();
+    r += delta(2);
+    if (delta.norm() < 1e-7) break;
+  }
+  return std::isfinite(r) && r > 0;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+FittedShape fitShape(const std::vector<Vec3>& P, const std::vector<Vec3>& N, const Vec3& sensor_W,
+                     const PerceptionConfig& cfg) {
+  FittedShape out;
+  std::vector<double> zs;
+  for (const auto& p : P) zs.push_back(p.z());
+  const double height = std::max(0.01, percentile(zs, 0.98));
+  std::vector<Vec2> side, all;
+  std::vector<double> side_yaw;
+  Vec2 top_mean = Vec2::Zero();
+  int ntop = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const Vec2 q(P[i].x(), P[i].y());
+    all.push_back(q);
+    if (std::abs(N[i].z()) < 0.6) {
+      side.push_back(q);
+      side_yaw.push_back(std::atan2(N[i].y(), N[i].x()));
+    } else if (N[i].z() > 0.8) {
+      top_mean += q;
+      ++ntop;
+    }
+  }
+  if (ntop) top_mean /= ntop;
+  const std::vector<Vec2>& fit_pts = side.size() >= 20 ? side : all;
+
+  auto topResidual = [&](double& sum, int& n) {
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (N[i].z() > 0.8) {
+        sum += (P[i].z() - height) * (P[i].z() - height);
+        ++n;
+      }
+    }
+  };
+
+  // Cylinder.
+  Vec2 cc;
+  double cr = 0.0;
+  double cyl_res = 1e9;
+  bool cyl_ok = false;
+  if (side.size() >= 20 && fitCircle(side, cc, cr) && cr <= cfg.max_cylinder_radius_m && cr > 0.005) {
+    // The visible arc must face the sensor: the centre lies behind the points.
+    double sum = 0;
+    int n = 0;
+    for (const auto& q : side) {
+      const double e = (q - cc).norm() - cr;
+      sum += e * e;
+      ++n;
+    }
+    topResidual(sum, n);
+    cyl_res = std::sqrt(sum / std::max(1, n));
+    cyl_ok = true;
+  } else if (side.size() < 20 && ntop >= 20) {
+    // Seen from above only: the top disk.
+    cc = top_mean;
+    std::vector<double> d;
+    for (const auto& q : all) d.push_back((q - cc).norm());
+    cr = std::max(0.005, percentile(d, 0.97));
+    cyl_res = 0.0;
+    double sum = 0;
+    int n = 0;
+    topResidual(sum, n);
+    cyl_res = std::sqrt(sum / std::max(1, n));
+    cyl_ok = cr <= cfg.max_cylinder_radius_m;
+  }
+
+  // Box: yaw from the side normals (mod 90 deg), else from the footprint's rectangle.
+  double yaw = 0.0;
+  if (side_yaw.size() >= 10) {
+    double sx = 0, sy = 0;
+    for (double a : side_yaw) {
+      sx += std::cos(4 * a);
+      sy += std::sin(4 * a);
+    }
+    yaw = std::atan2(sy, sx) / 4.0;
+  } else {
+    const auto rect = detail::minAreaRect(detail::convexHull(all));
+    yaw = std::atan2(rect.axis_long.y(), rect.axis_long.x());
+  }
+  const Vec2 ex(std::cos(yaw), std::sin(yaw)), ey(-std::sin(yaw), std::cos(yaw));
+  double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+  std::vector<double> us, vs;
+  for (const auto& q : all) {
+    us.push_back(q.dot(ex));
+    vs.push_back(q.dot(ey));
+  }
+  u0 = percentile(us, 0.01);
+  u1 = percentile(us, 0.99);
+  v0 = percentile(vs, 0.01);
+  v1 = percentile(vs, 0.99);
+  // One face seen only: extend away from the sensor to a plausible depth.
+  const Vec2 s2(sensor_W.x(), sensor_W.y());
+  const double min_extent = 0.02;
+  if (u1 - u0 < min_extent) {
+    const double depth = std::max(cfg.default_box_depth_m, u1 - u0);
+    if (s2.dot(ex) < 0.5 * (u0 + u1)) u1 = u0 + depth; else u0 = u1 - depth;
+  }
+  if (v1 - v0 < min_extent) {
+    const double depth = std::max(cfg.default_box_depth_m, v1 - v0);
+    if (s2.dot(ey) < 0.5 * (v0 + v1)) v1 = v0 + depth; else v0 = v1 - depth;
+  }
+  double box_res;
+  {
+    double sum = 0;
+    int n = 0;
+    for (const auto& q : fit_pts) {
+      const double u = q.dot(ex), v = q.dot(ey);
+      const double e = std::min(std::min(std::abs(u - u0), std::abs(u - u1)),
+                                std::min(std::abs(v - v0), std::abs(v - v1)));
+      sum += e * e;
+      ++n;
+    }
+    topResidual(sum, n);
+    box_res = std::sqrt(sum / std::max(1, n));
+  }
+  if (cyl_ok && cyl_res <= box_res * cfg.cylinder_preference) {
+    out.shape = world_model::Shape::cylinder(cr, height);
+    out.X_WO = poseFromXYZYaw(cc.x(), cc.y(), height / 2, 0.0);
+    out.residual_m = cyl_res;
+  } else {
+    const Vec2 c = 0.5 * (u0 + u1) * ex + 0.5 * (v0 + v1) * ey;
+    out.shape = world_model::Shape::box(std::max(0.005, u1 - u0), std::max(0.005, v1 - v0), height);
+    out.X_WO = poseFromXYZYaw(c.x(), c.y(), height / 2, wrapAngle(yaw));
+    out.residual_m = box_res;
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* toString(PerceptionStatus s) {
+  switch (s) {
+    case PerceptionStatus::Ok: return "ok";
+    case PerceptionStatus::NoObjects: return "no objects on the table";
+    case PerceptionStatus::NoTable: return "no supporting plane found";
+    case PerceptionStatus::NoPoints: return "no finite point in range";
+  }
+  return "?";
+}
+
+PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) {
+  validateConfig(cfg);
+  const auto t_start = Clock::now();
+  if (cloud.points.size() != static_cast<std::size_t>(cloud.width) * cloud.height) {
+    throw Error("cloud: " + std::to_string(cloud.points.size()) + " points but width x height = " +
+                std::to_string(cloud.width) + " x " + std::to_string(cloud.height));
+  }
+  if (cloud.points.size() > cfg.max_points) {
+    throw Error("cloud: " + std::to_string(cloud.points.size()) +
+                " points exceed max_points = " + std::to_string(cfg.max_points) +
+                " (raise it in the --config file, or downsample the cloud)");
+  }
+  PerceptionResult R;
+  R.scene.perception = world_model::PerceptionInfo{};
+  auto& info = *R.scene.perception;
+  R.labels.assign(cloud.points.size(), 0);
+  R.map = world_model::OccupancyMap(cfg.map_resolution_m);
+  const std::size_t npts = cloud.points.size();
+  const Vec3 origin_S = cfg.sensor_origin_S ? *cfg.sensor_origin_S : Vec3(cloud.sensor_pose.translation());
+
+  // ---- Preprocess: finite points in range.
+  auto t0 = Clock::now();
+  std::vector<Vec3> P(npts, Vec3::Constant(NAN));
+  std::vector<int> valid;
+  valid.reserve(npts);
+  for (std::size_t i = 0; i < npts; ++i) {
+    const CloudPoint& c = cloud.points[i];
+    if (!c.isFinite()) continue;
+    ++R.finite_points;
+    P[i] = Vec3(c.x, c.y, c.z);
+    const double r = (P[i] - origin_S).norm();
+    if (r < cfg.min_range_m || r > cfg.max_range_m) continue;
+    valid.push_back(static_cast<int>(i));
+  }
+  const bool organized = cloud.isOrganized() && cloud.width >= 8 && cloud.height >= 8;
+  R.organized_path = organized;
+  R.timings.preprocess_ms = msSince(t0);
+  if (valid.size() < 100) {
+    R.status = PerceptionStatus::NoPoints;
+    info.warnings.push_back(valid.empty() ? "the cloud has no finite point within the range"
+                                          : "the cloud has only " + std::to_string(valid.size()) +
+                                                " finite points within the range");
+    R.timings.total_ms = msSince(t_start);
+    return R;
+  }
+
+  // Camera intrinsics from an organized cloud (u = fx x/z + cx): tells whether S is an optical
+  // camera frame, and which way is "image up" (a camera looks down on its table).
+  bool camera_frame = false;
+  world_model::Camera camera;
+  Vec3 image_up_S = Vec3::Zero();
+  if (organized) {
+    double sxx = 0, sx = 0, su = 0, sxu = 0, n = 0, syy = 0, sy = 0, sv = 0, syv = 0;
+    const std::size_t step = std::max<std::size_t>(1, valid.size() / 5000);
+    for (std::size_t k = 0; k < valid.size(); k += step) {
+      const int i = valid[k];
+      const Vec3& p = P[i];
+      if (std::abs(p.z()) < 1e-3) continue;
+      const double a = p.x() / p.z(), b = p.y() / p.z();
+      const double u = static_cast<double>(i % cloud.width), v = static_cast<double>(i / cloud.width);
+      sxx += a * a; sx += a; su += u; sxu += a * u;
+      syy += b * b; sy += b; sv += v; syv += b * v;
+      n += 1;
+    }
+    const double fx = (n * sxu - sx * su) / (n * sxx - sx * sx);
+    const double cx = (su - fx * sx) / n;
+    const double fy = (n * syv - sy * sv) / (n * syy - sy * sy);
+    const double cy = (sv - fy * sy) / n;
+    double err = 0;
+    int m = 0;
+    for (std::size_t k = 0; k < valid.size(); k += step) {
+      const int i = valid[k];
+      const Vec3& p = P[i];
+      if (std::abs(p.z()) < 1e-3) continue;
+      const double u = static_cast<double>(i % cloud.width), v = static_cast<double>(i / cloud.width);
+      err += std::abs(fx * p.x() / p.z() + cx - u) + std::abs(fy * p.y() / p.z() + cy - v);
+      ++m;
+    }
+    err /= std::max(1, m);
+    if (std::isfinite(err) && err < 2.0 && std::isfinite(fx) && std::isfinite(fy)) {
+      camera_frame = true;
+      camera.width_px = static_cast<int>(cloud.width);
+      camera.height_px = static_cast<int>(cloud.height);
+      camera.fx = std::abs(fx);
+      camera.fy = std::abs(fy);
+      camera.cx = cx;
+      camera.cy = cy;
+      double zs = 0;
+      for (std::size_t k = 0; k < valid.size(); k += step) zs += P[valid[k]].z();
+      const double zsign = zs >= 0 ? 1.0 : -1.0;
+      // Rows grow with fy*y/z; image up is the direction of decreasing rows.
+      image_up_S = Vec3(0, -(fy >= 0 ? 1.0 : -1.0) * zsign, 0);
+    }
+  }
+
+  // ---- Candidate planes on a subsample.
+  t0 = Clock::now();
+  std::vector<int> sub = voxelSubsample(P, valid, cfg.plane_sample_leaf_m);
+  std::mt19937 rng(cfg.ransac_seed);
+  std::vector<PlaneCandidate> cands;
+  {
+    std::vector<int> rest = sub;
+    const std::size_t min_in = std::max<std::size_t>(30, static_cast<std::size_t>(cfg.plane_min_fraction * sub.size()));
+    for (int k = 0; k < cfg.plane_max_candidates && rest.size() >= min_in; ++k) {
+      Plane pl;
+      std::vector<int> in_pos;
+      if (!ransacPlane(P, rest, cfg.plane_distance_m, cfg.ransac_iterations, rng, pl, in_pos)) break;
+      if (in_pos.size() < min_in) break;
+      if (pl.dist(origin_S) < 0) {
+        pl.n = -pl.n;
+        pl.d = -pl.d;
+      }
+      std::vector<int> in_idx;
+      std::vector<char> is_in(rest.size(), 0);
+      for (int q : in_pos) {
+        in_idx.push_back(rest[q]);
+        is_in[q] = 1;
+      }
+      std::vector<int> next;
+      for (std::size_t q = 0; q < rest.size(); ++q)
+        if (!is_in[q]) next.push_back(rest[q]);
+      rest.swap(next);
+      PlaneCandidate c;
+      c.plane = pl;
+      c.inliers = largestCluster(P, in_idx, 2.5 * cfg.plane_sample_leaf_m);
+      if (c.inliers.size() < min_in) continue;
+      planeBasis(pl.n, c.e1, c.e2);
+      c.origin = -pl.d * pl.n;
+      std::vector<Vec2> q;
+      for (int i : c.inliers) q.push_back(toPlane2D(c, P[i]));
+      c.hull = detail::convexHull(q);
+      if (c.hull.size() < 3) continue;
+      cands.push_back(std::move(c));
+    }
+  }
+  // Score: subsample points standing on the plane inside its hull, not on another plane.
+  std::vector<char> on_some_plane(npts, 0);
+  for (const auto& c : cands)
+    for (int i : c.inliers) on_some_plane[i] = 1;
+  for (auto& c : cands) {
+    const PolygonRaster raster(c.hull, 0.05, 0.02);
+    if (cfg.up_hint_S) {
+      const double ang = std::acos(std::clamp(c.plane.n.dot(cfg.up_hint_S->normalized()), -1.0, 1.0));
+      if (ang > cfg.up_hint_max_angle_deg * M_PI / 180.0) {
+        c.score = -1;
+        continue;
+      }
+    }
+    std::size_t count = 0;
+    for (int i : sub) {
+      if (on_some_plane[i]) continue;
+      const double h = c.plane.dist(P[i]);
+      if (h < cfg.object_min_height_m + 0.005 || h > cfg.object_max_height_m) continue;
+      if (raster.at(toPlane2D(c, P[i])) > cfg.hull_margin_m) continue;
+      ++count;
+    }
+    c.objects = count;
+    // Objects standing on it count most; a plane facing image-up (a camera looks down on its
+    // table) is preferred over a wall; its size breaks ties.
+    double facing = 1.0;
+    if (camera_frame) facing = 0.5 + std::max(0.0, c.plane.n.dot(image_up_S));
+    c.score = (static_cast<double>(count) + 0.02 * static_cast<double>(c.inliers.size())) * facing;
+  }
+  int best = -1;
+  for (std::size_t k = 0; k < cands.size(); ++k)
+    if (cands[k].score > 0 && (best < 0 || cands[k].score > cands[best].score)) best = static_cast<int>(k);
+  if (best < 0) {
+    R.status = PerceptionStatus::NoTable;
+    info.warnings.push_back("no supporting plane found (" + std::to_string(cands.size()) +
+                            " plane candidates, none facing up with enough points)");
+    R.timings.table_ms = msSince(t0);
+    R.timings.total_ms = msSince(t_start);
+    return R;
+  }
+  const PlaneCandidate& T = cands[best];
+  // Refit the plane on the full-resolution inliers inside the hull.
+  Plane table = T.plane;
+  {
+    const PolygonRaster T_raster(T.hull, 0.02, 0.01);
+    std::vector<Vec3> in;
+    const std::size_t step = std::max<std::size_t>(1, valid.size() / 60000);
+    for (std::size_t k = 0; k < valid.size(); k += step) {
+      const Vec3& p = P[valid[k]];
+      if (std::abs(table.dist(p)) < cfg.table_inlier_m && T_raster.at(toPlane2D(T, p)) < 0.01) {
+        in.push_back(p);
+      }
+    }
+    Plane refit;
+    if (fitPlane(in, refit)) {
+      if (refit.n.dot(table.n) < 0) {
+        refit.n = -refit.n;
+        refit.d = -refit.d;
+      }
+      if (refit.n.dot(table.n) > std::cos(5.0 * M_PI / 180.0)) table = refit;
+    }
+  }
+  // W frame from the support region's minimum-area rectangle.
+  std::vector<Vec2> hull2;  // in T's basis, projected onto the refined plane
+  for (const auto& h : T.hull) hull2.push_back(h);
+  const detail::OrientedRect rect = detail::minAreaRect(hull2);
+  Vec3 z_S = table.n;
+  Vec3 x_S = (rect.axis_long.x() * T.e1 + rect.axis_long.y() * T.e2);
+  x_S = (x_S - x_S.dot(z_S) * z_S).normalized();
+  Vec3 y_S = z_S.cross(x_S);
+  Vec3 c_S = T.origin + rect.center.x() * T.e1 + rect.center.y() * T.e2;
+  c_S -= table.dist(c_S) * z_S;
+  if ((origin_S - c_S).dot(y_S) > 0) {  // the sensor on W's -y side
+    x_S = -x_S;
+    y_S = -y_S;
+  }
+  Pose X_SW = Pose::Identity();
+  X_SW.linear().col(0) = x_S;
+  X_SW.linear().col(1) = y_S;
+  X_SW.linear().col(2) = z_S;
+  X_SW.translation() = c_S;
+  const Pose X_WS = X_SW.inverse();
+  info.X_WS = X_WS;
+  info.table_plane_S = Eigen::Vector4d(table.n.x(), table.n.y(), table.n.z(), table.d);
+  auto& tbl = R.scene.table;
+  tbl.length_m = rect.length;
+  tbl.width_m = rect.width;
+  std::vector<Vec2> hull_W;
+  for (const auto& h : hull2) {
+    const Vec3 p_S = T.origin + h.x() * T.e1 + h.y() * T.e2;
+    const Vec3 p_W = X_WS * p_S;
+    hull_W.emplace_back(p_W.x(), p_W.y());
+  }
+  hull_W = detail::convexHull(hull_W);
+  tbl.support_polygon_W = hull_W;
+  // Table height from a parallel plane below (the floor).
+  tbl.height_m = cfg.table_default_height_m;
+  bool floor_seen = false;
+  for (std::size_t k = 0; k < cands.size(); ++k) {
+    if (static_cast<int>(k) == best) continue;
+    const Plane& f = cands[k].plane;
+    if (std::abs(f.n.dot(table.n)) < std::cos(10.0 * M_PI / 180.0)) continue;
+    double drop = 0;
+    for (int i : cands[k].inliers) drop += table.dist(P[i]);
+    drop = -drop / static_cast<double>(cands[k].inliers.size());
+    if (drop >= cfg.floor_min_drop_m && drop <= cfg.floor_max_drop_m) {
+      tbl.height_m = drop;
+      floor_seen = true;
+      break;
+    }
+  }
+  if (!floor_seen) {
+    info.warnings.push_back("no floor seen below the table: table height set to the default " +
+                            std::to_string(cfg.table_default_height_m) + " m");
+  }
+  R.timings.table_ms = msSince(t0);
+
+  // ---- Points above the support region; table points.
+  t0 = Clock::now();
+  std::vector<Vec3> PW(npts, Vec3::Constant(NAN));
+  std::vector<int> cand;
+  std::vector<int> cand_of(npts, -1);
+  const PolygonRaster hull_raster(hull_W, std::max(0.03, cfg.hull_margin_m + 0.01), 0.01);
+  for (int i : valid) {
+    PW[i] = X_WS * P[i];
+    const Vec3& w = PW[i];
+    const double range = (P[i] - origin_S).norm();
+    const double min_h = std::max(cfg.object_min_height_m, 2.5 * kinectSigma(range));
+    const double sd = hull_raster.at(Vec2(w.x(), w.y()));
+    if (std::abs(w.z()) < min_h && sd < 0.02) {
+      R.labels[i] = 1;
+      ++R.table_points;
+    } else if (w.z() >= min_h && w.z() <= cfg.object_max_height_m && sd <= cfg.hull_margin_m) {
+      cand_of[i] = static_cast<int>(cand.size());
+      cand.push_back(i);
+    }
+  }
+  R.timings.table_ms += msSince(t0);
+
+  // ---- Normals of the candidates (in S), towards the sensor.
+  t0 = Clock::now();
+  const std::size_t nc = cand.size();
+  std::vector<Vec3> normals(nc, Vec3::Zero());
+  std::vector<float> curvature(nc, 1.0f);
+  std::vector<std::vector<int>> knn;  // unorganized graph
+  std::size_t normal_k = 0;
+  auto pcaNormal = [&](const std::vector<int>& nb, const Vec3& p) -> Vec3 {
+    if (nb.size() < 3) return Vec3::Zero();
+    Vec3 c = Vec3::Zero();
+    for (int j : nb) c += P[j];
+    c /= static_cast<double>(nb.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (int j : nb) C += (P[j] - c) * (P[j] - c).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+    Vec3 n = es.eigenvectors().col(0);
+    if (n.dot(origin_S - p) < 0) n = -n;
+    const double tr = es.eigenvalues().sum();
+    curvature[normal_k] = tr > 0 ? static_cast<float>(es.eigenvalues()(0) / tr) : 1.0f;
+    return n;
+  };
+  if (organized) {
+    const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+    const int r = cfg.normal_window_px;
+    std::vector<int> nb;
+    for (std::size_t k = 0; k < nc; ++k) {
+      const int i = cand[k];
+      const int u = i % w, v = i / w;
+      const Vec3& p = P[i];
+      const double thr = 3.0 * (cfg.neighbour_distance_m + cfg.neighbour_distance_per_m2 * p.squaredNorm()) * r;
+      nb.clear();
+      for (int dv = -r; dv <= r; dv += 1) {
+        const int vv = v + dv;
+        if (vv < 0 || vv >= h) continue;
+        for (int du = -r; du <= r; du += 1) {
+          const int uu = u + du;
+          if (uu < 0 || uu >= w) continue;
+          const int j = vv * w + uu;
+          if (cand_of[j] < 0) continue;
+          if ((P[j] - p).squaredNorm() > thr * thr) continue;
+          nb.push_back(j);
+        }
+      }
+      normal_k = k;
+      normals[k] = pcaNormal(nb, p);
+    }
+  } else if (nc > 0) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+    pc->resize(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      const Vec3& p = P[cand[k]];
+      (*pc)[k] = pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    }
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(pc);
+    knn.resize(nc);
+    std::vector<int> nn;
+    std::vector<float> d2;
+    std::vector<int> nb;
+    for (std::size_t k = 0; k < nc; ++k) {
+      tree.nearestKSearch((*pc)[k], cfg.normal_knn, nn, d2);
+      nb.clear();
+      for (int j : nn) nb.push_back(cand[j]);
+      normal_k = k;
+      normals[k] = pcaNormal(nb, P[cand[k]]);
+      knn[k] = nn;
+    }
+  }
+  R.timings.normals_ms = msSince(t0);
+
+  // ---- Segmentation: smooth patches, then merges across convex junctions.
+  t0 = Clock::now();
+  const double cos_smooth = std::cos(cfg.smooth_angle_deg * M_PI / 180.0);
+  auto connected = [&](int a, int b) {  // candidate positions
+    const Vec3& p = P[cand[a]];
+    const Vec3& q = P[cand[b]];
+    const double thr = cfg.neighbour_distance_m + cfg.neighbour_distance_per_m2 * p.squaredNorm();
+    return (p - q).squaredNorm() < thr * thr;
+  };
+  std::vector<std::pair<int, int>> edges;  // distance-connected candidate pairs
+  if (organized) {
+    const int w = static_cast<int>(cloud.width);
+    for (std::size_t k = 0; k < nc; ++k) {
+      const int i = cand[k];
+      const int u = i % w;
+      const int right = (u + 1 < w) ? cand_of[i + 1] : -1;
+      const int down = (i + w < static_cast<int>(npts)) ? cand_of[i + w] : -1;
+      if (right >= 0 && connected(static_cast<int>(k), right)) edges.emplace_back(static_cast<int>(k), right);
+      if (down >= 0 && connected(static_cast<int>(k), down)) edges.emplace_back(static_cast<int>(k), down);
+    }
+  } else {
+    for (std::size_t k = 0; k < nc; ++k)
+      for (int j : knn[k])
+        if (j > static_cast<int>(k) && connected(static_cast<int>(k), j)) edges.emplace_back(static_cast<int>(k), j);
+  }
+  auto colorDist = [&](int a, int b) {
+    const CloudPoint& p = cloud.points[cand[a]];
+    const CloudPoint& q = cloud.points[cand[b]];
+    const double dr = p.r - q.r, dg = p.g - q.g, db = p.b - q.b;
+    return std::sqrt(dr * dr + dg * dg + db * db);
+  };
+  // Adjacency (CSR) of the distance-connected graph.
+  std::vector<int> adj_start(nc + 1, 0), adj;
+  for (const auto& [a, b] : edges) {
+    ++adj_start[a + 1];
+    ++adj_start[b + 1];
+  }
+  for (std::size_t k = 0; k < nc; ++k) adj_start[k + 1] += adj_start[k];
+  adj.resize(adj_start[nc]);
+  {
+    std::vector<int> fill(adj_start.begin(), adj_start.end() - 1);
+    for (const auto& [a, b] : edges) {
+      adj[fill[a]++] = b;
+      adj[fill[b]++] = a;
+    }
+  }
+  // Smooth patches: neighbours with similar normals, both away from creases (low curvature).
+  const float max_curv = static_cast<float>(cfg.max_curvature);
+  UnionFind uf(nc);
+  for (const auto& [a, b] : edges) {
+    if (curvature[a] > max_curv || curvature[b] > max_curv) continue;
+    if (normals[a].dot(normals[b]) < cos_smooth) continue;
+    if (cfg.color_max_distance > 0 && cloud.has_color && colorDist(a, b) > cfg.color_max_distance) continue;
+    uf.unite(a, b);
+  }
+  // Patches.
+  std::vector<int> patch_of(nc);
+  std::map<int, int> root_to_patch;
+  for (std::size_t k = 0; k < nc; ++k) {
+    const int r = uf.find(static_cast<int>(k));
+    auto it = root_to_patch.emplace(r, static_cast<int>(root_to_patch.size())).first;
+    patch_of[k] = it->second;
+  }
+  int np = static_cast<int>(root_to_patch.size());
+  // Small patches and crease points: grow the large patches into them (breadth first, so each
+  // joins the nearest large patch through the graph).
+  {
+    std::vector<int> psize(np, 0);
+    for (std::size_t k = 0; k < nc; ++k) ++psize[patch_of[k]];
+    std::vector<int> owner(nc, -1);
+    std::vector<int> frontier;
+    for (std::size_t k = 0; k < nc; ++k) {
+      if (psize[patch_of[k]] >= cfg.min_patch_points) {
+        owner[k] = patch_of[k];
+        frontier.push_back(static_cast<int>(k));
+      }
+    }
+    while (!frontier.empty()) {
+      std::vector<int> next;
+      for (int k : frontier) {
+        for (int e = adj_start[k]; e < adj_start[k + 1]; ++e) {
+          const int j = adj[e];
+          if (owner[j] >= 0) continue;
+          owner[j] = owner[k];
+          next.push_back(j);
+        }
+      }
+      frontier.swap(next);
+    }
+    for (std::size_t k = 0; k < nc; ++k)
+      if (owner[k] >= 0) patch_of[k] = owner[k];
+  }
+  // Junctions between patches: convexity judged locally, from the points of each side within
+  // a few graph steps of the junction (as LCCP judges neighbouring supervoxels).
+  std::map<std::pair<int, int>, std::vector<int>> junction_edges;  // -> edge indices
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    int pa = patch_of[edges[e].first], pb = patch_of[edges[e].second];
+    if (pa == pb) continue;
+    if (pa > pb) std::swap(pa, pb);
+    junction_edges[{pa, pb}].push_back(static_cast<int>(e));
+  }
+  std::vector<int> visit_mark(nc, -1);
+  int visit_id = 0;
+  auto localStats = [&](int seed, int patch, Vec3& c, Vec3& n) {
+    ++visit_id;
+    std::vector<int> cur{seed}, next;
+    visit_mark[seed] = visit_id;
+    c = Vec3::Zero();
+    n = Vec3::Zero();
+    int count = 0;
+    for (int depth = 0; depth <= cfg.junction_depth && !cur.empty(); ++depth) {
+      next.clear();
+      for (int k : cur) {
+        c += P[cand[k]];
+        n += normals[k];
+        ++count;
+        for (int e = adj_start[k]; e < adj_start[k + 1]; ++e) {
+          const int j = adj[e];
+          if (visit_mark[j] == visit_id || patch_of[j] != patch) continue;
+          visit_mark[j] = visit_id;
+          next.push_back(j);
+        }
+      }
+      cur.swap(next);
+    }
+    c /= std::max(1, count);
+    n.normalize();
+    return count;
+  };
+  const double cos_tol = std::cos(cfg.convex_tolerance_deg * M_PI / 180.0);
+  UnionFind suf(np);
+  for (const auto& [key, list] : junction_edges) {
+    if (static_cast<int>(list.size()) < cfg.min_junction_edges) continue;
+    const int pa = key.first, pb = key.second;
+    int convex = 0, concave = 0;
+    const std::size_t stride = std::max<std::size_t>(1, list.size() / 24);
+    for (std::size_t s2 = 0; s2 < list.size(); s2 += stride) {
+      int a = edges[list[s2]].first, b = edges[list[s2]].second;
+      if (patch_of[a] != pa) std::swap(a, b);
+      Vec3 ca, na, cb, nb;
+      if (localStats(a, pa, ca, na) < 4 || localStats(b, pb, cb, nb) < 4) continue;
+      if (na.dot(nb) > cos_tol) {
+        ++convex;  // smooth continuation
+        continue;
+      }
+      const Vec3 d = (ca - cb).normalized();
+      if ((na - nb).dot(d) > 0.0) ++convex; else ++concave;
+    }
+    if (convex > 0 && convex >= 2 * concave) suf.unite(pa, pb);
+  }
+  std::vector<int> seg_of(nc);
+  std::map<int, std::vector<int>> segs;  // root -> candidate positions (ascending)
+  for (std::size_t k = 0; k < nc; ++k) {
+    seg_of[k] = suf.find(patch_of[k]);
+    segs[seg_of[k]].push_back(static_cast<int>(k));
+  }
+  // Keep segments large enough; order by their first point index (deterministic ids).
+  std::vector<std::vector<int>> objects;
+  for (auto& [root, members] : segs)
+    if (static_cast<int>(members.size()) >= cfg.min_object_points) objects.push_back(std::move(members));
+  std::sort(objects.begin(), objects.end(),
+            [&](const auto& a, const auto& b) { return cand[a.front()] < cand[b.front()]; });
+  R.timings.segmentation_ms = msSince(t0);
+
+  // ---- Shapes.
+  t0 = Clock::now();
+  const Vec3 sensor_W = X_WS * origin_S;
+  const Eigen::Matrix3d R_WS = X_WS.linear();
+  double tallest = 0.0;
+  for (std::size_t id = 0; id < objects.size(); ++id) {
+    std::vector<Vec3> pts, nrm;
+    Eigen::Vector3d col = Eigen::Vector3d::Zero();
+    for (int k : objects[id]) {
+      const int i = cand[k];
+      pts.push_back(PW[i]);
+      nrm.push_back(R_WS * normals[k]);
+      R.labels[i] = 2 + static_cast<int>(id);
+      col += Eigen::Vector3d(cloud.points[i].r, cloud.points[i].g, cloud.points[i].b);
+    }
+    col /= static_cast<double>(pts.size());
+    const FittedShape f = fitShape(pts, nrm, sensor_W, cfg);
+    world_model::MovableObject o;
+    o.id = static_cast<int>(id);
+    o.name = "object" + std::to_string(id);
+    o.shape = f.shape;
+    o.X_WO = f.X_WO;
+    o.color = world_model::Color{static_cast<std::uint8_t>(col.x()), static_cast<std::uint8_t>(col.y()),
+                                 static_cast<std::uint8_t>(col.z())};
+    o.point_count = static_cast<int>(pts.size());
+    o.fit_residual_m = f.residual_m;
+    const double rs = f.residual_m / 0.006;
+    o.confidence = std::min(1.0, pts.size() / 400.0) / (1.0 + rs * rs);
+    tallest = std::max(tallest, f.shape.height_m);
+    // What may still be merged: footprints larger than household objects, poor fits.
+    const double foot = f.shape.type == world_model::ShapeType::Cylinder
+                            ? 2 * f.shape.radius_m
+                            : std::max(f.shape.size_x_m, f.shape.size_y_m);
+    if (foot > 0.30) {
+      R.suspected_merges.push_back({o.id, "footprint " + std::to_string(foot) +
+                                              " m wider than one household object: may be several touching objects"});
+    } else if (f.residual_m > 0.012) {
+      R.suspected_merges.push_back({o.id, "fit residual " + std::to_string(f.residual_m) +
+                                              " m: the cluster may hold more than one object"});
+    }
+    R.scene.objects.push_back(o);
+  }
+  R.timings.shapes_ms = msSince(t0);
+  for (const auto& m : R.suspected_merges)
+    info.warnings.push_back("object " + std::to_string(m.object_id) + ": " + m.reason);
+
+  // ---- Robot base: on the floor, robot_standoff_m outside the table edge nearest the camera,
+  // facing the table.
+  {
+    const double L = tbl.length_m / 2, Wd = tbl.width_m / 2;
+    struct Edge { Vec2 a, b, out; };
+    const Edge es[4] = {{{-L, -Wd}, {L, -Wd}, {0, -1}}, {{L, Wd}, {-L, Wd}, {0, 1}},
+                        {{L, -Wd}, {L, Wd}, {1, 0}}, {{-L, Wd}, {-L, -Wd}, {-1, 0}}};
+    const Vec2 s(sensor_W.x(), sensor_W.y());
+    double best_d = 1e300;
+    for (const auto& e : es) {
+      const Vec2 ab = e.b - e.a;
+      const double t = std::clamp((s - e.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const Vec2 foot = e.a + t * ab;
+      const double d = (s - foot).norm() - 1e-9 * (e.out.y() < 0 ? 1 : 0);
+      if (d < best_d) {
+        best_d = d;
+        const Vec2 base = foot + cfg.robot_standoff_m * e.out;
+        R.scene.robot.base = Pose2D{base.x(), base.y(), std::atan2(-e.out.y(), -e.out.x())};
+      }
+    }
+  }
+  if (camera_frame) {
+    camera.X_WC = X_WS;
+    R.scene.camera = camera;
+  }
+
+  // ---- OctoMap in W.
+  t0 = Clock::now();
+  {
+    std::vector<Vec3> mp;
+    std::vector<int> ml;
+    mp.reserve(valid.size());
+    ml.reserve(valid.size());
+    for (int i : valid) {
+      mp.push_back(PW[i]);
+      ml.push_back(R.labels[i]);
+    }
+    world_model::OccupancyMapConfig mc;
+    mc.resolution_m = cfg.map_resolution_m;
+    mc.max_range_m = cfg.max_range_m;
+    const double Lh = tbl.length_m / 2 + cfg.map_margin_m, Wh = tbl.width_m / 2 + cfg.map_margin_m;
+    mc.ray_box_W.min = Vec3(-Lh, -Wh, -cfg.map_margin_m);
+    mc.ray_box_W.max = Vec3(Lh, Wh, std::max(tallest, 0.1) + cfg.map_margin_m);
+    R.map.insertCloud(mp, ml, sensor_W, mc);
+    world_model::AlignedBox3 nb;
+    nb.min = Vec3(-tbl.length_m / 2, -tbl.width_m / 2, 0.5 * cfg.map_resolution_m);
+    nb.max = Vec3(tbl.length_m / 2, tbl.width_m / 2, std::max(tallest, 0.1));
+    info.unknown_fraction = R.map.unknownFraction(nb);
+    if (cfg.fill_object_volumes) {
+      for (const auto& o : R.scene.objects) {
+        world_model::UprightVolume v;
+        v.cylinder = o.shape.type == world_model::ShapeType::Cylinder;
+        v.X_WO = o.X_WO;
+        v.radius_m = o.shape.radius_m;
+        v.size_x_m = o.shape.size_x_m;
+        v.size_y_m = o.shape.size_y_m;
+        v.height_m = o.shape.height_m;
+        R.map.fillObjectVolume(v, world_model::ownerOfObject(o.id));
+      }
+    }
+  }
+  R.timings.octomap_ms = msSince(t0);
+  R.status = R.scene.objects.empty() ? PerceptionStatus::NoObjects : PerceptionStatus::Ok;
+  if (R.scene.objects.empty()) info.warnings.push_back("a table was found, but nothing stands on it");
+  R.timings.total_ms = msSince(t_start);
+  return R;
+}
+
+}  // namespace octoclear::perception

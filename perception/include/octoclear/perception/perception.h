@@ -52,7 +52,7 @@ struct PerceptionConfig {
   double hull_margin_m = 0.0;             ///< object foot points may lie this far outside
   double neighbour_distance_m = 0.008;    ///< base 3D distance for neighbours to connect
   double neighbour_distance_per_m2 = 0.006; ///< + this * range^2 (noise grows with range)
-  double smooth_angle_deg = 14.0;         ///< neighbours connect when normals differ less
+  double smooth_angle_deg = 8.0;          ///< neighbours connect when normals differ less
   double convex_tolerance_deg = 12.0;     ///< patches merge when convex or this near parallel
   int min_patch_points = 30;              ///< smaller patches join their best neighbour
   double max_curvature = 0.04;            ///< points more curved (PCA, 0..1/3) are creases

@@ -1,6 +1,386 @@
-// Placeholder until this subcommand group lands; replaced by its owner.
+// `octoclear perceive` and `octoclear eval perception`.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <sstream>
+
 #include "command.h"
+#include "octoclear/perception/evaluation.h"
+#include "octoclear/perception/perception.h"
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/cloud_io.h"
+#include "octoclear/world_model/depth_camera.h"
+#include "octoclear/world_model/error.h"
+#include "octoclear/world_model/scene_generator.h"
+#include "octoclear/world_model/scene_io.h"
 
 namespace octoclear::apps {
-void registerPerceptionCommands(CLI::App& /*app*/, Runner& /*run*/) {}
+namespace {
+
+namespace fs = std::filesystem;
+using perception::GtScheme;
+using perception::PerceptionConfig;
+using perception::PerceptionResult;
+using perception::PerceptionStatus;
+
+Vec3 parseVec3(const std::string& text, const std::string& flag) {
+  double x, y, z;
+  char c1, c2;
+  std::istringstream s(text);
+  if (!(s >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',' || !std::isfinite(x) ||
+      !std::isfinite(y) || !std::isfinite(z)) {
+    throw Error(flag + " '" + text + "': expected X,Y,Z in metres, e.g. 0,0,1.5");
+  }
+  std::string rest;
+  if (s >> rest) throw Error(flag + " '" + text + "': expected X,Y,Z in metres, e.g. 0,0,1.5");
+  return Vec3(x, y, z);
+}
+
+void prepareOutDir(const fs::path& out, bool overwrite) {
+  if (fs::exists(out)) {
+    if (!fs::is_directory(out)) throw Error("--out " + out.string() + ": exists and is not a directory");
+    if (!fs::is_empty(out) && !overwrite) {
+      throw Error("--out " + out.string() + ": directory exists and is not empty (give --overwrite to replace its files)");
+    }
+  } else {
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) throw Error("--out " + out.string() + ": cannot create the directory: " + ec.message());
+  }
+}
+
+bool samePath(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::exists(a) && fs::exists(b) && fs::equivalent(a, b, ec);
+}
+
+struct PerceiveArgs {
+  std::string cloud, sensor_origin, config, out;
+  bool overwrite = false;
+};
+
+PerceptionConfig configFrom(const std::string& config_file, const std::string& sensor_origin) {
+  PerceptionConfig cfg = config_file.empty() ? PerceptionConfig{} : perception::loadPerceptionConfig(config_file);
+  if (!sensor_origin.empty()) cfg.sensor_origin_S = parseVec3(sensor_origin, "--sensor-origin");
+  perception::validateConfig(cfg);
+  return cfg;
+}
+
+int runPerceive(const PerceiveArgs& a) {
+  const PerceptionConfig cfg = configFrom(a.config, a.sensor_origin);
+  const fs::path out(a.out);
+  for (const char* name : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners", "perception.png"}) {
+    if (samePath(out / name, a.cloud)) {
+      throw Error("--out " + out.string() + ": would overwrite the input cloud " + a.cloud);
+    }
+  }
+  const world_model::PointCloud cloud = world_model::loadCloud(a.cloud);
+  const PerceptionResult r = perception::perceive(cloud, cfg);
+  if (r.status == PerceptionStatus::NoPoints || r.status == PerceptionStatus::NoTable) {
+    std::cerr << "octoclear perceive: " << a.cloud << ": " << perception::toString(r.status);
+    for (const auto& w : r.scene.perception->warnings) std::cerr << "\n  " << w;
+    std::cerr << "\nNothing written. Check the cloud's frame and range, or give --sensor-origin / "
+                 "up_hint_S in --config.\n";
+    return kExitNoResult;
+  }
+  prepareOutDir(out, a.overwrite);
+  world_model::Scene scene = r.scene;
+  scene.perception->cloud_file = a.cloud;
+  scene.static_map_file = "map.bt";
+  world_model::saveScene(out / "scene.json", scene);
+  world_model::PointCloud labelled = cloud;
+  labelled.has_label = true;
+  for (std::size_t i = 0; i < labelled.points.size(); ++i) labelled.points[i].label = r.labels[i];
+  world_model::saveCloud(out / "labels.pcd", labelled, world_model::CloudFormat::PcdBinaryCompressed);
+  r.map.save(out / "map.bt");
+  perception::writePerceptionImage(out / "perception.png", cloud, r);
+
+  const auto& t = scene.table;
+  std::printf("%s: %s\n", a.cloud.c_str(), perception::toString(r.status));
+  std::printf("table: %.3f x %.3f m, height %.3f m, %zu points; unknown near the table %.1f %%\n",
+              t.length_m, t.width_m, t.height_m, r.table_points, 100.0 * scene.perception->unknown_fraction);
+  std::printf("%zu objects:\n", scene.objects.size());
+  for (const auto& o : scene.objects) {
+    const Vec3 c = o.X_WO.translation();
+    if (o.shape.type == world_model::ShapeType::Cylinder) {
+      std::printf("  %2d cylinder r=%.3f h=%.3f at (%.3f, %.3f)  %5d pts  residual %.4f m  conf %.2f\n", o.id,
+                  o.shape.radius_m, o.shape.height_m, c.x(), c.y(), o.point_count, o.fit_residual_m, o.confidence);
+    } else {
+      std::printf("  %2d box %.3f x %.3f x %.3f at (%.3f, %.3f) yaw %.2f  %5d pts  residual %.4f m  conf %.2f\n",
+                  o.id, o.shape.size_x_m, o.shape.size_y_m, o.shape.height_m, c.x(), c.y(), yawOf(o.X_WO),
+                  o.point_count, o.fit_residual_m, o.confidence);
+    }
+  }
+  for (const auto& w : scene.perception->warnings) std::printf("warning: %s\n", w.c_str());
+  const auto& tm = r.timings;
+  std::printf("timings (ms): preprocess %.1f, normals %.1f, table %.1f, segmentation %.1f, shapes %.1f, "
+              "octomap %.1f, total %.1f\n",
+              tm.preprocess_ms, tm.normals_ms, tm.table_ms, tm.segmentation_ms, tm.shapes_ms, tm.octomap_ms,
+              tm.total_ms);
+  std::printf("wrote %s/{scene.json, labels.pcd, map.bt, map.bt.owners, perception.png}\n", out.string().c_str());
+  return r.status == PerceptionStatus::Ok ? kExitOk : kExitNoResult;
+}
+
+// ---------------------------------------------------------------------------------------------
+// eval perception
+
+struct EvalArgs {
+  std::vector<std::string> clouds;
+  std::string dir, gt_scene, csv, config, scheme = "auto", synthetic;
+  int min_points = 1;
+};
+
+GtScheme detectScheme(const world_model::PointCloud& c) {
+  bool teens = false, high = false;
+  for (const auto& p : c.points) {
+    teens = teens || (p.label >= 10 && p.label < 20);
+    high = high || p.label >= 20;
+  }
+  return (!teens && high) ? GtScheme::MosdParts : GtScheme::Objects;
+}
+
+struct Row {
+  std::string file, scheme;
+  perception::ObjectMatch m;
+  double centroid_err_m = NAN, radius_err_m = NAN, height_err_m = NAN;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct FileSummary {
+  std::string file, scheme;
+  int gt = 0, found = 0, over = 0, under = 0, segments = 0;
+  double mean_iou = 0;
+  int gt200 = 0, found200 = 0;
+};
+
+struct Totals {
+  std::vector<Row> rows;
+  std::vector<FileSummary> files;
+};
+
+void scoreOne(const std::string& name, const world_model::PointCloud& cloud, const PerceptionResult& r,
+              GtScheme scheme, const std::optional<world_model::Scene>& gt, int min_points, Totals& T) {
+  std::vector<std::int32_t> gt_labels;
+  gt_labels.reserve(cloud.points.size());
+  for (const auto& p : cloud.points) gt_labels.push_back(p.label);
+  std::vector<GtScheme> schemes{scheme};
+  if (scheme == GtScheme::MosdParts) schemes.push_back(GtScheme::MosdObjects);
+  for (GtScheme s : schemes) {
+    const auto sc = perception::scoreSegmentation(gt_labels, r.labels, s, min_points);
+    FileSummary fsum;
+    fsum.file = name;
+    fsum.scheme = s == GtScheme::Objects ? "objects" : s == GtScheme::MosdParts ? "mosd-parts" : "mosd-objects";
+    fsum.gt = static_cast<int>(sc.objects.size());
+    fsum.over = sc.over_segmented;
+    fsum.under = sc.under_segmented;
+    fsum.segments = sc.predicted_segments;
+    fsum.mean_iou = sc.mean_iou;
+    for (const auto& m : sc.objects) {
+      Row row;
+      row.file = name;
+      row.scheme = fsum.scheme;
+      row.m = m;
+      fsum.found += m.found ? 1 : 0;
+      if (m.gt_points >= 200) {
+        ++fsum.gt200;
+        fsum.found200 += m.found ? 1 : 0;
+      }
+      if (s == GtScheme::Objects && gt && gt->camera && m.best_segment >= 2) {
+        const auto* go = gt->findObject(m.gt_label - 2);
+        const auto* po = r.scene.findObject(m.best_segment - 2);
+        if (go && po) {
+          // Compare in the cloud's frame (the GT camera frame): independent of both W frames.
+          const Vec3 g_S = gt->camera->X_WC.inverse() * go->X_WO.translation();
+          const Vec3 p_S = r.scene.perception->X_WS.inverse() * po->X_WO.translation();
+          row.centroid_err_m = (g_S - p_S).norm();
+          const double gr = go->shape.footprintRadius(), pr = po->shape.footprintRadius();
+          row.radius_err_m = std::abs(gr - pr);
+          row.height_err_m = std::abs(go->shape.height_m - po->shape.height_m);
+        }
+      }
+      T.rows.push_back(row);
+    }
+    T.files.push_back(fsum);
+  }
+}
+
+int runEval(const EvalArgs& a) {
+  const PerceptionConfig cfg = configFrom(a.config, "");
+  Totals T;
+  auto schemeFor = [&](const world_model::PointCloud& c) {
+    if (a.scheme == "objects") return GtScheme::Objects;
+    if (a.scheme == "mosd") return GtScheme::MosdParts;
+    return detectScheme(c);
+  };
+  std::size_t n_inputs = 0;
+  if (!a.synthetic.empty()) {
+    // PRESET:N1-N2:S1-S2, e.g. paper:15-40:1-20 (objects drawn evenly from N1..N2 by seed).
+    char preset[64];
+    int n1, n2, s1, s2;
+    if (std::sscanf(a.synthetic.c_str(), "%63[^:]:%d-%d:%d-%d", preset, &n1, &n2, &s1, &s2) != 5 || n1 < 0 ||
+        n2 < n1 || s2 < s1) {
+      throw Error("--synthetic '" + a.synthetic + "': expected PRESET:N1-N2:S1-S2, e.g. paper:15-40:1-20");
+    }
+    for (int s = s1; s <= s2; ++s) {
+      auto gcfg = world_model::generatorPreset(preset);
+      gcfg.seed = static_cast<std::uint64_t>(s);
+      gcfg.objects = s2 > s1 ? n1 + (n2 - n1) * (s - s1) / (s2 - s1) : n1;
+      const world_model::Scene gt = world_model::generateScene(gcfg);
+      world_model::DepthCameraConfig dc;
+      dc.seed = static_cast<std::uint64_t>(s);
+      const world_model::PointCloud cloud = world_model::renderDepthCloud(gt, dc);
+      const PerceptionResult r = perception::perceive(cloud, cfg);
+      scoreOne(std::string(preset) + "-n" + std::to_string(gcfg.objects) + "-s" + std::to_string(s), cloud, r,
+               GtScheme::Objects, gt, a.min_points, T);
+      ++n_inputs;
+    }
+  }
+  std::vector<std::string> files = a.clouds;
+  if (!a.dir.empty()) {
+    if (!fs::is_directory(a.dir)) throw Error("--dir " + a.dir + ": not a directory");
+    std::vector<std::string> found;
+    for (const auto& e : fs::recursive_directory_iterator(a.dir)) {
+      const auto ext = e.path().extension().string();
+      if (e.is_regular_file() && (ext == ".pcd" || ext == ".ply") && e.path().filename() != "labels.pcd") {
+        found.push_back(e.path().string());
+      }
+    }
+    // Natural order: learn2 before learn10.
+    std::sort(found.begin(), found.end(), [](const std::string& x, const std::string& y) {
+      return x.size() != y.size() ? x.size() < y.size() : x < y;
+    });
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  if (files.empty() && a.synthetic.empty()) throw Error("eval perception: give --cloud FILE..., --dir DIR or --synthetic");
+  for (const auto& f : files) {
+    const world_model::PointCloud cloud = world_model::loadCloud(f);
+    if (!cloud.has_label) throw Error(f + ": the cloud has no 'label' field, so there is no ground truth to score");
+    std::optional<world_model::Scene> gt;
+    fs::path gt_path = a.gt_scene.empty() ? fs::path(f).parent_path() / "scene.json" : fs::path(a.gt_scene);
+    if (fs::exists(gt_path)) {
+      world_model::SceneValidationOptions loose;
+      loose.overlap_tolerance_m = loose.support_tolerance_m = 1.0;
+      loose.resting_tolerance_m = 1.0;
+      gt = world_model::loadScene(gt_path, loose);
+    }
+    const PerceptionResult r = perception::perceive(cloud, cfg);
+    scoreOne(f, cloud, r, schemeFor(cloud), gt, a.min_points, T);
+    ++n_inputs;
+  }
+
+  // Output: CSV rows per object, a summary table per file, totals per scheme.
+  if (!a.csv.empty()) {
+    std::string csv = "file,scheme,gt_label,gt_points,best_segment,iou,found,centroid_err_m,footprint_radius_err_m,height_err_m\n";
+    char line[512];
+    for (const auto& r : T.rows) {
+      std::snprintf(line, sizeof line, "%s,%s,%d,%d,%d,%.4f,%d,%.5f,%.5f,%.5f\n", r.file.c_str(), r.scheme.c_str(),
+                    r.m.gt_label, r.m.gt_points, r.m.best_segment, r.m.iou, r.m.found ? 1 : 0, r.centroid_err_m,
+                    r.radius_err_m, r.height_err_m);
+      csv += line;
+    }
+    writeFileAtomic(a.csv, csv);
+  }
+  std::printf("%-60s %-13s %5s %6s %8s %5s %6s\n", "file", "scheme", "gt", "found", "meanIoU", "over", "under");
+  for (const auto& f : T.files) {
+    std::string name = f.file.size() > 60 ? "..." + f.file.substr(f.file.size() - 57) : f.file;
+    std::printf("%-60s %-13s %5d %6d %8.3f %5d %6d\n", name.c_str(), f.scheme.c_str(), f.gt, f.found, f.mean_iou,
+                f.over, f.under);
+  }
+  std::map<std::string, std::vector<const FileSummary*>> by_scheme;
+  for (const auto& f : T.files) by_scheme[f.scheme].push_back(&f);
+  std::printf("\nsummary over %zu inputs\n", n_inputs);
+  for (const auto& [scheme, list] : by_scheme) {
+    double iou_sum = 0, file_iou = 0;
+    int n = 0, found = 0, over = 0, under = 0, gt200 = 0, found200 = 0;
+    std::vector<double> cerr, rerr, herr;
+    for (const auto& r : T.rows) {
+      if (r.scheme != scheme) continue;
+      iou_sum += r.m.iou;
+      ++n;
+      found += r.m.found ? 1 : 0;
+      if (std::isfinite(r.centroid_err_m)) {
+        cerr.push_back(r.centroid_err_m);
+        rerr.push_back(r.radius_err_m);
+        herr.push_back(r.height_err_m);
+      }
+    }
+    for (const auto* f : list) {
+      file_iou += f->mean_iou;
+      over += f->over;
+      under += f->under;
+      gt200 += f->gt200;
+      found200 += f->found200;
+    }
+    std::printf("  %-13s objects %d, found %d (%.1f %%), mean IoU %.3f (mean of per-file means %.3f), "
+                "over-segmented %d, under-segmented %d; with >= 200 points: %d of %d found\n",
+                scheme.c_str(), n, found, n ? 100.0 * found / n : 0.0, n ? iou_sum / n : 0.0,
+                list.empty() ? 0.0 : file_iou / list.size(), over, under, found200, gt200);
+    if (!cerr.empty()) {
+      std::printf("  %-13s centroid error median %.4f m (mean %.4f); footprint radius error median %.4f m; "
+                  "height error median %.4f m (%zu matched objects)\n",
+                  "", median(cerr), std::accumulate(cerr.begin(), cerr.end(), 0.0) / cerr.size(), median(rerr),
+                  median(herr), cerr.size());
+    }
+  }
+  if (!a.csv.empty()) std::printf("wrote %s\n", a.csv.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerPerceptionCommands(CLI::App& app, Runner& run) {
+  auto pa = std::make_shared<PerceiveArgs>();
+  CLI::App* p = app.add_subcommand(
+      "perceive", "Finds the table and the objects in a point cloud; writes scene.json, labels.pcd, map.bt "
+                  "(+ map.bt.owners) and perception.png. Exit 0: objects found; 1: no table or nothing on "
+                  "it (an empty scene is still written when a table was found); 2: bad input.");
+  p->add_option("--cloud", pa->cloud, "input cloud (.pcd or .ply), in the sensor's frame or any frame whose "
+                                      "VIEWPOINT gives the sensor origin (required)")
+      ->required();
+  p->add_option("--sensor-origin", pa->sensor_origin,
+                "sensor origin X,Y,Z in the cloud's frame, metres (default: the cloud's VIEWPOINT); needed for a "
+                "z-up cloud whose VIEWPOINT is not the sensor");
+  p->add_option("--config", pa->config, "perception settings, JSON (default: built-in; see docs/perception.md)");
+  p->add_option("--out", pa->out, "output directory (required; refused when not empty unless --overwrite)")->required();
+  p->add_flag("--overwrite", pa->overwrite, "replace the files in a non-empty --out (default: off)");
+  p->callback([pa, &run]() { run = [pa]() { return runPerceive(*pa); }; });
+
+  CLI::App* e = app.add_subcommand("eval", "Evaluates a module against ground truth.");
+  e->require_subcommand(1);
+  auto ea = std::make_shared<EvalArgs>();
+  CLI::App* ep = e->add_subcommand(
+      "perception", "Scores perceive() against ground-truth labels (synthetic clouds, mOSD) and a ground-truth "
+                    "scene.json: per object the best segment's point IoU, found (IoU >= 0.5), over/under-"
+                    "segmentation, centroid and dimension errors. Prints a table; --csv writes one row per object.");
+  ep->add_option("--cloud", ea->clouds, "labelled clouds to score (.pcd/.ply)");
+  ep->add_option("--dir", ea->dir, "score every .pcd/.ply under this directory (labels.pcd outputs skipped)");
+  ep->add_option("--gt-scene", ea->gt_scene,
+                 "ground-truth scene.json for centroid and dimension errors (default: scene.json beside each cloud, "
+                 "when present)");
+  ep->add_option("--synthetic", ea->synthetic,
+                 "also generate and score scenes PRESET:N1-N2:S1-S2 (objects from N1 to N2 spread over seeds S1..S2, "
+                 "default noise), e.g. paper:15-40:1-20 (default: none)");
+  ep->add_option("--csv", ea->csv, "write per-object rows to this CSV file (default: none)");
+  ep->add_option("--config", ea->config, "perception settings, JSON (default: built-in)");
+  ep->add_option("--scheme", ea->scheme,
+                 "ground-truth label scheme: auto, objects (0 none, 1 table, 2+k), mosd (1-9 table, 10*(k+2)+part); "
+                 "auto picks mosd when labels >= 20 occur and none in 10-19 (default: auto)")
+      ->check(CLI::IsMember({"auto", "objects", "mosd"}));
+  ep->add_option("--min-points", ea->min_points,
+                 "ground-truth objects with fewer points are left out (default: 1)")
+      ->check(CLI::PositiveNumber);
+  ep->callback([ea, &run]() { run = [ea]() { return runEval(*ea); }; });
+}
+
 }  // namespace octoclear::apps

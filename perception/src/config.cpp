@@ -81,6 +81,10 @@ const std::map<std::string, Setter>& fields() {
       {"min_junction_edges", integer(&PerceptionConfig::min_junction_edges)},
       {"max_curvature", num(&PerceptionConfig::max_curvature)},
       {"junction_depth", integer(&PerceptionConfig::junction_depth)},
+      {"attach_max_points", integer(&PerceptionConfig::attach_max_points)},
+      {"attach_distance_m", num(&PerceptionConfig::attach_distance_m)},
+      {"attach_min_lift_m", num(&PerceptionConfig::attach_min_lift_m)},
+      {"attach_always_points", integer(&PerceptionConfig::attach_always_points)},
       {"min_object_points", integer(&PerceptionConfig::min_object_points)},
       {"normal_window_px", integer(&PerceptionConfig::normal_window_px)},
       {"normal_knn", integer(&PerceptionConfig::normal_knn)},
@@ -135,6 +139,10 @@ void validateConfig(const PerceptionConfig& c) {
   require(c.max_curvature > 0 && c.max_curvature <= 1.0 / 3.0, "max_curvature", c.max_curvature, "in (0, 1/3]");
   require(c.junction_depth >= 1 && c.junction_depth <= 20, "junction_depth", c.junction_depth, "in [1, 20]");
   require(c.min_junction_edges >= 1, "min_junction_edges", c.min_junction_edges, ">= 1");
+  require(c.attach_max_points >= 0, "attach_max_points", c.attach_max_points, ">= 0 (0: off)");
+  require(c.attach_always_points >= 0, "attach_always_points", c.attach_always_points, ">= 0");
+  require(c.attach_min_lift_m >= 0, "attach_min_lift_m", c.attach_min_lift_m, ">= 0 m");
+  require(c.attach_distance_m > 0, "attach_distance_m", c.attach_distance_m, "> 0 m");
   require(c.min_object_points >= 1, "min_object_points", c.min_object_points, ">= 1");
   require(c.normal_window_px >= 1 && c.normal_window_px <= 10, "normal_window_px", c.normal_window_px, "in [1, 10]");
   require(c.normal_knn >= 4 && c.normal_knn <= 100, "normal_knn", c.normal_knn, "in [4, 100]");

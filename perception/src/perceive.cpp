@@ -4,6 +4,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <set>
 #include <unordered_set>
 
 #include <Eigen/Eigenvalues>
@@ -15,6 +16,7 @@
 #include "geometry2d.h"
 #include "octoclear/perception/perception.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/footprint.h"
 
 namespace octoclear::perception {
 namespace {
@@ -917,6 +919,70 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     seg_of[k] = suf.find(patch_of[k]);
     segs[seg_of[k]].push_back(static_cast<int>(k));
   }
+  // Small segments (a cap, a handle, a fragment of a noisy surface) join the larger segment
+  // they touch (points within attach_distance_m) most: caps sit concavely on bottles, so the
+  // convexity merge alone keeps them apart.
+  if (cfg.attach_max_points > 0 && !segs.empty()) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+    pc->resize(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      const Vec3& p = P[cand[k]];
+      (*pc)[k] = pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    }
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(pc);
+    std::map<int, int> size_of;
+    for (const auto& [root, members] : segs) size_of[root] = static_cast<int>(members.size());
+    std::vector<std::pair<int, int>> order;  // (size, root), smallest first
+    for (const auto& [root, n] : size_of) {
+      if (n > cfg.attach_max_points) continue;
+      // Only segments that do not reach down to the table (a cap, a handle, an upper
+      // fragment): a small object standing beside a large one keeps its own segment.
+      double low = 1e9;
+      for (int k : segs[root]) low = std::min(low, PW[cand[k]].z());
+      if (low < cfg.attach_min_lift_m && n > cfg.attach_always_points) continue;
+      order.emplace_back(n, root);
+    }
+    std::sort(order.begin(), order.end());
+    std::vector<int> nn;
+    std::vector<float> d2;
+    UnionFind att(nc);
+    std::map<int, int> merged_size = size_of;
+    for (const auto& [n, root] : order) {
+      std::map<int, int> votes;
+      const auto& members = segs[root];
+      const std::size_t stride = std::max<std::size_t>(1, members.size() / 200);
+      for (std::size_t m = 0; m < members.size(); m += stride) {
+        tree.radiusSearch((*pc)[members[m]], static_cast<float>(cfg.attach_distance_m), nn, d2);
+        std::set<int> seen;
+        for (int j : nn) {
+          const int other = att.find(seg_of[j]);
+          if (other == att.find(root) || seen.count(other)) continue;
+          seen.insert(other);
+          ++votes[other];
+        }
+      }
+      int best_seg = -1, best_votes = 0;
+      for (const auto& [other, v] : votes) {
+        if (merged_size[other] > n && v > best_votes) {
+          best_votes = v;
+          best_seg = other;
+        }
+      }
+      if (best_seg >= 0) {
+        const int r1 = att.find(root), r2 = att.find(best_seg);
+        const int total = merged_size[r1] + merged_size[r2];
+        att.unite(r1, r2);
+        merged_size[att.find(r1)] = total;
+      }
+    }
+    std::map<int, std::vector<int>> joined;
+    for (std::size_t k = 0; k < nc; ++k) {
+      seg_of[k] = att.find(seg_of[k]);
+      joined[seg_of[k]].push_back(static_cast<int>(k));
+    }
+    segs.swap(joined);
+  }
   // Keep segments large enough; order by their first point index (deterministic ids).
   std::vector<std::vector<int>> objects;
   for (auto& [root, members] : segs)
@@ -967,6 +1033,40 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     }
     R.scene.objects.push_back(o);
   }
+  // Make the fitted scene a valid scene: fitted footprints that interpenetrate (noise,
+  // extrapolated depths) are shrunk, footprints sticking out of the support region are moved
+  // in (and shrunk when that is not enough).
+  {
+    auto shrink = [](world_model::MovableObject& o, double f) {
+      if (o.shape.type == world_model::ShapeType::Cylinder) {
+        o.shape.radius_m *= f;
+      } else {
+        o.shape.size_x_m *= f;
+        o.shape.size_y_m *= f;
+      }
+    };
+    auto& objs = R.scene.objects;
+    for (int pass = 0; pass < 30; ++pass) {
+      bool changed = false;
+      for (std::size_t a = 0; a < objs.size(); ++a)
+        for (std::size_t b = a + 1; b < objs.size(); ++b)
+          if (world_model::footprintClearance(objs[a], objs[b]) < 0.0005) {
+            shrink(objs[a], 0.95);
+            shrink(objs[b], 0.95);
+            changed = true;
+          }
+      for (auto& o : objs) {
+        const double m = world_model::supportMargin(tbl, o);
+        if (m >= 0.0005) continue;
+        const Vec3 c = o.X_WO.translation();
+        const Vec2 in = -Vec2(c.x(), c.y()).normalized();
+        o.X_WO.translation() += Vec3(in.x(), in.y(), 0) * std::min(0.01, 0.0005 - m);
+        if (pass > 5) shrink(o, 0.95);
+        changed = true;
+      }
+      if (!changed) break;
+    }
+  }
   R.timings.shapes_ms = msSince(t0);
   for (const auto& m : R.suspected_merges)
     info.warnings.push_back("object " + std::to_string(m.object_id) + ": " + m.reason);
@@ -1012,7 +1112,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     mc.resolution_m = cfg.map_resolution_m;
     mc.max_range_m = cfg.max_range_m;
     const double Lh = tbl.length_m / 2 + cfg.map_margin_m, Wh = tbl.width_m / 2 + cfg.map_margin_m;
-    mc.ray_box_W.min = Vec3(-Lh, -Wh, -cfg.map_margin_m);
+    mc.ray_box_W.min = Vec3(-Lh, -Wh, -0.03);
     mc.ray_box_W.max = Vec3(Lh, Wh, std::max(tallest, 0.1) + cfg.map_margin_m);
     R.map.insertCloud(mp, ml, sensor_W, mc);
     world_model::AlignedBox3 nb;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <unordered_map>
 
@@ -12,6 +13,19 @@
 
 namespace octoclear::world_model {
 namespace {
+
+// OctoMap reports progress on std::cout while reading and writing; library code must not
+// print, so the stream is muted for the duration of the call.
+class MuteStdout {
+ public:
+  MuteStdout() : saved_(std::cout.rdbuf(nullptr)) {}
+  ~MuteStdout() { std::cout.rdbuf(saved_); }
+  MuteStdout(const MuteStdout&) = delete;
+  MuteStdout& operator=(const MuteStdout&) = delete;
+
+ private:
+  std::streambuf* saved_;
+};
 
 octomap::point3d toOcto(const Vec3& p) {
   return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
@@ -292,6 +306,7 @@ std::filesystem::path OccupancyMap::ownersPath(const std::filesystem::path& path
 
 void OccupancyMap::save(const std::filesystem::path& path) const {
   writeViaTemporary(path, [&](const std::filesystem::path& tmp) {
+    MuteStdout mute;
     if (!tree_->writeBinaryConst(tmp.string())) {
       throw Error("cannot write the OctoMap to " + tmp.string());
     }
@@ -314,7 +329,12 @@ OccupancyMap OccupancyMap::load(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open the OctoMap file");
   auto tree = std::make_shared<octomap::OcTree>(0.01);
-  if (!tree->readBinary(in)) {
+  bool ok = false;
+  {
+    MuteStdout mute;
+    ok = tree->readBinary(in);
+  }
+  if (!ok) {
     throw Error(path.string() + ": not a readable OctoMap binary tree (.bt) file");
   }
   OccupancyMap map(tree->getResolution());

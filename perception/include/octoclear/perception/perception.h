@@ -49,7 +49,7 @@ struct PerceptionConfig {
   // Objects.
   double object_min_height_m = 0.010;     ///< points lower than this above the table are table
   double object_max_height_m = 0.60;      ///< points higher are ignored (people, shelves)
-  double hull_margin_m = 0.0;             ///< object foot points may lie this far outside
+  double hull_margin_m = 0.04;            ///< object points may lie this far outside the table's hull (objects hiding the table's edge)
   double neighbour_distance_m = 0.008;    ///< base 3D distance for neighbours to connect
   double neighbour_distance_per_m2 = 0.006; ///< + this * range^2 (noise grows with range)
   double smooth_angle_deg = 8.0;          ///< neighbours connect when normals differ less
@@ -58,6 +58,11 @@ struct PerceptionConfig {
   double max_curvature = 0.04;            ///< points more curved (PCA, 0..1/3) are creases
   int junction_depth = 4;                 ///< graph steps around a junction judged for convexity
   int min_junction_edges = 3;             ///< patches closer than this count are not adjacent
+  int attach_max_points = 1000;           ///< segments this small join the larger one they touch
+  double attach_distance_m = 0.02;        ///< "touch": points within this distance
+  double attach_min_lift_m = 0.0;         ///< ... when their lowest point is this far above the table
+  int attach_always_points = 200;         ///< ... or they are this small (fragments)
+  
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels
   int normal_knn = 12;                    ///< unorganized normals / graph: neighbours
@@ -70,7 +75,7 @@ struct PerceptionConfig {
 
   // OctoMap.
   double map_resolution_m = 0.01;
-  double map_margin_m = 0.15;             ///< the traced box extends the table region by this
+  double map_margin_m = 0.10;             ///< free space is traced over the table region grown by this, up to the tallest object + this (from 3 cm below the top)
   bool fill_object_volumes = true;        ///< mark each object's unseen inside as its own
 
   // Robot base.

@@ -4,6 +4,8 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <cstdio>
+#include <cstdlib>
 #include <set>
 #include <unordered_set>
 
@@ -572,7 +574,8 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     for (int i : sub) {
       if (on_some_plane[i]) continue;
       const double h = c.plane.dist(P[i]);
-      if (h < cfg.object_min_height_m + 0.005 || h > cfg.object_max_height_m) continue;
+      const double noise_h = 3.0 * kinectSigma((P[i] - origin_S).norm());
+      if (h < std::max(cfg.object_min_height_m + 0.005, noise_h) || h > cfg.object_max_height_m) continue;
       if (raster.at(toPlane2D(c, P[i])) > cfg.hull_margin_m) continue;
       ++count;
     }
@@ -583,6 +586,26 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     if (camera_frame) facing = 0.5 + std::max(0.0, c.plane.n.dot(image_up_S));
     c.score = (static_cast<double>(count) + 0.02 * static_cast<double>(c.inliers.size())) * facing;
   }
+  // A plane with a large parallel plane 0.3 to 1.3 m above it (a table over a floor) is a
+  // floor: it loses unless it has far more standing on it.
+  for (auto& f : cands) {
+    if (f.score <= 0) continue;
+    for (const auto& t : cands) {
+      if (&t == &f || t.inliers.size() < f.inliers.size() / 20) continue;
+      if (std::abs(t.plane.n.dot(f.plane.n)) < std::cos(10.0 * M_PI / 180.0)) continue;
+      double h = 0;
+      for (int i : t.inliers) h += f.plane.dist(P[i]);
+      h /= static_cast<double>(t.inliers.size());
+      if (h >= cfg.floor_min_drop_m && h <= cfg.floor_max_drop_m) {
+        f.score *= 0.05;
+        break;
+      }
+    }
+  }
+  if (std::getenv("OCTOCLEAR_DEBUG_PLANES"))
+    for (const auto& c : cands)
+      std::fprintf(stderr, "plane n=(%.2f %.2f %.2f) d=%.2f inliers=%zu objects=%zu score=%.1f\n", c.plane.n.x(),
+                   c.plane.n.y(), c.plane.n.z(), c.plane.d, c.inliers.size(), c.objects, c.score);
   int best = -1;
   for (std::size_t k = 0; k < cands.size(); ++k)
     if (cands[k].score > 0 && (best < 0 || cands[k].score > cands[best].score)) best = static_cast<int>(k);

@@ -1,0 +1,41 @@
+#include <gtest/gtest.h>
+
+#include "octoclear/perception/perception.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::perception {
+namespace {
+
+std::string errorOf(const std::string& json) {
+  try {
+    perceptionConfigFromJson(json, "cfg.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PerceptionConfig, ReadsFieldsAndKeepsDefaultsForTheRest) {
+  const auto c = perceptionConfigFromJson(
+      R"({"map_resolution_m": 0.02, "sensor_origin_S": [0, 0, 1.5], "min_object_points": 100})");
+  EXPECT_DOUBLE_EQ(c.map_resolution_m, 0.02);
+  ASSERT_TRUE(c.sensor_origin_S.has_value());
+  EXPECT_DOUBLE_EQ(c.sensor_origin_S->z(), 1.5);
+  EXPECT_EQ(c.min_object_points, 100);
+  EXPECT_DOUBLE_EQ(c.table_default_height_m, PerceptionConfig{}.table_default_height_m);
+}
+
+TEST(PerceptionConfig, ErrorsNameTheFileTheFieldAndTheValue) {
+  EXPECT_NE(errorOf(R"({"map_resolution": 0.02})").find("unknown field 'map_resolution'"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"map_resolution_m": "fine"})").find("field 'map_resolution_m': expected a number"),
+            std::string::npos);
+  const std::string range = errorOf(R"({"map_resolution_m": -1})");
+  EXPECT_NE(range.find("cfg.json"), std::string::npos);
+  EXPECT_NE(range.find("map_resolution_m"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"sensor_origin_S": [1, 2]})").find("expected [x, y, z]"), std::string::npos);
+  EXPECT_NE(errorOf("{not json").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"min_range_m": 3, "max_range_m": 2})").find("max_range_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace octoclear::perception

@@ -4,8 +4,6 @@
 #include <map>
 #include <numeric>
 #include <random>
-#include <cstdio>
-#include <cstdlib>
 #include <set>
 #include <unordered_set>
 
@@ -602,10 +600,6 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       }
     }
   }
-  if (std::getenv("OCTOCLEAR_DEBUG_PLANES"))
-    for (const auto& c : cands)
-      std::fprintf(stderr, "plane n=(%.2f %.2f %.2f) d=%.2f inliers=%zu objects=%zu score=%.1f\n", c.plane.n.x(),
-                   c.plane.n.y(), c.plane.n.z(), c.plane.d, c.inliers.size(), c.objects, c.score);
   int best = -1;
   for (std::size_t k = 0; k < cands.size(); ++k)
     if (cands[k].score > 0 && (best < 0 || cands[k].score > cands[best].score)) best = static_cast<int>(k);

@@ -14,17 +14,21 @@
 namespace octoclear::world_model {
 namespace {
 
-// OctoMap reports progress on std::cout while reading and writing; library code must not
-// print, so the stream is muted for the duration of the call.
+// OctoMap reports progress on std::cout / std::cerr while reading and writing; library code
+// must not print, so the streams are muted for the duration of the call.
 class MuteStdout {
  public:
-  MuteStdout() : saved_(std::cout.rdbuf(nullptr)) {}
-  ~MuteStdout() { std::cout.rdbuf(saved_); }
+  MuteStdout() : saved_(std::cout.rdbuf(nullptr)), saved_err_(std::cerr.rdbuf(nullptr)) {}
+  ~MuteStdout() {
+    std::cout.rdbuf(saved_);
+    std::cerr.rdbuf(saved_err_);
+  }
   MuteStdout(const MuteStdout&) = delete;
   MuteStdout& operator=(const MuteStdout&) = delete;
 
  private:
   std::streambuf* saved_;
+  std::streambuf* saved_err_;
 };
 
 octomap::point3d toOcto(const Vec3& p) {

@@ -9,6 +9,12 @@
 namespace octoclear::world_model {
 namespace {
 
+// Tree lookups through float coordinates, as the map stores them (a double exactly on a voxel
+// border can round to the neighbouring voxel).
+const octomap::OcTreeNode* node(const octomap::OcTree& t, double x, double y, double z) {
+  return t.search(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
+}
+
 // A wall of points at x = 1 m (y, z in [-0.1, 0.1]) seen from the origin, owned by object 3,
 // and one table point.
 OccupancyMap wallMap() {
@@ -20,7 +26,7 @@ OccupancyMap wallMap() {
       pts.emplace_back(1.005, y, z);
       labels.push_back(ownerOfObject(3));
     }
-  pts.emplace_back(0.505, 0.3, -0.2);
+  pts.emplace_back(0.505, 0.305, -0.195);
   labels.push_back(kOwnerTable);
   OccupancyMapConfig c;
   map.insertCloud(pts, labels, Vec3::Zero(), c);
@@ -34,7 +40,7 @@ TEST(OccupancyMap, RaysMarkFreeSpaceEndPointsOccupiedTheRestUnknown) {
   EXPECT_EQ(map.state(Vec3(1.5, 0.0, 0.0)), Occupancy::Unknown);  // behind the wall
   EXPECT_EQ(map.state(Vec3(0.5, 0.5, 0.5)), Occupancy::Unknown);  // no ray went there
   EXPECT_EQ(map.owner(Vec3(1.005, 0.05, 0.05)), ownerOfObject(3));
-  EXPECT_EQ(map.owner(Vec3(0.505, 0.3, -0.2)), kOwnerTable);
+  EXPECT_EQ(map.owner(Vec3(0.505, 0.305, -0.195)), kOwnerTable);
   EXPECT_EQ(map.owner(Vec3(0.5, 0.0, 0.0)), -1);  // free voxels have no owner
 }
 
@@ -50,20 +56,22 @@ TEST(OccupancyMap, StaticTreeFreesRemovedObjectsAndCanTreatUnknownAsOccupied) {
   const OccupancyMap map = wallMap();
   const AlignedBox3 bbox{Vec3(1.1, -0.02, -0.02), Vec3(1.15, 0.02, 0.02)};
   auto kept = map.staticTree({}, false, bbox);
-  const octomap::OcTreeNode* n = kept->search(1.005, 0.0, 0.0);
+  const octomap::OcTreeNode* n = node(*kept, 1.005, 0.0, 0.0);
   ASSERT_NE(n, nullptr);
   EXPECT_TRUE(kept->isNodeOccupied(n));
   auto removed = map.staticTree({3}, false, bbox);
-  n = removed->search(1.005, 0.0, 0.0);
+  n = node(*removed, 1.005, 0.0, 0.0);
   ASSERT_NE(n, nullptr);
   EXPECT_FALSE(removed->isNodeOccupied(n));
-  EXPECT_EQ(removed->search(1.12, 0.0, 0.0), nullptr);  // the shadow stays unknown
-  EXPECT_TRUE(removed->isNodeOccupied(removed->search(0.505, 0.3, -0.2)));  // the table stays
+  EXPECT_EQ(node(*removed, 1.125, 0.005, 0.005), nullptr);  // the shadow stays unknown
+  n = node(*removed, 0.505, 0.305, -0.195);
+  ASSERT_NE(n, nullptr);
+  EXPECT_TRUE(removed->isNodeOccupied(n));  // the table stays
   auto conservative = map.staticTree({3}, true, bbox);
-  n = conservative->search(1.12, 0.0, 0.0);
+  n = node(*conservative, 1.125, 0.005, 0.005);
   ASSERT_NE(n, nullptr);
   EXPECT_TRUE(conservative->isNodeOccupied(n));
-  EXPECT_EQ(conservative->search(1.5, 0.0, 0.0), nullptr);  // outside the bbox: still unknown
+  EXPECT_EQ(node(*conservative, 1.505, 0.005, 0.005), nullptr);  // outside the bbox: still unknown
 }
 
 TEST(OccupancyMap, FillObjectVolumeMarksOnlyUnknownVoxels) {

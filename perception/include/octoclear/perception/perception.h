@@ -58,7 +58,7 @@ struct PerceptionConfig {
   double max_curvature = 0.04;            ///< points more curved (PCA, 0..1/3) are creases
   int junction_depth = 4;                 ///< graph steps around a junction judged for convexity
   int min_junction_edges = 3;             ///< patches closer than this count are not adjacent
-  int attach_max_points = 1000;           ///< segments this small join the larger one they touch
+  int attach_max_points = 400;            ///< segments this small join the larger one they touch
   double attach_distance_m = 0.02;        ///< "touch": points within this distance
   double attach_min_lift_m = 0.0;         ///< ... when their lowest point is this far above the table
   int attach_always_points = 200;         ///< ... or they are this small (fragments)

@@ -84,7 +84,7 @@ const std::map<std::string, Setter>& fields() {
       {"attach_max_points", integer(&PerceptionConfig::attach_max_points)},
       {"attach_distance_m", num(&PerceptionConfig::attach_distance_m)},
       {"attach_min_lift_m", num(&PerceptionConfig::attach_min_lift_m)},
-      {"attach_always_points", integer(&PerceptionConfig::attach_always_points)},
+      {"attach_lifted_max_points", integer(&PerceptionConfig::attach_lifted_max_points)},
       {"min_object_points", integer(&PerceptionConfig::min_object_points)},
       {"normal_window_px", integer(&PerceptionConfig::normal_window_px)},
       {"normal_knn", integer(&PerceptionConfig::normal_knn)},
@@ -140,7 +140,7 @@ void validateConfig(const PerceptionConfig& c) {
   require(c.junction_depth >= 1 && c.junction_depth <= 20, "junction_depth", c.junction_depth, "in [1, 20]");
   require(c.min_junction_edges >= 1, "min_junction_edges", c.min_junction_edges, ">= 1");
   require(c.attach_max_points >= 0, "attach_max_points", c.attach_max_points, ">= 0 (0: off)");
-  require(c.attach_always_points >= 0, "attach_always_points", c.attach_always_points, ">= 0");
+  require(c.attach_lifted_max_points >= 0, "attach_lifted_max_points", c.attach_lifted_max_points, ">= 0");
   require(c.attach_min_lift_m >= 0, "attach_min_lift_m", c.attach_min_lift_m, ">= 0 m");
   require(c.attach_distance_m > 0, "attach_distance_m", c.attach_distance_m, "> 0 m");
   require(c.min_object_points >= 1, "min_object_points", c.min_object_points, ">= 1");

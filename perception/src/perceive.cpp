@@ -5,6 +5,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <unordered_map>
 #include <unordered_set>
 
 #include <Eigen/Eigenvalues>
@@ -94,6 +95,13 @@ bool ransacPlane(const std::vector<Vec3>& pts, const std::vector<int>& idx, doub
   if (idx.size() < 50) return false;
   std::uniform_int_distribution<std::size_t> pick(0, idx.size() - 1);
   std::size_t best_count = 0;
+  // Hypotheses are scored on a random subset of at most 3000 points (the refit below uses all).
+  std::vector<int> eval;
+  if (idx.size() <= 3000) {
+    eval = idx;
+  } else {
+    for (int k = 0; k < 3000; ++k) eval.push_back(idx[pick(rng)]);
+  }
   for (int it = 0; it < iterations; ++it) {
     const Vec3& a = pts[idx[pick(rng)]];
     const Vec3& b = pts[idx[pick(rng)]];
@@ -103,7 +111,7 @@ bool ransacPlane(const std::vector<Vec3>& pts, const std::vector<int>& idx, doub
     n.normalize();
     const double d = -n.dot(a);
     std::size_t count = 0;
-    for (int i : idx) count += std::abs(n.dot(pts[i]) + d) < thr ? 1 : 0;
+    for (int i : eval) count += std::abs(n.dot(pts[i]) + d) < thr ? 1 : 0;
     if (count > best_count) {
       best_count = count;
       best.n = n;
@@ -140,47 +148,43 @@ Vec2 toPlane2D(const PlaneCandidate& c, const Vec3& p) {
   return Vec2(q.dot(c.e1), q.dot(c.e2));
 }
 
-// Largest Euclidean cluster of the given points (kd-tree, tolerance tol).
-std::vector<int> largestCluster(const std::vector<Vec3>& pts, const std::vector<int>& idx, double tol) {
+// Largest connected piece of the given points: voxels of size `cell` that touch (26-neighbourhood).
+std::vector<int> largestCluster(const std::vector<Vec3>& pts, const std::vector<int>& idx, double cell) {
   if (idx.empty()) return {};
-  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
-  pc->resize(idx.size());
+  auto key = [&](int x, int y, int z) {
+    return (static_cast<std::int64_t>(x & 0x1FFFFF) << 42) | (static_cast<std::int64_t>(y & 0x1FFFFF) << 21) |
+           static_cast<std::int64_t>(z & 0x1FFFFF);
+  };
+  std::vector<Eigen::Vector3i> cells(idx.size());
+  std::unordered_map<std::int64_t, int> cell_id;
+  std::vector<int> point_cell(idx.size());
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Vec3& p = pts[idx[k]];
-    (*pc)[k] = pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                             static_cast<float>(p.z()));
+    const Eigen::Vector3i c(static_cast<int>(std::floor(p.x() / cell)), static_cast<int>(std::floor(p.y() / cell)),
+                            static_cast<int>(std::floor(p.z() / cell)));
+    auto it = cell_id.emplace(key(c.x(), c.y(), c.z()), static_cast<int>(cell_id.size())).first;
+    point_cell[k] = it->second;
+    cells[it->second] = c;
   }
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(pc);
-  std::vector<int> comp(idx.size(), -1);
-  std::vector<int> nn;
-  std::vector<float> d2;
-  int ncomp = 0;
-  std::vector<int> sizes;
-  for (std::size_t s = 0; s < idx.size(); ++s) {
-    if (comp[s] >= 0) continue;
-    std::vector<int> stack{static_cast<int>(s)};
-    comp[s] = ncomp;
-    int size = 0;
-    while (!stack.empty()) {
-      const int q = stack.back();
-      stack.pop_back();
-      ++size;
-      tree.radiusSearch((*pc)[q], tol, nn, d2);
-      for (int r : nn) {
-        if (comp[r] < 0) {
-          comp[r] = ncomp;
-          stack.push_back(r);
+  const int nc = static_cast<int>(cell_id.size());
+  UnionFind uf(nc);
+  for (int i = 0; i < nc; ++i) {
+    const Eigen::Vector3i& c = cells[i];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cell_id.find(key(c.x() + dx, c.y() + dy, c.z() + dz));
+          if (it != cell_id.end()) uf.unite(i, it->second);
         }
-      }
-    }
-    sizes.push_back(size);
-    ++ncomp;
   }
-  const int best = static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  std::vector<int> count(nc, 0);
+  for (std::size_t k = 0; k < idx.size(); ++k) ++count[uf.find(point_cell[k])];
+  int best = 0;
+  for (int i = 0; i < nc; ++i)
+    if (count[i] > count[best]) best = i;
   std::vector<int> out;
   for (std::size_t k = 0; k < idx.size(); ++k)
-    if (comp[k] == best) out.push_back(idx[k]);
+    if (uf.find(point_cell[k]) == best) out.push_back(idx[k]);
   return out;
 }
 
@@ -544,7 +548,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       rest.swap(next);
       PlaneCandidate c;
       c.plane = pl;
-      c.inliers = largestCluster(P, in_idx, 2.5 * cfg.plane_sample_leaf_m);
+      c.inliers = largestCluster(P, in_idx, 1.5 * cfg.plane_sample_leaf_m);
       if (c.inliers.size() < min_in) continue;
       planeBasis(pl.n, c.e1, c.e2);
       c.origin = -pl.d * pl.n;
@@ -741,10 +745,11 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       const Vec3& p = P[i];
       const double thr = 3.0 * (cfg.neighbour_distance_m + cfg.neighbour_distance_per_m2 * p.squaredNorm()) * r;
       nb.clear();
-      for (int dv = -r; dv <= r; dv += 1) {
+      const int step = r >= 3 ? 2 : 1;  // every other pixel of wide windows: same plane, 1/4 of the work
+      for (int dv = -r; dv <= r; dv += step) {
         const int vv = v + dv;
         if (vv < 0 || vv >= h) continue;
-        for (int du = -r; du <= r; du += 1) {
+        for (int du = -r; du <= r; du += step) {
           const int uu = u + du;
           if (uu < 0 || uu >= w) continue;
           const int j = vv * w + uu;
@@ -940,24 +945,48 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   // they touch (points within attach_distance_m) most: caps sit concavely on bottles, so the
   // convexity merge alone keeps them apart.
   if (cfg.attach_max_points > 0 && !segs.empty()) {
+    // Neighbours within attach_distance_m: an image window when organized, a kd-tree otherwise.
     pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
-    pc->resize(nc);
-    for (std::size_t k = 0; k < nc; ++k) {
-      const Vec3& p = P[cand[k]];
-      (*pc)[k] = pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-    }
     pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    tree.setInputCloud(pc);
+    if (!organized) {
+      pc->resize(nc);
+      for (std::size_t k = 0; k < nc; ++k) {
+        const Vec3& p = P[cand[k]];
+        (*pc)[k] = pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      }
+      tree.setInputCloud(pc);
+    }
+    const double fx_guess = camera_frame ? camera.fx : 525.0;
+    auto neighbours = [&](int k, std::vector<int>& out) {
+      out.clear();
+      if (!organized) {
+        std::vector<float> d2;
+        tree.radiusSearch((*pc)[k], static_cast<float>(cfg.attach_distance_m), out, d2);
+        return;
+      }
+      const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+      const int i = cand[k];
+      const Vec3& p = P[i];
+      const double depth = std::max(0.3, (p - origin_S).norm());
+      const int r = std::clamp(static_cast<int>(std::ceil(cfg.attach_distance_m * fx_guess / depth)), 1, 30);
+      const int u = i % w, v = i / w;
+      const double d2max = cfg.attach_distance_m * cfg.attach_distance_m;
+      for (int vv = std::max(0, v - r); vv <= std::min(h - 1, v + r); ++vv)
+        for (int uu = std::max(0, u - r); uu <= std::min(w - 1, u + r); ++uu) {
+          const int j = cand_of[vv * w + uu];
+          if (j >= 0 && (P[cand[j]] - p).squaredNorm() <= d2max) out.push_back(j);
+        }
+    };
     std::map<int, int> size_of;
     for (const auto& [root, members] : segs) size_of[root] = static_cast<int>(members.size());
     std::vector<std::pair<int, int>> order;  // (size, root), smallest first
     for (const auto& [root, n] : size_of) {
-      if (n > cfg.attach_max_points) continue;
-      // Only segments that do not reach down to the table (a cap, a handle, an upper
-      // fragment): a small object standing beside a large one keeps its own segment.
+      // Small segments, and larger ones that float above the table (a handle, a cap: they
+      // cannot stand by themselves).
       double low = 1e9;
       for (int k : segs[root]) low = std::min(low, PW[cand[k]].z());
-      if (low < cfg.attach_min_lift_m && n > cfg.attach_always_points) continue;
+      const bool floating = low >= cfg.attach_min_lift_m && n <= cfg.attach_lifted_max_points;
+      if (n > cfg.attach_max_points && !floating) continue;
       order.emplace_back(n, root);
     }
     std::sort(order.begin(), order.end());
@@ -970,7 +999,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       const auto& members = segs[root];
       const std::size_t stride = std::max<std::size_t>(1, members.size() / 200);
       for (std::size_t m = 0; m < members.size(); m += stride) {
-        tree.radiusSearch((*pc)[members[m]], static_cast<float>(cfg.attach_distance_m), nn, d2);
+        neighbours(members[m], nn);
         std::set<int> seen;
         for (int j : nn) {
           const int other = att.find(seg_of[j]);

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
@@ -148,9 +149,17 @@ void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vec
     end_keys.reserve(ends.size());
     for (const auto& e : ends) end_keys.push_back(e.first);
     std::sort(end_keys.begin(), end_keys.end(), KeyLess());
+    // Rays that end outside the box only pass through it: one per 2x2x2-voxel end cell
+    // carves the same free space (neighbouring rays are < 1 voxel apart inside the box).
+    std::unordered_set<std::uint64_t> coarse_seen;
     for (const auto& k : end_keys) {
       const octomap::point3d c = tree.keyToCoord(k);
       const Vec3 end(c.x(), c.y(), c.z());
+      if (!box.contains(end)) {
+        const std::uint64_t ck = (static_cast<std::uint64_t>(k[0] >> 1) << 32) |
+                                 (static_cast<std::uint64_t>(k[1] >> 1) << 16) | static_cast<std::uint64_t>(k[2] >> 1);
+        if (!coarse_seen.insert(ck).second) continue;
+      }
       Vec3 a, b;
       if (!clipSegment(sensor_origin_W, end, box, a, b)) continue;
       if (!tree.computeRayKeys(toOcto(a), toOcto(b), ray)) continue;
@@ -309,12 +318,20 @@ std::filesystem::path OccupancyMap::ownersPath(const std::filesystem::path& path
 }
 
 void OccupancyMap::save(const std::filesystem::path& path) const {
-  writeViaTemporary(path, [&](const std::filesystem::path& tmp) {
+  // The standard .bt layout (the header AbstractOccupancyOcTree::writeBinary writes, then the
+  // node bits), assembled here because OctoMap's writer prints progress to stderr.
+  std::ostringstream bt;
+  bt << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n";
+  bt << "id " << tree_->getTreeType() << "\n";
+  bt << "size " << tree_->size() << "\n";
+  bt << "res " << tree_->getResolution() << "\n";
+  bt << "data\n";
+  {
     MuteStdout mute;
-    if (!tree_->writeBinaryConst(tmp.string())) {
-      throw Error("cannot write the OctoMap to " + tmp.string());
-    }
-  });
+    tree_->writeBinaryData(bt);
+  }
+  if (!bt) throw Error("cannot serialise the OctoMap for " + path.string());
+  writeFileAtomic(path, bt.str());
   std::string text;
   text.reserve(owners_.size() * 32 + 64);
   char line[128];

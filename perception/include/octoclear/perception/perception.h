@@ -60,8 +60,8 @@ struct PerceptionConfig {
   int min_junction_edges = 3;             ///< patches closer than this count are not adjacent
   int attach_max_points = 400;            ///< segments this small join the larger one they touch
   double attach_distance_m = 0.02;        ///< "touch": points within this distance
-  double attach_min_lift_m = 0.0;         ///< ... when their lowest point is this far above the table
-  int attach_always_points = 200;         ///< ... or they are this small (fragments)
+  double attach_min_lift_m = 0.015;       ///< segments whose lowest point is this far above the table float...
+  int attach_lifted_max_points = 3000;    ///< ... and join what they touch up to this size
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels

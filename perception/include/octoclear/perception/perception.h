@@ -61,7 +61,7 @@ struct PerceptionConfig {
   int attach_max_points = 400;            ///< segments this small join the larger one they touch
   double attach_distance_m = 0.02;        ///< "touch": points within this distance
   double attach_min_lift_m = 0.015;       ///< segments whose lowest point is this far above the table float...
-  int attach_lifted_max_points = 3000;    ///< ... and join what they touch up to this size
+  int attach_lifted_max_points = 0;       ///< ... and join what they touch up to this size (0: off; 3000 joins a mug handle, but merges mOSD parts)
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels

@@ -1,0 +1,68 @@
+#pragma once
+/// PointArmMotion: a kinematics-free stand-in for the motion level. The gripper is a sphere
+/// whose centre is the tool centre point (TCP), moved along straight segments; its five
+/// "joints" are the TCP's position and orientation in the base frame (x, y, z in metres,
+/// yaw and pitch in radians). Side grasps approach horizontally from a ready point at the
+/// table edge, so a reach sweeps a corridor over the table and every object in that corridor
+/// blocks it: the geometry of the paper's clearance problem without IK or sampling. It is
+/// deterministic, fast (microseconds per query) and exact, which makes it the scripted fake
+/// of the TAMP tests and a fallback for the real motion module (motion_adapter.h).
+#include "octoclear/tamp/motion_interface.h"
+
+namespace octoclear::tamp {
+
+/// Dimensions of the point arm; lengths in metres.
+struct PointArmConfig {
+  double reach_m = 1.0;              ///< max horizontal distance from the base centre to the TCP
+  double ready_forward_m = 0.30;     ///< ready point ahead of the base centre
+  double ready_z_m = 0.08;           ///< ready point height above the table top
+  double gripper_radius_m = 0.035;   ///< the gripper sphere
+  double approach_m = 0.08;          ///< pre-grasp distance back along the approach axis
+  double travel_z_m = 0.45;          ///< carrying height above the table top
+  int rotations = 6;                 ///< grasps per family (paper: n = 6)
+  double side_tcp_height_m = 0.04;   ///< TCP above the object's bottom (side grasp)
+  double side_tcp_axis_m = 0.0;      ///< TCP from the object's axis (side grasp)
+  double top_tcp_depth_m = 0.02;     ///< TCP below the object's top (top grasp)
+  double base_radius_m = 0.33;       ///< base footprint (disc)
+  double step_m = 0.005;             ///< collision-check resolution along a path
+};
+
+class PointArmMotion : public MotionInterface {
+ public:
+  /// Keeps a copy of the scene's table and object shapes.
+  PointArmMotion(const world_model::Scene& scene, PointArmConfig config = {});
+
+  std::string name() const override { return "point-arm"; }
+  std::vector<double> readyConfiguration() const override;
+  std::vector<GraspCandidate> grasps(const world_model::MovableObject& object,
+                                     GraspSet set) const override;
+  MotionResult reach(const WorldState& state, int object_id,
+                     const std::vector<GraspCandidate>& grasps, const MotionQuery& query) override;
+  MotionResult place(const WorldState& state, const Pose& X_WO_goal, const MotionQuery& query) override;
+  BaseMoveResult moveBase(const WorldState& state, const Pose2D& goal) override;
+  bool inWorkspace(const Pose2D& base, const Vec3& p_W) const override;
+  void sweep(const Pose2D& base, const ArmTrajectory& trajectory,
+             const std::optional<std::pair<world_model::Shape, Pose>>& held_X_GO,
+             SweptRegion& region) const override;
+  Pose tcpPose(const Pose2D& base, const std::vector<double>& q) const override;
+  PathCheck checkArmPath(const WorldState& state, const ArmTrajectory& trajectory) const override;
+  PathCheck checkBasePath(const WorldState& state, const BaseTrajectory& trajectory) const override;
+  long calls() const override { return calls_; }
+
+  const PointArmConfig& config() const { return config_; }
+
+ private:
+  const world_model::Shape& shapeOf(int id) const;
+  std::vector<double> qFromTcp(const Pose2D& base, const Pose& X_WG) const;
+  /// Ids of objects the gripper (and held object) touch along the path, sorted; `skip_last`
+  /// excludes `skip_id` from the check on the last segment only (the grasp approach).
+  std::vector<int> touched(const WorldState& state, const ArmTrajectory& t, int skip_id,
+                           bool skip_only_last_segment) const;
+
+  world_model::Table table_;
+  std::map<int, world_model::Shape> shapes_;
+  PointArmConfig config_;
+  long calls_ = 0;
+};
+
+}  // namespace octoclear::tamp

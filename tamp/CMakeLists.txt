@@ -10,3 +10,11 @@ target_link_libraries(octoclear_tamp
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(octoclear_tamp PRIVATE
   OCTOCLEAR_TAMP_DOMAIN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/domains")
+
+# The clearance domain is compiled in, so the binary needs no source tree at run time.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/domains/clearance.pddl OCTOCLEAR_CLEARANCE_DOMAIN_TEXT)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/clearance_domain_text.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/clearance_domain_text.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/domains/clearance.pddl)
+target_sources(octoclear_tamp PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/clearance_domain_text.cpp)

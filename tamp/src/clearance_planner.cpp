@@ -1,0 +1,708 @@
+#include "octoclear/tamp/clearance_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "octoclear/tamp/pose_generation.h"
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::tamp {
+
+const char* toString(Method m) {
+  switch (m) {
+    case Method::Ngr: return "ngr";
+    case Method::Srivastava: return "srivastava";
+    case Method::Dogar: return "dogar";
+  }
+  return "?";
+}
+
+Method methodFromString(const std::string& s) {
+  if (s == "ngr") return Method::Ngr;
+  if (s == "srivastava") return Method::Srivastava;
+  if (s == "dogar") return Method::Dogar;
+  throw Error("unknown method '" + s + "': expected ngr, srivastava or dogar");
+}
+
+GraspSet graspSetFromString(const std::string& s) {
+  if (s == "side") return GraspSet::Side;
+  if (s == "top") return GraspSet::Top;
+  if (s == "all") return GraspSet::All;
+  throw Error("unknown grasp set '" + s + "': expected side, top or all");
+}
+
+const char* toString(GraspSet g) {
+  switch (g) {
+    case GraspSet::Side: return "side";
+    case GraspSet::Top: return "top";
+    case GraspSet::All: return "all";
+  }
+  return "?";
+}
+
+const char* toString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Success: return "success";
+    case PlanStatus::TargetUnreachable: return "target_unreachable";
+    case PlanStatus::ObstacleUnreachable: return "obstacle_unreachable";
+    case PlanStatus::NoClearanceLocation: return "no_clearance_location";
+    case PlanStatus::TaskPlannerFailed: return "task_planner_failed";
+    case PlanStatus::BudgetExhausted: return "budget_exhausted";
+    case PlanStatus::ReplanLimit: return "replan_limit";
+    case PlanStatus::MotionFailed: return "motion_failed";
+  }
+  return "?";
+}
+
+const char* toString(ActionKind k) {
+  switch (k) {
+    case ActionKind::MoveBase: return "MOVEBASE";
+    case ActionKind::PickUp: return "PICKUP";
+    case ActionKind::PutDownGeneral: return "PUTDOWNGENERAL";
+    case ActionKind::PutDownForClearance: return "PUTDOWNFORCLEARANCE";
+  }
+  return "?";
+}
+
+const char* toString(TaskPlan::Status s) {
+  switch (s) {
+    case TaskPlan::Status::Solved: return "solved";
+    case TaskPlan::Status::Unsolvable: return "unsolvable";
+    case TaskPlan::Status::Timeout: return "timeout";
+    case TaskPlan::Status::Failed: return "failed";
+  }
+  return "?";
+}
+
+WorldState initialWorldState(const world_model::Scene& scene, const MotionInterface& motion) {
+  WorldState w;
+  w.base = scene.robot.base;
+  w.arm_q = motion.readyConfiguration();
+  for (const auto& o : scene.objects) w.X_WO[o.id] = o.X_WO;
+  return w;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string upper(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::toupper(c); });
+  return s;
+}
+
+bool samePose(const Pose& a, const Pose& b) {
+  return (a.translation() - b.translation()).norm() < 1e-9 &&
+         (a.linear() - b.linear()).norm() < 1e-9;
+}
+
+/// A path to an object found with the movable objects ignored (kept for the NGR and reused
+/// when it has become free).
+struct StoredPath {
+  Pose X_WO;
+  Pose2D base;
+  MotionResult result;
+  std::optional<SweptRegion> swept;  // path + object volume, lazily
+};
+
+/// A put-down chosen ahead (at the MoveBase before it).
+struct PendingPutDown {
+  int object_id = -1;
+  PutDownCandidate candidate;
+  BaseMoveResult base_move;
+  MotionResult place;
+  long world_version = 0;
+};
+
+enum class Outcome { Verified, Replan, Failed };
+
+class Run {
+ public:
+  Run(const world_model::Scene& scene, const TampConfig& cfg, MotionInterface& motion, TaskPlanner& tp)
+      : scene_(scene), cfg_(cfg), motion_(motion), tp_(tp), rng_(cfg.seed * 0x9E3779B97F4A7C15ull + 17) {}
+
+  PlanResult run();
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  bool goalHolds() const {
+    if (goal_.place_in_goal_region) {
+      auto it = sym_.location.find(goal_.target_id);
+      return it != sym_.location.end() && it->second == refs::goalLocation(goal_.target_id);
+    }
+    return sym_.held && *sym_.held == goal_.target_id;
+  }
+  void fail(PlanStatus s, std::string reason) {
+    res_.status = s;
+    res_.reason = std::move(reason);
+  }
+  unsigned nextSeed() { return static_cast<unsigned>((cfg_.seed * 1000003ull + (++seed_counter_) * 7919ull) & 0xffffffffu); }
+  MotionQuery query(int object_id) {
+    MotionQuery q;
+    q.seed = nextSeed();
+    q.timeout_s = cfg_.motion_timeout_s;
+    if (object_id >= 0) q.fixed_ids = fixedFor(object_id);
+    return q;
+  }
+  const std::vector<GraspCandidate>& graspsOf(int id) {
+    auto it = grasps_.find(id);
+    if (it != grasps_.end()) return it->second;
+    return grasps_[id] = motion_.grasps(*scene_.findObject(id), cfg_.grasps);
+  }
+  std::vector<int> fixedFor(int id) const;
+  std::vector<Vec3> tcpPath(const Pose2D& base, const ArmTrajectory& t) const {
+    std::vector<Vec3> out;
+    for (const auto& q : t.waypoints) out.push_back(motion_.tcpPose(base, q).translation());
+    return out;
+  }
+  bool pickPathFree(int id, const ArmTrajectory& t) const;
+  const SweptRegion& sweptOf(int id);
+  SweptRegion targetNgr();
+  SweptRegion fullNgr(int exclude_id);
+  MotionResult timedReach(int id);
+  void learn(int id, const MotionResult& r, RoundRecord& rr);
+  std::optional<PendingPutDown> choosePutDown(int id, const std::string& loc, bool allow_base_move,
+                                              std::string& why);
+  Outcome verify(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr);
+  Outcome doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr);
+  Outcome doPickUp(const GroundAction& a, int round, RoundRecord& rr);
+  Outcome doPutDown(const GroundAction& a, bool clearance, int round, RoundRecord& rr);
+  void exportRound(int round, const std::string& problem);
+
+  const world_model::Scene& scene_;
+  const TampConfig& cfg_;
+  MotionInterface& motion_;
+  TaskPlanner& tp_;
+  std::mt19937_64 rng_;
+  PlanResult res_;
+  WorldState world_;
+  long world_version_ = 0;
+  SymbolicState sym_;
+  GoalSpec goal_;
+  Pose2D home_;
+  std::map<int, StoredPath> paths_;
+  std::map<int, std::vector<GraspCandidate>> grasps_;
+  std::map<std::string, PendingPutDown> pending_;
+  std::set<int> probed_;
+  Clock::time_point t0_;
+  long calls0_ = 0;
+  unsigned long long seed_counter_ = 0;
+};
+
+std::vector<int> Run::fixedFor(int id) const {
+  // Every object waiting (directly or transitively) for `id` to be moved, and the target.
+  std::set<int> out, frontier{id};
+  while (!frontier.empty()) {
+    std::set<int> next;
+    for (const auto& [b, t, o] : sym_.obstructs)
+      if (frontier.count(b) && !out.count(o) && o != id) {
+        out.insert(o);
+        next.insert(o);
+      }
+    frontier = next;
+  }
+  if (id != goal_.target_id) out.insert(goal_.target_id);
+  return {out.begin(), out.end()};
+}
+
+bool Run::pickPathFree(int id, const ArmTrajectory& t) const {
+  if (t.waypoints.size() < 2) return false;
+  if (t.waypoints.front() != world_.arm_q) return false;
+  WorldState w = world_;
+  ArmTrajectory head{std::vector<std::vector<double>>(t.waypoints.begin(), t.waypoints.end() - 1)};
+  if (!motion_.checkArmPath(w, head).free()) return false;
+  w.X_WO.erase(id);
+  ArmTrajectory last{{t.waypoints[t.waypoints.size() - 2], t.waypoints.back()}};
+  return motion_.checkArmPath(w, last).free();
+}
+
+const SweptRegion& Run::sweptOf(int id) {
+  StoredPath& p = paths_.at(id);
+  if (!p.swept) {
+    SweptRegion r = SweptRegion::overTable(scene_.table, cfg_.ngr_resolution_m);
+    r.addObject(scene_.findObject(id)->shape, p.X_WO);
+    motion_.sweep(p.base, p.result.trajectory, std::nullopt, r);
+    p.swept = std::move(r);
+  }
+  return *p.swept;
+}
+
+SweptRegion Run::targetNgr() {
+  const int t = goal_.target_id;
+  if (paths_.count(t) && samePose(paths_.at(t).X_WO, world_.X_WO.at(t))) return sweptOf(t);
+  SweptRegion r = SweptRegion::overTable(scene_.table, cfg_.ngr_resolution_m);
+  r.addObject(scene_.findObject(t)->shape, world_.X_WO.at(t));
+  return r;
+}
+
+SweptRegion Run::fullNgr(int exclude_id) {
+  SweptRegion r = targetNgr();
+  for (int b : sym_.obstacles) {
+    if (b == exclude_id || !sym_.location.count(b)) continue;
+    if (paths_.count(b) && samePose(paths_.at(b).X_WO, world_.X_WO.at(b))) {
+      r.unite(sweptOf(b));
+    } else {
+      r.addObject(scene_.findObject(b)->shape, world_.X_WO.at(b));
+    }
+  }
+  return r;
+}
+
+MotionResult Run::timedReach(int id) {
+  const auto t = Clock::now();
+  MotionResult r = motion_.reach(world_, id, graspsOf(id), query(id));
+  res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
+  if (r.status == MotionStatus::Ok || r.status == MotionStatus::Blocked) {
+    StoredPath p;
+    p.X_WO = world_.X_WO.at(id);
+    p.base = world_.base;
+    p.result = r;
+    paths_[id] = std::move(p);
+  }
+  return r;
+}
+
+void Run::learn(int id, const MotionResult& r, RoundRecord& rr) {
+  std::vector<std::pair<int, std::vector<int>>> queue{{id, r.blockers}};
+  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+    const int obj = queue[qi].first;
+    const std::vector<int> blockers = queue[qi].second;
+    for (int b : blockers) {
+      const std::string traj = refs::armMotionToGrasp(obj);
+      if (sym_.obstructs.insert({b, traj, obj}).second)
+        rr.learned.push_back("(obstructs " + refs::object(b) + " " + traj + " " + refs::object(obj) + ")");
+      if (cfg_.method == Method::Srivastava) continue;
+      if (sym_.obstacles.insert(b).second) rr.learned.push_back("(obstacle " + refs::object(b) + ")");
+      const std::string loc = sym_.nextPutDownLocation(b);
+      if (sym_.clearance.insert({loc, b, obj}).second)
+        rr.learned.push_back("(isClearanceLocation " + loc + " " + refs::object(b) + " " + refs::object(obj) + ")");
+    }
+    if (cfg_.method != Method::Ngr || !cfg_.probe_obstacle_paths) continue;
+    // NGR_obstacles needs the path to every known obstacle: plan it now (movables ignored),
+    // which also tells which objects block it in turn.
+    for (int b : blockers) {
+      if (probed_.count(b) || !sym_.location.count(b)) continue;
+      probed_.insert(b);
+      if (elapsed() > cfg_.time_budget_s) return;
+      const MotionResult pr = timedReach(b);
+      if (pr.status == MotionStatus::Blocked) queue.emplace_back(b, pr.blockers);
+    }
+  }
+}
+
+std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc, bool allow_base_move,
+                                                 std::string& why) {
+  const auto t_pose = Clock::now();
+  CandidateQuery q;
+  q.rows = cfg_.grid_rows;
+  q.cols = cfg_.grid_cols;
+  q.margin_m = cfg_.grid_margin_m;
+  q.gap_m = cfg_.placement_gap_m;
+  q.max_refinements = cfg_.grid_refinements;
+  q.ngr_inflate_m = cfg_.ngr_inflate_m;
+  q.max_candidates = static_cast<std::size_t>(std::max(1, cfg_.max_put_down_attempts));
+  const bool to_goal = goal_.place_in_goal_region && loc == refs::goalLocation(goal_.target_id);
+  PutDownRecord rec;
+  rec.object_id = id;
+  std::vector<PutDownCandidate> cands;
+  if (to_goal) {
+    const GoalRegion& g = *cfg_.goal_region;
+    const double z = 0.5 * scene_.findObject(id)->shape.height_m;
+    const double yaw = yawOf(world_.X_WO.at(id));
+    for (int level = 0; level <= cfg_.grid_refinements && cands.empty(); ++level) {
+      const int n = 4 << level;
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+          const Vec2 p = g.min_W + Vec2((g.max_W.x() - g.min_W.x()) * j / n, (g.max_W.y() - g.min_W.y()) * i / n);
+          const Pose X = poseFromXYZYaw(p.x(), p.y(), z, yaw);
+          rec.considered_W.push_back(p);
+          if (!placementFree(scene_, world_, id, X, 0.005, cfg_.placement_gap_m)) continue;
+          PutDownCandidate c;
+          c.X_WO = X;
+          const Vec3 p3(p.x(), p.y(), z);
+          if (motion_.inWorkspace(home_, p3)) {
+            c.base = home_;
+          } else {
+            const auto bases = basePosesFor(scene_.table, home_, p, motion_);
+            if (bases.empty()) continue;
+            c.base = bases.front();
+            c.needs_base_move = true;
+          }
+          c.grid_level = level;
+          cands.push_back(c);
+        }
+    }
+  } else {
+    SweptRegion ngr;
+    if (cfg_.method == Method::Srivastava) {
+      q.random_order = true;
+      q.rng = &rng_;
+    } else {
+      ngr = cfg_.method == Method::Ngr ? fullNgr(id) : targetNgr();
+      q.ngr = &ngr;
+    }
+    cands = putDownCandidates(scene_, world_, id, home_, motion_, q, &rec.considered_W);
+    if (cands.empty() && cfg_.method == Method::Ngr && cfg_.relax_ngr_when_full) {
+      ngr = targetNgr();
+      rec.considered_W.clear();
+      cands = putDownCandidates(scene_, world_, id, home_, motion_, q, &rec.considered_W);
+      if (!cands.empty()) ++res_.stats.ngr_relaxed;
+    }
+    rec.ngr = ngr;
+  }
+  for (const auto& c : cands) rec.candidates_W.push_back(c.X_WO.translation().head<2>());
+  res_.stats.pose_generation_s += std::chrono::duration<double>(Clock::now() - t_pose).count();
+  res_.put_downs.push_back(std::move(rec));
+  if (cands.empty()) {
+    why = "no free " + std::string(cfg_.method == Method::Srivastava ? "placement" : "clearance") +
+          " location on the table for " + refs::object(id);
+    return std::nullopt;
+  }
+  int attempts = 0, blocked = 0;
+  const auto t_motion = Clock::now();
+  std::optional<PendingPutDown> found;
+  for (const auto& c : cands) {
+    if (attempts >= cfg_.max_put_down_attempts || elapsed() > cfg_.time_budget_s) break;
+    if (!(c.base == world_.base) && !allow_base_move) continue;
+    ++attempts;
+    PendingPutDown p;
+    p.object_id = id;
+    p.candidate = c;
+    WorldState w = world_;
+    if (!(c.base == world_.base)) {
+      p.base_move = motion_.moveBase(world_, c.base);
+      if (p.base_move.status != MotionStatus::Ok) continue;
+      w.base = c.base;
+    } else {
+      p.base_move.status = MotionStatus::Ok;
+    }
+    p.place = motion_.place(w, c.X_WO, query(-1));
+    if (p.place.status == MotionStatus::Ok) {
+      p.world_version = world_version_;
+      found = p;
+      break;
+    }
+    if (p.place.status == MotionStatus::Blocked) ++blocked;
+  }
+  res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t_motion).count();
+  if (!found)
+    why = "none of the " + std::to_string(attempts) + " put-down locations tried for " + refs::object(id) +
+          " could be reached (" + std::to_string(blocked) + " blocked)";
+  return found;
+}
+
+Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr) {
+  const GroundAction& a = plan[i];
+  if (a.args.size() != 3) throw Error("task plan: MOVEBASE needs 3 arguments");
+  const std::string& to = a.args[1];
+  Pose2D goal = home_;
+  BaseMoveResult mb;
+  bool have_move = false;
+  if (to.rfind("ROBOT_PDP_", 0) == 0) {
+    const std::string loc = to.substr(10);
+    // The put-down that follows decides where the base goes.
+    int obj = sym_.held ? *sym_.held : -1;
+    for (std::size_t k = i + 1; k < plan.size(); ++k)
+      if (!plan[k].args.empty() && plan[k].args.back() == loc) {
+        if (auto id = refs::objectId(plan[k].args[0])) obj = *id;
+        break;
+      }
+    if (obj < 0) {
+      fail(PlanStatus::TaskPlannerFailed, "task plan moves the base to put down " + loc + " holding nothing");
+      return Outcome::Failed;
+    }
+    std::string why;
+    auto p = choosePutDown(obj, loc, /*allow_base_move=*/true, why);
+    if (!p) {
+      fail(PlanStatus::NoClearanceLocation, why);
+      rr.outcome = why;
+      return Outcome::Failed;
+    }
+    goal = p->candidate.base;
+    mb = p->base_move;
+    have_move = true;
+    pending_[loc] = *p;
+  }
+  if (!have_move) {
+    const auto t = Clock::now();
+    mb = motion_.moveBase(world_, goal);
+    res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
+  }
+  if (mb.status != MotionStatus::Ok) {
+    fail(PlanStatus::MotionFailed, "base move to " + to + " failed: " + mb.message);
+    return Outcome::Failed;
+  }
+  PlanAction act;
+  act.kind = ActionKind::MoveBase;
+  act.name = "MOVEBASE";
+  act.args = a.args;
+  act.round = round;
+  act.base_from = world_.base;
+  act.base_to = goal;
+  act.base_trajectory = mb.trajectory;
+  world_.base = goal;
+  sym_.robot_at = to;
+  act.after = world_;
+  res_.actions.push_back(std::move(act));
+  // A base move keeps a pending put-down valid (it was planned from this very base).
+  for (auto& [loc, p] : pending_) p.world_version = world_version_ + 1;
+  ++world_version_;
+  return Outcome::Verified;
+}
+
+Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
+  if (a.args.size() != 7) throw Error("task plan: PICKUP needs 7 arguments");
+  const auto id = refs::objectId(a.args[0]);
+  if (!id || !scene_.findObject(*id)) throw Error("task plan: PICKUP of unknown object " + a.args[0]);
+  MotionResult r;
+  auto it = paths_.find(*id);
+  if (it != paths_.end() && samePose(it->second.X_WO, world_.X_WO.at(*id)) && it->second.base == world_.base &&
+      pickPathFree(*id, it->second.result.trajectory)) {
+    r = it->second.result;
+    r.status = MotionStatus::Ok;
+    r.blockers.clear();
+    ++res_.stats.path_reuses;
+  } else {
+    r = timedReach(*id);
+  }
+  if (r.status == MotionStatus::Blocked) {
+    std::ostringstream os;
+    os << "PICKUP " << a.args[0] << " blocked by";
+    for (int b : r.blockers) os << " " << refs::object(b);
+    rr.outcome = os.str();
+    learn(*id, r, rr);
+    return Outcome::Replan;
+  }
+  if (r.status != MotionStatus::Ok) {
+    const bool is_target = *id == goal_.target_id;
+    fail(is_target ? PlanStatus::TargetUnreachable
+                   : (r.status == MotionStatus::Timeout ? PlanStatus::MotionFailed : PlanStatus::ObstacleUnreachable),
+         (is_target ? "the target " : "the obstacle ") + a.args[0] +
+             " cannot be grasped even with every other object moved (" + toString(r.status) +
+             (r.message.empty() ? "" : ": " + r.message) + ")");
+    rr.outcome = res_.reason;
+    return Outcome::Failed;
+  }
+  PlanAction act;
+  act.kind = ActionKind::PickUp;
+  act.name = "PICKUP";
+  act.args = a.args;
+  act.round = round;
+  act.object_id = *id;
+  act.base = world_.base;
+  act.arm_trajectory = r.trajectory;
+  act.grasp_index = r.grasp_index;
+  for (const auto& g : graspsOf(*id))
+    if (g.index == r.grasp_index) act.grasp_kind = g.kind;
+  act.X_OG = r.X_OG;
+  act.X_WG = world_.X_WO.at(*id) * r.X_OG;
+  act.tcp_path_W = tcpPath(world_.base, r.trajectory);
+  world_.arm_q = r.trajectory.waypoints.back();
+  world_.held_id = *id;
+  world_.X_GO = r.X_OG.inverse();
+  ++world_version_;
+  sym_.held = *id;
+  sym_.location.erase(*id);
+  for (auto f = sym_.obstructs.begin(); f != sym_.obstructs.end();)
+    f = std::get<0>(*f) == *id ? sym_.obstructs.erase(f) : std::next(f);
+  act.after = world_;
+  res_.actions.push_back(std::move(act));
+  return Outcome::Verified;
+}
+
+Outcome Run::doPutDown(const GroundAction& a, bool clearance, int round, RoundRecord& rr) {
+  if (a.args.size() != (clearance ? 8u : 7u))
+    throw Error(std::string("task plan: ") + (clearance ? "PUTDOWNFORCLEARANCE needs 8" : "PUTDOWNGENERAL needs 7") +
+                " arguments");
+  const auto id = refs::objectId(a.args[0]);
+  if (!id || !world_.held_id || *world_.held_id != *id)
+    throw Error("task plan: put-down of " + a.args[0] + " which the gripper does not hold");
+  const std::string loc = a.args.back();
+  std::optional<PendingPutDown> p;
+  auto it = pending_.find(loc);
+  if (it != pending_.end() && it->second.object_id == *id && it->second.world_version == world_version_ &&
+      it->second.candidate.base == world_.base)
+    p = it->second;
+  if (!p) {
+    std::string why;
+    p = choosePutDown(*id, loc, /*allow_base_move=*/false, why);
+    if (!p) {
+      fail(PlanStatus::NoClearanceLocation, why);
+      rr.outcome = why;
+      return Outcome::Failed;
+    }
+  }
+  pending_.erase(loc);
+  PlanAction act;
+  act.kind = clearance ? ActionKind::PutDownForClearance : ActionKind::PutDownGeneral;
+  act.name = toString(act.kind);
+  act.args = a.args;
+  act.round = round;
+  act.object_id = *id;
+  if (clearance) {
+    if (auto t = refs::objectId(a.args[1])) act.blocked_id = *t;
+  }
+  act.base = world_.base;
+  act.arm_trajectory = p->place.trajectory;
+  act.retreat_trajectory = p->place.retreat;
+  act.X_WO_put = p->candidate.X_WO;
+  act.X_WG = p->candidate.X_WO * world_.X_GO.inverse();
+  act.tcp_path_W = tcpPath(world_.base, p->place.trajectory);
+  for (const auto& v : tcpPath(world_.base, p->place.retreat)) act.tcp_path_W.push_back(v);
+  world_.X_WO[*id] = p->candidate.X_WO;
+  world_.held_id.reset();
+  world_.X_GO = Pose::Identity();
+  if (!p->place.retreat.empty()) world_.arm_q = p->place.retreat.waypoints.back();
+  else if (!p->place.trajectory.empty()) world_.arm_q = p->place.trajectory.waypoints.back();
+  ++world_version_;
+  sym_.held.reset();
+  sym_.location[*id] = loc;
+  ++sym_.put_downs[*id];
+  if (clearance) {
+    sym_.obstacles.erase(*id);
+    for (auto f = sym_.clearance.begin(); f != sym_.clearance.end();)
+      f = std::get<1>(*f) == *id ? sym_.clearance.erase(f) : std::next(f);
+  }
+  probed_.erase(*id);
+  act.after = world_;
+  res_.actions.push_back(std::move(act));
+  return Outcome::Verified;
+}
+
+Outcome Run::verify(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr) {
+  const std::string name = upper(plan[i].name);
+  if (name == "MOVEBASE") return doMoveBase(plan, i, round, rr);
+  if (name == "PICKUP") return doPickUp(plan[i], round, rr);
+  if (name == "PUTDOWNGENERAL") return doPutDown(plan[i], false, round, rr);
+  if (name == "PUTDOWNFORCLEARANCE") return doPutDown(plan[i], true, round, rr);
+  throw Error("task plan: unknown action '" + plan[i].name + "'");
+}
+
+void Run::exportRound(int round, const std::string& problem) {
+  if (cfg_.export_pddl_dir.empty()) return;
+  const std::filesystem::path dir(cfg_.export_pddl_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (round == 0) writeFileAtomic(dir / "domain.pddl", clearanceDomainText());
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "problem_round%02d.pddl", round);
+  writeFileAtomic(dir / buf, problem);
+}
+
+PlanResult Run::run() {
+  t0_ = Clock::now();
+  calls0_ = motion_.calls();
+  const std::optional<int> target = cfg_.target_id ? cfg_.target_id : scene_.target_id;
+  if (!target) throw Error("no target object: the scene has no target_id and none was given");
+  if (!scene_.findObject(*target))
+    throw Error("target object " + std::to_string(*target) + " is not in the scene");
+  if (cfg_.grid_rows < 1 || cfg_.grid_cols < 1) throw Error("placement grid rows and cols must be >= 1");
+  if (cfg_.goal_region && (cfg_.goal_region->max_W.x() <= cfg_.goal_region->min_W.x() ||
+                           cfg_.goal_region->max_W.y() <= cfg_.goal_region->min_W.y()))
+    throw Error("goal region: max must exceed min in x and y");
+  goal_.target_id = *target;
+  goal_.place_in_goal_region = cfg_.goal_region.has_value();
+  res_.method = cfg_.method;
+  res_.target_id = *target;
+  res_.seed = cfg_.seed;
+  res_.motion_name = motion_.name();
+  home_ = scene_.robot.base;
+  world_ = initialWorldState(scene_, motion_);
+  res_.initial = world_;
+  sym_ = SymbolicState::initial(scene_);
+
+  const std::string& domain = clearanceDomainText();
+  bool done = false;
+  for (int round = 0; !done; ++round) {
+    if (goalHolds()) {
+      res_.status = PlanStatus::Success;
+      res_.reason = "goal reached";
+      break;
+    }
+    if (round > cfg_.max_replans) {
+      fail(PlanStatus::ReplanLimit, "gave up after " + std::to_string(cfg_.max_replans) + " replanning rounds");
+      break;
+    }
+    if (elapsed() > cfg_.time_budget_s) {
+      fail(PlanStatus::BudgetExhausted, "the time budget of " + std::to_string(cfg_.time_budget_s) + " s ran out");
+      break;
+    }
+    const auto t_tp = Clock::now();
+    const std::string problem = generateProblem(scene_, sym_, goal_, "clearance-round" + std::to_string(round));
+    exportRound(round, problem);
+    const double tp_timeout = std::max(0.05, std::min(cfg_.task_planner_timeout_s, cfg_.time_budget_s - elapsed()));
+    const TaskPlan tp = tp_.solve(domain, problem, tp_timeout);
+    res_.stats.task_planning_s += std::chrono::duration<double>(Clock::now() - t_tp).count();
+    ++res_.stats.task_planner_calls;
+    RoundRecord rr;
+    rr.round = round;
+    if (tp.status != TaskPlan::Status::Solved) {
+      rr.outcome = std::string("task planner: ") + toString(tp.status);
+      res_.rounds.push_back(rr);
+      if (tp.status == TaskPlan::Status::Timeout && elapsed() > cfg_.time_budget_s)
+        fail(PlanStatus::BudgetExhausted, "the time budget ran out in the task planner");
+      else
+        fail(PlanStatus::TaskPlannerFailed, std::string("the task planner found no plan (") + toString(tp.status) +
+                                                (tp.message.empty() ? "" : ": " + tp.message) + ")");
+      break;
+    }
+    rr.planned_actions = static_cast<int>(tp.steps.size());
+    Outcome last = Outcome::Verified;
+    for (std::size_t i = 0; i < tp.steps.size(); ++i) {
+      if (elapsed() > cfg_.time_budget_s) {
+        fail(PlanStatus::BudgetExhausted, "the time budget of " + std::to_string(cfg_.time_budget_s) + " s ran out");
+        last = Outcome::Failed;
+        break;
+      }
+      last = verify(tp.steps, i, round, rr);
+      if (last != Outcome::Verified) break;
+      ++rr.verified_actions;
+    }
+    if (last == Outcome::Verified) {
+      if (goalHolds()) {
+        rr.outcome = "goal reached";
+        res_.status = PlanStatus::Success;
+        res_.reason = "goal reached";
+      } else {
+        rr.outcome = "plan ended before the goal";
+        fail(PlanStatus::TaskPlannerFailed, "the task plan ended without reaching the goal");
+      }
+      done = true;
+    } else if (last == Outcome::Failed) {
+      done = true;
+    }
+    res_.rounds.push_back(rr);
+  }
+  // The target's path for pictures.
+  if (paths_.count(goal_.target_id)) res_.target_path = sweptOf(goal_.target_id);
+
+  std::map<int, int> downs;
+  for (const auto& a : res_.actions)
+    if (a.kind == ActionKind::PutDownGeneral || a.kind == ActionKind::PutDownForClearance) ++downs[a.object_id];
+  for (const auto& [id, n] : downs) {
+    if (id == goal_.target_id) continue;
+    ++res_.stats.obstacles_moved;
+    if (n >= 2) ++res_.stats.moved_twice_or_more;
+  }
+  res_.stats.replanning_rounds = std::max(0, static_cast<int>(res_.rounds.size()) - 1);
+  res_.stats.motion_planner_calls = motion_.calls() - calls0_;
+  res_.stats.actions = static_cast<int>(res_.actions.size());
+  res_.stats.total_s = elapsed();
+  return std::move(res_);
+}
+
+}  // namespace
+
+PlanResult planClearance(const world_model::Scene& scene, const TampConfig& config,
+                         MotionInterface& motion, TaskPlanner& task_planner) {
+  Run run(scene, config, motion, task_planner);
+  return run.run();
+}
+
+}  // namespace octoclear::tamp

@@ -1,0 +1,126 @@
+#include "octoclear/tamp/pose_generation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "octoclear/tamp/footprint.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::tamp {
+
+std::vector<Vec2> placementGrid(const world_model::Table& table, int rows, int cols, double margin_m) {
+  if (rows < 1 || cols < 1)
+    throw Error("placementGrid: rows and cols must be >= 1, got " + std::to_string(rows) + " x " +
+                std::to_string(cols));
+  Vec2 lo, hi;
+  supportBounds(table, lo, hi);
+  lo += Vec2(margin_m, margin_m);
+  hi -= Vec2(margin_m, margin_m);
+  std::vector<Vec2> pts;
+  if (hi.x() < lo.x() || hi.y() < lo.y()) return pts;
+  for (int i = 0; i <= rows; ++i)
+    for (int j = 0; j <= cols; ++j) {
+      const Vec2 p(lo.x() + (hi.x() - lo.x()) * j / cols, lo.y() + (hi.y() - lo.y()) * i / rows);
+      if (pointOnSupport(table, p, margin_m - 1e-9)) pts.push_back(p);
+    }
+  return pts;
+}
+
+bool placementFree(const world_model::Scene& scene, const WorldState& state, int id,
+                   const Pose& X_WO, double margin_m, double gap_m) {
+  const auto* obj = scene.findObject(id);
+  if (!obj) throw Error("placementFree: unknown object id " + std::to_string(id));
+  const Footprint f = footprintOf(obj->shape, X_WO);
+  if (!footprintOnSupport(scene.table, f, margin_m)) return false;
+  for (const auto& [oid, X] : state.X_WO) {
+    if (oid == id) continue;
+    if (state.held_id && *state.held_id == oid) continue;
+    const auto* other = scene.findObject(oid);
+    if (!other) continue;
+    if (footprintsOverlap(f, footprintOf(other->shape, X), gap_m)) return false;
+  }
+  return true;
+}
+
+std::vector<Pose2D> basePosesFor(const world_model::Table& table, const Pose2D& home,
+                                 const Vec2& p, const MotionInterface& motion) {
+  const double hx = 0.5 * table.length_m, hy = 0.5 * table.width_m;
+  const double standoff = std::max(0.05, std::max(std::abs(home.y) - hy, std::abs(home.x) - hx));
+  struct Side {
+    double dist;
+    Pose2D base;
+  };
+  std::vector<Side> sides;
+  const double cx = std::clamp(p.x(), -hx, hx), cy = std::clamp(p.y(), -hy, hy);
+  sides.push_back({p.y() + hy, {cx, -hy - standoff, M_PI / 2}});   // -y edge
+  sides.push_back({hy - p.y(), {cx, hy + standoff, -M_PI / 2}});   // +y edge
+  sides.push_back({p.x() + hx, {-hx - standoff, cy, 0.0}});        // -x edge
+  sides.push_back({hx - p.x(), {hx + standoff, cy, M_PI}});        // +x edge
+  std::stable_sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) { return a.dist < b.dist; });
+  std::vector<Pose2D> out;
+  for (const auto& s : sides)
+    if (motion.inWorkspace(s.base, Vec3(p.x(), p.y(), 0.05))) out.push_back(s.base);
+  return out;
+}
+
+std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
+                                                const WorldState& state, int id,
+                                                const Pose2D& home, const MotionInterface& motion,
+                                                const CandidateQuery& q,
+                                                std::vector<Vec2>* considered) {
+  const auto* obj = scene.findObject(id);
+  if (!obj) throw Error("putDownCandidates: unknown object id " + std::to_string(id));
+  const double yaw = yawOf(state.X_WO.at(id));
+  const double z = 0.5 * obj->shape.height_m;
+  const double edge_margin = 0.005;
+  std::vector<PutDownCandidate> out;
+  for (int region = 0; region < 2; ++region) {
+    std::vector<Vec2> seen;
+    std::size_t found = 0;
+    for (int level = 0; level <= q.max_refinements && found < q.max_candidates; ++level) {
+      const int f = 1 << level;
+      std::vector<std::pair<double, PutDownCandidate>> level_pts;
+      for (const Vec2& p : placementGrid(scene.table, q.rows * f, q.cols * f, q.margin_m)) {
+        bool dup = false;
+        for (const auto& s : seen)
+          if ((s - p).norm() < 1e-9) dup = true;
+        if (dup) continue;
+        seen.push_back(p);
+        const Vec3 p3(p.x(), p.y(), z);
+        const bool in_ws = motion.inWorkspace(home, p3);
+        if ((region == 0) != in_ws) continue;
+        const Pose X = poseFromXYZYaw(p.x(), p.y(), z, yaw);
+        if (considered) considered->push_back(p);
+        if (!placementFree(scene, state, id, X, edge_margin, q.gap_m)) continue;
+        if (q.ngr && q.ngr->intersects(obj->shape, X, q.ngr_inflate_m)) continue;
+        PutDownCandidate c;
+        c.X_WO = X;
+        c.grid_level = level;
+        c.needs_base_move = region == 1;
+        if (region == 0) {
+          c.base = home;
+        } else {
+          const auto bases = basePosesFor(scene.table, home, p, motion);
+          if (bases.empty()) continue;
+          c.base = bases.front();
+        }
+        const double d = std::hypot(p.x() - home.x, p.y() - home.y);
+        level_pts.emplace_back(region == 0 ? -d : d, c);
+      }
+      if (q.random_order && q.rng) {
+        std::shuffle(level_pts.begin(), level_pts.end(), *q.rng);
+      } else {
+        std::stable_sort(level_pts.begin(), level_pts.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+      }
+      for (auto& [key, c] : level_pts) {
+        if (found >= q.max_candidates) break;
+        out.push_back(c);
+        ++found;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace octoclear::tamp

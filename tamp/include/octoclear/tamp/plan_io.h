@@ -1,0 +1,36 @@
+#pragma once
+/// The plan's files: plan.json ("format": "octoclear.plan/1": status, the actions in
+/// execution order with every reference bound and the world after each, statistics, the
+/// rounds of Algorithm 1), the readable listing in the style of the paper's Fig. 13
+/// (plan.txt) and the top-view picture (plan.png).
+#include <filesystem>
+#include <string>
+
+#include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/world_model/scene.h"
+
+namespace octoclear::tamp {
+
+inline constexpr const char* kPlanFormat = "octoclear.plan/1";
+
+/// The JSON text of a plan. Doubles are written round-trip; keys in a fixed order. With
+/// `include_timing` false the "time_s" statistics are left out, so that the same scene, config
+/// and seed give byte-identical files.
+std::string planToJson(const PlanResult& plan, bool include_timing = true);
+
+/// Reads plan JSON back (everything the validator needs). Throws octoclear::Error naming
+/// `source` and the field on a malformed file.
+PlanResult planFromJson(const std::string& text, const std::string& source = "plan.json");
+
+/// The listing in the style of the paper's Fig. 13: goal, then each action with its
+/// references and, indented, the values bound to them.
+std::string planListing(const world_model::Scene& scene, const PlanResult& plan);
+
+/// Draws the table from above: the objects (target red, moved obstacles orange, their
+/// put-down spots outlined), the NGR of the last clearance put-down (shaded), the clearance
+/// candidates (dots), the arm's TCP paths numbered by step. Writes a PNG atomically.
+/// Throws octoclear::Error when the file cannot be written.
+void writePlanPicture(const std::filesystem::path& png, const world_model::Scene& scene,
+                      const PlanResult& plan, int pixels_per_m = 500);
+
+}  // namespace octoclear::tamp

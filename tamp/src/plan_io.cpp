@@ -1,0 +1,444 @@
+#include "octoclear/tamp/plan_io.h"
+
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <sstream>
+
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::tamp {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json poseJson(const Pose& X) {
+  const Eigen::Quaterniond q(X.linear());
+  const Vec3 t = X.translation();
+  return ordered_json{{"position", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+ordered_json pose2Json(const Pose2D& p) { return ordered_json{{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
+
+ordered_json armJson(const ArmTrajectory& t) {
+  ordered_json a = ordered_json::array();
+  for (const auto& q : t.waypoints) a.push_back(q);
+  return a;
+}
+
+ordered_json baseTrajJson(const BaseTrajectory& t) {
+  ordered_json a = ordered_json::array();
+  for (const auto& p : t.waypoints) a.push_back({p.x, p.y, p.yaw});
+  return a;
+}
+
+ordered_json stateJson(const WorldState& w) {
+  ordered_json j;
+  j["base"] = pose2Json(w.base);
+  j["arm_q"] = w.arm_q;
+  j["held"] = w.held_id ? ordered_json(*w.held_id) : ordered_json(nullptr);
+  if (w.held_id) j["X_GO"] = poseJson(w.X_GO);
+  ordered_json objs = ordered_json::array();
+  for (const auto& [id, X] : w.X_WO) objs.push_back({{"id", id}, {"pose", poseJson(X)}});
+  j["objects"] = objs;
+  return j;
+}
+
+// Reading, with errors that name the field.
+struct Reader {
+  std::string source;
+  [[noreturn]] void bad(const std::string& where, const std::string& what) const {
+    throw Error(source + ": " + where + ": " + what);
+  }
+  const nlohmann::json& at(const nlohmann::json& j, const char* key, const std::string& where) const {
+    if (!j.is_object() || !j.contains(key)) bad(where, std::string("missing field \"") + key + "\"");
+    return j.at(key);
+  }
+  double num(const nlohmann::json& j, const std::string& where) const {
+    if (!j.is_number()) bad(where, "expected a number");
+    return j.get<double>();
+  }
+  Pose pose(const nlohmann::json& j, const std::string& where) const {
+    const auto& p = at(j, "position", where);
+    const auto& q = at(j, "quaternion_wxyz", where);
+    if (!p.is_array() || p.size() != 3) bad(where + ".position", "expected [x, y, z]");
+    if (!q.is_array() || q.size() != 4) bad(where + ".quaternion_wxyz", "expected [w, x, y, z]");
+    Pose X = Pose::Identity();
+    X.translation() = Vec3(num(p[0], where), num(p[1], where), num(p[2], where));
+    Eigen::Quaterniond quat(num(q[0], where), num(q[1], where), num(q[2], where), num(q[3], where));
+    if (quat.norm() < 1e-9) bad(where + ".quaternion_wxyz", "zero quaternion");
+    X.linear() = quat.normalized().toRotationMatrix();
+    return X;
+  }
+  Pose2D pose2(const nlohmann::json& j, const std::string& where) const {
+    return Pose2D{num(at(j, "x", where), where + ".x"), num(at(j, "y", where), where + ".y"),
+                  num(at(j, "yaw", where), where + ".yaw")};
+  }
+  ArmTrajectory arm(const nlohmann::json& j, const std::string& where) const {
+    ArmTrajectory t;
+    if (!j.is_array()) bad(where, "expected an array of configurations");
+    for (const auto& q : j) {
+      if (!q.is_array()) bad(where, "expected each configuration as an array of numbers");
+      std::vector<double> v;
+      for (const auto& x : q) v.push_back(num(x, where));
+      t.waypoints.push_back(v);
+    }
+    return t;
+  }
+  BaseTrajectory base(const nlohmann::json& j, const std::string& where) const {
+    BaseTrajectory t;
+    if (!j.is_array()) bad(where, "expected an array of [x, y, yaw]");
+    for (const auto& p : j) {
+      if (!p.is_array() || p.size() != 3) bad(where, "expected [x, y, yaw]");
+      t.waypoints.push_back({num(p[0], where), num(p[1], where), num(p[2], where)});
+    }
+    return t;
+  }
+  WorldState state(const nlohmann::json& j, const std::string& where) const {
+    WorldState w;
+    w.base = pose2(at(j, "base", where), where + ".base");
+    for (const auto& x : at(j, "arm_q", where)) w.arm_q.push_back(num(x, where + ".arm_q"));
+    const auto& h = at(j, "held", where);
+    if (!h.is_null()) {
+      if (!h.is_number_integer()) bad(where + ".held", "expected an object id or null");
+      w.held_id = h.get<int>();
+      w.X_GO = pose(at(j, "X_GO", where), where + ".X_GO");
+    }
+    for (const auto& o : at(j, "objects", where)) {
+      const auto& id = at(o, "id", where + ".objects");
+      if (!id.is_number_integer()) bad(where + ".objects.id", "expected an integer");
+      w.X_WO[id.get<int>()] = pose(at(o, "pose", where + ".objects"), where + ".objects[" + std::to_string(id.get<int>()) + "]");
+    }
+    return w;
+  }
+};
+
+}  // namespace
+
+std::string planToJson(const PlanResult& p, bool include_timing) {
+  ordered_json j;
+  j["format"] = kPlanFormat;
+  j["status"] = toString(p.status);
+  j["reason"] = p.reason;
+  j["method"] = toString(p.method);
+  j["motion"] = p.motion_name;
+  j["target"] = p.target_id;
+  j["seed"] = p.seed;
+  j["initial_state"] = stateJson(p.initial);
+  ordered_json acts = ordered_json::array();
+  int step = 0;
+  for (const auto& a : p.actions) {
+    ordered_json x;
+    x["step"] = ++step;
+    x["name"] = a.name;
+    x["args"] = a.args;
+    x["round"] = a.round;
+    if (a.kind == ActionKind::MoveBase) {
+      x["base_from"] = pose2Json(a.base_from);
+      x["base_to"] = pose2Json(a.base_to);
+      x["base_trajectory"] = baseTrajJson(a.base_trajectory);
+    } else {
+      x["object"] = a.object_id;
+      if (a.kind == ActionKind::PutDownForClearance) x["blocked_object"] = a.blocked_id;
+      x["base"] = pose2Json(a.base);
+      if (a.kind == ActionKind::PickUp)
+        x["grasp"] = {{"index", a.grasp_index}, {"kind", a.grasp_kind}, {"X_OG", poseJson(a.X_OG)}};
+      else
+        x["put_down_pose"] = poseJson(a.X_WO_put);
+      x["X_WG"] = poseJson(a.X_WG);
+      x["arm_trajectory"] = armJson(a.arm_trajectory);
+      if (a.kind != ActionKind::PickUp) x["retreat_trajectory"] = armJson(a.retreat_trajectory);
+      ordered_json tcp = ordered_json::array();
+      for (const auto& v : a.tcp_path_W) tcp.push_back({v.x(), v.y(), v.z()});
+      x["tcp_path_W"] = tcp;
+    }
+    x["state_after"] = stateJson(a.after);
+    acts.push_back(x);
+  }
+  j["actions"] = acts;
+  const PlanStats& s = p.stats;
+  ordered_json st;
+  st["obstacles_moved"] = s.obstacles_moved;
+  st["moved_twice_or_more"] = s.moved_twice_or_more;
+  st["replanning_rounds"] = s.replanning_rounds;
+  st["task_planner_calls"] = s.task_planner_calls;
+  st["motion_planner_calls"] = s.motion_planner_calls;
+  st["path_reuses"] = s.path_reuses;
+  st["ngr_relaxed"] = s.ngr_relaxed;
+  st["actions"] = s.actions;
+  if (include_timing)
+    st["time_s"] = {{"task_planning", s.task_planning_s}, {"motion_planning", s.motion_planning_s},
+                    {"pose_generation", s.pose_generation_s}, {"total", s.total_s}};
+  j["stats"] = st;
+  ordered_json rounds = ordered_json::array();
+  for (const auto& r : p.rounds)
+    rounds.push_back({{"round", r.round}, {"planned_actions", r.planned_actions},
+                      {"verified_actions", r.verified_actions}, {"outcome", r.outcome}, {"learned", r.learned}});
+  j["rounds"] = rounds;
+  return j.dump(2) + "\n";
+}
+
+PlanResult planFromJson(const std::string& text, const std::string& source) {
+  Reader rd{source};
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(source + ": not valid JSON: " + e.what());
+  }
+  const auto& fmt = rd.at(j, "format", "top level");
+  if (!fmt.is_string() || fmt.get<std::string>() != kPlanFormat)
+    rd.bad("format", std::string("expected \"") + kPlanFormat + "\"");
+  PlanResult p;
+  const std::string status = rd.at(j, "status", "top level").get<std::string>();
+  bool known = false;
+  for (PlanStatus s : {PlanStatus::Success, PlanStatus::TargetUnreachable, PlanStatus::ObstacleUnreachable,
+                       PlanStatus::NoClearanceLocation, PlanStatus::TaskPlannerFailed, PlanStatus::BudgetExhausted,
+                       PlanStatus::ReplanLimit, PlanStatus::MotionFailed})
+    if (status == toString(s)) {
+      p.status = s;
+      known = true;
+    }
+  if (!known) rd.bad("status", "unknown status \"" + status + "\"");
+  if (j.contains("reason")) p.reason = j["reason"].get<std::string>();
+  p.method = methodFromString(rd.at(j, "method", "top level").get<std::string>());
+  if (j.contains("motion")) p.motion_name = j["motion"].get<std::string>();
+  p.target_id = rd.at(j, "target", "top level").get<int>();
+  if (j.contains("seed")) p.seed = j["seed"].get<std::uint64_t>();
+  p.initial = rd.state(rd.at(j, "initial_state", "top level"), "initial_state");
+  const auto& acts = rd.at(j, "actions", "top level");
+  if (!acts.is_array()) rd.bad("actions", "expected an array");
+  for (std::size_t i = 0; i < acts.size(); ++i) {
+    const auto& x = acts[i];
+    const std::string where = "actions[" + std::to_string(i) + "]";
+    PlanAction a;
+    a.name = rd.at(x, "name", where).get<std::string>();
+    bool kind_ok = false;
+    for (ActionKind k : {ActionKind::MoveBase, ActionKind::PickUp, ActionKind::PutDownGeneral, ActionKind::PutDownForClearance})
+      if (a.name == toString(k)) {
+        a.kind = k;
+        kind_ok = true;
+      }
+    if (!kind_ok) rd.bad(where + ".name", "unknown action \"" + a.name + "\"");
+    for (const auto& s : rd.at(x, "args", where)) a.args.push_back(s.get<std::string>());
+    a.round = x.value("round", 0);
+    if (a.kind == ActionKind::MoveBase) {
+      a.base_from = rd.pose2(rd.at(x, "base_from", where), where + ".base_from");
+      a.base_to = rd.pose2(rd.at(x, "base_to", where), where + ".base_to");
+      a.base_trajectory = rd.base(rd.at(x, "base_trajectory", where), where + ".base_trajectory");
+    } else {
+      a.object_id = rd.at(x, "object", where).get<int>();
+      if (a.kind == ActionKind::PutDownForClearance) a.blocked_id = rd.at(x, "blocked_object", where).get<int>();
+      a.base = rd.pose2(rd.at(x, "base", where), where + ".base");
+      if (a.kind == ActionKind::PickUp) {
+        const auto& g = rd.at(x, "grasp", where);
+        a.grasp_index = rd.at(g, "index", where + ".grasp").get<int>();
+        a.grasp_kind = rd.at(g, "kind", where + ".grasp").get<std::string>();
+        a.X_OG = rd.pose(rd.at(g, "X_OG", where + ".grasp"), where + ".grasp.X_OG");
+      } else {
+        a.X_WO_put = rd.pose(rd.at(x, "put_down_pose", where), where + ".put_down_pose");
+        a.retreat_trajectory = rd.arm(rd.at(x, "retreat_trajectory", where), where + ".retreat_trajectory");
+      }
+      a.X_WG = rd.pose(rd.at(x, "X_WG", where), where + ".X_WG");
+      a.arm_trajectory = rd.arm(rd.at(x, "arm_trajectory", where), where + ".arm_trajectory");
+      if (x.contains("tcp_path_W"))
+        for (const auto& v : x["tcp_path_W"]) a.tcp_path_W.emplace_back(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    }
+    a.after = rd.state(rd.at(x, "state_after", where), where + ".state_after");
+    p.actions.push_back(std::move(a));
+  }
+  if (j.contains("stats")) {
+    const auto& s = j["stats"];
+    p.stats.obstacles_moved = s.value("obstacles_moved", 0);
+    p.stats.moved_twice_or_more = s.value("moved_twice_or_more", 0);
+    p.stats.replanning_rounds = s.value("replanning_rounds", 0);
+    p.stats.task_planner_calls = s.value("task_planner_calls", 0);
+    p.stats.motion_planner_calls = s.value("motion_planner_calls", 0L);
+    p.stats.path_reuses = s.value("path_reuses", 0);
+    p.stats.ngr_relaxed = s.value("ngr_relaxed", 0);
+    p.stats.actions = s.value("actions", 0);
+    if (s.contains("time_s")) {
+      const auto& t = s["time_s"];
+      p.stats.task_planning_s = t.value("task_planning", 0.0);
+      p.stats.motion_planning_s = t.value("motion_planning", 0.0);
+      p.stats.pose_generation_s = t.value("pose_generation", 0.0);
+      p.stats.total_s = t.value("total", 0.0);
+    }
+  }
+  if (j.contains("rounds"))
+    for (const auto& r : j["rounds"]) {
+      RoundRecord rr;
+      rr.round = r.value("round", 0);
+      rr.planned_actions = r.value("planned_actions", 0);
+      rr.verified_actions = r.value("verified_actions", 0);
+      rr.outcome = r.value("outcome", std::string());
+      if (r.contains("learned"))
+        for (const auto& f : r["learned"]) rr.learned.push_back(f.get<std::string>());
+      p.rounds.push_back(rr);
+    }
+  return p;
+}
+
+std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  // Which objects blocked the target directly.
+  std::set<int> direct;
+  for (const auto& a : p.actions)
+    if (a.kind == ActionKind::PutDownForClearance && a.blocked_id == p.target_id) direct.insert(a.object_id);
+  out << "Goal: grasp the " << refs::object(p.target_id);
+  if (!direct.empty()) {
+    out << " (obstructed by";
+    bool first = true;
+    for (int id : direct) {
+      out << (first ? " " : ", ") << refs::object(id);
+      first = false;
+    }
+    out << ")";
+  }
+  out << "\n";
+  out << "Task plan from the " << toString(p.method) << " method (" << p.actions.size() << " actions, "
+      << p.stats.replanning_rounds << " replanning rounds, status " << toString(p.status) << "):\n\n";
+  int step = 0;
+  auto deg = [](double r) { return r * 180.0 / M_PI; };
+  for (const auto& a : p.actions) {
+    out << ++step << " " << a.name << "\n  (";
+    for (std::size_t i = 0; i < a.args.size(); ++i) out << (i ? " " : "") << a.args[i];
+    out << ")\n";
+    if (a.kind == ActionKind::MoveBase) {
+      out << "    base (" << a.base_from.x << ", " << a.base_from.y << ", " << std::setprecision(1)
+          << deg(a.base_from.yaw) << " deg) -> (" << std::setprecision(3) << a.base_to.x << ", " << a.base_to.y
+          << ", " << std::setprecision(1) << deg(a.base_to.yaw) << " deg)" << std::setprecision(3)
+          << (a.base_trajectory.empty() ? ", no move needed" : "") << "\n";
+    } else if (a.kind == ActionKind::PickUp) {
+      const Vec3 g = a.X_WG.translation();
+      out << "    grasp " << a.grasp_kind << " #" << a.grasp_index << " at (" << g.x() << ", " << g.y() << ", "
+          << g.z() << "), arm path of " << a.arm_trajectory.waypoints.size() << " waypoints\n";
+    } else {
+      const Vec3 t = a.X_WO_put.translation();
+      out << "    put down at (" << t.x() << ", " << t.y() << ", " << t.z() << "), arm path of "
+          << a.arm_trajectory.waypoints.size() << " + " << a.retreat_trajectory.waypoints.size() << " waypoints";
+      if (a.kind == ActionKind::PutDownForClearance) out << ", clearing the way to " << refs::object(a.blocked_id);
+      out << "\n";
+    }
+  }
+  out << "\nStatistics: " << p.stats.obstacles_moved << " obstacles moved, " << p.stats.moved_twice_or_more
+      << " moved twice or more, " << p.stats.task_planner_calls << " task-planner calls, "
+      << p.stats.motion_planner_calls << " motion-planner calls";
+  if (p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
+  out << "\n";
+  if (!p.success()) out << "Outcome: " << toString(p.status) << ": " << p.reason << "\n";
+  (void)scene;
+  return out.str();
+}
+
+void writePlanPicture(const std::filesystem::path& png, const world_model::Scene& scene,
+                      const PlanResult& p, int ppm) {
+  Vec2 lo, hi;
+  supportBounds(scene.table, lo, hi);
+  // Include the robot's base poses.
+  Vec2 vlo = lo - Vec2(0.15, 0.15), vhi = hi + Vec2(0.15, 0.15);
+  auto includeBase = [&](const Pose2D& b) {
+    vlo = vlo.cwiseMin(Vec2(b.x - 0.4, b.y - 0.4));
+    vhi = vhi.cwiseMax(Vec2(b.x + 0.4, b.y + 0.4));
+  };
+  includeBase(p.initial.base);
+  for (const auto& a : p.actions)
+    if (a.kind == ActionKind::MoveBase) includeBase(a.base_to);
+  const int W = static_cast<int>(std::ceil((vhi.x() - vlo.x()) * ppm));
+  const int H = static_cast<int>(std::ceil((vhi.y() - vlo.y()) * ppm)) + 40;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](const Vec2& w) {
+    return cv::Point(static_cast<int>(std::lround((w.x() - vlo.x()) * ppm)),
+                     static_cast<int>(std::lround((vhi.y() - w.y()) * ppm)));
+  };
+  // Table.
+  cv::rectangle(img, px(Vec2(lo.x(), hi.y())), px(Vec2(hi.x(), lo.y())), cv::Scalar(200, 225, 235), cv::FILLED);
+  cv::rectangle(img, px(Vec2(lo.x(), hi.y())), px(Vec2(hi.x(), lo.y())), cv::Scalar(120, 140, 150), 2);
+  // NGR of the last clearance put-down (or the target's path), shaded blue.
+  const SweptRegion* ngr = nullptr;
+  for (const auto& r : p.put_downs)
+    if (!r.ngr.empty()) ngr = &r.ngr;
+  if (!ngr && !p.target_path.empty()) ngr = &p.target_path;
+  if (ngr) {
+    cv::Mat overlay = img.clone();
+    const double res = ngr->resolutionM();
+    for (int iy = 0; iy < ngr->rows(); ++iy)
+      for (int ix = 0; ix < ngr->cols(); ++ix)
+        if (std::isfinite(ngr->lowestZ(ix, iy))) {
+          const Vec2 c = ngr->cellCentre(ix, iy);
+          cv::rectangle(overlay, px(c + Vec2(-0.5 * res, 0.5 * res)), px(c + Vec2(0.5 * res, -0.5 * res)),
+                        cv::Scalar(230, 160, 110), cv::FILLED);
+        }
+    cv::addWeighted(overlay, 0.45, img, 0.55, 0.0, img);
+  }
+  // Candidates of the last put-down.
+  if (!p.put_downs.empty())
+    for (const auto& c : p.put_downs.back().candidates_W) cv::circle(img, px(c), 3, cv::Scalar(60, 160, 60), cv::FILLED);
+  // Objects.
+  std::set<int> moved;
+  for (const auto& a : p.actions)
+    if (a.kind != ActionKind::MoveBase && a.kind != ActionKind::PickUp) moved.insert(a.object_id);
+  auto drawObject = [&](const world_model::MovableObject& o, const Pose& X, cv::Scalar fill, bool outline_only) {
+    const Footprint f = footprintOf(o.shape, X);
+    const int thick = outline_only ? 2 : cv::FILLED;
+    if (f.type == world_model::ShapeType::Cylinder) {
+      cv::circle(img, px(f.centre_W), static_cast<int>(std::lround(f.radius_m * ppm)), fill, thick, cv::LINE_AA);
+    } else {
+      const double c = std::cos(f.yaw_rad), s = std::sin(f.yaw_rad);
+      std::vector<cv::Point> pts;
+      for (auto [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}})
+        pts.push_back(px(f.centre_W + Vec2(c * sx * f.half_x_m - s * sy * f.half_y_m, s * sx * f.half_x_m + c * sy * f.half_y_m)));
+      if (outline_only) cv::polylines(img, pts, true, fill, 2, cv::LINE_AA);
+      else cv::fillConvexPoly(img, pts, fill, cv::LINE_AA);
+    }
+  };
+  for (const auto& o : scene.objects) {
+    const bool is_target = o.id == p.target_id;
+    const cv::Scalar col = is_target ? cv::Scalar(40, 40, 220) : moved.count(o.id) ? cv::Scalar(0, 150, 255) : cv::Scalar(150, 150, 150);
+    drawObject(o, o.X_WO, col, false);
+    cv::putText(img, std::to_string(o.id), px(o.X_WO.translation().head<2>()) + cv::Point(-6, 4),
+                cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  // Put-down spots.
+  for (const auto& a : p.actions)
+    if (a.kind == ActionKind::PutDownGeneral || a.kind == ActionKind::PutDownForClearance) {
+      const auto* o = scene.findObject(a.object_id);
+      if (o) drawObject(*o, a.X_WO_put, cv::Scalar(0, 110, 200), true);
+    }
+  // Paths numbered by step.
+  int step = 0;
+  for (const auto& a : p.actions) {
+    ++step;
+    if (a.tcp_path_W.size() < 2) continue;
+    const cv::Scalar col = a.kind == ActionKind::PickUp ? cv::Scalar(160, 40, 40) : cv::Scalar(40, 120, 40);
+    std::vector<cv::Point> pts;
+    for (const auto& v : a.tcp_path_W) pts.push_back(px(v.head<2>()));
+    cv::polylines(img, pts, false, col, 1, cv::LINE_AA);
+    const cv::Point label = a.kind == ActionKind::PickUp ? pts.back() : px(a.X_WO_put.translation().head<2>());
+    cv::putText(img, std::to_string(step), label + cv::Point(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1, cv::LINE_AA);
+  }
+  // Base poses.
+  auto drawBase = [&](const Pose2D& b, cv::Scalar col) {
+    cv::circle(img, px(Vec2(b.x, b.y)), static_cast<int>(0.3 * ppm), col, 1, cv::LINE_AA);
+    cv::arrowedLine(img, px(Vec2(b.x, b.y)), px(Vec2(b.x + 0.25 * std::cos(b.yaw), b.y + 0.25 * std::sin(b.yaw))), col, 1, cv::LINE_AA);
+  };
+  drawBase(p.initial.base, cv::Scalar(80, 80, 80));
+  for (const auto& a : p.actions)
+    if (a.kind == ActionKind::MoveBase && !a.base_trajectory.empty()) drawBase(a.base_to, cv::Scalar(0, 110, 200));
+  std::ostringstream title;
+  title << toString(p.method) << ": " << toString(p.status) << ", target " << p.target_id << ", "
+        << p.stats.obstacles_moved << " moved, " << p.stats.moved_twice_or_more << " twice, " << p.actions.size()
+        << " actions";
+  cv::putText(img, title.str(), cv::Point(8, H - 14), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  std::vector<uchar> buf;
+  if (!cv::imencode(".png", img, buf)) throw Error("could not encode the plan picture " + png.string());
+  writeFileAtomic(png, std::string(buf.begin(), buf.end()));
+}
+
+}  // namespace octoclear::tamp

@@ -267,10 +267,37 @@ BaseMoveResult PointArmMotion::moveBase(const WorldState& state, const Pose2D& g
     r.status = MotionStatus::Ok;
     return r;
   }
-  r.trajectory.waypoints = {state.base, goal};
-  const PathCheck c = checkBasePath(state, r.trajectory);
-  r.status = c.free() ? MotionStatus::Ok : MotionStatus::Unreachable;
-  if (!c.free()) r.message = "the base would hit the table";
+  // Straight, or around the table through one or two corners of a rectangle that keeps the
+  // base clear of it; the shortest free route wins.
+  const double hx = 0.5 * table_.length_m + config_.base_radius_m + 0.05;
+  const double hy = 0.5 * table_.width_m + config_.base_radius_m + 0.05;
+  const Pose2D corners[4] = {{hx, hy, 0}, {-hx, hy, 0}, {-hx, -hy, 0}, {hx, -hy, 0}};
+  std::vector<std::vector<Pose2D>> routes{{state.base, goal}};
+  for (int i = 0; i < 4; ++i) {
+    routes.push_back({state.base, corners[i], goal});
+    routes.push_back({state.base, corners[i], corners[(i + 1) % 4], goal});
+    routes.push_back({state.base, corners[(i + 1) % 4], corners[i], goal});
+  }
+  double best = 1e300;
+  for (auto& route : routes) {
+    // Turn on the spot at the start, keep the heading, turn at the goal.
+    std::vector<Pose2D> wp;
+    for (std::size_t k = 0; k < route.size(); ++k) {
+      Pose2D p = route[k];
+      p.yaw = k + 1 == route.size() ? goal.yaw : state.base.yaw;
+      wp.push_back(p);
+    }
+    BaseTrajectory t{wp};
+    if (!checkBasePath(state, t).free()) continue;
+    double L = 0.0;
+    for (std::size_t k = 1; k < wp.size(); ++k) L += std::hypot(wp[k].x - wp[k - 1].x, wp[k].y - wp[k - 1].y);
+    if (L < best - 1e-12) {
+      best = L;
+      r.trajectory = t;
+    }
+  }
+  r.status = r.trajectory.empty() ? MotionStatus::Unreachable : MotionStatus::Ok;
+  if (r.trajectory.empty()) r.message = "no route of the base around the table";
   return r;
 }
 

@@ -74,7 +74,10 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
   const double z = 0.5 * obj->shape.height_m;
   const double edge_margin = 0.005;
   std::vector<PutDownCandidate> out;
-  for (int region = 0; region < 2; ++region) {
+  // The priority order visits workspace ∩ table, then table \ workspace; the random order
+  // (srivastava) draws from the whole table at once.
+  const int regions = q.random_order ? 1 : 2;
+  for (int region = 0; region < regions; ++region) {
     std::vector<Vec2> seen;
     std::size_t found = 0;
     for (int level = 0; level <= q.max_refinements && found < q.max_candidates; ++level) {
@@ -88,7 +91,7 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
         seen.push_back(p);
         const Vec3 p3(p.x(), p.y(), z);
         const bool in_ws = motion.inWorkspace(home, p3);
-        if ((region == 0) != in_ws) continue;
+        if (!q.random_order && (region == 0) != in_ws) continue;
         const Pose X = poseFromXYZYaw(p.x(), p.y(), z, yaw);
         if (considered) considered->push_back(p);
         if (!placementFree(scene, state, id, X, edge_margin, q.gap_m)) continue;
@@ -96,8 +99,8 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
         PutDownCandidate c;
         c.X_WO = X;
         c.grid_level = level;
-        c.needs_base_move = region == 1;
-        if (region == 0) {
+        c.needs_base_move = !in_ws;
+        if (in_ws) {
           c.base = home;
         } else {
           const auto bases = basePosesFor(scene.table, home, p, motion);

@@ -212,14 +212,16 @@ std::vector<int> Run::fixedFor(int id) const {
 }
 
 bool Run::pickPathFree(int id, const ArmTrajectory& t) const {
-  if (t.waypoints.size() < 2) return false;
+  if (t.waypoints.size() < 2 || !t.hasContact()) return false;
   if (t.waypoints.front() != world_.arm_q) return false;
-  WorldState w = world_;
-  ArmTrajectory head{std::vector<std::vector<double>>(t.waypoints.begin(), t.waypoints.end() - 1)};
-  if (!motion_.checkArmPath(w, head).free()) return false;
-  w.X_WO.erase(id);
-  ArmTrajectory last{{t.waypoints[t.waypoints.size() - 2], t.waypoints.back()}};
-  return motion_.checkArmPath(w, last).free();
+  const auto& w = t.waypoints;
+  ArmTrajectory before{{w.begin(), w.begin() + t.contact_begin + 1}};
+  ArmTrajectory contact{{w.begin() + t.contact_begin, w.begin() + t.contact_end + 1}};
+  ArmTrajectory after{{w.begin() + t.contact_end, w.end()}};
+  WorldState without = world_;
+  without.X_WO.erase(id);
+  return motion_.checkArmPath(world_, before).free() && motion_.checkArmPath(without, contact).free() &&
+         (after.waypoints.size() < 2 || motion_.checkArmPath(world_, after).free());
 }
 
 const SweptRegion& Run::sweptOf(int id) {

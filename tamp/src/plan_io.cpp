@@ -99,6 +99,14 @@ struct Reader {
     }
     return t;
   }
+  void contact(const nlohmann::json& x, const char* key, const std::string& where, ArmTrajectory& t) const {
+    if (!x.contains(key)) return;
+    const auto& c = x.at(key);
+    if (!c.is_array() || c.size() != 2 || !c[0].is_number_integer() || !c[1].is_number_integer())
+      bad(where + "." + key, "expected [begin, end] waypoint indices");
+    t.contact_begin = c[0].get<int>();
+    t.contact_end = c[1].get<int>();
+  }
   WorldState state(const nlohmann::json& j, const std::string& where) const {
     WorldState w;
     w.base = pose2(at(j, "base", where), where + ".base");
@@ -152,7 +160,11 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
         x["put_down_pose"] = poseJson(a.X_WO_put);
       x["X_WG"] = poseJson(a.X_WG);
       x["arm_trajectory"] = armJson(a.arm_trajectory);
-      if (a.kind != ActionKind::PickUp) x["retreat_trajectory"] = armJson(a.retreat_trajectory);
+      x["arm_contact"] = {a.arm_trajectory.contact_begin, a.arm_trajectory.contact_end};
+      if (a.kind != ActionKind::PickUp) {
+        x["retreat_trajectory"] = armJson(a.retreat_trajectory);
+        x["retreat_contact"] = {a.retreat_trajectory.contact_begin, a.retreat_trajectory.contact_end};
+      }
       ordered_json tcp = ordered_json::array();
       for (const auto& v : a.tcp_path_W) tcp.push_back({v.x(), v.y(), v.z()});
       x["tcp_path_W"] = tcp;
@@ -243,9 +255,11 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
       } else {
         a.X_WO_put = rd.pose(rd.at(x, "put_down_pose", where), where + ".put_down_pose");
         a.retreat_trajectory = rd.arm(rd.at(x, "retreat_trajectory", where), where + ".retreat_trajectory");
+        rd.contact(x, "retreat_contact", where, a.retreat_trajectory);
       }
       a.X_WG = rd.pose(rd.at(x, "X_WG", where), where + ".X_WG");
       a.arm_trajectory = rd.arm(rd.at(x, "arm_trajectory", where), where + ".arm_trajectory");
+      rd.contact(x, "arm_contact", where, a.arm_trajectory);
       if (x.contains("tcp_path_W"))
         for (const auto& v : x["tcp_path_W"]) a.tcp_path_W.emplace_back(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
     }

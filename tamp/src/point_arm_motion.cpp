@@ -195,6 +195,8 @@ MotionResult PointArmMotion::reach(const WorldState& state, int object_id,
     }
     t.waypoints.push_back(qFromTcp(state.base, X_WP));
     t.waypoints.push_back(qFromTcp(state.base, X_WG));
+    t.contact_begin = static_cast<int>(t.waypoints.size()) - 2;
+    t.contact_end = static_cast<int>(t.waypoints.size()) - 1;
     WorldState s = state;
     s.held_id.reset();
     const std::vector<int> hits = touched(s, t, object_id, true);
@@ -247,6 +249,8 @@ MotionResult PointArmMotion::place(const WorldState& state, const Pose& X_WO_goa
   std::vector<double> ready_up = ready;
   ready_up[2] = config_.travel_z_m;
   r.retreat.waypoints = {goal, back, back_up, ready_up, ready};
+  r.retreat.contact_begin = 0;
+  r.retreat.contact_end = 1;
   std::set<int> hit;
   for (int id : touched(state, r.trajectory, -1, false)) hit.insert(id);
   WorldState after = state;

@@ -48,26 +48,37 @@ class Replay {
     for (int id : ids) s += (s.empty() ? "" : ", ") + std::string("object ") + std::to_string(id);
     return s;
   }
-  void checkPath(int step, const char* what, const WorldState& w, const ArmTrajectory& t, int allowed_id,
-                 bool allowed_on_last) {
+  void checkPath(int step, const char* what, const WorldState& w, const ArmTrajectory& t, int own_id) {
     if (t.waypoints.size() < 2) return;
-    // Everything but the segment where `allowed_id` may be touched.
-    const std::size_t n = t.waypoints.size();
-    ArmTrajectory strict, loose;
-    WorldState without = w;
-    if (allowed_id >= 0) without.X_WO.erase(allowed_id);
-    if (allowed_id < 0) {
-      strict = t;
-    } else if (allowed_on_last) {
-      strict.waypoints.assign(t.waypoints.begin(), t.waypoints.end() - 1);
-      loose.waypoints = {t.waypoints[n - 2], t.waypoints[n - 1]};
-    } else {
-      loose.waypoints = {t.waypoints[0], t.waypoints[1]};
-      strict.waypoints.assign(t.waypoints.begin() + 1, t.waypoints.end());
+    const auto& wp = t.waypoints;
+    const int n = static_cast<int>(wp.size());
+    std::vector<std::pair<ArmTrajectory, bool>> parts;  // (part, own object may be touched)
+    if (own_id >= 0 && t.hasContact()) {
+      // Contact with the own object is allowed only in a short approach at the end of a pick
+      // or a short departure at the start of a retreat.
+      const bool at_end = t.contact_end == n - 1, at_start = t.contact_begin == 0;
+      if (t.contact_end >= n || !(at_end || at_start)) {
+        issue(step, std::string(what) + ": the contact segment must end the pick or start the retreat");
+        return;
+      }
+      const double d = (geo_.tcpPose(w.base, wp[t.contact_begin]).translation() -
+                        geo_.tcpPose(w.base, wp[t.contact_end]).translation()).norm();
+      if (d > cfg_.max_contact_travel_m)
+        issue(step, std::string(what) + ": the gripper travels " + std::to_string(d) +
+                        " m in contact with its object (at most " + std::to_string(cfg_.max_contact_travel_m) + ")");
     }
-    for (const auto* part : {&strict, &loose}) {
-      if (part->waypoints.empty()) continue;
-      const PathCheck c = geo_.checkArmPath(part == &strict ? w : without, *part);
+    if (own_id >= 0 && t.hasContact() && t.contact_end < n) {
+      parts.push_back({ArmTrajectory{{wp.begin(), wp.begin() + t.contact_begin + 1}}, false});
+      parts.push_back({ArmTrajectory{{wp.begin() + t.contact_begin, wp.begin() + t.contact_end + 1}}, true});
+      parts.push_back({ArmTrajectory{{wp.begin() + t.contact_end, wp.end()}}, false});
+    } else {
+      parts.push_back({t, false});
+    }
+    WorldState without = w;
+    if (own_id >= 0) without.X_WO.erase(own_id);
+    for (const auto& [part, loose] : parts) {
+      if (part.waypoints.size() < 2 && parts.size() > 1) continue;  // a shared endpoint only
+      const PathCheck c = geo_.checkArmPath(loose ? without : w, part);
       if (!c.colliding_ids.empty()) issue(step, std::string(what) + " collides with " + names(c.colliding_ids));
       if (c.hits_static) issue(step, std::string(what) + " hits the table or the static map");
     }
@@ -132,7 +143,7 @@ ValidationReport Replay::run() {
         break;
       }
       if (!closeQ(a.arm_trajectory.waypoints.front(), w.arm_q)) issue(step, "the arm trajectory does not start where the arm is");
-      checkPath(step, "the pick's arm path", w, a.arm_trajectory, id, true);
+      checkPath(step, "the pick's arm path", w, a.arm_trajectory, id);
       const Pose X_WG = geo_.tcpPose(w.base, a.arm_trajectory.waypoints.back());
       const Pose& X_WO = w.X_WO.at(id);
       if (!closePose(X_WO.inverse() * X_WG, a.X_OG))
@@ -159,7 +170,7 @@ ValidationReport Replay::run() {
         break;
       }
       if (!closeQ(a.arm_trajectory.waypoints.front(), w.arm_q)) issue(step, "the arm trajectory does not start where the arm is");
-      checkPath(step, "the put-down's arm path (object held)", w, a.arm_trajectory, -1, false);
+      checkPath(step, "the put-down's arm path (object held)", w, a.arm_trajectory, -1);
       const Pose X_WG = geo_.tcpPose(w.base, a.arm_trajectory.waypoints.back());
       const Pose X_WO_new = X_WG * w.X_GO;
       if (!closePose(X_WO_new, a.X_WO_put))
@@ -173,7 +184,7 @@ ValidationReport Replay::run() {
       w.arm_q = a.arm_trajectory.waypoints.back();
       if (!a.retreat_trajectory.empty()) {
         if (!closeQ(a.retreat_trajectory.waypoints.front(), w.arm_q)) issue(step, "the retreat does not start at the put-down");
-        checkPath(step, "the retreat", w, a.retreat_trajectory, id, false);
+        checkPath(step, "the retreat", w, a.retreat_trajectory, id);
         w.arm_q = a.retreat_trajectory.waypoints.back();
       }
     }

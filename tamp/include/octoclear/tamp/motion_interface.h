@@ -18,10 +18,16 @@
 
 namespace octoclear::tamp {
 
-/// An arm path: joint configurations in order, the base fixed. Empty when nothing moves.
+/// An arm path: joint configurations in order, the base fixed, linear in joint space between
+/// waypoints. Empty when nothing moves. The waypoints contact_begin .. contact_end (indices,
+/// -1 when none) bound the part where the gripper may touch the action's own object: a pick's
+/// final approach, a put-down's first retreat.
 struct ArmTrajectory {
   std::vector<std::vector<double>> waypoints;
+  int contact_begin = -1;
+  int contact_end = -1;
   bool empty() const { return waypoints.empty(); }
+  bool hasContact() const { return contact_begin >= 0 && contact_end > contact_begin; }
 };
 
 /// A base path on the floor: base poses in order, the arm fixed. Empty when nothing moves.

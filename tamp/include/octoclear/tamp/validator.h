@@ -34,6 +34,9 @@ struct ValidatorConfig {
   double angle_tolerance_rad = 0.02;
   double table_height_tolerance_m = 5e-3;  ///< a put-down object's bottom on the table top
   double overlap_gap_m = 0.0;           ///< min clearance between objects after a put-down
+  /// Longest TCP travel of a pick's final approach (or a retreat's departure) during which
+  /// the gripper may touch its own object, metres.
+  double max_contact_travel_m = 0.2;
   bool require_goal = true;             ///< the target held (or in the goal region) at the end
   const GoalRegion* goal_region = nullptr;  ///< when the goal is a region
 };

@@ -1,6 +1,163 @@
-// Placeholder until this subcommand group lands; replaced by its owner.
+// octoclear plan: the TAMP core on one scene (paper Algorithm 1), writing plan.json, the
+// Fig. 13-style listing and a top-view picture, then validating the written plan.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
 #include "command.h"
+#include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/tamp/motion_adapter.h"
+#include "octoclear/tamp/plan_io.h"
+#include "octoclear/tamp/point_arm_motion.h"
+#include "octoclear/tamp/validator.h"
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+#include "octoclear/world_model/scene_io.h"
 
 namespace octoclear::apps {
-void registerPlanCommand(CLI::App& /*app*/, Runner& /*run*/) {}
+namespace {
+
+struct PlanOptions {
+  std::string scene;
+  int target = -1;
+  std::string method = "ngr";
+  std::string grasps = "side";
+  std::uint64_t seed = 0;
+  double time_budget_s = 30.0;
+  int max_replans = 60;
+  std::string export_pddl;
+  std::string motion = "robot";
+  std::string goal_region;
+  std::string out;
+  bool overwrite = false;
+  bool no_timing = false;
+};
+
+std::unique_ptr<tamp::MotionInterface> makeMotion(const std::string& kind, const world_model::Scene& scene,
+                                                  std::uint64_t seed) {
+  if (kind == "point-arm") return std::make_unique<tamp::PointArmMotion>(scene);
+  if (kind == "robot") {
+    tamp::RobotMotionConfig c;
+    std::filesystem::path urdf = scene.robot.urdf;
+    if (urdf.is_relative()) urdf = std::filesystem::path(OCTOCLEAR_DATASETS_DIR) / "robots" / urdf;
+    c.robot_urdf = urdf;
+    c.seed = seed + 1;
+    return tamp::makeRobotMotion(scene, c);
+  }
+  throw Error("--motion: unknown motion level '" + kind + "': expected robot or point-arm");
+}
+
+tamp::GoalRegion parseRegion(const std::string& s) {
+  std::stringstream ss(s);
+  double v[4];
+  char comma;
+  for (int i = 0; i < 4; ++i) {
+    if (!(ss >> v[i])) throw Error("--goal-region: expected xmin,ymin,xmax,ymax in metres, got '" + s + "'");
+    if (i < 3 && !(ss >> comma && comma == ','))
+      throw Error("--goal-region: expected xmin,ymin,xmax,ymax in metres, got '" + s + "'");
+  }
+  tamp::GoalRegion g;
+  g.min_W = Vec2(v[0], v[1]);
+  g.max_W = Vec2(v[2], v[3]);
+  return g;
+}
+
+int runPlan(const PlanOptions& o) {
+  namespace fs = std::filesystem;
+  const world_model::Scene scene = world_model::loadScene(o.scene);
+  const fs::path out(o.out);
+  if (fs::exists(out) && !fs::is_directory(out)) throw Error("--out: " + o.out + " exists and is not a directory");
+  if (fs::exists(out) && !fs::is_empty(out) && !o.overwrite)
+    throw Error("--out: " + o.out + " exists and is not empty (pass --overwrite to replace its plan files)");
+  const fs::path scene_abs = fs::weakly_canonical(o.scene);
+  for (const char* f : {"plan.json", "plan.txt", "plan.png"})
+    if (fs::exists(out / f) && fs::weakly_canonical(out / f) == scene_abs)
+      throw Error("--out: writing " + std::string(f) + " would overwrite the input scene");
+  fs::create_directories(out);
+
+  tamp::TampConfig cfg;
+  cfg.method = tamp::methodFromString(o.method);
+  cfg.grasps = tamp::graspSetFromString(o.grasps);
+  cfg.seed = o.seed;
+  cfg.time_budget_s = o.time_budget_s;
+  cfg.max_replans = o.max_replans;
+  if (o.target >= 0) cfg.target_id = o.target;
+  if (!o.goal_region.empty()) cfg.goal_region = parseRegion(o.goal_region);
+  cfg.export_pddl_dir = o.export_pddl;
+  if (!cfg.target_id && !scene.target_id)
+    throw Error(o.scene + ": the scene names no target_id; choose one with --target ID");
+
+  auto motion = makeMotion(o.motion, scene, o.seed);
+  auto tp = tamp::makeEmbeddedTaskPlanner();
+  const tamp::PlanResult result = tamp::planClearance(scene, cfg, *motion, *tp);
+
+  writeFileAtomic(out / "plan.json", tamp::planToJson(result, !o.no_timing));
+  writeFileAtomic(out / "plan.txt", tamp::planListing(scene, result));
+  tamp::writePlanPicture(out / "plan.png", scene, result);
+
+  // Validate what was written, with a fresh motion level (geometry only).
+  const tamp::PlanResult written = tamp::planFromJson(readFile(out / "plan.json"), (out / "plan.json").string());
+  auto geometry = makeMotion(o.motion, scene, o.seed);
+  tamp::ValidatorConfig vc;
+  vc.require_goal = result.success();
+  if (cfg.goal_region) vc.goal_region = &*cfg.goal_region;
+  const tamp::ValidationReport report = tamp::validatePlan(scene, written, *geometry, vc);
+
+  const auto& s = result.stats;
+  std::cout << "plan: " << tamp::toString(result.status) << " (" << result.reason << ")\n"
+            << "  method " << tamp::toString(result.method) << ", target object " << result.target_id << ", "
+            << result.actions.size() << " actions, " << s.obstacles_moved << " obstacles moved, "
+            << s.moved_twice_or_more << " moved twice or more, " << s.replanning_rounds << " replanning rounds, "
+            << s.task_planner_calls << " task-planner calls, " << s.motion_planner_calls << " motion-planner calls, "
+            << s.total_s << " s\n"
+            << "  validator: " << (report.valid ? "valid" : "REJECTED") << "\n"
+            << "  wrote " << (out / "plan.json").string() << ", plan.txt, plan.png\n";
+  if (!report.valid) {
+    std::cerr << "octoclear plan: the validator rejects the plan:\n" << report.summary() << "\n";
+    if (result.success()) {
+      std::cerr << "This is a bug; please report it with the command line.\n";
+      return kExitInternalError;
+    }
+  }
+  if (!result.success()) {
+    std::cerr << "octoclear plan: no plan: " << result.reason << "\n";
+    return kExitNoResult;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerPlanCommand(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "plan", "Plan how to clear the way to the target and grasp it (the paper's Algorithm 1); writes "
+              "plan.json, plan.txt (listing as in the paper's Fig. 13) and plan.png, and validates the plan.");
+  sub->add_option("--scene", o->scene, "Scene JSON (octoclear.scene/1) to plan on")->required()->check(CLI::ExistingFile);
+  sub->add_option("--target", o->target, "Id of the object to grasp (default: the scene's target_id)");
+  sub->add_option("--method", o->method, "Where obstacles go: ngr (paper), srivastava (random free spot), "
+                                         "dogar (NGR of the target only) (default: ngr)")
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+  sub->add_option("--grasps", o->grasps, "Grasp families: side, top or all (default: side, as in the paper)")
+      ->check(CLI::IsMember({"side", "top", "all"}));
+  sub->add_option("--seed", o->seed, "Seed of every random choice (default: 0)");
+  sub->add_option("--time-budget", o->time_budget_s, "Wall-clock budget of the whole run, seconds (default: 30)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-replans", o->max_replans, "Replanning rounds after the first (default: 60)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--export-pddl", o->export_pddl,
+                  "Write domain.pddl and problem_roundNN.pddl of every round to this directory (default: off)");
+  sub->add_option("--motion", o->motion, "Motion level: robot (URDF robot, IK, FCL, OMPL) or point-arm "
+                                         "(kinematics-free gripper sphere, fast) (default: robot)")
+      ->check(CLI::IsMember({"robot", "point-arm"}));
+  sub->add_option("--goal-region", o->goal_region,
+                  "Also put the target down in this region, xmin,ymin,xmax,ymax in metres in W (default: grasp only)");
+  sub->add_option("--out", o->out, "Output directory for plan.json, plan.txt, plan.png")->required();
+  sub->add_flag("--overwrite", o->overwrite, "Replace the plan files in a non-empty --out (default: refuse)");
+  sub->add_flag("--no-timing", o->no_timing,
+                "Leave the times out of plan.json so that reruns give byte-identical files (default: times included)");
+  sub->callback([o, &run]() { run = [o]() { return runPlan(*o); }; });
+}
+
 }  // namespace octoclear::apps

@@ -174,6 +174,9 @@ class Run {
   Outcome doPickUp(const GroundAction& a, int round, RoundRecord& rr);
   Outcome doPutDown(const GroundAction& a, bool clearance, int round, RoundRecord& rr);
   void exportRound(int round, const std::string& problem);
+  /// The base pose ROBOT_GP_OBJECT<id> stands for: the home base when the object is in its
+  /// workspace, else one at the nearest table edge that reaches it.
+  const Pose2D& graspBase(int id);
 
   const world_model::Scene& scene_;
   const TampConfig& cfg_;
@@ -190,6 +193,7 @@ class Run {
   std::map<int, std::vector<GraspCandidate>> grasps_;
   std::map<std::string, PendingPutDown> pending_;
   std::set<int> probed_;
+  std::map<int, std::vector<Pose2D>> grasp_bases_;  // candidate base poses per object, first = current
   Clock::time_point t0_;
   long calls0_ = 0;
   unsigned long long seed_counter_ = 0;
@@ -258,12 +262,14 @@ SweptRegion Run::fullNgr(int exclude_id) {
 
 MotionResult Run::timedReach(int id) {
   const auto t = Clock::now();
-  MotionResult r = motion_.reach(world_, id, graspsOf(id), query(id));
+  WorldState w = world_;
+  w.base = graspBase(id);
+  MotionResult r = motion_.reach(w, id, graspsOf(id), query(id));
   res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
   if (r.status == MotionStatus::Ok || r.status == MotionStatus::Blocked) {
     StoredPath p;
     p.X_WO = world_.X_WO.at(id);
-    p.base = world_.base;
+    p.base = w.base;
     p.result = r;
     paths_[id] = std::move(p);
   }
@@ -349,11 +355,11 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
       ngr = cfg_.method == Method::Ngr ? fullNgr(id) : targetNgr();
       q.ngr = &ngr;
     }
-    cands = putDownCandidates(scene_, world_, id, home_, motion_, q, &rec.considered_W);
+    cands = putDownCandidates(scene_, world_, id, world_.base, motion_, q, &rec.considered_W);
     if (cands.empty() && cfg_.method == Method::Ngr && cfg_.relax_ngr_when_full) {
       ngr = targetNgr();
       rec.considered_W.clear();
-      cands = putDownCandidates(scene_, world_, id, home_, motion_, q, &rec.considered_W);
+      cands = putDownCandidates(scene_, world_, id, world_.base, motion_, q, &rec.considered_W);
       if (!cands.empty()) ++res_.stats.ngr_relaxed;
     }
     rec.ngr = ngr;
@@ -399,11 +405,34 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
   return found;
 }
 
+const Pose2D& Run::graspBase(int id) {
+  auto it = grasp_bases_.find(id);
+  if (it == grasp_bases_.end() || it->second.empty()) {
+    std::vector<Pose2D> c;
+    const Vec3 p = world_.X_WO.at(id).translation();
+    if (motion_.inWorkspace(home_, p)) c.push_back(home_);
+    // Then the home side first (a small base move along the edge), then the other edges.
+    std::vector<Pose2D> others;
+    for (const auto& b : basePosesFor(scene_.table, home_, p.head<2>(), motion_)) {
+      if (b == home_) continue;
+      if (std::abs(wrapAngle(b.yaw - home_.yaw)) < 1e-6) c.push_back(b);
+      else others.push_back(b);
+    }
+    c.insert(c.end(), others.begin(), others.end());
+    if (c.empty()) c.push_back(home_);
+    it = grasp_bases_.insert_or_assign(id, c).first;
+  }
+  return it->second.front();
+}
+
 Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr) {
   const GroundAction& a = plan[i];
   if (a.args.size() != 3) throw Error("task plan: MOVEBASE needs 3 arguments");
   const std::string& to = a.args[1];
   Pose2D goal = home_;
+  if (to.rfind("ROBOT_GP_", 0) == 0) {
+    if (auto id = refs::objectId(to.substr(9)); id && world_.X_WO.count(*id)) goal = graspBase(*id);
+  }
   BaseMoveResult mb;
   bool have_move = false;
   if (to.rfind("ROBOT_PDP_", 0) == 0) {
@@ -462,6 +491,13 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
   if (a.args.size() != 7) throw Error("task plan: PICKUP needs 7 arguments");
   const auto id = refs::objectId(a.args[0]);
   if (!id || !scene_.findObject(*id)) throw Error("task plan: PICKUP of unknown object " + a.args[0]);
+  if (!(world_.base == graspBase(*id))) {
+    // ROBOT_GP_<obj> got a new value after a failed pick (the robot already stands at that
+    // symbol): move there first.
+    std::vector<GroundAction> mv{{"MOVEBASE", {sym_.robot_at, refs::graspBase(*id), refs::baseMotionToGrasp(*id)}}};
+    const Outcome o = doMoveBase(mv, 0, round, rr);
+    if (o != Outcome::Verified) return o;
+  }
   MotionResult r;
   auto it = paths_.find(*id);
   if (it != paths_.end() && samePose(it->second.X_WO, world_.X_WO.at(*id)) && it->second.base == world_.base &&
@@ -479,6 +515,12 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
     for (int b : r.blockers) os << " " << refs::object(b);
     rr.outcome = os.str();
     learn(*id, r, rr);
+    return Outcome::Replan;
+  }
+  if (r.status == MotionStatus::Unreachable && grasp_bases_.count(*id) && grasp_bases_[*id].size() > 1) {
+    // Not from this base: stand elsewhere and plan again.
+    grasp_bases_[*id].erase(grasp_bases_[*id].begin());
+    rr.outcome = "PICKUP " + a.args[0] + " out of reach from this base; trying another base pose";
     return Outcome::Replan;
   }
   if (r.status != MotionStatus::Ok) {

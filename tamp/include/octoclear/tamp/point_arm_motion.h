@@ -13,7 +13,9 @@ namespace octoclear::tamp {
 
 /// Dimensions of the point arm; lengths in metres.
 struct PointArmConfig {
-  double reach_m = 1.0;              ///< max horizontal distance from the base centre to the TCP
+  /// Max horizontal distance from the base centre to the TCP: from 0.45 m off the near edge it
+  /// covers a 0.7 m deep table.
+  double reach_m = 1.2;
   double ready_forward_m = 0.30;     ///< ready point ahead of the base centre
   double ready_z_m = 0.08;           ///< ready point height above the table top
   double gripper_radius_m = 0.035;   ///< the gripper sphere

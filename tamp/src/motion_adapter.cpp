@@ -1,0 +1,362 @@
+#include "octoclear/tamp/motion_adapter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "octoclear/motion/collision_world.h"
+#include "octoclear/motion/grasps.h"
+#include "octoclear/motion/planner.h"
+#include "octoclear/motion/robot_model.h"
+#include "octoclear/motion/swept_volume.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::tamp {
+namespace {
+
+using motion::JointVector;
+
+JointVector toJ(const std::vector<double>& q) {
+  JointVector v(static_cast<Eigen::Index>(q.size()));
+  for (std::size_t i = 0; i < q.size(); ++i) v[static_cast<Eigen::Index>(i)] = q[i];
+  return v;
+}
+std::vector<double> fromJ(const JointVector& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+ArmTrajectory toTraj(const motion::ArmPath& p) {
+  ArmTrajectory t;
+  for (const auto& q : p.waypoints) t.waypoints.push_back(fromJ(q));
+  return t;
+}
+
+MotionStatus toStatus(motion::PlanStatus s) {
+  switch (s) {
+    case motion::PlanStatus::Solved: return MotionStatus::Ok;
+    case motion::PlanStatus::Blocked: return MotionStatus::Blocked;
+    case motion::PlanStatus::Timeout: return MotionStatus::Timeout;
+    default: return MotionStatus::Unreachable;
+  }
+}
+
+class RobotMotion : public MotionInterface {
+ public:
+  RobotMotion(const world_model::Scene& scene, const RobotMotionConfig& cfg)
+      : cfg_(cfg),
+        robot_(motion::RobotModel::loadForUrdf(cfg.robot_urdf)),
+        world_(motion::CollisionWorld::fromScene(robot_, scene)) {
+    for (const auto& o : scene.objects) objects_[o.id] = o;
+    motion::PlannerConfig pc;
+    pc.planner = cfg.planner;
+    pc.time_limit_s = cfg.time_limit_s;
+    pc.seed = cfg.seed;
+    planner_ = std::make_unique<motion::MotionPlanner>(world_, pc);
+    grasp_cfg_.rotations = cfg.grasp_rotations;
+    grasp_cfg_.max_opening_m = std::min(grasp_cfg_.max_opening_m, robot_->config().gripper_max_opening_m);
+    const auto& d = robot_->armJointTcpDistance();
+    reach_m_ = (d.empty() ? 0.8 : d.front()) * cfg.reach_radius_scale;
+  }
+
+  std::string name() const override { return "robot:" + robot_->name(); }
+  std::vector<double> readyConfiguration() const override { return fromJ(robot_->home()); }
+
+  std::vector<GraspCandidate> grasps(const world_model::MovableObject& o, GraspSet set) const override {
+    std::vector<GraspCandidate> out;
+    const auto gs = motion::generateGrasps(o, families(set), grasp_cfg_);
+    for (std::size_t i = 0; i < gs.size(); ++i) {
+      GraspCandidate c;
+      c.index = static_cast<int>(i);
+      c.kind = motion::toString(gs[i].type);
+      c.X_OG = o.X_WO.inverse() * gs[i].X_WT;
+      out.push_back(c);
+    }
+    return out;
+  }
+
+  MotionResult reach(const WorldState& state, int id, const std::vector<GraspCandidate>& grasps,
+                     const MotionQuery& query) override {
+    ++calls_;
+    sync(state);
+    world_model::MovableObject o = objects_.at(id);
+    o.X_WO = state.X_WO.at(id);
+    // The same candidates at the object's current pose (X_OG is kept).
+    std::vector<motion::Grasp> all = motion::generateGrasps(o, motion::GraspFamilies::All, grasp_cfg_);
+    std::vector<motion::Grasp> cands;
+    std::vector<int> cand_index;
+    for (const auto& g : grasps)
+      for (const auto& m : all)
+        if (closeRel(o.X_WO.inverse() * m.X_WT, g.X_OG)) {
+          cands.push_back(m);
+          cand_index.push_back(g.index);
+          break;
+        }
+    MotionResult r = reachWith(state, id, o, cands, cand_index, query);
+    // Paths through objects that must stay (query.fixed_ids): retry with the grasps that avoid them.
+    if (r.status == MotionStatus::Blocked && touchesFixed(r.blockers, query.fixed_ids)) {
+      std::vector<motion::Grasp> keep;
+      std::vector<int> keep_index;
+      for (std::size_t i = 0; i < last_reports_.size() && i < cands.size(); ++i)
+        if (!touchesFixed(last_reports_[i].blocking_ids, query.fixed_ids) &&
+            (last_reports_[i].status == motion::PlanStatus::Solved || last_reports_[i].status == motion::PlanStatus::Blocked)) {
+          keep.push_back(cands[i]);
+          keep_index.push_back(cand_index[i]);
+        }
+      if (keep.empty()) {
+        r = MotionResult{};
+        r.status = MotionStatus::Unreachable;
+        r.message = "every path to object " + std::to_string(id) + " passes objects that must stay";
+      } else {
+        r = reachWith(state, id, o, keep, keep_index, query);
+        if (r.status == MotionStatus::Blocked && touchesFixed(r.blockers, query.fixed_ids)) {
+          r = MotionResult{};
+          r.status = MotionStatus::Unreachable;
+          r.message = "every path to object " + std::to_string(id) + " passes objects that must stay";
+        }
+      }
+    }
+    return r;
+  }
+
+  MotionResult place(const WorldState& state, const Pose& X_WO_goal, const MotionQuery& query) override {
+    ++calls_;
+    if (!state.held_id) throw Error("RobotMotion::place: the gripper holds nothing");
+    sync(state);
+    setSeed(query.seed);
+    motion::PlaceRequest req;
+    req.X_WO_goal = X_WO_goal;
+    req.start = toJ(state.arm_q);
+    const motion::PlaceResult pr = planner_->place(req);
+    MotionResult r;
+    r.status = toStatus(pr.status);
+    r.blockers = pr.blocking_ids;
+    if (pr.status != motion::PlanStatus::Solved) {
+      r.message = std::string("place: ") + motion::toString(pr.status);
+      return r;
+    }
+    r.trajectory = toTraj(pr.fullPath());
+    // Release, back off along the approach axis, then back to ready.
+    const JointVector q_put = pr.fullPath().waypoints.back();
+    world_.detachObject(q_put, pr.X_WO);
+    const Pose X_WT = world_.tcpInWorld(q_put);
+    const Pose X_back = Eigen::Translation3d(-cfg_.retreat_m * X_WT.linear().col(0)) * X_WT;
+    motion::CheckOptions others;
+    others.ignore_object_ids = {*state.held_id};
+    const motion::LinearResult back = planner_->planLinear(q_put, X_back, others);
+    if (back.status != motion::PlanStatus::Solved || !back.object_ids.empty()) {
+      r.status = back.object_ids.empty() ? MotionStatus::Unreachable : MotionStatus::Blocked;
+      r.blockers = back.object_ids;
+      r.message = "no retreat from the put-down";
+      return r;
+    }
+    motion::ArmPlanRequest ar;
+    ar.start = back.path.waypoints.back();
+    ar.goals = {robot_->home()};
+    const motion::ArmPlanResult home = planner_->planArm(ar);
+    if (home.status != motion::PlanStatus::Solved) {
+      r.status = MotionStatus::Unreachable;
+      r.message = std::string("no path back to ready: ") + motion::toString(home.status);
+      return r;
+    }
+    r.retreat = toTraj(back.path);
+    r.retreat.contact_begin = 0;
+    r.retreat.contact_end = static_cast<int>(r.retreat.waypoints.size()) - 1;
+    for (std::size_t i = 1; i < home.path.waypoints.size(); ++i) r.retreat.waypoints.push_back(fromJ(home.path.waypoints[i]));
+    return r;
+  }
+
+  BaseMoveResult moveBase(const WorldState& state, const Pose2D& goal) override {
+    ++calls_;
+    BaseMoveResult r;
+    if (state.base == goal) {
+      r.status = MotionStatus::Ok;
+      return r;
+    }
+    sync(state);
+    motion::BasePlanRequest req;
+    req.start = state.base;
+    req.goal = goal;
+    req.arm = toJ(state.arm_q);
+    const motion::BasePlanResult br = planner_->planBase(req);
+    r.status = toStatus(br.status);
+    if (br.status == motion::PlanStatus::Solved) r.trajectory.waypoints = br.path;
+    else r.message = std::string("base: ") + motion::toString(br.status);
+    return r;
+  }
+
+  bool inWorkspace(const Pose2D& base, const Vec3& p_W) const override {
+    const Pose X_WA = motion::RobotModel::baseToWorld(base, world_.floorZ()) * robot_->armBaseInRoot(world_.variables());
+    const Vec3 d = p_W - X_WA.translation();
+    const Vec2 fwd(std::cos(base.yaw), std::sin(base.yaw));
+    return d.norm() <= reach_m_ && d.head<2>().dot(fwd) > 0.15;
+  }
+
+  void sweep(const Pose2D& base, const ArmTrajectory& t,
+             const std::optional<std::pair<world_model::Shape, Pose>>& held, SweptRegion& region) const override {
+    if (t.waypoints.empty()) return;
+    motion::CollisionWorld& w = world_;
+    const Pose2D saved = w.base();
+    w.setBase(base);
+    const bool had_held = w.heldObject().has_value();
+    motion::SweepConfig sc;
+    sc.resolution_m = cfg_.sweep_resolution_m;
+    sc.include_held_object = held.has_value() && had_held;
+    motion::ArmPath p;
+    for (const auto& q : t.waypoints) p.waypoints.push_back(toJ(q));
+    const world_model::VoxelSet v = motion::sweepArmPath(w, p, sc);
+    const double r = v.resolution();
+    for (std::uint64_t k : v.packed()) {
+      const world_model::VoxelKey key = world_model::VoxelSet::unpack(k);
+      region.addDisc(Vec2((key.x + 0.5) * r, (key.y + 0.5) * r), 0.5 * r, key.z * r);
+    }
+    w.setBase(saved);
+  }
+
+  Pose tcpPose(const Pose2D& base, const std::vector<double>& q) const override {
+    const Pose2D saved = world_.base();
+    world_.setBase(base);
+    const Pose X = world_.tcpInWorld(toJ(q));
+    world_.setBase(saved);
+    return X;
+  }
+
+  PathCheck checkArmPath(const WorldState& state, const ArmTrajectory& t) const override {
+    const_cast<RobotMotion*>(this)->sync(state);
+    PathCheck c;
+    std::vector<JointVector> wp;
+    for (const auto& q : t.waypoints) wp.push_back(toJ(q));
+    if (wp.size() == 1) wp.push_back(wp.front());
+    motion::CheckOptions o;
+    const motion::PathCheckReport rep = world_.checkPath(wp, o);
+    c.colliding_ids = rep.object_ids;
+    c.hits_static = rep.fixed_obstacle;
+    return c;
+  }
+
+  PathCheck checkBasePath(const WorldState& state, const BaseTrajectory& t) const override {
+    const_cast<RobotMotion*>(this)->sync(state);
+    PathCheck c;
+    const JointVector q = toJ(state.arm_q);
+    for (std::size_t i = 0; i + 1 < t.waypoints.size() || i == 0; ++i) {
+      if (t.waypoints.empty()) break;
+      const Pose2D& a = t.waypoints[i];
+      const Pose2D& b = i + 1 < t.waypoints.size() ? t.waypoints[i + 1] : a;
+      const int steps = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / 0.02 +
+                                                               std::abs(wrapAngle(b.yaw - a.yaw)) / 0.05)));
+      for (int k = 0; k <= steps; ++k) {
+        const double s = static_cast<double>(k) / steps;
+        const Pose2D p{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.yaw + s * wrapAngle(b.yaw - a.yaw)};
+        if (!world_.baseFree(p, q)) c.hits_static = true;
+      }
+      if (i + 1 >= t.waypoints.size()) break;
+    }
+    return c;
+  }
+
+  long calls() const override { return calls_; }
+
+ private:
+  static motion::GraspFamilies families(GraspSet s) {
+    switch (s) {
+      case GraspSet::Side: return motion::GraspFamilies::Side;
+      case GraspSet::Top: return motion::GraspFamilies::Top;
+      default: return motion::GraspFamilies::All;
+    }
+  }
+  static bool closeRel(const Pose& a, const Pose& b) {
+    return (a.translation() - b.translation()).norm() < 1e-6 && (a.linear() - b.linear()).norm() < 1e-6;
+  }
+  static bool touchesFixed(const std::vector<int>& ids, const std::vector<int>& fixed) {
+    for (int i : ids)
+      if (std::find(fixed.begin(), fixed.end(), i) != fixed.end()) return true;
+    return false;
+  }
+  void setSeed(unsigned seed) {
+    motion::PlannerConfig pc = planner_->config();
+    pc.seed = cfg_.seed + seed;
+    planner_->setConfig(pc);
+  }
+  MotionResult reachWith(const WorldState& state, int id, const world_model::MovableObject& o,
+                         const std::vector<motion::Grasp>& cands, const std::vector<int>& cand_index,
+                         const MotionQuery& query) {
+    MotionResult r;
+    if (cands.empty()) {
+      r.status = MotionStatus::Unreachable;
+      r.message = "no grasp candidate";
+      return r;
+    }
+    setSeed(query.seed);
+    motion::ReachRequest req;
+    req.object_id = id;
+    req.grasps = cands;
+    req.start = toJ(state.arm_q);
+    req.paths_per_grasp = cfg_.paths_per_grasp;
+    req.stop_at_first_free = true;
+    const motion::ReachResult rr = planner_->reach(req);
+    last_reports_ = rr.per_grasp;
+    r.status = toStatus(rr.status);
+    r.blockers = rr.blocking_ids;
+    if (!rr.grasp) {
+      r.message = std::string("reach: ") + motion::toString(rr.status);
+      return r;
+    }
+    // The approach as one contact segment at the end: arm path, then pre-grasp -> grasp.
+    const motion::ArmPath full = rr.fullPath();
+    r.trajectory = toTraj(rr.arm_path);
+    if (r.trajectory.empty()) r.trajectory.waypoints.push_back(state.arm_q);
+    r.trajectory.contact_begin = static_cast<int>(r.trajectory.waypoints.size()) - 1;
+    for (std::size_t i = 1; i < rr.approach_path.waypoints.size(); ++i)
+      r.trajectory.waypoints.push_back(fromJ(rr.approach_path.waypoints[i]));
+    r.trajectory.contact_end = static_cast<int>(r.trajectory.waypoints.size()) - 1;
+    (void)full;
+    for (std::size_t i = 0; i < cands.size(); ++i)
+      if (cands[i].type == rr.grasp->type && cands[i].index == rr.grasp->index) r.grasp_index = cand_index[i];
+    r.X_OG = o.X_WO.inverse() * rr.grasp->X_WT;
+    return r;
+  }
+  void sync(const WorldState& state) {
+    world_.setBase(state.base);
+    const auto& held = world_.heldObject();
+    if (held && (!state.held_id || held->object.id != *state.held_id)) {
+      const int hid = held->object.id;
+      world_.detachObject(toJ(state.arm_q), state.X_WO.count(hid) ? std::optional<Pose>(state.X_WO.at(hid)) : std::nullopt);
+    }
+    for (const auto& [id, X] : state.X_WO) {
+      if (state.held_id && id == *state.held_id) continue;
+      if (world_.hasObject(id)) {
+        world_.moveObject(id, X);
+      } else {
+        world_model::MovableObject o = objects_.at(id);
+        o.X_WO = X;
+        world_.addObject(o);
+      }
+    }
+    if (state.held_id) {
+      const auto& h = world_.heldObject();
+      if (!h || h->object.id != *state.held_id || !closeRel(h->X_TO, state.X_GO)) {
+        if (h) world_.detachObject(toJ(state.arm_q));
+        if (world_.hasObject(*state.held_id)) world_.removeObject(*state.held_id);
+        motion::HeldObject ho;
+        ho.object = objects_.at(*state.held_id);
+        ho.X_TO = state.X_GO;
+        world_.attachObject(ho);
+      }
+    }
+  }
+
+  RobotMotionConfig cfg_;
+  std::shared_ptr<const motion::RobotModel> robot_;
+  mutable motion::CollisionWorld world_;
+  std::unique_ptr<motion::MotionPlanner> planner_;
+  std::map<int, world_model::MovableObject> objects_;
+  motion::GraspConfig grasp_cfg_;
+  std::vector<motion::GraspReport> last_reports_;
+  double reach_m_ = 0.8;
+  long calls_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<MotionInterface> makeRobotMotion(const world_model::Scene& scene, const RobotMotionConfig& config) {
+  return std::make_unique<RobotMotion>(scene, config);
+}
+
+}  // namespace octoclear::tamp

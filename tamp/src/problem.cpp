@@ -98,11 +98,31 @@ std::string generateProblem(const world_model::Scene& scene, const SymbolicState
          refs::putDownPose(loc) + ")");
   }
   if (goal.place_in_goal_region) fact("(inGoalRegion " + refs::goalLocation(goal.target_id) + ")");
-  // Base motions: from every base pose to every base target.
+  // Base motions. Between the base poses of the objects the state mentions (the target, the
+  // obstacles, the objects known to obstruct something, the held one) every move is offered;
+  // the grasp base of any other object is offered from the initial and the current pose only.
+  // This keeps the grounded task small (a few hundred moves at 40 objects instead of
+  // thousands) and loses no plan: an object nobody knows to be in the way is only ever picked
+  // as the first thing the robot does from where it stands.
+  std::set<int> relevant = movers;
+  relevant.insert(goal.target_id);
+  std::set<std::string> hubs{refs::kRobotInit, st.robot_at};
+  for (int id : relevant) hubs.insert(refs::graspBase(id));
+  for (const auto& [id, loc] : put_loc) hubs.insert(refs::putDownBase(loc));
   for (const auto& [to, traj] : base_targets) {
+    bool from_hubs_only = true;
+    if (to.rfind("ROBOT_GP_", 0) == 0) {
+      const auto id = refs::objectId(to.substr(9));
+      from_hubs_only = id && relevant.count(*id);
+    }
     trajs.insert(traj);
-    for (const auto& from : base_poses)
-      if (from != to) fact("(isMotion " + traj + " " + from + " " + to + ")");
+    if (from_hubs_only) {
+      for (const auto& from : hubs)
+        if (from != to) fact("(isMotion " + traj + " " + from + " " + to + ")");
+    } else {
+      for (const auto& from : {std::string(refs::kRobotInit), st.robot_at})
+        if (from != to) fact("(isMotion " + traj + " " + from + " " + to + ")");
+    }
   }
   for (int o : st.obstacles) fact("(obstacle " + refs::object(o) + ")");
   for (const auto& [b, t, o] : st.obstructs) {

@@ -1,0 +1,166 @@
+// The plan validator accepts the planner's plans and rejects plans broken on purpose, each
+// for its own reason.
+#include <gtest/gtest.h>
+
+#include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/tamp/plan_io.h"
+#include "octoclear/tamp/point_arm_motion.h"
+#include "octoclear/tamp/validator.h"
+#include "tamp_test_scenes.h"
+
+namespace octoclear::tamp {
+namespace {
+
+class PlanValidatorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = test::oneBlockerScene();
+    PointArmMotion motion(scene_);
+    auto tp = makeEmbeddedTaskPlanner();
+    plan_ = planFromJson(planToJson(planClearance(scene_, TampConfig{}, motion, *tp)));
+    ASSERT_EQ(plan_.status, PlanStatus::Success);
+    geometry_ = std::make_unique<PointArmMotion>(scene_);
+  }
+  ValidationReport check(const PlanResult& p) const { return validatePlan(scene_, p, *geometry_); }
+  static bool mentions(const ValidationReport& r, const std::string& what) {
+    for (const auto& i : r.issues)
+      if (i.message.find(what) != std::string::npos) return true;
+    return false;
+  }
+  std::size_t index(ActionKind k, int object) const {
+    for (std::size_t i = 0; i < plan_.actions.size(); ++i)
+      if (plan_.actions[i].kind == k && plan_.actions[i].object_id == object) return i;
+    ADD_FAILURE() << "no such action";
+    return 0;
+  }
+  // Moves a point-arm configuration (TCP in the base frame facing +y: base x = world y).
+  static void shiftTcpW(std::vector<double>& q, double dx_W, double dy_W) {
+    q[0] += dy_W;
+    q[1] -= dx_W;
+  }
+
+  world_model::Scene scene_;
+  PlanResult plan_;
+  std::unique_ptr<PointArmMotion> geometry_;
+};
+
+TEST_F(PlanValidatorTest, AcceptsThePlannersPlan) {
+  const auto r = check(plan_);
+  EXPECT_TRUE(r.valid) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsAPickPathThroughAnObject) {
+  // Pick the target straight through the blocker: drop the obstacle's actions.
+  PlanResult p = plan_;
+  std::vector<PlanAction> kept;
+  for (const auto& a : p.actions)
+    if (a.object_id != 36 && a.kind != ActionKind::MoveBase) kept.push_back(a);
+  p.actions = kept;
+  // The pick of object 1 starts at ready: its path now runs through object 36.
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "collides with object 36")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsAGraspAwayFromTheObject) {
+  PlanResult p = plan_;
+  auto& pick = p.actions[index(ActionKind::PickUp, 1)];
+  shiftTcpW(pick.arm_trajectory.waypoints.back(), 0.05, 0.0);
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "away from the declared grasp")) << r.summary();
+  EXPECT_TRUE(mentions(r, "not on the object")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsAnObjectThatDoesNotMoveWithTheGripper) {
+  PlanResult p = plan_;
+  auto& put = p.actions[index(ActionKind::PutDownForClearance, 36)];
+  put.X_WO_put.translation().x() += 0.1;  // claims it lands elsewhere than the gripper leaves it
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "would not be where the plan puts it")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsAPutDownOntoAnotherObject) {
+  PlanResult p = plan_;
+  auto& put = p.actions[index(ActionKind::PutDownForClearance, 36)];
+  // Move the put-down (pose and arm together) onto object 7 at (0.40, 0.0).
+  const Vec3 t = put.X_WO_put.translation();
+  const double dx = 0.40 - t.x(), dy = 0.0 - t.y();
+  put.X_WO_put.translation() += Vec3(dx, dy, 0.0);
+  shiftTcpW(put.arm_trajectory.waypoints.back(), dx, dy);
+  shiftTcpW(put.arm_trajectory.waypoints[put.arm_trajectory.waypoints.size() - 2], dx, dy);
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "overlapping object 7")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsAPutDownOffTheTable) {
+  PlanResult p = plan_;
+  auto& put = p.actions[index(ActionKind::PutDownForClearance, 36)];
+  const Vec3 t = put.X_WO_put.translation();
+  const double dx = 0.62 - t.x();
+  put.X_WO_put.translation().x() += dx;
+  shiftTcpW(put.arm_trajectory.waypoints.back(), dx, 0.0);
+  shiftTcpW(put.arm_trajectory.waypoints[put.arm_trajectory.waypoints.size() - 2], dx, 0.0);
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "off the table")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsAPutDownInTheAir) {
+  PlanResult p = plan_;
+  auto& put = p.actions[index(ActionKind::PutDownForClearance, 36)];
+  put.X_WO_put.translation().z() += 0.05;
+  put.arm_trajectory.waypoints.back()[2] += 0.05;
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "from the table top")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsAPlanThatStopsShortOfTheGoal) {
+  PlanResult p = plan_;
+  p.actions.pop_back();
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "goal is not reached")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsAWrongWorldStateAfterAStep) {
+  PlanResult p = plan_;
+  auto& put = p.actions[index(ActionKind::PutDownForClearance, 36)];
+  put.after.X_WO[36].translation().y() += 0.2;
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "state_after: object 36")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsATrajectoryThatJumps) {
+  PlanResult p = plan_;
+  auto& pick = p.actions[index(ActionKind::PickUp, 1)];
+  pick.arm_trajectory.waypoints.front()[0] += 0.1;
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "does not start where the arm is")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsContactWithTheObjectAlongTheWholePath) {
+  PlanResult p = plan_;
+  auto& pick = p.actions[index(ActionKind::PickUp, 36)];
+  pick.arm_trajectory.contact_begin = 0;  // "may touch it from the ready pose on"
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "in contact with its object")) << r.summary();
+}
+
+TEST_F(PlanValidatorTest, RejectsPickingWithAFullGripper) {
+  PlanResult p = plan_;
+  // Remove the put-down of 36: the next pick happens while 36 is still held.
+  p.actions.erase(p.actions.begin() + static_cast<long>(index(ActionKind::PutDownForClearance, 36)));
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "while the gripper holds object 36")) << r.summary();
+}
+
+}  // namespace
+}  // namespace octoclear::tamp

@@ -172,17 +172,16 @@ TEST(ClearanceLoop, PlanJsonRoundTrips) {
   const auto s = test::chainScene();
   PointArmMotion m(s);
   const PlanResult r = run(s, m);
-  // Poses pass through quaternions, so the first re-write may differ in the last digit; after
-  // that the file is a fixed point, and nothing but rounding changes.
-  const std::string j1 = planToJson(planFromJson(planToJson(r)));
-  const std::string j2 = planToJson(planFromJson(j1));
-  EXPECT_TRUE(j1 == j2);
-  const PlanResult back = planFromJson(j1);
+  // Poses pass through quaternions and rotation matrices, so a re-write may differ in the last
+  // digit of a quaternion; everything else comes back exactly.
+  const PlanResult back = planFromJson(planToJson(r));
   ASSERT_EQ(back.actions.size(), r.actions.size());
   for (std::size_t i = 0; i < r.actions.size(); ++i) {
     EXPECT_EQ(back.actions[i].args, r.actions[i].args);
     EXPECT_EQ(back.actions[i].arm_trajectory.waypoints, r.actions[i].arm_trajectory.waypoints);
     EXPECT_LT((back.actions[i].X_WO_put.translation() - r.actions[i].X_WO_put.translation()).norm(), 1e-12);
+    EXPECT_LT((back.actions[i].X_OG.linear() - r.actions[i].X_OG.linear()).norm(), 1e-12);
+    EXPECT_EQ(back.actions[i].after.held_id, r.actions[i].after.held_id);
   }
   EXPECT_EQ(back.stats.obstacles_moved, r.stats.obstacles_moved);
   EXPECT_THROW(planFromJson("{\"format\": \"other\"}"), Error);

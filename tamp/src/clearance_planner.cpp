@@ -732,6 +732,7 @@ PlanResult Run::run() {
   for (const auto& [id, n] : downs) {
     if (id == goal_.target_id) continue;
     ++res_.stats.obstacles_moved;
+    res_.stats.obstacle_moves += n;
     if (n >= 2) ++res_.stats.moved_twice_or_more;
   }
   res_.stats.replanning_rounds = std::max(0, static_cast<int>(res_.rounds.size()) - 1);

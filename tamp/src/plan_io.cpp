@@ -177,6 +177,7 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   ordered_json st;
   st["obstacles_moved"] = s.obstacles_moved;
   st["moved_twice_or_more"] = s.moved_twice_or_more;
+  st["obstacle_moves"] = s.obstacle_moves;
   st["replanning_rounds"] = s.replanning_rounds;
   st["task_planner_calls"] = s.task_planner_calls;
   st["motion_planner_calls"] = s.motion_planner_calls;
@@ -270,6 +271,7 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
     const auto& s = j["stats"];
     p.stats.obstacles_moved = s.value("obstacles_moved", 0);
     p.stats.moved_twice_or_more = s.value("moved_twice_or_more", 0);
+    p.stats.obstacle_moves = s.value("obstacle_moves", 0);
     p.stats.replanning_rounds = s.value("replanning_rounds", 0);
     p.stats.task_planner_calls = s.value("task_planner_calls", 0);
     p.stats.motion_planner_calls = s.value("motion_planner_calls", 0L);
@@ -342,7 +344,7 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
     }
   }
   out << "\nStatistics: " << p.stats.obstacles_moved << " obstacles moved, " << p.stats.moved_twice_or_more
-      << " moved twice or more, " << p.stats.task_planner_calls << " task-planner calls, "
+      << " moved twice or more (" << p.stats.obstacle_moves << " put-downs), " << p.stats.task_planner_calls << " task-planner calls, "
       << p.stats.motion_planner_calls << " motion-planner calls";
   if (p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
   out << "\n";

@@ -5,8 +5,8 @@
 //   OCTOCLEAR_BENCH_MOTION=robot OCTOCLEAR_BENCH_SCENES=10 build/tests/bench_tamp
 //   build/tests/bench_tamp --benchmark_filter='Paper/40/'
 //
-// Counters per (objects, method): success (validated plans / scenes), moved (mean obstacles
-// moved), twice (mean obstacles moved twice or more), replans (mean), median_s and p90_s
+// Counters per (objects, method): success (validated plans / scenes), moved (mean distinct
+// obstacles moved), moves (mean put-downs of obstacles, repeats counted), twice (mean obstacles moved twice or more), replans (mean), median_s and p90_s
 // (wall time per scene, all phases). Scene seeds are 1..N, the planner's seed 0.
 #include <benchmark/benchmark.h>
 
@@ -50,7 +50,7 @@ void Paper(benchmark::State& state) {
   const int scenes = envInt("OCTOCLEAR_BENCH_SCENES", robotMotion() ? 10 : 50);
   for (auto _ : state) {
     int ok = 0;
-    double moved = 0, twice = 0, replans = 0;
+    double moved = 0, twice = 0, replans = 0, moves = 0;
     std::vector<double> times;
     for (int seed = 1; seed <= scenes; ++seed) {
       auto gc = world_model::generatorPreset("paper");
@@ -70,12 +70,14 @@ void Paper(benchmark::State& state) {
       if (r.success() && report.valid) ++ok;
       moved += r.stats.obstacles_moved;
       twice += r.stats.moved_twice_or_more;
+      moves += r.stats.obstacle_moves;
       replans += r.stats.replanning_rounds;
     }
     std::sort(times.begin(), times.end());
     state.counters["success"] = static_cast<double>(ok) / scenes;
     state.counters["moved"] = moved / scenes;
     state.counters["twice"] = twice / scenes;
+    state.counters["moves"] = moves / scenes;
     state.counters["replans"] = replans / scenes;
     state.counters["median_s"] = times[times.size() / 2];
     state.counters["p90_s"] = times[std::min(times.size() - 1, times.size() * 9 / 10)];

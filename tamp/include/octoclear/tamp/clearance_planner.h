@@ -112,6 +112,7 @@ struct PlanAction {
 struct PlanStats {
   int obstacles_moved = 0;          ///< distinct objects other than the target put down
   int moved_twice_or_more = 0;      ///< distinct objects put down two or more times
+  int obstacle_moves = 0;           ///< put-downs of objects other than the target (repeats count)
   int replanning_rounds = 0;        ///< task-planner rounds after the first
   int task_planner_calls = 0;
   long motion_planner_calls = 0;

@@ -1,0 +1,100 @@
+// `octoclear plan` end to end: a generated scene in, plan.json / plan.txt / plan.png out, the
+// exit codes of the documented outcomes, refusing to mix outputs.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/scene_generator.h"
+#include "octoclear/world_model/scene_io.h"
+#include "octoclear_test_paths.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using octoclear::test::octoclearBinary;
+using octoclear::test::scratchDir;
+
+int runCli(const std::string& args, const fs::path& log) {
+  const std::string cmd = octoclearBinary().string() + " " + args + " > " + log.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+fs::path paperScene(const fs::path& dir, int objects, std::uint64_t seed) {
+  auto c = octoclear::world_model::generatorPreset("paper");
+  c.objects = objects;
+  c.seed = seed;
+  const fs::path p = dir / "scene.json";
+  octoclear::world_model::saveScene(p, octoclear::world_model::generateScene(c));
+  return p;
+}
+
+TEST(PlanCli, PlansAValidatedPlanAndWritesItsFiles) {
+  const fs::path dir = scratchDir("plan_cli_ok");
+  const fs::path scene = paperScene(dir, 25, 3);
+  const int rc = runCli("plan --scene " + scene.string() + " --motion point-arm --out " + (dir / "out").string() +
+                            " --export-pddl " + (dir / "pddl").string(),
+                        dir / "log.txt");
+  ASSERT_EQ(rc, 0) << octoclear::readFile(dir / "log.txt");
+  for (const char* f : {"plan.json", "plan.txt", "plan.png"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  EXPECT_TRUE(fs::exists(dir / "pddl" / "domain.pddl"));
+  EXPECT_TRUE(fs::exists(dir / "pddl" / "problem_round00.pddl"));
+  const auto j = nlohmann::json::parse(octoclear::readFile(dir / "out" / "plan.json"));
+  EXPECT_EQ(j["status"], "success");
+  EXPECT_EQ(j["actions"].back()["name"], "PICKUP");
+  EXPECT_NE(octoclear::readFile(dir / "log.txt").find("validator: valid"), std::string::npos);
+  EXPECT_EQ(octoclear::readFile(dir / "out" / "plan.txt").rfind("Goal: grasp the OBJECT", 0), 0u);
+}
+
+TEST(PlanCli, SameSeedGivesTheSameFileWithoutTimes) {
+  const fs::path dir = scratchDir("plan_cli_determinism");
+  const fs::path scene = paperScene(dir, 30, 4);
+  for (const char* o : {"a", "b"})
+    ASSERT_EQ(runCli("plan --scene " + scene.string() + " --motion point-arm --method srivastava --seed 7 "
+                     "--no-timing --out " + (dir / o).string(),
+                     dir / "log.txt"),
+              0);
+  EXPECT_EQ(octoclear::readFile(dir / "a" / "plan.json"), octoclear::readFile(dir / "b" / "plan.json"));
+}
+
+TEST(PlanCli, RefusesANonEmptyOutputDirectoryUnlessOverwrite) {
+  const fs::path dir = scratchDir("plan_cli_overwrite");
+  const fs::path scene = paperScene(dir, 15, 1);
+  fs::create_directories(dir / "out");
+  std::ofstream(dir / "out" / "other.txt") << "keep";
+  const std::string args = "plan --scene " + scene.string() + " --motion point-arm --out " + (dir / "out").string();
+  EXPECT_EQ(runCli(args, dir / "log.txt"), 2);
+  EXPECT_NE(octoclear::readFile(dir / "log.txt").find("--overwrite"), std::string::npos);
+  EXPECT_EQ(runCli(args + " --overwrite", dir / "log.txt"), 0) << octoclear::readFile(dir / "log.txt");
+  EXPECT_EQ(octoclear::readFile(dir / "out" / "other.txt"), "keep");
+}
+
+TEST(PlanCli, ExpectedFailureIsExitOneWithTheReason) {
+  const fs::path dir = scratchDir("plan_cli_fail");
+  const fs::path scene = paperScene(dir, 40, 2);
+  const int rc = runCli("plan --scene " + scene.string() + " --motion point-arm --time-budget 0.000001 --out " +
+                            (dir / "out").string(),
+                        dir / "log.txt");
+  EXPECT_EQ(rc, 1) << octoclear::readFile(dir / "log.txt");
+  EXPECT_NE(octoclear::readFile(dir / "log.txt").find("budget"), std::string::npos);
+  const auto j = nlohmann::json::parse(octoclear::readFile(dir / "out" / "plan.json"));
+  EXPECT_EQ(j["status"], "budget_exhausted");
+}
+
+TEST(PlanCli, BadInputIsExitTwo) {
+  const fs::path dir = scratchDir("plan_cli_bad");
+  const fs::path scene = paperScene(dir, 15, 1);
+  EXPECT_EQ(runCli("plan --scene " + scene.string() + " --method fastest --out " + (dir / "o1").string(),
+                   dir / "log.txt"), 2);
+  EXPECT_EQ(runCli("plan --scene " + (dir / "missing.json").string() + " --out " + (dir / "o2").string(),
+                   dir / "log.txt"), 2);
+  EXPECT_EQ(runCli("plan --scene " + scene.string() + " --motion point-arm --target 999 --out " +
+                       (dir / "o3").string(), dir / "log.txt"), 2);
+  EXPECT_NE(octoclear::readFile(dir / "log.txt").find("999"), std::string::npos);
+}
+
+}  // namespace

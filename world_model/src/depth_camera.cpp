@@ -157,13 +157,11 @@ std::uint8_t shade(std::uint8_t c, double f) {
   return static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
 }
 
-// Counter-based standard normal for one pixel: independent of the order pixels are visited.
+// Counter-based standard normal per pixel: keyed by (seed, pixel index), so the noise of a
+// pixel does not depend on the order pixels are visited.
 double pixelNormal(std::uint64_t key, std::uint64_t pixel) {
-  const std::uint64_t h1 = detail::splitMix64(key ^ (pixel * 0xD1B54A32D192ED03ull));
-  const std::uint64_t h2 = detail::splitMix64(h1);
-  const double u1 = (static_cast<double>(h1 >> 11) + 0.5) * (1.0 / 9007199254740992.0);  // (0, 1)
-  const double u2 = static_cast<double>(h2 >> 11) * (1.0 / 9007199254740992.0);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  std::uint64_t state = key ^ (pixel * 0xD1B54A32D192ED03ull);
+  return detail::ZigguratNormal::instance()(state);
 }
 
 }  // namespace

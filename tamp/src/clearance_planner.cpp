@@ -595,11 +595,11 @@ Outcome Run::doPutDown(const GroundAction& a, bool clearance, int round, RoundRe
   act.base = world_.base;
   act.arm_trajectory = p->place.trajectory;
   act.retreat_trajectory = p->place.retreat;
-  act.X_WO_put = p->candidate.X_WO;
-  act.X_WG = p->candidate.X_WO * world_.X_GO.inverse();
+  act.X_WO_put = p->place.X_WO_placed;
+  act.X_WG = act.X_WO_put * world_.X_GO.inverse();
   act.tcp_path_W = tcpPath(world_.base, p->place.trajectory);
   for (const auto& v : tcpPath(world_.base, p->place.retreat)) act.tcp_path_W.push_back(v);
-  world_.X_WO[*id] = p->candidate.X_WO;
+  world_.X_WO[*id] = act.X_WO_put;
   world_.held_id.reset();
   world_.X_GO = Pose::Identity();
   if (!p->place.retreat.empty()) world_.arm_q = p->place.retreat.waypoints.back();

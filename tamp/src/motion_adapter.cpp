@@ -133,9 +133,11 @@ class RobotMotion : public MotionInterface {
       return r;
     }
     r.trajectory = toTraj(pr.fullPath());
+    // Where the gripper really leaves it: the TCP at the end of the path carries X_GO.
+    r.X_WO_placed = world_.tcpInWorld(pr.fullPath().waypoints.back()) * state.X_GO;
     // Release, back off along the approach axis, then back to ready.
     const JointVector q_put = pr.fullPath().waypoints.back();
-    world_.detachObject(q_put, pr.X_WO);
+    world_.detachObject(q_put, r.X_WO_placed);
     const Pose X_WT = world_.tcpInWorld(q_put);
     const Pose X_back = Eigen::Translation3d(-cfg_.retreat_m * X_WT.linear().col(0)) * X_WT;
     motion::CheckOptions others;

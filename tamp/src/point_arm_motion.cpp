@@ -227,6 +227,7 @@ MotionResult PointArmMotion::place(const WorldState& state, const Pose& X_WO_goa
   MotionResult r;
   if (!state.held_id) throw Error("PointArmMotion::place: the gripper holds nothing");
   const Pose X_WG = X_WO_goal * state.X_GO.inverse();
+  r.X_WO_placed = X_WO_goal;
   if (!inWorkspace(state.base, X_WG.translation())) {
     r.status = MotionStatus::Unreachable;
     r.message = "the put-down pose is out of reach from this base pose";

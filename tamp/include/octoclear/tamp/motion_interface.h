@@ -83,6 +83,8 @@ struct MotionResult {
   ArmTrajectory retreat;          ///< place only: put-down configuration back to ready
   int grasp_index = -1;           ///< reach only: the candidate used
   Pose X_OG = Pose::Identity();   ///< reach only: the grasp used (TCP in object frame)
+  Pose X_WO_placed = Pose::Identity();  ///< place only: where the object ends up (as asked, or
+                                        ///< an alternative yaw the motion level chose)
   std::string message;            ///< why, for Unreachable/Timeout
 };
 

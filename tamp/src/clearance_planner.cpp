@@ -193,7 +193,8 @@ class Run {
   std::map<int, std::vector<GraspCandidate>> grasps_;
   std::map<std::string, PendingPutDown> pending_;
   std::set<int> probed_;
-  std::map<int, std::vector<Pose2D>> grasp_bases_;  // candidate base poses per object, first = current
+  std::map<int, std::vector<Pose2D>> grasp_bases_;
+  std::set<int> unmovable_;  // obstacles that turned out ungraspable: paths must avoid them  // candidate base poses per object, first = current
   Clock::time_point t0_;
   long calls0_ = 0;
   unsigned long long seed_counter_ = 0;
@@ -212,6 +213,8 @@ std::vector<int> Run::fixedFor(int id) const {
     frontier = next;
   }
   if (id != goal_.target_id) out.insert(goal_.target_id);
+  for (int u : unmovable_)
+    if (u != id) out.insert(u);
   return {out.begin(), out.end()};
 }
 
@@ -523,13 +526,46 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
     rr.outcome = "PICKUP " + a.args[0] + " out of reach from this base; trying another base pose";
     return Outcome::Replan;
   }
+  if (r.status == MotionStatus::Unreachable && *id != goal_.target_id && !unmovable_.count(*id)) {
+    // An obstacle that cannot be grasped stays where it is: forget what it obstructs, and let
+    // the paths to those objects avoid it (they are planned again).
+    unmovable_.insert(*id);
+    std::set<int> affected;
+    for (auto f = sym_.obstructs.begin(); f != sym_.obstructs.end();) {
+      if (std::get<0>(*f) == *id) {
+        affected.insert(std::get<2>(*f));
+        f = sym_.obstructs.erase(f);
+      } else {
+        ++f;
+      }
+    }
+    sym_.obstacles.erase(*id);
+    for (auto f = sym_.clearance.begin(); f != sym_.clearance.end();)
+      f = std::get<1>(*f) == *id ? sym_.clearance.erase(f) : std::next(f);
+    for (int o : affected) {
+      paths_.erase(o);
+      probed_.erase(o);
+    }
+    rr.outcome = "PICKUP " + a.args[0] + " impossible (" + std::string(toString(r.status)) +
+                 "); it stays, the paths past it are planned again";
+    rr.learned.push_back("unmovable " + a.args[0]);
+    return Outcome::Replan;
+  }
   if (r.status != MotionStatus::Ok) {
     const bool is_target = *id == goal_.target_id;
-    fail(is_target ? PlanStatus::TargetUnreachable
-                   : (r.status == MotionStatus::Timeout ? PlanStatus::MotionFailed : PlanStatus::ObstacleUnreachable),
-         (is_target ? "the target " : "the obstacle ") + a.args[0] +
-             " cannot be grasped even with every other object moved (" + toString(r.status) +
-             (r.message.empty() ? "" : ": " + r.message) + ")");
+    const std::string detail = std::string(toString(r.status)) + (r.message.empty() ? "" : ": " + r.message);
+    if (r.status == MotionStatus::Timeout) {
+      fail(PlanStatus::MotionFailed, "the motion planner timed out on " + a.args[0] + " (" + detail + ")");
+    } else if (is_target && !unmovable_.empty()) {
+      std::string names;
+      for (int u : unmovable_) names += (names.empty() ? "" : ", ") + refs::object(u);
+      fail(PlanStatus::ObstacleUnreachable, "the target " + a.args[0] + " cannot be reached without moving " + names +
+                                                ", which cannot be grasped (" + detail + ")");
+    } else {
+      fail(is_target ? PlanStatus::TargetUnreachable : PlanStatus::ObstacleUnreachable,
+           (is_target ? "the target " : "the obstacle ") + a.args[0] +
+               " cannot be grasped even with every other object moved (" + detail + ")");
+    }
     rr.outcome = res_.reason;
     return Outcome::Failed;
   }

@@ -21,10 +21,11 @@ class ScriptedMotion : public PointArmMotion {
   using PointArmMotion::PointArmMotion;
   std::set<int> ungraspable;
   bool places_blocked = false;
+  std::optional<Pose2D> only_base;  ///< reaches only from this base pose
   std::vector<int> reached;
   MotionResult reach(const WorldState& s, int id, const std::vector<GraspCandidate>& g, const MotionQuery& q) override {
     reached.push_back(id);
-    if (ungraspable.count(id)) {
+    if (ungraspable.count(id) || (only_base && !(s.base == *only_base))) {
       MotionResult r;
       r.status = MotionStatus::Unreachable;
       r.message = "scripted: no IK";
@@ -51,6 +52,7 @@ TEST(ClearanceStatus, TargetUnreachable) {
   const auto s = test::oneBlockerScene();
   ScriptedMotion m(s);
   m.ungraspable = {1};
+  m.only_base = s.robot.base;
   const PlanResult r = run(s, m);
   EXPECT_EQ(r.status, PlanStatus::TargetUnreachable);
   EXPECT_NE(r.reason.find("OBJECT1"), std::string::npos) << r.reason;
@@ -65,18 +67,49 @@ TEST(ClearanceStatus, TargetOutOfReachOfEveryBasePose) {
   EXPECT_EQ(r.status, PlanStatus::TargetUnreachable) << r.reason;
 }
 
-TEST(ClearanceStatus, ObstacleUnreachable) {
+TEST(ClearanceStatus, AnUngraspableObstacleIsAvoidedFromAnotherSide) {
+  // 36 cannot be grasped: it stays, and the target is grasped from the far side of the table.
   const auto s = test::oneBlockerScene();
   ScriptedMotion m(s);
   m.ungraspable = {36};
   const PlanResult r = run(s, m);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  for (const auto& a : r.actions) EXPECT_NE(a.object_id, 36);
+  EXPECT_GT(r.actions.back().base.y, 0.0);  // standing at the +y edge
+  PointArmMotion g(s);
+  const auto rep = validatePlan(s, planFromJson(planToJson(r)), g);
+  EXPECT_TRUE(rep.valid) << rep.summary();
+}
+
+TEST(ClearanceStatus, ObstacleUnreachable) {
+  const auto s = test::oneBlockerScene();
+  ScriptedMotion m(s);
+  m.ungraspable = {36};
+  m.only_base = s.robot.base;
+  const PlanResult r = run(s, m);
+  // 36 stays; every path to 1 runs through it, so the target cannot be reached.
   EXPECT_EQ(r.status, PlanStatus::ObstacleUnreachable);
-  EXPECT_NE(r.reason.find("OBJECT36"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("without moving OBJECT36"), std::string::npos) << r.reason;
   // The verified prefix is kept and valid as far as it goes.
   PointArmMotion g(s);
   ValidatorConfig vc;
   vc.require_goal = false;
   EXPECT_TRUE(validatePlan(s, planFromJson(planToJson(r)), g, vc).valid);
+}
+
+TEST(ClearanceStatus, AnUngraspableObstacleIsWorkedAround) {
+  // Object 3 blocks 2 (which blocks the target) but cannot be grasped: the loop keeps 3 where
+  // it is and looks for another way to the target; here the chain is straight, so none.
+  const auto s = test::chainScene();
+  ScriptedMotion m(s);
+  m.ungraspable = {3};
+  m.only_base = s.robot.base;
+  const PlanResult r = run(s, m);
+  EXPECT_EQ(r.status, PlanStatus::ObstacleUnreachable) << r.reason;
+  bool learned = false;
+  for (const auto& rr : r.rounds)
+    for (const auto& f : rr.learned) learned |= f == "unmovable OBJECT3";
+  EXPECT_TRUE(learned);
 }
 
 TEST(ClearanceStatus, NoClearanceLocation) {

@@ -280,10 +280,7 @@ MotionResult Run::timedReach(int id) {
 }
 
 void Run::learn(int id, const MotionResult& r, RoundRecord& rr) {
-  std::vector<std::pair<int, std::vector<int>>> queue{{id, r.blockers}};
-  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
-    const int obj = queue[qi].first;
-    const std::vector<int> blockers = queue[qi].second;
+  auto addFacts = [&](int obj, const std::vector<int>& blockers) {
     for (int b : blockers) {
       const std::string traj = refs::armMotionToGrasp(obj);
       if (sym_.obstructs.insert({b, traj, obj}).second)
@@ -294,16 +291,22 @@ void Run::learn(int id, const MotionResult& r, RoundRecord& rr) {
       if (sym_.clearance.insert({loc, b, obj}).second)
         rr.learned.push_back("(isClearanceLocation " + loc + " " + refs::object(b) + " " + refs::object(obj) + ")");
     }
-    if (cfg_.method != Method::Ngr || !cfg_.probe_obstacle_paths) continue;
-    // NGR_obstacles needs the path to every known obstacle: plan it now (movables ignored),
-    // which also tells which objects block it in turn.
-    for (int b : blockers) {
-      if (probed_.count(b) || !sym_.location.count(b)) continue;
-      probed_.insert(b);
-      if (elapsed() > cfg_.time_budget_s) return;
-      const MotionResult pr = timedReach(b);
-      if (pr.status == MotionStatus::Blocked) queue.emplace_back(b, pr.blockers);
-    }
+  };
+  addFacts(id, r.blockers);
+  if (cfg_.method != Method::Ngr || !cfg_.probe_obstacle_paths) return;
+  // NGR_obstacles needs the path to every known obstacle: plan it now (movables ignored),
+  // which also tells which objects block it in turn. Facts are added as soon as they are
+  // known, so each later probe avoids the objects already waiting for it (no cycles).
+  std::vector<int> to_probe = r.blockers;
+  for (std::size_t i = 0; i < to_probe.size(); ++i) {
+    const int b = to_probe[i];
+    if (probed_.count(b) || !sym_.location.count(b) || unmovable_.count(b)) continue;
+    probed_.insert(b);
+    if (elapsed() > cfg_.time_budget_s) return;
+    const MotionResult pr = timedReach(b);
+    if (pr.status != MotionStatus::Blocked) continue;
+    addFacts(b, pr.blockers);
+    to_probe.insert(to_probe.end(), pr.blockers.begin(), pr.blockers.end());
   }
 }
 
@@ -367,6 +370,19 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
     }
     rec.ngr = ngr;
   }
+  // When every clearance location of the full NGR is taken or unreachable, the target's
+  // part of the NGR still keeps the target's path free (counted in stats.ngr_relaxed).
+  std::vector<PutDownCandidate> fallback;
+  if (!to_goal && cfg_.method == Method::Ngr && cfg_.relax_ngr_when_full) {
+    SweptRegion t_ngr = targetNgr();
+    CandidateQuery q2 = q;
+    q2.ngr = &t_ngr;
+    for (const auto& c : putDownCandidates(scene_, world_, id, world_.base, motion_, q2, nullptr)) {
+      bool dup = false;
+      for (const auto& d : cands) dup |= (d.X_WO.translation() - c.X_WO.translation()).norm() < 1e-9;
+      if (!dup) fallback.push_back(c);
+    }
+  }
   for (const auto& c : cands) rec.candidates_W.push_back(c.X_WO.translation().head<2>());
   res_.stats.pose_generation_s += std::chrono::duration<double>(Clock::now() - t_pose).count();
   res_.put_downs.push_back(std::move(rec));
@@ -378,8 +394,12 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
   int attempts = 0, blocked = 0;
   const auto t_motion = Clock::now();
   std::optional<PendingPutDown> found;
-  for (const auto& c : cands) {
-    if (attempts >= cfg_.max_put_down_attempts || elapsed() > cfg_.time_budget_s) break;
+  const std::size_t n_primary = cands.size();
+  cands.insert(cands.end(), fallback.begin(), fallback.end());
+  for (std::size_t ci = 0; ci < cands.size(); ++ci) {
+    const auto& c = cands[ci];
+    if (attempts >= 2 * cfg_.max_put_down_attempts || elapsed() > cfg_.time_budget_s) break;
+    if (ci == n_primary && ci > 0) attempts = std::min(attempts, cfg_.max_put_down_attempts);
     if (!(c.base == world_.base) && !allow_base_move) continue;
     ++attempts;
     PendingPutDown p;
@@ -397,6 +417,7 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
     if (p.place.status == MotionStatus::Ok) {
       p.world_version = world_version_;
       found = p;
+      if (ci >= n_primary) ++res_.stats.ngr_relaxed;
       break;
     }
     if (p.place.status == MotionStatus::Blocked) ++blocked;

@@ -124,7 +124,27 @@ class RobotMotion : public MotionInterface {
     motion::PlaceRequest req;
     req.X_WO_goal = X_WO_goal;
     req.start = toJ(state.arm_q);
-    const motion::PlaceResult pr = planner_->place(req);
+    req.lift_m = cfg_.place_lift_m;
+    req.avoid_time_s = cfg_.place_avoid_time_s;
+    motion::PlaceResult pr = planner_->place(req);
+    motion::ArmPath prefix;  // a back-off before the place path, when one was needed
+    if (pr.status == motion::PlanStatus::Blocked) {
+      // Lifting straight up from the grasp touches something: first pull the object back out
+      // along the approach axis (the way the gripper came in), then place from there.
+      const Pose X_WT = world_.tcpInWorld(toJ(state.arm_q));
+      const Pose X_back = Eigen::Translation3d(-cfg_.retreat_m * X_WT.linear().col(0)) * X_WT;
+      const motion::LinearResult back = planner_->planLinear(toJ(state.arm_q), X_back, motion::CheckOptions{});
+      if (back.status == motion::PlanStatus::Solved && back.object_ids.empty()) {
+        motion::PlaceRequest req2 = req;
+        req2.start = back.path.waypoints.back();
+        motion::PlaceResult pr2 = planner_->place(req2);
+        if (pr2.status == motion::PlanStatus::Solved ||
+            (pr2.status == motion::PlanStatus::Blocked && pr2.blocking_ids.size() < pr.blocking_ids.size())) {
+          pr = pr2;
+          prefix = back.path;
+        }
+      }
+    }
     MotionResult r;
     r.status = toStatus(pr.status);
     r.blockers = pr.blocking_ids;
@@ -132,7 +152,9 @@ class RobotMotion : public MotionInterface {
       r.message = std::string("place: ") + motion::toString(pr.status);
       return r;
     }
-    r.trajectory = toTraj(pr.fullPath());
+    for (const auto& q : prefix.waypoints) r.trajectory.waypoints.push_back(fromJ(q));
+    if (!r.trajectory.waypoints.empty()) r.trajectory.waypoints.pop_back();  // shared with the place path
+    for (const auto& q : pr.fullPath().waypoints) r.trajectory.waypoints.push_back(fromJ(q));
     // Where the gripper really leaves it: the TCP at the end of the path carries X_GO.
     r.X_WO_placed = world_.tcpInWorld(pr.fullPath().waypoints.back()) * state.X_GO;
     // Release, back off along the approach axis, then back to ready.

@@ -23,6 +23,8 @@ struct RobotMotionConfig {
   int grasp_rotations = 6;              ///< n of the paper
   double sweep_resolution_m = 0.01;
   double retreat_m = 0.08;              ///< straight back-off after releasing an object
+  double place_lift_m = 0.10;           ///< lift the held object straight up first
+  double place_avoid_time_s = 0.1;      ///< per put-down, budget to plan around the objects
   double reach_radius_scale = 0.95;     ///< workspace: this fraction of the arm's reach
 };
 

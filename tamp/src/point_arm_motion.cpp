@@ -348,14 +348,4 @@ void PointArmMotion::sweep(const Pose2D& base, const ArmTrajectory& t,
   }
 }
 
-const char* toString(MotionStatus s) {
-  switch (s) {
-    case MotionStatus::Ok: return "ok";
-    case MotionStatus::Blocked: return "blocked";
-    case MotionStatus::Unreachable: return "unreachable";
-    case MotionStatus::Timeout: return "timeout";
-  }
-  return "?";
-}
-
 }  // namespace octoclear::tamp

@@ -27,11 +27,13 @@ enum class Method {
   Srivastava,  ///< baseline: plain put-down at a random free placement location, no obstacle facts
   Dogar,       ///< NGR made of the target's part only
 };
+/// "ngr", "srivastava", "dogar".
 const char* toString(Method m);
 /// Parses "ngr", "srivastava", "dogar". Throws octoclear::Error naming the value otherwise.
 Method methodFromString(const std::string& s);
 /// Parses "side", "top", "all". Throws octoclear::Error otherwise.
 GraspSet graspSetFromString(const std::string& s);
+/// "side", "top", "all".
 const char* toString(GraspSet g);
 
 /// An axis-aligned goal region on the table (W, metres) where the target must be put down.
@@ -40,6 +42,7 @@ struct GoalRegion {
   Vec2 max_W = Vec2::Zero();
 };
 
+/// Everything one run of planClearance needs; every field has a default (units in the names).
 struct TampConfig {
   Method method = Method::Ngr;
   GraspSet grasps = GraspSet::Side;       ///< paper's experiment: side grasps only
@@ -69,6 +72,7 @@ struct TampConfig {
   std::string export_pddl_dir;            ///< when set: domain + problem of every round written there
 };
 
+/// How a run ended.
 enum class PlanStatus {
   Success,               ///< the goal holds after the verified plan
   TargetUnreachable,     ///< no grasp of the target is reachable even with every object moved
@@ -79,9 +83,12 @@ enum class PlanStatus {
   ReplanLimit,           ///< too many replanning rounds
   MotionFailed,          ///< a base move or other motion failed for another reason
 };
+/// The status as plan.json writes it: "success", "target_unreachable", ...
 const char* toString(PlanStatus s);
 
+/// The four actions of the clearance domain.
 enum class ActionKind { MoveBase, PickUp, PutDownGeneral, PutDownForClearance };
+/// The PDDL action name in upper case: "MOVEBASE", "PICKUP", ...
 const char* toString(ActionKind k);
 
 /// One verified action with every reference bound.
@@ -142,6 +149,7 @@ struct PutDownRecord {
   std::vector<Vec2> candidates_W;   ///< those free and outside the NGR
 };
 
+/// The outcome of planClearance: status and reason, the verified plan, statistics.
 struct PlanResult {
   PlanStatus status = PlanStatus::TaskPlannerFailed;
   std::string reason;               ///< one sentence, for the terminal

@@ -14,6 +14,7 @@
 
 namespace octoclear::tamp {
 
+/// Settings of the real motion level behind MotionInterface.
 struct RobotMotionConfig {
   std::filesystem::path robot_urdf;     ///< e.g. datasets/robots/pr2_like.urdf (config beside it)
   std::string planner = "RRTConnect";   ///< OMPL planner name

@@ -56,6 +56,7 @@ struct WorldState {
   Pose X_GO = Pose::Identity();          ///< held object in the TCP frame
 };
 
+/// Outcome of a motion query.
 enum class MotionStatus {
   Ok,           ///< a collision-free motion was found
   Blocked,      ///< a motion exists when movable objects are ignored; `blockers` are in the way
@@ -63,6 +64,7 @@ enum class MotionStatus {
   Timeout,      ///< the planner ran out of time
 };
 
+/// "ok", "blocked", "unreachable", "timeout".
 const char* toString(MotionStatus s);
 
 /// Options of one reach or place query.
@@ -88,6 +90,7 @@ struct MotionResult {
   std::string message;            ///< why, for Unreachable/Timeout
 };
 
+/// The answer of a base move.
 struct BaseMoveResult {
   MotionStatus status = MotionStatus::Unreachable;
   BaseTrajectory trajectory;

@@ -29,6 +29,7 @@ struct PointArmConfig {
   double step_m = 0.005;             ///< collision-check resolution along a path
 };
 
+/// The point arm (see the file comment); MotionInterface's methods are documented there.
 class PointArmMotion : public MotionInterface {
  public:
   /// Keeps a copy of the scene's table and object shapes.

@@ -15,6 +15,7 @@
 
 namespace octoclear::tamp {
 
+/// A top-view grid of the lowest swept height per cell (see the file comment).
 class SweptRegion {
  public:
   SweptRegion() = default;

@@ -13,6 +13,7 @@ struct GroundAction {
   std::vector<std::string> args;
 };
 
+/// The answer of the task planner.
 struct TaskPlan {
   enum class Status { Solved, Unsolvable, Timeout, Failed };
   Status status = Status::Failed;
@@ -20,8 +21,10 @@ struct TaskPlan {
   std::string message;   ///< why, when not solved
 };
 
+/// "solved", "unsolvable", "timeout", "failed".
 const char* toString(TaskPlan::Status s);
 
+/// The task planner the loop calls once per round.
 class TaskPlanner {
  public:
   virtual ~TaskPlanner() = default;

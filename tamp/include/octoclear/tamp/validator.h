@@ -17,11 +17,13 @@
 
 namespace octoclear::tamp {
 
+/// One reason a plan is rejected.
 struct ValidationIssue {
   int step = 0;          ///< 1-based action number; 0 for the plan as a whole
   std::string message;
 };
 
+/// The validator's verdict.
 struct ValidationReport {
   bool valid = false;
   std::vector<ValidationIssue> issues;
@@ -29,6 +31,7 @@ struct ValidationReport {
   std::string summary() const;
 };
 
+/// Tolerances and what the goal is.
 struct ValidatorConfig {
   double position_tolerance_m = 2e-3;   ///< poses that must agree
   double angle_tolerance_rad = 0.02;

@@ -490,6 +490,15 @@ Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, in
     res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
   }
   if (mb.status != MotionStatus::Ok) {
+    if (to.rfind("ROBOT_GP_", 0) == 0) {
+      const auto id = refs::objectId(to.substr(9));
+      if (id && grasp_bases_.count(*id) && grasp_bases_[*id].size() > 1) {
+        // That base pose cannot be reached: try the next one for this object.
+        grasp_bases_[*id].erase(grasp_bases_[*id].begin());
+        rr.outcome = "MOVEBASE to " + to + " failed (" + mb.message + "); trying another base pose";
+        return Outcome::Replan;
+      }
+    }
     fail(PlanStatus::MotionFailed, "base move to " + to + " failed: " + mb.message);
     return Outcome::Failed;
   }

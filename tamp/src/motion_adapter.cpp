@@ -199,7 +199,13 @@ class RobotMotion : public MotionInterface {
     req.start = state.base;
     req.goal = goal;
     req.arm = toJ(state.arm_q);
+    // Base moves go around the table: a longer budget than the arm's.
+    const motion::PlannerConfig saved = planner_->config();
+    motion::PlannerConfig pc = saved;
+    pc.time_limit_s = cfg_.base_time_limit_s;
+    planner_->setConfig(pc);
     const motion::BasePlanResult br = planner_->planBase(req);
+    planner_->setConfig(saved);
     r.status = toStatus(br.status);
     if (br.status == motion::PlanStatus::Solved) r.trajectory.waypoints = br.path;
     else r.message = std::string("base: ") + motion::toString(br.status);

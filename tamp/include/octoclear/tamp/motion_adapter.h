@@ -18,7 +18,8 @@ namespace octoclear::tamp {
 struct RobotMotionConfig {
   std::filesystem::path robot_urdf;     ///< e.g. datasets/robots/pr2_like.urdf (config beside it)
   std::string planner = "RRTConnect";   ///< OMPL planner name
-  double time_limit_s = 0.25;           ///< per OMPL call
+  double time_limit_s = 0.25;           ///< per OMPL arm call
+  double base_time_limit_s = 1.0;       ///< per base move (around the table)
   std::uint64_t seed = 1;               ///< OMPL and IK seed (each query adds its own offset)
   int paths_per_grasp = 1;              ///< planned paths per grasp when blocked
   int grasp_rotations = 6;              ///< n of the paper

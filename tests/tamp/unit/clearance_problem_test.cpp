@@ -10,6 +10,7 @@
 #include "octoclear/tamp/pddl/validator.h"
 #include "octoclear/tamp/point_arm_motion.h"
 #include "octoclear/tamp/problem.h"
+#include "octoclear/tamp/validator.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear_test_paths.h"
 #include "tamp_test_scenes.h"
@@ -87,6 +88,8 @@ TEST(ClearanceProblem, EveryRoundIsExportedAndSolvesWithAValidatedPlan) {
   cfg.export_pddl_dir = dir.string();
   const PlanResult r = planClearance(scene, cfg, motion, *tp);
   ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  PointArmMotion geometry(scene);
+  EXPECT_TRUE(validatePlan(scene, r, geometry).valid);
   ASSERT_TRUE(std::filesystem::exists(dir / "domain.pddl"));
   const pddl::Domain d = pddl::parseDomain(readFile(dir / "domain.pddl"), "domain.pddl");
   int rounds = 0;

@@ -43,9 +43,17 @@ class ScriptedMotion : public PointArmMotion {
   }
 };
 
+/// Plans, and sends every plan through the validator (a failed run's prefix without the goal).
 PlanResult run(const world_model::Scene& s, MotionInterface& m, TampConfig cfg = {}) {
   auto tp = makeEmbeddedTaskPlanner();
-  return planClearance(s, cfg, m, *tp);
+  PlanResult r = planClearance(s, cfg, m, *tp);
+  PointArmMotion geometry(s);
+  ValidatorConfig vc;
+  vc.require_goal = r.success();
+  if (cfg.goal_region) vc.goal_region = &*cfg.goal_region;
+  const ValidationReport rep = validatePlan(s, planFromJson(planToJson(r)), geometry, vc);
+  EXPECT_TRUE(rep.valid) << rep.summary();
+  return r;
 }
 
 TEST(ClearanceStatus, TargetUnreachable) {

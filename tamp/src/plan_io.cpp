@@ -364,8 +364,14 @@ void writePlanPicture(const std::filesystem::path& png, const world_model::Scene
     vhi = vhi.cwiseMax(Vec2(b.x + 0.4, b.y + 0.4));
   };
   includeBase(p.initial.base);
-  for (const auto& a : p.actions)
+  for (const auto& a : p.actions) {
     if (a.kind == ActionKind::MoveBase) includeBase(a.base_to);
+    for (const auto& v : a.tcp_path_W) {  // arm paths, within 1.5 m of the table
+      const Vec2 q = v.head<2>().cwiseMax(lo - Vec2(1.5, 1.5)).cwiseMin(hi + Vec2(1.5, 1.5));
+      vlo = vlo.cwiseMin(q - Vec2(0.05, 0.05));
+      vhi = vhi.cwiseMax(q + Vec2(0.05, 0.05));
+    }
+  }
   const int W = static_cast<int>(std::ceil((vhi.x() - vlo.x()) * ppm));
   const int H = static_cast<int>(std::ceil((vhi.y() - vlo.y()) * ppm)) + 40;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));

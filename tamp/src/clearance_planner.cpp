@@ -161,7 +161,16 @@ class Run {
     for (const auto& q : t.waypoints) out.push_back(motion_.tcpPose(base, q).translation());
     return out;
   }
-  bool pickPathFree(int id, const ArmTrajectory& t) const;
+  bool pickPathFree(int id, const ArmTrajectory& t) const { return pickPathCheck(id, t).free(); }
+  /// What a pick path touches, with the validator's rules (its own object only in the contact part).
+  PathCheck pickPathCheck(int id, const ArmTrajectory& t) const;
+  /// True when a put-down (path with the object held, the put-down pose, the retreat) passes
+  /// the validator's rules in the world `w` (object held, base set).
+  bool placeConsistent(const WorldState& w, int id, const MotionResult& place) const;
+  /// True when a base path passes the validator's check.
+  bool baseConsistent(const WorldState& w, const BaseMoveResult& mb) const {
+    return mb.trajectory.empty() || motion_.checkBasePath(w, mb.trajectory).free();
+  }
   const SweptRegion& sweptOf(int id);
   SweptRegion targetNgr();
   SweptRegion fullNgr(int exclude_id);
@@ -218,17 +227,50 @@ std::vector<int> Run::fixedFor(int id) const {
   return {out.begin(), out.end()};
 }
 
-bool Run::pickPathFree(int id, const ArmTrajectory& t) const {
-  if (t.waypoints.size() < 2 || !t.hasContact()) return false;
-  if (t.waypoints.front() != world_.arm_q) return false;
+PathCheck Run::pickPathCheck(int id, const ArmTrajectory& t) const {
+  PathCheck out;
+  if (t.waypoints.size() < 2 || !t.hasContact() || t.waypoints.front() != world_.arm_q) {
+    out.hits_static = true;
+    return out;
+  }
   const auto& w = t.waypoints;
   ArmTrajectory before{{w.begin(), w.begin() + t.contact_begin + 1}};
   ArmTrajectory contact{{w.begin() + t.contact_begin, w.begin() + t.contact_end + 1}};
   ArmTrajectory after{{w.begin() + t.contact_end, w.end()}};
   WorldState without = world_;
   without.X_WO.erase(id);
-  return motion_.checkArmPath(world_, before).free() && motion_.checkArmPath(without, contact).free() &&
-         (after.waypoints.size() < 2 || motion_.checkArmPath(world_, after).free());
+  std::set<int> ids;
+  auto add = [&](const PathCheck& c) {
+    ids.insert(c.colliding_ids.begin(), c.colliding_ids.end());
+    out.hits_static |= c.hits_static;
+  };
+  if (before.waypoints.size() >= 2) add(motion_.checkArmPath(world_, before));
+  add(motion_.checkArmPath(without, contact));
+  if (after.waypoints.size() >= 2) add(motion_.checkArmPath(world_, after));
+  out.colliding_ids.assign(ids.begin(), ids.end());
+  return out;
+}
+
+bool Run::placeConsistent(const WorldState& w, int id, const MotionResult& pl) const {
+  if (pl.trajectory.waypoints.size() < 2 || pl.trajectory.waypoints.front() != w.arm_q) return false;
+  if (!motion_.checkArmPath(w, pl.trajectory).free()) return false;
+  const Pose X_put = motion_.tcpPose(w.base, pl.trajectory.waypoints.back()) * w.X_GO;
+  if ((X_put.translation() - pl.X_WO_placed.translation()).norm() > 1e-3) return false;
+  if (std::abs(X_put.translation().z() - 0.5 * scene_.findObject(id)->shape.height_m) > 4.9e-3) return false;
+  if (!placementFree(scene_, w, id, pl.X_WO_placed, 0.0, 0.0)) return false;
+  if (pl.retreat.empty()) return true;
+  WorldState placed = w;
+  placed.held_id.reset();
+  placed.X_WO[id] = pl.X_WO_placed;
+  const auto& r = pl.retreat.waypoints;
+  if (r.front() != pl.trajectory.waypoints.back()) return false;
+  if (!pl.retreat.hasContact()) return motion_.checkArmPath(placed, pl.retreat).free();
+  WorldState without = placed;
+  without.X_WO.erase(id);
+  ArmTrajectory contact{{r.begin() + pl.retreat.contact_begin, r.begin() + pl.retreat.contact_end + 1}};
+  ArmTrajectory rest{{r.begin() + pl.retreat.contact_end, r.end()}};
+  return motion_.checkArmPath(without, contact).free() &&
+         (rest.waypoints.size() < 2 || motion_.checkArmPath(placed, rest).free());
 }
 
 const SweptRegion& Run::sweptOf(int id) {
@@ -408,12 +450,20 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
     WorldState w = world_;
     if (!(c.base == world_.base)) {
       p.base_move = motion_.moveBase(world_, c.base);
+      if (p.base_move.status == MotionStatus::Ok && !baseConsistent(world_, p.base_move)) {
+        p.base_move.status = MotionStatus::Unreachable;
+        ++res_.stats.motion_rejected;
+      }
       if (p.base_move.status != MotionStatus::Ok) continue;
       w.base = c.base;
     } else {
       p.base_move.status = MotionStatus::Ok;
     }
     p.place = motion_.place(w, c.X_WO, query(-1));
+    if (p.place.status == MotionStatus::Ok && !placeConsistent(w, id, p.place)) {
+      p.place.status = MotionStatus::Blocked;  // the motion level's answer fails the validator's rules
+      ++res_.stats.motion_rejected;
+    }
     if (p.place.status == MotionStatus::Ok) {
       p.world_version = world_version_;
       found = p;
@@ -487,6 +537,11 @@ Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, in
   if (!have_move) {
     const auto t = Clock::now();
     mb = motion_.moveBase(world_, goal);
+    if (mb.status == MotionStatus::Ok && !baseConsistent(world_, mb)) {
+      mb.status = MotionStatus::Unreachable;
+      mb.message = "the base path found touches the table";
+      ++res_.stats.motion_rejected;
+    }
     res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
   }
   if (mb.status != MotionStatus::Ok) {
@@ -540,7 +595,28 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
     r.blockers.clear();
     ++res_.stats.path_reuses;
   } else {
-    r = timedReach(*id);
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      r = timedReach(*id);
+      if (r.status != MotionStatus::Ok) break;
+      // Hold the motion level's answer to the validator's rules; objects it touches after all
+      // count as blockers, unless they wait for this object (then plan again, once).
+      const PathCheck c = pickPathCheck(*id, r.trajectory);
+      if (c.free()) break;
+      ++res_.stats.motion_rejected;
+      const std::vector<int> fixed = fixedFor(*id);
+      // The object itself touched before the approach, an object waiting for this one, or
+      // the table: not a blocker to learn; plan again.
+      bool cyclic = c.colliding_ids.empty();
+      for (int b : c.colliding_ids)
+        cyclic |= b == *id || std::find(fixed.begin(), fixed.end(), b) != fixed.end();
+      if (!cyclic) {
+        r.status = MotionStatus::Blocked;
+        r.blockers = c.colliding_ids;
+        break;
+      }
+      r.status = MotionStatus::Unreachable;
+      r.message = "the paths found touch objects that must stay, or the table";
+    }
   }
   if (r.status == MotionStatus::Blocked) {
     std::ostringstream os;

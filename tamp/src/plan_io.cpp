@@ -183,6 +183,7 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   st["motion_planner_calls"] = s.motion_planner_calls;
   st["path_reuses"] = s.path_reuses;
   st["ngr_relaxed"] = s.ngr_relaxed;
+  st["motion_rejected"] = s.motion_rejected;
   st["actions"] = s.actions;
   if (include_timing)
     st["time_s"] = {{"task_planning", s.task_planning_s}, {"motion_planning", s.motion_planning_s},
@@ -277,6 +278,7 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
     p.stats.motion_planner_calls = s.value("motion_planner_calls", 0L);
     p.stats.path_reuses = s.value("path_reuses", 0);
     p.stats.ngr_relaxed = s.value("ngr_relaxed", 0);
+    p.stats.motion_rejected = s.value("motion_rejected", 0);
     p.stats.actions = s.value("actions", 0);
     if (s.contains("time_s")) {
       const auto& t = s["time_s"];

@@ -125,6 +125,7 @@ struct PlanStats {
   long motion_planner_calls = 0;
   int path_reuses = 0;              ///< picks that reused a stored collision-free path
   int ngr_relaxed = 0;              ///< put-downs that had to fall back to the target's NGR
+  int motion_rejected = 0;          ///< motion answers that failed the validator's checks (retried)
   int actions = 0;
   double task_planning_s = 0.0;
   double motion_planning_s = 0.0;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <iterator>
 #include <queue>
 
 #include "ground_data.h"
@@ -72,6 +73,7 @@ class StateRegistry {
 struct RelaxedOp {
   std::vector<int> pre;  // relaxed fact ids
   std::vector<int> eff;
+  std::vector<int> del;  // fluent facts deleted (for added-goal deletion)
   int action;
 };
 
@@ -108,6 +110,7 @@ class Heuristic {
       op.action = static_cast<int>(a);
       relax(act.pre, op.pre);
       effs(act.add, act.del, op.eff);
+      op.del = act.del;
       ops_.push_back(op);  // even with no effects: keeps op index == action index
       for (const auto& c : act.conditional) {
         RelaxedOp co;
@@ -117,10 +120,14 @@ class Heuristic {
         std::sort(co.pre.begin(), co.pre.end());
         co.pre.erase(std::unique(co.pre.begin(), co.pre.end()), co.pre.end());
         effs(c.add, c.del, co.eff);
+        co.del = act.del;
+        co.del.insert(co.del.end(), c.del.begin(), c.del.end());
         if (!co.eff.empty()) ops_.push_back(co);
       }
     }
     relax(t.goal, goal_);
+    full_goal_ = goal_;
+    protect_.assign(nf_, 0);
     pre_of_.assign(nrf_, {});
     adders_.assign(nrf_, {});
     for (std::size_t o = 0; o < ops_.size(); ++o) {
@@ -150,6 +157,18 @@ class Heuristic {
     tstep_.assign(nrf_, 0);
     used_.assign(t.actions.size(), 0);
     helpful_mark_.assign(t.actions.size(), 0);
+  }
+
+  // Restricts the goal to the fluent facts `g` (a goal-agenda entry); an empty vector
+  // restores the task's goal.
+  void setGoal(const std::vector<int>& g) { goal_ = g.empty() ? full_goal_ : g; }
+
+  // Added-goal deletion (FF): the next hff() returns kInf when its relaxed plan deletes one
+  // of the facts `f` (the goals the last action has just achieved). Cleared by every hff().
+  void protectFacts(const std::vector<int>& f) {
+    ++pstamp_;
+    for (int x : f) protect_[x] = pstamp_;
+    any_protected_ = !f.empty();
   }
 
   // Builds the relaxed planning graph from `s` until the goal is reached. Returns false on a
@@ -206,6 +225,8 @@ class Heuristic {
 
   // hFF; fills `helpful` (sorted action ids) when non-null.
   int hff(const Word* s, std::vector<int>* helpful) {
+    const bool check_deletes = any_protected_;
+    any_protected_ = false;
     if (!graph(s)) return kInf;
     ++stamp_;
     int h = 0;
@@ -235,6 +256,9 @@ class Heuristic {
         }
         const RelaxedOp& op = ops_[best];
         if (used_[op.action] != stamp_) { used_[op.action] = stamp_; ++h; }
+        if (check_deletes)
+          for (int d : op.del)
+            if (protect_[d] == pstamp_) return kInf;
         for (int p : op.pre)
           if (layer_[p] > 0 && marked_[p] != stamp_) {
             if (mark_mode_ == 1 && tstamp_[p] == stamp_ && tstep_[p] == i) continue;
@@ -265,7 +289,9 @@ class Heuristic {
  private:
   const GroundTaskData& t_;
   int nf_ = 0, nrf_ = 0;
-  std::vector<int> neg_of_, neg_facts_, goal_, no_pre_;
+  std::vector<int> neg_of_, neg_facts_, goal_, full_goal_, no_pre_, protect_;
+  int pstamp_ = 0;
+  bool any_protected_ = false;
   std::vector<RelaxedOp> ops_;
   std::vector<std::vector<int>> pre_of_, adders_, buckets_;
   std::vector<int> layer_, achiever_, counter_, op_level_, cur_, next_, fired_, g1_;
@@ -318,14 +344,33 @@ class Searcher {
     }
     int goal_state = -1;
     if (c_.planner == "ff") {
-      goal_state = ehc(root, h0, r, h_);
-      if (r.status == SolveStatus::Timeout || r.status == SolveStatus::OutOfMemory) return finish(r);
-      if (goal_state < 0) {
-        // Second try with the other relaxed-plan extraction, whose plateaus differ.
-        goal_state = ehc(root, hb_.hff(reg_.get(root), nullptr), r, hb_);
+      // 1. Hill-climbing through FF's goal agenda, with added-goal deletion.
+      const std::vector<std::vector<int>> agenda = goalAgenda(init);
+      if (agenda.size() > 1) {
+        stats_.goal_agenda_entries = agenda.size();
+        std::vector<int> goal_so_far, path;
+        int cur = root;
+        for (const auto& entry : agenda) {
+          goal_so_far.insert(goal_so_far.end(), entry.begin(), entry.end());
+          h_.setGoal(goal_so_far);
+          cur = ehc(cur, r, h_, goal_so_far, true, path);
+          if (cur < 0) break;
+        }
+        h_.setGoal({});
         if (r.status == SolveStatus::Timeout || r.status == SolveStatus::OutOfMemory) return finish(r);
+        if (cur >= 0 && isGoal(reg_.get(cur))) { goal_state = cur; ehc_path_ = path; }
       }
-      if (goal_state < 0) stats_.ehc_failed = true;
+      // 2. Hill-climbing on the whole goal with FF's extraction, then 3. with the
+      // per-subgoal-achiever extraction, whose plateaus differ.
+      for (int attempt = 0; attempt < 2 && goal_state < 0; ++attempt) {
+        Heuristic& heur = attempt == 0 ? h_ : hb_;
+        std::vector<int> path;
+        const int cur = ehc(root, r, heur, t_.goal.pos, attempt == 0, path);
+        if (r.status == SolveStatus::Timeout || r.status == SolveStatus::OutOfMemory) return finish(r);
+        if (cur >= 0 && isGoal(reg_.get(cur))) { goal_state = cur; ehc_path_ = path; }
+      }
+      if (goal_state >= 0) ehc_done_ = true;
+      else stats_.ehc_failed = true;
     }
     if (goal_state < 0) {
       if (c_.planner == "astar") goal_state = astar(root, r);
@@ -489,30 +534,35 @@ class Searcher {
   }
   std::size_t extra_bytes_ = 0;
 
-  // Enforced hill-climbing with helpful actions. Returns the goal state or -1 (stuck, or a
-  // budget ran out: r.status says which).
-  int ehc(int root, int h0, SolveResult& r, Heuristic& heur) {
-    int cur = root;
-    int hcur = h0;
-    std::vector<int> helpful, acts;
-    std::vector<int> path;  // actions so far
+  // Enforced hill-climbing with helpful actions from `start` until `heur`'s current goal holds
+  // (h = 0), appending the actions to `path`. With `agd`, FF's added-goal deletion: a
+  // successor whose relaxed plan deletes a goal fact the last action has just achieved is
+  // dropped. Returns the reached state or -1 (stuck, or a budget ran out: r.status says which).
+  int ehc(int start, SolveResult& r, Heuristic& heur, const std::vector<int>& goal_facts, bool agd,
+          std::vector<int>& path) {
+    int cur = start;
+    std::vector<int> helpful, acts, added;
+    int hcur = heur.hff(reg_.get(cur), &helpful);
+    ++stats_.evaluated;
+    if (hcur >= kInf) return -1;
+    struct Node { int state; int parent; int action; };
+    std::vector<Node> nodes;
+    std::vector<std::vector<int>> node_helpful;
+    std::vector<int> visited;
     while (hcur > 0) {
       // Breadth-first search from cur over helpful successors for a state with smaller h.
-      struct Node { int state; int parent; int action; };
-      std::vector<Node> nodes{{cur, -1, -1}};
-      std::vector<std::vector<int>> node_helpful;
-      std::vector<char> visited_mark;
-      std::vector<int> visited{cur};
-      auto seen = [&](int s) {
-        if (static_cast<std::size_t>(s) >= visited_mark.size()) visited_mark.resize(reg_.size() + 1024, 0);
-        return visited_mark[s] != 0;
+      nodes.assign(1, Node{cur, -1, -1});
+      node_helpful.clear();
+      node_helpful.push_back(std::move(helpful));
+      ++visit_stamp_;
+      auto seen = [&](int st) {
+        if (static_cast<std::size_t>(st) >= visit_.size()) visit_.resize(reg_.size() + 1024, 0);
+        return visit_[st] == visit_stamp_;
       };
-      auto mark = [&](int s) { seen(s); visited_mark[s] = 1; };
+      auto mark = [&](int st) { seen(st); visit_[st] = visit_stamp_; };
       mark(cur);
-      heur.hff(reg_.get(cur), &helpful);
-      ++stats_.evaluated;
-      node_helpful.push_back(helpful);
       int found = -1, hfound = 0;
+      std::vector<int> found_helpful;
       for (std::size_t qi = 0; qi < nodes.size() && found < 0; ++qi) {
         // A plateau this wide is searched better by the complete best-first search.
         if (c_.ehc_plateau_limit > 0 && qi >= c_.ehc_plateau_limit) return -1;
@@ -525,18 +575,27 @@ class Searcher {
           (void)fresh;
           if (seen(child)) continue;
           mark(child);
+          if (agd) {
+            added.clear();
+            const Word* ps = reg_.get(s);
+            const Word* cs = reg_.get(child);
+            for (int g : goal_facts)
+              if (test(cs, g) && !test(ps, g)) added.push_back(g);
+            heur.protectFacts(added);
+          }
           std::vector<int> ch;
           const int hc = heur.hff(reg_.get(child), &ch);
           ++stats_.evaluated;
           if ((stats_.evaluated & 15) == 0 && outOfBudget(r)) return -1;
           if (hc >= kInf) continue;
           nodes.push_back({child, static_cast<int>(qi), a});
-          node_helpful.push_back(std::move(ch));
           if (hc < hcur) {
             found = static_cast<int>(nodes.size()) - 1;
             hfound = hc;
+            found_helpful = std::move(ch);
             break;
           }
+          node_helpful.push_back(std::move(ch));
         }
       }
       if (found < 0) return -1;
@@ -546,11 +605,208 @@ class Searcher {
       path.insert(path.end(), acts.begin(), acts.end());
       cur = nodes[found].state;
       hcur = hfound;
+      helpful = std::move(found_helpful);
     }
-    if (!isGoal(reg_.get(cur))) return -1;
-    ehc_path_ = path;
-    ehc_done_ = true;
     return cur;
+  }
+  std::vector<int> visit_;
+  int visit_stamp_ = 0;
+
+  std::vector<int> t_op_action_;
+
+  // Pairs of fluent facts that are never true together in a reachable state, by the h^2
+  // fixpoint (Haslum & Geffner 2000) over the ground actions (negative preconditions
+  // ignored, conditional effects taken as possible adds: an over-approximation of the
+  // reachable pairs, so every pair reported is a true mutex). Row-major bit matrix
+  // (bit q of row p set: p and q are mutex); empty when the task is too large for the
+  // fixpoint to pay (over ~5e7 pair updates per sweep) or the deadline passes.
+  std::vector<Word> mutexPairs(const std::vector<int>& init) {
+    const int nf = static_cast<int>(t_.fact_names.size());
+    const std::size_t mw = (static_cast<std::size_t>(nf) + 63) / 64;
+    double work = 0;
+    for (const auto& a : t_.actions) {
+      std::size_t adds = a.add.size();
+      for (const auto& c : a.conditional) adds += c.add.size();
+      work += static_cast<double>(adds) * nf * (1 + a.pre.pos.size());
+    }
+    if (nf == 0 || nf > 20000 || work > 5e7) return {};
+    std::vector<Word> reach(static_cast<std::size_t>(nf) * mw, 0);  // reachable pairs (p, q), p == q: p reachable
+    auto pr = [&](int p, int q) { return test(&reach[static_cast<std::size_t>(p) * mw], q); };
+    bool changed = false;
+    auto addPair = [&](int p, int q) {
+      if (!pr(p, q)) { set(&reach[static_cast<std::size_t>(p) * mw], q); set(&reach[static_cast<std::size_t>(q) * mw], p); changed = true; }
+    };
+    for (int p : init) for (int q : init) addPair(p, q);
+    std::vector<int> adds, dels;
+    std::vector<char> is_add(nf, 0), is_del(nf, 0);
+    do {
+      changed = false;
+      if (Clock::now() > deadline_) return {};
+      for (const auto& a : t_.actions) {
+        const auto& pre = a.pre.pos;
+        bool ok = true;
+        for (std::size_t i = 0; i < pre.size() && ok; ++i)
+          for (std::size_t j = i; j < pre.size() && ok; ++j) ok = pr(pre[i], pre[j]);
+        if (!ok) continue;
+        adds = a.add;
+        for (const auto& c : a.conditional) adds.insert(adds.end(), c.add.begin(), c.add.end());
+        dels = a.del;
+        for (int f : adds) is_add[f] = 1;
+        for (int f : dels) is_del[f] = 1;
+        for (int p : adds) {
+          for (int q : adds) addPair(p, q);
+          // q survives the action and was reachable with every precondition.
+          for (int q = 0; q < nf; ++q) {
+            if (is_del[q] || is_add[q] || pr(p, q)) continue;
+            bool all = true;
+            for (int r : pre) if (!pr(q, r)) { all = false; break; }
+            if (all && pr(q, q) && (!pre.empty() || true)) addPair(p, q);
+          }
+        }
+        for (int f : adds) is_add[f] = 0;
+        for (int f : dels) is_del[f] = 0;
+      }
+    } while (changed);
+    std::vector<Word> mutex(reach.size(), 0);
+    for (int p = 0; p < nf; ++p)
+      if (pr(p, p))
+        for (int q = 0; q < nf; ++q)
+          if (pr(q, q) && !pr(p, q)) set(&mutex[static_cast<std::size_t>(p) * mw], q);
+    return mutex;
+  }
+
+  // FF's goal agenda (Koehler & Hoffmann 2000): goal A is ordered before goal B when A is
+  // unreachable, with relaxed reachability, from the facts that may hold when B has just
+  // been achieved (all but False(B), see below, and the other goals) without deleting B. Entries are the
+  // layers of the ordering graph's condensation (goals in one cycle share an entry). Empty
+  // when the goal is not a conjunction of at least two facts, or nothing is ordered.
+  std::vector<std::vector<int>> goalAgenda(const std::vector<int>& init) {
+    std::vector<std::vector<int>> agenda;
+    const std::vector<int>& G = t_.goal.pos;
+    const int ng = static_cast<int>(G.size());
+    if (!t_.goal.neg.empty() || ng < 2 || ng > 512) return agenda;
+    const int nf = static_cast<int>(t_.fact_names.size());
+    const int na = static_cast<int>(t_.actions.size());
+    // Relaxed operators (positive preconditions only: optimistic, so fewer orderings).
+    struct Op { const std::vector<int>* pre; const std::vector<int>* cpre; const std::vector<int>* add;
+                const std::vector<int>* del; const std::vector<int>* cdel; };
+    std::vector<Op> ops;
+    t_op_action_.clear();
+    for (int a = 0; a < na; ++a) {
+      const auto& ga = t_.actions[a];
+      ops.push_back({&ga.pre.pos, nullptr, &ga.add, &ga.del, nullptr});
+      t_op_action_.push_back(a);
+      for (const auto& ce : ga.conditional) {
+        ops.push_back({&ga.pre.pos, &ce.condition.pos, &ce.add, &ga.del, &ce.del});
+        t_op_action_.push_back(a);
+      }
+    }
+    const int no = static_cast<int>(ops.size());
+    std::vector<std::vector<int>> pre_of(nf);
+    std::vector<int> npre(no, 0), no_pre;
+    for (int o = 0; o < no; ++o) {
+      std::vector<int> p = *ops[o].pre;
+      if (ops[o].cpre) p.insert(p.end(), ops[o].cpre->begin(), ops[o].cpre->end());
+      std::sort(p.begin(), p.end());
+      p.erase(std::unique(p.begin(), p.end()), p.end());
+      for (int f : p) pre_of[f].push_back(o);
+      npre[o] = static_cast<int>(p.size());
+      if (p.empty()) no_pre.push_back(o);
+    }
+    auto has = [](const std::vector<int>* v, int f) { return v && std::find(v->begin(), v->end(), f) != v->end(); };
+    const std::vector<Word> mutex = mutexPairs(init);
+    const std::size_t mw = (static_cast<std::size_t>(nf) + 63) / 64;
+    auto mutexWith = [&](int p, int q) { return !mutex.empty() && test(&mutex[static_cast<std::size_t>(p) * mw], q); };
+    std::vector<std::vector<char>> before(ng, std::vector<char>(ng, 0));  // before[a][b]: A before B
+    std::vector<char> reached(nf), in_false(nf);
+    std::vector<int> counter(no), queue;
+    bool any = false;
+    for (int bi = 0; bi < ng; ++bi) {
+      if (Clock::now() > deadline_) return {};
+      const int B = G[bi];
+      // False(B): facts false in every state an achiever of B has just produced: deleted by
+      // it, or mutex with a fact it adds, or mutex with a precondition and not added.
+      std::fill(in_false.begin(), in_false.end(), 0);
+      bool first = true;
+      std::vector<int> fset;
+      for (int o = 0; o < no; ++o) {
+        if (!has(ops[o].add, B)) continue;
+        std::vector<int> d = *ops[o].del;
+        if (ops[o].cdel) d.insert(d.end(), ops[o].cdel->begin(), ops[o].cdel->end());
+        if (!mutex.empty()) {
+          std::vector<int> pre = *ops[o].pre;
+          if (ops[o].cpre) pre.insert(pre.end(), ops[o].cpre->begin(), ops[o].cpre->end());
+          const auto& ga = t_.actions[t_op_action_[o]];
+          for (int q = 0; q < nf; ++q) {
+            bool f = false;
+            for (int p : *ops[o].add) if (mutexWith(p, q)) { f = true; break; }
+            if (!f && !has(ops[o].add, q) && !has(&ga.add, q))
+              for (int p : pre) if (mutexWith(p, q)) { f = true; break; }
+            if (f) d.push_back(q);
+          }
+        }
+        std::sort(d.begin(), d.end());
+        d.erase(std::unique(d.begin(), d.end()), d.end());
+        if (first) { fset = d; first = false; }
+        else {
+          std::vector<int> x;
+          std::set_intersection(fset.begin(), fset.end(), d.begin(), d.end(), std::back_inserter(x));
+          fset.swap(x);
+        }
+        if (fset.empty()) break;
+      }
+      for (int f : fset) if (f != B) in_false[f] = 1;
+      // Relaxed exploration from every fact but False(B) and the other goals, without deleting B.
+      std::fill(reached.begin(), reached.end(), 0);
+      std::copy(npre.begin(), npre.end(), counter.begin());
+      queue.clear();
+      auto reach = [&](int f) { if (!reached[f]) { reached[f] = 1; queue.push_back(f); } };
+      for (int g : G) in_false[g] = 1;
+      for (int f = 0; f < nf; ++f) if (!in_false[f]) reach(f);
+      reach(B);
+      std::vector<int> fire = no_pre;
+      std::size_t qi = 0;
+      while (true) {
+        for (int o : fire) {
+          if (has(ops[o].del, B)) continue;
+          if (has(ops[o].cdel, B)) continue;
+          for (int f : *ops[o].add) reach(f);
+        }
+        fire.clear();
+        if (qi >= queue.size()) break;
+        for (; qi < queue.size(); ++qi)
+          for (int o : pre_of[queue[qi]])
+            if (--counter[o] == 0) fire.push_back(o);
+        if (fire.empty()) break;
+      }
+      for (int ai = 0; ai < ng; ++ai)
+        if (ai != bi && !reached[G[ai]]) { before[ai][bi] = 1; any = true; }
+    }
+    if (!any) return agenda;
+    // Transitive closure, then layers: an entry's depth is the longest chain of goals strictly
+    // ordered before it (goals on a cycle are in one entry).
+    for (int k = 0; k < ng; ++k)
+      for (int i = 0; i < ng; ++i)
+        if (before[i][k])
+          for (int j = 0; j < ng; ++j)
+            if (before[k][j]) before[i][j] = 1;
+    std::vector<int> depth(ng, 0);
+    // strict(i, j): i before j and not j before i. Depth by repeated relaxation (a DAG on
+    // the condensation, at most ng rounds).
+    for (int round = 0; round < ng; ++round) {
+      bool changed = false;
+      for (int j = 0; j < ng; ++j)
+        for (int i = 0; i < ng; ++i)
+          if (before[i][j] && !before[j][i] && depth[j] < depth[i] + 1) { depth[j] = depth[i] + 1; changed = true; }
+      if (!changed) break;
+    }
+    const int top = *std::max_element(depth.begin(), depth.end());
+    if (top == 0) return agenda;
+    agenda.assign(top + 1, {});
+    for (int i = 0; i < ng; ++i) agenda[depth[i]].push_back(G[i]);
+    agenda.erase(std::remove_if(agenda.begin(), agenda.end(), [](const std::vector<int>& e) { return e.empty(); }),
+                 agenda.end());
+    return agenda;
   }
 
   // Best-first search on hFF: greedy (weight 0: key h) or, as FF's complete fallback, weighted

@@ -62,6 +62,9 @@ struct SearchStats {
   bool ehc_failed = false;            ///< "ff": hill-climbing got stuck and GBFS took over
   bool regrounded = false;            ///< GroundedTask::solve had to ground again
   int initial_h = -1;                 ///< heuristic value of the initial state (-1 = dead end)
+  /// "ff": entries of FF's goal agenda hill-climbing went through (0 = the goal was not split:
+  /// no goal ordering found, or the goal is not a conjunction of facts)
+  std::size_t goal_agenda_entries = 0;
 };
 
 /// Result of a solve: `plan` is set when status == Solved.

@@ -714,6 +714,16 @@ class Searcher {
       if (p.empty()) no_pre.push_back(o);
     }
     auto has = [](const std::vector<int>* v, int f) { return v && std::find(v->begin(), v->end(), f) != v->end(); };
+    // Achievers and deleters of each goal.
+    std::vector<int> goal_slot(nf, -1);
+    for (int i = 0; i < ng; ++i) goal_slot[G[i]] = i;
+    std::vector<std::vector<int>> achievers(ng), deleters(ng);
+    for (int o = 0; o < no; ++o) {
+      for (int f : *ops[o].add) if (goal_slot[f] >= 0) achievers[goal_slot[f]].push_back(o);
+      for (int f : *ops[o].del) if (goal_slot[f] >= 0) deleters[goal_slot[f]].push_back(o);
+      if (ops[o].cdel) for (int f : *ops[o].cdel) if (goal_slot[f] >= 0) deleters[goal_slot[f]].push_back(o);
+    }
+    std::vector<int> deletes_b(no, -1);
     const std::vector<Word> mutex = mutexPairs(init);
     const std::size_t mw = (static_cast<std::size_t>(nf) + 63) / 64;
     auto mutexWith = [&](int p, int q) { return !mutex.empty() && test(&mutex[static_cast<std::size_t>(p) * mw], q); };
@@ -729,8 +739,8 @@ class Searcher {
       std::fill(in_false.begin(), in_false.end(), 0);
       bool first = true;
       std::vector<int> fset;
-      for (int o = 0; o < no; ++o) {
-        if (!has(ops[o].add, B)) continue;
+      for (int o : deleters[bi]) deletes_b[o] = bi;
+      for (int o : achievers[bi]) {
         std::vector<int> d = *ops[o].del;
         if (ops[o].cdel) d.insert(d.end(), ops[o].cdel->begin(), ops[o].cdel->end());
         if (!mutex.empty()) {
@@ -757,19 +767,37 @@ class Searcher {
       }
       for (int f : fset) if (f != B) in_false[f] = 1;
       // Relaxed exploration from every fact but False(B) and the other goals, without deleting B.
+      for (int g : G) if (g != B) in_false[g] = 1;
+      // Cheap first test: a goal with an achiever that keeps B and needs only start facts is
+      // reachable; the fixpoint runs only when some goal fails it.
+      bool all_quick = true;
+      for (int ai = 0; ai < ng && all_quick; ++ai) {
+        if (ai == bi) continue;
+        bool quick = false;
+        for (int o : achievers[ai]) {
+          if (deletes_b[o] == bi) continue;
+          bool ok = true;
+          for (int p : *ops[o].pre) if (in_false[p]) { ok = false; break; }
+          if (ok && ops[o].cpre) for (int p : *ops[o].cpre) if (in_false[p]) { ok = false; break; }
+          if (ok) { quick = true; break; }
+        }
+        all_quick = quick;
+      }
+      if (all_quick) continue;
       std::fill(reached.begin(), reached.end(), 0);
       std::copy(npre.begin(), npre.end(), counter.begin());
       queue.clear();
-      auto reach = [&](int f) { if (!reached[f]) { reached[f] = 1; queue.push_back(f); } };
-      for (int g : G) in_false[g] = 1;
+      int goals_open = ng;  // stops as soon as every goal is reached (no ordering for B)
+      auto reach = [&](int f) {
+        if (!reached[f]) { reached[f] = 1; queue.push_back(f); if (goal_slot[f] >= 0) --goals_open; }
+      };
       for (int f = 0; f < nf; ++f) if (!in_false[f]) reach(f);
       reach(B);
       std::vector<int> fire = no_pre;
       std::size_t qi = 0;
-      while (true) {
+      while (goals_open > 0) {
         for (int o : fire) {
-          if (has(ops[o].del, B)) continue;
-          if (has(ops[o].cdel, B)) continue;
+          if (deletes_b[o] == bi) continue;
           for (int f : *ops[o].add) reach(f);
         }
         fire.clear();

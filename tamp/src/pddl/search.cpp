@@ -3,6 +3,7 @@
 // relaxed planning graph (negative conditions compiled into "not p" facts) with helpful
 // actions, enforced hill-climbing, greedy best-first search and A*.
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -150,8 +151,16 @@ class Heuristic {
     }
     layer_.assign(nrf_, kInf);
     achiever_.assign(nrf_, -1);
-    counter_.assign(ops_.size(), 0);
-    op_level_.assign(ops_.size(), kInf);
+    int max_pre = 0;
+    pre_begin_.assign(1, 0);
+    for (const auto& op : ops_) {
+      max_pre = std::max(max_pre, static_cast<int>(op.pre.size()));
+      pre_flat_.insert(pre_flat_.end(), op.pre.begin(), op.pre.end());
+      pre_begin_.push_back(static_cast<int>(pre_flat_.size()));
+    }
+    small_counters_ = max_pre < 65535;
+    if (small_counters_) counter16_.assign(ops_.size(), 0);
+    else counter32_.assign(ops_.size(), 0);
     marked_.assign(nrf_, 0);
     tstamp_.assign(nrf_, 0);
     tstep_.assign(nrf_, 0);
@@ -174,34 +183,48 @@ class Heuristic {
   // Builds the relaxed planning graph from `s` until the goal is reached. Returns false on a
   // dead end (some goal fact unreachable).
   bool graph(const Word* s) {
+    return small_counters_ ? graphWith(s, counter16_) : graphWith(s, counter32_);
+  }
+
+  // The graph with counters of type C (16 bits when every precondition is that short, so
+  // the counter array stays in cache; the hot loops use raw pointers). An operator's level
+  // is not stored: it is the largest layer of its preconditions (opLevel()).
+  template <typename C>
+  bool graphWith(const Word* s, std::vector<C>& counters) {
+    int* const layer = layer_.data();
+    int* const achiever = achiever_.data();
+    C* const counter = counters.data();
+    const int* const pre_of_begin = pre_of_begin_.data();
+    const int* const pre_of_flat = pre_of_flat_.data();
+    const int* const eff_begin = eff_begin_.data();
+    const int* const eff_flat = eff_flat_.data();
     std::fill(layer_.begin(), layer_.end(), kInf);
-    std::fill(op_level_.begin(), op_level_.end(), kInf);
-    std::copy(pre_count_.begin(), pre_count_.end(), counter_.begin());
+    for (std::size_t o = 0; o < pre_count_.size(); ++o) counter[o] = static_cast<C>(pre_count_[o]);
     cur_.clear();
     for (int f = 0; f < nf_; ++f)
-      if (test(s, f)) { layer_[f] = 0; cur_.push_back(f); }
+      if (test(s, f)) { layer[f] = 0; cur_.push_back(f); }
     for (std::size_t i = 0; i < neg_facts_.size(); ++i)
-      if (!test(s, neg_facts_[i])) { layer_[nf_ + i] = 0; cur_.push_back(nf_ + static_cast<int>(i)); }
+      if (!test(s, neg_facts_[i])) { layer[nf_ + i] = 0; cur_.push_back(nf_ + static_cast<int>(i)); }
     int goals_left = 0;
-    for (int g : goal_) goals_left += layer_[g] == 0 ? 0 : 1;
+    for (int g : goal_) goals_left += layer[g] == 0 ? 0 : 1;
     fired_.clear();
     for (int o : no_pre_) fired_.push_back(o);
     int level = 0;
     while (goals_left > 0) {
       for (int f : cur_)
-        for (int k = pre_of_begin_[f], e = pre_of_begin_[f + 1]; k < e; ++k) {
-          const int o = pre_of_flat_[k];
-          if (--counter_[o] == 0) fired_.push_back(o);
+        for (int k = pre_of_begin[f], e = pre_of_begin[f + 1]; k < e; ++k) {
+          const int o = pre_of_flat[k];
+          if (--counter[o] == 0) fired_.push_back(o);
         }
       if (fired_.empty()) return false;
       next_.clear();
+      const int next_level = level + 1;
       for (int o : fired_) {
-        op_level_[o] = level;
-        for (int k = eff_begin_[o], e = eff_begin_[o + 1]; k < e; ++k) {
-          const int f = eff_flat_[k];
-          if (layer_[f] == kInf) {
-            layer_[f] = level + 1;
-            achiever_[f] = o;
+        for (int k = eff_begin[o], e = eff_begin[o + 1]; k < e; ++k) {
+          const int f = eff_flat[k];
+          if (layer[f] == kInf) {
+            layer[f] = next_level;
+            achiever[f] = o;
             next_.push_back(f);
           }
         }
@@ -209,11 +232,29 @@ class Heuristic {
       fired_.clear();
       if (next_.empty()) return false;
       for (int g : goal_)
-        if (layer_[g] == level + 1) --goals_left;
+        if (layer[g] == next_level) --goals_left;
       cur_.swap(next_);
       ++level;
     }
     return true;
+  }
+
+  // Level at which operator o first applies in the last graph (its preconditions' largest
+  // layer; 0 without preconditions), and its difficulty (the sum of those layers).
+  int opLevel(int o) const {
+    int l = 0;
+    for (int k = pre_begin_[o], e = pre_begin_[o + 1]; k < e; ++k) l = std::max(l, layer_[pre_flat_[k]]);
+    return l;
+  }
+  void levelAndDifficulty(int o, int& level, int& diff) const {
+    int l = 0, d = 0;
+    for (int k = pre_begin_[o], e = pre_begin_[o + 1]; k < e; ++k) {
+      const int x = layer_[pre_flat_[k]];
+      l = std::max(l, x);
+      d += x;
+    }
+    level = l;
+    diff = d;
   }
 
   int hmax(const Word* s) {
@@ -250,8 +291,10 @@ class Heuristic {
         int best = achiever_[g];
         int best_diff = difficulty(best);
         for (int o : adders_[g]) {
-          if (op_level_[o] != i - 1 || o == best) continue;
-          const int d = difficulty(o);
+          if (o == best) continue;
+          int lvl, d;
+          levelAndDifficulty(o, lvl, d);
+          if (lvl != i - 1) continue;
           if (d < best_diff || (d == best_diff && o < best)) { best = o; best_diff = d; }
         }
         const RelaxedOp& op = ops_[best];
@@ -277,7 +320,7 @@ class Heuristic {
       ++hstamp_;
       for (int g : g1_)
         for (int o : adders_[g])
-          if (op_level_[o] == 0 && helpful_mark_[ops_[o].action] != hstamp_) {
+          if (helpful_mark_[ops_[o].action] != hstamp_ && opLevel(o) == 0) {
             helpful_mark_[ops_[o].action] = hstamp_;
             helpful->push_back(ops_[o].action);
           }
@@ -294,7 +337,10 @@ class Heuristic {
   bool any_protected_ = false;
   std::vector<RelaxedOp> ops_;
   std::vector<std::vector<int>> pre_of_, adders_, buckets_;
-  std::vector<int> layer_, achiever_, counter_, op_level_, cur_, next_, fired_, g1_;
+  std::vector<int> layer_, achiever_, cur_, next_, fired_, g1_;
+  std::vector<std::uint16_t> counter16_;
+  std::vector<int> counter32_, pre_begin_, pre_flat_;
+  bool small_counters_ = true;
   std::vector<int> marked_, used_, helpful_mark_, tstamp_, tstep_;
   std::vector<int> pre_count_, eff_begin_, eff_flat_, pre_of_begin_, pre_of_flat_;
   int stamp_ = 0, hstamp_ = 0;
@@ -304,7 +350,7 @@ class Heuristic {
   int mark_mode_;
   int difficulty(int o) const {
     int d = 0;
-    for (int p : ops_[o].pre) d += layer_[p];
+    for (int k = pre_begin_[o], e = pre_begin_[o + 1]; k < e; ++k) d += layer_[pre_flat_[k]];
     return d;
   }
 };

@@ -595,11 +595,16 @@ class Searcher {
     std::vector<Node> nodes;
     std::vector<std::vector<int>> node_helpful;
     std::vector<int> visited;
+    bool full = false;  // this step searches every applicable action (helpful ones failed)
+    std::vector<int> cur_helpful;
     while (hcur > 0) {
       // Breadth-first search from cur over helpful successors for a state with smaller h.
+      // When the helpful actions lead nowhere, the step is repeated once over all actions.
+      if (!full) cur_helpful = helpful;
       nodes.assign(1, Node{cur, -1, -1});
       node_helpful.clear();
-      node_helpful.push_back(std::move(helpful));
+      if (full) { std::vector<int> all; applicableActions(reg_.get(cur), all); node_helpful.push_back(std::move(all)); }
+      else node_helpful.push_back(std::move(helpful));
       ++visit_stamp_;
       auto seen = [&](int st) {
         if (static_cast<std::size_t>(st) >= visit_.size()) visit_.resize(reg_.size() + 1024, 0);
@@ -631,6 +636,7 @@ class Searcher {
           }
           std::vector<int> ch;
           const int hc = heur.hff(reg_.get(child), &ch);
+          if (full && hc < kInf) applicableActions(reg_.get(child), ch);
           ++stats_.evaluated;
           if ((stats_.evaluated & 15) == 0 && outOfBudget(r)) return -1;
           if (hc >= kInf) continue;
@@ -644,7 +650,17 @@ class Searcher {
           node_helpful.push_back(std::move(ch));
         }
       }
-      if (found < 0) return -1;
+      if (found < 0) {
+        if (full) return -1;
+        full = true;
+        helpful = cur_helpful;
+        continue;
+      }
+      if (full) {  // back to helpful actions: the found state's helpful set
+        full = false;
+        heur.hff(reg_.get(nodes[found].state), &found_helpful);
+        ++stats_.evaluated;
+      }
       acts.clear();
       for (int n = found; nodes[n].parent >= 0; n = nodes[n].parent) acts.push_back(nodes[n].action);
       std::reverse(acts.begin(), acts.end());

@@ -162,6 +162,47 @@ TEST(PddlGroundedTask, VaryingPredicatesNeverRegroundd) {
   EXPECT_THROW(GroundedTask(d, p, o), octoclear::Error);
 }
 
+// Four-operator blocks world (the IPC 2000 encoding).
+constexpr const char* kBlocksDomain = R"((define (domain bw) (:requirements :strips)
+  (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
+  (:action pick-up :parameters (?x) :precondition (and (clear ?x) (ontable ?x) (handempty))
+    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
+  (:action put-down :parameters (?x) :precondition (holding ?x)
+    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
+  (:action stack :parameters (?x ?y) :precondition (and (holding ?x) (clear ?y))
+    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
+  (:action unstack :parameters (?x ?y) :precondition (and (on ?x ?y) (clear ?x) (handempty))
+    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y))))))";
+
+TEST(PddlPlanner, GoalAgendaOrdersATowerBottomUp) {
+  // Tower a-b-c-d (a at the bottom) to be inverted; the goals are listed top first. Once
+  // (on a b) holds, b cannot be moved without undoing it, so the agenda must build the new
+  // tower bottom up: (on c d), then (on b c), then (on a b). The shortest plan has 8 steps
+  // (unstack d, put it down, move c onto d, b onto c, a onto b).
+  Domain d = parseDomain(kBlocksDomain, "bw.pddl");
+  Problem p = parseProblem("(define (problem inv) (:domain bw) (:objects a b c d)"
+                           " (:init (ontable a) (on b a) (on c b) (on d c) (clear d) (handempty))"
+                           " (:goal (and (on a b) (on b c) (on c d))))", "inv.pddl", d);
+  SolveResult r = solve(d, p, cfg("ff"));
+  ASSERT_EQ(r.status, SolveStatus::Solved) << r.message;
+  EXPECT_EQ(r.stats.goal_agenda_entries, 3u);
+  EXPECT_FALSE(r.stats.ehc_failed);
+  EXPECT_TRUE(validatePlan(d, p, r.plan).valid);
+  EXPECT_EQ(r.plan.size(), 8u);
+  SolveResult opt = solve(d, p, cfg("astar"));
+  ASSERT_EQ(opt.status, SolveStatus::Solved);
+  EXPECT_EQ(opt.plan.size(), 8u);
+  // Independent goals (two blocks each put on the table) are not split into entries.
+  Problem q = parseProblem("(define (problem flat) (:domain bw) (:objects a b c)"
+                           " (:init (ontable a) (on b a) (on c b) (clear c) (handempty))"
+                           " (:goal (and (ontable b) (ontable c))))", "flat.pddl", d);
+  SolveResult rq = solve(d, q, cfg("ff"));
+  ASSERT_EQ(rq.status, SolveStatus::Solved) << rq.message;
+  EXPECT_EQ(rq.stats.goal_agenda_entries, 0u);
+  EXPECT_EQ(rq.plan.size(), 4u);
+  EXPECT_TRUE(validatePlan(d, q, rq.plan).valid);
+}
+
 TEST(PddlPlanner, BudgetsAreStatusesAndSearchIsDeterministic) {
   // 22 switches; `finish` needs s0 on but the goal needs s0 off, and nothing turns a switch
   // off. The relaxation is solvable, so the complete search must visit all 2^21 states with

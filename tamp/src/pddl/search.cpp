@@ -786,6 +786,8 @@ class Searcher {
       if (ops[o].cdel) for (int f : *ops[o].cdel) if (goal_slot[f] >= 0) deleters[goal_slot[f]].push_back(o);
     }
     std::vector<int> deletes_b(no, -1);
+    double explore_cost = nf, spent = 0;
+    for (int o = 0; o < no; ++o) explore_cost += npre[o] + static_cast<double>(ops[o].add->size()) + 1;
     const std::vector<Word> mutex = mutexPairs(init);
     const std::size_t mw = (static_cast<std::size_t>(nf) + 63) / 64;
     auto mutexWith = [&](int p, int q) { return !mutex.empty() && test(&mutex[static_cast<std::size_t>(p) * mw], q); };
@@ -846,6 +848,9 @@ class Searcher {
         all_quick = quick;
       }
       if (all_quick) continue;
+      // Work guard: at most ~1e8 operator visits for the whole agenda (else no agenda).
+      spent += explore_cost;
+      if (spent > 1e8) return {};
       std::fill(reached.begin(), reached.end(), 0);
       std::copy(npre.begin(), npre.end(), counter.begin());
       queue.clear();

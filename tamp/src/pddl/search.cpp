@@ -146,7 +146,10 @@ class Heuristic {
     }
     pre_of_begin_.assign(1, 0);
     for (int f = 0; f < nrf_; ++f) {
-      pre_of_flat_.insert(pre_of_flat_.end(), pre_of_[f].begin(), pre_of_[f].end());
+      for (int o : pre_of_[f]) {
+        pre_of_flat_.push_back(o);
+        pre_of_single_.push_back(ops_[o].eff.size() == 1 ? ops_[o].eff[0] : -1);
+      }
       pre_of_begin_.push_back(static_cast<int>(pre_of_flat_.size()));
     }
     layer_.assign(nrf_, kInf);
@@ -196,6 +199,7 @@ class Heuristic {
     C* const counter = counters.data();
     const int* const pre_of_begin = pre_of_begin_.data();
     const int* const pre_of_flat = pre_of_flat_.data();
+    const int* const pre_of_single = pre_of_single_.data();
     const int* const eff_begin = eff_begin_.data();
     const int* const eff_flat = eff_flat_.data();
     std::fill(layer_.begin(), layer_.end(), kInf);
@@ -211,8 +215,12 @@ class Heuristic {
     for (int o : no_pre_) fired_.push_back(o);
     int level = 0;
     while (goals_left > 0) {
+      // An operator with one effect that is already reached can add nothing: it is skipped
+      // (its level, when extraction needs it, comes from its preconditions' layers).
       for (int f : cur_)
         for (int k = pre_of_begin[f], e = pre_of_begin[f + 1]; k < e; ++k) {
+          const int single = pre_of_single[k];
+          if (single >= 0 && layer[single] != kInf) continue;
           const int o = pre_of_flat[k];
           if (--counter[o] == 0) fired_.push_back(o);
         }
@@ -343,6 +351,7 @@ class Heuristic {
   bool small_counters_ = true;
   std::vector<int> marked_, used_, helpful_mark_, tstamp_, tstep_;
   std::vector<int> pre_count_, eff_begin_, eff_flat_, pre_of_begin_, pre_of_flat_;
+  std::vector<int> pre_of_single_;  // beside pre_of_flat_: the operator's only effect, or -1
   int stamp_ = 0, hstamp_ = 0;
   // 1: FF's extraction (facts added by a chosen action count as true at that layer and the
   // one below); 0: every subgoal gets its own achiever (more informed on some domains, e.g.

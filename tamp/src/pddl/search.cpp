@@ -162,6 +162,7 @@ class Heuristic {
       pre_begin_.push_back(static_cast<int>(pre_flat_.size()));
     }
     small_counters_ = max_pre < 65535;
+    for (const auto& op : ops_) op_action_.push_back(op.action);
     if (small_counters_) counter16_.assign(ops_.size(), 0);
     else counter32_.assign(ops_.size(), 0);
     marked_.assign(nrf_, 0);
@@ -328,9 +329,9 @@ class Heuristic {
       ++hstamp_;
       for (int g : g1_)
         for (int o : adders_[g])
-          if (helpful_mark_[ops_[o].action] != hstamp_ && opLevel(o) == 0) {
-            helpful_mark_[ops_[o].action] = hstamp_;
-            helpful->push_back(ops_[o].action);
+          if (opLevel(o) == 0 && helpful_mark_[op_action_[o]] != hstamp_) {
+            helpful_mark_[op_action_[o]] = hstamp_;
+            helpful->push_back(op_action_[o]);
           }
       std::sort(helpful->begin(), helpful->end());
     }
@@ -351,7 +352,8 @@ class Heuristic {
   bool small_counters_ = true;
   std::vector<int> marked_, used_, helpful_mark_, tstamp_, tstep_;
   std::vector<int> pre_count_, eff_begin_, eff_flat_, pre_of_begin_, pre_of_flat_;
-  std::vector<int> pre_of_single_;  // beside pre_of_flat_: the operator's only effect, or -1
+  std::vector<int> pre_of_single_;
+  std::vector<int> op_action_;      // ops_[o].action, flat  // beside pre_of_flat_: the operator's only effect, or -1
   int stamp_ = 0, hstamp_ = 0;
   // 1: FF's extraction (facts added by a chosen action count as true at that layer and the
   // one below); 0: every subgoal gets its own achiever (more informed on some domains, e.g.

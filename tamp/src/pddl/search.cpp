@@ -594,7 +594,9 @@ class Searcher {
   // Enforced hill-climbing with helpful actions from `start` until `heur`'s current goal holds
   // (h = 0), appending the actions to `path`. With `agd`, FF's added-goal deletion: a
   // successor whose relaxed plan deletes a goal fact the last action has just achieved is
-  // dropped. Returns the reached state or -1 (stuck, or a budget ran out: r.status says which).
+  // dropped. A breadth-first step that finds no better state over helpful actions is
+  // repeated once over all applicable actions. Returns the reached state or -1 (stuck, or a
+  // budget ran out: r.status says which).
   int ehc(int start, SolveResult& r, Heuristic& heur, const std::vector<int>& goal_facts, bool agd,
           std::vector<int>& path) {
     int cur = start;
@@ -605,7 +607,6 @@ class Searcher {
     struct Node { int state; int parent; int action; };
     std::vector<Node> nodes;
     std::vector<std::vector<int>> node_helpful;
-    std::vector<int> visited;
     bool full = false;  // this step searches every applicable action (helpful ones failed)
     std::vector<int> cur_helpful;
     while (hcur > 0) {
@@ -692,7 +693,8 @@ class Searcher {
   // ignored, conditional effects taken as possible adds: an over-approximation of the
   // reachable pairs, so every pair reported is a true mutex). Row-major bit matrix
   // (bit q of row p set: p and q are mutex); empty when the task is too large for the
-  // fixpoint to pay (over ~5e7 pair updates per sweep) or the deadline passes.
+  // fixpoint to pay (more than 8000 facts or ~5e7 pair updates per sweep) or the deadline
+  // passes.
   std::vector<Word> mutexPairs(const std::vector<int>& init) {
     const int nf = static_cast<int>(t_.fact_names.size());
     const std::size_t mw = (static_cast<std::size_t>(nf) + 63) / 64;
@@ -702,7 +704,7 @@ class Searcher {
       for (const auto& c : a.conditional) adds += c.add.size();
       work += static_cast<double>(adds) * nf * (1 + a.pre.pos.size());
     }
-    if (nf == 0 || nf > 20000 || work > 5e7) return {};
+    if (nf == 0 || nf > 8000 || work > 5e7) return {};  // 8000 facts: two 8 MB bit matrices
     std::vector<Word> reach(static_cast<std::size_t>(nf) * mw, 0);  // reachable pairs (p, q), p == q: p reachable
     auto pr = [&](int p, int q) { return test(&reach[static_cast<std::size_t>(p) * mw], q); };
     bool changed = false;
@@ -733,7 +735,7 @@ class Searcher {
             if (is_del[q] || is_add[q] || pr(p, q)) continue;
             bool all = true;
             for (int r : pre) if (!pr(q, r)) { all = false; break; }
-            if (all && pr(q, q) && (!pre.empty() || true)) addPair(p, q);
+            if (all && pr(q, q)) addPair(p, q);
           }
         }
         for (int f : adds) is_add[f] = 0;

@@ -34,6 +34,7 @@ struct ReachOptions {
   bool overwrite = false;
   std::string planner = "RRTConnect";
   double time_limit_s = 1.0;
+  long long max_checks = 0;
   int rotations = 6;
   std::string robot;
   double resolution_m = 0.01;
@@ -186,6 +187,8 @@ int runReach(const ReachOptions& opt) {
   PlannerConfig pc;
   pc.planner = opt.planner;
   pc.time_limit_s = opt.time_limit_s;
+  if (opt.max_checks < 0) throw Error("--max-checks must be >= 0, got " + std::to_string(opt.max_checks));
+  pc.max_checks = opt.max_checks;
   pc.seed = opt.seed;
   pc.ik.seed = opt.seed;
   MotionPlanner planner(world, pc);
@@ -202,6 +205,9 @@ int runReach(const ReachOptions& opt) {
     else if (r.status == PlanStatus::Blocked)
       std::cout << "blocked; fewest blockers with grasp " << r.grasp->name() << ": " << idList(r.blocking_ids) << "\n";
     else std::cout << "cannot be grasped (" << toString(r.status) << ")\n";
+    if (r.time_capped)
+      std::cout << "warning: a planner call hit the wall-clock cap; this result may differ between runs "
+                   "(raise --time-limit or lower --max-checks)\n";
     for (const auto& g : r.per_grasp) {
       std::cout << "  " << std::left << std::setw(6) << g.grasp.name() << " " << std::setw(16) << toString(g.status);
       if (g.status == PlanStatus::Blocked) std::cout << " blocked by " << idList(g.blocking_ids);
@@ -255,7 +261,12 @@ void registerReachCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--rotations", opt->rotations, "Grasp rotations about the object's axis per family (default: 6)");
   cmd->add_option("--seed", opt->seed, "Seed for IK restarts and the planner, unsigned 64-bit (default: 1)");
   cmd->add_option("--planner", opt->planner, "OMPL planner: RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL (default: RRTConnect)");
-  cmd->add_option("--time-limit", opt->time_limit_s, "Time budget per planner call, seconds (default: 1.0)");
+  cmd->add_option("--time-limit", opt->time_limit_s,
+                  "Nominal budget per planner call, seconds (default: 1.0); turned into a work limit of "
+                  "150000 validity checks per second, so results do not depend on the machine's load; the wall "
+                  "clock only caps a call at max(1, 10 x this) seconds");
+  cmd->add_option("--max-checks", opt->max_checks,
+                  "Work limit per planner call in state validity checks (default: 0 = derived from --time-limit)");
   cmd->add_option("--robot", opt->robot, "Robot config JSON (default: the scene's URDF with .json, in datasets/robots)");
   cmd->add_option("--resolution", opt->resolution_m, "Swept-volume voxel size for the picture, metres (default: 0.01)");
   cmd->add_option("--out", opt->out, "Output directory for reach.json and reach.png (default: none); refused when not empty");

@@ -53,7 +53,7 @@ inline Prim makePrim(const CollisionPrimitive& p, double padding) {
 }
 
 inline Aabb aabbOf(const Prim& p, const Pose& X) {
-  Vec3 e;
+  Vec3 e = Vec3::Zero();
   const Eigen::Matrix3d& R = X.linear();
   switch (p.type) {
     case PrimitiveType::Box: e = R.cwiseAbs() * p.half; break;

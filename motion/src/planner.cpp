@@ -99,8 +99,8 @@ JointVector fromState(const ob::State* s, int n) {
 class ArmMotionValidator : public ob::MotionValidator {
  public:
   ArmMotionValidator(const ob::SpaceInformationPtr& si, const CollisionWorld& world, CheckOptions options,
-                     double max_step_m)
-      : ob::MotionValidator(si), world_(world), options_(std::move(options)), max_step_m_(max_step_m) {}
+                     double max_step_m, std::int64_t* checks)
+      : ob::MotionValidator(si), world_(world), options_(std::move(options)), max_step_m_(max_step_m), checks_(checks) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> last(nullptr, 0.0);
     return checkMotion(s1, s2, last);
@@ -111,6 +111,7 @@ class ArmMotionValidator : public ob::MotionValidator {
     const int steps = world_.interpolationSteps(a, b, max_step_m_);
     for (int k = 1; k <= steps; ++k) {
       const JointVector q = lerp(world_.robot(), a, b, double(k) / steps);
+      ++*checks_;
       if (!world_.isFree(q, options_)) {
         last.second = double(k - 1) / steps;
         if (last.first) toState(lerp(world_.robot(), a, b, last.second), last.first);
@@ -126,7 +127,39 @@ class ArmMotionValidator : public ob::MotionValidator {
   const CollisionWorld& world_;
   CheckOptions options_;
   double max_step_m_;
+  std::int64_t* checks_;
 };
+
+// Deterministic termination: the planner stops when `checks` reaches the work limit (the
+// planners test the condition once per iteration, so the stopping point depends only on the
+// work done); the wall clock is an outer safety cap that sets `capped`.
+ob::PlannerTerminationCondition workTermination(const std::int64_t& checks, std::int64_t limit,
+                                                Clock::time_point deadline, bool& capped) {
+  return ob::PlannerTerminationCondition([&checks, limit, deadline, &capped] {
+    if (checks >= limit) return true;
+    if (Clock::now() >= deadline) {
+      capped = true;
+      return true;
+    }
+    return false;
+  });
+}
+
+std::int64_t workLimit(const PlannerConfig& c) {
+  if (c.max_checks > 0) return c.max_checks;
+  return std::max<std::int64_t>(1, std::llround(c.time_limit_s * c.checks_per_second));
+}
+Clock::time_point wallDeadline(Clock::time_point t0, const PlannerConfig& c) {
+  return t0 + std::chrono::duration_cast<Clock::duration>(
+                  std::chrono::duration<double>(std::max(1.0, std::max(1.0, c.wall_cap_factor) * c.time_limit_s)));
+}
+// Config of an avoid-planning call with the nominal budget `time_s` (work limit scaled the same way).
+PlannerConfig avoidConfig(const PlannerConfig& c, double time_s) {
+  PlannerConfig a = c;
+  a.time_limit_s = time_s;
+  if (c.max_checks > 0) a.max_checks = std::max<std::int64_t>(1, std::llround(double(c.max_checks) * time_s / c.time_limit_s));
+  return a;
+}
 
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si, double range) {
   ob::PlannerPtr p;
@@ -225,6 +258,8 @@ void MotionPlanner::setConfig(const PlannerConfig& config) {
   }
   if (!(config.time_limit_s > 0.0)) throw Error("planner time_limit_s must be > 0");
   if (!(config.max_step_m > 0.0)) throw Error("planner max_step_m must be > 0");
+  if (config.max_checks < 0) throw Error("planner max_checks must be >= 0 (0: derived from time_limit_s)");
+  if (!(config.checks_per_second > 0.0)) throw Error("planner checks_per_second must be > 0");
   if (!(config.approach_step_m > 0.0)) throw Error("planner approach_step_m must be > 0");
   config_ = config;
 }
@@ -274,10 +309,13 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
     result.planning_time_s = secondsSince(t0);
     return result;
   }
+  std::int64_t checks = 0;
   auto motionValid = [&](const JointVector& a, const JointVector& b) {
     const int steps = world_.interpolationSteps(a, b, config_.max_step_m);
-    for (int k = 1; k <= steps; ++k)
+    for (int k = 1; k <= steps; ++k) {
+      ++checks;
       if (!world_.isFree(lerp(robot, a, b, double(k) / steps), opts)) return false;
+    }
     return true;
   };
   // Direct connection first (common in open space; also deterministic and cheapest), then
@@ -287,6 +325,7 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
       result.status = PlanStatus::Solved;
       result.path.waypoints = {request.start, g};
       result.planning_time_s = secondsSince(t0);
+      result.validity_checks = checks;
       return result;
     }
   if (!robot.config().ready.empty()) {
@@ -298,6 +337,7 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
           result.status = PlanStatus::Solved;
           result.path.waypoints = {request.start, ready, g};
           result.planning_time_s = secondsSince(t0);
+          result.validity_checks = checks;
           return result;
         }
   }
@@ -312,8 +352,11 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   }
   space->setBounds(bounds);
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&](const ob::State* s) { return world_.isFree(fromState(s, n), opts); });
-  si->setMotionValidator(std::make_shared<ArmMotionValidator>(si, world_, opts, config_.max_step_m));
+  si->setStateValidityChecker([&](const ob::State* s) {
+    ++checks;
+    return world_.isFree(fromState(s, n), opts);
+  });
+  si->setMotionValidator(std::make_shared<ArmMotionValidator>(si, world_, opts, config_.max_step_m, &checks));
   si->setup();
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   {
@@ -331,11 +374,13 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   ob::PlannerPtr planner = makePlanner(config_.planner, si, config_.range);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const double budget = std::max(1e-3, config_.time_limit_s - secondsSince(t0));
-  ob::PlannerStatus st = planner->solve(ob::timedPlannerTerminationCondition(budget));
+  bool capped = false;
+  ob::PlannerStatus st = planner->solve(workTermination(checks, workLimit(config_), wallDeadline(t0, config_), capped));
   if (st != ob::PlannerStatus::EXACT_SOLUTION) {
     result.status = PlanStatus::Timeout;
     result.planning_time_s = secondsSince(t0);
+    result.validity_checks = checks;
+    result.time_capped = capped;
     return result;
   }
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -345,6 +390,8 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   result.status = PlanStatus::Solved;
   result.path.waypoints = std::move(wps);
   result.planning_time_s = secondsSince(t0);
+  result.validity_checks = checks;
+  result.time_capped = capped;
   return result;
 }
 
@@ -493,6 +540,8 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
       ar.check = fixed;
       ArmPlanResult pr = planArm(ar);
       ++result.motion_planner_calls;
+      result.validity_checks += pr.validity_checks;
+      result.time_capped = result.time_capped || pr.time_capped;
       last = pr.status;
       if (pr.status != PlanStatus::Solved) continue;
       PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, config_.max_step_m);
@@ -529,8 +578,7 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
     for (size_t gi : order) {
       CheckOptions with = objects;
       with.first_only = true;
-      PlannerConfig c = saved;
-      c.time_limit_s = request.avoid_time_s;
+      PlannerConfig c = avoidConfig(saved, request.avoid_time_s);
       c.seed = saved.seed + 31337ull + 7919ull * gi;
       config_ = c;
       ArmPlanRequest ar;
@@ -539,6 +587,8 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
       ar.check = with;
       ArmPlanResult pr = planArm(ar);
       ++result.motion_planner_calls;
+      result.validity_checks += pr.validity_checks;
+      result.time_capped = result.time_capped || pr.time_capped;
       config_ = saved;
       if (pr.status != PlanStatus::Solved) continue;
       Cand cand;
@@ -623,6 +673,59 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     Pose X_WO;
   };
   Cand best;
+  // High carry: up until the held object clears every movable object, across, straight down.
+  // Returns a candidate only when every part is free of movable objects.
+  auto highCarry = [&](const JointVector& q_from, const Pose& X_WO, const Pose& X_WT, const HeldObject& h,
+                       double clearance, PlaceResult& res) -> std::optional<Cand> {
+    double top = -std::numeric_limits<double>::infinity();
+    for (int id : world_.objectIds()) {
+      const auto& o = world_.object(id);
+      top = std::max(top, o.X_WO.translation().z() + 0.5 * o.shape.height_m);
+    }
+    if (!std::isfinite(top)) return std::nullopt;
+    const double bottom_below_tcp = X_WT.translation().z() - (X_WO.translation().z() - 0.5 * h.object.shape.height_m);
+    const double carry_z = top + clearance + bottom_below_tcp;
+    Pose X_up = world_.tcpInWorld(q_from);
+    if (carry_z <= X_up.translation().z() + 1e-3 && carry_z <= X_WT.translation().z() + 1e-3) return std::nullopt;
+    CheckOptions all;  // every movable object counts
+    ArmPath up;
+    up.waypoints = {q_from};
+    if (carry_z > X_up.translation().z() + 1e-3) {
+      X_up.translation().z() = carry_z;
+      LinearResult lin = planLinear(q_from, X_up, all);
+      ++res.motion_planner_calls;
+      if (lin.status != PlanStatus::Solved || !lin.object_ids.empty()) return std::nullopt;
+      up = lin.path;
+    }
+    Pose X_over = X_WT;
+    X_over.translation().z() = std::max(carry_z, X_WT.translation().z());
+    CheckOptions all_first = all;
+    all_first.first_only = true;
+    IkResult over = ik(X_over, up.waypoints.back(), all_first);
+    if (over.status != IkStatus::Solved) return std::nullopt;
+    LinearResult down = planLinear(over.q, X_WT, all);
+    ++res.motion_planner_calls;
+    if (down.status != PlanStatus::Solved || !down.object_ids.empty()) return std::nullopt;
+    ArmPlanRequest ar;
+    ar.start = up.waypoints.back();
+    ar.goals = {over.q};
+    ar.check = all;
+    config_ = avoidConfig(saved, std::max(request.avoid_time_s, 0.005));
+    config_.seed = saved.seed + 4241ull;
+    ArmPlanResult across = planArm(ar);
+    config_ = saved;
+    ++res.motion_planner_calls;
+    res.validity_checks += across.validity_checks;
+    res.time_capped = res.time_capped || across.time_capped;
+    if (across.status != PlanStatus::Solved) return std::nullopt;
+    Cand c;
+    c.ok = true;
+    c.arm = joinPaths({&up, &across.path});
+    c.descent = down.path;
+    c.X_WO = X_WO;
+    c.length = c.arm.length() + c.descent.length();
+    return c;
+  };
   std::vector<PlanStatus> failures;
   const std::vector<double> yaws = request.yaw_alternatives.empty() ? std::vector<double>{0.0} : request.yaw_alternatives;
   for (size_t yi = 0; yi < yaws.size(); ++yi) {
@@ -658,6 +761,8 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
       ar.check = fixed;
       ArmPlanResult pr = planArm(ar);
       ++result.motion_planner_calls;
+      result.validity_checks += pr.validity_checks;
+      result.time_capped = result.time_capped || pr.time_capped;
       config_ = saved;
       if (pr.status != PlanStatus::Solved) {
         failures.push_back(pr.status);
@@ -677,9 +782,15 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
       if (best.blockers.empty()) break;
     }
     if (best.ok && best.blockers.empty()) break;
+    if (request.high_carry && lift_blockers.empty()) {
+      std::optional<Cand> hc = highCarry(q0, X_WO, X_WT, held, request.carry_clearance_m, result);
+      if (hc) {
+        best = *hc;
+        break;
+      }
+    }
     if (request.avoid_time_s > 0.0 && descent_blockers.empty() && lift_blockers.empty()) {
-      PlannerConfig c = saved;
-      c.time_limit_s = request.avoid_time_s;
+      PlannerConfig c = avoidConfig(saved, request.avoid_time_s);
       c.seed = saved.seed + 31337ull + 7919ull * yi;
       config_ = c;
       ArmPlanRequest ar;
@@ -688,6 +799,8 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
       ar.check = objects;
       ArmPlanResult pr = planArm(ar);
       ++result.motion_planner_calls;
+      result.validity_checks += pr.validity_checks;
+      result.time_capped = result.time_capped || pr.time_capped;
       config_ = saved;
       if (pr.status == PlanStatus::Solved) {
         best.ok = true;
@@ -743,12 +856,14 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
     hi = -lo;
   }
   const double step = 0.02;  // m (and rad) between checks along base motions
+  std::int64_t checks = 0;
   auto motionValid = [&](const Pose2D& a, const Pose2D& b) {
     const double d = std::hypot(b.x - a.x, b.y - a.y) + std::abs(wrapAngle(b.yaw - a.yaw));
     const int n = std::max(1, static_cast<int>(std::ceil(d / step)));
     for (int k = 1; k <= n; ++k) {
       const double t = double(k) / n;
       Pose2D p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), wrapAngle(a.yaw + t * wrapAngle(b.yaw - a.yaw))};
+      ++checks;
       if (!world_.baseFree(p, arm, opts)) return false;
     }
     return true;
@@ -757,6 +872,7 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
     result.status = PlanStatus::Solved;
     result.path = {request.start, request.goal};
     result.planning_time_s = secondsSince(t0);
+    result.validity_checks = checks;
     return result;
   }
   QuietOmpl quiet;
@@ -773,7 +889,10 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
     const auto* se = s->as<ob::SE2StateSpace::StateType>();
     return Pose2D{se->getX(), se->getY(), se->getYaw()};
   };
-  si->setStateValidityChecker([&](const ob::State* s) { return world_.baseFree(toPose(s), arm, opts); });
+  si->setStateValidityChecker([&](const ob::State* s) {
+    ++checks;
+    return world_.baseFree(toPose(s), arm, opts);
+  });
   si->setStateValidityCheckingResolution(step / space->getMaximumExtent());
   si->setup();
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -786,10 +905,13 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   ob::PlannerPtr planner = makePlanner(config_.planner, si, config_.range);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const double budget = std::max(1e-3, config_.time_limit_s - secondsSince(t0));
-  if (planner->solve(ob::timedPlannerTerminationCondition(budget)) != ob::PlannerStatus::EXACT_SOLUTION) {
+  bool capped = false;
+  if (planner->solve(workTermination(checks, workLimit(config_), wallDeadline(t0, config_), capped)) !=
+      ob::PlannerStatus::EXACT_SOLUTION) {
     result.status = PlanStatus::Timeout;
     result.planning_time_s = secondsSince(t0);
+    result.validity_checks = checks;
+    result.time_capped = capped;
     return result;
   }
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -811,6 +933,8 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   result.status = PlanStatus::Solved;
   result.path = out;
   result.planning_time_s = secondsSince(t0);
+  result.validity_checks = checks;
+  result.time_capped = capped;
   return result;
 }
 

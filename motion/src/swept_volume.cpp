@@ -29,7 +29,7 @@ Placed place(const CollisionPrimitive& p, const Pose& X, double e) {
   out.ex = Rt.col(0);
   out.ey = Rt.col(1);
   out.ez = Rt.col(2);
-  Vec3 ext;
+  Vec3 ext = Vec3::Zero();
   const Eigen::Matrix3d& R = X.linear();
   switch (p.type) {
     case PrimitiveType::Box:

@@ -151,6 +151,40 @@ void BM_ReachSide40(benchmark::State& state) {
 }
 BENCHMARK(BM_ReachSide40)->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// Planner work rate: validity checks per CPU second while OMPL plans around the 40 objects
+// (the calibration of PlannerConfig::checks_per_second, which turns nominal budgets into
+// deterministic work limits).
+void BM_PlannerCheckRate40(benchmark::State& state) {
+  CollisionWorld& w = world40();
+  PlannerConfig c;
+  c.time_limit_s = 0.2;
+  MotionPlanner p(w, c);
+  std::int64_t checks = 0;
+  double cpu_s = 0.0;
+  int solved = 0, calls = 0;
+  for (auto _ : state) {
+    for (const ReachResult& r : reachSet(w).results) {
+      if (!r.grasp || r.arm_path.empty()) continue;
+      ArmPlanRequest ar;
+      ar.start = r.arm_path.waypoints.front();
+      ar.goals = {r.arm_path.waypoints.back()};
+      CheckOptions o;
+      o.ignore_object_ids = {r.grasp->object_id};
+      ar.check = o;
+      const auto t0 = Clock::now();
+      const ArmPlanResult a = p.planArm(ar);
+      cpu_s += Clock::now() - t0;
+      checks += a.validity_checks;
+      solved += a.status == PlanStatus::Solved;
+      ++calls;
+    }
+  }
+  state.counters["checks_per_cpu_s"] = cpu_s > 0 ? double(checks) / cpu_s : 0.0;
+  state.counters["calls"] = calls;
+  state.counters["solved"] = solved;
+}
+BENCHMARK(BM_PlannerCheckRate40)->Iterations(1)->Unit(benchmark::kMillisecond);
+
 void BM_ConfigCheck40PlusOctoMap(benchmark::State& state) {
   CollisionWorld& w0 = world40();
   ReachSet& set = reachSet(w0);

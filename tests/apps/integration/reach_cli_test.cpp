@@ -102,6 +102,11 @@ TEST(ReachCli, BlockedTargetNamesTheBlockersPerGrasp) {
     EXPECT_GE(id.get<int>(), 10);  // only ring objects block; never the far object 9 or the target
   }
   EXPECT_EQ(j["per_grasp"].size(), 6u);
+  // planning around the ring (OMPL, avoid planning) ends by work done: a second run is byte-identical
+  const RunResult r2 = run("reach --scene " + q(scene) + " --grasps side --time-limit 0.3 --out " + q(dir / "out2"));
+  ASSERT_EQ(r2.exit_code, 1) << r2.output;
+  EXPECT_EQ(octoclear::readFile(dir / "out" / "reach.json"), octoclear::readFile(dir / "out2" / "reach.json"));
+  EXPECT_EQ(octoclear::readFile(dir / "out" / "reach.png"), octoclear::readFile(dir / "out2" / "reach.png"));
 }
 
 TEST(ReachCli, BadInputIsExitCodeTwo) {

@@ -41,9 +41,23 @@ struct ArmPath {
 /// Planner settings.
 struct PlannerConfig {
   std::string planner = "RRTConnect";  ///< OMPL planner: RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL
-  double time_limit_s = 1.0;           ///< per planning call
-  bool simplify = true;                ///< shortcut + smooth the found path
-  double simplify_time_s = 0.02;
+  /// Nominal budget per planning call, seconds. It is turned into a deterministic work limit
+  /// (`max_checks`, or time_limit_s * checks_per_second state validity checks); the wall clock
+  /// only caps a call at max(1 s, wall_cap_factor * time_limit_s) (see `time_capped` in the results).
+  double time_limit_s = 1.0;
+  bool simplify = true;                ///< greedy shortcutting of the found path (deterministic)
+  double simplify_time_s = 0.02;       ///< unused (shortcutting is bounded by the path, not time); kept for compatibility
+  /// Work limit of one OMPL call, counted in state validity checks (every configuration the
+  /// sampler, the motion validator or the direct/ready tries check counts one). 0: derived as
+  /// round(time_limit_s * checks_per_second). The same seed and world give the same path on
+  /// any machine and under any load while this limit, not the wall-clock cap, ends the call.
+  std::int64_t max_checks = 0;
+  /// Rate that turns nominal seconds (time_limit_s, ReachRequest/PlaceRequest::avoid_time_s)
+  /// into validity checks; about what one 2-core machine core does on a 40-object scene.
+  double checks_per_second = 150000.0;
+  /// Wall-clock safety cap of one call: max(1 s, wall_cap_factor * time_limit_s). Only a
+  /// call this cap ends (result `time_capped`) can differ between runs.
+  double wall_cap_factor = 10.0;
   std::uint64_t seed = 1;              ///< OMPL's RNG is seeded with this before every call
   /// Bound on any robot point's displacement between collision checks along a motion, metres.
   /// 1 cm: a link at least 1 cm thick cannot pass a 1 cm obstacle between two checks (the
@@ -64,9 +78,11 @@ struct ArmPlanRequest {
 };
 
 struct ArmPlanResult {
-  PlanStatus status = PlanStatus::Timeout;
+  PlanStatus status = PlanStatus::Timeout;  ///< Timeout: the work limit (or the wall cap) ran out
   ArmPath path;                        ///< start .. goal when Solved
-  double planning_time_s = 0.0;
+  double planning_time_s = 0.0;        ///< wall time (informative only; never decides anything)
+  std::int64_t validity_checks = 0;    ///< work done, in state validity checks
+  bool time_capped = false;            ///< the wall-clock safety cap ended the call (result may vary)
 };
 
 /// A straight TCP line (approach or retreat), densely checked.
@@ -86,8 +102,9 @@ struct ReachRequest {
   std::vector<Grasp> grasps;       ///< explicit candidates; when empty, generated from the families
   std::optional<JointVector> start;  ///< arm start; default: the robot's home
   int paths_per_grasp = 1;         ///< planned paths per grasp (different seeds) while blocked
-  /// When no path is free: try to plan around the movable objects, with this budget per grasp
-  /// (0 = skip), for the `avoid_max_grasps` grasps with the fewest blockers.
+  /// When no path is free: try to plan around the movable objects, with this nominal budget per
+  /// grasp (0 = skip; turned into checks_per_second * avoid_time_s validity checks, so the
+  /// result is deterministic), for the `avoid_max_grasps` grasps with the fewest blockers.
   double avoid_time_s = 0.02;
   int avoid_max_grasps = 2;
   /// Check the approach (pre-grasp -> grasp) with the fingers open; the target may touch them.
@@ -117,6 +134,8 @@ struct ReachResult {
   std::vector<GraspReport> per_grasp;  ///< every candidate, in candidate order
   int motion_planner_calls = 0;
   double planning_time_s = 0.0;
+  std::int64_t validity_checks = 0;  ///< work done by the OMPL calls, in state validity checks
+  bool time_capped = false;          ///< some call was ended by the wall-clock cap (result may vary)
 };
 
 /// Request for a put-down: carry the held object to a put-down pose on the table.
@@ -127,10 +146,18 @@ struct PlaceRequest {
   /// the goal's yaw; the first entry 0 is the goal itself).
   std::vector<double> yaw_alternatives = {0.0, M_PI / 3, -M_PI / 3, 2 * M_PI / 3, -2 * M_PI / 3, M_PI};
   int paths_per_goal = 1;
+  /// Nominal budget of planning around the movable objects per goal (0 = skip); turned into
+  /// checks_per_second * avoid_time_s validity checks (deterministic).
   double avoid_time_s = 0.02;
   double lift_m = 0.05;               ///< first lift the object straight up this much (0: no lift)
   bool include_descent = true;        ///< plan to a pre-place above and go straight down
   double descent_m = 0.05;            ///< pre-place height above the put-down
+  /// When the ordinary path touches objects: try a high carry first (deterministic, no
+  /// sampling): raise the object straight up until its bottom is `carry_clearance_m` above the
+  /// tallest movable object, move across at that height, then descend vertically onto the
+  /// put-down. Every part is checked against all movable objects.
+  bool high_carry = true;
+  double carry_clearance_m = 0.03;    ///< gap under the held object while carried high, metres
 };
 
 struct PlaceResult {
@@ -144,6 +171,8 @@ struct PlaceResult {
   ArmPath fullPath() const;
   int motion_planner_calls = 0;
   double planning_time_s = 0.0;
+  std::int64_t validity_checks = 0;  ///< work done by the OMPL calls, in state validity checks
+  bool time_capped = false;          ///< some call was ended by the wall-clock cap (result may vary)
 };
 
 /// A base move on the floor (SE(2)), arm fixed.
@@ -160,6 +189,8 @@ struct BasePlanResult {
   PlanStatus status = PlanStatus::Timeout;
   std::vector<Pose2D> path;
   double planning_time_s = 0.0;
+  std::int64_t validity_checks = 0;  ///< work done, in base-pose validity checks
+  bool time_capped = false;          ///< the wall-clock safety cap ended the call (result may vary)
 };
 
 /// Plans on a CollisionWorld; keeps no state between calls except scratch buffers, so the

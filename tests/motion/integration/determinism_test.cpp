@@ -185,3 +185,49 @@ TEST(Determinism, PlaceAndBasePlanAreIdentical) {
 
 }  // namespace
 }  // namespace octoclear::motion
+
+namespace octoclear::motion {
+namespace {
+
+// A put-down behind a tall object: the ordinary carry (5 cm lift, 5 cm pre-place) swings the
+// held object through it; the high carry lifts it over and descends vertically.
+TEST(PlaceHighCarry, LiftsOverATallNeighbourAndDescendsVertically) {
+  CollisionWorld w = test::defaultWorld();
+  w.addObject(cylinder(1, 0.19, -0.15, 0.03, 0.16));
+  MotionPlanner p(w);
+  ReachRequest rr;
+  rr.object_id = 1;
+  const ReachResult r = p.reach(rr);
+  ASSERT_EQ(r.status, PlanStatus::Solved);
+  const JointVector q = r.approach_path.waypoints.back();
+  w.attachObject(1, q);
+  w.addObject(cylinder(2, 0.31, -0.04, 0.035, 0.10));  // beside the way from the grasp to the put-down, low
+  w.addObject(cylinder(3, 0.50, -0.25, 0.035, 0.10));
+  PlaceRequest pr;
+  pr.start = q;
+  pr.X_WO_goal = poseFromXYZYaw(0.42, -0.10, 0.08, 0.0);
+  pr.avoid_time_s = 0.0;
+  pr.high_carry = false;
+  const PlaceResult low = p.place(pr);
+  pr.high_carry = true;
+  const PlaceResult high = p.place(pr);
+  ASSERT_EQ(high.status, PlanStatus::Solved) << "low carry: " << toString(low.status);
+  EXPECT_TRUE(w.checkPath(high.fullPath().waypoints).free);
+  const Pose X_end = w.tcpInWorld(high.fullPath().waypoints.back()) * w.heldObject()->X_TO;
+  EXPECT_LT((X_end.translation() - pr.X_WO_goal.translation()).norm(), 2e-3);
+  if (low.status == PlanStatus::Blocked) {
+    // the high carry went over: the held object's bottom cleared the 10 cm objects
+    double max_bottom = -1.0;
+    for (const auto& qq : high.fullPath().waypoints)
+      max_bottom = std::max(max_bottom, (w.tcpInWorld(qq) * w.heldObject()->X_TO).translation().z() - 0.08);
+    EXPECT_GE(max_bottom, 0.10 + 0.03 - 1e-3);
+    // and came down vertically onto the put-down
+    const Vec3 a = w.tcpInWorld(high.descent_path.waypoints.front()).translation();
+    const Vec3 b = w.tcpInWorld(high.descent_path.waypoints.back()).translation();
+    EXPECT_LT(std::hypot(a.x() - b.x(), a.y() - b.y()), 2e-3);
+    EXPECT_GT(a.z() - b.z(), 0.05);
+  }
+}
+
+}  // namespace
+}  // namespace octoclear::motion

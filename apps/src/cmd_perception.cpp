@@ -119,9 +119,9 @@ int runPerceive(const PerceiveArgs& a) {
   for (const auto& w : scene.perception->warnings) std::printf("warning: %s\n", w.c_str());
   const auto& tm = r.timings;
   std::printf("timings (ms): preprocess %.1f, normals %.1f, table %.1f, segmentation %.1f, shapes %.1f, "
-              "octomap %.1f, total %.1f\n",
+              "octomap %.1f, total %.1f; cpu: segmentation %.1f, octomap %.1f\n",
               tm.preprocess_ms, tm.normals_ms, tm.table_ms, tm.segmentation_ms, tm.shapes_ms, tm.octomap_ms,
-              tm.total_ms);
+              tm.total_ms, tm.segmentation_cpu_ms, tm.octomap_cpu_ms);
   std::printf("wrote %s/{scene.json, labels.pcd, map.bt, map.bt.owners, perception.png}\n", out.string().c_str());
   return r.status == PerceptionStatus::Ok ? kExitOk : kExitNoResult;
 }

@@ -85,6 +85,11 @@ const std::map<std::string, Setter>& fields() {
       {"attach_distance_m", num(&PerceptionConfig::attach_distance_m)},
       {"attach_min_lift_m", num(&PerceptionConfig::attach_min_lift_m)},
       {"attach_lifted_max_points", integer(&PerceptionConfig::attach_lifted_max_points)},
+      {"part_max_points", integer(&PerceptionConfig::part_max_points)},
+      {"part_max_width_m", num(&PerceptionConfig::part_max_width_m)},
+      {"part_max_extent_m", num(&PerceptionConfig::part_max_extent_m)},
+      {"part_touch_distance_m", num(&PerceptionConfig::part_touch_distance_m)},
+      {"part_footprint_margin_m", num(&PerceptionConfig::part_footprint_margin_m)},
       {"min_object_points", integer(&PerceptionConfig::min_object_points)},
       {"normal_window_px", integer(&PerceptionConfig::normal_window_px)},
       {"normal_knn", integer(&PerceptionConfig::normal_knn)},
@@ -143,6 +148,12 @@ void validateConfig(const PerceptionConfig& c) {
   require(c.attach_lifted_max_points >= 0, "attach_lifted_max_points", c.attach_lifted_max_points, ">= 0");
   require(c.attach_min_lift_m >= 0, "attach_min_lift_m", c.attach_min_lift_m, ">= 0 m");
   require(c.attach_distance_m > 0, "attach_distance_m", c.attach_distance_m, "> 0 m");
+  require(c.part_max_points >= 0, "part_max_points", c.part_max_points, ">= 0 (0: off)");
+  require(c.part_max_width_m >= 0, "part_max_width_m", c.part_max_width_m, ">= 0 m");
+  require(c.part_max_extent_m >= 0, "part_max_extent_m", c.part_max_extent_m, ">= 0 m");
+  require(c.part_touch_distance_m > 0 && c.part_touch_distance_m <= 0.2, "part_touch_distance_m",
+          c.part_touch_distance_m, "in (0, 0.2] m");
+  require(c.part_footprint_margin_m >= 0, "part_footprint_margin_m", c.part_footprint_margin_m, ">= 0 m");
   require(c.min_object_points >= 1, "min_object_points", c.min_object_points, ">= 1");
   require(c.normal_window_px >= 1 && c.normal_window_px <= 10, "normal_window_px", c.normal_window_px, "in [1, 10]");
   require(c.normal_knn >= 4 && c.normal_knn <= 100, "normal_knn", c.normal_knn, "in [4, 100]");

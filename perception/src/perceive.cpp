@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <map>
 #include <numeric>
 #include <random>
@@ -25,6 +26,13 @@ namespace {
 using world_model::CloudPoint;
 using world_model::PointCloud;
 using Clock = std::chrono::steady_clock;
+
+// CPU time of the calling thread, milliseconds.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -400,6 +408,32 @@ FittedShape fitShape(const std::vector<Vec3>& P, const std::vector<Vec3>& N, con
     box_res = std::sqrt(sum / std::max(1, n));
   }
   if (cyl_ok && cyl_res <= box_res * cfg.cylinder_preference) {
+    // A cylinder is at least as wide as what the sensor sees of it: a circle fitted to a
+    // flattish, noisy far arc can come out far too small. Across the viewing direction the
+    // visible points span (2nd to 98th percentile) at most the diameter; when the fit is
+    // narrower, widen it and put its centre a radius behind the visible front.
+    {
+      Vec2 mean = Vec2::Zero();
+      for (const auto& q : all) mean += q;
+      mean /= static_cast<double>(std::max<std::size_t>(1, all.size()));
+      Vec2 d = mean - Vec2(sensor_W.x(), sensor_W.y());
+      if (d.norm() > 1e-6 && all.size() >= 20) {
+        d.normalize();
+        const Vec2 e(-d.y(), d.x());
+        std::vector<double> across, along;
+        for (const auto& q : all) {
+          across.push_back(q.dot(e));
+          along.push_back(q.dot(d));
+        }
+        const double lo = percentile(across, 0.02), hi = percentile(across, 0.98);
+        const double width = hi - lo;
+        if (2.0 * cr < 0.9 * width && 0.5 * width <= cfg.max_cylinder_radius_m) {
+          cr = 0.5 * width;
+          const double front = percentile(along, 0.05);
+          cc = 0.5 * (lo + hi) * e + (front + cr) * d;
+        }
+      }
+    }
     out.shape = world_model::Shape::cylinder(cr, height);
     out.X_WO = poseFromXYZYaw(cc.x(), cc.y(), height / 2, 0.0);
     out.residual_m = cyl_res;
@@ -427,6 +461,7 @@ const char* toString(PerceptionStatus s) {
 PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) {
   validateConfig(cfg);
   const auto t_start = Clock::now();
+  const double cpu_start = threadCpuMs();
   if (cloud.points.size() != static_cast<std::size_t>(cloud.width) * cloud.height) {
     throw Error("cloud: " + std::to_string(cloud.points.size()) + " points but width x height = " +
                 std::to_string(cloud.width) + " x " + std::to_string(cloud.height));
@@ -728,7 +763,8 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     c /= static_cast<double>(nb.size());
     Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
     for (int j : nb) C += (P[j] - c) * (P[j] - c).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(C);  // closed form for 3x3: several times faster than the iterative solver
     Vec3 n = es.eigenvectors().col(0);
     if (n.dot(origin_S - p) < 0) n = -n;
     const double tr = es.eigenvalues().sum();
@@ -957,20 +993,20 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       tree.setInputCloud(pc);
     }
     const double fx_guess = camera_frame ? camera.fx : 525.0;
-    auto neighbours = [&](int k, std::vector<int>& out) {
+    auto neighbours = [&](int k, std::vector<int>& out, double dist_m) {
       out.clear();
       if (!organized) {
         std::vector<float> d2;
-        tree.radiusSearch((*pc)[k], static_cast<float>(cfg.attach_distance_m), out, d2);
+        tree.radiusSearch((*pc)[k], static_cast<float>(dist_m), out, d2);
         return;
       }
       const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
       const int i = cand[k];
       const Vec3& p = P[i];
       const double depth = std::max(0.3, (p - origin_S).norm());
-      const int r = std::clamp(static_cast<int>(std::ceil(cfg.attach_distance_m * fx_guess / depth)), 1, 30);
+      const int r = std::clamp(static_cast<int>(std::ceil(dist_m * fx_guess / depth)), 1, 30);
       const int u = i % w, v = i / w;
-      const double d2max = cfg.attach_distance_m * cfg.attach_distance_m;
+      const double d2max = dist_m * dist_m;
       for (int vv = std::max(0, v - r); vv <= std::min(h - 1, v + r); ++vv)
         for (int uu = std::max(0, u - r); uu <= std::min(w - 1, u + r); ++uu) {
           const int j = cand_of[vv * w + uu];
@@ -999,7 +1035,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       const auto& members = segs[root];
       const std::size_t stride = std::max<std::size_t>(1, members.size() / 200);
       for (std::size_t m = 0; m < members.size(); m += stride) {
-        neighbours(members[m], nn);
+        neighbours(members[m], nn, cfg.attach_distance_m);
         std::set<int> seen;
         for (int j : nn) {
           const int other = att.find(seg_of[j]);
@@ -1028,6 +1064,134 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       joined[seg_of[k]].push_back(static_cast<int>(k));
     }
     segs.swap(joined);
+
+    // Object parts: a segment too small (largest extent) or too thin (second extent) to be a
+    // graspable object by itself, touching a segment at least twice its size, inside or just
+    // beside that segment's footprint (a cap on a bottle, a handle, a sliver at a body's
+    // silhouette) joins it. Smallest first; each judged against the segments as they are.
+    if (cfg.part_max_points > 0) {
+      struct SegStats {
+        int n = 0;
+        double extent1 = 0, extent2 = 0;  // largest, second-largest extent (3D), m
+        Vec2 centre = Vec2::Zero();       // footprint (W, xy): centre and radius
+        double radius = 0;
+        double z_low = 0, z_high = 0;     // 5th and 98th percentile height above the table
+        bool part_like = false;
+      };
+      auto statsOf = [&](const std::vector<int>& members) {
+        SegStats st;
+        st.n = static_cast<int>(members.size());
+        Vec3 c = Vec3::Zero();
+        for (int k : members) c += PW[cand[k]];
+        c /= std::max(1, st.n);
+        Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+        for (int k : members) C += (PW[cand[k]] - c) * (PW[cand[k]] - c).transpose();
+        C /= std::max(1, st.n);
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+        es.computeDirect(C);
+        // 4 sigma: the full width of a uniform spread (2 sqrt(3) sigma) plus noise.
+        st.extent1 = 4.0 * std::sqrt(std::max(0.0, es.eigenvalues()(2)));
+        st.extent2 = 4.0 * std::sqrt(std::max(0.0, es.eigenvalues()(1)));
+        st.centre = Vec2(c.x(), c.y());
+        std::vector<double> d;
+        d.reserve(members.size());
+        for (int k : members) d.push_back((Vec2(PW[cand[k]].x(), PW[cand[k]].y()) - st.centre).norm());
+        const std::size_t q = std::min(d.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(d.size())));
+        std::nth_element(d.begin(), d.begin() + static_cast<long>(q), d.end());
+        st.radius = d.empty() ? 0.0 : d[q];
+        std::vector<double> z;
+        z.reserve(members.size());
+        for (int k : members) z.push_back(PW[cand[k]].z());
+        st.z_low = percentile(z, 0.05);
+        st.z_high = percentile(z, 0.98);
+        st.part_like = st.extent1 < cfg.part_max_extent_m || st.extent2 < cfg.part_max_width_m;
+        return st;
+      };
+      std::map<int, SegStats> stats;
+      for (const auto& [root, members] : segs) stats[root] = statsOf(members);
+      std::vector<std::pair<int, int>> parts;  // (size, root), smallest first
+      for (const auto& [root, st] : stats) {
+        if (st.n > cfg.part_max_points) continue;
+        // Parts: too small or too thin to grasp, or hanging off the ground (a handle; judged
+        // against the neighbour below).
+        if (st.part_like || st.z_low >= cfg.attach_min_lift_m) parts.emplace_back(st.n, root);
+      }
+      std::sort(parts.begin(), parts.end());
+      UnionFind puf(nc);
+      std::map<int, int> psize;
+      for (const auto& [root, st] : stats) psize[root] = st.n;
+      std::map<int, std::vector<int>> pmembers = segs;  // members per current root
+      for (const auto& [n, root] : parts) {
+        const auto& members = segs[root];
+        const int self = puf.find(root);
+        std::map<int, int> votes;
+        const std::size_t stride = std::max<std::size_t>(1, members.size() / 150);
+        for (std::size_t m = 0; m < members.size(); m += stride) {
+          neighbours(members[m], nn, cfg.part_touch_distance_m);
+          std::set<int> seen;
+          for (int j : nn) {
+            const int other = puf.find(seg_of[j]);
+            if (other == self || !seen.insert(other).second) continue;
+            ++votes[other];
+          }
+        }
+        int best_seg = -1, best_votes = 0;
+        for (const auto& [other, v] : votes) {
+          if (psize[other] < std::max(2 * n, cfg.min_object_points) || v <= best_votes) continue;
+          const SegStats& o = stats[other];
+          const SegStats& a = stats[self];
+          if (o.part_like) continue;  // a part joins an object, not another part
+          // A lifted segment that is neither small nor thin is a part only when it hangs at
+          // the other's side (its bottom well below the other's top): a box stacked on
+          // another rests on its top and stays apart.
+          if (!a.part_like) {
+            if (a.z_low > o.z_high - 0.03) continue;
+            // Beside, not inside: most of its points outside the circle fitted to the other's
+            // footprint (a handle sticks out of the body; a cup's inside lies within its wall).
+            std::vector<Vec2> body;
+            const auto& om = pmembers[other];
+            const std::size_t ostride = std::max<std::size_t>(1, om.size() / 2000);
+            for (std::size_t m = 0; m < om.size(); m += ostride)
+              body.emplace_back(PW[cand[om[m]]].x(), PW[cand[om[m]]].y());
+            Vec2 bc;
+            double br = 0;
+            if (!fitCircle(body, bc, br)) continue;
+            std::vector<double> dist;
+            for (std::size_t m = 0; m < members.size(); m += stride)
+              dist.push_back((Vec2(PW[cand[members[m]]].x(), PW[cand[members[m]]].y()) - bc).norm());
+            if (percentile(dist, 0.5) <= br + 0.005) continue;
+          }
+          // Inside or beside the other's footprint: most of its points within the other's
+          // footprint radius plus the margin.
+          int inside = 0, total = 0;
+          for (std::size_t m = 0; m < members.size(); m += stride) {
+            const Vec3& p = PW[cand[members[m]]];
+            inside += (Vec2(p.x(), p.y()) - o.centre).norm() <= o.radius + cfg.part_footprint_margin_m ? 1 : 0;
+            ++total;
+          }
+          if (inside < 0.8 * total) continue;
+          best_votes = v;
+          best_seg = other;
+        }
+        if (best_seg < 0) continue;
+        const int total = psize[self] + psize[best_seg];
+        puf.unite(self, best_seg);
+        // Keep the larger segment's root (its stats describe the merged footprint well enough).
+        const int r = puf.find(self);
+        psize[r] = total;
+        if (r != best_seg) stats[r] = stats[best_seg];
+        const int gone = r == self ? best_seg : self;
+        auto& keep = pmembers[r];
+        keep.insert(keep.end(), pmembers[gone].begin(), pmembers[gone].end());
+        pmembers.erase(gone);
+      }
+      std::map<int, std::vector<int>> joined2;
+      for (std::size_t k = 0; k < nc; ++k) {
+        seg_of[k] = puf.find(seg_of[k]);
+        joined2[seg_of[k]].push_back(static_cast<int>(k));
+      }
+      segs.swap(joined2);
+    }
   }
   // Keep segments large enough; order by their first point index (deterministic ids).
   std::vector<std::vector<int>> objects;
@@ -1036,6 +1200,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   std::sort(objects.begin(), objects.end(),
             [&](const auto& a, const auto& b) { return cand[a.front()] < cand[b.front()]; });
   R.timings.segmentation_ms = msSince(t0);
+  R.timings.segmentation_cpu_ms = threadCpuMs() - cpu_start;
 
   // ---- Shapes.
   t0 = Clock::now();
@@ -1145,6 +1310,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
 
   // ---- OctoMap in W.
   t0 = Clock::now();
+  const double cpu_map = threadCpuMs();
   {
     std::vector<Vec3> mp;
     std::vector<int> ml;
@@ -1166,6 +1332,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     nb.max = Vec3(tbl.length_m / 2, tbl.width_m / 2, std::max(tallest, 0.1));
     info.unknown_fraction = R.map.unknownFraction(nb);
     if (cfg.fill_object_volumes) {
+      std::vector<std::pair<world_model::UprightVolume, int>> volumes;
       for (const auto& o : R.scene.objects) {
         world_model::UprightVolume v;
         v.cylinder = o.shape.type == world_model::ShapeType::Cylinder;
@@ -1174,11 +1341,13 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
         v.size_x_m = o.shape.size_x_m;
         v.size_y_m = o.shape.size_y_m;
         v.height_m = o.shape.height_m;
-        R.map.fillObjectVolume(v, world_model::ownerOfObject(o.id));
+        volumes.emplace_back(v, world_model::ownerOfObject(o.id));
       }
+      R.map.fillObjectVolumes(volumes);
     }
   }
   R.timings.octomap_ms = msSince(t0);
+  R.timings.octomap_cpu_ms = threadCpuMs() - cpu_map;
   R.status = R.scene.objects.empty() ? PerceptionStatus::NoObjects : PerceptionStatus::Ok;
   if (R.scene.objects.empty()) info.warnings.push_back("a table was found, but nothing stands on it");
   R.timings.total_ms = msSince(t_start);

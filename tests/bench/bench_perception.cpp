@@ -34,6 +34,7 @@ void BM_Segmentation(benchmark::State& state) {
     state.counters["normals_ms"] = t.normals_ms;
     state.counters["table_ms"] = t.table_ms;
     state.counters["segments_ms"] = t.segmentation_ms;
+    state.counters["cpu_ms"] = t.segmentation_cpu_ms;
   }
 }
 BENCHMARK(BM_Segmentation)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);

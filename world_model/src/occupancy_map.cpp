@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 #include <unordered_map>
@@ -65,7 +66,116 @@ int betterOwner(int owner_a, int count_a, int owner_b, int count_b) {
   return tieRank(owner_a) >= tieRank(owner_b) ? owner_a : owner_b;
 }
 
+// Largest ray box (cells) written directly as a tree (the free-count table takes 4 bytes a cell).
+constexpr std::size_t kMaxDirectBuildCells = 16u * 1000u * 1000u;
+
+// Morton code of a key: bit b of x, y, z at 3b, 3b + 1, 3b + 2 (OctoMap's child index order:
+// x is bit 0, y bit 1, z bit 2), so every octree cube is one contiguous range of codes.
+std::uint64_t morton(const octomap::OcTreeKey& k) {
+  auto spread = [](std::uint64_t v) {
+    v &= 0xffff;
+    v = (v | (v << 32)) & 0x1f00000000ffffULL;
+    v = (v | (v << 16)) & 0x1f0000ff0000ffULL;
+    v = (v | (v << 8)) & 0x100f00f00f00f00fULL;
+    v = (v | (v << 4)) & 0x10c30c30c30c30c3ULL;
+    v = (v | (v << 2)) & 0x1249249249249249ULL;
+    return v;
+  };
+  return spread(k[0]) | (spread(k[1]) << 1) | (spread(k[2]) << 2);
+}
+
 }  // namespace
+
+void OccupancyMap::buildDirect(std::vector<std::pair<octomap::OcTreeKey, int>> occupied,
+                               const std::vector<std::uint8_t>& free_grid,
+                               const octomap::OcTreeKey& kmin, const octomap::OcTreeKey& kmax) {
+  const bool has_grid = kmin[0] <= kmax[0] && kmin[1] <= kmax[1] && kmin[2] <= kmax[2];
+  const long nx = has_grid ? kmax[0] - kmin[0] + 1 : 0;
+  const long ny = has_grid ? kmax[1] - kmin[1] + 1 : 0;
+  const long nz = has_grid ? kmax[2] - kmin[2] + 1 : 0;
+  // Summed-volume table of the free cells: S(x, y, z) = free cells in [0,x) x [0,y) x [0,z).
+  std::vector<std::uint32_t> S(has_grid ? static_cast<std::size_t>((nx + 1) * (ny + 1) * (nz + 1)) : 0, 0);
+  auto sidx = [&](long x, long y, long z) {
+    return static_cast<std::size_t>((z * (ny + 1) + y) * (nx + 1) + x);
+  };
+  for (long z = 1; z <= nz; ++z)
+    for (long y = 1; y <= ny; ++y)
+      for (long x = 1; x <= nx; ++x) {
+        const std::uint32_t f = free_grid[static_cast<std::size_t>(((z - 1) * ny + (y - 1)) * nx + (x - 1))];
+        S[sidx(x, y, z)] = f + S[sidx(x - 1, y, z)] + S[sidx(x, y - 1, z)] + S[sidx(x, y, z - 1)] -
+                           S[sidx(x - 1, y - 1, z)] - S[sidx(x - 1, y, z - 1)] - S[sidx(x, y - 1, z - 1)] +
+                           S[sidx(x - 1, y - 1, z - 1)];
+      }
+  std::vector<std::uint64_t> codes(occupied.size());
+  std::sort(occupied.begin(), occupied.end(),
+            [](const auto& a, const auto& b) { return morton(a.first) < morton(b.first); });
+  for (std::size_t i = 0; i < occupied.size(); ++i) codes[i] = morton(occupied[i].first);
+
+  // Node kinds, as in the .bt stream: 0 unknown, 1 occupied leaf, 2 free leaf, 3 inner node.
+  const int depth = static_cast<int>(tree_->getTreeDepth());
+  auto kind = [&](int level, const long base[3]) -> int {
+    const int shift = depth - level;  // cube edge 2^shift keys
+    const long size = 1L << shift;
+    std::uint64_t m0 = morton(octomap::OcTreeKey(static_cast<octomap::key_type>(base[0]),
+                                                 static_cast<octomap::key_type>(base[1]),
+                                                 static_cast<octomap::key_type>(base[2])));
+    const std::uint64_t m1 = m0 + (std::uint64_t{1} << (3 * shift));
+    const auto lo = std::lower_bound(codes.begin(), codes.end(), m0);
+    const bool any_occ = lo != codes.end() && *lo < m1;
+    if (any_occ) return size == 1 ? 1 : 3;
+    if (!has_grid) return 0;
+    long a[3], b[3];  // cube intersected with the grid, grid coordinates [a, b)
+    const long kmn[3] = {kmin[0], kmin[1], kmin[2]};
+    const long dims[3] = {nx, ny, nz};
+    for (int i = 0; i < 3; ++i) {
+      a[i] = std::max(base[i] - kmn[i], 0L);
+      b[i] = std::min(base[i] + size - kmn[i], dims[i]);
+      if (a[i] >= b[i]) return 0;
+    }
+    const std::int64_t f = static_cast<std::int64_t>(S[sidx(b[0], b[1], b[2])]) - S[sidx(a[0], b[1], b[2])] -
+                           S[sidx(b[0], a[1], b[2])] - S[sidx(b[0], b[1], a[2])] + S[sidx(a[0], a[1], b[2])] +
+                           S[sidx(a[0], b[1], a[2])] + S[sidx(b[0], a[1], a[2])] - S[sidx(a[0], a[1], a[2])];
+    if (f == 0) return 0;
+    const std::int64_t vol = static_cast<std::int64_t>(size) * size * size;
+    if (f == vol) return 2;  // the whole cube lies in the grid and is free
+    return 3;
+  };
+  std::string bytes;
+  bytes.reserve(occupied.size() * 4 + 4096);
+  // Depth-first, children in index order: each inner node writes its 8 children's kinds
+  // (2 bits each, children 0-3 in the first byte), then the inner children's subtrees.
+  std::function<void(int, const long*)> write = [&](int level, const long base[3]) {
+    const long half = 1L << (depth - level - 1);
+    long child_base[8][3];
+    int kinds[8];
+    unsigned char b0 = 0, b1 = 0;
+    for (int i = 0; i < 8; ++i) {
+      child_base[i][0] = base[0] + ((i & 1) ? half : 0);
+      child_base[i][1] = base[1] + ((i & 2) ? half : 0);
+      child_base[i][2] = base[2] + ((i & 4) ? half : 0);
+      kinds[i] = kind(level + 1, child_base[i]);
+      unsigned bits = 0;
+      if (kinds[i] == 1) bits = 2;       // "01": bit 2i+1
+      else if (kinds[i] == 2) bits = 1;  // "10": bit 2i
+      else if (kinds[i] == 3) bits = 3;
+      if (i < 4) b0 |= static_cast<unsigned char>(bits << (2 * i));
+      else b1 |= static_cast<unsigned char>(bits << (2 * (i - 4)));
+    }
+    bytes.push_back(static_cast<char>(b0));
+    bytes.push_back(static_cast<char>(b1));
+    for (int i = 0; i < 8; ++i)
+      if (kinds[i] == 3) write(level + 1, child_base[i]);
+  };
+  const long root[3] = {0, 0, 0};
+  if (kind(0, root) == 0) return;  // nothing observed
+  write(0, root);
+  std::istringstream in(bytes);
+  tree_->readBinaryData(in);
+  if (!in) throw Error("occupancy map: internal error building the tree");
+  // readBinaryData sets every inner node to its children's maximum, except the root.
+  if (octomap::OcTreeNode* r = tree_->getRoot()) r->setLogOdds(r->getMaxChildLogOdds());
+  for (const auto& [key, owner] : occupied) owners_[key] = owner;
+}
 
 OccupancyMap::OccupancyMap(double resolution_m) {
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
@@ -88,26 +198,38 @@ void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vec
   octomap::OcTree& tree = *tree_;
   const double res = tree.getResolution();
   // End voxels with owner votes.
+  // A voxel rarely holds points of more than a few owners: up to 4 inline, the rest spill
+  // into a vector (no heap allocation per voxel in the common case).
   struct Votes {
-    std::vector<std::pair<int, int>> counts;  // owner, count
+    std::pair<int, int> inline_counts[4];  // owner, count
+    int n_inline = 0;
+    std::vector<std::pair<int, int>> more;
     void add(int owner) {
-      for (auto& c : counts) {
+      for (int i = 0; i < n_inline; ++i) {
+        if (inline_counts[i].first == owner) {
+          ++inline_counts[i].second;
+          return;
+        }
+      }
+      for (auto& c : more) {
         if (c.first == owner) {
           ++c.second;
           return;
         }
       }
-      counts.emplace_back(owner, 1);
+      if (n_inline < 4) inline_counts[n_inline++] = {owner, 1};
+      else more.emplace_back(owner, 1);
     }
     int best() const {
-      int o = counts.front().first, n = counts.front().second;
-      for (std::size_t i = 1; i < counts.size(); ++i) {
-        const int b = betterOwner(o, n, counts[i].first, counts[i].second);
-        if (b != o) {
-          o = counts[i].first;
-          n = counts[i].second;
+      int o = inline_counts[0].first, n = inline_counts[0].second;
+      auto consider = [&](const std::pair<int, int>& c) {
+        if (betterOwner(o, n, c.first, c.second) != o) {
+          o = c.first;
+          n = c.second;
         }
-      }
+      };
+      for (int i = 1; i < n_inline; ++i) consider(inline_counts[i]);
+      for (const auto& c : more) consider(c);
       return o;
     }
   };
@@ -172,6 +294,23 @@ void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vec
                   (rk[0] - kmin[0])] = 1;
       }
     }
+    for (const auto& e : ends) {  // end voxels are occupied, not free
+      const auto& k = e.first;
+      if (k[0] < kmin[0] || k[0] > kmax[0] || k[1] < kmin[1] || k[1] > kmax[1] || k[2] < kmin[2] ||
+          k[2] > kmax[2]) {
+        continue;
+      }
+      free_grid[(static_cast<std::size_t>(k[2] - kmin[2]) * ny + (k[1] - kmin[1])) * nx + (k[0] - kmin[0])] = 0;
+    }
+    if (tree.size() == 0 && cells <= kMaxDirectBuildCells) {
+      // Empty map: write the whole tree at once as an OctoMap binary stream (free space pruned
+      // to the coarsest uniform cubes) instead of descending the tree once per voxel.
+      std::vector<std::pair<octomap::OcTreeKey, int>> occupied;
+      occupied.reserve(ends.size());
+      for (const auto& e : ends) occupied.emplace_back(e.first, e.second.best());
+      buildDirect(occupied, free_grid, kmin, kmax);
+      return;
+    }
     octomap::OcTreeKey k;
     for (std::size_t z = 0; z < nz; ++z) {
       for (std::size_t y = 0; y < ny; ++y) {
@@ -180,11 +319,16 @@ void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vec
           k[0] = static_cast<octomap::key_type>(kmin[0] + x);
           k[1] = static_cast<octomap::key_type>(kmin[1] + y);
           k[2] = static_cast<octomap::key_type>(kmin[2] + z);
-          if (ends.count(k)) continue;
           tree.updateNode(k, false, true);
         }
       }
     }
+  } else if (tree.size() == 0) {
+    std::vector<std::pair<octomap::OcTreeKey, int>> occupied;
+    occupied.reserve(ends.size());
+    for (const auto& e : ends) occupied.emplace_back(e.first, e.second.best());
+    buildDirect(occupied, {}, octomap::OcTreeKey(1, 1, 1), octomap::OcTreeKey(0, 0, 0));
+    return;
   }
   (void)res;
   std::vector<std::pair<octomap::OcTreeKey, int>> occupied;
@@ -205,13 +349,18 @@ void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vec
 }
 
 std::size_t OccupancyMap::fillObjectVolume(const UprightVolume& v, int owner) {
+  return fillObjectVolumes({{v, owner}});
+}
+
+std::size_t OccupancyMap::fillObjectVolumes(const std::vector<std::pair<UprightVolume, int>>& volumes) {
   octomap::OcTree& tree = *tree_;
+  std::size_t marked = 0;
+  for (const auto& [v, owner] : volumes) {
   const double res = tree.getResolution();
   const double r_xy = v.cylinder ? v.radius_m
                                  : 0.5 * std::hypot(v.size_x_m, v.size_y_m);
   const Vec3 c = v.X_WO.translation();
   const Pose X_OW = v.X_WO.inverse();
-  std::size_t marked = 0;
   const double h = 0.5 * v.height_m;
   for (double z = c.z() - h + 0.5 * res; z < c.z() + h; z += res) {
     for (double y = c.y() - r_xy; y <= c.y() + r_xy; y += res) {
@@ -230,7 +379,8 @@ std::size_t OccupancyMap::fillObjectVolume(const UprightVolume& v, int owner) {
       }
     }
   }
-  tree.updateInnerOccupancy();
+  }
+  tree.updateInnerOccupancy();  // once for all volumes (lazy updates above)
   return marked;
 }
 

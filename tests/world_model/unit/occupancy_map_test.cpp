@@ -111,4 +111,75 @@ TEST(OccupancyMap, BadInputsAreErrors) {
 }
 
 }  // namespace
+// The one-pass build of an empty map (tree written at once, free space pruned) and the
+// voxel-by-voxel updates of a map that already holds something give the same free / occupied /
+// unknown voxels and owners.
+TEST(OccupancyMap, DirectBuildMatchesIncrementalUpdates) {
+  std::vector<Vec3> pts;
+  std::vector<int> labels;
+  for (double x = -0.2; x <= 0.2001; x += 0.004)
+    for (double y = -0.15; y <= 0.15001; y += 0.004) {
+      // A table at z = 0 with a 6 cm high block on it.
+      const bool block = std::abs(x) < 0.05 && std::abs(y) < 0.04;
+      pts.emplace_back(x, y, block ? 0.06 : 0.0);
+      labels.push_back(block ? ownerOfObject(0) : kOwnerTable);
+    }
+  OccupancyMapConfig c;
+  c.ray_box_W.min = Vec3(-0.25, -0.2, -0.03);
+  c.ray_box_W.max = Vec3(0.25, 0.2, 0.2);
+  const Vec3 sensor(0.0, -0.8, 0.7);
+  OccupancyMap direct(0.01);
+  direct.insertCloud(pts, labels, sensor, c);
+  OccupancyMap incremental(0.01);
+  // One far point first, so the second insertion updates a non-empty tree voxel by voxel.
+  incremental.insertCloud({Vec3(2.0, 2.0, 2.0)}, {kOwnerUnassigned}, Vec3(2.0, 2.0, 1.9), OccupancyMapConfig{});
+  incremental.insertCloud(pts, labels, sensor, c);
+  int free = 0, occupied = 0, unknown = 0;
+  for (double z = -0.045; z <= 0.25; z += 0.01)
+    for (double y = -0.245; y <= 0.25; y += 0.01)
+      for (double x = -0.295; x <= 0.3; x += 0.01) {
+        const Vec3 p(x, y, z);
+        const Occupancy s = direct.state(p);
+        ASSERT_EQ(s, incremental.state(p)) << x << " " << y << " " << z;
+        ASSERT_EQ(direct.owner(p), incremental.owner(p)) << x << " " << y << " " << z;
+        free += s == Occupancy::Free;
+        occupied += s == Occupancy::Occupied;
+        unknown += s == Occupancy::Unknown;
+      }
+  EXPECT_GT(free, 1000);
+  EXPECT_GT(occupied, 1000);
+  EXPECT_GT(unknown, 1000);  // under the table, behind the block
+  EXPECT_EQ(direct.state(Vec3(0.0, 0.0, 0.03)), Occupancy::Unknown);  // inside the block
+  EXPECT_EQ(direct.owner(Vec3(0.005, 0.005, 0.065)), ownerOfObject(0));
+  EXPECT_EQ(direct.countOwned(ownerOfObject(0)), incremental.countOwned(ownerOfObject(0)));
+  // Saved and loaded, the pruned tree reads back the same.
+  const auto dir = test::scratchDir("occupancy_direct");
+  direct.save(dir / "map.bt");
+  const OccupancyMap back = OccupancyMap::load(dir / "map.bt");
+  EXPECT_EQ(back.state(Vec3(0.0, -0.1, 0.1)), direct.state(Vec3(0.0, -0.1, 0.1)));
+  EXPECT_EQ(back.owner(Vec3(0.005, 0.005, 0.065)), ownerOfObject(0));
+}
+
+TEST(OccupancyMap, FillObjectVolumesEqualsOneCallPerVolume) {
+  UprightVolume a;
+  a.cylinder = true;
+  a.X_WO = poseFromXYZYaw(1.2, 0.0, 0.0, 0.0);
+  a.radius_m = 0.05;
+  a.height_m = 0.1;
+  UprightVolume b;
+  b.cylinder = false;
+  b.X_WO = poseFromXYZYaw(1.2, 0.3, 0.0, 0.3);
+  b.size_x_m = 0.08;
+  b.size_y_m = 0.04;
+  b.height_m = 0.1;
+  OccupancyMap one = wallMap(), batch = wallMap();
+  const std::size_t n1 = one.fillObjectVolume(a, ownerOfObject(5)) + one.fillObjectVolume(b, ownerOfObject(6));
+  const std::size_t n2 = batch.fillObjectVolumes({{a, ownerOfObject(5)}, {b, ownerOfObject(6)}});
+  EXPECT_EQ(n1, n2);
+  EXPECT_GT(n2, 0u);
+  EXPECT_EQ(one.countOwned(ownerOfObject(6)), batch.countOwned(ownerOfObject(6)));
+  EXPECT_EQ(batch.owner(Vec3(1.205, 0.305, 0.005)), ownerOfObject(6));
+  EXPECT_TRUE(batch.tree().isNodeOccupied(batch.tree().getRoot()));  // inner nodes updated
+}
+
 }  // namespace octoclear::world_model

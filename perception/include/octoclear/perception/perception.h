@@ -62,6 +62,16 @@ struct PerceptionConfig {
   double attach_distance_m = 0.02;        ///< "touch": points within this distance
   double attach_min_lift_m = 0.015;       ///< segments whose lowest point is this far above the table float...
   int attach_lifted_max_points = 0;       ///< ... and join what they touch up to this size (0: off; 3000 joins a mug handle, but merges mOSD parts)
+  /// Object parts (a cap, a handle, a sliver beside a body): a segment of at most this many
+  /// points that is too small or too thin to be a graspable object by itself (see the two
+  /// limits below) joins a segment at least twice its size that it touches (within
+  /// part_touch_distance_m) when it lies within that segment's footprint grown by
+  /// part_footprint_margin_m. 0: off.
+  int part_max_points = 3000;
+  double part_max_width_m = 0.025;        ///< "thin": its second-largest extent (3D) is below this
+  double part_max_extent_m = 0.05;        ///< "small": its largest extent (3D) is below this
+  double part_touch_distance_m = 0.03;    ///< "touch" for parts (bridges stereo gaps at a handle)
+  double part_footprint_margin_m = 0.04;  ///< beside the footprint: within this of its radius
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels
@@ -101,10 +111,13 @@ enum class PerceptionStatus {
 };
 const char* toString(PerceptionStatus s);
 
-/// Wall time of each stage, milliseconds.
+/// Wall time of each stage, milliseconds; and the calling thread's CPU time of the two parts
+/// with speed targets (on a shared machine wall time includes waiting for a core).
 struct StageTimings {
   double preprocess_ms = 0, normals_ms = 0, table_ms = 0, segmentation_ms = 0, shapes_ms = 0,
          octomap_ms = 0, total_ms = 0;
+  double segmentation_cpu_ms = 0;  ///< CPU: preprocess, table, normals and segmentation
+  double octomap_cpu_ms = 0;       ///< CPU: the OctoMap stage (insertion, unknown fraction, volumes)
 };
 
 /// A pair of objects that may be one physical object split, or two merged: what is known to

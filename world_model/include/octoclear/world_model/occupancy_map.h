@@ -83,6 +83,9 @@ class OccupancyMap {
   /// object's hidden back half and inside); observed free voxels stay free (the fit is wrong
   /// there). Returns the number of voxels marked.
   std::size_t fillObjectVolume(const UprightVolume& volume, int owner);
+  /// fillObjectVolume for several (volume, owner) pairs in order, with one update of the inner
+  /// nodes at the end (much faster than one call per volume). Returns the voxels marked.
+  std::size_t fillObjectVolumes(const std::vector<std::pair<UprightVolume, int>>& volumes);
 
   /// Occupancy of the leaf voxel containing `p_W`.
   Occupancy state(const Vec3& p_W) const;
@@ -132,6 +135,11 @@ class OccupancyMap {
       return a[2] < b[2];
     }
   };
+  /// Builds the (empty) tree in one pass: `occupied` end voxels with their owners, and the
+  /// cells of `free_grid` (x fastest over the key box kmin..kmax; empty when kmin > kmax) free.
+  void buildDirect(std::vector<std::pair<octomap::OcTreeKey, int>> occupied,
+                   const std::vector<std::uint8_t>& free_grid, const octomap::OcTreeKey& kmin,
+                   const octomap::OcTreeKey& kmax);
   std::shared_ptr<octomap::OcTree> tree_;
   std::map<octomap::OcTreeKey, int, KeyLess> owners_;  ///< occupied leaf voxels -> owner
 };

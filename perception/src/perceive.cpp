@@ -1104,7 +1104,10 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
         for (int k : members) z.push_back(PW[cand[k]].z());
         st.z_low = percentile(z, 0.05);
         st.z_high = percentile(z, 0.98);
-        st.part_like = st.extent1 < cfg.part_max_extent_m || st.extent2 < cfg.part_max_width_m;
+        // Too thin to grasp (a sliver, a thin handle), or small and off the table (a cap); a
+        // small thing standing on the table is an object.
+        st.part_like = st.extent2 < cfg.part_max_width_m ||
+                       (st.extent1 < cfg.part_max_extent_m && st.z_low >= cfg.attach_min_lift_m);
         return st;
       };
       std::map<int, SegStats> stats;

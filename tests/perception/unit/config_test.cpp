@@ -37,5 +37,15 @@ TEST(PerceptionConfig, ErrorsNameTheFileTheFieldAndTheValue) {
   EXPECT_NE(errorOf(R"({"min_range_m": 3, "max_range_m": 2})").find("max_range_m"), std::string::npos);
 }
 
+TEST(PerceptionConfig, ObjectPartFieldsAreReadAndChecked) {
+  const auto c = perceptionConfigFromJson(R"({"part_max_points": 0, "part_touch_distance_m": 0.05})");
+  EXPECT_EQ(c.part_max_points, 0);
+  EXPECT_DOUBLE_EQ(c.part_touch_distance_m, 0.05);
+  EXPECT_DOUBLE_EQ(c.part_max_extent_m, PerceptionConfig{}.part_max_extent_m);
+  EXPECT_NE(errorOf(R"({"part_touch_distance_m": 0})").find("part_touch_distance_m"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"part_max_points": -1})").find("part_max_points"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"part_footprint_margin_m": -0.1})").find("part_footprint_margin_m"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace octoclear::perception

@@ -121,7 +121,7 @@ TEST(OccupancyMap, DirectBuildMatchesIncrementalUpdates) {
     for (double y = -0.15; y <= 0.15001; y += 0.004) {
       // A table at z = 0 with a 6 cm high block on it.
       const bool block = std::abs(x) < 0.05 && std::abs(y) < 0.04;
-      pts.emplace_back(x, y, block ? 0.06 : 0.0);
+      pts.emplace_back(x, y, block ? 0.0645 : 0.0045);
       labels.push_back(block ? ownerOfObject(0) : kOwnerTable);
     }
   OccupancyMapConfig c;

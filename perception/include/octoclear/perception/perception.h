@@ -69,7 +69,7 @@ struct PerceptionConfig {
   /// part_footprint_margin_m. 0: off.
   int part_max_points = 3000;
   double part_max_width_m = 0.025;        ///< "thin": its second-largest extent (3D) is below this
-  double part_max_extent_m = 0.05;        ///< "small": its largest extent (3D) is below this
+  double part_max_extent_m = 0.06;        ///< "small": its largest extent (4 sigma, 3D) is below this (a 4-5 cm cap)
   double part_touch_distance_m = 0.03;    ///< "touch" for parts (bridges stereo gaps at a handle)
   double part_footprint_margin_m = 0.04;  ///< beside the footprint: within this of its radius
   

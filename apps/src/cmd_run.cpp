@@ -1,6 +1,153 @@
-// Placeholder until this subcommand group lands; replaced by its owner.
+// `octoclear run` (the main job: cloud -> perception -> plan -> validation -> report) and
+// `octoclear bench` (the paper's experiment, Table 1).
+#include <sstream>
+
+#include "bench_runner.h"
 #include "command.h"
+#include "octoclear/world_model/error.h"
+#include "run_single.h"
 
 namespace octoclear::apps {
-void registerRunCommands(CLI::App& /*app*/, Runner& /*run*/) {}
+
+namespace {
+
+template <typename T>
+std::string joinList(const std::vector<T>& v) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? "," : "") << v[i];
+  return s.str();
+}
+
+void addPlanningFlags(CLI::App* sub, PlanningLimits& limits) {
+  sub->add_option("--time-budget", limits.time_budget_s,
+                  "Wall-time budget of one planning run, seconds")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-replans", limits.max_replans,
+                  "Replanning rounds before the planner gives up")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
+}  // namespace
+
+void registerRunCommands(CLI::App& app, Runner& run) {
+  // ---- run ----
+  auto ro = std::make_shared<RunOptions>();
+  auto origin = std::make_shared<std::vector<double>>();
+  auto cloud = std::make_shared<std::string>();
+  auto scene = std::make_shared<std::string>();
+  auto pconf = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>(ro->out.string());
+  CLI::App* r = app.add_subcommand(
+      "run",
+      "The main job: perceive a cloud, build the world model, plan the clearance, validate the "
+      "plan and write the report. Without --cloud or --scene it runs the embedded default: a "
+      "generated `paper` scene (20 objects, seed 1) rendered by the simulated head camera and "
+      "perceived.");
+  r->add_option("--cloud", *cloud,
+                "Point cloud to plan on (.pcd or .ply; camera frame, or any frame with "
+                "--sensor-origin). Default: none, the embedded generated scene")
+      ->check(CLI::ExistingFile);
+  r->add_option("--scene", *scene,
+                "Ground-truth scene.json to plan on directly, without perception. Default: none")
+      ->check(CLI::ExistingFile)
+      ->excludes("--cloud");
+  r->add_option("--preset", ro->preset,
+                "Embedded default only: generator preset (default, paper)")
+      ->capture_default_str();
+  r->add_option("--objects", ro->objects, "Embedded default only: number of objects")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 200));
+  r->add_option("--seed", ro->seed,
+                "Seed of the generated scene, of the camera noise and of the planner")
+      ->capture_default_str();
+  r->add_option("--target", ro->target,
+                "The object to grasp: auto (the generator's target for generated scenes, the "
+                "scene's own for --scene, else farthest), farthest (from the robot), an object "
+                "id of the perceived scene, or nearest-to X,Y (metres, world frame)")
+      ->expected(1, 2)
+      ->capture_default_str();
+  r->add_option("--method", ro->method,
+                "Clearance method: ngr (the paper's), srivastava (baseline), dogar (target-only NGR)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+  r->add_option("--sensor-origin", *origin,
+                "Sensor origin X,Y,Z in the cloud's frame, metres. Default: the cloud's VIEWPOINT")
+      ->delimiter(',')
+      ->expected(3);
+  r->add_option("--perception-config", *pconf,
+                "Perception config JSON (any subset of the fields; see docs/perception.md). "
+                "Default: built-in defaults")
+      ->check(CLI::ExistingFile);
+  addPlanningFlags(r, ro->limits);
+  r->add_option("--out", *out, "Output directory")->capture_default_str();
+  r->add_flag("--overwrite", ro->overwrite,
+              "Replace the outputs of an earlier run in --out (default: refuse a non-empty "
+              "directory)");
+  r->callback([&run, ro, origin, cloud, scene, pconf, out]() {
+    run = [ro, origin, cloud, scene, pconf, out]() {
+      RunOptions o = *ro;
+      if (!cloud->empty()) o.cloud = *cloud;
+      if (!scene->empty()) o.scene = *scene;
+      if (!pconf->empty()) o.perception_config = *pconf;
+      if (!origin->empty()) o.sensor_origin_S = Vec3((*origin)[0], (*origin)[1], (*origin)[2]);
+      o.out = *out;
+      return runSingle(o);
+    };
+  });
+
+  // ---- bench ----
+  auto bc = std::make_shared<BenchConfig>();
+  auto bout = std::make_shared<std::string>();
+  auto overwrite = std::make_shared<bool>(false);
+  auto resume = std::make_shared<bool>(false);
+  CLI::App* b = app.add_subcommand(
+      "bench",
+      "The paper's experiment (Table 1): generate scenes of each size (seeded), run every method "
+      "on each, validate every plan, and write runs.csv, summary.md and summary.png.");
+  b->add_option("--objects", bc->objects, "Scene sizes (objects on the table), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(1, 200));
+  b->add_option("--scenes", bc->scenes, "Scenes per size")->capture_default_str()->check(CLI::PositiveNumber);
+  b->add_option("--methods", bc->methods, "Methods, comma-separated (ngr, srivastava, dogar)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+  b->add_flag("--perceive", bc->perceive,
+              "Plan on what perception sees through the simulated camera (default: on the ground "
+              "truth)");
+  b->add_option("--preset", bc->preset, "Generator preset of the scenes")->capture_default_str();
+  b->add_option("--seed-base", bc->seed_base,
+                "Added to every scene seed; scene k of size N has seed seed-base + 1000 N + k + 1")
+      ->capture_default_str();
+  b->add_option("--jobs", bc->jobs, "Scenes run in parallel (threads); results do not depend on it")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  addPlanningFlags(b, bc->limits);
+  b->add_option("--out", *bout, "Output directory")->required();
+  b->add_flag("--overwrite", *overwrite, "Start again in a non-empty --out, replacing its results");
+  b->add_flag("--resume", *resume,
+              "Continue an interrupted run in --out: finished jobs (from runs.journal) are kept")
+      ->excludes("--overwrite");
+  b->callback([&run, bc, bout, overwrite, resume]() {
+    run = [bc, bout, overwrite, resume]() {
+      BenchConfig c = *bc;
+      c.out = *bout;
+      c.existing = *resume ? ExistingOutput::Resume
+                           : (*overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse);
+      std::ostringstream cmd;
+      cmd << "octoclear bench --objects " << joinList(c.objects) << " --scenes " << c.scenes
+          << " --methods " << joinList(c.methods) << (c.perceive ? " --perceive" : "")
+          << " --preset " << c.preset;
+      if (c.seed_base) cmd << " --seed-base " << c.seed_base;
+      cmd << " --jobs " << c.jobs << " --time-budget " << c.limits.time_budget_s
+          << " --max-replans " << c.limits.max_replans << " --out " << c.out.string();
+      c.command_line = cmd.str();
+      return runBench(c);
+    };
+  });
+}
+
 }  // namespace octoclear::apps

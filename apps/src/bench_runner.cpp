@@ -1,0 +1,470 @@
+#include "bench_runner.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+#include "report_summary.h"
+
+namespace octoclear::apps {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr const char* kJournalMagic = "octoclear.bench.journal/1";
+constexpr const char* kBenchFormat = "octoclear.bench/1";
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void onInterrupt(int) {
+  g_interrupted.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+std::string num(double v) {
+  if (std::isnan(v)) return "";
+  return fixed(v, 3);
+}
+
+double parseDouble(const std::string& s, const std::string& what) {
+  if (s.empty()) return NAN;
+  try {
+    std::size_t pos = 0;
+    const double v = std::stod(s, &pos);
+    if (pos != s.size()) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    throw Error(what + ": '" + s + "' is not a number");
+  }
+}
+
+long long parseInt(const std::string& s, const std::string& what) {
+  try {
+    std::size_t pos = 0;
+    const long long v = std::stoll(s, &pos);
+    if (pos != s.size()) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    throw Error(what + ": '" + s + "' is not an integer");
+  }
+}
+
+std::string joinCsv(const std::vector<std::string>& fields) {
+  std::string line;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i) line += ',';
+    line += csvField(fields[i]);
+  }
+  return line;
+}
+
+std::string hex8(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%08x", v);
+  return buf;
+}
+
+Json benchJson(const BenchConfig& c) {
+  Json j;
+  j["format"] = kBenchFormat;
+  j["version"] = versionString();
+  j["preset"] = c.preset;
+  j["objects"] = c.objects;
+  j["scenes"] = c.scenes;
+  j["methods"] = c.methods;
+  j["perceive"] = c.perceive;
+  j["seed_base"] = c.seed_base;
+  j["seed_rule"] = "seed = seed_base + 1000 * objects + scene + 1";
+  j["time_budget_s"] = c.limits.time_budget_s;
+  j["max_replans"] = c.limits.max_replans;
+  return j;
+}
+
+struct JobKey {
+  int objects;
+  int scene;
+  int method_index;
+  bool operator<(const JobKey& o) const {
+    return std::tie(objects, scene, method_index) < std::tie(o.objects, o.scene, o.method_index);
+  }
+};
+
+/// Appends whole lines to the journal, one write() per line, flushed to disk.
+class Journal {
+ public:
+  explicit Journal(const fs::path& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw Error("cannot open journal '" + path.string() + "' for appending");
+  }
+  ~Journal() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+  void append(const RunRow& row) {
+    const std::string body = joinCsv(rowFields(row));
+    const std::string line = body + "," + hex8(crc32(body)) + "\n";
+    std::size_t done = 0;
+    while (done < line.size()) {
+      const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        throw Error("cannot append to journal '" + path_.string() + "' (disk full?)");
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    ::fdatasync(fd_);
+  }
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+};
+
+/// Reads the finished rows of a journal. Lines that are cut off (no newline), fail their
+/// checksum or do not parse are dropped (their jobs run again); `dropped` counts them.
+std::vector<RunRow> readJournal(const fs::path& path, const std::string& expected_header,
+                                int& dropped) {
+  dropped = 0;
+  std::vector<RunRow> rows;
+  if (!fs::exists(path)) return rows;
+  const std::string text = readFile(path);
+  std::size_t pos = 0;
+  bool first = true;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) {  // half-written last line
+      ++dropped;
+      break;
+    }
+    const std::string line = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    if (first) {
+      first = false;
+      if (line != expected_header)
+        throw Error("journal '" + path.string() + "' was written by other bench settings ('" +
+                    line + "', expected '" + expected_header +
+                    "'); use --overwrite to start again");
+      continue;
+    }
+    const std::size_t comma = line.rfind(',');
+    if (comma == std::string::npos || hex8(crc32(line.substr(0, comma))) != line.substr(comma + 1)) {
+      ++dropped;
+      continue;
+    }
+    std::vector<std::string> fields;
+    if (!splitCsvLine(line.substr(0, comma), fields)) {
+      ++dropped;
+      continue;
+    }
+    try {
+      rows.push_back(rowFromFields(fields, path.string()));
+    } catch (const Error&) {
+      ++dropped;
+    }
+  }
+  return rows;
+}
+
+/// The progress display: a bar redrawn in place on a terminal, one line per job otherwise.
+class Progress {
+ public:
+  Progress(std::size_t total, std::size_t already_done, int jobs)
+      : total_(total), done_(already_done), start_done_(already_done), jobs_(jobs),
+        tty_(stderrIsTerminal()), start_(std::chrono::steady_clock::now()) {
+    if (already_done > 0)
+      std::cerr << "bench: resuming, " << already_done << " of " << total
+                << " jobs already in the journal\n";
+  }
+  void finished(const RunRow& row) {
+    ++done_;
+    if (row.validated) ++ok_;
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const std::size_t ran = done_ - start_done_;
+    const double eta_s = ran ? elapsed_s / ran * static_cast<double>(total_ - done_) : 0.0;
+    if (tty_) {
+      const int width = 30;
+      const int filled = static_cast<int>(width * done_ / std::max<std::size_t>(total_, 1));
+      std::string bar(filled, '#');
+      bar += std::string(width - filled, '.');
+      std::fprintf(stderr, "\r[%s] %zu/%zu jobs  validated %zu  elapsed %s  eta %s   ",
+                   bar.c_str(), done_, total_, ok_,
+                   readableDuration(elapsed_s * 1000).c_str(),
+                   readableDuration(eta_s * 1000).c_str());
+      if (done_ == total_) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    } else {
+      std::fprintf(stderr,
+                   "bench: %zu/%zu objects=%d scene=%d method=%s status=%s moved=%d "
+                   "moved_twice=%d (%s)\n",
+                   done_, total_, row.objects, row.scene_index, row.method.c_str(),
+                   row.status.c_str(), row.obstacles_moved, row.moved_twice,
+                   readableDuration(row.times.total_ms).c_str());
+    }
+  }
+  void endLine() {
+    if (tty_ && done_ != total_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::size_t total_, done_, start_done_, ok_ = 0;
+  int jobs_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+const std::vector<std::string>& runColumns() {
+  static const std::vector<std::string> cols{
+      "objects", "scene", "method", "seed", "perceive", "status", "success", "validated",
+      "target_id", "objects_in_scene", "objects_found", "obstacles_moved", "moved_twice",
+      "replans", "task_planner_calls", "motion_planner_calls", "plan_actions", "reason",
+      "t_generate_ms", "t_render_ms", "t_perceive_ms", "t_plan_ms", "t_task_planner_ms",
+      "t_motion_planner_ms", "t_validate_ms", "t_total_ms", "version", "host"};
+  return cols;
+}
+
+std::vector<std::string> rowFields(const RunRow& r) {
+  const auto& t = r.times;
+  return {std::to_string(r.objects), std::to_string(r.scene_index), r.method,
+          std::to_string(r.seed), r.perceive ? "1" : "0", r.status, r.success ? "1" : "0",
+          r.validated ? "1" : "0", std::to_string(r.target_id),
+          std::to_string(r.objects_in_scene), std::to_string(r.objects_found),
+          std::to_string(r.obstacles_moved), std::to_string(r.moved_twice),
+          std::to_string(r.replans), std::to_string(r.task_planner_calls),
+          std::to_string(r.motion_planner_calls), std::to_string(r.plan_actions), r.reason,
+          num(t.generate_ms), num(t.render_ms), num(t.perceive_ms), num(t.plan_ms),
+          num(t.task_planner_ms), num(t.motion_planner_ms), num(t.validate_ms),
+          num(t.total_ms), versionString(), hostName()};
+}
+
+RunRow rowFromFields(const std::vector<std::string>& f, const std::string& source) {
+  const auto& cols = runColumns();
+  if (f.size() != cols.size())
+    throw Error(source + ": a row has " + std::to_string(f.size()) + " fields, expected " +
+                std::to_string(cols.size()));
+  auto I = [&](std::size_t i) { return static_cast<int>(parseInt(f[i], source + " " + cols[i])); };
+  auto D = [&](std::size_t i) { return parseDouble(f[i], source + " " + cols[i]); };
+  RunRow r;
+  r.objects = I(0);
+  r.scene_index = I(1);
+  r.method = f[2];
+  r.seed = static_cast<std::uint64_t>(parseInt(f[3], source + " seed"));
+  r.perceive = f[4] == "1";
+  r.status = f[5];
+  r.success = f[6] == "1";
+  r.validated = f[7] == "1";
+  r.target_id = I(8);
+  r.objects_in_scene = I(9);
+  r.objects_found = I(10);
+  r.obstacles_moved = I(11);
+  r.moved_twice = I(12);
+  r.replans = I(13);
+  r.task_planner_calls = I(14);
+  r.motion_planner_calls = I(15);
+  r.plan_actions = I(16);
+  r.reason = f[17];
+  r.times.generate_ms = D(18);
+  r.times.render_ms = D(19);
+  r.times.perceive_ms = D(20);
+  r.times.plan_ms = D(21);
+  r.times.task_planner_ms = D(22);
+  r.times.motion_planner_ms = D(23);
+  r.times.validate_ms = D(24);
+  r.times.total_ms = D(25);
+  return r;
+}
+
+int runBench(const BenchConfig& c) {
+  if (c.objects.empty()) throw Error("--objects: give at least one size");
+  for (int n : c.objects)
+    if (n < 1) throw Error("--objects: " + std::to_string(n) + " is not a positive count");
+  if (c.scenes < 1) throw Error("--scenes: " + std::to_string(c.scenes) + " must be >= 1");
+  if (c.methods.empty()) throw Error("--methods: give at least one method");
+  for (const auto& m : c.methods)
+    if (std::find(knownMethods().begin(), knownMethods().end(), m) == knownMethods().end())
+      throw Error("--methods: unknown method '" + m + "' (known: ngr, srivastava, dogar)");
+  if (std::set<std::string>(c.methods.begin(), c.methods.end()).size() != c.methods.size())
+    throw Error("--methods: a method is listed twice");
+  if (std::set<int>(c.objects.begin(), c.objects.end()).size() != c.objects.size())
+    throw Error("--objects: a size is listed twice");
+  if (c.jobs < 1) throw Error("--jobs: " + std::to_string(c.jobs) + " must be >= 1");
+
+  const std::vector<std::string> outputs{"bench.json", "runs.journal", "runs.csv", "summary.md",
+                                         "summary.png"};
+  prepareOutputDir(c.out, c.existing, outputs, {}, "--overwrite (start again) or --resume");
+
+  const Json config_json = benchJson(c);
+  const std::string config_text = config_json.dump(2) + "\n";
+  const fs::path bench_path = c.out / "bench.json";
+  if (c.existing == ExistingOutput::Resume && fs::exists(bench_path)) {
+    Json old;
+    try {
+      old = Json::parse(readFile(bench_path));
+    } catch (const nlohmann::json::exception& e) {
+      throw Error("'" + bench_path.string() + "' is not valid JSON: " + e.what());
+    }
+    for (auto it = config_json.begin(); it != config_json.end(); ++it) {
+      if (!old.contains(it.key()) || old[it.key()] != it.value())
+        throw Error("--resume: '" + bench_path.string() + "' was made with " + it.key() + " = " +
+                    (old.contains(it.key()) ? old[it.key()].dump() : std::string("(absent)")) +
+                    ", this command has " + it.value().dump() +
+                    "; use the same settings, or --overwrite to start again");
+    }
+  }
+  writeFileAtomic(bench_path, config_text);
+
+  // The job list, in the order runs.csv lists them.
+  std::vector<SceneJob> jobs;
+  std::vector<JobKey> keys;
+  for (int n : c.objects)
+    for (int s = 0; s < c.scenes; ++s)
+      for (std::size_t m = 0; m < c.methods.size(); ++m) {
+        SceneJob job;
+        job.preset = c.preset;
+        job.objects = n;
+        job.scene_index = s;
+        job.seed = benchSceneSeed(n, s, c.seed_base);
+        job.method = c.methods[m];
+        job.perceive = c.perceive;
+        job.limits = c.limits;
+        jobs.push_back(job);
+        keys.push_back({n, s, static_cast<int>(m)});
+      }
+  std::map<JobKey, std::size_t> index_of;
+  for (std::size_t i = 0; i < keys.size(); ++i) index_of[keys[i]] = i;
+
+  // Finished jobs from an interrupted run.
+  const fs::path journal_path = c.out / "runs.journal";
+  const std::string header = std::string(kJournalMagic) + " config=" + hex8(crc32(config_text));
+  std::vector<std::optional<RunRow>> results(jobs.size());
+  std::size_t already = 0;
+  if (c.existing == ExistingOutput::Resume) {
+    int dropped = 0;
+    const auto rows = readJournal(journal_path, header, dropped);
+    for (const auto& r : rows) {
+      const auto m = std::find(c.methods.begin(), c.methods.end(), r.method) - c.methods.begin();
+      const auto it = index_of.find({r.objects, r.scene_index, static_cast<int>(m)});
+      if (it == index_of.end() || results[it->second]) continue;
+      results[it->second] = r;
+      ++already;
+    }
+    if (dropped > 0)
+      std::cerr << "bench: " << dropped
+                << " incomplete line(s) in the journal (an interrupted write); those jobs run "
+                   "again\n";
+  }
+  // Rewrite the journal with only its good lines, so appending starts on a clean line.
+  {
+    std::string text = header + "\n";
+    for (const auto& r : results)
+      if (r) {
+        const std::string body = joinCsv(rowFields(*r));
+        text += body + "," + hex8(crc32(body)) + "\n";
+      }
+    writeFileAtomic(journal_path, text);
+  }
+
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (!results[i]) todo.push_back(i);
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  Journal journal(journal_path);
+  Progress progress(jobs.size(), already, c.jobs);
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> internal_error{false};
+  g_interrupted.store(false);
+  auto old_int = std::signal(SIGINT, onInterrupt);
+  auto old_term = std::signal(SIGTERM, onInterrupt);
+  std::string journal_error;
+
+  auto worker = [&]() {
+    while (!g_interrupted.load()) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size()) return;
+      RunRow row = runScene(jobs[todo[k]]);
+      std::lock_guard<std::mutex> lock(mutex);
+      if (row.status == "internal_error") internal_error.store(true);
+      try {
+        journal.append(row);
+      } catch (const Error& e) {
+        journal_error = e.what();
+        g_interrupted.store(true);
+      }
+      results[todo[k]] = row;
+      progress.finished(row);
+    }
+  };
+  const int threads = std::max(1, std::min<int>(c.jobs, static_cast<int>(todo.size())));
+  if (!todo.empty()) {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+  }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  progress.endLine();
+  if (!journal_error.empty()) throw Error(journal_error);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  std::size_t finished = 0;
+  for (const auto& r : results) finished += r ? 1 : 0;
+  if (finished < results.size()) {
+    std::cerr << "bench: interrupted after " << finished << " of " << results.size()
+              << " jobs; the journal keeps them. Continue with the same command and --resume.\n";
+    return kExitNoResult;
+  }
+
+  std::vector<RunRow> rows;
+  rows.reserve(results.size());
+  for (auto& r : results) rows.push_back(*r);  // in job order: objects, scene, method
+
+  std::string csv = joinCsv(runColumns()) + "\n";
+  for (const auto& r : rows) csv += joinCsv(rowFields(r)) + "\n";
+  writeFileAtomic(c.out / "runs.csv", csv);
+
+  SummaryInput in;
+  in.rows = rows;
+  in.sizes = c.objects;
+  in.methods = c.methods;
+  in.perceive = c.perceive;
+  in.preset = c.preset;
+  in.scenes = c.scenes;
+  in.command_line = c.command_line;
+  in.wall_s = already == 0 ? wall_s : NAN;
+  in.jobs = c.jobs;
+  in.host = hostName();
+  writeFileAtomic(c.out / "summary.md", summaryMarkdown(in));
+  writeSummaryImage(c.out / "summary.png", in);
+
+  std::cout << summaryTerminal(in);
+  std::cout << "wrote " << (c.out / "runs.csv").string() << ", summary.md, summary.png ("
+            << rows.size() << " runs, " << readableDuration(wall_s * 1000) << ")\n";
+  return internal_error.load() ? kExitInternalError : kExitOk;
+}
+
+}  // namespace octoclear::apps

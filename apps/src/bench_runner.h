@@ -1,0 +1,44 @@
+#pragma once
+/// The benchmark driver behind `octoclear bench` (apps only): the job list, parallel workers,
+/// the journal that makes a run resumable, runs.csv, and the progress display.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "run_common.h"
+#include "run_pipeline.h"
+
+namespace octoclear::apps {
+
+struct BenchConfig {
+  std::vector<int> objects{15, 20, 25, 30, 35, 40};
+  int scenes = 50;
+  std::vector<std::string> methods{"ngr", "srivastava", "dogar"};
+  bool perceive = false;
+  std::string preset = "paper";
+  std::uint64_t seed_base = 0;
+  int jobs = 1;
+  PlanningLimits limits;
+  std::filesystem::path out;
+  ExistingOutput existing = ExistingOutput::Refuse;
+  std::string command_line;  ///< recorded in summary.md
+};
+
+/// The columns of runs.csv, in order. Columns whose name starts with "t_" are measured wall
+/// times; "host" names the machine: these are the only columns that may differ between two
+/// runs of the same command.
+const std::vector<std::string>& runColumns();
+
+/// A row as CSV fields (in runColumns() order).
+std::vector<std::string> rowFields(const RunRow& row);
+/// Parses fields back (throws octoclear::Error naming `source` on a malformed row).
+RunRow rowFromFields(const std::vector<std::string>& fields, const std::string& source);
+
+/// Runs the benchmark: writes bench.json, runs.journal (one flushed line per finished job),
+/// and at the end runs.csv, summary.md and summary.png. Returns an ExitCode: 0 when every job
+/// ran (failed plans are data, not errors), 1 when interrupted (resume with --resume),
+/// 3 when a job hit an internal error. Throws octoclear::Error on bad input.
+int runBench(const BenchConfig& config);
+
+}  // namespace octoclear::apps

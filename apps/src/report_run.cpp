@@ -1,0 +1,399 @@
+#include "report_run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+#include "run_common.h"
+
+namespace octoclear::apps {
+namespace wm = octoclear::world_model;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+std::string shapeText(const wm::Shape& s) {
+  if (s.type == wm::ShapeType::Cylinder)
+    return "cylinder r " + fixed(s.radius_m * 100, 1) + " cm, h " + fixed(s.height_m * 100, 1) + " cm";
+  return "box " + fixed(s.size_x_m * 100, 1) + " x " + fixed(s.size_y_m * 100, 1) + " cm, h " +
+         fixed(s.height_m * 100, 1) + " cm";
+}
+
+std::string xy(const Vec3& p) { return "(" + fixed(p.x(), 3) + ", " + fixed(p.y(), 3) + ")"; }
+
+double phaseTotal(const RunRecord& r) {
+  double t = 0;
+  for (const auto& [name, ms] : r.phases) t += std::isnan(ms) ? 0 : ms;
+  return t;
+}
+
+}  // namespace
+
+std::string runReportMarkdown(const RunRecord& r) {
+  std::ostringstream md;
+  md << "# octoclear run\n\n";
+  md << "**Outcome:** " << r.outcome << "\n\n";
+  md << "![top view](report.png)\n\n";
+  md << "## Input\n\n";
+  md << "- " << r.input_kind << ": " << r.input << "\n";
+  if (!r.cloud_summary.empty()) md << "- cloud: " << r.cloud_summary << "\n";
+  if (r.ground_truth_objects >= 0)
+    md << "- ground truth: " << r.ground_truth_objects << " objects\n";
+
+  md << "\n## What was seen\n\n";
+  md << "- perception: " << r.perception_status << "\n";
+  const auto& t = r.scene.table;
+  md << "- table: " << fixed(t.length_m, 2) << " x " << fixed(t.width_m, 2) << " m, top "
+     << fixed(t.height_m, 2) << " m above the floor";
+  if (!t.support_polygon_W.empty()) md << ", support polygon of " << t.support_polygon_W.size() << " vertices";
+  md << "\n";
+  md << "- robot base at (" << fixed(r.scene.robot.base.x, 2) << ", " << fixed(r.scene.robot.base.y, 2)
+     << ") m, yaw " << fixed(r.scene.robot.base.yaw * 180 / M_PI, 0) << " deg\n";
+  if (r.scene.perception)
+    md << "- unknown space around the table: " << fixed(100 * r.scene.perception->unknown_fraction, 1)
+       << " %\n";
+  for (const auto& w : r.perception_warnings) md << "- warning: " << w << "\n";
+  for (const auto& m : r.suspected_merges) md << "- suspected merge: " << m << "\n";
+  md << "\n" << r.scene.objects.size() << " objects:\n\n";
+  if (!r.scene.objects.empty()) {
+    md << "| id | shape | centre x, y (m) | points | confidence |\n|---|---|---|---|---|\n";
+    for (const auto& o : r.scene.objects) {
+      md << "| " << o.id << (r.target_id && *r.target_id == o.id ? " (target)" : "") << " | "
+         << shapeText(o.shape) << " | " << xy(o.X_WO.translation()) << " | " << o.point_count
+         << " | " << fixed(o.confidence, 2) << " |\n";
+    }
+  }
+
+  md << "\n## What was planned\n\n";
+  if (r.target_id) md << "- target: object " << *r.target_id << " (" << r.target_rule << ")\n";
+  else md << "- target: none (" << r.target_rule << ")\n";
+  md << "- method: " << r.method << "\n";
+  if (r.planned) {
+    const auto& p = r.plan;
+    md << "- planner: " << p.status << (p.success ? "" : " (" + p.reason + ")") << "\n";
+    md << "- validator: " << (p.validated ? "accepted" : (p.success ? "rejected: " + p.reason : "not run"))
+       << "\n";
+    md << "- " << p.plan_actions << " actions; " << p.obstacles_moved << " obstacles moved, "
+       << p.moved_twice << " of them twice or more; " << p.replans << " replanning rounds; "
+       << p.task_planner_calls << " task-planner and " << p.motion_planner_calls
+       << " motion-planner calls\n";
+    if (!p.listing.empty()) md << "\nThe plan (plan.txt):\n\n```\n" << p.listing << (p.listing.back() == '\n' ? "" : "\n") << "```\n";
+  } else {
+    md << "- not planned\n";
+  }
+
+  md << "\n## Time per phase\n\n| phase | wall time |\n|---|---|\n";
+  for (const auto& [name, ms] : r.phases)
+    md << "| " << name << " | " << (std::isnan(ms) ? "–" : readableDuration(ms)) << " |\n";
+  md << "| **total** | " << readableDuration(phaseTotal(r)) << " |\n";
+
+  md << "\n## Files\n\n";
+  for (const auto& f : r.files) md << "- `" << f << "`\n";
+  md << "\noctoclear " << versionString() << "\n";
+  return md.str();
+}
+
+std::string runReportJson(const RunRecord& r) {
+  Json j;
+  j["format"] = "octoclear.run/1";
+  j["version"] = versionString();
+  j["input"] = {{"kind", r.input_kind}, {"source", r.input}};
+  j["perception_status"] = r.perception_status;
+  j["objects_found"] = r.scene.objects.size();
+  Json ids = Json::array();
+  for (const auto& o : r.scene.objects) ids.push_back(o.id);
+  j["object_ids"] = ids;
+  if (r.ground_truth_objects >= 0) j["ground_truth_objects"] = r.ground_truth_objects;
+  j["target_id"] = r.target_id ? Json(*r.target_id) : Json(nullptr);
+  j["target_rule"] = r.target_rule;
+  j["method"] = r.method;
+  Json p;
+  p["ran"] = r.planned;
+  p["status"] = r.plan.status;
+  p["success"] = r.plan.success;
+  p["validated"] = r.plan.validated;
+  p["reason"] = r.plan.reason;
+  p["plan_actions"] = r.plan.plan_actions;
+  p["obstacles_moved"] = r.plan.obstacles_moved;
+  p["moved_twice"] = r.plan.moved_twice;
+  p["replans"] = r.plan.replans;
+  p["task_planner_calls"] = r.plan.task_planner_calls;
+  p["motion_planner_calls"] = r.plan.motion_planner_calls;
+  j["plan"] = p;
+  Json times = Json::object();
+  for (const auto& [name, ms] : r.phases) times[name] = std::isnan(ms) ? Json(nullptr) : Json(ms);
+  j["times_ms"] = times;
+  j["exit_code"] = r.exit_code;
+  j["outcome"] = r.outcome;
+  return j.dump(2) + "\n";
+}
+
+std::string runReportTerminal(const RunRecord& r, const std::filesystem::path& out) {
+  std::ostringstream s;
+  s << "octoclear run: " << r.input_kind << " " << r.input << "\n";
+  if (!r.cloud_summary.empty()) s << "  cloud:      " << r.cloud_summary << "\n";
+  auto phase = [&](const std::string& name) -> std::string {
+    for (const auto& [n, ms] : r.phases)
+      if (n == name) return " (" + readableDuration(ms) + ")";
+    return "";
+  };
+  s << "  perception: " << r.perception_status;
+  if (r.perception_status != "not_run")
+    s << ", table " << fixed(r.scene.table.length_m, 2) << " x " << fixed(r.scene.table.width_m, 2)
+      << " m, " << r.scene.objects.size() << " objects" << phase("perceive");
+  else
+    s << " (ground truth: " << r.scene.objects.size() << " objects)";
+  s << "\n";
+  if (r.target_id) {
+    const auto* o = r.scene.findObject(*r.target_id);
+    s << "  target:     object " << *r.target_id << " (" << r.target_rule << ")";
+    if (o) s << " at " << xy(o->X_WO.translation()) << " m";
+    s << "\n";
+  }
+  if (r.planned) {
+    const auto& p = r.plan;
+    s << "  plan:       " << r.method << ": " << p.status;
+    if (p.success) s << (p.validated ? ", validated" : ", REJECTED by the validator");
+    s << "; " << p.plan_actions << " actions, " << p.obstacles_moved << " obstacles moved ("
+      << p.moved_twice << " twice), " << p.replans << " replans" << phase("plan") << "\n";
+  }
+  s << "  outcome:    " << r.outcome << "\n";
+  s << "  wrote " << out.string() << "/: ";
+  for (std::size_t i = 0; i < r.files.size(); ++i) s << (i ? " " : "") << r.files[i];
+  s << "\n";
+  return s.str();
+}
+
+namespace {
+
+/// World xy (m) to image pixels: a fixed scale, y up.
+struct View {
+  double scale_px_per_m = 700;
+  double x0_m = 0, y1_m = 0;  // world coordinates of the image's top-left
+  int off_x = 0, off_y = 0;
+  cv::Point operator()(double x, double y) const {
+    return {off_x + static_cast<int>(std::lround((x - x0_m) * scale_px_per_m)),
+            off_y + static_cast<int>(std::lround((y1_m - y) * scale_px_per_m))};
+  }
+  cv::Point operator()(const Vec2& p) const { return (*this)(p.x(), p.y()); }
+  int len(double m) const { return std::max(1, static_cast<int>(std::lround(m * scale_px_per_m))); }
+};
+
+void label(cv::Mat& img, const std::string& s, cv::Point p, double scale, cv::Scalar color,
+           int thickness = 1, bool halo = true) {
+  if (halo)
+    cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale, {255, 255, 255}, thickness + 2, cv::LINE_AA);
+  cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale, color, thickness, cv::LINE_AA);
+}
+
+std::vector<cv::Point> footprint(const wm::MovableObject& o, const View& v, const Vec2& at) {
+  std::vector<cv::Point> pts;
+  const double yaw = yawOf(o.X_WO);
+  if (o.shape.type == wm::ShapeType::Cylinder) {
+    for (int k = 0; k < 36; ++k) {
+      const double a = 2 * M_PI * k / 36;
+      pts.push_back(v(at.x() + o.shape.radius_m * std::cos(a), at.y() + o.shape.radius_m * std::sin(a)));
+    }
+  } else {
+    const double hx = o.shape.size_x_m / 2, hy = o.shape.size_y_m / 2;
+    for (auto [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
+      const double lx = sx * hx, ly = sy * hy;
+      pts.push_back(v(at.x() + lx * std::cos(yaw) - ly * std::sin(yaw),
+                      at.y() + lx * std::sin(yaw) + ly * std::cos(yaw)));
+    }
+  }
+  return pts;
+}
+
+cv::Scalar stepColor(int step) {
+  static const cv::Scalar palette[] = {{180, 80, 20},  {20, 130, 220}, {150, 40, 150},
+                                       {40, 150, 40},  {20, 60, 200},  {130, 130, 20},
+                                       {200, 40, 110}, {60, 60, 60}};
+  return palette[static_cast<std::size_t>(std::max(step, 0)) % 8];
+}
+
+void dashedLine(cv::Mat& img, cv::Point a, cv::Point b, cv::Scalar c, int thickness) {
+  const double L = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = std::max(1, static_cast<int>(L / 8));
+  for (int i = 0; i < n; i += 2) {
+    const double t0 = double(i) / n, t1 = std::min(1.0, double(i + 1) / n);
+    cv::line(img, {int(a.x + (b.x - a.x) * t0), int(a.y + (b.y - a.y) * t0)},
+             {int(a.x + (b.x - a.x) * t1), int(a.y + (b.y - a.y) * t1)}, c, thickness, cv::LINE_AA);
+  }
+}
+
+void arrow(cv::Mat& img, cv::Point a, cv::Point b, cv::Scalar c) {
+  cv::arrowedLine(img, a, b, c, 2, cv::LINE_AA, 0, std::min(0.3, 12.0 / std::max(1.0, std::hypot(b.x - a.x, b.y - a.y))));
+}
+
+}  // namespace
+
+void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) {
+  const wm::Scene& sc = r.scene;
+  // The world box to show: the table, the objects, the robot base, the put-downs.
+  double xmin = -sc.table.length_m / 2, xmax = sc.table.length_m / 2;
+  double ymin = -sc.table.width_m / 2, ymax = sc.table.width_m / 2;
+  auto grow = [&](double x, double y, double m) {
+    xmin = std::min(xmin, x - m);
+    xmax = std::max(xmax, x + m);
+    ymin = std::min(ymin, y - m);
+    ymax = std::max(ymax, y + m);
+  };
+  for (const auto& p : sc.table.support_polygon_W) grow(p.x(), p.y(), 0);
+  grow(sc.robot.base.x, sc.robot.base.y, 0.35);
+  for (const auto& o : sc.objects) grow(o.X_WO.translation().x(), o.X_WO.translation().y(), 0.1);
+  for (const auto& pd : r.plan.picture.put_downs) grow(pd.to_W.x(), pd.to_W.y(), 0.1);
+  xmin -= 0.05;
+  xmax += 0.05;
+  ymin -= 0.05;
+  ymax += 0.05;
+
+  const int map_w = 1000;
+  View v;
+  v.scale_px_per_m = map_w / (xmax - xmin);
+  v.scale_px_per_m = std::min(v.scale_px_per_m, 760.0 / (ymax - ymin));
+  v.x0_m = xmin;
+  v.y1_m = ymax;
+  v.off_x = 20;
+  v.off_y = 60;
+  const int map_h = static_cast<int>(std::lround((ymax - ymin) * v.scale_px_per_m));
+  const int legend_w = 330;
+  const int W = v.off_x + static_cast<int>(std::lround((xmax - xmin) * v.scale_px_per_m)) + 20 + legend_w;
+  const int H = std::max(v.off_y + map_h + 20, 560);
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+
+  // Table.
+  std::vector<cv::Point> table;
+  if (!sc.table.support_polygon_W.empty()) {
+    for (const auto& p : sc.table.support_polygon_W) table.push_back(v(p));
+  } else {
+    const double hx = sc.table.length_m / 2, hy = sc.table.width_m / 2;
+    table = {v(-hx, -hy), v(hx, -hy), v(hx, hy), v(-hx, hy)};
+  }
+  {
+    const double hx = sc.table.length_m / 2, hy = sc.table.width_m / 2;
+    std::vector<cv::Point> rect{v(-hx, -hy), v(hx, -hy), v(hx, hy), v(-hx, hy)};
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{rect}, cv::Scalar(205, 225, 240), cv::LINE_AA);
+    cv::polylines(img, rect, true, cv::Scalar(90, 120, 150), 2, cv::LINE_AA);
+  }
+  if (!sc.table.support_polygon_W.empty())
+    cv::polylines(img, table, true, cv::Scalar(60, 90, 120), 1, cv::LINE_AA);
+
+  // NGR (translucent red cells).
+  const auto& pic = r.plan.picture;
+  if (!pic.ngr_cells_W.empty()) {
+    cv::Mat overlay = img.clone();
+    const int half = std::max(1, v.len(pic.ngr_cell_m) / 2);
+    for (const auto& c : pic.ngr_cells_W) {
+      const cv::Point p = v(c);
+      cv::rectangle(overlay, {p.x - half, p.y - half}, {p.x + half, p.y + half}, cv::Scalar(90, 90, 235), cv::FILLED);
+    }
+    cv::addWeighted(overlay, 0.35, img, 0.65, 0, img);
+  }
+  // Clearance candidates.
+  for (const auto& c : pic.clearance_candidates_W) {
+    const cv::Point p = v(c);
+    cv::drawMarker(img, p, cv::Scalar(110, 110, 110), cv::MARKER_TILTED_CROSS, 9, 1, cv::LINE_AA);
+  }
+  // Robot base (a 0.65 m square, PR2-like) with its heading.
+  {
+    const double yaw = sc.robot.base.yaw, h = 0.325;
+    std::vector<cv::Point> base;
+    for (auto [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}})
+      base.push_back(v(sc.robot.base.x + sx * h * std::cos(yaw) - sy * h * std::sin(yaw),
+                       sc.robot.base.y + sx * h * std::sin(yaw) + sy * h * std::cos(yaw)));
+    cv::polylines(img, base, true, cv::Scalar(80, 80, 80), 2, cv::LINE_AA);
+    const cv::Point c = v(sc.robot.base.x, sc.robot.base.y);
+    arrow(img, c, v(sc.robot.base.x + 0.25 * std::cos(yaw), sc.robot.base.y + 0.25 * std::sin(yaw)),
+          cv::Scalar(80, 80, 80));
+    label(img, "robot", {c.x - 22, c.y + 18}, 0.5, cv::Scalar(60, 60, 60));
+  }
+  // Arm paths, numbered by step.
+  for (const auto& path : pic.arm_paths) {
+    if (path.xy_W.size() < 2) continue;
+    std::vector<cv::Point> pts;
+    for (const auto& q : path.xy_W) pts.push_back(v(q));
+    cv::polylines(img, pts, false, stepColor(path.step), 2, cv::LINE_AA);
+    label(img, std::to_string(path.step), pts.back() + cv::Point(6, -6), 0.5, stepColor(path.step), 1);
+  }
+  // Objects.
+  std::set<int> moved;
+  for (const auto& pd : pic.put_downs) moved.insert(pd.object_id);
+  for (const auto& o : sc.objects) {
+    const Vec2 at(o.X_WO.translation().x(), o.X_WO.translation().y());
+    const auto pts = footprint(o, v, at);
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(o.color.b, o.color.g, o.color.r), cv::LINE_AA);
+    const bool target = r.target_id && *r.target_id == o.id;
+    cv::polylines(img, pts, true, target ? cv::Scalar(0, 170, 0) : cv::Scalar(40, 40, 40),
+                  target ? 4 : (moved.count(o.id) ? 2 : 1), cv::LINE_AA);
+    const cv::Point c = v(at);
+    label(img, std::to_string(o.id), {c.x - 7, c.y + 5}, 0.42, cv::Scalar(0, 0, 0));
+    if (target) label(img, "TARGET", {c.x - 30, c.y - v.len(o.shape.footprintRadius()) - 6}, 0.5, cv::Scalar(0, 140, 0), 2);
+  }
+  // Put-downs: where each moved obstacle went, with the step.
+  for (const auto& pd : pic.put_downs) {
+    const wm::MovableObject* o = sc.findObject(pd.object_id);
+    const cv::Scalar c = stepColor(pd.step);
+    if (o) {
+      const auto pts = footprint(*o, v, pd.to_W);
+      for (std::size_t i = 0; i < pts.size(); ++i) dashedLine(img, pts[i], pts[(i + 1) % pts.size()], c, 2);
+    }
+    arrow(img, v(pd.from_W), v(pd.to_W), c);
+    const cv::Point p = v(pd.to_W);
+    label(img, std::to_string(pd.step) + ": " + std::to_string(pd.object_id), {p.x + 8, p.y + 16}, 0.45, c, 1);
+  }
+
+  // Title.
+  std::string title = "octoclear run: " + (r.method.empty() ? std::string("-") : r.method) + ", " +
+                      std::to_string(sc.objects.size()) + " objects";
+  if (r.target_id) title += ", target " + std::to_string(*r.target_id);
+  label(img, title, {20, 26}, 0.65, cv::Scalar(20, 20, 20), 1, false);
+  label(img, r.outcome.substr(0, 110), {20, 48}, 0.48, r.plan.validated ? cv::Scalar(0, 120, 0) : cv::Scalar(0, 0, 170), 1, false);
+
+  // Legend.
+  const int lx = W - legend_w + 10;
+  int ly = 90;
+  auto row = [&](const std::string& s) {
+    label(img, s, {lx + 40, ly + 5}, 0.45, cv::Scalar(30, 30, 30), 1, false);
+    ly += 28;
+  };
+  label(img, "legend (top view, x right, y up)", {lx, 70}, 0.48, cv::Scalar(20, 20, 20), 1, false);
+  cv::rectangle(img, {lx, ly - 8}, {lx + 30, ly + 8}, cv::Scalar(205, 225, 240), cv::FILLED);
+  row("table top");
+  cv::circle(img, {lx + 15, ly}, 9, cv::Scalar(0, 170, 0), 3, cv::LINE_AA);
+  row("target object");
+  cv::circle(img, {lx + 15, ly}, 9, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  row("object (id), colour as seen");
+  {
+    cv::Mat overlay = img.clone();
+    cv::rectangle(overlay, {lx, ly - 8}, {lx + 30, ly + 8}, cv::Scalar(90, 90, 235), cv::FILLED);
+    cv::addWeighted(overlay, 0.35, img, 0.65, 0, img);
+  }
+  row("negative goal region (NGR)");
+  cv::drawMarker(img, {lx + 15, ly}, cv::Scalar(110, 110, 110), cv::MARKER_TILTED_CROSS, 9, 1);
+  row("clearance location candidate");
+  arrow(img, {lx, ly}, {lx + 30, ly}, stepColor(1));
+  row("put-down \"step: object\"");
+  cv::line(img, {lx, ly}, {lx + 30, ly}, stepColor(2), 2, cv::LINE_AA);
+  row("gripper path, numbered by step");
+  label(img, std::to_string(static_cast<int>(std::lround(0.1 * v.scale_px_per_m))) + " px = 10 cm", {lx, ly + 10}, 0.45, cv::Scalar(60, 60, 60), 1, false);
+  cv::line(img, {lx, ly + 24}, {lx + v.len(0.1), ly + 24}, cv::Scalar(60, 60, 60), 2);
+  ly += 50;
+  if (!r.planned || !r.plan.success) {
+    label(img, "no plan: the picture shows the scene only", {lx, ly}, 0.45, cv::Scalar(0, 0, 170), 1, false);
+  }
+
+  writeViaTemporary(path, [&](const std::filesystem::path& tmp) {
+    if (!cv::imwrite(tmp.string(), img)) throw Error("cannot write '" + path.string() + "'");
+  });
+}
+
+}  // namespace octoclear::apps

@@ -1,0 +1,421 @@
+#include "report_summary.h"
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+#include "run_common.h"
+
+namespace octoclear::apps {
+
+namespace {
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+double sampleStd(const std::vector<double>& v) {
+  if (v.size() < 2) return v.empty() ? NAN : 0.0;
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string meanStd(double m, double s) {
+  if (std::isnan(m)) return "–";
+  return fixed(m, 2) + " ± " + fixed(s, 2);
+}
+
+std::string methodTitle(const std::string& m) {
+  if (m == "ngr") return "ngr (paper's method)";
+  if (m == "srivastava") return "srivastava (baseline)";
+  if (m == "dogar") return "dogar (target-only NGR)";
+  return m;
+}
+
+// The paper's Table 1 (METHOD.md): only the end points are given.
+std::optional<double> paperTwiceAt(const std::string& method, int size) {
+  if (method == "ngr" && size >= 15 && size <= 40) return 0.0;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<double> paperObstaclesMoved(const std::string& method, int size) {
+  if (method == "ngr" && size == 15) return 3.0;
+  if (method == "ngr" && size == 40) return 6.0;
+  if (method == "srivastava" && size == 15) return 3.4;
+  if (method == "srivastava" && size == 40) return 11.2;
+  return std::nullopt;
+}
+
+CellStats cellStats(const std::vector<RunRow>& rows, int size, const std::string& method) {
+  CellStats c;
+  std::vector<double> moved, twice, replans, total, plan;
+  for (const auto& r : rows) {
+    if (r.objects != size || r.method != method) continue;
+    ++c.runs;
+    if (r.success) ++c.planned;
+    total.push_back(r.times.total_ms);
+    plan.push_back(r.times.plan_ms);
+    if (!r.validated) continue;
+    ++c.validated;
+    moved.push_back(r.obstacles_moved);
+    twice.push_back(r.moved_twice);
+    replans.push_back(r.replans);
+    c.twice_max = std::max(c.twice_max, r.moved_twice);
+  }
+  c.moved_mean = mean(moved);
+  c.moved_std = sampleStd(moved);
+  c.twice_mean = mean(twice);
+  c.twice_std = sampleStd(twice);
+  c.replans_mean = mean(replans);
+  c.total_ms_median = median(total);
+  c.plan_ms_median = median(plan);
+  c.total_ms_max = total.empty() ? NAN : *std::max_element(total.begin(), total.end());
+  return c;
+}
+
+std::string summaryMarkdown(const SummaryInput& in) {
+  std::ostringstream md;
+  md << "# octoclear bench: obstacles moved to grasp the target (the paper's Table 1)\n\n";
+  md << "- command: `" << in.command_line << "`\n";
+  md << "- scenes: preset `" << in.preset << "`, " << in.scenes
+     << " per size, seed = 1000 * objects + scene + 1 (scene 0-based), the same scenes for every "
+        "method\n";
+  md << "- input: "
+     << (in.perceive ? "through the simulated depth camera and perception"
+                     : "ground truth (the generated scene)")
+     << "\n";
+  md << "- version " << versionString() << ", host `" << in.host << "`, " << in.jobs
+     << " job(s) in parallel";
+  if (!std::isnan(in.wall_s)) md << ", wall time " << readableDuration(in.wall_s * 1000);
+  else md << ", wall time not recorded (the run was resumed)";
+  md << "\n";
+  md << "- obstacles moved and moved-twice are the mean ± sample standard deviation over the "
+        "runs whose plan the independent validator accepted; paper rows are the figures of the "
+        "paper (only its end points are published)\n\n";
+
+  auto header = [&]() {
+    md << "| method |";
+    for (int n : in.sizes) md << " " << n << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < in.sizes.size(); ++i) md << "---|";
+    md << "\n";
+  };
+
+  md << "## Obstacles moved\n\n";
+  header();
+  for (const auto& m : in.methods) {
+    md << "| " << methodTitle(m) << " |";
+    for (int n : in.sizes) {
+      const auto c = cellStats(in.rows, n, m);
+      md << " " << meanStd(c.moved_mean, c.moved_std) << " |";
+    }
+    md << "\n";
+    if (m == "ngr" || m == "srivastava") {
+      md << "| " << (m == "ngr" ? "paper's method, paper" : "Srivastava, paper") << " |";
+      for (int n : in.sizes) {
+        const auto p = paperObstaclesMoved(m, n);
+        md << " " << (p ? fixed(*p, 1) : std::string("–")) << " |";
+      }
+      md << "\n";
+    }
+  }
+
+  md << "\n## Obstacles moved twice or more\n\n";
+  header();
+  for (const auto& m : in.methods) {
+    md << "| " << methodTitle(m) << " |";
+    for (int n : in.sizes) {
+      const auto c = cellStats(in.rows, n, m);
+      md << " " << meanStd(c.twice_mean, c.twice_std);
+      if (c.validated > 0) md << " (max " << c.twice_max << ")";
+      md << " |";
+    }
+    md << "\n";
+    if (m == "ngr") {
+      md << "| paper's method, paper |";
+      for (int n : in.sizes) {
+        const auto p = paperTwiceAt(m, n);
+        md << " " << (p ? fixed(*p, 1) : std::string("–")) << " |";
+      }
+      md << "\n";
+    }
+    if (m == "srivastava")
+      md << "| Srivastava, paper | 0.3 at the least, 3.0 at the most over 15-40 objects (the "
+            "sizes are not given) |"
+         << std::string(in.sizes.size() > 1 ? in.sizes.size() - 1 : 0, '|') << "\n";
+  }
+
+  md << "\n## Success (planned / validated / runs)\n\n";
+  header();
+  for (const auto& m : in.methods) {
+    md << "| " << methodTitle(m) << " |";
+    for (int n : in.sizes) {
+      const auto c = cellStats(in.rows, n, m);
+      md << " " << c.planned << " / " << c.validated << " / " << c.runs << " |";
+    }
+    md << "\n";
+  }
+
+  md << "\n## Time per run (median of all phases; median of planning and validation)\n\n";
+  header();
+  for (const auto& m : in.methods) {
+    md << "| " << methodTitle(m) << " |";
+    for (int n : in.sizes) {
+      const auto c = cellStats(in.rows, n, m);
+      md << " " << (std::isnan(c.total_ms_median) ? "–" : readableDuration(c.total_ms_median))
+         << "; " << (std::isnan(c.plan_ms_median) ? "–" : readableDuration(c.plan_ms_median))
+         << " |";
+    }
+    md << "\n";
+  }
+
+  // Outcomes other than a validated plan, with their reasons.
+  std::map<std::string, std::map<std::string, int>> failures;  // method -> status -> count
+  std::map<std::string, std::string> example;                  // method|status -> reason
+  for (const auto& r : in.rows) {
+    if (r.validated) continue;
+    const std::string status = r.success ? "rejected_by_validator" : r.status;
+    ++failures[r.method][status];
+    example.emplace(r.method + "|" + status, r.reason);
+  }
+  md << "\n## Runs without a validated plan\n\n";
+  if (failures.empty()) {
+    md << "None.\n";
+  } else {
+    md << "| method | outcome | runs | example reason |\n|---|---|---|---|\n";
+    for (const auto& m : in.methods)
+      for (const auto& [status, count] : failures[m])
+        md << "| " << m << " | " << status << " | " << count << " | "
+           << example[m + "|" + status] << " |\n";
+  }
+  return md.str();
+}
+
+std::string summaryTerminal(const SummaryInput& in) {
+  std::ostringstream out;
+  out << "obstacles moved (mean ± std over validated runs; validated/runs)\n";
+  out << "  objects";
+  for (const auto& m : in.methods) {
+    std::string h = m;
+    h.resize(std::max<std::size_t>(h.size(), 22), ' ');
+    out << "  " << h;
+  }
+  out << "\n";
+  for (int n : in.sizes) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "  %7d", n);
+    out << buf;
+    for (const auto& m : in.methods) {
+      const auto c = cellStats(in.rows, n, m);
+      std::string cell = meanStd(c.moved_mean, c.moved_std) + " (" + std::to_string(c.validated) +
+                         "/" + std::to_string(c.runs) + ")";
+      cell.resize(std::max<std::size_t>(cell.size(), 22), ' ');
+      out << "  " << cell;
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+namespace {
+
+cv::Scalar methodColor(const std::string& m, std::size_t index) {
+  if (m == "ngr") return {200, 90, 20};           // blue (BGR)
+  if (m == "srivastava") return {40, 40, 210};    // red
+  if (m == "dogar") return {40, 150, 40};         // green
+  static const cv::Scalar others[] = {{150, 40, 150}, {20, 140, 200}, {100, 100, 100}};
+  return others[index % 3];
+}
+
+/// A "nice" tick step for a range (1, 2 or 5 times a power of ten).
+double niceStep(double range, int target_ticks) {
+  const double raw = range / std::max(target_ticks, 1);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double f : {1.0, 2.0, 5.0, 10.0})
+    if (raw <= f * p) return f * p;
+  return 10 * p;
+}
+
+void text(cv::Mat& img, const std::string& s, cv::Point p, double scale = 0.45,
+          cv::Scalar color = {30, 30, 30}, int thickness = 1) {
+  cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale, color, thickness, cv::LINE_AA);
+}
+
+cv::Size textSize(const std::string& s, double scale = 0.45, int thickness = 1) {
+  int base = 0;
+  return cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &base);
+}
+
+void diamond(cv::Mat& img, cv::Point c, int r, cv::Scalar color, int thickness) {
+  std::vector<cv::Point> pts{{c.x, c.y - r}, {c.x + r, c.y}, {c.x, c.y + r}, {c.x - r, c.y}};
+  cv::polylines(img, pts, true, color, thickness, cv::LINE_AA);
+}
+
+struct Series {
+  std::string method;
+  cv::Scalar color;
+  std::vector<std::pair<int, std::pair<double, double>>> points;  // size -> (mean, std)
+};
+
+struct PaperMark {
+  double x, y;
+  cv::Scalar color;
+};
+
+void drawPanel(cv::Mat& img, cv::Rect area, const std::string& title, const std::string& ylabel,
+               const std::vector<int>& sizes, const std::vector<Series>& series,
+               const std::vector<PaperMark>& marks,
+               const std::vector<std::pair<double, std::string>>& hlines, cv::Scalar hcolor) {
+  const int left = 70, right = 20, top = 40, bottom = 55;
+  const cv::Rect plot(area.x + left, area.y + top, area.width - left - right,
+                      area.height - top - bottom);
+  const int min_size = *std::min_element(sizes.begin(), sizes.end());
+  const int max_size = *std::max_element(sizes.begin(), sizes.end());
+  const double x0 = min_size - 2.5, x1 = max_size + 2.5;
+  double ymax = 1.0;
+  for (const auto& s : series)
+    for (const auto& [n, ms] : s.points)
+      if (!std::isnan(ms.first)) ymax = std::max(ymax, ms.first + (std::isnan(ms.second) ? 0 : ms.second));
+  for (const auto& m : marks) ymax = std::max(ymax, m.y);
+  for (const auto& h : hlines) ymax = std::max(ymax, h.first);
+  const double ystep = niceStep(ymax * 1.1, 6);
+  ymax = std::ceil(ymax * 1.1 / ystep) * ystep;
+  auto X = [&](double x) {
+    return plot.x + static_cast<int>(std::lround((x - x0) / (x1 - x0) * plot.width));
+  };
+  auto Y = [&](double y) {
+    return plot.y + plot.height - static_cast<int>(std::lround(y / ymax * plot.height));
+  };
+
+  text(img, title, {area.x + left, area.y + 25}, 0.6, {20, 20, 20}, 1);
+  // Grid, ticks, labels.
+  for (double y = 0; y <= ymax + 1e-9; y += ystep) {
+    cv::line(img, {plot.x, Y(y)}, {plot.x + plot.width, Y(y)}, {225, 225, 225}, 1);
+    cv::line(img, {plot.x - 5, Y(y)}, {plot.x, Y(y)}, {60, 60, 60}, 1);
+    const std::string label = fixed(y, ystep < 1 ? 1 : 0);
+    const auto sz = textSize(label);
+    text(img, label, {plot.x - 8 - sz.width, Y(y) + sz.height / 2});
+  }
+  for (int n : sizes) {
+    cv::line(img, {X(n), plot.y + plot.height}, {X(n), plot.y + plot.height + 5}, {60, 60, 60}, 1);
+    const std::string label = std::to_string(n);
+    const auto sz = textSize(label);
+    text(img, label, {X(n) - sz.width / 2, plot.y + plot.height + 20});
+  }
+  cv::rectangle(img, plot, {60, 60, 60}, 1);
+  {
+    const std::string xl = "objects on the table";
+    const auto sz = textSize(xl, 0.5);
+    text(img, xl, {plot.x + plot.width / 2 - sz.width / 2, plot.y + plot.height + 45}, 0.5);
+  }
+  {
+    const auto sz = textSize(ylabel, 0.5);
+    cv::Mat label(sz.height + 10, sz.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    text(label, ylabel, {2, sz.height + 2}, 0.5);
+    cv::Mat rotated;
+    cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int rx = area.x + 8;
+    const int ry = plot.y + plot.height / 2 - rotated.rows / 2;
+    if (ry >= 0 && ry + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(rx, ry, rotated.cols, rotated.rows)));
+  }
+  // Reference lines (the paper's range).
+  for (const auto& [y, label] : hlines) {
+    for (int x = plot.x; x < plot.x + plot.width; x += 12)
+      cv::line(img, {x, Y(y)}, {std::min(x + 6, plot.x + plot.width), Y(y)}, hcolor, 1, cv::LINE_AA);
+    text(img, label, {plot.x + plot.width - textSize(label, 0.4).width - 4, Y(y) - 4}, 0.4, hcolor);
+  }
+  // Measured series, with a slight horizontal offset per method so error bars do not overlap.
+  for (std::size_t si = 0; si < series.size(); ++si) {
+    const auto& s = series[si];
+    const double dx = (static_cast<double>(si) - (series.size() - 1) / 2.0) * 0.35;
+    std::vector<cv::Point> line;
+    for (const auto& [n, ms] : s.points) {
+      if (std::isnan(ms.first)) continue;
+      const cv::Point p(X(n + dx), Y(ms.first));
+      if (!std::isnan(ms.second) && ms.second > 0) {
+        cv::line(img, {p.x, Y(ms.first - ms.second)}, {p.x, Y(ms.first + ms.second)}, s.color, 1,
+                 cv::LINE_AA);
+        cv::line(img, {p.x - 4, Y(ms.first - ms.second)}, {p.x + 4, Y(ms.first - ms.second)}, s.color, 1);
+        cv::line(img, {p.x - 4, Y(ms.first + ms.second)}, {p.x + 4, Y(ms.first + ms.second)}, s.color, 1);
+      }
+      line.push_back(p);
+    }
+    if (line.size() > 1) cv::polylines(img, line, false, s.color, 2, cv::LINE_AA);
+    for (const auto& p : line) cv::circle(img, p, 4, s.color, cv::FILLED, cv::LINE_AA);
+  }
+  for (const auto& m : marks) diamond(img, {X(m.x), Y(m.y)}, 8, m.color, 2);
+
+  // Legend (top left inside the plot).
+  int ly = plot.y + 18;
+  const int lx = plot.x + 12;
+  for (const auto& s : series) {
+    cv::line(img, {lx, ly - 4}, {lx + 26, ly - 4}, s.color, 2, cv::LINE_AA);
+    cv::circle(img, {lx + 13, ly - 4}, 4, s.color, cv::FILLED, cv::LINE_AA);
+    text(img, methodTitle(s.method) + ", measured", {lx + 34, ly});
+    ly += 20;
+  }
+  if (!marks.empty() || !hlines.empty()) {
+    diamond(img, {lx + 13, ly - 4}, 7, {90, 90, 90}, 2);
+    text(img, "the paper's figures (colour of the method)", {lx + 34, ly});
+  }
+}
+
+}  // namespace
+
+void writeSummaryImage(const std::filesystem::path& path, const SummaryInput& in) {
+  if (in.sizes.empty()) throw Error("summary: no sizes to plot");
+  const int W = 1400, H = 560;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<Series> moved, twice;
+  std::vector<PaperMark> moved_marks, twice_marks;
+  std::vector<std::pair<double, std::string>> hlines;
+  for (std::size_t mi = 0; mi < in.methods.size(); ++mi) {
+    const auto& m = in.methods[mi];
+    Series a{m, methodColor(m, mi), {}}, b{m, methodColor(m, mi), {}};
+    for (int n : in.sizes) {
+      const auto c = cellStats(in.rows, n, m);
+      a.points.push_back({n, {c.moved_mean, c.moved_std}});
+      b.points.push_back({n, {c.twice_mean, c.twice_std}});
+      if (const auto p = paperObstaclesMoved(m, n)) moved_marks.push_back({double(n), *p, a.color});
+      if (const auto p = paperTwiceAt(m, n)) twice_marks.push_back({double(n), *p, a.color});
+    }
+    moved.push_back(a);
+    twice.push_back(b);
+    if (m == "srivastava") {
+      hlines.push_back({0.3, "Srivastava, paper: min 0.3"});
+      hlines.push_back({3.0, "Srivastava, paper: max 3.0"});
+    }
+  }
+  const std::string input = in.perceive ? "perceived" : "ground truth";
+  drawPanel(img, cv::Rect(0, 0, W / 2, H), "Obstacles moved (" + input + ", " + in.preset + ")",
+            "obstacles moved (mean +- std)", in.sizes, moved, moved_marks, {}, {});
+  drawPanel(img, cv::Rect(W / 2, 0, W / 2, H), "Obstacles moved twice or more",
+            "obstacles moved twice or more (mean +- std)", in.sizes, twice, twice_marks, hlines,
+            methodColor("srivastava", 1));
+  writeViaTemporary(path, [&](const std::filesystem::path& tmp) {
+    if (!cv::imwrite(tmp.string(), img)) throw Error("cannot write '" + path.string() + "'");
+  });
+}
+
+}  // namespace octoclear::apps

@@ -1,0 +1,49 @@
+#pragma once
+/// The benchmark's summary (apps only): summary.md (a table like the paper's Table 1, with the
+/// paper's own figures beside the measured ones), summary.png (obstacles moved and moved-twice
+/// against the number of objects, one line per method) and a short terminal table.
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "run_pipeline.h"
+
+namespace octoclear::apps {
+
+struct SummaryInput {
+  std::vector<RunRow> rows;
+  std::vector<int> sizes;
+  std::vector<std::string> methods;
+  bool perceive = false;
+  std::string preset;
+  int scenes = 0;
+  std::string command_line;
+  double wall_s = NAN;  ///< NaN when the run was resumed (wall time not meaningful)
+  int jobs = 1;
+  std::string host;
+};
+
+/// Statistics of one (size, method) cell.
+struct CellStats {
+  int runs = 0, planned = 0, validated = 0;
+  double moved_mean = NAN, moved_std = NAN;        ///< over validated runs
+  double twice_mean = NAN, twice_std = NAN;        ///< over validated runs
+  int twice_max = 0;
+  double replans_mean = NAN;
+  double total_ms_median = NAN, plan_ms_median = NAN, total_ms_max = NAN;
+};
+
+/// The statistics of the rows of one size and method (sample standard deviation, n - 1).
+CellStats cellStats(const std::vector<RunRow>& rows, int size, const std::string& method);
+
+/// The paper's Table 1 figure for `method` at `size`, when the paper gives one.
+std::optional<double> paperObstaclesMoved(const std::string& method, int size);
+
+std::string summaryMarkdown(const SummaryInput& in);
+std::string summaryTerminal(const SummaryInput& in);
+/// Draws summary.png (OpenCV). Throws octoclear::Error when it cannot be written.
+void writeSummaryImage(const std::filesystem::path& path, const SummaryInput& in);
+
+}  // namespace octoclear::apps

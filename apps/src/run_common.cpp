@@ -1,0 +1,139 @@
+#include "run_common.h"
+
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::apps {
+namespace fs = std::filesystem;
+
+void prepareOutputDir(const fs::path& dir, ExistingOutput mode,
+                      const std::vector<std::string>& owned_outputs,
+                      const std::vector<fs::path>& inputs, const std::string& flag_hint) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw Error("output '" + dir.string() + "' exists and is not a directory");
+  auto isInput = [&](const fs::path& p) {
+    for (const auto& in : inputs) {
+      std::error_code e2;
+      if (fs::exists(in, e2) && fs::exists(p, e2) && fs::equivalent(in, p, e2)) return true;
+    }
+    return false;
+  };
+  for (const auto& name : owned_outputs) {
+    if (isInput(dir / name))
+      throw Error("the output '" + (dir / name).string() +
+                  "' is an input of this run; choose another --out directory");
+  }
+  if (!fs::exists(dir, ec)) {
+    fs::create_directories(dir, ec);
+    if (ec) throw Error("cannot create output directory '" + dir.string() + "': " + ec.message());
+    return;
+  }
+  const bool empty = fs::is_empty(dir, ec);
+  if (empty) return;
+  if (mode == ExistingOutput::Refuse)
+    throw Error("output directory '" + dir.string() + "' exists and is not empty; pass " +
+                flag_hint + " or choose another --out");
+  if (mode == ExistingOutput::Resume) return;
+  for (const auto& name : owned_outputs) {
+    const fs::path p = dir / name;
+    if (fs::exists(p, ec) && !isInput(p)) {
+      fs::remove(p, ec);
+      if (ec) throw Error("cannot remove old output '" + p.string() + "': " + ec.message());
+    }
+  }
+}
+
+std::string hostName() {
+  std::array<char, 256> buf{};
+  if (::gethostname(buf.data(), buf.size() - 1) != 0) return "unknown";
+  return std::string(buf.data());
+}
+
+std::string versionString() { return OCTOCLEAR_VERSION; }
+
+bool stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  out += '"';
+  return out;
+}
+
+bool splitCsvLine(const std::string& line, std::vector<std::string>& fields) {
+  fields.clear();
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
+          cur += '"';
+          ++i;
+        } else {
+          quoted = false;
+        }
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  fields.push_back(cur);
+  return !quoted;
+}
+
+std::uint32_t crc32(const std::string& bytes) {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
+      t[i] = c;
+    }
+    return t;
+  }();
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (unsigned char ch : bytes) crc = table[(crc ^ ch) & 0xFFu] ^ (crc >> 8);
+  return crc ^ 0xFFFFFFFFu;
+}
+
+std::string fixed(double value, int digits) {
+  if (std::isnan(value)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, value);
+  return buf;
+}
+
+std::string readableDuration(double ms) {
+  if (ms < 1000.0) return fixed(ms, 0) + " ms";
+  const double s = ms / 1000.0;
+  if (s < 60.0) return fixed(s, 1) + " s";
+  const long total = static_cast<long>(std::lround(s));
+  char buf[64];
+  if (total < 3600) {
+    std::snprintf(buf, sizeof buf, "%ld min %02ld s", total / 60, total % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ld h %02ld min", total / 3600, (total % 3600) / 60);
+  }
+  return buf;
+}
+
+}  // namespace octoclear::apps

@@ -1,0 +1,160 @@
+#include "run_pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "octoclear/perception/perception.h"
+#include "octoclear/world_model/error.h"
+#include "octoclear/world_model/scene_generator.h"
+#include "run_render.h"
+
+namespace octoclear::apps {
+namespace wm = octoclear::world_model;
+
+namespace {
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+std::uint64_t benchSceneSeed(int objects, int scene_index, std::uint64_t seed_base) {
+  return seed_base + 1000ull * static_cast<std::uint64_t>(objects) +
+         static_cast<std::uint64_t>(scene_index) + 1ull;
+}
+
+std::optional<int> farthestFromRobot(const wm::Scene& scene) {
+  std::optional<int> best;
+  double best_d = -1.0;
+  for (const auto& o : scene.objects) {
+    const double dx = o.X_WO.translation().x() - scene.robot.base.x;
+    const double dy = o.X_WO.translation().y() - scene.robot.base.y;
+    const double d = std::hypot(dx, dy);
+    if (d > best_d + 1e-12 || (std::abs(d - best_d) <= 1e-12 && best && o.id < *best)) {
+      best_d = d;
+      best = o.id;
+    }
+  }
+  return best;
+}
+
+std::optional<int> nearestTo(const wm::Scene& scene, double x_m, double y_m) {
+  std::optional<int> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const auto& o : scene.objects) {
+    const double d = std::hypot(o.X_WO.translation().x() - x_m, o.X_WO.translation().y() - y_m);
+    if (d < best_d - 1e-12 || (std::abs(d - best_d) <= 1e-12 && best && o.id < *best)) {
+      best_d = d;
+      best = o.id;
+    }
+  }
+  return best;
+}
+
+std::optional<int> matchPerceivedObject(const wm::Scene& truth, int gt_id,
+                                        const wm::Scene& perceived, double max_distance_m) {
+  const wm::MovableObject* o = truth.findObject(gt_id);
+  if (!o || !truth.camera || !perceived.perception) return std::nullopt;
+  // Ground-truth W -> camera (the cloud's frame S) -> perceived W'.
+  const Vec3 p_S = truth.camera->X_WC.inverse() * o->X_WO.translation();
+  const Vec3 p_W = perceived.perception->X_WS * p_S;
+  // Compare footprint centres: a perceived object may be shorter than the true one (its top
+  // unseen), so its centre's height differs.
+  std::optional<int> best;
+  double best_d = max_distance_m;
+  for (const auto& q : perceived.objects) {
+    const double d = std::hypot(q.X_WO.translation().x() - p_W.x(), q.X_WO.translation().y() - p_W.y());
+    if (d <= best_d) {
+      best_d = d;
+      best = q.id;
+    }
+  }
+  return best;
+}
+
+RunRow runScene(const SceneJob& job) {
+  RunRow row;
+  row.objects = job.objects;
+  row.scene_index = job.scene_index;
+  row.method = job.method;
+  row.seed = job.seed;
+  row.perceive = job.perceive;
+  row.times.render_ms = NAN;
+  row.times.perceive_ms = NAN;
+  const auto t_start = std::chrono::steady_clock::now();
+  try {
+    auto t0 = std::chrono::steady_clock::now();
+    wm::GeneratorConfig gen = wm::generatorPreset(job.preset);
+    gen.objects = job.objects;
+    gen.seed = job.seed;
+    const wm::Scene truth = wm::generateScene(gen);
+    row.times.generate_ms = msSince(t0);
+    row.objects_in_scene = static_cast<int>(truth.objects.size());
+
+    wm::Scene planned = truth;
+    std::optional<wm::OccupancyMap> map;
+    if (job.perceive) {
+      t0 = std::chrono::steady_clock::now();
+      const wm::PointCloud cloud = renderSceneCloud(truth, job.seed);
+      row.times.render_ms = msSince(t0);
+      t0 = std::chrono::steady_clock::now();
+      perception::PerceptionConfig pc;
+      perception::PerceptionResult perceived = perception::perceive(cloud, pc);
+      row.times.perceive_ms = msSince(t0);
+      row.objects_found = static_cast<int>(perceived.scene.objects.size());
+      if (perceived.status != perception::PerceptionStatus::Ok) {
+        row.status = std::string("perception_") + perception::toString(perceived.status);
+        row.reason = "perception found no usable table or objects";
+        row.times.total_ms = msSince(t_start);
+        return row;
+      }
+      planned = perceived.scene;
+      planned.target_id.reset();
+      if (truth.target_id) planned.target_id = matchPerceivedObject(truth, *truth.target_id, planned);
+      if (!planned.target_id) {
+        row.status = "no_target";
+        row.reason = "the ground-truth target was not found by perception";
+        row.times.total_ms = msSince(t_start);
+        return row;
+      }
+      map = std::move(perceived.map);
+    } else {
+      row.objects_found = row.objects_in_scene;
+      if (!planned.target_id) planned.target_id = farthestFromRobot(planned);
+    }
+    row.target_id = planned.target_id ? *planned.target_id : -1;
+    if (!planned.target_id) {
+      row.status = "no_target";
+      row.reason = "the scene has no objects";
+      row.times.total_ms = msSince(t_start);
+      return row;
+    }
+
+    const PlanOutcome plan =
+        planScene(planned, map ? &*map : nullptr, job.method, job.seed, job.limits);
+    row.status = plan.status;
+    row.success = plan.success;
+    row.validated = plan.validated;
+    row.reason = plan.reason;
+    row.obstacles_moved = plan.obstacles_moved;
+    row.moved_twice = plan.moved_twice;
+    row.replans = plan.replans;
+    row.task_planner_calls = plan.task_planner_calls;
+    row.motion_planner_calls = plan.motion_planner_calls;
+    row.plan_actions = plan.plan_actions;
+    row.times.plan_ms = plan.plan_ms;
+    row.times.task_planner_ms = plan.task_planner_ms;
+    row.times.motion_planner_ms = plan.motion_planner_ms;
+    row.times.validate_ms = plan.validate_ms;
+  } catch (const Error& e) {
+    row.status = "error";
+    row.reason = e.what();
+  } catch (const std::exception& e) {
+    row.status = "internal_error";
+    row.reason = e.what();
+  }
+  row.times.total_ms = msSince(t_start);
+  return row;
+}
+
+}  // namespace octoclear::apps

@@ -1,0 +1,135 @@
+#pragma once
+/// The pipeline behind `octoclear run` and `octoclear bench` (apps only): one scene and one
+/// method in, one row of measurements out. The benchmark driver knows only runScene(); the
+/// planning step is behind planScene() (run_planning.cpp), the one place that calls the TAMP
+/// core.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "octoclear/world_model/occupancy_map.h"
+#include "octoclear/world_model/scene.h"
+
+namespace octoclear::apps {
+
+/// Methods the planner offers (`--method`), in the order they are listed.
+const std::vector<std::string>& knownMethods();
+
+/// The seed of scene `scene_index` (0-based) of size `objects` in a benchmark:
+/// seed_base + 1000 * objects + scene_index + 1. Every method runs on the same scenes.
+std::uint64_t benchSceneSeed(int objects, int scene_index, std::uint64_t seed_base);
+
+/// Limits of one planning run.
+struct PlanningLimits {
+  double time_budget_s = 30.0;  ///< wall time for the whole clearance planning loop
+  int max_replans = 100;        ///< replanning rounds before giving up
+};
+
+/// One benchmark job: the generated scene (preset, objects, seed) x one method.
+struct SceneJob {
+  std::string preset = "paper";
+  int objects = 15;
+  int scene_index = 0;
+  std::uint64_t seed = 1;
+  std::string method = "ngr";
+  bool perceive = false;  ///< through the simulated camera and perception, not ground truth
+  PlanningLimits limits;
+};
+
+/// Wall time of each phase, milliseconds (NaN when the phase did not run).
+struct PhaseTimes {
+  double generate_ms = 0, render_ms = 0, perceive_ms = 0, plan_ms = 0, task_planner_ms = 0,
+         motion_planner_ms = 0, validate_ms = 0, total_ms = 0;
+};
+
+/// What of a plan the top-view picture shows, in W's xy plane (metres).
+struct PlanPicture {
+  struct Path {
+    int step = 0;                 ///< 1-based action number in the plan
+    std::vector<Vec2> xy_W;       ///< the gripper's path seen from above
+  };
+  std::vector<Path> arm_paths;
+  std::vector<Vec2> clearance_candidates_W;  ///< locations the planner considered
+  struct PutDown {
+    int step = 0;
+    int object_id = 0;
+    Vec2 from_W = Vec2::Zero();
+    Vec2 to_W = Vec2::Zero();
+  };
+  std::vector<PutDown> put_downs;
+  std::vector<Vec2> ngr_cells_W;  ///< centres of the NGR's voxel columns
+  double ngr_cell_m = 0.0;        ///< their edge length
+};
+
+/// What the planner and the validator said about one scene (the planning step's outcome).
+struct PlanOutcome {
+  std::string status = "not_run";  ///< the planner's status ("success", "no_plan", ...)
+  bool success = false;            ///< the planner returned a plan
+  bool validated = false;          ///< the independent validator accepted it
+  std::string reason;              ///< why not, when !success or !validated
+  int obstacles_moved = 0;         ///< distinct obstacles picked and put away
+  int moved_twice = 0;             ///< obstacles moved two or more times
+  int replans = 0;                 ///< replanning rounds
+  int task_planner_calls = 0;
+  int motion_planner_calls = 0;
+  int plan_actions = 0;            ///< actions in the plan
+  double plan_ms = 0, task_planner_ms = 0, motion_planner_ms = 0, validate_ms = 0;
+  std::string plan_json;           ///< plan.json text ("" when there is no plan)
+  std::string listing;             ///< the readable listing ("" when there is no plan)
+  PlanPicture picture;             ///< what report.png draws of the plan
+};
+
+/// True when this build contains the TAMP planner (issue 6).
+bool plannerAvailable();
+
+/// Plans `scene` (its target_id must be set) with `method`, then validates the plan on the
+/// same scene. `map` is perception's occupancy map (null: from ground truth). Expected
+/// failures are statuses in the outcome; throws octoclear::Error for bad input.
+PlanOutcome planScene(const world_model::Scene& scene, const world_model::OccupancyMap* map,
+                      const std::string& method, std::uint64_t seed, const PlanningLimits& limits);
+
+/// One row of runs.csv.
+struct RunRow {
+  // The job.
+  int objects = 0;
+  int scene_index = 0;
+  std::string method;
+  std::uint64_t seed = 0;
+  bool perceive = false;
+  // What happened.
+  std::string status;           ///< planner status, or "error" / "internal_error" / "no_target"
+  bool success = false;
+  bool validated = false;
+  int target_id = -1;           ///< in the scene that was planned on (-1: none)
+  int objects_in_scene = 0;     ///< ground truth
+  int objects_found = 0;        ///< perceived (== objects_in_scene from ground truth)
+  int obstacles_moved = 0;
+  int moved_twice = 0;
+  int replans = 0;
+  int task_planner_calls = 0;
+  int motion_planner_calls = 0;
+  int plan_actions = 0;
+  std::string reason;
+  PhaseTimes times;
+};
+
+/// Runs one job: generate the scene, optionally render and perceive it, plan, validate.
+/// Never throws: errors become rows with status "error" (bad input, e.g. the objects do not
+/// fit) or "internal_error".
+RunRow runScene(const SceneJob& job);
+
+/// The perceived object that corresponds to ground-truth object `gt_id` of `truth`: the one
+/// whose centre (mapped into the perceived scene's frame through the sensor pose) is nearest,
+/// if within `max_distance_m`. Needs truth.camera and perceived.perception.
+std::optional<int> matchPerceivedObject(const world_model::Scene& truth, int gt_id,
+                                        const world_model::Scene& perceived,
+                                        double max_distance_m = 0.08);
+
+/// The object farthest from the robot's base (ties: the smaller id); nullopt when no objects.
+std::optional<int> farthestFromRobot(const world_model::Scene& scene);
+
+/// The object nearest to (x, y) in W (ties: the smaller id); nullopt when no objects.
+std::optional<int> nearestTo(const world_model::Scene& scene, double x_m, double y_m);
+
+}  // namespace octoclear::apps

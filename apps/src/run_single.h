@@ -1,0 +1,34 @@
+#pragma once
+/// `octoclear run`: one cloud (or the embedded default scene) from perception to a validated
+/// plan and its report (apps only).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "run_pipeline.h"
+
+namespace octoclear::apps {
+
+struct RunOptions {
+  std::optional<std::filesystem::path> cloud;  ///< a recorded or generated cloud
+  std::optional<std::filesystem::path> scene;  ///< a ground-truth scene.json (no perception)
+  // The embedded default, used when neither cloud nor scene is given.
+  std::string preset = "paper";
+  int objects = 20;
+  std::uint64_t seed = 1;
+  /// "auto", "farthest", an object id, or "nearest-to X,Y" (metres, W).
+  std::vector<std::string> target{"auto"};
+  std::string method = "ngr";
+  std::optional<Vec3> sensor_origin_S;
+  std::optional<std::filesystem::path> perception_config;
+  PlanningLimits limits;
+  std::filesystem::path out = "out/run";
+  bool overwrite = false;
+};
+
+/// Runs it all and writes the outputs; returns an ExitCode (0 validated plan, 1 no plan or
+/// nothing to plan, 2 bad input). Throws octoclear::Error for bad input.
+int runSingle(const RunOptions& options);
+
+}  // namespace octoclear::apps

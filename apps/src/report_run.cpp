@@ -113,6 +113,9 @@ std::string runReportJson(const RunRecord& r) {
   j["object_ids"] = ids;
   if (r.ground_truth_objects >= 0) j["ground_truth_objects"] = r.ground_truth_objects;
   j["target_id"] = r.target_id ? Json(*r.target_id) : Json(nullptr);
+  const wm::MovableObject* target = r.target_id ? r.scene.findObject(*r.target_id) : nullptr;
+  j["target_xy_m"] = target ? Json::array({target->X_WO.translation().x(), target->X_WO.translation().y()})
+                            : Json(nullptr);
   j["target_rule"] = r.target_rule;
   j["method"] = r.method;
   Json p;

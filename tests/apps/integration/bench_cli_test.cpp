@@ -1,0 +1,210 @@
+// `octoclear bench` from the command line: a tiny benchmark (2 sizes x 2 scenes x 2 methods),
+// its files, --jobs 2 equal to --jobs 1, resuming after an interruption, refusing to mix
+// results.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "e2e_cli_support.h"
+
+extern char** environ;
+
+namespace octoclear::test {
+namespace {
+namespace fs = std::filesystem;
+
+std::vector<std::string> tinyBench(const fs::path& out, int jobs) {
+  return {"bench", "--objects", "15,20", "--scenes", "2", "--methods", "ngr,srivastava",
+          "--jobs", std::to_string(jobs), "--out", out.string()};
+}
+
+/// The reference run, made once for the whole suite (it is the slowest part).
+class BenchCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ref_dir_ = new fs::path(scratchDir("bench_cli_ref"));
+    const fs::path out = *ref_dir_ / "out";
+    ref_result_ = new CommandResult(runOctoclear(tinyBench(out, 1), *ref_dir_));
+  }
+  static void TearDownTestSuite() {
+    delete ref_dir_;
+    delete ref_result_;
+  }
+  static fs::path refOut() { return *ref_dir_ / "out"; }
+  static fs::path* ref_dir_;
+  static CommandResult* ref_result_;
+};
+fs::path* BenchCli::ref_dir_ = nullptr;
+CommandResult* BenchCli::ref_result_ = nullptr;
+
+TEST_F(BenchCli, WritesRowsSummaryAndPicture) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  for (const char* f : {"bench.json", "runs.journal", "runs.csv", "summary.md", "summary.png"})
+    EXPECT_TRUE(fs::exists(refOut() / f)) << f;
+  const auto lines = readLines(refOut() / "runs.csv");
+  ASSERT_EQ(lines.size(), 1u + 2 * 2 * 2) << "header + one row per size, scene and method";
+  const auto header = csvSplit(lines[0]);
+  for (const char* col : {"objects", "scene", "method", "seed", "success", "validated",
+                          "obstacles_moved", "moved_twice", "replans", "task_planner_calls",
+                          "motion_planner_calls", "t_plan_ms", "t_total_ms", "version", "host"})
+    EXPECT_NE(std::find(header.begin(), header.end(), col), header.end()) << col;
+  // Rows in job order: objects, then scene, then method as given; seeds by the documented rule.
+  const auto r0 = csvSplit(lines[1]), r1 = csvSplit(lines[2]), r7 = csvSplit(lines[8]);
+  EXPECT_EQ(r0[0], "15");
+  EXPECT_EQ(r0[1], "0");
+  EXPECT_EQ(r0[2], "ngr");
+  EXPECT_EQ(r0[3], "15001");
+  EXPECT_EQ(r1[2], "srivastava");
+  EXPECT_EQ(r1[3], "15001") << "every method runs on the same scene";
+  EXPECT_EQ(r7[0], "20");
+  EXPECT_EQ(r7[1], "1");
+  EXPECT_EQ(r7[3], "20002");
+  // Every job reached the planner: no generation or internal errors.
+  const auto status_col = std::find(header.begin(), header.end(), "status") - header.begin();
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = csvSplit(lines[i]);
+    EXPECT_NE(f[status_col], "error") << lines[i];
+    EXPECT_NE(f[status_col], "internal_error") << lines[i];
+  }
+  const std::string md = slurp(refOut() / "summary.md");
+  EXPECT_NE(md.find("| method | 15 | 20 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("3.0"), std::string::npos) << "the paper's figure at 15 objects";
+  EXPECT_NE(md.find("3.4"), std::string::npos) << "Srivastava's figure at 15 objects";
+  const std::string png = slurp(refOut() / "summary.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // The non-terminal progress display: one line per finished job.
+  std::size_t progress_lines = 0;
+  for (std::size_t p = ref_result_->err.find("bench: "); p != std::string::npos;
+       p = ref_result_->err.find("bench: ", p + 1))
+    ++progress_lines;
+  EXPECT_EQ(progress_lines, 8u) << ref_result_->err;
+}
+
+TEST_F(BenchCli, TwoJobsGiveTheSameRowsAsOne) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const fs::path dir = scratchDir("bench_cli_jobs2");
+  const auto r = runOctoclear(tinyBench(dir / "out", 2), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(deterministicCsv(dir / "out" / "runs.csv"), deterministicCsv(refOut() / "runs.csv"));
+}
+
+TEST_F(BenchCli, ResumeRedoesAHalfWrittenLineAndKeepsTheRest) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const fs::path dir = scratchDir("bench_cli_resume_cut");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  // An interrupted run: bench.json, and a journal of 3 finished rows plus half of a fourth.
+  fs::copy_file(refOut() / "bench.json", out / "bench.json");
+  const auto journal = readLines(refOut() / "runs.journal");
+  ASSERT_EQ(journal.size(), 9u);
+  {
+    std::ofstream j(out / "runs.journal", std::ios::binary);
+    for (int i = 0; i < 4; ++i) j << journal[i] << "\n";
+    j << journal[4].substr(0, journal[4].size() / 2);  // cut off mid-line
+  }
+  auto args = tinyBench(out, 1);
+  args.push_back("--resume");
+  const auto r = runOctoclear(args, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 of 8 jobs already in the journal"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("incomplete line"), std::string::npos) << r.err;
+  EXPECT_EQ(deterministicCsv(out / "runs.csv"), deterministicCsv(refOut() / "runs.csv"));
+  EXPECT_EQ(readLines(out / "runs.journal").size(), 9u) << "header + 8 whole rows, no fragment";
+}
+
+TEST_F(BenchCli, ResumesAfterTheProcessIsKilled) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const fs::path dir = scratchDir("bench_cli_kill");
+  const fs::path out = dir / "out";
+  auto args = tinyBench(out, 1);
+  std::vector<std::string> argv_s{octoclearBinary().string()};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // Kill it (no chance to clean up) once two jobs are in the journal.
+  bool killed = false;
+  for (int i = 0; i < 6000; ++i) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) break;  // finished before we could kill it
+    if (fs::exists(out / "runs.journal") && readLines(out / "runs.journal").size() >= 3) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      killed = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!killed) GTEST_SKIP() << "the tiny bench finished before it could be killed";
+  EXPECT_FALSE(fs::exists(out / "runs.csv")) << "no results file after a killed run";
+  // Without --resume the directory is refused; with it the run completes.
+  auto again = runOctoclear(args, dir);
+  EXPECT_EQ(again.exit_code, 2) << again.err;
+  EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
+  args.push_back("--resume");
+  const auto r = runOctoclear(args, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("already in the journal"), std::string::npos) << r.err;
+  EXPECT_EQ(deterministicCsv(out / "runs.csv"), deterministicCsv(refOut() / "runs.csv"));
+}
+
+TEST_F(BenchCli, RefusesToResumeWithOtherSettings) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const fs::path dir = scratchDir("bench_cli_other");
+  fs::copy(refOut(), dir / "out");
+  const auto r = runOctoclear({"bench", "--objects", "15,25", "--scenes", "2", "--methods",
+                               "ngr,srivastava", "--out", (dir / "out").string(), "--resume"},
+                              dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("objects"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[15,20]"), std::string::npos) << r.err;
+}
+
+TEST(BenchCliInput, RefusesANonEmptyOutputDirectory) {
+  const fs::path dir = scratchDir("bench_cli_nonempty");
+  fs::create_directories(dir / "out");
+  std::ofstream(dir / "out" / "notes.txt") << "mine\n";
+  const auto r = runOctoclear(tinyBench(dir / "out", 1), dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not empty"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir / "out" / "notes.txt"), "mine\n");
+}
+
+TEST(BenchCliInput, BadFlagsAreBadInput) {
+  const fs::path dir = scratchDir("bench_cli_bad");
+  EXPECT_EQ(runOctoclear({"bench", "--methods", "astar", "--out", (dir / "o").string()}, dir).exit_code, 2);
+  EXPECT_EQ(runOctoclear({"bench", "--scenes", "0", "--out", (dir / "o").string()}, dir).exit_code, 2);
+  EXPECT_EQ(runOctoclear({"bench", "--objects", "15,x", "--out", (dir / "o").string()}, dir).exit_code, 2);
+  EXPECT_EQ(runOctoclear({"bench", "--scenes", "1"}, dir).exit_code, 2) << "--out is required";
+  const auto r = runOctoclear({"bench", "--overwrite", "--resume", "--out", (dir / "o").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(BenchCliInput, HelpListsEveryFlagWithItsDefault) {
+  const fs::path dir = scratchDir("bench_cli_help");
+  const auto r = runOctoclear({"bench", "--help"}, dir);
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* flag : {"--objects", "--scenes", "--methods", "--perceive", "--preset",
+                           "--seed-base", "--jobs", "--time-budget", "--max-replans", "--out",
+                           "--overwrite", "--resume"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  EXPECT_NE(r.out.find("15,20,25,30,35,40"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("seconds"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace octoclear::test

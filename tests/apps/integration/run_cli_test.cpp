@@ -1,0 +1,191 @@
+// `octoclear run` from the command line: the embedded default end to end, its files and exit
+// codes, target choice, refusing to mix outputs, bad input, recorded clouds.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "e2e_cli_support.h"
+#include "octoclear/world_model/scene_io.h"
+
+namespace octoclear::test {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+/// The embedded default (no arguments but --out), run once for the suite.
+class RunCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(scratchDir("run_cli_default"));
+    result_ = new CommandResult(runOctoclear({"run", "--out", (*dir_ / "out").string()}, *dir_));
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete result_;
+  }
+  static fs::path out() { return *dir_ / "out"; }
+  static fs::path* dir_;
+  static CommandResult* result_;
+};
+fs::path* RunCli::dir_ = nullptr;
+CommandResult* RunCli::result_ = nullptr;
+
+TEST_F(RunCli, DefaultSceneGivesAValidatedPlanAndTheReport) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->out << result_->err;
+  for (const char* f : {"input_scene.json", "input_cloud.pcd", "scene.json", "labels.pcd",
+                        "perception.png", "map.bt", "map.bt.owners", "plan.json", "plan.txt",
+                        "report.png", "report.md", "run.json"})
+    EXPECT_TRUE(fs::exists(out() / f)) << f;
+  const json run = json::parse(slurp(out() / "run.json"));
+  EXPECT_EQ(run["format"], "octoclear.run/1");
+  EXPECT_EQ(run["input"]["kind"], "generated");
+  EXPECT_TRUE(run["plan"]["success"].get<bool>());
+  EXPECT_TRUE(run["plan"]["validated"].get<bool>());
+  EXPECT_GE(run["plan"]["plan_actions"].get<int>(), 1);
+  // The scene that was planned on is the perceived one, and it names the target.
+  const json scene = json::parse(slurp(out() / "scene.json"));
+  ASSERT_TRUE(scene["target_id"].is_number_integer());
+  EXPECT_EQ(run["target_id"], scene["target_id"]);
+  EXPECT_FALSE(scene["perception"].is_null());
+  // Perception found (nearly) every generated object.
+  const int gt = run["ground_truth_objects"].get<int>();
+  EXPECT_EQ(gt, 20);
+  EXPECT_GE(run["objects_found"].get<int>(), gt - 2);
+  // The report names the phases and the terminal summary is short.
+  const std::string md = slurp(out() / "report.md");
+  for (const char* s : {"## What was seen", "## What was planned", "## Time per phase", "perceive", "plan"})
+    EXPECT_NE(md.find(s), std::string::npos) << s;
+  EXPECT_NE(result_->out.find("outcome:"), std::string::npos) << result_->out;
+  EXPECT_LT(std::count(result_->out.begin(), result_->out.end(), '\n'), 12);
+  const std::string png = slurp(out() / "report.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+TEST_F(RunCli, SameCommandGivesTheSameFiles) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path dir = scratchDir("run_cli_again");
+  const auto r = runOctoclear({"run", "--out", (dir / "out").string()}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"input_cloud.pcd", "scene.json", "labels.pcd", "map.bt", "plan.json", "plan.txt"})
+    EXPECT_EQ(slurp(dir / "out" / f), slurp(out() / f)) << f << " differs between two runs";
+}
+
+TEST_F(RunCli, RefusesANonEmptyOutputUnlessOverwrite) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path dir = scratchDir("run_cli_refuse");
+  fs::copy(out(), dir / "out");
+  std::ofstream(dir / "out" / "notes.txt") << "mine\n";
+  const auto before = slurp(dir / "out" / "plan.json");
+  const auto refused = runOctoclear({"run", "--out", (dir / "out").string()}, dir);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("--overwrite"), std::string::npos) << refused.err;
+  EXPECT_EQ(slurp(dir / "out" / "plan.json"), before);
+  // --overwrite replaces the old outputs and leaves other files alone; a plan.json is there
+  // only when this run found a plan (no stale one from the earlier run).
+  const auto over = runOctoclear({"run", "--seed", "2", "--objects", "15", "--out",
+                                  (dir / "out").string(), "--overwrite"}, dir);
+  EXPECT_TRUE(over.exit_code == 0 || over.exit_code == 1) << over.err;
+  EXPECT_EQ(slurp(dir / "out" / "notes.txt"), "mine\n");
+  const json run = json::parse(slurp(dir / "out" / "run.json"));
+  EXPECT_EQ(run["input"]["source"].get<std::string>().find("15 objects, seed 2") != std::string::npos, true);
+  EXPECT_EQ(fs::exists(dir / "out" / "plan.json"), run["plan"]["success"].get<bool>());
+}
+
+TEST_F(RunCli, TargetByIdAndNearestTo) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const auto scene = json::parse(slurp(out() / "scene.json"));
+  ASSERT_GE(scene["objects"].size(), 2u);
+  const auto& obj = scene["objects"][1];
+  const int id = obj["id"].get<int>();
+  const fs::path dir = scratchDir("run_cli_target");
+  // Plan from the generated ground truth (no perception) with an explicit target.
+  const auto r = runOctoclear({"run", "--scene", (out() / "input_scene.json").string(), "--target",
+                               "3", "--out", (dir / "a").string()}, dir);
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  EXPECT_EQ(json::parse(slurp(dir / "a" / "run.json"))["target_id"], 3);
+  EXPECT_EQ(json::parse(slurp(dir / "a" / "run.json"))["perception_status"], "not_run");
+  // nearest-to the position of a perceived object picks that object (same generated scene).
+  const auto& pos = obj["X_WO"]["translation_m"];
+  const std::string xy = std::to_string(pos[0].get<double>()) + "," + std::to_string(pos[1].get<double>());
+  const auto n = runOctoclear({"run", "--target", "nearest-to", xy, "--out", (dir / "b").string()}, dir);
+  EXPECT_TRUE(n.exit_code == 0 || n.exit_code == 1) << n.err;
+  EXPECT_EQ(json::parse(slurp(dir / "b" / "run.json"))["target_id"].get<int>(), id) << n.out;
+}
+
+TEST(RunCliInput, BadInputIsExitTwoWithAReason) {
+  const fs::path dir = scratchDir("run_cli_bad");
+  auto r = runOctoclear({"run", "--cloud", (dir / "missing.pcd").string(), "--out", (dir / "o").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  r = runOctoclear({"run", "--method", "astar", "--out", (dir / "o2").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  r = runOctoclear({"run", "--target", "999", "--out", (dir / "o3").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no object 999"), std::string::npos) << r.err;
+  r = runOctoclear({"run", "--target", "nearest-to", "abc", "--out", (dir / "o4").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("X,Y"), std::string::npos) << r.err;
+  std::ofstream(dir / "broken.pcd") << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y\n";
+  r = runOctoclear({"run", "--cloud", (dir / "broken.pcd").string(), "--out", (dir / "o5").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("broken.pcd"), std::string::npos) << r.err;
+}
+
+TEST(RunCliInput, AnEmptyTableIsNoResultNotACrash) {
+  const fs::path dir = scratchDir("run_cli_empty");
+  world_model::Scene scene;  // a table, no objects
+  world_model::saveScene(dir / "empty.json", scene);
+  const auto r = runOctoclear({"run", "--scene", (dir / "empty.json").string(), "--out", (dir / "o").string()}, dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("nothing to plan"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "o" / "report.md"));
+  EXPECT_EQ(json::parse(slurp(dir / "o" / "run.json"))["exit_code"], 1);
+}
+
+TEST(RunCliInput, HelpListsEveryFlag) {
+  const fs::path dir = scratchDir("run_cli_help");
+  const auto r = runOctoclear({"run", "--help"}, dir);
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* flag : {"--cloud", "--scene", "--preset", "--objects", "--seed", "--target",
+                           "--method", "--sensor-origin", "--perception-config", "--time-budget",
+                           "--max-replans", "--out", "--overwrite"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  const auto top = runOctoclear({"--help"}, dir);
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.out.find("run"), std::string::npos);
+  EXPECT_NE(top.out.find("bench"), std::string::npos);
+  EXPECT_NE(top.out.find("Exit codes"), std::string::npos);
+}
+
+TEST(RunCliRecorded, RunsOnEveryRecordedCloudWithoutCrashing) {
+  const fs::path real = realDatasetsDir();
+  if (!fs::exists(real)) GTEST_SKIP() << "recorded clouds not found at " << real;
+  struct Case {
+    std::string file;
+    std::vector<std::string> extra;
+  };
+  const std::vector<Case> cases{
+      {"pcl-data/table_scene_mug_stereo_textured.pcd", {}},
+      {"pcl-data/milk_cartoon_all_small_clorox.pcd", {}},
+      {"industrial-training/table.pcd", {"--sensor-origin", "0,0,1.5"}},
+      {"mosd/learn/learn0.pcd", {}},
+      {"mosd/learn/learn40.pcd", {}},
+  };
+  for (const auto& c : cases) {
+    if (!fs::exists(real / c.file)) continue;
+    const fs::path dir = scratchDir("run_cli_real_" + fs::path(c.file).stem().string());
+    std::vector<std::string> args{"run", "--cloud", (real / c.file).string(), "--out", (dir / "o").string()};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    const auto r = runOctoclear(args, dir);
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << c.file << ": " << r.err;
+    ASSERT_TRUE(fs::exists(dir / "o" / "run.json")) << c.file;
+    const json run = json::parse(slurp(dir / "o" / "run.json"));
+    EXPECT_EQ(run["exit_code"].get<int>(), r.exit_code) << c.file;
+    if (r.exit_code == 1) EXPECT_FALSE(r.err.empty()) << c.file << ": exit 1 must say why";
+    EXPECT_TRUE(fs::exists(dir / "o" / "report.png")) << c.file;
+  }
+}
+
+}  // namespace
+}  // namespace octoclear::test

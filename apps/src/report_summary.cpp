@@ -156,15 +156,19 @@ std::string summaryMarkdown(const SummaryInput& in) {
       md << "| paper's method, paper |";
       for (int n : in.sizes) {
         const auto p = paperTwiceAt(m, n);
-        md << " " << (p ? fixed(*p, 1) : std::string("–")) << " |";
+        md << " " << (p ? fixed(*p, 0) : std::string("–")) << " |";
       }
       md << "\n";
     }
-    if (m == "srivastava")
-      md << "| Srivastava, paper | 0.3 at the least, 3.0 at the most over 15-40 objects (the "
-            "sizes are not given) |"
-         << std::string(in.sizes.size() > 1 ? in.sizes.size() - 1 : 0, '|') << "\n";
+    if (m == "srivastava") {
+      md << "| Srivastava, paper |";
+      for (int n : in.sizes) md << (n >= 15 && n <= 40 ? " 0.3 to 3.0 * |" : " – |");
+      md << "\n";
+    }
   }
+  if (std::find(in.methods.begin(), in.methods.end(), "srivastava") != in.methods.end())
+    md << "\n\\* the paper gives only the smallest (0.3) and the largest (3.0) mean over the sizes "
+          "15 to 40, not the size of each.\n";
 
   md << "\n## Success (planned / validated / runs)\n\n";
   header();
@@ -214,7 +218,7 @@ std::string summaryMarkdown(const SummaryInput& in) {
 
 std::string summaryTerminal(const SummaryInput& in) {
   std::ostringstream out;
-  out << "obstacles moved (mean ± std over validated runs; validated/runs)\n";
+  out << "obstacles moved (mean +- std over validated runs; validated/runs)\n";
   out << "  objects";
   for (const auto& m : in.methods) {
     std::string h = m;
@@ -228,7 +232,9 @@ std::string summaryTerminal(const SummaryInput& in) {
     out << buf;
     for (const auto& m : in.methods) {
       const auto c = cellStats(in.rows, n, m);
-      std::string cell = meanStd(c.moved_mean, c.moved_std) + " (" + std::to_string(c.validated) +
+      std::string cell = (std::isnan(c.moved_mean) ? std::string("-")
+                                                   : fixed(c.moved_mean, 2) + " +- " + fixed(c.moved_std, 2)) +
+                         " (" + std::to_string(c.validated) +
                          "/" + std::to_string(c.runs) + ")";
       cell.resize(std::max<std::size_t>(cell.size(), 22), ' ');
       out << "  " << cell;
@@ -354,10 +360,11 @@ void drawPanel(cv::Mat& img, cv::Rect area, const std::string& title, const std:
       if (std::isnan(ms.first)) continue;
       const cv::Point p(X(n + dx), Y(ms.first));
       if (!std::isnan(ms.second) && ms.second > 0) {
-        cv::line(img, {p.x, Y(ms.first - ms.second)}, {p.x, Y(ms.first + ms.second)}, s.color, 1,
-                 cv::LINE_AA);
-        cv::line(img, {p.x - 4, Y(ms.first - ms.second)}, {p.x + 4, Y(ms.first - ms.second)}, s.color, 1);
-        cv::line(img, {p.x - 4, Y(ms.first + ms.second)}, {p.x + 4, Y(ms.first + ms.second)}, s.color, 1);
+        // Counts cannot be negative: the bar stops at the axis.
+        const int lo = Y(std::max(0.0, ms.first - ms.second)), hi = Y(ms.first + ms.second);
+        cv::line(img, {p.x, lo}, {p.x, hi}, s.color, 1, cv::LINE_AA);
+        if (ms.first - ms.second > 0) cv::line(img, {p.x - 4, lo}, {p.x + 4, lo}, s.color, 1);
+        cv::line(img, {p.x - 4, hi}, {p.x + 4, hi}, s.color, 1);
       }
       line.push_back(p);
     }

@@ -182,7 +182,9 @@ TEST(RunCliRecorded, RunsOnEveryRecordedCloudWithoutCrashing) {
     ASSERT_TRUE(fs::exists(dir / "o" / "run.json")) << c.file;
     const json run = json::parse(slurp(dir / "o" / "run.json"));
     EXPECT_EQ(run["exit_code"].get<int>(), r.exit_code) << c.file;
-    if (r.exit_code == 1) EXPECT_FALSE(r.err.empty()) << c.file << ": exit 1 must say why";
+    if (r.exit_code == 1) {
+      EXPECT_FALSE(r.err.empty()) << c.file << ": exit 1 must say why";
+    }
     EXPECT_TRUE(fs::exists(dir / "o" / "report.png")) << c.file;
   }
 }

@@ -67,8 +67,8 @@ std::string runReportMarkdown(const RunRecord& r) {
     md << "| id | shape | centre x, y (m) | points | confidence |\n|---|---|---|---|---|\n";
     for (const auto& o : r.scene.objects) {
       md << "| " << o.id << (r.target_id && *r.target_id == o.id ? " (target)" : "") << " | "
-         << shapeText(o.shape) << " | " << xy(o.X_WO.translation()) << " | " << o.point_count
-         << " | " << fixed(o.confidence, 2) << " |\n";
+         << shapeText(o.shape) << " | " << xy(o.X_WO.translation()) << " | "
+         << (o.point_count > 0 ? std::to_string(o.point_count) : std::string("–")) << " | " << fixed(o.confidence, 2) << " |\n";
     }
   }
 
@@ -262,7 +262,7 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   const int map_w = 1000;
   View v;
   v.scale_px_per_m = map_w / (xmax - xmin);
-  v.scale_px_per_m = std::min(v.scale_px_per_m, 760.0 / (ymax - ymin));
+  v.scale_px_per_m = std::min(v.scale_px_per_m, 900.0 / (ymax - ymin));
   v.x0_m = xmin;
   v.y1_m = ymax;
   v.off_x = 20;

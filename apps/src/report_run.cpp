@@ -325,7 +325,18 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     std::vector<cv::Point> pts;
     for (const auto& q : path.xy_W) pts.push_back(v(q));
     cv::polylines(img, pts, false, stepColor(path.step), 2, cv::LINE_AA);
-    label(img, std::to_string(path.step), pts.back() + cv::Point(6, -6), 0.5, stepColor(path.step), 1);
+    // The number goes where the path reaches farthest from the robot (the grasp or the
+    // put-down spot), not at its ends, which all meet at the arm's ready point.
+    std::size_t far = 0;
+    double far_d = -1;
+    for (std::size_t k = 0; k < path.xy_W.size(); ++k) {
+      const double d = std::hypot(path.xy_W[k].x() - sc.robot.base.x, path.xy_W[k].y() - sc.robot.base.y);
+      if (d > far_d) {
+        far_d = d;
+        far = k;
+      }
+    }
+    label(img, std::to_string(path.step), pts[far] + cv::Point(-18, -10), 0.5, stepColor(path.step), 1);
   }
   // Objects.
   std::set<int> moved;

@@ -1,26 +1,126 @@
-// The planning step of `run` and `bench`: the one place that calls the TAMP core (issue 6).
+// The planning step of `run` and `bench`: the one place that calls the TAMP core (issue 6):
+// the clearance planner (paper Algorithm 1) with the chosen method, then the independent
+// validator on the plan as written to plan.json.
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/tamp/plan_io.h"
+#include "octoclear/tamp/point_arm_motion.h"
+#include "octoclear/tamp/task_planner.h"
+#include "octoclear/tamp/validator.h"
 #include "octoclear/world_model/error.h"
 #include "run_pipeline.h"
 
 namespace octoclear::apps {
+namespace wm = octoclear::world_model;
 
 const std::vector<std::string>& knownMethods() {
   static const std::vector<std::string> methods{"ngr", "srivastava", "dogar"};
   return methods;
 }
 
-bool plannerAvailable() { return false; }
+bool plannerAvailable() { return true; }
 
-PlanOutcome planScene(const world_model::Scene& scene, const world_model::OccupancyMap* /*map*/,
-                      const std::string& method, std::uint64_t /*seed*/,
-                      const PlanningLimits& /*limits*/) {
+namespace {
+
+/// The motion level the planner and the validator use. Each gets its own instance, so the
+/// validator shares no state with the planner.
+std::unique_ptr<tamp::MotionInterface> makeMotion(const wm::Scene& scene) {
+  return std::make_unique<tamp::PointArmMotion>(scene);
+}
+
+PlanPicture pictureOf(const tamp::PlanResult& r) {
+  PlanPicture pic;
+  std::map<int, Pose> where = r.initial.X_WO;
+  for (std::size_t i = 0; i < r.actions.size(); ++i) {
+    const auto& a = r.actions[i];
+    const int step = static_cast<int>(i) + 1;
+    if (a.tcp_path_W.size() >= 2) {
+      PlanPicture::Path p;
+      p.step = step;
+      for (const auto& q : a.tcp_path_W) p.xy_W.emplace_back(q.x(), q.y());
+      pic.arm_paths.push_back(p);
+    }
+    if ((a.kind == tamp::ActionKind::PutDownForClearance ||
+         a.kind == tamp::ActionKind::PutDownGeneral) && a.object_id >= 0) {
+      PlanPicture::PutDown d;
+      d.step = step;
+      d.object_id = a.object_id;
+      const auto it = where.find(a.object_id);
+      const Vec3 from = it != where.end() ? Vec3(it->second.translation()) : Vec3(a.X_WO_put.translation());
+      d.from_W = Vec2(from.x(), from.y());
+      d.to_W = Vec2(a.X_WO_put.translation().x(), a.X_WO_put.translation().y());
+      pic.put_downs.push_back(d);
+    }
+    where = a.after.X_WO;
+  }
+  // The NGR of the last clearance put-down (it holds every part learned by then) and the
+  // candidates every put-down considered.
+  std::set<std::pair<long, long>> seen;
+  for (const auto& pd : r.put_downs)
+    for (const auto& c : pd.candidates_W) {
+      const auto key = std::make_pair(std::lround(c.x() * 1000), std::lround(c.y() * 1000));
+      if (seen.insert(key).second) pic.clearance_candidates_W.push_back(c);
+    }
+  const tamp::SweptRegion* ngr = nullptr;
+  for (const auto& pd : r.put_downs)
+    if (!pd.ngr.empty()) ngr = &pd.ngr;
+  if (ngr) {
+    pic.ngr_cell_m = ngr->resolutionM();
+    for (int iy = 0; iy < ngr->rows(); ++iy)
+      for (int ix = 0; ix < ngr->cols(); ++ix)
+        if (std::isfinite(ngr->lowestZ(ix, iy))) pic.ngr_cells_W.push_back(ngr->cellCentre(ix, iy));
+  }
+  return pic;
+}
+
+}  // namespace
+
+PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
+                      const std::string& method, std::uint64_t seed, const PlanningLimits& limits) {
   if (!scene.target_id) throw Error("planning needs a target (scene.target_id is not set)");
-  bool known = false;
-  for (const auto& m : knownMethods()) known = known || m == method;
-  if (!known) throw Error("--method: unknown method '" + method + "' (known: ngr, srivastava, dogar)");
+  tamp::TampConfig config;
+  config.method = tamp::methodFromString(method);
+  config.seed = seed;
+  config.target_id = scene.target_id;
+  config.time_budget_s = limits.time_budget_s;
+  config.max_replans = limits.max_replans;
+
   PlanOutcome out;
-  out.status = "planner_unavailable";
-  out.reason = "this build does not contain the clearance planner (issue 6) yet";
+  auto motion = makeMotion(scene);
+  auto task_planner = tamp::makeEmbeddedTaskPlanner();
+  const auto t0 = std::chrono::steady_clock::now();
+  const tamp::PlanResult r = tamp::planClearance(scene, config, *motion, *task_planner);
+  out.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.status = tamp::toString(r.status);
+  out.success = r.success();
+  out.reason = r.reason;
+  out.obstacles_moved = r.stats.obstacles_moved;
+  out.moved_twice = r.stats.moved_twice_or_more;
+  out.replans = r.stats.replanning_rounds;
+  out.task_planner_calls = r.stats.task_planner_calls;
+  out.motion_planner_calls = static_cast<int>(r.stats.motion_planner_calls);
+  out.plan_actions = static_cast<int>(r.actions.size());
+  out.task_planner_ms = 1000.0 * r.stats.task_planning_s;
+  out.motion_planner_ms = 1000.0 * r.stats.motion_planning_s;
+  out.picture = pictureOf(r);
+  out.validate_ms = NAN;
+  if (!out.success) return out;
+
+  out.plan_json = tamp::planToJson(r, /*include_timing=*/true);
+  out.listing = tamp::planListing(scene, r);
+  // Validate what was written: the plan as read back from plan.json, on a fresh motion level.
+  const auto t1 = std::chrono::steady_clock::now();
+  const tamp::PlanResult written = tamp::planFromJson(out.plan_json, "plan.json");
+  auto geometry = makeMotion(scene);
+  const tamp::ValidationReport report = tamp::validatePlan(scene, written, *geometry);
+  out.validate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+  out.validated = report.valid;
+  if (!report.valid) out.reason = "validator: " + report.summary();
   return out;
 }
 

@@ -158,8 +158,9 @@ TEST(PipelineRegressionSetup, EveryCaseHasAnExpectationAndEveryExpectationACase)
   }
   for (const auto& f : fs::directory_iterator(regressionDir())) {
     const std::string stem = f.path().stem().string();
-    if (f.path().extension() == ".json" && stem != "cases")
+    if (f.path().extension() == ".json" && stem != "cases") {
       EXPECT_TRUE(names.count(stem)) << f.path() << " belongs to no case in cases.json";
+    }
   }
 }
 

@@ -43,8 +43,8 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       "run",
       "The main job: perceive a cloud, build the world model, plan the clearance, validate the "
       "plan and write the report. Without --cloud or --scene it runs the embedded default: a "
-      "generated `paper` scene (20 objects, seed 1) rendered by the simulated head camera and "
-      "perceived.");
+      "generated `paper` scene (" + std::to_string(kDefaultRunObjects) + " objects, seed " +
+      std::to_string(kDefaultRunSeed) + ") rendered by the simulated head camera and perceived.");
   r->add_option("--cloud", *cloud,
                 "Point cloud to plan on (.pcd or .ply; camera frame, or any frame with "
                 "--sensor-origin). Default: none, the embedded generated scene")

@@ -10,13 +10,18 @@
 
 namespace octoclear::apps {
 
+/// The embedded default scene of `octoclear run` (and of scripts/demo.sh).
+inline constexpr int kDefaultRunObjects = 25;
+inline constexpr std::uint64_t kDefaultRunSeed = 10;
+
 struct RunOptions {
   std::optional<std::filesystem::path> cloud;  ///< a recorded or generated cloud
   std::optional<std::filesystem::path> scene;  ///< a ground-truth scene.json (no perception)
-  // The embedded default, used when neither cloud nor scene is given.
+  // The embedded default, used when neither cloud nor scene is given: a `paper` scene whose
+  // target is blocked, so that the demo shows obstacles being cleared.
   std::string preset = "paper";
-  int objects = 20;
-  std::uint64_t seed = 1;
+  int objects = kDefaultRunObjects;
+  std::uint64_t seed = kDefaultRunSeed;
   /// "auto", "farthest", an object id, or "nearest-to X,Y" (metres, W).
   std::vector<std::string> target{"auto"};
   std::string method = "ngr";

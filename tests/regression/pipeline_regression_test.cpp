@@ -27,6 +27,9 @@ struct Case {
   std::vector<std::string> needs;  ///< files that must exist, else the case is skipped
 };
 
+/// gtest prints a case by its name.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 fs::path regressionDir() { return datasetsDir() / "regression"; }
 
 std::string expand(std::string s) {
@@ -124,12 +127,12 @@ TEST_P(PipelineRegression, MatchesTheStoredExpectation) {
   const Json want = Json::parse(slurp(expectation)).at("expected");
   std::ostringstream diff;
   int differing = 0;
-  diff << std::left << std::setw(20) << "field" << std::setw(22) << "expected" << std::setw(22) << "got" << "\n";
+  diff << std::left << std::setw(20) << "field" << std::setw(26) << "expected" << std::setw(26) << "got" << "\n";
   for (auto it = want.begin(); it != want.end(); ++it) {
     const Json g = got.contains(it.key()) ? got.at(it.key()) : Json("(absent)");
     const bool same = sameValue(it.key(), it.value(), g);
     differing += same ? 0 : 1;
-    diff << std::setw(20) << it.key() << std::setw(22) << show(it.value()) << std::setw(22) << show(g)
+    diff << std::setw(20) << it.key() << std::setw(26) << show(it.value()) << std::setw(26) << show(g)
          << (same ? "" : "<- differs") << "\n";
   }
   EXPECT_EQ(differing, 0) << "case " << c.name << " differs from " << expectation.string() << " ("

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 #include <nlohmann/json.hpp>
 
 #include "e2e_cli_support.h"
@@ -12,6 +13,18 @@ namespace octoclear::test {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+/// A JSON document without its measured times (keys "time_s" and "times_ms").
+json withoutTimes(json j) {
+  if (j.is_object()) {
+    j.erase("time_s");
+    j.erase("times_ms");
+    for (auto& [k, v] : j.items()) v = withoutTimes(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) v = withoutTimes(v);
+  }
+  return j;
+}
 
 /// The embedded default (no arguments but --out), run once for the suite.
 class RunCli : public ::testing::Test {
@@ -43,6 +56,7 @@ TEST_F(RunCli, DefaultSceneGivesAValidatedPlanAndTheReport) {
   EXPECT_TRUE(run["plan"]["success"].get<bool>());
   EXPECT_TRUE(run["plan"]["validated"].get<bool>());
   EXPECT_GE(run["plan"]["plan_actions"].get<int>(), 1);
+  EXPECT_GE(run["plan"]["obstacles_moved"].get<int>(), 1) << "the demo scene's target is blocked";
   // The scene that was planned on is the perceived one, and it names the target.
   const json scene = json::parse(slurp(out() / "scene.json"));
   ASSERT_TRUE(scene["target_id"].is_number_integer());
@@ -50,8 +64,8 @@ TEST_F(RunCli, DefaultSceneGivesAValidatedPlanAndTheReport) {
   EXPECT_FALSE(scene["perception"].is_null());
   // Perception found (nearly) every generated object.
   const int gt = run["ground_truth_objects"].get<int>();
-  EXPECT_EQ(gt, 20);
-  EXPECT_GE(run["objects_found"].get<int>(), gt - 2);
+  EXPECT_EQ(gt, 25) << "the embedded default: paper preset, 25 objects, seed 10";
+  EXPECT_GE(run["objects_found"].get<int>(), gt - 3);
   // The report names the phases and the terminal summary is short.
   const std::string md = slurp(out() / "report.md");
   for (const char* s : {"## What was seen", "## What was planned", "## Time per phase", "perceive", "plan"})
@@ -68,8 +82,15 @@ TEST_F(RunCli, SameCommandGivesTheSameFiles) {
   const fs::path dir = scratchDir("run_cli_again");
   const auto r = runOctoclear({"run", "--out", (dir / "out").string()}, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"input_cloud.pcd", "scene.json", "labels.pcd", "map.bt", "plan.json", "plan.txt"})
+  for (const char* f : {"input_cloud.pcd", "scene.json", "labels.pcd", "map.bt", "map.bt.owners"})
     EXPECT_EQ(slurp(dir / "out" / f), slurp(out() / f)) << f << " differs between two runs";
+  // The listing ends with the measured planning time; the rest must be identical.
+  const std::regex time_s(", [0-9.]+ s\n$");
+  EXPECT_EQ(std::regex_replace(slurp(dir / "out" / "plan.txt"), time_s, ""),
+            std::regex_replace(slurp(out() / "plan.txt"), time_s, ""));
+  // plan.json holds measured times ("time_s"); everything else must be identical.
+  EXPECT_EQ(withoutTimes(json::parse(slurp(dir / "out" / "plan.json"))),
+            withoutTimes(json::parse(slurp(out() / "plan.json"))));
 }
 
 TEST_F(RunCli, RefusesANonEmptyOutputUnlessOverwrite) {

@@ -385,9 +385,17 @@ int runBench(const BenchConfig& c) {
     writeFileAtomic(journal_path, text);
   }
 
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < jobs.size(); ++i)
-    if (!results[i]) todo.push_back(i);
+  // Work units: the unfinished jobs of one scene, so that the scene is generated (and
+  // perceived) once for all its methods.
+  std::vector<std::vector<std::size_t>> todo;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (results[i]) continue;
+    if (!todo.empty() && jobs[todo.back().front()].objects == jobs[i].objects &&
+        jobs[todo.back().front()].scene_index == jobs[i].scene_index)
+      todo.back().push_back(i);
+    else
+      todo.push_back({i});
+  }
 
   const auto wall_start = std::chrono::steady_clock::now();
   Journal journal(journal_path);
@@ -404,17 +412,22 @@ int runBench(const BenchConfig& c) {
     while (!g_interrupted.load()) {
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
-      RunRow row = runScene(jobs[todo[k]]);
+      std::vector<std::string> methods;
+      for (std::size_t i : todo[k]) methods.push_back(jobs[i].method);
+      const std::vector<RunRow> rows = runSceneMethods(jobs[todo[k].front()], methods);
       std::lock_guard<std::mutex> lock(mutex);
-      if (row.status == "internal_error") internal_error.store(true);
-      try {
-        journal.append(row);
-      } catch (const Error& e) {
-        journal_error = e.what();
-        g_interrupted.store(true);
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        if (rows[r].status == "internal_error") internal_error.store(true);
+        try {
+          journal.append(rows[r]);
+        } catch (const Error& e) {
+          journal_error = e.what();
+          g_interrupted.store(true);
+          return;
+        }
+        results[todo[k][r]] = rows[r];
+        progress.finished(rows[r]);
       }
-      results[todo[k]] = row;
-      progress.finished(row);
     }
   };
   const int threads = std::max(1, std::min<int>(c.jobs, static_cast<int>(todo.size())));

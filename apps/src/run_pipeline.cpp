@@ -72,89 +72,120 @@ std::optional<int> matchPerceivedObject(const wm::Scene& truth, int gt_id,
   return best;
 }
 
-RunRow runScene(const SceneJob& job) {
-  RunRow row;
-  row.objects = job.objects;
-  row.scene_index = job.scene_index;
-  row.method = job.method;
-  row.seed = job.seed;
-  row.perceive = job.perceive;
-  row.times.render_ms = NAN;
-  row.times.perceive_ms = NAN;
+RunRow runScene(const SceneJob& job) { return runSceneMethods(job, {job.method}).front(); }
+
+std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::string>& methods) {
+  RunRow base;
+  base.objects = job.objects;
+  base.scene_index = job.scene_index;
+  base.seed = job.seed;
+  base.perceive = job.perceive;
+  base.times.render_ms = NAN;
+  base.times.perceive_ms = NAN;
+  base.times.plan_ms = NAN;
+  base.times.task_planner_ms = NAN;
+  base.times.motion_planner_ms = NAN;
+  base.times.validate_ms = NAN;
+  auto rowsFrom = [&](const RunRow& r, double shared_ms) {
+    std::vector<RunRow> rows;
+    for (const auto& m : methods) {
+      RunRow row = r;
+      row.method = m;
+      row.times.total_ms = shared_ms;
+      rows.push_back(row);
+    }
+    return rows;
+  };
   const auto t_start = std::chrono::steady_clock::now();
+  wm::Scene planned;
+  std::optional<wm::OccupancyMap> map;
+  // Shared phases: generate, render, perceive, choose the target.
   try {
     auto t0 = std::chrono::steady_clock::now();
     wm::GeneratorConfig gen = wm::generatorPreset(job.preset);
     gen.objects = job.objects;
     gen.seed = job.seed;
     const wm::Scene truth = wm::generateScene(gen);
-    row.times.generate_ms = msSince(t0);
-    row.objects_in_scene = static_cast<int>(truth.objects.size());
-
-    wm::Scene planned = truth;
-    std::optional<wm::OccupancyMap> map;
+    base.times.generate_ms = msSince(t0);
+    base.objects_in_scene = static_cast<int>(truth.objects.size());
+    planned = truth;
     if (job.perceive) {
       t0 = std::chrono::steady_clock::now();
       const wm::PointCloud cloud = renderSceneCloud(truth, job.seed);
-      row.times.render_ms = msSince(t0);
+      base.times.render_ms = msSince(t0);
       t0 = std::chrono::steady_clock::now();
       perception::PerceptionConfig pc;
       perception::PerceptionResult perceived = perception::perceive(cloud, pc);
-      row.times.perceive_ms = msSince(t0);
-      row.objects_found = static_cast<int>(perceived.scene.objects.size());
+      base.times.perceive_ms = msSince(t0);
+      base.objects_found = static_cast<int>(perceived.scene.objects.size());
       if (perceived.status != perception::PerceptionStatus::Ok) {
-        row.status = std::string("perception_") + perception::toString(perceived.status);
-        row.reason = "perception found no usable table or objects";
-        row.times.total_ms = msSince(t_start);
-        return row;
+        base.status = std::string("perception_") + perception::toString(perceived.status);
+        base.reason = "perception found no usable table or objects";
+        return rowsFrom(base, msSince(t_start));
       }
       planned = perceived.scene;
       planned.target_id.reset();
       if (truth.target_id) planned.target_id = matchPerceivedObject(truth, *truth.target_id, planned);
       if (!planned.target_id) {
-        row.status = "no_target";
-        row.reason = "the ground-truth target was not found by perception";
-        row.times.total_ms = msSince(t_start);
-        return row;
+        base.status = "no_target";
+        base.reason = "perception did not find the ground-truth target";
+        return rowsFrom(base, msSince(t_start));
       }
       map = std::move(perceived.map);
     } else {
-      row.objects_found = row.objects_in_scene;
+      base.objects_found = base.objects_in_scene;
       if (!planned.target_id) planned.target_id = farthestFromRobot(planned);
     }
-    row.target_id = planned.target_id ? *planned.target_id : -1;
+    base.target_id = planned.target_id ? *planned.target_id : -1;
     if (!planned.target_id) {
-      row.status = "no_target";
-      row.reason = "the scene has no objects";
-      row.times.total_ms = msSince(t_start);
-      return row;
+      base.status = "no_target";
+      base.reason = "the scene has no objects";
+      return rowsFrom(base, msSince(t_start));
     }
-
-    const PlanOutcome plan =
-        planScene(planned, map ? &*map : nullptr, job.method, job.seed, job.limits);
-    row.status = plan.status;
-    row.success = plan.success;
-    row.validated = plan.validated;
-    row.reason = plan.reason;
-    row.obstacles_moved = plan.obstacles_moved;
-    row.moved_twice = plan.moved_twice;
-    row.replans = plan.replans;
-    row.task_planner_calls = plan.task_planner_calls;
-    row.motion_planner_calls = plan.motion_planner_calls;
-    row.plan_actions = plan.plan_actions;
-    row.times.plan_ms = plan.plan_ms;
-    row.times.task_planner_ms = plan.task_planner_ms;
-    row.times.motion_planner_ms = plan.motion_planner_ms;
-    row.times.validate_ms = plan.validate_ms;
   } catch (const Error& e) {
-    row.status = "error";
-    row.reason = e.what();
+    base.status = "error";
+    base.reason = e.what();
+    return rowsFrom(base, msSince(t_start));
   } catch (const std::exception& e) {
-    row.status = "internal_error";
-    row.reason = e.what();
+    base.status = "internal_error";
+    base.reason = e.what();
+    return rowsFrom(base, msSince(t_start));
   }
-  row.times.total_ms = msSince(t_start);
-  return row;
+  const double shared_ms = msSince(t_start);
+
+  std::vector<RunRow> rows;
+  for (const auto& method : methods) {
+    RunRow row = base;
+    row.method = method;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      const PlanOutcome plan =
+          planScene(planned, map ? &*map : nullptr, method, job.seed, job.limits);
+      row.status = plan.status;
+      row.success = plan.success;
+      row.validated = plan.validated;
+      row.reason = plan.reason;
+      row.obstacles_moved = plan.obstacles_moved;
+      row.moved_twice = plan.moved_twice;
+      row.replans = plan.replans;
+      row.task_planner_calls = plan.task_planner_calls;
+      row.motion_planner_calls = plan.motion_planner_calls;
+      row.plan_actions = plan.plan_actions;
+      row.times.plan_ms = plan.plan_ms;
+      row.times.task_planner_ms = plan.task_planner_ms;
+      row.times.motion_planner_ms = plan.motion_planner_ms;
+      row.times.validate_ms = plan.validate_ms;
+    } catch (const Error& e) {
+      row.status = "error";
+      row.reason = e.what();
+    } catch (const std::exception& e) {
+      row.status = "internal_error";
+      row.reason = e.what();
+    }
+    row.times.total_ms = shared_ms + msSince(t0);
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 }  // namespace octoclear::apps

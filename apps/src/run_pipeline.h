@@ -119,6 +119,11 @@ struct RunRow {
 /// fit) or "internal_error".
 RunRow runScene(const SceneJob& job);
 
+/// Runs `methods` on the scene of `job` (job.method is ignored): the scene is generated, and
+/// rendered and perceived, once, then each method plans on it. One row per method, in the
+/// order given; the shared phases' times are repeated in every row. Never throws.
+std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::string>& methods);
+
 /// The perceived object that corresponds to ground-truth object `gt_id` of `truth`: the one
 /// whose centre (mapped into the perceived scene's frame through the sensor pose) is nearest,
 /// if within `max_distance_m`. Needs truth.camera and perceived.perception.

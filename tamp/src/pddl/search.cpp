@@ -3,6 +3,7 @@
 // relaxed planning graph (negative conditions compiled into "not p" facts) with helpful
 // actions, enforced hill-climbing, greedy best-first search and A*.
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <queue>
@@ -76,7 +77,7 @@ struct RelaxedOp {
 
 class Heuristic {
  public:
-  explicit Heuristic(const GroundTaskData& t) : t_(t) {
+  Heuristic(const GroundTaskData& t, bool ff_marking) : t_(t), mark_mode_(ff_marking ? 1 : 0) {
     nf_ = static_cast<int>(t.fact_names.size());
     neg_of_.assign(nf_, -1);
     auto need_neg = [&](int f) {
@@ -127,11 +128,26 @@ class Heuristic {
       for (int f : ops_[o].eff) adders_[f].push_back(static_cast<int>(o));
       if (ops_[o].pre.empty()) no_pre_.push_back(static_cast<int>(o));
     }
+    // Flat (CSR) copies of the hot arrays of graph().
+    pre_count_.resize(ops_.size());
+    eff_begin_.assign(1, 0);
+    for (std::size_t o = 0; o < ops_.size(); ++o) {
+      pre_count_[o] = static_cast<int>(ops_[o].pre.size());
+      eff_flat_.insert(eff_flat_.end(), ops_[o].eff.begin(), ops_[o].eff.end());
+      eff_begin_.push_back(static_cast<int>(eff_flat_.size()));
+    }
+    pre_of_begin_.assign(1, 0);
+    for (int f = 0; f < nrf_; ++f) {
+      pre_of_flat_.insert(pre_of_flat_.end(), pre_of_[f].begin(), pre_of_[f].end());
+      pre_of_begin_.push_back(static_cast<int>(pre_of_flat_.size()));
+    }
     layer_.assign(nrf_, kInf);
     achiever_.assign(nrf_, -1);
     counter_.assign(ops_.size(), 0);
     op_level_.assign(ops_.size(), kInf);
     marked_.assign(nrf_, 0);
+    tstamp_.assign(nrf_, 0);
+    tstep_.assign(nrf_, 0);
     used_.assign(t.actions.size(), 0);
     helpful_mark_.assign(t.actions.size(), 0);
   }
@@ -141,7 +157,7 @@ class Heuristic {
   bool graph(const Word* s) {
     std::fill(layer_.begin(), layer_.end(), kInf);
     std::fill(op_level_.begin(), op_level_.end(), kInf);
-    for (std::size_t o = 0; o < ops_.size(); ++o) counter_[o] = static_cast<int>(ops_[o].pre.size());
+    std::copy(pre_count_.begin(), pre_count_.end(), counter_.begin());
     cur_.clear();
     for (int f = 0; f < nf_; ++f)
       if (test(s, f)) { layer_[f] = 0; cur_.push_back(f); }
@@ -154,18 +170,22 @@ class Heuristic {
     int level = 0;
     while (goals_left > 0) {
       for (int f : cur_)
-        for (int o : pre_of_[f])
+        for (int k = pre_of_begin_[f], e = pre_of_begin_[f + 1]; k < e; ++k) {
+          const int o = pre_of_flat_[k];
           if (--counter_[o] == 0) fired_.push_back(o);
+        }
       if (fired_.empty()) return false;
       next_.clear();
       for (int o : fired_) {
         op_level_[o] = level;
-        for (int f : ops_[o].eff)
+        for (int k = eff_begin_[o], e = eff_begin_[o + 1]; k < e; ++k) {
+          const int f = eff_flat_[k];
           if (layer_[f] == kInf) {
             layer_[f] = level + 1;
             achiever_[f] = o;
             next_.push_back(f);
           }
+        }
       }
       fired_.clear();
       if (next_.empty()) return false;
@@ -197,9 +217,12 @@ class Heuristic {
     for (int g : goal_)
       if (layer_[g] > 0 && marked_[g] != stamp_) { marked_[g] = stamp_; buckets[layer_[g]].push_back(g); }
     g1_.clear();
+    // Backward extraction by layers; each subgoal gets its cheapest achiever of the previous
+    // layer; h counts the distinct actions chosen.
     for (int i = top; i > 0; --i) {
       for (std::size_t k = 0; k < buckets[i].size(); ++k) {
         const int g = buckets[i][k];
+        if (mark_mode_ == 1 && tstamp_[g] == stamp_ && (tstep_[g] == i || tstep_[g] == i + 1)) continue;
         if (i == 1) g1_.push_back(g);
         // Achiever: among adders at level i-1, the one with the smallest difficulty (sum of
         // precondition layers), ties by index (FF's choice).
@@ -214,11 +237,15 @@ class Heuristic {
         if (used_[op.action] != stamp_) { used_[op.action] = stamp_; ++h; }
         for (int p : op.pre)
           if (layer_[p] > 0 && marked_[p] != stamp_) {
+            if (mark_mode_ == 1 && tstamp_[p] == stamp_ && tstep_[p] == i) continue;
             marked_[p] = stamp_;
             buckets[layer_[p]].push_back(p);
           }
-        // Facts the chosen op adds are achieved too (at this and the previous layer).
-        for (int f : op.eff) marked_[f] = stamp_;
+        if (mark_mode_ != 0)
+          for (int f : op.eff) {
+            tstamp_[f] = stamp_;
+            tstep_[f] = i;
+          }
       }
     }
     if (helpful) {
@@ -242,8 +269,13 @@ class Heuristic {
   std::vector<RelaxedOp> ops_;
   std::vector<std::vector<int>> pre_of_, adders_, buckets_;
   std::vector<int> layer_, achiever_, counter_, op_level_, cur_, next_, fired_, g1_;
-  std::vector<int> marked_, used_, helpful_mark_;
+  std::vector<int> marked_, used_, helpful_mark_, tstamp_, tstep_;
+  std::vector<int> pre_count_, eff_begin_, eff_flat_, pre_of_begin_, pre_of_flat_;
   int stamp_ = 0, hstamp_ = 0;
+  // 1: FF's extraction (facts added by a chosen action count as true at that layer and the
+  // one below); 0: every subgoal gets its own achiever (more informed on some domains, e.g.
+  // depots, used by the complete fallback search).
+  int mark_mode_;
   int difficulty(int o) const {
     int d = 0;
     for (int p : ops_[o].pre) d += layer_[p];
@@ -255,7 +287,7 @@ class Searcher {
  public:
   Searcher(const GroundTaskData& t, const SearchConfig& c, Clock::time_point start)
       : t_(t), c_(c), start_(start), reg_((t.fact_names.size() + 63) / 64 + (t.fact_names.empty() ? 1 : 0)),
-        h_(t) {
+        h_(t, true), hb_(t, false) {
     deadline_ = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.timeout_s));
     const std::size_t n = t.actions.size();
     by_fact_.assign(t.fact_names.size(), {});
@@ -286,13 +318,18 @@ class Searcher {
     }
     int goal_state = -1;
     if (c_.planner == "ff") {
-      goal_state = ehc(root, h0, r);
+      goal_state = ehc(root, h0, r, h_);
       if (r.status == SolveStatus::Timeout || r.status == SolveStatus::OutOfMemory) return finish(r);
+      if (goal_state < 0) {
+        // Second try with the other relaxed-plan extraction, whose plateaus differ.
+        goal_state = ehc(root, hb_.hff(reg_.get(root), nullptr), r, hb_);
+        if (r.status == SolveStatus::Timeout || r.status == SolveStatus::OutOfMemory) return finish(r);
+      }
       if (goal_state < 0) stats_.ehc_failed = true;
     }
     if (goal_state < 0) {
       if (c_.planner == "astar") goal_state = astar(root, r);
-      else goal_state = gbfs(root, h0, r);
+      else goal_state = gbfs(root, h0, r, c_.planner == "ff" ? 5 : 0);
       if (goal_state < 0) return finish(r);
     }
     // Reconstruct.
@@ -303,6 +340,7 @@ class Searcher {
       for (int s = goal_state; parent_[s] >= 0; s = parent_[s]) acts.push_back(via_[s]);
       std::reverse(acts.begin(), acts.end());
     }
+    acts = eliminateRedundant(init, acts);
     for (int a : acts) {
       const auto& ga = t_.actions[a];
       if (ga.name == "__goal") continue;
@@ -317,7 +355,8 @@ class Searcher {
   const SearchConfig& c_;
   Clock::time_point start_, deadline_;
   StateRegistry reg_;
-  Heuristic h_;
+  Heuristic h_;   // FF's hFF, for hill-climbing and its helpful actions
+  Heuristic hb_;  // the variant for the complete best-first search
   SearchStats stats_;
   std::vector<std::vector<int>> by_fact_;
   std::vector<int> always_;
@@ -386,8 +425,55 @@ class Searcher {
   }
   std::vector<int> fire_;
 
+  // Applies `a` to the state in `w` (conditions evaluated on the state before).
+  void applyTo(std::vector<Word>& w, int a) {
+    const auto& ga = t_.actions[a];
+    fire_.clear();
+    for (std::size_t c = 0; c < ga.conditional.size(); ++c) {
+      const auto& ce = ga.conditional[c];
+      bool ok = true;
+      for (int f : ce.condition.pos) if (!test(w.data(), f)) { ok = false; break; }
+      if (ok) for (int f : ce.condition.neg) if (test(w.data(), f)) { ok = false; break; }
+      if (ok) fire_.push_back(static_cast<int>(c));
+    }
+    for (int f : ga.del) clr(w.data(), f);
+    for (int c : fire_) for (int f : ga.conditional[c].del) clr(w.data(), f);
+    for (int f : ga.add) set(w.data(), f);
+    for (int c : fire_) for (int f : ga.conditional[c].add) set(w.data(), f);
+  }
+  // Action elimination (Nakhost & Mueller 2010): drop step i together with the later steps
+  // that become inapplicable without it, when the rest still reaches the goal; repeat.
+  std::vector<int> eliminateRedundant(const std::vector<int>& init, std::vector<int> plan) {
+    std::vector<Word> s0(reg_.words(), 0);
+    for (int f : init) set(s0.data(), f);
+    bool changed = true;
+    while (changed && Clock::now() < deadline_) {
+      changed = false;
+      std::vector<Word> prefix = s0;  // state before step i
+      for (std::size_t i = 0; i < plan.size(); ++i) {
+        std::vector<Word> w = prefix;
+        std::vector<char> keep(plan.size(), 1);
+        keep[i] = 0;
+        for (std::size_t j = i + 1; j < plan.size(); ++j) {
+          if (applicable(t_.actions[plan[j]], w.data())) applyTo(w, plan[j]);
+          else keep[j] = 0;
+        }
+        if (isGoal(w.data())) {
+          std::vector<int> shorter;
+          for (std::size_t j = 0; j < plan.size(); ++j)
+            if (keep[j]) shorter.push_back(plan[j]);
+          plan.swap(shorter);
+          changed = true;
+          --i;  // re-examine the step now at position i (prefix is unchanged)
+          continue;
+        }
+        applyTo(prefix, plan[i]);
+      }
+    }
+    return plan;
+  }
+
   bool outOfBudget(SolveResult& r) {
-    if ((stats_.expanded & 63) != 0) return false;
     if (Clock::now() > deadline_) {
       r.status = SolveStatus::Timeout;
       r.message = "no plan within the time budget of " + std::to_string(c_.timeout_s) + " s";
@@ -405,7 +491,7 @@ class Searcher {
 
   // Enforced hill-climbing with helpful actions. Returns the goal state or -1 (stuck, or a
   // budget ran out: r.status says which).
-  int ehc(int root, int h0, SolveResult& r) {
+  int ehc(int root, int h0, SolveResult& r, Heuristic& heur) {
     int cur = root;
     int hcur = h0;
     std::vector<int> helpful, acts;
@@ -423,11 +509,13 @@ class Searcher {
       };
       auto mark = [&](int s) { seen(s); visited_mark[s] = 1; };
       mark(cur);
-      h_.hff(reg_.get(cur), &helpful);
+      heur.hff(reg_.get(cur), &helpful);
       ++stats_.evaluated;
       node_helpful.push_back(helpful);
       int found = -1, hfound = 0;
       for (std::size_t qi = 0; qi < nodes.size() && found < 0; ++qi) {
+        // A plateau this wide is searched better by the complete best-first search.
+        if (c_.ehc_plateau_limit > 0 && qi >= c_.ehc_plateau_limit) return -1;
         ++stats_.expanded;
         if (outOfBudget(r)) return -1;
         const int s = nodes[qi].state;
@@ -438,8 +526,9 @@ class Searcher {
           if (seen(child)) continue;
           mark(child);
           std::vector<int> ch;
-          const int hc = h_.hff(reg_.get(child), &ch);
+          const int hc = heur.hff(reg_.get(child), &ch);
           ++stats_.evaluated;
+          if ((stats_.evaluated & 15) == 0 && outOfBudget(r)) return -1;
           if (hc >= kInf) continue;
           nodes.push_back({child, static_cast<int>(qi), a});
           node_helpful.push_back(std::move(ch));
@@ -464,21 +553,23 @@ class Searcher {
     return cur;
   }
 
-  // Greedy best-first search on hFF, helpful successors first (ties: insertion order).
-  int gbfs(int root, int h0, SolveResult& r) {
-    // key: (h, not helpful, order)
-    using Entry = std::tuple<int, std::uint64_t, int>;
+  // Best-first search on hFF: greedy (weight 0: key h) or, as FF's complete fallback, weighted
+  // (key g + weight * h). Ties: smaller h, then insertion order.
+  int gbfs(int root, int h0, SolveResult& r, int weight) {
+    using Entry = std::tuple<long, int, std::uint64_t, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
     std::uint64_t order = 0;
     std::vector<char> closed(reg_.size(), 0);
     std::vector<char> queued(reg_.size() + 1024, 0);
     queued[root] = 1;
-    open.push({h0, order++, root});
+    h0 = hb_.hff(reg_.get(root), nullptr);
+    auto key = [&](int s, int h) { return weight > 0 ? static_cast<long>(g_[s]) + static_cast<long>(weight) * h : h; };
+    open.push({key(root, h0), h0, order++, root});
     std::vector<int> acts, helpful;
     while (!open.empty()) {
-      auto [h, ord, s] = open.top();
+      auto [k, h, ord, s] = open.top();
       open.pop();
-      (void)h; (void)ord;
+      (void)k; (void)h; (void)ord;
       if (static_cast<std::size_t>(s) >= closed.size()) closed.resize(reg_.size() + 1024, 0);
       if (closed[s]) continue;
       closed[s] = 1;
@@ -493,10 +584,11 @@ class Searcher {
         if (static_cast<std::size_t>(child) >= queued.size()) queued.resize(reg_.size() + 1024, 0);
         if (queued[child]) continue;
         queued[child] = 1;
-        const int hc = h_.hff(reg_.get(child), nullptr);
+        const int hc = hb_.hff(reg_.get(child), nullptr);
         ++stats_.evaluated;
+        if ((stats_.evaluated & 15) == 0 && outOfBudget(r)) return -1;
         if (hc >= kInf) continue;
-        open.push({hc, order++, child});
+        open.push({key(child, hc), hc, order++, child});
       }
     }
     r.status = SolveStatus::Unsolvable;

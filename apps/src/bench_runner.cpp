@@ -93,8 +93,10 @@ Json benchJson(const BenchConfig& c) {
   j["perceive"] = c.perceive;
   j["seed_base"] = c.seed_base;
   j["seed_rule"] = "seed = seed_base + 1000 * objects + scene + 1";
-  j["time_budget_s"] = c.limits.time_budget_s;
-  j["max_replans"] = c.limits.max_replans;
+  j["motion"] = c.planning.motion;
+  j["grasps"] = c.planning.grasps;
+  j["time_budget_s"] = c.planning.time_budget_s;
+  j["max_replans"] = c.planning.max_replans;
   return j;
 }
 
@@ -347,7 +349,7 @@ int runBench(const BenchConfig& c) {
         job.seed = benchSceneSeed(n, s, c.seed_base);
         job.method = c.methods[m];
         job.perceive = c.perceive;
-        job.limits = c.limits;
+        job.planning = c.planning;
         jobs.push_back(job);
         keys.push_back({n, s, static_cast<int>(m)});
       }

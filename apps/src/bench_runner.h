@@ -19,7 +19,7 @@ struct BenchConfig {
   std::string preset = "paper";
   std::uint64_t seed_base = 0;
   int jobs = 1;
-  PlanningLimits limits;
+  PlanningOptions planning;
   std::filesystem::path out;
   ExistingOutput existing = ExistingOutput::Refuse;
   std::string command_line;  ///< recorded in summary.md

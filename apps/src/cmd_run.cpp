@@ -18,13 +18,22 @@ std::string joinList(const std::vector<T>& v) {
   return s.str();
 }
 
-void addPlanningFlags(CLI::App* sub, PlanningLimits& limits) {
-  sub->add_option("--time-budget", limits.time_budget_s,
+void addPlanningFlags(CLI::App* sub, PlanningOptions& planning) {
+  sub->add_option("--motion", planning.motion,
+                  "Motion level: robot (the URDF robot of the scene: IK, FCL, OMPL) or point-arm "
+                  "(a kinematics-free gripper sphere, fast)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"robot", "point-arm"}));
+  sub->add_option("--grasps", planning.grasps,
+                  "Grasp families: side (as in the paper's experiment), top or all")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"side", "top", "all"}));
+  sub->add_option("--time-budget", planning.time_budget_s,
                   "Wall-time budget of one planning run, seconds")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  sub->add_option("--max-replans", limits.max_replans,
-                  "Replanning rounds before the planner gives up")
+  sub->add_option("--max-replans", planning.max_replans,
+                  "Replanning rounds after the first before the planner gives up")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
 }
@@ -80,7 +89,7 @@ void registerRunCommands(CLI::App& app, Runner& run) {
                 "Perception config JSON (any subset of the fields; see docs/perception.md). "
                 "Default: built-in defaults")
       ->check(CLI::ExistingFile);
-  addPlanningFlags(r, ro->limits);
+  addPlanningFlags(r, ro->planning);
   r->add_option("--out", *out, "Output directory")->capture_default_str();
   r->add_flag("--overwrite", ro->overwrite,
               "Replace the outputs of an earlier run in --out (default: refuse a non-empty "
@@ -125,7 +134,7 @@ void registerRunCommands(CLI::App& app, Runner& run) {
   b->add_option("--jobs", bc->jobs, "Scenes run in parallel (threads); results do not depend on it")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  addPlanningFlags(b, bc->limits);
+  addPlanningFlags(b, bc->planning);
   b->add_option("--out", *bout, "Output directory")->required();
   b->add_flag("--overwrite", *overwrite, "Start again in a non-empty --out, replacing its results");
   b->add_flag("--resume", *resume,
@@ -142,8 +151,9 @@ void registerRunCommands(CLI::App& app, Runner& run) {
           << " --methods " << joinList(c.methods) << (c.perceive ? " --perceive" : "")
           << " --preset " << c.preset;
       if (c.seed_base) cmd << " --seed-base " << c.seed_base;
-      cmd << " --jobs " << c.jobs << " --time-budget " << c.limits.time_budget_s
-          << " --max-replans " << c.limits.max_replans << " --out " << c.out.string();
+      cmd << " --jobs " << c.jobs << " --motion " << c.planning.motion << " --grasps "
+          << c.planning.grasps << " --time-budget " << c.planning.time_budget_s
+          << " --max-replans " << c.planning.max_replans << " --out " << c.out.string();
       c.command_line = cmd.str();
       return runBench(c);
     };

@@ -160,7 +160,7 @@ std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::
     const auto t0 = std::chrono::steady_clock::now();
     try {
       const PlanOutcome plan =
-          planScene(planned, map ? &*map : nullptr, method, job.seed, job.limits);
+          planScene(planned, map ? &*map : nullptr, method, job.seed, job.planning);
       row.status = plan.status;
       row.success = plan.success;
       row.validated = plan.validated;

@@ -20,10 +20,12 @@ const std::vector<std::string>& knownMethods();
 /// seed_base + 1000 * objects + scene_index + 1. Every method runs on the same scenes.
 std::uint64_t benchSceneSeed(int objects, int scene_index, std::uint64_t seed_base);
 
-/// Limits of one planning run.
-struct PlanningLimits {
+/// How one scene is planned (the parts of the TAMP configuration the command line sets).
+struct PlanningOptions {
   double time_budget_s = 30.0;  ///< wall time for the whole clearance planning loop
-  int max_replans = 100;        ///< replanning rounds before giving up
+  int max_replans = 60;         ///< replanning rounds after the first before giving up
+  std::string motion = "robot"; ///< motion level: "robot" (URDF, IK, FCL, OMPL) or "point-arm"
+  std::string grasps = "side";  ///< grasp families: "side" (the paper's experiment), "top", "all"
 };
 
 /// One benchmark job: the generated scene (preset, objects, seed) x one method.
@@ -34,7 +36,7 @@ struct SceneJob {
   std::uint64_t seed = 1;
   std::string method = "ngr";
   bool perceive = false;  ///< through the simulated camera and perception, not ground truth
-  PlanningLimits limits;
+  PlanningOptions planning;
 };
 
 /// Wall time of each phase, milliseconds (NaN when the phase did not run).
@@ -87,7 +89,7 @@ bool plannerAvailable();
 /// same scene. `map` is perception's occupancy map (null: from ground truth). Expected
 /// failures are statuses in the outcome; throws octoclear::Error for bad input.
 PlanOutcome planScene(const world_model::Scene& scene, const world_model::OccupancyMap* map,
-                      const std::string& method, std::uint64_t seed, const PlanningLimits& limits);
+                      const std::string& method, std::uint64_t seed, const PlanningOptions& planning);
 
 /// One row of runs.csv.
 struct RunRow {

@@ -2,12 +2,14 @@
 // the clearance planner (paper Algorithm 1) with the chosen method, then the independent
 // validator on the plan as written to plan.json.
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <set>
 
 #include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/tamp/motion_adapter.h"
 #include "octoclear/tamp/plan_io.h"
 #include "octoclear/tamp/point_arm_motion.h"
 #include "octoclear/tamp/task_planner.h"
@@ -29,8 +31,18 @@ namespace {
 
 /// The motion level the planner and the validator use. Each gets its own instance, so the
 /// validator shares no state with the planner.
-std::unique_ptr<tamp::MotionInterface> makeMotion(const wm::Scene& scene) {
-  return std::make_unique<tamp::PointArmMotion>(scene);
+std::unique_ptr<tamp::MotionInterface> makeMotion(const std::string& kind, const wm::Scene& scene,
+                                                  std::uint64_t seed) {
+  if (kind == "point-arm") return std::make_unique<tamp::PointArmMotion>(scene);
+  if (kind == "robot") {
+    tamp::RobotMotionConfig c;
+    std::filesystem::path urdf = scene.robot.urdf;
+    if (urdf.is_relative()) urdf = std::filesystem::path(OCTOCLEAR_DATASETS_DIR) / "robots" / urdf;
+    c.robot_urdf = urdf;
+    c.seed = seed + 1;
+    return tamp::makeRobotMotion(scene, c);
+  }
+  throw Error("--motion: unknown motion level '" + kind + "' (known: robot, point-arm)");
 }
 
 PlanPicture pictureOf(const tamp::PlanResult& r) {
@@ -81,17 +93,18 @@ PlanPicture pictureOf(const tamp::PlanResult& r) {
 }  // namespace
 
 PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
-                      const std::string& method, std::uint64_t seed, const PlanningLimits& limits) {
+                      const std::string& method, std::uint64_t seed, const PlanningOptions& planning) {
   if (!scene.target_id) throw Error("planning needs a target (scene.target_id is not set)");
   tamp::TampConfig config;
   config.method = tamp::methodFromString(method);
   config.seed = seed;
   config.target_id = scene.target_id;
-  config.time_budget_s = limits.time_budget_s;
-  config.max_replans = limits.max_replans;
+  config.grasps = tamp::graspSetFromString(planning.grasps);
+  config.time_budget_s = planning.time_budget_s;
+  config.max_replans = planning.max_replans;
 
   PlanOutcome out;
-  auto motion = makeMotion(scene);
+  auto motion = makeMotion(planning.motion, scene, seed);
   auto task_planner = tamp::makeEmbeddedTaskPlanner();
   const auto t0 = std::chrono::steady_clock::now();
   const tamp::PlanResult r = tamp::planClearance(scene, config, *motion, *task_planner);
@@ -116,8 +129,10 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
   // Validate what was written: the plan as read back from plan.json, on a fresh motion level.
   const auto t1 = std::chrono::steady_clock::now();
   const tamp::PlanResult written = tamp::planFromJson(out.plan_json, "plan.json");
-  auto geometry = makeMotion(scene);
-  const tamp::ValidationReport report = tamp::validatePlan(scene, written, *geometry);
+  auto geometry = makeMotion(planning.motion, scene, seed);
+  tamp::ValidatorConfig vc;
+  vc.require_goal = true;
+  const tamp::ValidationReport report = tamp::validatePlan(scene, written, *geometry, vc);
   out.validate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   out.validated = report.valid;
   if (!report.valid) out.reason = "validator: " + report.summary();

@@ -237,7 +237,7 @@ int runSingle(const RunOptions& o) {
 
   wm::Scene planned = rec.scene;
   planned.target_id = rec.target_id;
-  rec.plan = planScene(planned, map ? &*map : nullptr, o.method, o.seed, o.limits);
+  rec.plan = planScene(planned, map ? &*map : nullptr, o.method, o.seed, o.planning);
   rec.planned = true;
   rec.phases.push_back({"plan", rec.plan.plan_ms});
   rec.phases.push_back({"validate", rec.plan.validate_ms});
@@ -251,8 +251,9 @@ int runSingle(const RunOptions& o) {
   }
   if (!rec.plan.success)
     return finish(kExitNoResult, "no plan (" + rec.plan.status + "): " + rec.plan.reason);
-  if (!rec.plan.validated)
-    return finish(kExitNoResult, "the plan was REJECTED by the validator: " + rec.plan.reason);
+  if (!rec.plan.validated)  // the planner claimed a plan its own validator refuses: a bug
+    return finish(kExitInternalError, "the plan was REJECTED by the validator (a planner bug; "
+                                      "please report it with the command line): " + rec.plan.reason);
   return finish(kExitOk, "validated plan: " + std::to_string(rec.plan.plan_actions) + " actions, " +
                              std::to_string(rec.plan.obstacles_moved) + " obstacles moved");
 }

@@ -27,7 +27,7 @@ struct RunOptions {
   std::string method = "ngr";
   std::optional<Vec3> sensor_origin_S;
   std::optional<std::filesystem::path> perception_config;
-  PlanningLimits limits;
+  PlanningOptions planning;
   std::filesystem::path out = "out/run";
   bool overwrite = false;
 };

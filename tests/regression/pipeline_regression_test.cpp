@@ -103,8 +103,11 @@ TEST_P(PipelineRegression, MatchesTheStoredExpectation) {
   args.push_back("--out");
   args.push_back((dir / "out").string());
   const auto r = runOctoclear(args, dir);
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1)
+  // 0 validated plan, 1 no plan, 3 a plan the validator rejects: all are outcomes the
+  // expectation records; anything else (bad input, a crash) is a failure of the case itself.
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1 || r.exit_code == 3)
       << "case " << c.name << ": octoclear run exited " << r.exit_code << "\n" << r.err;
+  ASSERT_TRUE(fs::exists(dir / "out" / "run.json")) << "case " << c.name << ": no run.json\n" << r.err;
   const Json got = observed(Json::parse(slurp(dir / "out" / "run.json")));
   const fs::path expectation = regressionDir() / (c.name + ".json");
 

@@ -18,23 +18,26 @@ std::string joinList(const std::vector<T>& v) {
   return s.str();
 }
 
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 void addPlanningFlags(CLI::App* sub, PlanningOptions& planning) {
   sub->add_option("--motion", planning.motion,
                   "Motion level: robot (the URDF robot of the scene: IK, FCL, OMPL) or point-arm "
-                  "(a kinematics-free gripper sphere, fast)")
-      ->capture_default_str()
+                  "(a kinematics-free gripper sphere, fast) (default: " + planning.motion + ")")
       ->check(CLI::IsMember({"robot", "point-arm"}));
   sub->add_option("--grasps", planning.grasps,
-                  "Grasp families: side (as in the paper's experiment), top or all")
-      ->capture_default_str()
+                  "Grasp families: side, top or all (default: " + planning.grasps + ", as in the paper's experiment)")
       ->check(CLI::IsMember({"side", "top", "all"}));
   sub->add_option("--time-budget", planning.time_budget_s,
-                  "Wall-time budget of one planning run, seconds")
-      ->capture_default_str()
+                  "Wall-time budget of one planning run, seconds (default: " + fmt(planning.time_budget_s) + ")")
       ->check(CLI::PositiveNumber);
   sub->add_option("--max-replans", planning.max_replans,
-                  "Replanning rounds after the first before the planner gives up")
-      ->capture_default_str()
+                  "Replanning rounds after the first before the planner gives up (default: " +
+                      std::to_string(planning.max_replans) + ")")
       ->check(CLI::NonNegativeNumber);
 }
 
@@ -56,44 +59,43 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       std::to_string(kDefaultRunSeed) + ") rendered by the simulated head camera and perceived.");
   r->add_option("--cloud", *cloud,
                 "Point cloud to plan on (.pcd or .ply; camera frame, or any frame with "
-                "--sensor-origin). Default: none, the embedded generated scene")
+                "--sensor-origin) (default: none: the embedded generated scene)")
       ->check(CLI::ExistingFile);
   r->add_option("--scene", *scene,
-                "Ground-truth scene.json to plan on directly, without perception. Default: none")
+                "Ground-truth scene.json to plan on directly, without perception (default: none)")
       ->check(CLI::ExistingFile)
       ->excludes("--cloud");
   r->add_option("--preset", ro->preset,
-                "Embedded default only: generator preset (default, paper)")
-      ->capture_default_str();
-  r->add_option("--objects", ro->objects, "Embedded default only: number of objects")
-      ->capture_default_str()
+                "Embedded default only: generator preset, default or paper (default: " + ro->preset + ")");
+  r->add_option("--objects", ro->objects, "Embedded default only: number of objects (default: " + std::to_string(ro->objects) + ")")
       ->check(CLI::Range(1, 200));
   r->add_option("--seed", ro->seed,
-                "Seed of the generated scene, of the camera noise and of the planner")
-      ->capture_default_str();
+                "Seed of the generated scene, of the camera noise and of the planner (default: " +
+                    std::to_string(ro->seed) + ")")
+      ->check(CLI::NonNegativeNumber);
   r->add_option("--target", ro->target,
                 "The object to grasp: auto (the generator's target for generated scenes, the "
                 "scene's own for --scene, else farthest), farthest (from the robot), an object "
-                "id of the perceived scene, or nearest-to X,Y (metres, world frame)")
-      ->expected(1, 2)
-      ->capture_default_str();
+                "id of the perceived scene, or nearest-to X,Y (metres, world frame) (default: auto)")
+      ->expected(1, 2);
   r->add_option("--method", ro->method,
-                "Clearance method: ngr (the paper's), srivastava (baseline), dogar (target-only NGR)")
-      ->capture_default_str()
+                "Clearance method: ngr (the paper's), srivastava (baseline), dogar (target-only NGR) "
+                "(default: " + ro->method + ")")
       ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
   r->add_option("--sensor-origin", *origin,
-                "Sensor origin X,Y,Z in the cloud's frame, metres. Default: the cloud's VIEWPOINT")
+                "Sensor origin X,Y,Z in the cloud's frame, metres (default: the cloud's VIEWPOINT); "
+                "needed for a z-up cloud whose VIEWPOINT is not the sensor")
       ->delimiter(',')
       ->expected(3);
   r->add_option("--perception-config", *pconf,
-                "Perception config JSON (any subset of the fields; see docs/perception.md). "
-                "Default: built-in defaults")
+                "Perception config JSON, any subset of the fields of docs/perception.md (default: "
+                "built-in)")
       ->check(CLI::ExistingFile);
   addPlanningFlags(r, ro->planning);
-  r->add_option("--out", *out, "Output directory")->capture_default_str();
+  r->add_option("--out", *out, "Output directory; refused when it exists and is not empty (default: " +
+                                    *out + ")");
   r->add_flag("--overwrite", ro->overwrite,
-              "Replace the outputs of an earlier run in --out (default: refuse a non-empty "
-              "directory)");
+              "Replace the outputs of an earlier run in a non-empty --out; other files stay (default: off)");
   r->callback([&run, ro, origin, cloud, scene, pconf, out]() {
     run = [ro, origin, cloud, scene, pconf, out]() {
       RunOptions o = *ro;
@@ -115,30 +117,31 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       "bench",
       "The paper's experiment (Table 1): generate scenes of each size (seeded), run every method "
       "on each, validate every plan, and write runs.csv, summary.md and summary.png.");
-  b->add_option("--objects", bc->objects, "Scene sizes (objects on the table), comma-separated")
+  b->add_option("--objects", bc->objects, "Scene sizes (objects on the table), comma-separated (default: " + joinList(bc->objects) + ")")
       ->delimiter(',')
-      ->capture_default_str()
       ->check(CLI::Range(1, 200));
-  b->add_option("--scenes", bc->scenes, "Scenes per size")->capture_default_str()->check(CLI::PositiveNumber);
-  b->add_option("--methods", bc->methods, "Methods, comma-separated (ngr, srivastava, dogar)")
+  b->add_option("--scenes", bc->scenes, "Scenes per size (default: " + std::to_string(bc->scenes) + ")")
+      ->check(CLI::PositiveNumber);
+  b->add_option("--methods", bc->methods, "Methods, comma-separated, from ngr, srivastava, dogar (default: " + joinList(bc->methods) + ")")
       ->delimiter(',')
-      ->capture_default_str()
       ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
   b->add_flag("--perceive", bc->perceive,
-              "Plan on what perception sees through the simulated camera (default: on the ground "
-              "truth)");
-  b->add_option("--preset", bc->preset, "Generator preset of the scenes")->capture_default_str();
+              "Plan on what perception sees through the simulated camera (default: off, plan on the "
+              "ground truth)");
+  b->add_option("--preset", bc->preset, "Generator preset of the scenes (default: " + bc->preset + ")");
   b->add_option("--seed-base", bc->seed_base,
-                "Added to every scene seed; scene k of size N has seed seed-base + 1000 N + k + 1")
-      ->capture_default_str();
-  b->add_option("--jobs", bc->jobs, "Scenes run in parallel (threads); results do not depend on it")
-      ->capture_default_str()
+                "Added to every scene seed; scene k (from 0) of size N has seed seed-base + 1000 N + k + 1 "
+                "(default: 0)")
+      ->check(CLI::NonNegativeNumber);
+  b->add_option("--jobs", bc->jobs, "Scenes run in parallel (threads); the results do not depend on it (default: 1)")
       ->check(CLI::Range(1, 64));
   addPlanningFlags(b, bc->planning);
-  b->add_option("--out", *bout, "Output directory")->required();
-  b->add_flag("--overwrite", *overwrite, "Start again in a non-empty --out, replacing its results");
+  b->add_option("--out", *bout, "Output directory (required); refused when not empty unless --overwrite or --resume")
+      ->required();
+  b->add_flag("--overwrite", *overwrite, "Start again in a non-empty --out, replacing its results (default: off)");
   b->add_flag("--resume", *resume,
-              "Continue an interrupted run in --out: finished jobs (from runs.journal) are kept")
+              "Continue an interrupted run in --out with the same settings: the jobs finished in "
+              "runs.journal are kept (default: off)")
       ->excludes("--overwrite");
   b->callback([&run, bc, bout, overwrite, resume]() {
     run = [bc, bout, overwrite, resume]() {

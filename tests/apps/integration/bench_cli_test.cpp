@@ -20,8 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::vector<std::string> tinyBench(const fs::path& out, int jobs) {
+  // The point-arm motion level keeps this test of the bench machinery fast.
   return {"bench", "--objects", "15,20", "--scenes", "2", "--methods", "ngr,srivastava",
-          "--jobs", std::to_string(jobs), "--out", out.string()};
+          "--motion", "point-arm", "--jobs", std::to_string(jobs), "--out", out.string()};
 }
 
 /// The reference run, made once for the whole suite (it is the slowest part).
@@ -167,7 +168,8 @@ TEST_F(BenchCli, RefusesToResumeWithOtherSettings) {
   const fs::path dir = scratchDir("bench_cli_other");
   fs::copy(refOut(), dir / "out");
   const auto r = runOctoclear({"bench", "--objects", "15,25", "--scenes", "2", "--methods",
-                               "ngr,srivastava", "--out", (dir / "out").string(), "--resume"},
+                               "ngr,srivastava", "--motion", "point-arm", "--out",
+                               (dir / "out").string(), "--resume"},
                               dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("objects"), std::string::npos) << r.err;
@@ -190,6 +192,7 @@ TEST(BenchCliInput, BadFlagsAreBadInput) {
   EXPECT_EQ(runOctoclear({"bench", "--scenes", "0", "--out", (dir / "o").string()}, dir).exit_code, 2);
   EXPECT_EQ(runOctoclear({"bench", "--objects", "15,x", "--out", (dir / "o").string()}, dir).exit_code, 2);
   EXPECT_EQ(runOctoclear({"bench", "--scenes", "1"}, dir).exit_code, 2) << "--out is required";
+  EXPECT_EQ(runOctoclear({"bench", "--seed-base", "-1", "--out", (dir / "o").string()}, dir).exit_code, 2);
   const auto r = runOctoclear({"bench", "--overwrite", "--resume", "--out", (dir / "o").string()}, dir);
   EXPECT_EQ(r.exit_code, 2);
 }

@@ -135,7 +135,13 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
   const tamp::ValidationReport report = tamp::validatePlan(scene, written, *geometry, vc);
   out.validate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   out.validated = report.valid;
-  if (!report.valid) out.reason = "validator: " + report.summary();
+  if (!report.valid) {
+    // One line, for runs.csv and the terminal: the issues joined with "; ".
+    std::string summary = report.summary();
+    for (std::size_t p = summary.find('\n'); p != std::string::npos; p = summary.find('\n', p))
+      summary.replace(p, 1, "; ");
+    out.reason = "validator: " + summary;
+  }
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -73,7 +74,29 @@ TEST_F(BenchCli, WritesRowsSummaryAndPicture) {
     EXPECT_NE(f[status_col], "error") << lines[i];
     EXPECT_NE(f[status_col], "internal_error") << lines[i];
   }
+  // summary.md's cell for (15, ngr) is the mean and sample std of the validated rows.
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  std::vector<double> moved;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = csvSplit(lines[i]);
+    if (f[col("objects")] == "15" && f[col("method")] == "ngr" && f[col("validated")] == "1")
+      moved.push_back(std::stod(f[col("obstacles_moved")]));
+  }
+  std::string expected_cell = "–";
+  if (!moved.empty()) {
+    double mean = 0, var = 0;
+    for (double m : moved) mean += m / moved.size();
+    for (double m : moved) var += (m - mean) * (m - mean);
+    const double sd = moved.size() > 1 ? std::sqrt(var / (moved.size() - 1)) : 0.0;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.2f ± %.2f", mean, sd);
+    expected_cell = buf;
+  }
   const std::string md = slurp(refOut() / "summary.md");
+  EXPECT_NE(md.find("| ngr (paper's method) | " + expected_cell + " |"), std::string::npos)
+      << "expected the 15-object ngr cell " << expected_cell << " in\n" << md;
   EXPECT_NE(md.find("| method | 15 | 20 |"), std::string::npos) << md;
   EXPECT_NE(md.find("3.0"), std::string::npos) << "the paper's figure at 15 objects";
   EXPECT_NE(md.find("3.4"), std::string::npos) << "Srivastava's figure at 15 objects";

@@ -240,7 +240,7 @@ const std::vector<std::string>& runColumns() {
   static const std::vector<std::string> cols{
       "objects", "scene", "method", "seed", "perceive", "status", "success", "validated",
       "target_id", "objects_in_scene", "objects_found", "obstacles_moved", "moved_twice",
-      "replans", "task_planner_calls", "motion_planner_calls", "plan_actions", "reason",
+      "obstacle_moves", "replans", "task_planner_calls", "motion_planner_calls", "plan_actions", "reason",
       "t_generate_ms", "t_render_ms", "t_perceive_ms", "t_plan_ms", "t_task_planner_ms",
       "t_motion_planner_ms", "t_validate_ms", "t_total_ms", "version", "host"};
   return cols;
@@ -253,7 +253,7 @@ std::vector<std::string> rowFields(const RunRow& r) {
           r.validated ? "1" : "0", std::to_string(r.target_id),
           std::to_string(r.objects_in_scene), std::to_string(r.objects_found),
           std::to_string(r.obstacles_moved), std::to_string(r.moved_twice),
-          std::to_string(r.replans), std::to_string(r.task_planner_calls),
+          std::to_string(r.obstacle_moves), std::to_string(r.replans), std::to_string(r.task_planner_calls),
           std::to_string(r.motion_planner_calls), std::to_string(r.plan_actions), r.reason,
           num(t.generate_ms), num(t.render_ms), num(t.perceive_ms), num(t.plan_ms),
           num(t.task_planner_ms), num(t.motion_planner_ms), num(t.validate_ms),
@@ -281,19 +281,20 @@ RunRow rowFromFields(const std::vector<std::string>& f, const std::string& sourc
   r.objects_found = I(10);
   r.obstacles_moved = I(11);
   r.moved_twice = I(12);
-  r.replans = I(13);
-  r.task_planner_calls = I(14);
-  r.motion_planner_calls = I(15);
-  r.plan_actions = I(16);
-  r.reason = f[17];
-  r.times.generate_ms = D(18);
-  r.times.render_ms = D(19);
-  r.times.perceive_ms = D(20);
-  r.times.plan_ms = D(21);
-  r.times.task_planner_ms = D(22);
-  r.times.motion_planner_ms = D(23);
-  r.times.validate_ms = D(24);
-  r.times.total_ms = D(25);
+  r.obstacle_moves = I(13);
+  r.replans = I(14);
+  r.task_planner_calls = I(15);
+  r.motion_planner_calls = I(16);
+  r.plan_actions = I(17);
+  r.reason = f[18];
+  r.times.generate_ms = D(19);
+  r.times.render_ms = D(20);
+  r.times.perceive_ms = D(21);
+  r.times.plan_ms = D(22);
+  r.times.task_planner_ms = D(23);
+  r.times.motion_planner_ms = D(24);
+  r.times.validate_ms = D(25);
+  r.times.total_ms = D(26);
   return r;
 }
 

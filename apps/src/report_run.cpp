@@ -127,6 +127,7 @@ std::string runReportJson(const RunRecord& r) {
   p["plan_actions"] = r.plan.plan_actions;
   p["obstacles_moved"] = r.plan.obstacles_moved;
   p["moved_twice"] = r.plan.moved_twice;
+  p["obstacle_moves"] = r.plan.obstacle_moves;
   p["replans"] = r.plan.replans;
   p["task_planner_calls"] = r.plan.task_planner_calls;
   p["motion_planner_calls"] = r.plan.motion_planner_calls;

@@ -69,7 +69,7 @@ std::optional<double> paperObstaclesMoved(const std::string& method, int size) {
 
 CellStats cellStats(const std::vector<RunRow>& rows, int size, const std::string& method) {
   CellStats c;
-  std::vector<double> moved, twice, replans, total, plan;
+  std::vector<double> moved, twice, moves, replans, total, plan;
   for (const auto& r : rows) {
     if (r.objects != size || r.method != method) continue;
     ++c.runs;
@@ -80,6 +80,7 @@ CellStats cellStats(const std::vector<RunRow>& rows, int size, const std::string
     ++c.validated;
     moved.push_back(r.obstacles_moved);
     twice.push_back(r.moved_twice);
+    moves.push_back(r.obstacle_moves);
     replans.push_back(r.replans);
     c.twice_max = std::max(c.twice_max, r.moved_twice);
   }
@@ -87,6 +88,8 @@ CellStats cellStats(const std::vector<RunRow>& rows, int size, const std::string
   c.moved_std = sampleStd(moved);
   c.twice_mean = mean(twice);
   c.twice_std = sampleStd(twice);
+  c.moves_mean = mean(moves);
+  c.moves_std = sampleStd(moves);
   c.replans_mean = mean(replans);
   c.total_ms_median = median(total);
   c.plan_ms_median = median(plan);
@@ -170,6 +173,17 @@ std::string summaryMarkdown(const SummaryInput& in) {
     md << "\n\\* the paper gives only the smallest (0.3) and the largest (3.0) mean over the sizes "
           "15 to 40, not the size of each.\n";
 
+  md << "\n## Obstacle put-downs, counting repeats (for comparison, should the paper count moves)\n\n";
+  header();
+  for (const auto& m : in.methods) {
+    md << "| " << methodTitle(m) << " |";
+    for (int n : in.sizes) {
+      const auto c = cellStats(in.rows, n, m);
+      md << " " << meanStd(c.moves_mean, c.moves_std) << " |";
+    }
+    md << "\n";
+  }
+
   md << "\n## Success (planned / validated / runs)\n\n";
   header();
   for (const auto& m : in.methods) {
@@ -181,7 +195,7 @@ std::string summaryMarkdown(const SummaryInput& in) {
     md << "\n";
   }
 
-  md << "\n## Time per run (median of all phases; median of planning and validation)\n\n";
+  md << "\n## Time per run (median of all phases; median of planning)\n\n";
   header();
   for (const auto& m : in.methods) {
     md << "| " << methodTitle(m) << " |";

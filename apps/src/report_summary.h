@@ -30,6 +30,7 @@ struct CellStats {
   int runs = 0, planned = 0, validated = 0;
   double moved_mean = NAN, moved_std = NAN;        ///< over validated runs
   double twice_mean = NAN, twice_std = NAN;        ///< over validated runs
+  double moves_mean = NAN, moves_std = NAN;        ///< put-downs of obstacles, validated runs
   int twice_max = 0;
   double replans_mean = NAN;
   double total_ms_median = NAN, plan_ms_median = NAN, total_ms_max = NAN;

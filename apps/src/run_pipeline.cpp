@@ -167,6 +167,7 @@ std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::
       row.reason = plan.reason;
       row.obstacles_moved = plan.obstacles_moved;
       row.moved_twice = plan.moved_twice;
+      row.obstacle_moves = plan.obstacle_moves;
       row.replans = plan.replans;
       row.task_planner_calls = plan.task_planner_calls;
       row.motion_planner_calls = plan.motion_planner_calls;

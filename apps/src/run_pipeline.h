@@ -72,6 +72,7 @@ struct PlanOutcome {
   std::string reason;              ///< why not, when !success or !validated
   int obstacles_moved = 0;         ///< distinct obstacles picked and put away
   int moved_twice = 0;             ///< obstacles moved two or more times
+  int obstacle_moves = 0;          ///< put-downs of obstacles (counting repeats)
   int replans = 0;                 ///< replanning rounds
   int task_planner_calls = 0;
   int motion_planner_calls = 0;
@@ -108,6 +109,7 @@ struct RunRow {
   int objects_found = 0;        ///< perceived (== objects_in_scene from ground truth)
   int obstacles_moved = 0;
   int moved_twice = 0;
+  int obstacle_moves = 0;
   int replans = 0;
   int task_planner_calls = 0;
   int motion_planner_calls = 0;

@@ -58,10 +58,10 @@ struct PerceptionConfig {
   double max_curvature = 0.04;            ///< points more curved (PCA, 0..1/3) are creases
   int junction_depth = 4;                 ///< graph steps around a junction judged for convexity
   int min_junction_edges = 3;             ///< patches closer than this count are not adjacent
-  int attach_max_points = 1000;           ///< segments this small join the larger one they touch
+  int attach_max_points = 400;            ///< segments this small join the larger one they touch
   double attach_distance_m = 0.02;        ///< "touch": points within this distance
-  double attach_min_lift_m = 0.0;         ///< ... when their lowest point is this far above the table
-  int attach_always_points = 200;         ///< ... or they are this small (fragments)
+  double attach_min_lift_m = 0.015;       ///< segments whose lowest point is this far above the table float...
+  int attach_lifted_max_points = 0;       ///< ... and join what they touch up to this size (0: off; 3000 joins a mug handle, but merges mOSD parts)
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels

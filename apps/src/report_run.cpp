@@ -255,6 +255,9 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   grow(sc.robot.base.x, sc.robot.base.y, 0.35);
   for (const auto& o : sc.objects) grow(o.X_WO.translation().x(), o.X_WO.translation().y(), 0.1);
   for (const auto& pd : r.plan.picture.put_downs) grow(pd.to_W.x(), pd.to_W.y(), 0.1);
+  for (const auto& path : r.plan.picture.arm_paths)
+    for (const auto& q : path.xy_W) grow(q.x(), q.y(), 0.03);
+  for (const auto& m : r.plan.picture.base_moves) grow(m.path.back().x, m.path.back().y, 0.35);
   xmin -= 0.05;
   xmax += 0.05;
   ymin -= 0.05;
@@ -307,18 +310,44 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     const cv::Point p = v(c);
     cv::drawMarker(img, p, cv::Scalar(110, 110, 110), cv::MARKER_TILTED_CROSS, 9, 1, cv::LINE_AA);
   }
-  // Robot base (a 0.65 m square, PR2-like) with its heading.
-  {
-    const double yaw = sc.robot.base.yaw, h = 0.325;
+  // Robot base (a 0.65 m square, PR2-like) with its heading: where it starts (solid) and
+  // where each base move takes it (dashed, with the step and the path driven).
+  auto drawBase = [&](const Pose2D& b, cv::Scalar color, bool dashed, const std::string& text) {
+    const double yaw = b.yaw, h = 0.325;
     std::vector<cv::Point> base;
     for (auto [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}})
-      base.push_back(v(sc.robot.base.x + sx * h * std::cos(yaw) - sy * h * std::sin(yaw),
-                       sc.robot.base.y + sx * h * std::sin(yaw) + sy * h * std::cos(yaw)));
-    cv::polylines(img, base, true, cv::Scalar(80, 80, 80), 2, cv::LINE_AA);
-    const cv::Point c = v(sc.robot.base.x, sc.robot.base.y);
-    arrow(img, c, v(sc.robot.base.x + 0.25 * std::cos(yaw), sc.robot.base.y + 0.25 * std::sin(yaw)),
-          cv::Scalar(80, 80, 80));
-    label(img, "robot", {c.x - 22, c.y + 18}, 0.5, cv::Scalar(60, 60, 60));
+      base.push_back(v(b.x + sx * h * std::cos(yaw) - sy * h * std::sin(yaw),
+                       b.y + sx * h * std::sin(yaw) + sy * h * std::cos(yaw)));
+    if (dashed)
+      for (std::size_t i = 0; i < base.size(); ++i) dashedLine(img, base[i], base[(i + 1) % base.size()], color, 2);
+    else
+      cv::polylines(img, base, true, color, 2, cv::LINE_AA);
+    const cv::Point c = v(b.x, b.y);
+    arrow(img, c, v(b.x + 0.25 * std::cos(yaw), b.y + 0.25 * std::sin(yaw)), color);
+    label(img, text, {c.x - 22, c.y + 18}, 0.5, color);
+  };
+  drawBase(sc.robot.base, cv::Scalar(80, 80, 80), false, "robot");
+  // Each distinct base pose is drawn once, labelled with every step that drives there.
+  std::vector<std::pair<Pose2D, std::string>> stops;
+  for (const auto& m : pic.base_moves) {
+    std::vector<cv::Point> pts;
+    for (const auto& b : m.path) pts.push_back(v(b.x, b.y));
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) dashedLine(img, pts[i], pts[i + 1], stepColor(m.step), 1);
+    const Pose2D& to = m.path.back();
+    bool merged = false;
+    for (auto& [pose, steps] : stops)
+      if (std::hypot(pose.x - to.x, pose.y - to.y) < 0.05 && std::abs(wrapAngle(pose.yaw - to.yaw)) < 0.1) {
+        steps += "," + std::to_string(m.step);
+        merged = true;
+        break;
+      }
+    if (!merged) stops.push_back({to, std::to_string(m.step)});
+  }
+  for (std::size_t i = 0; i < stops.size(); ++i) {
+    drawBase(stops[i].first, stepColor(static_cast<int>(i) + 3), true, "");
+    const cv::Point c = v(stops[i].first.x, stops[i].first.y);
+    label(img, "base " + stops[i].second, {c.x + 30, c.y - 10 + 18 * static_cast<int>(i)}, 0.45,
+          stepColor(static_cast<int>(i) + 3));
   }
   // Arm paths, numbered by step.
   for (const auto& path : pic.arm_paths) {
@@ -366,6 +395,9 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     label(img, std::to_string(pd.step) + ": " + std::to_string(pd.object_id), {p.x + 8, p.y + 16}, 0.45, c, 1);
   }
 
+  // What overflows the map (long base routes) stops at its border.
+  cv::rectangle(img, {W - legend_w, 0}, {W, H}, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(img, {0, 0}, {W, v.off_y - 2}, cv::Scalar(255, 255, 255), cv::FILLED);
   // Title.
   std::string title = "octoclear run: " + (r.method.empty() ? std::string("-") : r.method) + ", " +
                       std::to_string(sc.objects.size()) + " objects";
@@ -399,6 +431,8 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   row("put-down \"step: object\"");
   cv::line(img, {lx, ly}, {lx + 30, ly}, stepColor(2), 2, cv::LINE_AA);
   row("gripper path, numbered by step");
+  dashedLine(img, {lx, ly}, {lx + 30, ly}, stepColor(3), 2);
+  row("base move: path and \"base step\"");
   label(img, std::to_string(static_cast<int>(std::lround(0.1 * v.scale_px_per_m))) + " px = 10 cm", {lx, ly + 10}, 0.45, cv::Scalar(60, 60, 60), 1, false);
   cv::line(img, {lx, ly + 24}, {lx + v.len(0.1), ly + 24}, cv::Scalar(60, 60, 60), 2);
   ly += 50;

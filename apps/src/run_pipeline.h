@@ -60,6 +60,11 @@ struct PlanPicture {
     Vec2 to_W = Vec2::Zero();
   };
   std::vector<PutDown> put_downs;
+  struct BaseMove {
+    int step = 0;
+    std::vector<Pose2D> path;  ///< base poses along the move, the last one where it stops
+  };
+  std::vector<BaseMove> base_moves;  ///< only the moves that go somewhere
   std::vector<Vec2> ngr_cells_W;  ///< centres of the NGR's voxel columns
   double ngr_cell_m = 0.0;        ///< their edge length
 };

@@ -57,6 +57,16 @@ PlanPicture pictureOf(const tamp::PlanResult& r) {
       for (const auto& q : a.tcp_path_W) p.xy_W.emplace_back(q.x(), q.y());
       pic.arm_paths.push_back(p);
     }
+    if (a.kind == tamp::ActionKind::MoveBase &&
+        std::hypot(a.base_to.x - a.base_from.x, a.base_to.y - a.base_from.y) +
+                std::abs(wrapAngle(a.base_to.yaw - a.base_from.yaw)) > 1e-6) {
+      PlanPicture::BaseMove m;
+      m.step = step;
+      m.path.push_back(a.base_from);
+      for (const auto& w : a.base_trajectory.waypoints) m.path.push_back(w);
+      m.path.push_back(a.base_to);
+      pic.base_moves.push_back(m);
+    }
     if ((a.kind == tamp::ActionKind::PutDownForClearance ||
          a.kind == tamp::ActionKind::PutDownGeneral) && a.object_id >= 0) {
       PlanPicture::PutDown d;

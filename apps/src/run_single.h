@@ -12,7 +12,7 @@ namespace octoclear::apps {
 
 /// The embedded default scene of `octoclear run` (and of scripts/demo.sh).
 inline constexpr int kDefaultRunObjects = 25;
-inline constexpr std::uint64_t kDefaultRunSeed = 10;
+inline constexpr std::uint64_t kDefaultRunSeed = 3;
 
 struct RunOptions {
   std::optional<std::filesystem::path> cloud;  ///< a recorded or generated cloud

@@ -64,7 +64,7 @@ TEST_F(RunCli, DefaultSceneGivesAValidatedPlanAndTheReport) {
   EXPECT_FALSE(scene["perception"].is_null());
   // Perception found (nearly) every generated object.
   const int gt = run["ground_truth_objects"].get<int>();
-  EXPECT_EQ(gt, 25) << "the embedded default: paper preset, 25 objects, seed 10";
+  EXPECT_EQ(gt, 25) << "the embedded default: paper preset, 25 objects, seed 3";
   EXPECT_GE(run["objects_found"].get<int>(), gt - 3);
   // The report names the phases and the terminal summary is short.
   const std::string md = slurp(out() / "report.md");

@@ -79,18 +79,24 @@ TEST_F(RunCli, DefaultSceneGivesAValidatedPlanAndTheReport) {
 
 TEST_F(RunCli, SameCommandGivesTheSameFiles) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  // Two runs of the same command. The point-arm motion level: the robot's OMPL calls are
+  // time-limited, so their outcome depends on the machine's load (reported to motion/tamp).
   const fs::path dir = scratchDir("run_cli_again");
-  const auto r = runOctoclear({"run", "--out", (dir / "out").string()}, dir);
+  const auto r = runOctoclear({"run", "--motion", "point-arm", "--out", (dir / "a").string()}, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"input_cloud.pcd", "scene.json", "labels.pcd", "map.bt", "map.bt.owners"})
-    EXPECT_EQ(slurp(dir / "out" / f), slurp(out() / f)) << f << " differs between two runs";
+  const auto r2 = runOctoclear({"run", "--motion", "point-arm", "--out", (dir / "out").string()}, dir);
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  for (const char* f : {"input_cloud.pcd", "scene.json", "labels.pcd", "map.bt", "map.bt.owners"}) {
+    EXPECT_EQ(slurp(dir / "out" / f), slurp(out() / f)) << f << " differs from the robot run's";
+    EXPECT_EQ(slurp(dir / "out" / f), slurp(dir / "a" / f)) << f << " differs between two runs";
+  }
   // The listing ends with the measured planning time; the rest must be identical.
   const std::regex time_s(", [0-9.]+ s\n$");
   EXPECT_EQ(std::regex_replace(slurp(dir / "out" / "plan.txt"), time_s, ""),
-            std::regex_replace(slurp(out() / "plan.txt"), time_s, ""));
+            std::regex_replace(slurp(dir / "a" / "plan.txt"), time_s, ""));
   // plan.json holds measured times ("time_s"); everything else must be identical.
   EXPECT_EQ(withoutTimes(json::parse(slurp(dir / "out" / "plan.json"))),
-            withoutTimes(json::parse(slurp(out() / "plan.json"))));
+            withoutTimes(json::parse(slurp(dir / "a" / "plan.json"))));
 }
 
 TEST_F(RunCli, RefusesANonEmptyOutputUnlessOverwrite) {
@@ -105,7 +111,7 @@ TEST_F(RunCli, RefusesANonEmptyOutputUnlessOverwrite) {
   EXPECT_EQ(slurp(dir / "out" / "plan.json"), before);
   // --overwrite replaces the old outputs and leaves other files alone; a plan.json is there
   // only when this run found a plan (no stale one from the earlier run).
-  const auto over = runOctoclear({"run", "--seed", "2", "--objects", "15", "--out",
+  const auto over = runOctoclear({"run", "--seed", "2", "--objects", "15", "--motion", "point-arm", "--out",
                                   (dir / "out").string(), "--overwrite"}, dir);
   EXPECT_TRUE(over.exit_code == 0 || over.exit_code == 1) << over.err;
   EXPECT_EQ(slurp(dir / "out" / "notes.txt"), "mine\n");
@@ -123,14 +129,15 @@ TEST_F(RunCli, TargetByIdAndNearestTo) {
   const fs::path dir = scratchDir("run_cli_target");
   // Plan from the generated ground truth (no perception) with an explicit target.
   const auto r = runOctoclear({"run", "--scene", (out() / "input_scene.json").string(), "--target",
-                               "3", "--out", (dir / "a").string()}, dir);
+                               "3", "--motion", "point-arm", "--out", (dir / "a").string()}, dir);
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
   EXPECT_EQ(json::parse(slurp(dir / "a" / "run.json"))["target_id"], 3);
   EXPECT_EQ(json::parse(slurp(dir / "a" / "run.json"))["perception_status"], "not_run");
   // nearest-to the position of a perceived object picks that object (same generated scene).
   const auto& pos = obj["X_WO"]["translation_m"];
   const std::string xy = std::to_string(pos[0].get<double>()) + "," + std::to_string(pos[1].get<double>());
-  const auto n = runOctoclear({"run", "--target", "nearest-to", xy, "--out", (dir / "b").string()}, dir);
+  const auto n = runOctoclear({"run", "--target", "nearest-to", xy, "--motion", "point-arm", "--out",
+                               (dir / "b").string()}, dir);
   EXPECT_TRUE(n.exit_code == 0 || n.exit_code == 1) << n.err;
   EXPECT_EQ(json::parse(slurp(dir / "b" / "run.json"))["target_id"].get<int>(), id) << n.out;
 }
@@ -196,7 +203,8 @@ TEST(RunCliRecorded, RunsOnEveryRecordedCloudWithoutCrashing) {
   for (const auto& c : cases) {
     if (!fs::exists(real / c.file)) continue;
     const fs::path dir = scratchDir("run_cli_real_" + fs::path(c.file).stem().string());
-    std::vector<std::string> args{"run", "--cloud", (real / c.file).string(), "--out", (dir / "o").string()};
+    std::vector<std::string> args{"run", "--cloud", (real / c.file).string(), "--motion", "point-arm",
+                                  "--out", (dir / "o").string()};
     args.insert(args.end(), c.extra.begin(), c.extra.end());
     const auto r = runOctoclear(args, dir);
     EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << c.file << ": " << r.err;

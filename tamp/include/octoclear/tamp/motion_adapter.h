@@ -14,15 +14,19 @@
 
 namespace octoclear::tamp {
 
+/// Settings of the real motion level behind MotionInterface.
 struct RobotMotionConfig {
   std::filesystem::path robot_urdf;     ///< e.g. datasets/robots/pr2_like.urdf (config beside it)
   std::string planner = "RRTConnect";   ///< OMPL planner name
-  double time_limit_s = 0.25;           ///< per OMPL call
+  double time_limit_s = 0.25;           ///< per OMPL arm call
+  double base_time_limit_s = 1.0;       ///< per base move (around the table)
   std::uint64_t seed = 1;               ///< OMPL and IK seed (each query adds its own offset)
   int paths_per_grasp = 1;              ///< planned paths per grasp when blocked
   int grasp_rotations = 6;              ///< n of the paper
   double sweep_resolution_m = 0.01;
   double retreat_m = 0.08;              ///< straight back-off after releasing an object
+  double place_lift_m = 0.10;           ///< lift the held object straight up first
+  double place_avoid_time_s = 0.1;      ///< per put-down, budget to plan around the objects
   double reach_radius_scale = 0.95;     ///< workspace: this fraction of the arm's reach
 };
 

@@ -164,6 +164,10 @@ int runSingle(const RunOptions& o) {
     t0 = std::chrono::steady_clock::now();
     cloud = renderSceneCloud(*truth, o.seed);
     rec.phases.push_back({"render", msSince(t0)});
+    if (truth->generator) {  // as `octoclear scene generate` records it
+      truth->generator->noise_model = "kinect";
+      truth->generator->cloud_file = "input_cloud.pcd";
+    }
     wm::saveScene(o.out / "input_scene.json", *truth);
     wm::saveCloud(o.out / "input_cloud.pcd", *cloud);
     rec.files.push_back("input_scene.json");

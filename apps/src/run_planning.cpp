@@ -131,7 +131,7 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
   out.task_planner_ms = 1000.0 * r.stats.task_planning_s;
   out.motion_planner_ms = 1000.0 * r.stats.motion_planning_s;
   out.picture = pictureOf(r);
-  for (const auto& pd : out.picture.put_downs) out.obstacle_moves += pd.object_id != r.target_id ? 1 : 0;
+  out.obstacle_moves = r.stats.obstacle_moves;
   out.validate_ms = NAN;
   if (!out.success) return out;
 

@@ -30,11 +30,14 @@ std::vector<std::string> tinyBench(const fs::path& out, int jobs) {
 class BenchCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    ref_dir_ = new fs::path(scratchDir("bench_cli_ref"));
+    // One directory per process: ctest runs each test in its own process, in parallel.
+    ref_dir_ = new fs::path(scratchDir("bench_cli_ref_" + std::to_string(::getpid())));
     const fs::path out = *ref_dir_ / "out";
     ref_result_ = new CommandResult(runOctoclear(tinyBench(out, 1), *ref_dir_));
   }
   static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*ref_dir_, ec);
     delete ref_dir_;
     delete ref_result_;
   }

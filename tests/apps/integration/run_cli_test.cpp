@@ -30,10 +30,13 @@ json withoutTimes(json j) {
 class RunCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(scratchDir("run_cli_default"));
+    // One directory per process: ctest runs each test in its own process, in parallel.
+    dir_ = new fs::path(scratchDir("run_cli_default_" + std::to_string(::getpid())));
     result_ = new CommandResult(runOctoclear({"run", "--out", (*dir_ / "out").string()}, *dir_));
   }
   static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*dir_, ec);
     delete dir_;
     delete result_;
   }

@@ -1,6 +1,166 @@
-// Placeholder until this subcommand group lands; replaced by its owner.
+// `octoclear run` (the main job: cloud -> perception -> plan -> validation -> report) and
+// `octoclear bench` (the paper's experiment, Table 1).
+#include <sstream>
+
+#include "bench_runner.h"
 #include "command.h"
+#include "octoclear/world_model/error.h"
+#include "run_single.h"
 
 namespace octoclear::apps {
-void registerRunCommands(CLI::App& /*app*/, Runner& /*run*/) {}
+
+namespace {
+
+template <typename T>
+std::string joinList(const std::vector<T>& v) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? "," : "") << v[i];
+  return s.str();
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void addPlanningFlags(CLI::App* sub, PlanningOptions& planning) {
+  sub->add_option("--motion", planning.motion,
+                  "Motion level: robot (the URDF robot of the scene: IK, FCL, OMPL) or point-arm "
+                  "(a kinematics-free gripper sphere, fast) (default: " + planning.motion + ")")
+      ->check(CLI::IsMember({"robot", "point-arm"}));
+  sub->add_option("--grasps", planning.grasps,
+                  "Grasp families: side, top or all (default: " + planning.grasps + ", as in the paper's experiment)")
+      ->check(CLI::IsMember({"side", "top", "all"}));
+  sub->add_option("--time-budget", planning.time_budget_s,
+                  "Wall-time budget of one planning run, seconds (default: " + fmt(planning.time_budget_s) + ")")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-replans", planning.max_replans,
+                  "Replanning rounds after the first before the planner gives up (default: " +
+                      std::to_string(planning.max_replans) + ")")
+      ->check(CLI::NonNegativeNumber);
+}
+
+}  // namespace
+
+void registerRunCommands(CLI::App& app, Runner& run) {
+  // ---- run ----
+  auto ro = std::make_shared<RunOptions>();
+  auto origin = std::make_shared<std::vector<double>>();
+  auto cloud = std::make_shared<std::string>();
+  auto scene = std::make_shared<std::string>();
+  auto pconf = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>(ro->out.string());
+  CLI::App* r = app.add_subcommand(
+      "run",
+      "The main job: perceive a cloud, build the world model, plan the clearance, validate the "
+      "plan and write the report. Without --cloud or --scene it runs the embedded default: a "
+      "generated `paper` scene (" + std::to_string(kDefaultRunObjects) + " objects, seed " +
+      std::to_string(kDefaultRunSeed) + ") rendered by the simulated head camera and perceived.");
+  r->add_option("--cloud", *cloud,
+                "Point cloud to plan on (.pcd or .ply; camera frame, or any frame with "
+                "--sensor-origin) (default: none: the embedded generated scene)")
+      ->check(CLI::ExistingFile);
+  r->add_option("--scene", *scene,
+                "Ground-truth scene.json to plan on directly, without perception (default: none)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--cloud");
+  r->add_option("--preset", ro->preset,
+                "Embedded default only: generator preset, default or paper (default: " + ro->preset + ")");
+  r->add_option("--objects", ro->objects, "Embedded default only: number of objects (default: " + std::to_string(ro->objects) + ")")
+      ->check(CLI::Range(1, 200));
+  r->add_option("--seed", ro->seed,
+                "Seed of the generated scene, of the camera noise and of the planner (default: " +
+                    std::to_string(ro->seed) + ")")
+      ->check(CLI::NonNegativeNumber);
+  r->add_option("--target", ro->target,
+                "The object to grasp: auto (the generator's target for generated scenes, the "
+                "scene's own for --scene, else farthest), farthest (from the robot), an object "
+                "id of the perceived scene, or nearest-to X,Y (metres, world frame) (default: auto)")
+      ->expected(1, 2);
+  r->add_option("--method", ro->method,
+                "Clearance method: ngr (the paper's), srivastava (baseline), dogar (target-only NGR) "
+                "(default: " + ro->method + ")")
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+  r->add_option("--sensor-origin", *origin,
+                "Sensor origin X,Y,Z in the cloud's frame, metres (default: the cloud's VIEWPOINT); "
+                "needed for a z-up cloud whose VIEWPOINT is not the sensor")
+      ->delimiter(',')
+      ->expected(3);
+  r->add_option("--perception-config", *pconf,
+                "Perception config JSON, any subset of the fields of docs/perception.md (default: "
+                "built-in)")
+      ->check(CLI::ExistingFile);
+  addPlanningFlags(r, ro->planning);
+  r->add_option("--out", *out, "Output directory; refused when it exists and is not empty (default: " +
+                                    *out + ")");
+  r->add_flag("--overwrite", ro->overwrite,
+              "Replace the outputs of an earlier run in a non-empty --out; other files stay (default: off)");
+  r->callback([&run, ro, origin, cloud, scene, pconf, out]() {
+    run = [ro, origin, cloud, scene, pconf, out]() {
+      RunOptions o = *ro;
+      if (!cloud->empty()) o.cloud = *cloud;
+      if (!scene->empty()) o.scene = *scene;
+      if (!pconf->empty()) o.perception_config = *pconf;
+      if (!origin->empty()) o.sensor_origin_S = Vec3((*origin)[0], (*origin)[1], (*origin)[2]);
+      o.out = *out;
+      return runSingle(o);
+    };
+  });
+
+  // ---- bench ----
+  auto bc = std::make_shared<BenchConfig>();
+  auto bout = std::make_shared<std::string>();
+  auto overwrite = std::make_shared<bool>(false);
+  auto resume = std::make_shared<bool>(false);
+  CLI::App* b = app.add_subcommand(
+      "bench",
+      "The paper's experiment (Table 1): generate scenes of each size (seeded), run every method "
+      "on each, validate every plan, and write runs.csv, summary.md and summary.png.");
+  b->add_option("--objects", bc->objects, "Scene sizes (objects on the table), comma-separated (default: " + joinList(bc->objects) + ")")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 200));
+  b->add_option("--scenes", bc->scenes, "Scenes per size (default: " + std::to_string(bc->scenes) + ")")
+      ->check(CLI::PositiveNumber);
+  b->add_option("--methods", bc->methods, "Methods, comma-separated, from ngr, srivastava, dogar (default: " + joinList(bc->methods) + ")")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+  b->add_flag("--perceive", bc->perceive,
+              "Plan on what perception sees through the simulated camera (default: off, plan on the "
+              "ground truth)");
+  b->add_option("--preset", bc->preset, "Generator preset of the scenes (default: " + bc->preset + ")");
+  b->add_option("--seed-base", bc->seed_base,
+                "Added to every scene seed; scene k (from 0) of size N has seed seed-base + 1000 N + k + 1 "
+                "(default: 0)")
+      ->check(CLI::NonNegativeNumber);
+  b->add_option("--jobs", bc->jobs, "Scenes run in parallel (threads); the results do not depend on it (default: 1)")
+      ->check(CLI::Range(1, 64));
+  addPlanningFlags(b, bc->planning);
+  b->add_option("--out", *bout, "Output directory (required); refused when not empty unless --overwrite or --resume")
+      ->required();
+  b->add_flag("--overwrite", *overwrite, "Start again in a non-empty --out, replacing its results (default: off)");
+  b->add_flag("--resume", *resume,
+              "Continue an interrupted run in --out with the same settings: the jobs finished in "
+              "runs.journal are kept (default: off)")
+      ->excludes("--overwrite");
+  b->callback([&run, bc, bout, overwrite, resume]() {
+    run = [bc, bout, overwrite, resume]() {
+      BenchConfig c = *bc;
+      c.out = *bout;
+      c.existing = *resume ? ExistingOutput::Resume
+                           : (*overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse);
+      std::ostringstream cmd;
+      cmd << "octoclear bench --objects " << joinList(c.objects) << " --scenes " << c.scenes
+          << " --methods " << joinList(c.methods) << (c.perceive ? " --perceive" : "")
+          << " --preset " << c.preset;
+      if (c.seed_base) cmd << " --seed-base " << c.seed_base;
+      cmd << " --jobs " << c.jobs << " --motion " << c.planning.motion << " --grasps "
+          << c.planning.grasps << " --time-budget " << c.planning.time_budget_s
+          << " --max-replans " << c.planning.max_replans << " --out " << c.out.string();
+      c.command_line = cmd.str();
+      return runBench(c);
+    };
+  });
+}
+
 }  // namespace octoclear::apps

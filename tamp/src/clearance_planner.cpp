@@ -889,7 +889,11 @@ PlanResult Run::run() {
 PlanResult planClearance(const world_model::Scene& scene, const TampConfig& config,
                          MotionInterface& motion, TaskPlanner& task_planner) {
   Run run(scene, config, motion, task_planner);
-  return run.run();
+  PlanResult result = run.run();
+  std::vector<WorldState> states{result.initial};
+  for (const auto& a : result.actions) states.push_back(a.after);
+  result.assumptions = motion.assumptions(states);
+  return result;
 }
 
 }  // namespace octoclear::tamp

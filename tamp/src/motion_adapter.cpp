@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "octoclear/motion/collision_world.h"
@@ -45,6 +46,7 @@ class RobotMotion : public MotionInterface {
         robot_(motion::RobotModel::loadForUrdf(cfg.robot_urdf)),
         world_(motion::CollisionWorld::fromScene(robot_, scene)) {
     for (const auto& o : scene.objects) objects_[o.id] = o;
+    if (cfg.static_map) world_.setStaticMap(cfg.static_map->tree({}));
     motion::PlannerConfig pc;
     pc.planner = cfg.planner;
     pc.time_limit_s = cfg.time_limit_s;
@@ -342,8 +344,36 @@ class RobotMotion : public MotionInterface {
     r.X_OG = o.X_WO.inverse() * rr.grasp->X_WT;
     return r;
   }
+  /// Objects not where the scene perceived them (or held): their shadows are free.
+  std::set<int> movedIds(const WorldState& state) const {
+    std::set<int> moved;
+    for (const auto& [id, o] : objects_) {
+      if (state.held_id && *state.held_id == id) { moved.insert(id); continue; }
+      auto it = state.X_WO.find(id);
+      if (it != state.X_WO.end() && !closeRel(it->second, o.X_WO)) moved.insert(id);
+    }
+    return moved;
+  }
+  std::vector<std::string> assumptions(const std::vector<WorldState>& states) const override {
+    if (!cfg_.static_map) return {};
+    std::set<int> moved;
+    for (const auto& s : states)
+      for (int id : movedIds(s)) moved.insert(id);
+    return cfg_.static_map->assumptions(moved);
+  }
   void sync(const WorldState& state) {
     world_.setBase(state.base);
+    if (cfg_.static_map) {
+      std::set<int> moved = movedIds(state);
+      for (auto it = moved.begin(); it != moved.end();)
+        it = cfg_.static_map->shadowSize(*it) ? std::next(it) : moved.erase(it);
+      if (moved != map_moved_) {
+        auto it = map_cache_.find(moved);
+        if (it == map_cache_.end()) it = map_cache_.emplace(moved, cfg_.static_map->tree(moved)).first;
+        world_.setStaticMap(it->second);
+        map_moved_ = moved;
+      }
+    }
     const auto& held = world_.heldObject();
     if (held && (!state.held_id || held->object.id != *state.held_id)) {
       const int hid = held->object.id;
@@ -381,6 +411,9 @@ class RobotMotion : public MotionInterface {
   std::vector<motion::GraspReport> last_reports_;
   double reach_m_ = 0.8;
   long calls_ = 0;
+  std::set<int> map_moved_;  ///< moved objects (with shadows) the world's static map reflects
+  /// Static trees by set of moved objects (with shadows): built once each.
+  std::map<std::set<int>, std::shared_ptr<const octomap::OcTree>> map_cache_;
 };
 
 }  // namespace

@@ -189,6 +189,7 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
     st["time_s"] = {{"task_planning", s.task_planning_s}, {"motion_planning", s.motion_planning_s},
                     {"pose_generation", s.pose_generation_s}, {"total", s.total_s}};
   j["stats"] = st;
+  j["assumptions"] = p.assumptions;
   ordered_json rounds = ordered_json::array();
   for (const auto& r : p.rounds)
     rounds.push_back({{"round", r.round}, {"planned_actions", r.planned_actions},
@@ -288,6 +289,8 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
       p.stats.total_s = t.value("total", 0.0);
     }
   }
+  if (j.contains("assumptions"))
+    for (const auto& a : j["assumptions"]) p.assumptions.push_back(a.get<std::string>());
   if (j.contains("rounds"))
     for (const auto& r : j["rounds"]) {
       RoundRecord rr;
@@ -351,6 +354,7 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
   if (p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
   out << "\n";
   if (!p.success()) out << "Outcome: " << toString(p.status) << ": " << p.reason << "\n";
+  for (const auto& a : p.assumptions) out << "Assumption: " << a << "\n";
   (void)scene;
   return out.str();
 }

@@ -164,6 +164,9 @@ struct PlanResult {
   SweptRegion target_path;          ///< swept volume of the path to the target (+ its volume)
   WorldState initial;
   PlanStats stats;
+  /// What the plan assumes about space nobody has seen (MotionInterface::assumptions), e.g.
+  /// "space hidden by OBJECT3 assumed free after it was moved: 120 voxels".
+  std::vector<std::string> assumptions;
   bool success() const { return status == PlanStatus::Success; }
 };
 

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "octoclear/tamp/motion_interface.h"
+#include "octoclear/tamp/static_map.h"
 #include "octoclear/world_model/scene.h"
 
 namespace octoclear::tamp {
@@ -28,10 +29,14 @@ struct RobotMotionConfig {
   double place_lift_m = 0.10;           ///< lift the held object straight up first
   double place_avoid_time_s = 0.1;      ///< per put-down, budget to plan around the objects
   double reach_radius_scale = 0.95;     ///< workspace: this fraction of the arm's reach
+  /// The static map of a perceived scene (tamp/static_map.h): its static voxels, unknown space
+  /// (per its policy) and the shadows of objects not yet moved are obstacles for every query
+  /// and for the validator's path checks. Null (default): table and objects only.
+  std::shared_ptr<const StaticMap> static_map;
 };
 
 /// The motion level on the robot of `config.robot_urdf` for `scene` (its table, objects, base
-/// placement and torso; no static map). Throws octoclear::Error when the robot cannot be loaded.
+/// placement and torso; plus config.static_map when given). Throws octoclear::Error when the robot cannot be loaded.
 std::unique_ptr<MotionInterface> makeRobotMotion(const world_model::Scene& scene,
                                                  const RobotMotionConfig& config);
 

@@ -147,6 +147,13 @@ class MotionInterface {
   virtual PathCheck checkArmPath(const WorldState& state, const ArmTrajectory& trajectory) const = 0;
   /// What the robot touches moving its base along `trajectory`.
   virtual PathCheck checkBasePath(const WorldState& state, const BaseTrajectory& trajectory) const = 0;
+  /// The assumptions a plan passing through `states` rests on (e.g. space hidden by an object
+  /// assumed free once it was moved), one readable sentence each, in a fixed order. Default:
+  /// none (a motion level that knows the whole scene).
+  virtual std::vector<std::string> assumptions(const std::vector<WorldState>& states) const {
+    (void)states;
+    return {};
+  }
   /// Number of planner calls made so far (reach, place, moveBase).
   virtual long calls() const = 0;
 };

@@ -1,0 +1,119 @@
+#include "octoclear/tamp/static_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <octomap/OcTree.h>
+
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::tamp {
+
+const char* toString(UnknownSpacePolicy p) {
+  return p == UnknownSpacePolicy::Obstacle ? "obstacle" : "free";
+}
+
+UnknownSpacePolicy parseUnknownSpacePolicy(const std::string& text) {
+  if (text == "obstacle") return UnknownSpacePolicy::Obstacle;
+  if (text == "free") return UnknownSpacePolicy::Free;
+  throw Error("unknown_space: got \"" + text + "\", expected \"obstacle\" or \"free\"");
+}
+
+namespace {
+
+world_model::AlignedBox3 defaultBox(const world_model::Scene& scene) {
+  world_model::AlignedBox3 b;
+  const auto& t = scene.table;
+  if (t.support_polygon_W.size() >= 3) {
+    b.min = Vec3(1e9, 1e9, 0.01);
+    b.max = Vec3(-1e9, -1e9, 0.8);
+    for (const Vec2& p : t.support_polygon_W) {
+      b.min.x() = std::min(b.min.x(), p.x());
+      b.min.y() = std::min(b.min.y(), p.y());
+      b.max.x() = std::max(b.max.x(), p.x());
+      b.max.y() = std::max(b.max.y(), p.y());
+    }
+  } else {
+    b.min = Vec3(-t.length_m / 2, -t.width_m / 2, 0.01);
+    b.max = Vec3(t.length_m / 2, t.width_m / 2, 0.8);
+  }
+  // Up to the tallest object + 10 cm: the region perception traces free space in
+  // (docs/perception.md); above it the sensor's rays cross but are not traced.
+  double top = 0.0;
+  for (const auto& o : scene.objects)
+    top = std::max(top, o.X_WO.translation().z() + 0.5 * o.shape.height_m);
+  b.max.z() = (scene.objects.empty() ? 0.3 : top) + 0.10;
+  return b;
+}
+
+}  // namespace
+
+StaticMap::StaticMap(std::shared_ptr<const world_model::OccupancyMap> map,
+                     const world_model::Scene& scene, const Vec3& sensor_origin_W,
+                     const StaticMapConfig& config)
+    : map_(std::move(map)), config_(config) {
+  if (!map_) throw Error("StaticMap: no occupancy map given");
+  box_W_ = config.unknown_box_W.empty() ? defaultBox(scene) : config.unknown_box_W;
+  for (const auto& o : scene.objects) object_ids_.insert(o.id);
+  if (config_.unknown_space == UnknownSpacePolicy::Obstacle) {
+    const octomap::OcTree& t = map_->tree();
+    octomap::OcTreeKey kmin, kmax;
+    if (t.coordToKeyChecked(octomap::point3d(box_W_.min.x(), box_W_.min.y(), box_W_.min.z()), kmin) &&
+        t.coordToKeyChecked(octomap::point3d(box_W_.max.x(), box_W_.max.y(), box_W_.max.z()), kmax)) {
+      const octomap::point3d origin(sensor_origin_W.x(), sensor_origin_W.y(), sensor_origin_W.z());
+      octomap::OcTreeKey k;
+      for (k[0] = kmin[0]; k[0] <= kmax[0]; ++k[0])
+        for (k[1] = kmin[1]; k[1] <= kmax[1]; ++k[1])
+          for (k[2] = kmin[2]; k[2] <= kmax[2]; ++k[2]) {
+            const octomap::point3d c = t.keyToCoord(k);
+            if (!box_W_.contains(Vec3(c.x(), c.y(), c.z()))) continue;
+            if (t.search(k) != nullptr) continue;  // observed (free or occupied)
+            ++unknown_voxels_;
+            const octomap::point3d dir = origin - c;
+            const double range = dir.norm();
+            if (range <= 0.0) continue;
+            octomap::point3d hit;
+            if (!t.castRay(c, dir, hit, /*ignoreUnknownCells=*/true, range)) continue;
+            const int owner = map_->owner(Vec3(hit.x(), hit.y(), hit.z()));
+            const int id = owner - world_model::ownerOfObject(0);
+            if (owner >= world_model::ownerOfObject(0) && object_ids_.count(id))
+              shadows_[id].push_back(Vec3(c.x(), c.y(), c.z()));
+          }
+    }
+  }
+  base_tree_ = tree({});
+}
+
+std::shared_ptr<const octomap::OcTree> StaticMap::tree(const std::set<int>& moved_ids) const {
+  if (moved_ids.empty() && base_tree_) return base_tree_;
+  std::shared_ptr<octomap::OcTree> t = map_->staticTree(
+      object_ids_, config_.unknown_space == UnknownSpacePolicy::Obstacle, box_W_);
+  const float free_log = t->getClampingThresMinLog();
+  for (int id : moved_ids) {
+    auto it = shadows_.find(id);
+    if (it == shadows_.end()) continue;
+    for (const Vec3& c : it->second)
+      t->setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), free_log);
+  }
+  return t;
+}
+
+std::size_t StaticMap::shadowSize(int id) const {
+  auto it = shadows_.find(id);
+  return it == shadows_.end() ? 0 : it->second.size();
+}
+
+std::vector<std::string> StaticMap::assumptions(const std::set<int>& moved_ids) const {
+  std::vector<std::string> out;
+  if (config_.unknown_space == UnknownSpacePolicy::Free)
+    out.push_back("unknown space assumed free (unknown_space: free)");
+  for (int id : moved_ids) {
+    const std::size_t n = shadowSize(id);
+    if (n > 0)
+      out.push_back("space hidden by OBJECT" + std::to_string(id) +
+                    " assumed free after it was moved: " + std::to_string(n) + " voxels");
+  }
+  return out;
+}
+
+}  // namespace octoclear::tamp

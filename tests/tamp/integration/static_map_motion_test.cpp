@@ -1,0 +1,126 @@
+// The static map on the real motion level: a wall of unassigned voxels, unknown space and an
+// object's shadow block an arm path exactly as the policy says, and a moved object's shadow
+// stops blocking and becomes a recorded assumption.
+#include <gtest/gtest.h>
+
+#include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/tamp/motion_adapter.h"
+#include "octoclear/tamp/static_map.h"
+#include "octoclear/world_model/occupancy_map.h"
+#include "octoclear/world_model/scene_generator.h"
+#include "octoclear_test_paths.h"
+
+namespace octoclear::tamp {
+namespace {
+
+using world_model::OccupancyMap;
+
+struct Fixture {
+  world_model::Scene scene;
+  RobotMotionConfig mc;
+  WorldState w;
+  ArmTrajectory path;
+  Vec3 M = Vec3::Zero();  ///< the TCP halfway along the path
+};
+
+Fixture makeFixture() {
+  Fixture f;
+  auto gc = world_model::generatorPreset("paper");
+  gc.objects = 1;
+  gc.seed = 1;
+  f.scene = world_model::generateScene(gc);
+  f.scene.objects.clear();
+  f.mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / f.scene.robot.urdf;
+  auto plain = makeRobotMotion(f.scene, f.mc);
+  f.w = initialWorldState(f.scene, *plain);
+  std::vector<double> q0 = plain->readyConfiguration(), q1 = q0, qm = q0;
+  q1[0] += 0.6;
+  qm[0] += 0.3;
+  f.path.waypoints = {q0, q1};
+  f.M = plain->tcpPose(f.w.base, qm).translation();
+  return f;
+}
+
+std::shared_ptr<const StaticMap> staticMap(const Fixture& f, std::shared_ptr<OccupancyMap> map,
+                                           const world_model::Scene& scene, const Vec3& sensor,
+                                           UnknownSpacePolicy policy, double box_half_m) {
+  StaticMapConfig c;
+  c.unknown_space = policy;
+  c.unknown_box_W.min = f.M - Vec3::Constant(box_half_m);
+  c.unknown_box_W.max = f.M + Vec3::Constant(box_half_m);
+  return std::make_shared<StaticMap>(map, scene, sensor, c);
+}
+
+TEST(StaticMapMotion, PathIsFreeWithoutAMap) {
+  const Fixture f = makeFixture();
+  auto plain = makeRobotMotion(f.scene, f.mc);
+  EXPECT_TRUE(plain->checkArmPath(f.w, f.path).free());
+}
+
+TEST(StaticMapMotion, WallOfUnassignedVoxelsBlocksThePath) {
+  const Fixture f = makeFixture();
+  auto map = std::make_shared<OccupancyMap>(0.01);
+  std::vector<Vec3> pts;
+  for (double dy = -0.06; dy <= 0.06 + 1e-9; dy += 0.005)
+    for (double dz = -0.06; dz <= 0.06 + 1e-9; dz += 0.005) pts.push_back(f.M + Vec3(0, dy, dz));
+  const Vec3 sensor = f.M + Vec3(0.8, 0, 0);
+  map->insertCloud(pts, {}, sensor, {});
+  RobotMotionConfig mc = f.mc;
+  mc.static_map = staticMap(f, map, f.scene, sensor, UnknownSpacePolicy::Free, 0.02);
+  auto motion = makeRobotMotion(f.scene, mc);
+  EXPECT_TRUE(motion->checkArmPath(f.w, f.path).hits_static);
+}
+
+TEST(StaticMapMotion, UnknownSpaceBlocksUnderObstacleOnly) {
+  const Fixture f = makeFixture();
+  auto map = std::make_shared<OccupancyMap>(0.01);  // nothing seen
+  RobotMotionConfig mc = f.mc;
+  mc.static_map = staticMap(f, map, f.scene, f.M + Vec3(0, 0, 1), UnknownSpacePolicy::Obstacle, 0.03);
+  EXPECT_TRUE(makeRobotMotion(f.scene, mc)->checkArmPath(f.w, f.path).hits_static);
+  mc.static_map = staticMap(f, map, f.scene, f.M + Vec3(0, 0, 1), UnknownSpacePolicy::Free, 0.03);
+  auto optimistic = makeRobotMotion(f.scene, mc);
+  EXPECT_TRUE(optimistic->checkArmPath(f.w, f.path).free());
+  const auto a = optimistic->assumptions({f.w});
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_NE(a[0].find("unknown space assumed free"), std::string::npos);
+}
+
+TEST(StaticMapMotion, ShadowBlocksUntilTheObjectIsMovedAndThePlanSaysSo) {
+  const Fixture f = makeFixture();
+  world_model::Scene scene = f.scene;
+  world_model::MovableObject o;
+  o.id = 5;
+  o.shape = world_model::Shape::box(0.14, 0.14, 0.10);
+  o.X_WO = Pose::Identity();
+  o.X_WO.translation() = f.M + Vec3(0, 0, 0.30);
+  scene.objects.push_back(o);
+  auto map = std::make_shared<OccupancyMap>(0.01);
+  std::vector<Vec3> pts;
+  std::vector<int> labels;
+  for (double dx = -0.06; dx <= 0.06 + 1e-9; dx += 0.005)
+    for (double dy = -0.06; dy <= 0.06 + 1e-9; dy += 0.005) {
+      pts.push_back(f.M + Vec3(dx, dy, 0.35));
+      labels.push_back(world_model::ownerOfObject(5));
+    }
+  const Vec3 sensor = f.M + Vec3(0, 0, 1.2);
+  map->insertCloud(pts, labels, sensor, {});
+  RobotMotionConfig mc = f.mc;
+  auto sm = staticMap(f, map, scene, sensor, UnknownSpacePolicy::Obstacle, 0.03);
+  ASSERT_GT(sm->shadowSize(5), 0u);
+  mc.static_map = sm;
+  auto motion = makeRobotMotion(scene, mc);
+  WorldState here = initialWorldState(scene, *motion);
+  EXPECT_TRUE(motion->checkArmPath(here, f.path).hits_static) << "the shadow of OBJECT5";
+  WorldState moved = here;
+  moved.X_WO[5].translation() = f.M + Vec3(0, 0, 2.0);  // carried away
+  EXPECT_FALSE(motion->checkArmPath(moved, f.path).hits_static);
+  EXPECT_TRUE(motion->checkArmPath(here, f.path).hits_static) << "back in place: hidden again";
+  EXPECT_TRUE(motion->assumptions({here}).empty());
+  const auto a = motion->assumptions({here, moved, here});
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0], "space hidden by OBJECT5 assumed free after it was moved: " +
+                      std::to_string(sm->shadowSize(5)) + " voxels");
+}
+
+}  // namespace
+}  // namespace octoclear::tamp

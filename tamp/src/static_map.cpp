@@ -65,8 +65,8 @@ StaticMap::StaticMap(std::shared_ptr<const world_model::OccupancyMap> map,
       for (k[0] = kmin[0]; k[0] <= kmax[0]; ++k[0])
         for (k[1] = kmin[1]; k[1] <= kmax[1]; ++k[1])
           for (k[2] = kmin[2]; k[2] <= kmax[2]; ++k[2]) {
+            // Every voxel whose key lies between the corners' keys, as OccupancyMap::staticTree.
             const octomap::point3d c = t.keyToCoord(k);
-            if (!box_W_.contains(Vec3(c.x(), c.y(), c.z()))) continue;
             if (t.search(k) != nullptr) continue;  // observed (free or occupied)
             ++unknown_voxels_;
             const octomap::point3d dir = origin - c;

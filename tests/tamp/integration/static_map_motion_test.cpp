@@ -33,11 +33,20 @@ Fixture makeFixture() {
   f.mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / f.scene.robot.urdf;
   auto plain = makeRobotMotion(f.scene, f.mc);
   f.w = initialWorldState(f.scene, *plain);
-  std::vector<double> q0 = plain->readyConfiguration(), q1 = q0, qm = q0;
-  q1[0] += 0.6;
-  qm[0] += 0.3;
-  f.path.waypoints = {q0, q1};
-  f.M = plain->tcpPose(f.w.base, qm).translation();
+  // The first short joint move from ready that is collision free without a map.
+  const std::vector<double> q0 = plain->readyConfiguration();
+  for (std::size_t j = 0; j < q0.size() && f.path.empty(); ++j)
+    for (double d : {0.4, -0.4, 0.8, -0.8}) {
+      std::vector<double> q1 = q0, qm = q0;
+      q1[j] += d;
+      qm[j] += d / 2;
+      ArmTrajectory t;
+      t.waypoints = {q0, q1};
+      if (!plain->checkArmPath(f.w, t).free()) continue;
+      f.path = t;
+      f.M = plain->tcpPose(f.w.base, qm).translation();
+      break;
+    }
   return f;
 }
 
@@ -53,12 +62,14 @@ std::shared_ptr<const StaticMap> staticMap(const Fixture& f, std::shared_ptr<Occ
 
 TEST(StaticMapMotion, PathIsFreeWithoutAMap) {
   const Fixture f = makeFixture();
+  ASSERT_FALSE(f.path.empty()) << "no free joint move from ready";
   auto plain = makeRobotMotion(f.scene, f.mc);
   EXPECT_TRUE(plain->checkArmPath(f.w, f.path).free());
 }
 
 TEST(StaticMapMotion, WallOfUnassignedVoxelsBlocksThePath) {
   const Fixture f = makeFixture();
+  ASSERT_FALSE(f.path.empty());
   auto map = std::make_shared<OccupancyMap>(0.01);
   std::vector<Vec3> pts;
   for (double dy = -0.06; dy <= 0.06 + 1e-9; dy += 0.005)
@@ -73,6 +84,7 @@ TEST(StaticMapMotion, WallOfUnassignedVoxelsBlocksThePath) {
 
 TEST(StaticMapMotion, UnknownSpaceBlocksUnderObstacleOnly) {
   const Fixture f = makeFixture();
+  ASSERT_FALSE(f.path.empty());
   auto map = std::make_shared<OccupancyMap>(0.01);  // nothing seen
   RobotMotionConfig mc = f.mc;
   mc.static_map = staticMap(f, map, f.scene, f.M + Vec3(0, 0, 1), UnknownSpacePolicy::Obstacle, 0.03);
@@ -87,6 +99,7 @@ TEST(StaticMapMotion, UnknownSpaceBlocksUnderObstacleOnly) {
 
 TEST(StaticMapMotion, ShadowBlocksUntilTheObjectIsMovedAndThePlanSaysSo) {
   const Fixture f = makeFixture();
+  ASSERT_FALSE(f.path.empty());
   world_model::Scene scene = f.scene;
   world_model::MovableObject o;
   o.id = 5;
@@ -107,6 +120,7 @@ TEST(StaticMapMotion, ShadowBlocksUntilTheObjectIsMovedAndThePlanSaysSo) {
   RobotMotionConfig mc = f.mc;
   auto sm = staticMap(f, map, scene, sensor, UnknownSpacePolicy::Obstacle, 0.03);
   ASSERT_GT(sm->shadowSize(5), 0u);
+  EXPECT_EQ(sm->shadowSize(5), sm->unknownVoxels()) << "the whole box lies in the shadow";
   mc.static_map = sm;
   auto motion = makeRobotMotion(scene, mc);
   WorldState here = initialWorldState(scene, *motion);

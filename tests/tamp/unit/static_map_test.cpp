@@ -72,8 +72,8 @@ TEST(StaticMap, UnassignedWallStaysAnObstacleUnderBothPolicies) {
 TEST(StaticMap, UnknownSpaceIsAnObstacleOnlyUnderObstacle) {
   auto map = std::make_shared<OccupancyMap>(0.01);  // nothing observed: all unknown
   StaticMapConfig c;
-  c.unknown_box_W.min = Vec3(-0.05, -0.05, 0.1);
-  c.unknown_box_W.max = Vec3(0.05, 0.05, 0.2);
+  c.unknown_box_W.min = Vec3(-0.045, -0.045, 0.105);  // 10 x 10 x 10 voxels
+  c.unknown_box_W.max = Vec3(0.045, 0.045, 0.195);
   StaticMap obstacle(map, world_model::Scene{}, Vec3(0, 0, 1), c);
   EXPECT_TRUE(occupiedAt(*obstacle.tree({}), Vec3(0.0, 0.0, 0.15)));
   EXPECT_FALSE(occupiedAt(*obstacle.tree({}), Vec3(0.0, 0.0, 0.3))) << "outside the box";
@@ -90,8 +90,8 @@ TEST(StaticMap, ShadowBlocksUntilItsObjectIsMovedAndIsRecorded) {
   auto map = mapWithShadow();
   const world_model::Scene scene = sceneWithObject(Vec3(0, 0, 0.45));
   StaticMapConfig c;
-  c.unknown_box_W.min = Vec3(-0.02, -0.02, 0.2);  // 4 x 4 x 4 voxels straight below the face
-  c.unknown_box_W.max = Vec3(0.02, 0.02, 0.24);
+  c.unknown_box_W.min = Vec3(-0.015, -0.015, 0.205);  // 4 x 4 x 4 voxels straight below the face
+  c.unknown_box_W.max = Vec3(0.015, 0.015, 0.235);
   StaticMap sm(map, scene, Vec3(0, 0, 1.2), c);
   EXPECT_EQ(sm.shadowSize(3), 4u * 4u * 4u);
   EXPECT_EQ(sm.shadowSize(7), 0u);
@@ -106,8 +106,8 @@ TEST(StaticMap, ShadowBlocksUntilItsObjectIsMovedAndIsRecorded) {
 TEST(StaticMap, UnknownVoxelNotBehindAnObjectIsNoShadow) {
   auto map = mapWithShadow();
   StaticMapConfig c;
-  c.unknown_box_W.min = Vec3(0.3, 0.3, 0.2);  // beside the face: no object on its ray
-  c.unknown_box_W.max = Vec3(0.34, 0.34, 0.24);
+  c.unknown_box_W.min = Vec3(0.305, 0.305, 0.205);  // beside the face: no object on its ray
+  c.unknown_box_W.max = Vec3(0.335, 0.335, 0.235);
   StaticMap sm(map, sceneWithObject(Vec3(0, 0, 0.45)), Vec3(0, 0, 1.2), c);
   EXPECT_EQ(sm.shadowSize(3), 0u);
   EXPECT_TRUE(occupiedAt(*sm.tree({3}), Vec3(0.315, 0.315, 0.215)));

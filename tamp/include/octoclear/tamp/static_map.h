@@ -37,7 +37,8 @@ UnknownSpacePolicy parseUnknownSpacePolicy(const std::string& text);
 /// Settings of the static map.
 struct StaticMapConfig {
   UnknownSpacePolicy unknown_space = UnknownSpacePolicy::Obstacle;
-  /// Unknown voxels are considered only inside this box (W, metres). Empty box: the table's
+  /// Unknown voxels are considered only inside this box (W, metres; every voxel between the
+  /// voxels holding its two corners, as OccupancyMap::staticTree). Empty box: the table's
   /// extent in x and y (support polygon, else length x width centred on W's origin) from
   /// z = 0.01 m (the first voxel layer above the table top) to the tallest object's top +
   /// 0.10 m (0.4 m without objects): the region where perception traces free space

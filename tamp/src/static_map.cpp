@@ -81,6 +81,23 @@ StaticMap::StaticMap(std::shared_ptr<const world_model::OccupancyMap> map,
           }
     }
   }
+  if (!config_.keep_table_voxels) {
+    const octomap::OcTree& t = map_->tree();
+    const double res = t.getResolution();
+    for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+      if (!t.isNodeOccupied(*it)) continue;
+      const double size = it.getSize();
+      const octomap::point3d c0 = it.getCoordinate();
+      const int n = std::max(1, static_cast<int>(std::lround(size / res)));
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          for (int k = 0; k < n; ++k) {
+            const Vec3 p(c0.x() - size / 2 + (i + 0.5) * res, c0.y() - size / 2 + (j + 0.5) * res,
+                         c0.z() - size / 2 + (k + 0.5) * res);
+            if (map_->owner(p) == world_model::kOwnerTable) table_voxels_.push_back(p);
+          }
+    }
+  }
   base_tree_ = tree({});
 }
 
@@ -89,6 +106,7 @@ std::shared_ptr<const octomap::OcTree> StaticMap::tree(const std::set<int>& move
   std::shared_ptr<octomap::OcTree> t = map_->staticTree(
       object_ids_, config_.unknown_space == UnknownSpacePolicy::Obstacle, box_W_);
   const float free_log = t->getClampingThresMinLog();
+  for (const Vec3& c : table_voxels_) t->setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), free_log);
   for (int id : moved_ids) {
     auto it = shadows_.find(id);
     if (it == shadows_.end()) continue;

@@ -69,6 +69,20 @@ TEST(StaticMap, UnassignedWallStaysAnObstacleUnderBothPolicies) {
   }
 }
 
+TEST(StaticMap, TableVoxelsAreLeftToTheTableSlabUnlessKept) {
+  auto map = std::make_shared<OccupancyMap>(0.01);
+  map->insertCloud({Vec3(0.105, 0.105, 0.005), Vec3(0.205, 0.105, 0.005)},
+                   {world_model::kOwnerTable, world_model::kOwnerUnassigned}, Vec3(0.1, 0.1, 1.0), {});
+  StaticMapConfig c;
+  c.unknown_space = UnknownSpacePolicy::Free;
+  StaticMap dropped(map, world_model::Scene{}, Vec3(0.1, 0.1, 1.0), c);
+  EXPECT_FALSE(occupiedAt(*dropped.tree({}), Vec3(0.105, 0.105, 0.005)));
+  EXPECT_TRUE(occupiedAt(*dropped.tree({}), Vec3(0.205, 0.105, 0.005))) << "unassigned stays";
+  c.keep_table_voxels = true;
+  StaticMap kept(map, world_model::Scene{}, Vec3(0.1, 0.1, 1.0), c);
+  EXPECT_TRUE(occupiedAt(*kept.tree({}), Vec3(0.105, 0.105, 0.005)));
+}
+
 TEST(StaticMap, UnknownSpaceIsAnObstacleOnlyUnderObstacle) {
   auto map = std::make_shared<OccupancyMap>(0.01);  // nothing observed: all unknown
   StaticMapConfig c;

@@ -44,6 +44,9 @@ struct StaticMapConfig {
   /// 0.10 m (0.4 m without objects): the region where perception traces free space
   /// (docs/perception.md); above it the sensor's rays cross the space but are not traced.
   world_model::AlignedBox3 unknown_box_W;
+  /// false (default): voxels owned by the table are dropped, since the motion level holds the
+  /// table as its slab (the map's table voxels carry the sensor's noise above the top).
+  bool keep_table_voxels = false;
 };
 
 /// The static map of one perceived scene, with the shadows of its movable objects.
@@ -77,6 +80,7 @@ class StaticMap {
   std::set<int> object_ids_;
   std::map<int, std::vector<Vec3>> shadows_;  ///< object id -> unknown voxel centres (W)
   std::size_t unknown_voxels_ = 0;
+  std::vector<Vec3> table_voxels_;  ///< centres of table-owned voxels, freed in tree()
   std::shared_ptr<const octomap::OcTree> base_tree_;  ///< nothing moved
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include <octomap/OcTree.h>
 
@@ -46,6 +47,20 @@ world_model::AlignedBox3 defaultBox(const world_model::Scene& scene) {
   return b;
 }
 
+/// Distance (metres) from p_W to the outside of an object's upright shape; 0 inside.
+double distanceToShape(const world_model::MovableObject& o, const Vec3& p_W) {
+  const Vec3 p = o.X_WO.inverse() * p_W;
+  const double dz = std::max(0.0, std::abs(p.z()) - 0.5 * o.shape.height_m);
+  double dxy = 0.0;
+  if (o.shape.type == world_model::ShapeType::Cylinder) {
+    dxy = std::max(0.0, std::hypot(p.x(), p.y()) - o.shape.radius_m);
+  } else {
+    dxy = std::hypot(std::max(0.0, std::abs(p.x()) - 0.5 * o.shape.size_x_m),
+                     std::max(0.0, std::abs(p.y()) - 0.5 * o.shape.size_y_m));
+  }
+  return std::hypot(dxy, dz);
+}
+
 }  // namespace
 
 StaticMap::StaticMap(std::shared_ptr<const world_model::OccupancyMap> map,
@@ -81,6 +96,13 @@ StaticMap::StaticMap(std::shared_ptr<const world_model::OccupancyMap> map,
           }
     }
   }
+  if (config_.own_shadow_margin_m > 0.0)
+    for (const auto& o : scene.objects) {
+      auto it = shadows_.find(o.id);
+      if (it == shadows_.end()) continue;
+      for (const Vec3& c : it->second)
+        if (distanceToShape(o, c) < config_.own_shadow_margin_m) near_shadows_[o.id].push_back(c);
+    }
   if (!config_.keep_table_voxels) {
     const octomap::OcTree& t = map_->tree();
     const double res = t.getResolution();
@@ -107,6 +129,8 @@ std::shared_ptr<const octomap::OcTree> StaticMap::tree(const std::set<int>& move
       object_ids_, config_.unknown_space == UnknownSpacePolicy::Obstacle, box_W_);
   const float free_log = t->getClampingThresMinLog();
   for (const Vec3& c : table_voxels_) t->setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), free_log);
+  for (const auto& [id, cs] : near_shadows_)
+    for (const Vec3& c : cs) t->setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), free_log);
   for (int id : moved_ids) {
     auto it = shadows_.find(id);
     if (it == shadows_.end()) continue;
@@ -125,6 +149,12 @@ std::vector<std::string> StaticMap::assumptions(const std::set<int>& moved_ids) 
   std::vector<std::string> out;
   if (config_.unknown_space == UnknownSpacePolicy::Free)
     out.push_back("unknown space assumed free (unknown_space: free)");
+  for (const auto& [id, cs] : near_shadows_) {
+    std::ostringstream m;
+    m << "space hidden by OBJECT" << id << " within " << config_.own_shadow_margin_m
+      << " m of it assumed free: " << cs.size() << " voxels";
+    out.push_back(m.str());
+  }
   for (int id : moved_ids) {
     const std::size_t n = shadowSize(id);
     if (n > 0)

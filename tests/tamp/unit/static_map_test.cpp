@@ -117,6 +117,21 @@ TEST(StaticMap, ShadowBlocksUntilItsObjectIsMovedAndIsRecorded) {
   EXPECT_EQ(a[0], "space hidden by OBJECT3 assumed free after it was moved: 64 voxels");
 }
 
+TEST(StaticMap, ShadowRightBehindItsObjectIsItsBackAndFreeFromTheStart) {
+  auto map = mapWithShadow();
+  StaticMapConfig c;
+  c.unknown_box_W.min = Vec3(-0.015, -0.015, 0.205);  // voxel centres z 0.205 .. 0.235
+  c.unknown_box_W.max = Vec3(0.015, 0.015, 0.235);
+  // Fitted box from z 0.24 to 0.34: the layers at 0.005, 0.015, 0.025 m below it are its back.
+  StaticMap sm(map, sceneWithObject(Vec3(0, 0, 0.29)), Vec3(0, 0, 1.2), c);
+  EXPECT_EQ(sm.shadowSize(3), 64u);
+  EXPECT_FALSE(occupiedAt(*sm.tree({}), Vec3(0.005, 0.005, 0.215)));
+  EXPECT_TRUE(occupiedAt(*sm.tree({}), Vec3(0.005, 0.005, 0.205))) << "0.035 m away: still a shadow";
+  const auto a = sm.assumptions({});
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0], "space hidden by OBJECT3 within 0.03 m of it assumed free: 48 voxels");
+}
+
 TEST(StaticMap, UnknownVoxelNotBehindAnObjectIsNoShadow) {
   auto map = mapWithShadow();
   StaticMapConfig c;

@@ -47,6 +47,10 @@ struct StaticMapConfig {
   /// false (default): voxels owned by the table are dropped, since the motion level holds the
   /// table as its slab (the map's table voxels carry the sensor's noise above the top).
   bool keep_table_voxels = false;
+  /// Shadow voxels of object k closer than this to k's fitted shape (metres) are taken as k's
+  /// unseen back and left free from the start, so that k can be grasped; the plan records it
+  /// ("space hidden by OBJECTk within 0.03 m of it assumed free: N voxels"). 0: off.
+  double own_shadow_margin_m = 0.03;
 };
 
 /// The static map of one perceived scene, with the shadows of its movable objects.
@@ -64,8 +68,9 @@ class StaticMap {
 
   /// Number of unknown voxels in object `id`'s shadow (0 for an unknown id, and under Free).
   std::size_t shadowSize(int id) const;
-  /// The assumptions a plan that moved `moved_ids` rests on, in a fixed order: one line per
-  /// moved object with a non-empty shadow, plus one for the Free policy.
+  /// The assumptions a plan that moved `moved_ids` rests on, in a fixed order: one for the Free
+  /// policy, one per object with a near shadow (see own_shadow_margin_m), one per moved object
+  /// with a non-empty shadow.
   std::vector<std::string> assumptions(const std::set<int>& moved_ids) const;
 
   const StaticMapConfig& config() const { return config_; }
@@ -80,7 +85,8 @@ class StaticMap {
   std::set<int> object_ids_;
   std::map<int, std::vector<Vec3>> shadows_;  ///< object id -> unknown voxel centres (W)
   std::size_t unknown_voxels_ = 0;
-  std::vector<Vec3> table_voxels_;  ///< centres of table-owned voxels, freed in tree()
+  std::vector<Vec3> table_voxels_;
+  std::map<int, std::vector<Vec3>> near_shadows_;  ///< within own_shadow_margin_m of the object  ///< centres of table-owned voxels, freed in tree()
   std::shared_ptr<const octomap::OcTree> base_tree_;  ///< nothing moved
 };
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "motion_factory.h"
 #include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/motion_adapter.h"
 #include "octoclear/tamp/plan_io.h"
@@ -34,19 +35,6 @@ struct PlanOptions {
   bool no_timing = false;
 };
 
-std::unique_ptr<tamp::MotionInterface> makeMotion(const std::string& kind, const world_model::Scene& scene,
-                                                  std::uint64_t seed) {
-  if (kind == "point-arm") return std::make_unique<tamp::PointArmMotion>(scene);
-  if (kind == "robot") {
-    tamp::RobotMotionConfig c;
-    std::filesystem::path urdf = scene.robot.urdf;
-    if (urdf.is_relative()) urdf = std::filesystem::path(OCTOCLEAR_DATASETS_DIR) / "robots" / urdf;
-    c.robot_urdf = urdf;
-    c.seed = seed + 1;
-    return tamp::makeRobotMotion(scene, c);
-  }
-  throw Error("--motion: unknown motion level '" + kind + "': expected robot or point-arm");
-}
 
 tamp::GoalRegion parseRegion(const std::string& s) {
   std::stringstream ss(s);

@@ -88,9 +88,6 @@ struct PlanOutcome {
   PlanPicture picture;             ///< what report.png draws of the plan
 };
 
-/// True when this build contains the TAMP planner (issue 6).
-bool plannerAvailable();
-
 /// Plans `scene` (its target_id must be set) with `method`, then validates the plan on the
 /// same scene. `map` is perception's occupancy map (null: from ground truth). Expected
 /// failures are statuses in the outcome; throws octoclear::Error for bad input.

@@ -15,6 +15,7 @@
 #include "octoclear/tamp/task_planner.h"
 #include "octoclear/tamp/validator.h"
 #include "octoclear/world_model/error.h"
+#include "motion_factory.h"
 #include "run_pipeline.h"
 
 namespace octoclear::apps {
@@ -25,25 +26,8 @@ const std::vector<std::string>& knownMethods() {
   return methods;
 }
 
-bool plannerAvailable() { return true; }
-
 namespace {
 
-/// The motion level the planner and the validator use. Each gets its own instance, so the
-/// validator shares no state with the planner.
-std::unique_ptr<tamp::MotionInterface> makeMotion(const std::string& kind, const wm::Scene& scene,
-                                                  std::uint64_t seed) {
-  if (kind == "point-arm") return std::make_unique<tamp::PointArmMotion>(scene);
-  if (kind == "robot") {
-    tamp::RobotMotionConfig c;
-    std::filesystem::path urdf = scene.robot.urdf;
-    if (urdf.is_relative()) urdf = std::filesystem::path(OCTOCLEAR_DATASETS_DIR) / "robots" / urdf;
-    c.robot_urdf = urdf;
-    c.seed = seed + 1;
-    return tamp::makeRobotMotion(scene, c);
-  }
-  throw Error("--motion: unknown motion level '" + kind + "' (known: robot, point-arm)");
-}
 
 PlanPicture pictureOf(const tamp::PlanResult& r) {
   PlanPicture pic;

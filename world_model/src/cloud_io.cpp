@@ -34,6 +34,15 @@ std::vector<std::string> splitWords(const std::string& line) {
   return words;
 }
 
+/// The next line of `bytes` from `pos` (without its newline and a trailing CR); advances `pos`.
+std::string nextLine(const std::string& bytes, std::size_t& pos) {
+  const std::size_t eol = bytes.find('\n', pos);
+  std::string line = bytes.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
+  pos = eol == std::string::npos ? bytes.size() : eol + 1;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return line;
+}
+
 [[noreturn]] void fail(const fs::path& path, const std::string& what) {
   throw Error(path.string() + ": " + what);
 }
@@ -245,11 +254,8 @@ PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
   int line_no = 0;
 
   while (pos < bytes.size()) {
-    const std::size_t eol = bytes.find('\n', pos);
-    std::string line = bytes.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
-    pos = eol == std::string::npos ? bytes.size() : eol + 1;
+    std::string line = nextLine(bytes, pos);
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto hash = line.find('#');
     if (hash != std::string::npos) line = line.substr(0, hash);
     const auto words = splitWords(line);
@@ -343,9 +349,7 @@ PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
       if (pos >= bytes.size())
         fail(path, "truncated: the header announces " + std::to_string(n) + " points, the data has " +
                        std::to_string(i));
-      const std::size_t eol = bytes.find('\n', pos);
-      std::string line = bytes.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
-      pos = eol == std::string::npos ? bytes.size() : eol + 1;
+      const std::string line = nextLine(bytes, pos);
       ++point_line;
       const auto words = splitWords(line);
       if (words.empty()) continue;
@@ -515,11 +519,8 @@ PointCloud loadPly(const fs::path& path, const std::string& bytes) {
   bool ended = false;
   std::vector<double> viewpoint{0, 0, 0, 1, 0, 0, 0};
   while (pos < bytes.size()) {
-    const std::size_t eol = bytes.find('\n', pos);
-    std::string line = bytes.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
-    pos = eol == std::string::npos ? bytes.size() : eol + 1;
+    std::string line = nextLine(bytes, pos);
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto words = splitWords(line);
     if (words.empty()) continue;
     const std::string key = lower(words[0]);
@@ -582,9 +583,7 @@ PointCloud loadPly(const fs::path& path, const std::string& bytes) {
       if (pos >= bytes.size())
         fail(path, "truncated: the header announces " + std::to_string(n) + " vertices, the data has " +
                        std::to_string(i));
-      const std::size_t eol = bytes.find('\n', pos);
-      std::string line = bytes.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
-      pos = eol == std::string::npos ? bytes.size() : eol + 1;
+      const std::string line = nextLine(bytes, pos);
       ++line_no;
       const auto words = splitWords(line);
       if (words.empty()) continue;

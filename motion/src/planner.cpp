@@ -368,7 +368,15 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   for (const auto& g : goals) {
     ob::ScopedState<> s(space);
     toState(g, s.get());
-    goal->addState(s);
+    // A goal outside the joint bounds would never be sampled, and RRTConnect would then wait
+    // for goal samples until the wall-clock cap: leave such goals out.
+    if (si->satisfiesBounds(s.get())) goal->addState(s);
+  }
+  if (goal->getStateCount() == 0) {
+    result.status = PlanStatus::GoalInCollision;
+    result.planning_time_s = secondsSince(t0);
+    result.validity_checks = checks;
+    return result;
   }
   pdef->setGoal(goal);
   ob::PlannerPtr planner = makePlanner(config_.planner, si, config_.range);
@@ -901,6 +909,17 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   s->setYaw(request.start.yaw);
   g->setXY(request.goal.x, request.goal.y);
   g->setYaw(request.goal.yaw);
+  // OMPL's SO(2) bounds are [-pi, pi) in practice (a yaw of exactly pi fails
+  // satisfiesBounds): normalise both ends. A goal OMPL thinks invalid would make RRTConnect
+  // wait for goal samples until the wall-clock cap instead of failing.
+  space->enforceBounds(s.get());
+  space->enforceBounds(g.get());
+  if (!si->satisfiesBounds(g.get())) {
+    result.status = PlanStatus::GoalInCollision;
+    result.planning_time_s = secondsSince(t0);
+    result.validity_checks = checks;
+    return result;
+  }
   pdef->setStartAndGoalStates(s, g);
   ob::PlannerPtr planner = makePlanner(config_.planner, si, config_.range);
   planner->setProblemDefinition(pdef);

@@ -270,5 +270,27 @@ TEST(BasePlanner, DrivesAroundTheTable) {
   EXPECT_EQ(p.planBase(req).status, PlanStatus::GoalInCollision);
 }
 
+// A yaw of exactly pi (the base facing -x from the +x edge) is outside what OMPL's SO(2)
+// bounds accept; without normalising it, RRTConnect waited for goal samples until the
+// wall-clock cap and the move came back as a timeout.
+TEST(BasePlanner, GoalYawOfPiIsPlanned) {
+  CollisionWorld w = test::defaultWorld();
+  PlannerConfig pc;
+  pc.time_limit_s = 0.3;
+  MotionPlanner p(w, pc);
+  BasePlanRequest req;
+  req.start = test::defaultBase();
+  const double x_edge = 0.5 * w.table().length_m + 0.45;
+  req.goal = Pose2D{x_edge, 0.0, M_PI};
+  req.arm = w.robot().home();
+  ASSERT_TRUE(w.baseFree(req.goal, req.arm));
+  const BasePlanResult r = p.planBase(req);
+  ASSERT_EQ(r.status, PlanStatus::Solved);
+  EXPECT_FALSE(r.time_capped);
+  ASSERT_GE(r.path.size(), 2u);
+  EXPECT_NEAR(r.path.back().x, req.goal.x, 1e-9);
+  EXPECT_NEAR(std::abs(wrapAngle(r.path.back().yaw - M_PI)), 0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace octoclear::motion

@@ -637,6 +637,39 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
   return result;
 }
 
+namespace {
+// Yaws (about W's z, added to the goal's) tried for a put-down: when request.aim_from_arm_base,
+// first the one that points the gripper's approach axis from the arm's base at the put-down,
+// then +-30 and +-60 degrees around it (rotationally symmetric objects only); then
+// request.yaw_alternatives, nearest to the aimed yaw first. Duplicates (1e-3 rad) dropped.
+std::vector<double> placeYawsFor(const PlaceRequest& request, const HeldObject& held, const Pose& X_WA) {
+  std::vector<double> out;
+  auto add = [&out](double y) {
+    y = wrapAngle(y);
+    for (double o : out)
+      if (std::abs(wrapAngle(o - y)) < 1e-3) return;
+    out.push_back(y);
+  };
+  double aim = 0.0;
+  if (request.aim_from_arm_base) {
+    const Pose X_WT0 = request.X_WO_goal * held.X_TO.inverse();
+    const Vec3 a = X_WT0.linear().col(0);
+    const Vec3 d = request.X_WO_goal.translation() - X_WA.translation();
+    if (a.head<2>().norm() > 1e-6 && d.head<2>().norm() > 1e-6)
+      aim = wrapAngle(std::atan2(d.y(), d.x()) - std::atan2(a.y(), a.x()));
+    if (held.object.shape.type == world_model::ShapeType::Cylinder) {
+      for (double k : {0.0, 1.0, -1.0, 2.0, -2.0}) add(aim + k * M_PI / 6);
+    }
+  }
+  std::vector<double> alts = request.yaw_alternatives.empty() ? std::vector<double>{0.0} : request.yaw_alternatives;
+  std::stable_sort(alts.begin(), alts.end(), [aim](double x, double y) {
+    return std::abs(wrapAngle(x - aim)) < std::abs(wrapAngle(y - aim));
+  });
+  for (double y : alts) add(y);
+  return out;
+}
+}  // namespace
+
 PlaceResult MotionPlanner::place(const PlaceRequest& request) {
   const auto t0 = Clock::now();
   PlaceResult result;
@@ -735,33 +768,92 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     return c;
   };
   std::vector<PlanStatus> failures;
-  const std::vector<double> yaws = request.yaw_alternatives.empty() ? std::vector<double>{0.0} : request.yaw_alternatives;
-  for (size_t yi = 0; yi < yaws.size(); ++yi) {
+  const std::vector<double> yaws = placeYawsFor(request, held, world_.armBaseInWorld());
+  // Pass 1: put-down configurations that touch no object, reached by paths that touch none
+  // (a put-down's blockers are not cleared, so only free put-downs are useful). The first yaw
+  // aims the gripper's approach from the arm's base, the way a side grasp comes in.
+  int planned_yaws = 0;
+  for (size_t yi = 0; yi < yaws.size() && !best.ok; ++yi) {
     Pose X_WO = request.X_WO_goal;
     X_WO.linear() = Eigen::AngleAxisd(yaws[yi], Vec3::UnitZ()).toRotationMatrix() * X_WO.linear();
     const Pose X_WT = X_WO * held.X_TO.inverse();
     Pose X_WP = X_WT;
     if (request.include_descent) X_WP.translation().z() += request.descent_m;
-    IkResult pre = ik(X_WP, q0, fixed);
+    IkResult pre = ik(X_WP, q0, objects);
     if (pre.status != IkStatus::Solved) {
       failures.push_back(pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk);
       continue;
     }
     ArmPath descent;
-    std::vector<int> descent_blockers;
     if (request.include_descent) {
       LinearResult lin = planLinear(pre.q, X_WT, objects);
       ++result.motion_planner_calls;
-      if (lin.status != PlanStatus::Solved) {
-        failures.push_back(lin.status);
+      if (lin.status != PlanStatus::Solved || !lin.object_ids.empty()) {
+        failures.push_back(lin.status == PlanStatus::Solved ? PlanStatus::GoalInCollision : lin.status);
         continue;
       }
       descent = lin.path;
-      descent_blockers = lin.object_ids;
     }
-    for (int k = 0; k < std::max(1, request.paths_per_goal); ++k) {
+    if (!lift_blockers.empty()) {
+      failures.push_back(PlanStatus::Blocked);
+      continue;
+    }
+    if (planned_yaws >= std::max(1, request.max_planned_yaws)) continue;
+    ++planned_yaws;
+    // Around the objects: direct connection and the ready pose first (planArm), then sampling
+    // with the avoid budget.
+    PlannerConfig c = avoidConfig(saved, std::max(request.avoid_time_s, 0.005));
+    c.seed = saved.seed + 31337ull + 7919ull * yi;
+    config_ = c;
+    ArmPlanRequest ar;
+    ar.start = q0;
+    ar.goals = {pre.q};
+    ar.check = objects;
+    ArmPlanResult pr = planArm(ar);
+    ++result.motion_planner_calls;
+    result.validity_checks += pr.validity_checks;
+    result.time_capped = result.time_capped || pr.time_capped;
+    config_ = saved;
+    if (pr.status == PlanStatus::Solved) {
+      best.ok = true;
+      best.blockers.clear();
+      best.arm = pr.path;
+      best.descent = descent;
+      best.X_WO = X_WO;
+      best.length = pr.path.length() + descent.length();
+      break;
+    }
+    if (request.high_carry) {
+      std::optional<Cand> hc = highCarry(q0, X_WO, X_WT, held, request.carry_clearance_m, result);
+      if (hc) {
+        best = *hc;
+        break;
+      }
+    }
+    failures.push_back(PlanStatus::Timeout);
+  }
+  // Pass 2, only to say what is in the way: the first yaw with a goal that touches no fixed
+  // obstacle, planned with the movable objects ignored; its path's objects are the blockers.
+  if (!best.ok) {
+    for (size_t yi = 0; yi < yaws.size(); ++yi) {
+      Pose X_WO = request.X_WO_goal;
+      X_WO.linear() = Eigen::AngleAxisd(yaws[yi], Vec3::UnitZ()).toRotationMatrix() * X_WO.linear();
+      const Pose X_WT = X_WO * held.X_TO.inverse();
+      Pose X_WP = X_WT;
+      if (request.include_descent) X_WP.translation().z() += request.descent_m;
+      IkResult pre = ik(X_WP, q0, fixed);
+      if (pre.status != IkStatus::Solved) continue;
+      std::vector<int> descent_blockers;
+      ArmPath descent;
+      if (request.include_descent) {
+        LinearResult lin = planLinear(pre.q, X_WT, objects);
+        ++result.motion_planner_calls;
+        if (lin.status != PlanStatus::Solved) continue;
+        descent = lin.path;
+        descent_blockers = lin.object_ids;
+      }
       PlannerConfig c = saved;
-      c.seed = saved.seed + 7919ull * yi + 104729ull * k;
+      c.seed = saved.seed + 7919ull * yi;
       config_ = c;
       ArmPlanRequest ar;
       ar.start = q0;
@@ -776,49 +868,18 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
         failures.push_back(pr.status);
         continue;
       }
-      PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, saved.max_step_m);
-      Cand cand;
-      cand.ok = true;
-      cand.blockers = unite(unite(rep.object_ids, descent_blockers), lift_blockers);
-      cand.arm = pr.path;
-      cand.descent = descent;
-      cand.X_WO = X_WO;
-      cand.length = pr.path.length() + descent.length();
-      const bool improves = !best.ok || cand.blockers.size() < best.blockers.size() ||
-                            (cand.blockers.size() == best.blockers.size() && cand.length < best.length - 1e-12);
-      if (improves) best = cand;
-      if (best.blockers.empty()) break;
-    }
-    if (best.ok && best.blockers.empty()) break;
-    if (request.high_carry && lift_blockers.empty()) {
-      std::optional<Cand> hc = highCarry(q0, X_WO, X_WT, held, request.carry_clearance_m, result);
-      if (hc) {
-        best = *hc;
-        break;
-      }
-    }
-    if (request.avoid_time_s > 0.0 && descent_blockers.empty() && lift_blockers.empty()) {
-      PlannerConfig c = avoidConfig(saved, request.avoid_time_s);
-      c.seed = saved.seed + 31337ull + 7919ull * yi;
-      config_ = c;
-      ArmPlanRequest ar;
-      ar.start = q0;
-      ar.goals = {pre.q};
-      ar.check = objects;
-      ArmPlanResult pr = planArm(ar);
-      ++result.motion_planner_calls;
-      result.validity_checks += pr.validity_checks;
-      result.time_capped = result.time_capped || pr.time_capped;
-      config_ = saved;
-      if (pr.status == PlanStatus::Solved) {
-        best.ok = true;
+      const PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, saved.max_step_m);
+      best.ok = true;
+      best.blockers = unite(unite(rep.object_ids, descent_blockers), lift_blockers);
+      if (best.blockers.empty()) {
+        // Free after all with the goal IK chose here (pass 1's goal differed): use it.
         best.blockers.clear();
-        best.arm = pr.path;
-        best.descent = descent;
-        best.X_WO = X_WO;
-        best.length = pr.path.length() + descent.length();
-        break;
       }
+      best.arm = pr.path;
+      best.descent = descent;
+      best.X_WO = X_WO;
+      best.length = pr.path.length() + descent.length();
+      break;
     }
   }
   config_ = saved;

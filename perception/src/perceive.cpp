@@ -19,6 +19,7 @@
 #include "octoclear/perception/perception.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/footprint.h"
+#include "octoclear/world_model/robot_conventions.h"
 
 namespace octoclear::perception {
 namespace {
@@ -1303,6 +1304,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
         best_d = d;
         const Vec2 base = foot + cfg.robot_standoff_m * e.out;
         R.scene.robot.base = Pose2D{base.x(), base.y(), std::atan2(-e.out.y(), -e.out.x())};
+        R.scene.robot.torso_lift_m = world_model::workingTorsoLift(tbl);
       }
     }
   }

@@ -167,9 +167,14 @@ class Run {
   /// True when a put-down (path with the object held, the put-down pose, the retreat) passes
   /// the validator's rules in the world `w` (object held, base set).
   bool placeConsistent(const WorldState& w, int id, const MotionResult& place) const;
-  /// True when a base path passes the validator's check.
+  /// True when a base move (its arm motion first, then the drive) passes the validator's checks.
   bool baseConsistent(const WorldState& w, const BaseMoveResult& mb) const {
-    return mb.trajectory.empty() || motion_.checkBasePath(w, mb.trajectory).free();
+    WorldState driven = w;
+    if (!mb.arm_before.empty()) {
+      if (mb.arm_before.waypoints.front() != w.arm_q || !motion_.checkArmPath(w, mb.arm_before).free()) return false;
+      driven.arm_q = mb.arm_before.waypoints.back();
+    }
+    return mb.trajectory.empty() || motion_.checkBasePath(driven, mb.trajectory).free();
   }
   const SweptRegion& sweptOf(int id);
   SweptRegion targetNgr();
@@ -438,11 +443,16 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
   std::optional<PendingPutDown> found;
   const std::size_t n_primary = cands.size();
   cands.insert(cands.end(), fallback.begin(), fallback.end());
+  // Each group (workspace, with a base move, the fallback) gets its own attempts, so that a
+  // crowded workspace does not use up the tries before a base move is considered.
+  std::map<int, int> group_attempts;
   for (std::size_t ci = 0; ci < cands.size(); ++ci) {
     const auto& c = cands[ci];
-    if (attempts >= 2 * cfg_.max_put_down_attempts || elapsed() > cfg_.time_budget_s) break;
-    if (ci == n_primary && ci > 0) attempts = std::min(attempts, cfg_.max_put_down_attempts);
+    if (elapsed() > cfg_.time_budget_s) break;
+    const int group = ci >= n_primary ? 2 : (c.needs_base_move ? 1 : 0);
+    if (group_attempts[group] >= cfg_.max_put_down_attempts) continue;
     if (!(c.base == world_.base) && !allow_base_move) continue;
+    ++group_attempts[group];
     ++attempts;
     PendingPutDown p;
     p.object_id = id;
@@ -456,6 +466,7 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
       }
       if (p.base_move.status != MotionStatus::Ok) continue;
       w.base = c.base;
+      if (!p.base_move.arm_before.empty()) w.arm_q = p.base_move.arm_before.waypoints.back();
     } else {
       p.base_move.status = MotionStatus::Ok;
     }
@@ -565,6 +576,8 @@ Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, in
   act.base_from = world_.base;
   act.base_to = goal;
   act.base_trajectory = mb.trajectory;
+  act.arm_trajectory = mb.arm_before;
+  if (!mb.arm_before.empty()) world_.arm_q = mb.arm_before.waypoints.back();
   world_.base = goal;
   sym_.robot_at = to;
   act.after = world_;

@@ -197,10 +197,22 @@ class RobotMotion : public MotionInterface {
       return r;
     }
     sync(state);
+    // Never drive with the arm out over the table: bring it back to ready first (a held
+    // object is lifted off the table on the way).
+    JointVector arm = toJ(state.arm_q);
+    if (!sameQ(arm, robot_->home())) {
+      std::string why;
+      if (!stowArm(state, r.arm_before, why)) {
+        r.status = MotionStatus::Blocked;
+        r.message = "cannot bring the arm back before the base move: " + why;
+        return r;
+      }
+      arm = robot_->home();
+    }
     motion::BasePlanRequest req;
     req.start = state.base;
     req.goal = goal;
-    req.arm = toJ(state.arm_q);
+    req.arm = arm;
     // Base moves go around the table: a longer budget than the arm's.
     const motion::PlannerConfig saved = planner_->config();
     motion::PlannerConfig pc = saved;
@@ -295,6 +307,87 @@ class RobotMotion : public MotionInterface {
   }
   static bool closeRel(const Pose& a, const Pose& b) {
     return (a.translation() - b.translation()).norm() < 1e-6 && (a.linear() - b.linear()).norm() < 1e-6;
+  }
+  static bool sameQ(const JointVector& a, const JointVector& b) {
+    return a.size() == b.size() && (a - b).cwiseAbs().maxCoeff() < 1e-9;
+  }
+  /// The arm from state.arm_q back to ready, touching no object: with an object held, first
+  /// straight up by place_lift_m (or, when that touches something, back along the approach
+  /// axis first). Returns false with `why` when no such motion is found.
+  bool stowArm(const WorldState& state, ArmTrajectory& out, std::string& why) {
+    const JointVector q0 = toJ(state.arm_q);
+    motion::ArmPath prefix;
+    prefix.waypoints = {q0};
+    if (state.held_id) {
+      auto lift = [&](const JointVector& from) {
+        Pose X = world_.tcpInWorld(from);
+        X.translation().z() += cfg_.place_lift_m;
+        return planner_->planLinear(from, X, motion::CheckOptions{});
+      };
+      motion::LinearResult up = lift(q0);
+      if (up.status != motion::PlanStatus::Solved || !up.object_ids.empty()) {
+        const Pose X_WT = world_.tcpInWorld(q0);
+        const Pose X_back = Eigen::Translation3d(-cfg_.retreat_m * X_WT.linear().col(0)) * X_WT;
+        const motion::LinearResult back = planner_->planLinear(q0, X_back, motion::CheckOptions{});
+        if (back.status != motion::PlanStatus::Solved || !back.object_ids.empty()) {
+          why = "lifting the held object touches objects and so does pulling it back";
+          return false;
+        }
+        up = lift(back.path.waypoints.back());
+        if (up.status != motion::PlanStatus::Solved || !up.object_ids.empty()) {
+          why = "lifting the held object touches objects";
+          return false;
+        }
+        prefix = back.path;
+      }
+      for (std::size_t i = 1; i < up.path.waypoints.size(); ++i) prefix.waypoints.push_back(up.path.waypoints[i]);
+    }
+    motion::ArmPlanRequest ar;
+    ar.start = prefix.waypoints.back();
+    ar.goals = {robot_->home()};
+    motion::ArmPlanResult home = planner_->planArm(ar);
+    if (home.status != motion::PlanStatus::Solved && state.held_id) {
+      // Ready with an object in the hand often touches the robot or the table: carry it
+      // instead above the table's near edge, higher than every object, the gripper as it is.
+      double top = 0.0;
+      for (int id : world_.objectIds()) {
+        const auto& o = world_.object(id);
+        top = std::max(top, o.X_WO.translation().z() + 0.5 * o.shape.height_m);
+      }
+      const Pose X_WT = world_.tcpInWorld(ar.start);
+      const Pose X_WO = X_WT * state.X_GO;
+      const double below = X_WT.translation().z() - (X_WO.translation().z() - 0.5 * objects_.at(*state.held_id).shape.height_m);
+      const Pose X_WA = world_.armBaseInWorld();
+      const Vec2 b(state.base.x, state.base.y);
+      const Vec2 fwd(std::cos(state.base.yaw), std::sin(state.base.yaw));
+      const Vec2 side = X_WA.translation().head<2>() - b - fwd * fwd.dot(X_WA.translation().head<2>() - b);
+      // The gripper turned about W's z so that its approach axis points along the base's
+      // forward direction, or as it is; a few distances ahead.
+      const Vec3 a = X_WT.linear().col(0);
+      const double turn = a.head<2>().norm() > 1e-6 ? wrapAngle(state.base.yaw - std::atan2(a.y(), a.x())) : 0.0;
+      const double z = std::max(X_WT.translation().z(), top + 0.03 + below);
+      for (double yaw : {turn, 0.0}) {
+        for (double ahead : {cfg_.carry_forward_m, cfg_.carry_forward_m - 0.1, cfg_.carry_forward_m + 0.1}) {
+          Pose X_carry = X_WT;
+          X_carry.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() * X_WT.linear();
+          const Vec2 p = b + ahead * fwd + side;
+          X_carry.translation() = Vec3(p.x(), p.y(), z);
+          motion::ArmPlanRequest cr;
+          cr.start = ar.start;
+          cr.goal_pose_W = X_carry;
+          home = planner_->planArm(cr);
+          if (home.status == motion::PlanStatus::Solved) break;
+        }
+        if (home.status == motion::PlanStatus::Solved) break;
+      }
+    }
+    if (home.status != motion::PlanStatus::Solved) {
+      why = std::string("no path back to ready or to a carry pose: ") + motion::toString(home.status);
+      return false;
+    }
+    out = toTraj(prefix);
+    for (std::size_t i = 1; i < home.path.waypoints.size(); ++i) out.waypoints.push_back(fromJ(home.path.waypoints[i]));
+    return true;
   }
   static bool touchesFixed(const std::vector<int>& ids, const std::vector<int>& fixed) {
     for (int i : ids)

@@ -150,6 +150,7 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
       x["base_from"] = pose2Json(a.base_from);
       x["base_to"] = pose2Json(a.base_to);
       x["base_trajectory"] = baseTrajJson(a.base_trajectory);
+      if (!a.arm_trajectory.empty()) x["arm_trajectory"] = armJson(a.arm_trajectory);
     } else {
       x["object"] = a.object_id;
       if (a.kind == ActionKind::PutDownForClearance) x["blocked_object"] = a.blocked_id;
@@ -246,6 +247,7 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
       a.base_from = rd.pose2(rd.at(x, "base_from", where), where + ".base_from");
       a.base_to = rd.pose2(rd.at(x, "base_to", where), where + ".base_to");
       a.base_trajectory = rd.base(rd.at(x, "base_trajectory", where), where + ".base_trajectory");
+      if (x.contains("arm_trajectory")) a.arm_trajectory = rd.arm(x.at("arm_trajectory"), where + ".arm_trajectory");
     } else {
       a.object_id = rd.at(x, "object", where).get<int>();
       if (a.kind == ActionKind::PutDownForClearance) a.blocked_id = rd.at(x, "blocked_object", where).get<int>();
@@ -335,7 +337,10 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
       out << "    base (" << a.base_from.x << ", " << a.base_from.y << ", " << std::setprecision(1)
           << deg(a.base_from.yaw) << " deg) -> (" << std::setprecision(3) << a.base_to.x << ", " << a.base_to.y
           << ", " << std::setprecision(1) << deg(a.base_to.yaw) << " deg)" << std::setprecision(3)
-          << (a.base_trajectory.empty() ? ", no move needed" : "") << "\n";
+          << (a.base_trajectory.empty() ? ", no move needed" : "")
+          << (a.arm_trajectory.empty() ? "" : ", the arm back to ready first (" +
+                                                  std::to_string(a.arm_trajectory.waypoints.size()) + " waypoints)")
+          << "\n";
     } else if (a.kind == ActionKind::PickUp) {
       const Vec3 g = a.X_WG.translation();
       out << "    grasp " << a.grasp_kind << " #" << a.grasp_index << " at (" << g.x() << ", " << g.y() << ", "

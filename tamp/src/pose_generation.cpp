@@ -79,8 +79,11 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
   const int regions = q.random_order ? 1 : 2;
   for (int region = 0; region < regions; ++region) {
     std::vector<Vec2> seen;
-    std::size_t found = 0;
-    for (int level = 0; level <= q.max_refinements && found < q.max_candidates; ++level) {
+    // Roomy candidates (no neighbour within q.roomy_gap_m, room for the gripper's fingers and
+    // palm) first, each group in grid-level then priority order; refinement goes on until
+    // enough roomy ones are found or the finest grid is done.
+    std::vector<PutDownCandidate> roomy, cramped;
+    for (int level = 0; level <= q.max_refinements && roomy.size() < q.max_candidates; ++level) {
       const int f = 1 << level;
       std::vector<std::pair<double, PutDownCandidate>> level_pts;
       for (const Vec2& p : placementGrid(scene.table, q.rows * f, q.cols * f, q.margin_m)) {
@@ -100,6 +103,7 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
         c.X_WO = X;
         c.grid_level = level;
         c.needs_base_move = !in_ws;
+        c.roomy = q.roomy_gap_m <= q.gap_m || placementFree(scene, state, id, X, edge_margin, q.roomy_gap_m);
         if (in_ws) {
           c.base = home;
         } else {
@@ -116,12 +120,15 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
         std::stable_sort(level_pts.begin(), level_pts.end(),
                          [](const auto& a, const auto& b) { return a.first < b.first; });
       }
-      for (auto& [key, c] : level_pts) {
+      for (auto& [key, c] : level_pts) (c.roomy ? roomy : cramped).push_back(c);
+    }
+    std::size_t found = 0;
+    for (const auto* group : {&roomy, &cramped})
+      for (const auto& c : *group) {
         if (found >= q.max_candidates) break;
         out.push_back(c);
         ++found;
       }
-    }
   }
   return out;
 }

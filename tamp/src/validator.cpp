@@ -119,6 +119,13 @@ ValidationReport Replay::run() {
     const std::size_t before = report_.issues.size();
     if (a.kind == ActionKind::MoveBase) {
       if (!closeBase(a.base_from, w.base)) issue(step, "the base move starts where the robot is not");
+      if (!a.arm_trajectory.empty()) {
+        // The arm moves first (e.g. back to ready, a held object lifted), the base standing.
+        if (!closeQ(a.arm_trajectory.waypoints.front(), w.arm_q))
+          issue(step, "the arm motion before the base move does not start where the arm is");
+        checkPath(step, "the arm motion before the base move", w, a.arm_trajectory, -1);
+        w.arm_q = a.arm_trajectory.waypoints.back();
+      }
       if (a.base_trajectory.empty()) {
         if (!closeBase(a.base_from, a.base_to)) issue(step, "the base moves without a trajectory");
       } else {

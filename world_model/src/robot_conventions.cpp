@@ -1,16 +1,22 @@
 #include "octoclear/world_model/robot_conventions.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::world_model {
 
+double workingTorsoLift(const Table& table) {
+  return std::clamp(table.height_m + kShoulderAboveTableTop_m - kShoulderHeightTorsoDown_m, 0.0, kTorsoLiftMax_m);
+}
+
 RobotPlacement defaultRobotPlacement(const Table& table, double standoff_m) {
   RobotPlacement p;
   p.base.x = 0.0;
   p.base.y = -0.5 * table.width_m - standoff_m;
   p.base.yaw = 0.5 * M_PI;
+  p.torso_lift_m = workingTorsoLift(table);
   return p;
 }
 

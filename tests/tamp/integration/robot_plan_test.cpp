@@ -6,6 +6,7 @@
 #include "octoclear/tamp/motion_adapter.h"
 #include "octoclear/tamp/plan_io.h"
 #include "octoclear/tamp/validator.h"
+#include "octoclear/world_model/robot_conventions.h"
 #include "octoclear/world_model/scene_generator.h"
 #include "octoclear_test_paths.h"
 
@@ -29,6 +30,94 @@ TEST(RobotPlan, PaperSceneWithBlockersGivesAValidatedPlan) {
   auto geometry = makeRobotMotion(scene, mc);
   const auto report = validatePlan(scene, planFromJson(planToJson(r)), *geometry);
   EXPECT_TRUE(report.valid) << report.summary();
+}
+
+
+// One object near the robot on an otherwise empty table: picked, then carried on a base move.
+world_model::Scene oneObjectScene() {
+  world_model::Scene s;
+  s.table = world_model::Table{};
+  s.robot = world_model::defaultRobotPlacement(s.table);
+  world_model::MovableObject o;
+  o.id = 1;
+  o.shape = world_model::Shape::cylinder(0.035, 0.16);
+  o.X_WO = poseFromXYZYaw(0.0, -0.15, 0.08, 0.0);
+  s.objects.push_back(o);
+  s.target_id = 1;
+  return s;
+}
+
+TEST(RobotPlan, BaseMoveWithAHeldObjectLiftsItAndStowsTheArmFirst) {
+  const world_model::Scene scene = oneObjectScene();
+  RobotMotionConfig mc;
+  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / scene.robot.urdf;
+  auto motion = makeRobotMotion(scene, mc);
+  WorldState w = initialWorldState(scene, *motion);
+  const MotionResult pick = motion->reach(w, 1, motion->grasps(scene.objects[0], GraspSet::Side), MotionQuery{});
+  ASSERT_EQ(pick.status, MotionStatus::Ok) << pick.message;
+  w.arm_q = pick.trajectory.waypoints.back();
+  w.held_id = 1;
+  w.X_GO = pick.X_OG.inverse();
+  Pose2D goal = w.base;
+  goal.x += 0.3;
+  const BaseMoveResult mb = motion->moveBase(w, goal);
+  ASSERT_EQ(mb.status, MotionStatus::Ok) << mb.message;
+  ASSERT_GE(mb.arm_before.waypoints.size(), 2u);
+  EXPECT_EQ(mb.arm_before.waypoints.front(), w.arm_q);
+  // The held object leaves the table before the arm swings back, and nothing is touched.
+  const double bottom_end = (motion->tcpPose(w.base, mb.arm_before.waypoints.back()) * w.X_GO).translation().z() - 0.08;
+  EXPECT_GT(bottom_end, 0.05);
+  EXPECT_TRUE(motion->checkArmPath(w, mb.arm_before).free());
+  WorldState driven = w;
+  driven.arm_q = mb.arm_before.waypoints.back();
+  ASSERT_FALSE(mb.trajectory.empty());
+  EXPECT_TRUE(motion->checkBasePath(driven, mb.trajectory).free());
+
+  // The validator replays the arm motion before the drive and holds it to its rules.
+  PlanResult plan;
+  plan.status = PlanStatus::Success;
+  plan.target_id = 1;
+  plan.initial = initialWorldState(scene, *motion);
+  PlanAction pa;
+  pa.kind = ActionKind::PickUp;
+  pa.name = "PICKUP";
+  pa.object_id = 1;
+  pa.base = w.base;
+  pa.arm_trajectory = pick.trajectory;
+  pa.grasp_index = pick.grasp_index;
+  pa.grasp_kind = "side";
+  pa.X_OG = pick.X_OG;
+  pa.X_WG = scene.objects[0].X_WO * pick.X_OG;
+  pa.after = w;
+  PlanAction mv;
+  mv.kind = ActionKind::MoveBase;
+  mv.name = "MOVEBASE";
+  mv.base_from = w.base;
+  mv.base_to = goal;
+  mv.base_trajectory = mb.trajectory;
+  mv.arm_trajectory = mb.arm_before;
+  mv.after = driven;
+  mv.after.base = goal;
+  plan.actions = {pa, mv};
+  auto geometry = makeRobotMotion(scene, mc);
+  const auto ok = validatePlan(scene, planFromJson(planToJson(plan)), *geometry);
+  EXPECT_TRUE(ok.valid) << ok.summary();
+  PlanResult broken = plan;
+  broken.actions[1].arm_trajectory.waypoints.front()[0] += 0.2;
+  const auto bad = validatePlan(scene, broken, *geometry);
+  EXPECT_FALSE(bad.valid);
+  EXPECT_NE(bad.summary().find("before the base move does not start where the arm is"), std::string::npos) << bad.summary();
+}
+
+TEST(RobotPlan, WorkingTorsoLiftPutsTheShouldersAboveTheTable) {
+  world_model::Table t;
+  t.height_m = 0.74;
+  EXPECT_NEAR(world_model::workingTorsoLift(t), 0.74 + 0.25 - 0.688675, 1e-12);
+  t.height_m = 1.20;  // higher than the torso can go: clamped
+  EXPECT_DOUBLE_EQ(world_model::workingTorsoLift(t), 0.33);
+  t.height_m = 0.30;  // a low table: torso down
+  EXPECT_DOUBLE_EQ(world_model::workingTorsoLift(t), 0.0);
+  EXPECT_DOUBLE_EQ(world_model::defaultRobotPlacement(t).torso_lift_m, 0.0);
 }
 
 }  // namespace

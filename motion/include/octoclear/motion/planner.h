@@ -145,14 +145,20 @@ struct PlaceRequest {
   /// Extra yaw alternatives of the object about its axis tried at the goal (radians, added to
   /// the goal's yaw; the first entry 0 is the goal itself).
   std::vector<double> yaw_alternatives = {0.0, M_PI / 3, -M_PI / 3, 2 * M_PI / 3, -2 * M_PI / 3, M_PI};
-  int paths_per_goal = 1;
-  /// Nominal budget of planning around the movable objects per goal (0 = skip); turned into
+  /// First try the yaw that points the gripper's approach from the arm's base at the
+  /// put-down (and, for cylinders, +-30 and +-60 degrees around it), then yaw_alternatives.
+  bool aim_from_arm_base = true;
+  int paths_per_goal = 1;  ///< unused since put-downs plan around the objects (kept for callers)
+  /// Put-down configurations that touch no object are planned to (around the objects) for at
+  /// most this many yaws; further yaws are skipped.
+  int max_planned_yaws = 2;
+  /// Nominal budget of planning around the movable objects per goal (>= 0.005 s); turned into
   /// checks_per_second * avoid_time_s validity checks (deterministic).
   double avoid_time_s = 0.02;
   double lift_m = 0.05;               ///< first lift the object straight up this much (0: no lift)
   bool include_descent = true;        ///< plan to a pre-place above and go straight down
   double descent_m = 0.05;            ///< pre-place height above the put-down
-  /// When the ordinary path touches objects: try a high carry first (deterministic, no
+  /// When no path around the objects is found: try a high carry (deterministic, no
   /// sampling): raise the object straight up until its bottom is `carry_clearance_m` above the
   /// tallest movable object, move across at that height, then descend vertically onto the
   /// put-down. Every part is checked against all movable objects.
@@ -218,7 +224,11 @@ class MotionPlanner {
                           const CheckOptions& options);
   /// The key query (see ReachRequest). Throws octoclear::Error for an unknown object id.
   ReachResult reach(const ReachRequest& request);
-  /// Put-down of the held object (throws octoclear::Error when nothing is held).
+  /// Put-down of the held object (throws octoclear::Error when nothing is held): lift, then
+  /// for each yaw of PlaceRequest (the aimed one first) a pre-place configuration touching no
+  /// object, a straight descent touching none, and a path around the objects (or a high
+  /// carry). Solved only when every part is free; otherwise Blocked with the objects on the
+  /// path planned with the movable objects ignored, or the reason nothing was found.
   PlaceResult place(const PlaceRequest& request);
   /// Base move (SE(2)); the whole robot is checked against the table and the map.
   BasePlanResult planBase(const BasePlanRequest& request);

@@ -104,7 +104,8 @@ struct PlanAction {
   BaseTrajectory base_trajectory;
   // PickUp / PutDown
   Pose2D base;                       ///< base pose during the arm motion
-  ArmTrajectory arm_trajectory;      ///< PickUp: ready -> grasp; PutDown: grasp -> put-down
+  ArmTrajectory arm_trajectory;      ///< PickUp: ready -> grasp; PutDown: grasp -> put-down;
+                                     ///< MoveBase: arm motion before driving (may be empty)
   ArmTrajectory retreat_trajectory;  ///< PutDown: put-down -> ready, gripper empty
   int grasp_index = -1;
   std::string grasp_kind;

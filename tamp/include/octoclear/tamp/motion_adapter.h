@@ -28,6 +28,9 @@ struct RobotMotionConfig {
   double retreat_m = 0.08;              ///< straight back-off after releasing an object
   double place_lift_m = 0.10;           ///< lift the held object straight up first
   double place_avoid_time_s = 0.1;      ///< per put-down, budget to plan around the objects
+  /// Carrying an object on a base move: the TCP this far ahead of the base centre (on the
+  /// arm's side), above every object, when ready with the object in hand is not free. Metres.
+  double carry_forward_m = 0.45;
   double reach_radius_scale = 0.95;     ///< workspace: this fraction of the arm's reach
   /// The static map of a perceived scene (tamp/static_map.h): its static voxels, unknown space
   /// (per its policy) and the shadows of objects not yet moved are obstacles for every query

@@ -5,7 +5,8 @@
 /// Conventions. Every arm motion that picks starts from the arm's *ready* configuration; a
 /// pick ends at the grasp configuration with the object attached; a put-down goes from the
 /// grasp configuration to the put-down configuration with the object held, then the arm
-/// retreats to ready with the gripper empty. Base moves keep the arm as it is. Joint values
+/// retreats to ready with the gripper empty. A base move may first bring the arm back to
+/// ready (BaseMoveResult::arm_before; with a held object: lifted first). Joint values
 /// are in the units of the arm's joints (radians, metres); poses are in W.
 #include <map>
 #include <optional>
@@ -93,7 +94,11 @@ struct MotionResult {
 /// The answer of a base move.
 struct BaseMoveResult {
   MotionStatus status = MotionStatus::Unreachable;
-  BaseTrajectory trajectory;
+  /// Arm motion before driving, the base still at the start (a held object lifted off the
+  /// table and the arm brought back to ready, so that nothing is dragged across the table).
+  /// Empty when the arm stays as it is.
+  ArmTrajectory arm_before;
+  BaseTrajectory trajectory;     ///< driven with the arm at the end of arm_before (or as it was)
   std::string message;
 };
 
@@ -129,7 +134,8 @@ class MotionInterface {
   /// X_WO_goal (its pose on the table), then back to ready. Same statuses as reach.
   virtual MotionResult place(const WorldState& state, const Pose& X_WO_goal,
                              const MotionQuery& query) = 0;
-  /// Moves the base to `goal` (arm as in state, held object carried).
+  /// Moves the base to `goal`, the held object carried; the arm may first move to ready
+  /// (BaseMoveResult::arm_before).
   virtual BaseMoveResult moveBase(const WorldState& state, const Pose2D& goal) = 0;
   /// True when the arm can reach point p_W (in W) from base pose `base` (the workspace).
   virtual bool inWorkspace(const Pose2D& base, const Vec3& p_W) const = 0;

@@ -31,6 +31,7 @@ struct PutDownCandidate {
   Pose2D base;                 ///< base pose to put it down from
   bool needs_base_move = false;  ///< in table \ workspace
   int grid_level = 0;          ///< 0: the r x c grid; k: refined k times (2^k r x 2^k c)
+  bool roomy = true;           ///< no other object within CandidateQuery::roomy_gap_m
 };
 
 /// How candidates are chosen.
@@ -38,6 +39,9 @@ struct CandidateQuery {
   int rows = 4, cols = 4;
   double margin_m = 0.05;
   double gap_m = 0.01;
+  /// Candidates with no object within this distance (room for the gripper around the object)
+  /// come first; <= gap_m: off.
+  double roomy_gap_m = 0.05;
   int max_refinements = 3;     ///< grid levels after the first, each halving the spacing
   const SweptRegion* ngr = nullptr;  ///< positions whose object would intersect it are excluded
   double ngr_inflate_m = 0.0;
@@ -48,8 +52,9 @@ struct CandidateQuery {
 
 /// Candidate put-downs for object `id` (held): region workspace ∩ table first (reachable
 /// from `home_base`), farthest from the base first; then table \ workspace with a base move,
-/// nearest first; each region on the r x c grid and, where it has no free point, on finer
-/// grids. `base_for` gives the base pose that reaches a point outside the workspace.
+/// nearest first; each region on the r x c grid and, where it has too few free points, on
+/// finer grids. Within a region, roomy candidates (CandidateQuery::roomy_gap_m) come before
+/// cramped ones. A point outside the workspace gets the base pose basePosesFor gives first.
 std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
                                                 const WorldState& state, int id,
                                                 const Pose2D& home_base,

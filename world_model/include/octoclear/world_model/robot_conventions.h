@@ -17,8 +17,24 @@ inline constexpr double kHeadCameraHeightAboveFloor_m = 1.55;
 /// centre, metres.
 inline constexpr double kHeadCameraForwardOfBase_m = 0.05;
 
+/// Height above the floor of the PR2-like robot's torso_lift_link (its arms' shoulders) with
+/// the torso down, metres (the torso_lift_joint origin in datasets/robots/pr2_like.urdf).
+inline constexpr double kShoulderHeightTorsoDown_m = 0.688675;
+/// Travel of the torso lift joint, metres (PR2: 0 to 0.33).
+inline constexpr double kTorsoLiftMax_m = 0.33;
+/// Working height of the shoulders above the table top for tabletop manipulation, metres. With
+/// the torso down the PR2's shoulders are below a 0.74 m table top, the upper arm and elbow
+/// sweep through the objects near the edge, and side grasps of far objects are blocked by
+/// every object in between; a PR2 works at a table with its torso up.
+inline constexpr double kShoulderAboveTableTop_m = 0.25;
+
+/// The torso lift that puts the shoulders kShoulderAboveTableTop_m above the table top,
+/// clamped to [0, kTorsoLiftMax_m]. The head camera convention above is for the torso down:
+/// the robot takes its picture first, then raises the torso to work.
+double workingTorsoLift(const Table& table);
+
 /// The default base placement for a table: centred on the -y long side, facing +y
-/// (yaw = +pi/2), its centre `standoff_m` from the near edge.
+/// (yaw = +pi/2), its centre `standoff_m` from the near edge, the torso at workingTorsoLift.
 RobotPlacement defaultRobotPlacement(const Table& table, double standoff_m = kBaseStandoffFromTableEdge_m);
 
 /// Position in W of the head camera's optical centre for a base placement.

@@ -483,6 +483,12 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
   fixed.first_only = true;
   CheckOptions objects;
   objects.ignore_object_ids = {request.object_id};
+  // The arm's path up to the pre-grasp avoids the object it goes to (only the straight
+  // approach may touch it); the other movable objects are ignored there and reported.
+  CheckOptions fixed_and_target;
+  fixed_and_target.first_only = true;
+  for (int id : world_.objectIds())
+    if (id != request.object_id) fixed_and_target.ignore_object_ids.push_back(id);
   if (!world_.isFree(start, fixed)) {
     result.status = PlanStatus::StartInCollision;
     result.planning_time_s = secondsSince(t0);
@@ -514,7 +520,7 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
     const Grasp& g = candidates[gi];
     GraspReport& gr = result.per_grasp[gi];
     gr.grasp = g;
-    IkResult pre = ik(g.X_WP, start, fixed);
+    IkResult pre = ik(g.X_WP, start, fixed_and_target);
     if (pre.status != IkStatus::Solved) {
       gr.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
       failures.push_back(gr.status);
@@ -545,7 +551,7 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
       ArmPlanRequest ar;
       ar.start = start;
       ar.goals = {pre.q};
-      ar.check = fixed;
+      ar.check = fixed_and_target;
       ArmPlanResult pr = planArm(ar);
       ++result.motion_planner_calls;
       result.validity_checks += pr.validity_checks;
@@ -584,7 +590,7 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return better(cands[a], cands[b]); });
     if (static_cast<int>(order.size()) > request.avoid_max_grasps) order.resize(std::max(0, request.avoid_max_grasps));
     for (size_t gi : order) {
-      CheckOptions with = objects;
+      CheckOptions with;  // every movable object, the target too (it is not touched before the approach)
       with.first_only = true;
       PlannerConfig c = avoidConfig(saved, request.avoid_time_s);
       c.seed = saved.seed + 31337ull + 7919ull * gi;

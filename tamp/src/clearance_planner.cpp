@@ -704,7 +704,9 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
   act.tcp_path_W = tcpPath(world_.base, r.trajectory);
   world_.arm_q = r.trajectory.waypoints.back();
   world_.held_id = *id;
-  world_.X_GO = r.X_OG.inverse();
+  // The object sits in the gripper where the arm really ends (IK's residual included), as the
+  // validator derives it, not at the nominal grasp.
+  world_.X_GO = motion_.tcpPose(world_.base, world_.arm_q).inverse() * world_.X_WO.at(*id);
   ++world_version_;
   sym_.held = *id;
   sym_.location.erase(*id);

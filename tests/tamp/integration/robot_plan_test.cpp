@@ -30,6 +30,38 @@ TEST(RobotPlan, PaperSceneWithBlockersGivesAValidatedPlan) {
   auto geometry = makeRobotMotion(scene, mc);
   const auto report = validatePlan(scene, planFromJson(planToJson(r)), *geometry);
   EXPECT_TRUE(report.valid) << report.summary();
+  // The held object sits where the arm really ends (as the validator derives it), not at the
+  // nominal grasp: IK's residual would otherwise shift it between planner and validator.
+  WorldState before = r.initial;
+  for (const auto& a : r.actions) {
+    if (a.kind == ActionKind::PickUp) {
+      const Pose X_GO = geometry->tcpPose(a.base, a.after.arm_q).inverse() * before.X_WO.at(a.object_id);
+      EXPECT_LT((X_GO.translation() - a.after.X_GO.translation()).norm(), 1e-9);
+      EXPECT_LT((X_GO.linear() - a.after.X_GO.linear()).norm(), 1e-9);
+    }
+    before = a.after;
+  }
+}
+
+// A target at the far edge, right in front of the robot once it has driven there: the arm's
+// path to the pre-grasp used to pass through the target itself (the motion level ignored it
+// before the approach), which the loop's own checks rejected, ending target_unreachable.
+TEST(RobotPlan, TargetRightInFrontOfTheBaseIsReachedWithoutTouchingItEarly) {
+  auto gc = world_model::generatorPreset("paper");
+  gc.objects = 15;
+  gc.seed = 15008;
+  const world_model::Scene scene = world_model::generateScene(gc);
+  RobotMotionConfig mc;
+  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / scene.robot.urdf;
+  auto motion = makeRobotMotion(scene, mc);
+  auto tp = makeEmbeddedTaskPlanner();
+  TampConfig cfg;
+  cfg.seed = 15008;
+  const PlanResult r = planClearance(scene, cfg, *motion, *tp);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  auto geometry = makeRobotMotion(scene, mc);
+  const auto report = validatePlan(scene, planFromJson(planToJson(r)), *geometry);
+  EXPECT_TRUE(report.valid) << report.summary();
 }
 
 

@@ -92,6 +92,15 @@ void registerRunCommands(CLI::App& app, Runner& run) {
                 "built-in)")
       ->check(CLI::ExistingFile);
   addPlanningFlags(r, ro->planning);
+  r->add_option("--unknown-space", ro->planning.unknown_space,
+                "Perceived clouds, robot motion level: what unknown (never observed) space over the "
+                "table is when planning against the static map (map.bt). obstacle: space hidden "
+                "behind a seen object (until the plan moves it) or behind static voxels blocks the "
+                "robot; unknown space with nothing in front of it (no return, outside the camera's "
+                "view) is assumed free, and the plan lists every assumption with its voxel count. "
+                "free: all unknown space is free (optimistic, listed as an assumption) "
+                "(default: " + ro->planning.unknown_space + ")")
+      ->check(CLI::IsMember({"obstacle", "free"}));
   r->add_option("--out", *out, "Output directory; refused when it exists and is not empty (default: " +
                                     *out + ")");
   r->add_flag("--overwrite", ro->overwrite,

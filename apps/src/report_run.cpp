@@ -90,6 +90,36 @@ std::string runReportMarkdown(const RunRecord& r) {
     md << "- not planned\n";
   }
 
+  if (r.plan.static_map.used) {
+    const auto& sm = r.plan.static_map;
+    const auto& c = sm.counts;
+    md << "\n## Static map (map.bt) and unknown space\n\n";
+    md << "- unknown space: " << sm.unknown_space << "; " << sm.static_voxels
+       << " occupied voxels not owned by an object kept as static obstacles (table voxels left to the table slab)\n";
+    md << "- box over the table: x " << fixed(sm.box_W.min.x(), 2) << ".." << fixed(sm.box_W.max.x(), 2) << ", y "
+       << fixed(sm.box_W.min.y(), 2) << ".." << fixed(sm.box_W.max.y(), 2) << ", z " << fixed(sm.box_W.min.z(), 2)
+       << ".." << fixed(sm.box_W.max.z(), 2) << " m: " << c.box_voxels << " voxels, " << c.unknown << " unknown\n";
+    if (sm.unknown_space == "obstacle") {
+      md << "\n| unknown voxels | count | treated as |\n|---|---|---|\n";
+      md << "| in an object's shadow | " << c.shadow << " | obstacle until the object is moved ("
+         << c.near_shadow << " within 3 cm of their object: its unseen back, free) |\n";
+      md << "| behind table or unassigned voxels | " << c.occluded_static << " | obstacle |\n";
+      md << "| between observed rays (seen free) | " << c.seen_free << " | free |\n";
+      md << "| nothing in front, in the camera's view (no return) | " << c.unobstructed << " | "
+         << (c.obstacles >= c.shadow - c.near_shadow + c.occluded_static + c.unobstructed + c.out_of_view && c.unobstructed + c.out_of_view > 0 ? "obstacle" : "assumed free") << " |\n";
+      md << "| outside the camera's view | " << c.out_of_view << " | "
+         << (c.obstacles >= c.shadow - c.near_shadow + c.occluded_static + c.unobstructed + c.out_of_view && c.unobstructed + c.out_of_view > 0 ? "obstacle" : "assumed free") << " |\n";
+      md << "| **obstacles before anything is moved** | " << c.obstacles << " | |\n";
+      md << "| **assumed free** | " << c.assumed_free << " | |\n";
+    }
+    if (!sm.assumptions.empty()) {
+      md << "\nAssumptions" << (r.plan.success ? " of the plan" : "") << ":\n\n";
+      for (const auto& a : sm.assumptions) md << "- " << a << "\n";
+    }
+    if (!sm.blocking.empty()) md << "\nWhat blocks: " << sm.blocking << "\n";
+    md << "\nStatic map built in " << readableDuration(sm.build_ms) << ".\n";
+  }
+
   md << "\n## Time per phase\n\n| phase | wall time |\n|---|---|\n";
   for (const auto& [name, ms] : r.phases)
     md << "| " << name << " | " << (std::isnan(ms) ? "–" : readableDuration(ms)) << " |\n";
@@ -132,6 +162,29 @@ std::string runReportJson(const RunRecord& r) {
   p["task_planner_calls"] = r.plan.task_planner_calls;
   p["motion_planner_calls"] = r.plan.motion_planner_calls;
   j["plan"] = p;
+  if (r.plan.static_map.used) {
+    const auto& sm = r.plan.static_map;
+    const auto& c = sm.counts;
+    Json m;
+    m["unknown_space"] = sm.unknown_space;
+    m["static_voxels"] = sm.static_voxels;
+    m["box_voxels"] = c.box_voxels;
+    m["unknown_voxels"] = c.unknown;
+    m["shadow_voxels"] = c.shadow;
+    m["near_shadow_voxels"] = c.near_shadow;
+    m["occluded_static_voxels"] = c.occluded_static;
+    m["seen_free_voxels"] = c.seen_free;
+    m["unobstructed_voxels"] = c.unobstructed;
+    m["out_of_view_voxels"] = c.out_of_view;
+    m["obstacle_voxels"] = c.obstacles;
+    m["assumed_free_voxels"] = c.assumed_free;
+    m["assumptions"] = sm.assumptions;
+    m["blocking"] = sm.blocking;
+    Json bv = Json::array();
+    for (const auto& v : sm.blocking_voxels_W) bv.push_back(Json::array({v.x(), v.y(), v.z()}));
+    m["blocking_voxels_W"] = bv;
+    j["static_map"] = m;
+  }
   Json times = Json::object();
   for (const auto& [name, ms] : r.phases) times[name] = std::isnan(ms) ? Json(nullptr) : Json(ms);
   j["times_ms"] = times;

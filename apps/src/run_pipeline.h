@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "octoclear/tamp/static_map.h"
 #include "octoclear/world_model/occupancy_map.h"
 #include "octoclear/world_model/scene.h"
 
@@ -26,6 +27,32 @@ struct PlanningOptions {
   int max_replans = 60;         ///< replanning rounds after the first before giving up
   std::string motion = "robot"; ///< motion level: "robot" (URDF, IK, FCL, OMPL) or "point-arm"
   std::string grasps = "side";  ///< grasp families: "side" (the paper's experiment), "top", "all"
+  /// Plan against perception's static map (tamp/static_map.h) when a map is given: `run` sets
+  /// it; `bench --perceive` leaves it off (its figures are for the objects and the table).
+  bool use_static_map = false;
+  /// What unknown space is under the static map: "obstacle" or "free".
+  std::string unknown_space = "obstacle";
+};
+
+/// What the static map held and assumed (filled when planning used one).
+struct StaticMapSummary {
+  bool used = false;
+  std::string unknown_space;            ///< "obstacle" or "free"
+  tamp::StaticMapCounts counts;
+  std::size_t static_voxels = 0;        ///< occupied voxels kept as static obstacles
+  double build_ms = 0.0;
+  std::vector<std::string> assumptions; ///< the plan's assumptions (also when there is no plan)
+  world_model::AlignedBox3 box_W;       ///< where unknown space was classified
+  double cell_m = 0.01;                 ///< top-view cell edge of the two lists below
+  std::vector<Vec2> static_cells_W;     ///< top view: columns holding a static occupied voxel
+  std::vector<Vec2> unknown_cells_W;    ///< top view: columns holding an unknown obstacle voxel
+  /// When planning failed under "obstacle" and a plan exists with unknown space free: which
+  /// unknown voxels that plan's robot passes through ("" when not diagnosed).
+  std::string blocking;
+  /// The plan is the one found with unknown space free, accepted by the validator against
+  /// the unknown obstacles (the first attempt under "obstacle" had failed).
+  bool replanned_free = false;
+  std::vector<Vec3> blocking_voxels_W;  ///< their centres (at most 200 listed)
 };
 
 /// One benchmark job: the generated scene (preset, objects, seed) x one method.
@@ -86,13 +113,18 @@ struct PlanOutcome {
   std::string plan_json;           ///< plan.json text ("" when there is no plan)
   std::string listing;             ///< the readable listing ("" when there is no plan)
   PlanPicture picture;             ///< what report.png draws of the plan
+  StaticMapSummary static_map;     ///< the static map planned against (used = false: none)
 };
 
 /// Plans `scene` (its target_id must be set) with `method`, then validates the plan on the
-/// same scene. `map` is perception's occupancy map (null: from ground truth). Expected
-/// failures are statuses in the outcome; throws octoclear::Error for bad input.
+/// same scene. `map` is perception's occupancy map (null: from ground truth); with
+/// planning.use_static_map it becomes a tamp::StaticMap seen from `sensor_origin_W` (W,
+/// metres; nullopt: the translation of scene.perception->X_WS) for both the planner's and the
+/// validator's motion level. Expected failures are statuses in the outcome; throws
+/// octoclear::Error for bad input.
 PlanOutcome planScene(const world_model::Scene& scene, const world_model::OccupancyMap* map,
-                      const std::string& method, std::uint64_t seed, const PlanningOptions& planning);
+                      const std::string& method, std::uint64_t seed, const PlanningOptions& planning,
+                      std::optional<Vec3> sensor_origin_W = std::nullopt);
 
 /// One row of runs.csv.
 struct RunRow {

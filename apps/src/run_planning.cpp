@@ -7,6 +7,8 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
+#include <tuple>
 
 #include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/motion_adapter.h"
@@ -16,6 +18,7 @@
 #include "octoclear/tamp/validator.h"
 #include "octoclear/world_model/error.h"
 #include "motion_factory.h"
+#include "run_common.h"
 #include "run_pipeline.h"
 
 namespace octoclear::apps {
@@ -86,8 +89,52 @@ PlanPicture pictureOf(const tamp::PlanResult& r) {
 
 }  // namespace
 
-PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
-                      const std::string& method, std::uint64_t seed, const PlanningOptions& planning) {
+namespace {
+
+/// Top-view cells (centres, W) of the columns holding any of `voxels_W`, sorted.
+std::vector<Vec2> topViewCells(const std::vector<Vec3>& voxels_W, double cell_m) {
+  std::set<std::pair<long, long>> cells;
+  for (const Vec3& v : voxels_W)
+    cells.emplace(static_cast<long>(std::floor(v.x() / cell_m)), static_cast<long>(std::floor(v.y() / cell_m)));
+  std::vector<Vec2> out;
+  out.reserve(cells.size());
+  for (const auto& [ix, iy] : cells) out.emplace_back((ix + 0.5) * cell_m, (iy + 0.5) * cell_m);
+  return out;
+}
+
+/// The unknown obstacle voxels that a plan's arm motions sweep through (top view: at or above
+/// the lowest swept height of their column), objects picked before an action having freed
+/// their shadows.
+std::vector<Vec3> sweptUnknownObstacles(const wm::Scene& scene, const tamp::PlanResult& plan,
+                                        const tamp::StaticMap& sm, const tamp::MotionInterface& motion) {
+  std::set<std::tuple<long, long, long>> seen;
+  std::vector<Vec3> out;
+  std::set<int> moved;
+  const double res = 0.01;
+  for (const auto& a : plan.actions) {
+    if (!a.arm_trajectory.waypoints.empty() || !a.retreat_trajectory.waypoints.empty()) {
+      tamp::SweptRegion region = tamp::SweptRegion::overTable(scene.table, res, 0.3);
+      if (!a.arm_trajectory.waypoints.empty()) motion.sweep(a.base, a.arm_trajectory, std::nullopt, region);
+      if (!a.retreat_trajectory.waypoints.empty()) motion.sweep(a.base, a.retreat_trajectory, std::nullopt, region);
+      for (const Vec3& v : sm.unknownObstacleVoxels(moved)) {
+        const int ix = static_cast<int>(std::floor((v.x() - region.minW().x()) / region.resolutionM()));
+        const int iy = static_cast<int>(std::floor((v.y() - region.minW().y()) / region.resolutionM()));
+        if (ix < 0 || iy < 0 || ix >= region.cols() || iy >= region.rows()) continue;
+        if (!(region.lowestZ(ix, iy) <= v.z() + 0.5 * res)) continue;
+        if (seen.emplace(std::lround(v.x() / res * 2), std::lround(v.y() / res * 2), std::lround(v.z() / res * 2)).second)
+          out.push_back(v);
+      }
+    }
+    if (a.kind == tamp::ActionKind::PickUp && a.object_id >= 0) moved.insert(a.object_id);
+  }
+  return out;
+}
+
+}  // namespace
+
+PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
+                      const std::string& method, std::uint64_t seed, const PlanningOptions& planning,
+                      std::optional<Vec3> sensor_origin_W) {
   if (!scene.target_id) throw Error("planning needs a target (scene.target_id is not set)");
   tamp::TampConfig config;
   config.method = tamp::methodFromString(method);
@@ -98,10 +145,102 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
   config.max_replans = planning.max_replans;
 
   PlanOutcome out;
-  auto motion = makeMotion(planning.motion, scene, seed);
+  // The static map of a perceived scene: the same obstacles for the planner and the validator.
+  std::shared_ptr<const tamp::StaticMap> static_map;
+  std::shared_ptr<const wm::OccupancyMap> shared_map;
+  tamp::StaticMapConfig smc;
+  Vec3 origin_W = Vec3::Zero();
+  if (map && planning.use_static_map && planning.motion == "robot") {
+    smc.unknown_space = tamp::parseUnknownSpacePolicy(planning.unknown_space);
+    origin_W = sensor_origin_W ? *sensor_origin_W
+                               : (scene.perception ? Vec3(scene.perception->X_WS.translation()) : Vec3::Zero());
+    const auto ts = std::chrono::steady_clock::now();
+    shared_map = std::make_shared<const wm::OccupancyMap>(*map);
+    auto sm = std::make_shared<const tamp::StaticMap>(shared_map, scene, origin_W, smc);
+    auto& s = out.static_map;
+    s.used = true;
+    s.unknown_space = tamp::toString(smc.unknown_space);
+    s.counts = sm->counts();
+    s.box_W = sm->unknownBox();
+    const std::vector<Vec3> st = sm->staticOccupiedVoxels(0.10);
+    s.static_voxels = st.size();
+    s.static_cells_W = topViewCells(st, s.cell_m);
+    s.unknown_cells_W = topViewCells(sm->unknownObstacleVoxels(), s.cell_m);
+    s.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - ts).count();
+    s.assumptions = sm->assumptions({});
+    static_map = sm;
+  }
+  auto motion = makeMotion(planning.motion, scene, seed, static_map);
   auto task_planner = tamp::makeEmbeddedTaskPlanner();
   const auto t0 = std::chrono::steady_clock::now();
-  const tamp::PlanResult r = tamp::planClearance(scene, config, *motion, *task_planner);
+  const tamp::PlanResult r_first = tamp::planClearance(scene, config, *motion, *task_planner);
+  tamp::PlanResult fallback;
+  out.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (static_map && !r_first.assumptions.empty()) out.static_map.assumptions = r_first.assumptions;
+  if (static_map && !r_first.success() && smc.unknown_space == tamp::UnknownSpacePolicy::Obstacle &&
+      out.static_map.counts.obstacles > 0 && planning.motion == "robot") {
+    // Would the unknown space be the reason? Plan once more with it free, and name the unknown
+    // voxels that plan's arm sweeps through.
+    tamp::StaticMapConfig free_cfg = smc;
+    free_cfg.unknown_space = tamp::UnknownSpacePolicy::Free;
+    auto free_map = std::make_shared<const tamp::StaticMap>(shared_map, scene, origin_W, free_cfg);
+    auto free_motion = makeMotion(planning.motion, scene, seed, free_map);
+    auto tp2 = tamp::makeEmbeddedTaskPlanner();
+    const tamp::PlanResult rf = tamp::planClearance(scene, config, *free_motion, *tp2);
+    auto& s = out.static_map;
+    if (!rf.success()) {
+      s.blocking = "with unknown space free the planner fails too (" + std::string(tamp::toString(rf.status)) +
+                   "): the unknown space is not what blocks";
+    } else {
+      // The plan found with unknown space free, checked against the unknown obstacles.
+      const tamp::PlanResult written = tamp::planFromJson(tamp::planToJson(rf, true), "plan.json");
+      auto strict = makeMotion(planning.motion, scene, seed, static_map);
+      tamp::ValidatorConfig vc;
+      vc.require_goal = true;
+      const tamp::ValidationReport vr = tamp::validatePlan(scene, written, *strict, vc);
+      const std::vector<Vec3> v = sweptUnknownObstacles(scene, rf, *static_map, *free_motion);
+      std::map<int, int> by_owner;  // object id (-1: not a shadow) -> voxels
+      for (const Vec3& p : v) ++by_owner[static_map->shadowOwnerAt(p)];
+      std::ostringstream m;
+      m << "with unknown space free a plan of " << rf.actions.size() << " actions exists";
+      if (vr.valid) {
+        m << " and it keeps clear of every unknown obstacle (validated against them): it is the plan";
+        s.replanned_free = true;
+      } else {
+        std::string first = vr.summary();
+        if (first.find('\n') != std::string::npos) first = first.substr(0, first.find('\n'));
+        m << "; against the unknown obstacles the validator says: " << first << ". Its arm sweeps (top view) through "
+          << v.size() << " unknown obstacle voxels";
+        std::string parts;
+        for (const auto& [id, n] : by_owner)
+          parts += (parts.empty() ? "" : ", ") + std::to_string(n) +
+                   (id >= 0 ? " in the shadow of OBJECT" + std::to_string(id) + " (not moved by then)" : " behind static voxels or with nothing in front");
+        if (!parts.empty()) m << ": " << parts;
+        if (!v.empty()) {
+          Vec3 lo = v.front(), hi = v.front();
+          for (const Vec3& p : v) {
+            lo = lo.cwiseMin(p);
+            hi = hi.cwiseMax(p);
+          }
+          m << " (centres x " << fixed(lo.x(), 3) << ".." << fixed(hi.x(), 3) << ", y " << fixed(lo.y(), 3) << ".."
+            << fixed(hi.y(), 3) << ", z " << fixed(lo.z(), 3) << ".." << fixed(hi.z(), 3)
+            << " m; run.json lists them, report.png draws them red)";
+        }
+        s.blocking_voxels_W.assign(v.begin(), v.begin() + static_cast<long>(std::min<std::size_t>(v.size(), 200)));
+      }
+      s.blocking = m.str();
+    }
+    if (s.replanned_free) {
+      fallback = rf;
+      fallback.assumptions = static_map->assumptions({});
+      std::set<int> moved;
+      for (const auto& a : fallback.actions)
+        if (a.kind == tamp::ActionKind::PickUp && a.object_id >= 0) moved.insert(a.object_id);
+      fallback.assumptions = static_map->assumptions(moved);
+    }
+  }
+  const tamp::PlanResult& r = out.static_map.replanned_free ? fallback : r_first;
+  if (out.static_map.replanned_free) out.static_map.assumptions = r.assumptions;
   out.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.status = tamp::toString(r.status);
   out.success = r.success();
@@ -124,7 +263,7 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
   // Validate what was written: the plan as read back from plan.json, on a fresh motion level.
   const auto t1 = std::chrono::steady_clock::now();
   const tamp::PlanResult written = tamp::planFromJson(out.plan_json, "plan.json");
-  auto geometry = makeMotion(planning.motion, scene, seed);
+  auto geometry = makeMotion(planning.motion, scene, seed, static_map);
   tamp::ValidatorConfig vc;
   vc.require_goal = true;
   const tamp::ValidationReport report = tamp::validatePlan(scene, written, *geometry, vc);

@@ -176,6 +176,7 @@ int runSingle(const RunOptions& o) {
   if (truth) rec.ground_truth_objects = static_cast<int>(truth->objects.size());
 
   std::optional<wm::OccupancyMap> map;
+  std::optional<Vec3> sensor_origin_W;
   if (cloud) {
     rec.cloud_summary = std::to_string(cloud->width) + " x " + std::to_string(cloud->height) +
                         (cloud->isOrganized() ? " organized" : " unorganized") + ", " +
@@ -203,6 +204,7 @@ int runSingle(const RunOptions& o) {
       rec.files.push_back("map.bt.owners");
       rec.scene.static_map_file = "map.bt";
       map = std::move(pr.map);
+      sensor_origin_W = pr.sensor_origin_W;
     }
     rec.phases.push_back({"write perception outputs", msSince(t0)});
   } else {
@@ -241,8 +243,9 @@ int runSingle(const RunOptions& o) {
 
   wm::Scene planned = rec.scene;
   planned.target_id = rec.target_id;
-  rec.plan = planScene(planned, map ? &*map : nullptr, o.method, o.seed, o.planning);
+  rec.plan = planScene(planned, map ? &*map : nullptr, o.method, o.seed, o.planning, sensor_origin_W);
   rec.planned = true;
+  if (rec.plan.static_map.used) rec.phases.push_back({"static map", rec.plan.static_map.build_ms});
   rec.phases.push_back({"plan", rec.plan.plan_ms});
   rec.phases.push_back({"validate", rec.plan.validate_ms});
   if (!rec.plan.plan_json.empty()) {

@@ -27,7 +27,11 @@ struct RunOptions {
   std::string method = "ngr";
   std::optional<Vec3> sensor_origin_S;
   std::optional<std::filesystem::path> perception_config;
-  PlanningOptions planning;
+  PlanningOptions planning = [] {
+    PlanningOptions p;
+    p.use_static_map = true;  // perceived clouds plan against map.bt
+    return p;
+  }();
   std::filesystem::path out = "out/run";
   bool overwrite = false;
 };

@@ -1208,6 +1208,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   // ---- Shapes.
   t0 = Clock::now();
   const Vec3 sensor_W = X_WS * origin_S;
+  R.sensor_origin_W = sensor_W;
   const Eigen::Matrix3d R_WS = X_WS.linear();
   double tallest = 0.0;
   for (std::size_t id = 0; id < objects.size(); ++id) {

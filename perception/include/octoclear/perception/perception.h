@@ -132,6 +132,8 @@ struct PerceptionResult {
   world_model::Scene scene;          ///< scene.perception always set
   std::vector<std::int32_t> labels;  ///< one per input point, original order; GT scheme
   world_model::OccupancyMap map;     ///< W frame; empty when there is no table
+  /// The sensor origin the map's rays start from (W, metres; valid when there is a table).
+  Vec3 sensor_origin_W = Vec3::Zero();
   StageTimings timings;
   std::vector<MergeReport> suspected_merges;
   std::size_t finite_points = 0;

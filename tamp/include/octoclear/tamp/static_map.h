@@ -7,6 +7,17 @@
 /// plan moves k, the space it hid is assumed free (the robot looks there on the way), and every
 /// such assumption is recorded in the plan ("space hidden by OBJECTk assumed free after it was
 /// moved: N voxels").
+///
+/// Every unknown voxel in the box is classified by its line of sight to the sensor:
+///   - shadow of object k: the first occupied voxel on it is k's (obstacle until k is moved);
+///   - occluded by static: the first occupied voxel is the table's or unassigned (obstacle);
+///   - seen free: nothing occupied in front, and within `seen_free_max_gap_m` of it towards the
+///     sensor the first observed voxel is free: it lies between neighbouring traced rays (free);
+///   - unobstructed: nothing occupied in front and no observed voxel near it: a pixel without a
+///     return (NaN, cropped, out of range), or, with the scene's camera model, outside the
+///     camera's view (counted apart). Free by default (`unobstructed_free`), recorded as an
+///     assumption; an obstacle with unobstructed_free = false.
+#include <array>
 #include <map>
 #include <memory>
 #include <set>
@@ -51,6 +62,32 @@ struct StaticMapConfig {
   /// unseen back and left free from the start, so that k can be grasped; the plan records it
   /// ("space hidden by OBJECTk within 0.03 m of it assumed free: N voxels"). 0: off.
   double own_shadow_margin_m = 0.03;
+  /// Unknown voxels with nothing occupied between them and the sensor whose first observed
+  /// voxel towards the sensor, within this distance (metres), is free are "seen free": they lie
+  /// between neighbouring rays. 0: off.
+  double seen_free_max_gap_m = 0.05;
+  /// Under Obstacle: unknown voxels with nothing occupied between them and the sensor (no
+  /// return on that line of sight, or outside the camera's view) are free (true, default; the
+  /// plan records how many) or obstacles (false: every unknown voxel not seen free blocks).
+  bool unobstructed_free = true;
+};
+
+/// How the unknown voxels inside the box were classified (see StaticMap). Counts of voxels.
+struct StaticMapCounts {
+  std::size_t box_voxels = 0;       ///< voxels in the box
+  std::size_t unknown = 0;          ///< of them unknown in the map
+  std::size_t shadow = 0;           ///< in some object's shadow (sum over the objects)
+  std::size_t near_shadow = 0;      ///< of the shadows, within own_shadow_margin_m of their object
+  std::size_t occluded_static = 0;  ///< behind a table or unassigned voxel
+  std::size_t seen_free = 0;        ///< between traced rays: taken as observed free
+  std::size_t unobstructed = 0;     ///< nothing in front, no ray near, inside the camera's view
+                                    ///< (or no camera model)
+  std::size_t out_of_view = 0;      ///< nothing in front, outside the camera's view or range
+  /// Unknown voxels that are obstacles before any object is moved.
+  std::size_t obstacles = 0;
+  /// Unknown voxels assumed free before any object is moved (near shadows, unobstructed and
+  /// out of view under unobstructed_free; every unknown voxel under Free).
+  std::size_t assumed_free = 0;
 };
 
 /// The static map of one perceived scene, with the shadows of its movable objects.
@@ -73,10 +110,24 @@ class StaticMap {
   /// with a non-empty shadow.
   std::vector<std::string> assumptions(const std::set<int>& moved_ids) const;
 
+  /// The object whose shadow holds the voxel containing p_W (W, metres), or -1.
+  int shadowOwnerAt(const Vec3& p_W) const;
+
   const StaticMapConfig& config() const { return config_; }
   const world_model::AlignedBox3& unknownBox() const { return box_W_; }
-  /// Number of unknown voxels inside the box (the obstacles the Obstacle policy adds).
-  std::size_t unknownVoxels() const { return unknown_voxels_; }
+  /// Number of unknown voxels inside the box.
+  std::size_t unknownVoxels() const { return counts_.unknown; }
+  /// The classification of the unknown voxels in the box (all zero but box_voxels, unknown
+  /// and assumed_free under Free, where nothing is classified).
+  const StaticMapCounts& counts() const { return counts_; }
+  /// Centres (W, metres) of the unknown voxels that are obstacles when `moved_ids` have been
+  /// moved: shadows of unmoved objects (beyond the near margin), static occlusions and, with
+  /// unobstructed_free = false, the unobstructed ones. Sorted by key; empty under Free.
+  std::vector<Vec3> unknownObstacleVoxels(const std::set<int>& moved_ids = {}) const;
+  /// Centres (W, metres) of the occupied voxels the map keeps as static obstacles (not owned
+  /// by a scene object; table voxels only with keep_table_voxels), inside the box grown by
+  /// `margin_m` in x and y and from the table top down by 0 up to the box top.
+  std::vector<Vec3> staticOccupiedVoxels(double margin_m = 0.0) const;
 
  private:
   std::shared_ptr<const world_model::OccupancyMap> map_;
@@ -84,9 +135,14 @@ class StaticMap {
   world_model::AlignedBox3 box_W_;
   std::set<int> object_ids_;
   std::map<int, std::vector<Vec3>> shadows_;  ///< object id -> unknown voxel centres (W)
-  std::size_t unknown_voxels_ = 0;
-  std::vector<Vec3> table_voxels_;
-  std::map<int, std::vector<Vec3>> near_shadows_;  ///< within own_shadow_margin_m of the object  ///< centres of table-owned voxels, freed in tree()
+  StaticMapCounts counts_;
+  std::vector<Vec3> table_voxels_;  ///< centres of table-owned voxels, freed in tree()
+  std::map<int, std::vector<Vec3>> near_shadows_;  ///< within own_shadow_margin_m of the object
+  std::map<std::array<unsigned, 3>, int> shadow_owner_;  ///< shadow voxel key -> object id
+  std::map<int, std::vector<Vec3>> far_shadows_;   ///< the rest: obstacles until moved
+  std::vector<Vec3> occluded_static_;  ///< unknown voxels behind static voxels
+  std::vector<Vec3> unobstructed_;     ///< unknown, nothing in front (in view or not)
+  std::vector<Vec3> seen_free_;        ///< unknown between traced rays
   std::shared_ptr<const octomap::OcTree> base_tree_;  ///< nothing moved
 };
 

@@ -347,6 +347,24 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   if (!sc.table.support_polygon_W.empty())
     cv::polylines(img, table, true, cv::Scalar(60, 90, 120), 1, cv::LINE_AA);
 
+  // Static map near the table, from above: unknown obstacle columns light grey, static occupied
+  // columns dark grey, the unknown voxels a plan with unknown space free would sweep red.
+  const auto& smap = r.plan.static_map;
+  if (smap.used) {
+    cv::Mat overlay = img.clone();
+    const int half = std::max(1, v.len(smap.cell_m) / 2);
+    auto cells = [&](const std::vector<Vec2>& cs, cv::Scalar colour) {
+      for (const auto& c : cs) {
+        const cv::Point p = v(c);
+        cv::rectangle(overlay, {p.x - half, p.y - half}, {p.x + half, p.y + half}, colour, cv::FILLED);
+      }
+    };
+    cells(smap.unknown_cells_W, cv::Scalar(175, 175, 175));
+    cells(smap.static_cells_W, cv::Scalar(70, 70, 70));
+    cells(smap.blocking_cells_W, cv::Scalar(30, 30, 220));
+    cv::addWeighted(overlay, 0.45, img, 0.55, 0, img);
+  }
+
   // NGR (translucent red cells).
   const auto& pic = r.plan.picture;
   if (!pic.ngr_cells_W.empty()) {
@@ -478,6 +496,19 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     cv::addWeighted(overlay, 0.35, img, 0.65, 0, img);
   }
   row("negative goal region (NGR)");
+  if (smap.used) {
+    cv::Mat overlay = img.clone();
+    cv::rectangle(overlay, {lx, ly - 8}, {lx + 14, ly + 8}, cv::Scalar(175, 175, 175), cv::FILLED);
+    cv::rectangle(overlay, {lx + 16, ly - 8}, {lx + 30, ly + 8}, cv::Scalar(70, 70, 70), cv::FILLED);
+    cv::addWeighted(overlay, 0.45, img, 0.55, 0, img);
+    row("static map: unknown obstacle / occupied");
+    if (!smap.blocking_cells_W.empty()) {
+      cv::Mat o2 = img.clone();
+      cv::rectangle(o2, {lx, ly - 8}, {lx + 30, ly + 8}, cv::Scalar(30, 30, 220), cv::FILLED);
+      cv::addWeighted(o2, 0.45, img, 0.55, 0, img);
+      row("unknown voxels that block (see report.md)");
+    }
+  }
   cv::drawMarker(img, {lx + 15, ly}, cv::Scalar(110, 110, 110), cv::MARKER_TILTED_CROSS, 9, 1);
   row("clearance location candidate");
   arrow(img, {lx, ly}, {lx + 30, ly}, stepColor(1));

@@ -53,6 +53,7 @@ struct StaticMapSummary {
   /// the unknown obstacles (the first attempt under "obstacle" had failed).
   bool replanned_free = false;
   std::vector<Vec3> blocking_voxels_W;  ///< their centres (at most 200 listed)
+  std::vector<Vec2> blocking_cells_W;   ///< top view: columns holding any of them
 };
 
 /// One benchmark job: the generated scene (preset, objects, seed) x one method.

@@ -226,6 +226,7 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
             << fixed(hi.y(), 3) << ", z " << fixed(lo.z(), 3) << ".." << fixed(hi.z(), 3)
             << " m; run.json lists them, report.png draws them red)";
         }
+        s.blocking_cells_W = topViewCells(v, s.cell_m);
         s.blocking_voxels_W.assign(v.begin(), v.begin() + static_cast<long>(std::min<std::size_t>(v.size(), 200)));
       }
       s.blocking = m.str();

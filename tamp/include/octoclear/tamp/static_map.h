@@ -61,7 +61,7 @@ struct StaticMapConfig {
   /// Shadow voxels of object k closer than this to k's fitted shape (metres) are taken as k's
   /// unseen back and left free from the start, so that k can be grasped; the plan records it
   /// ("space hidden by OBJECTk within 0.03 m of it assumed free: N voxels"). 0: off.
-  double own_shadow_margin_m = 0.03;
+  double own_shadow_margin_m = 0.08;
   /// Unknown voxels with nothing occupied between them and the sensor whose first observed
   /// voxel towards the sensor, within this distance (metres), is free are "seen free": they lie
   /// between neighbouring rays. 0: off.

@@ -32,7 +32,11 @@ class RunCli : public ::testing::Test {
   static void SetUpTestSuite() {
     // One directory per process: ctest runs each test in its own process, in parallel.
     dir_ = new fs::path(scratchDir("run_cli_default_" + std::to_string(::getpid())));
-    result_ = new CommandResult(runOctoclear({"run", "--out", (*dir_ / "out").string()}, *dir_));
+    // Unknown space free: the planner does not yet learn to move an object to clear its
+    // shadow, so under the default (obstacle) the demo scene's target is out of reach; the
+    // static map (its occupied voxels, the assumption) is still planned against.
+    result_ = new CommandResult(
+        runOctoclear({"run", "--unknown-space", "free", "--out", (*dir_ / "out").string()}, *dir_));
   }
   static void TearDownTestSuite() {
     std::error_code ec;
@@ -219,6 +223,46 @@ TEST(RunCliRecorded, RunsOnEveryRecordedCloudWithoutCrashing) {
     }
     EXPECT_TRUE(fs::exists(dir / "o" / "report.png")) << c.file;
   }
+}
+
+TEST_F(RunCli, DefaultScenePlansAgainstTheStaticMapAndSaysWhatItAssumed) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->out << result_->err;
+  const json run = json::parse(slurp(out() / "run.json"));
+  ASSERT_TRUE(run.contains("static_map")) << "run passes the perceived static map to the motion level";
+  const json& sm = run["static_map"];
+  EXPECT_EQ(sm["unknown_space"], "free");
+  EXPECT_GT(sm["unknown_voxels"].get<int>(), 0);
+  EXPECT_EQ(sm["assumed_free_voxels"], sm["unknown_voxels"]);
+  const json plan = json::parse(slurp(out() / "plan.json"));
+  ASSERT_FALSE(plan["assumptions"].empty());
+  EXPECT_NE(plan["assumptions"][0].get<std::string>().find("unknown space assumed free"), std::string::npos);
+  EXPECT_TRUE(run["plan"]["validated"].get<bool>()) << "the validator checks the same static map";
+  EXPECT_NE(slurp(out() / "report.md").find("## Static map"), std::string::npos);
+}
+
+// The default policy on the demo scene: every unknown voxel classified, never an internal
+// error; when it blocks, the report names the blocking voxels.
+TEST(RunCliStaticMap, ObstaclePolicyClassifiesTheUnknownSpaceAndExplainsABlock) {
+  const fs::path dir = scratchDir("run_cli_obstacle_" + std::to_string(::getpid()));
+  const auto r = runOctoclear({"run", "--out", (dir / "out").string()}, dir);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.out << r.err;
+  const json run = json::parse(slurp(dir / "out" / "run.json"));
+  ASSERT_TRUE(run.contains("static_map"));
+  const json& sm = run["static_map"];
+  EXPECT_EQ(sm["unknown_space"], "obstacle");
+  const long classified = sm["shadow_voxels"].get<long>() + sm["occluded_static_voxels"].get<long>() +
+                          sm["seen_free_voxels"].get<long>() + sm["unobstructed_voxels"].get<long>() +
+                          sm["out_of_view_voxels"].get<long>();
+  EXPECT_EQ(classified, sm["unknown_voxels"].get<long>()) << "every unknown voxel has one class";
+  EXPECT_GT(sm["shadow_voxels"].get<long>(), 1000) << "25 objects hide space behind them";
+  EXPECT_GT(sm["out_of_view_voxels"].get<long>(), 1000) << "the near table edge lies below the head camera's view";
+  EXPECT_EQ(sm["obstacle_voxels"].get<long>() + sm["assumed_free_voxels"].get<long>() + sm["seen_free_voxels"].get<long>(),
+            sm["unknown_voxels"].get<long>());
+  if (!run["plan"]["success"].get<bool>()) {
+    EXPECT_FALSE(sm["blocking"].get<std::string>().empty());
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
 }
 
 }  // namespace

@@ -86,6 +86,7 @@ TEST(StaticMap, TableVoxelsAreLeftToTheTableSlabUnlessKept) {
 TEST(StaticMap, UnknownSpaceIsAnObstacleOnlyUnderObstacle) {
   auto map = std::make_shared<OccupancyMap>(0.01);  // nothing observed: all unknown
   StaticMapConfig c;
+  c.unobstructed_free = false;  // nothing occupied in front of them: blocks only when asked
   c.unknown_box_W.min = Vec3(-0.045, -0.045, 0.105);  // 10 x 10 x 10 voxels
   c.unknown_box_W.max = Vec3(0.045, 0.045, 0.195);
   StaticMap obstacle(map, world_model::Scene{}, Vec3(0, 0, 1), c);
@@ -93,6 +94,8 @@ TEST(StaticMap, UnknownSpaceIsAnObstacleOnlyUnderObstacle) {
   EXPECT_FALSE(occupiedAt(*obstacle.tree({}), Vec3(0.0, 0.0, 0.3))) << "outside the box";
   EXPECT_EQ(obstacle.unknownVoxels(), 10u * 10u * 10u);
   EXPECT_TRUE(obstacle.assumptions({}).empty());
+  EXPECT_EQ(obstacle.counts().unobstructed, 1000u);
+  EXPECT_EQ(obstacle.counts().obstacles, 1000u);
   c.unknown_space = UnknownSpacePolicy::Free;
   StaticMap free(map, world_model::Scene{}, Vec3(0, 0, 1), c);
   EXPECT_FALSE(occupiedAt(*free.tree({}), Vec3(0.0, 0.0, 0.15)));
@@ -122,6 +125,7 @@ TEST(StaticMap, ShadowRightBehindItsObjectIsItsBackAndFreeFromTheStart) {
   StaticMapConfig c;
   c.unknown_box_W.min = Vec3(-0.015, -0.015, 0.205);  // voxel centres z 0.205 .. 0.235
   c.unknown_box_W.max = Vec3(0.015, 0.015, 0.235);
+  c.own_shadow_margin_m = 0.03;
   // Fitted box from z 0.24 to 0.34: the layers at 0.005, 0.015, 0.025 m below it are its back.
   StaticMap sm(map, sceneWithObject(Vec3(0, 0, 0.29)), Vec3(0, 0, 1.2), c);
   EXPECT_EQ(sm.shadowSize(3), 64u);
@@ -137,9 +141,94 @@ TEST(StaticMap, UnknownVoxelNotBehindAnObjectIsNoShadow) {
   StaticMapConfig c;
   c.unknown_box_W.min = Vec3(0.305, 0.305, 0.205);  // beside the face: no object on its ray
   c.unknown_box_W.max = Vec3(0.335, 0.335, 0.235);
+  c.unobstructed_free = false;
   StaticMap sm(map, sceneWithObject(Vec3(0, 0, 0.45)), Vec3(0, 0, 1.2), c);
   EXPECT_EQ(sm.shadowSize(3), 0u);
   EXPECT_TRUE(occupiedAt(*sm.tree({3}), Vec3(0.315, 0.315, 0.215)));
+  EXPECT_EQ(sm.counts().unobstructed, 64u) << "nothing in front, no ray near";
+  c.unobstructed_free = true;  // the default: free, and said so
+  StaticMap dflt(map, sceneWithObject(Vec3(0, 0, 0.45)), Vec3(0, 0, 1.2), c);
+  EXPECT_FALSE(occupiedAt(*dflt.tree({}), Vec3(0.315, 0.315, 0.215)));
+  const auto a = dflt.assumptions({});
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0], "unknown space with nothing in front of it in the camera's view (no return) assumed free: 64 voxels");
+}
+
+// A hand-built map with every class of unknown voxel, seen from (0, 0, 1) straight down, box
+// x, y in [0, 0.04) x [0, 0.01), z in [0.1, 0.11) (4 voxels along x):
+//   x 0.005: below an object voxel (owner 2 + 3) at z 0.505   -> shadow of object 3
+//   x 0.015: below an unassigned voxel at z 0.505             -> occluded by static
+//   x 0.025: below observed free voxels 2 cm above it, no hit -> seen free
+//   x 0.035: nothing observed on its line of sight             -> unobstructed (no return)
+TEST(StaticMap, ClassifiesEveryUnknownVoxelByItsLineOfSight) {
+  auto map = std::make_shared<OccupancyMap>(0.01);
+  world_model::OccupancyMapConfig mc;
+  // End points at z 0.505 seen from straight above: object at x 0.005, unassigned at 0.015.
+  map->insertCloud({Vec3(0.005, 0.005, 0.505), Vec3(0.015, 0.005, 0.505)},
+                   {world_model::ownerOfObject(3), world_model::kOwnerUnassigned}, Vec3(0.005, 0.005, 1.0), mc);
+  // Free space above the third column down to z 0.13 (a ray ending at z 0.125 would mark it;
+  // here a ray box cuts it): trace a ray to (0.025, 0.005, 0.125) inside a box stopping at 0.13.
+  world_model::OccupancyMapConfig mc2;
+  mc2.ray_box_W.min = Vec3(0.02, 0.0, 0.13);
+  mc2.ray_box_W.max = Vec3(0.03, 0.01, 0.9);
+  map->insertCloud({Vec3(0.025, 0.005, 0.025)}, {world_model::kOwnerUnassigned}, Vec3(0.025, 0.005, 1.0), mc2);
+  ASSERT_EQ(map->state(Vec3(0.025, 0.005, 0.135)), world_model::Occupancy::Free);
+  ASSERT_EQ(map->state(Vec3(0.025, 0.005, 0.105)), world_model::Occupancy::Unknown);
+  world_model::Scene scene = sceneWithObject(Vec3(0.005, 0.005, 0.45));
+  scene.objects[0].shape = world_model::Shape::box(0.01, 0.01, 0.10);
+  StaticMapConfig c;
+  c.own_shadow_margin_m = 0.0;
+  c.unknown_box_W.min = Vec3(0.0005, 0.0005, 0.1005);
+  c.unknown_box_W.max = Vec3(0.0395, 0.0095, 0.1095);
+  // The sensor straight above each column is not one point; look from high above instead so
+  // every line of sight is nearly vertical.
+  StaticMap sm(map, scene, Vec3(0.02, 0.005, 50.0), c);
+  const StaticMapCounts& n = sm.counts();
+  EXPECT_EQ(n.box_voxels, 4u);
+  EXPECT_EQ(n.unknown, 4u);
+  EXPECT_EQ(n.shadow, 1u);
+  EXPECT_EQ(sm.shadowOwnerAt(Vec3(0.005, 0.005, 0.105)), 3);
+  EXPECT_EQ(n.occluded_static, 1u);
+  EXPECT_EQ(n.seen_free, 1u);
+  EXPECT_EQ(n.unobstructed, 1u);
+  EXPECT_EQ(n.out_of_view, 0u) << "no camera model: nothing is out of view";
+  EXPECT_EQ(n.obstacles, 2u);
+  EXPECT_EQ(n.assumed_free, 1u);
+  const auto t = sm.tree({});
+  EXPECT_TRUE(occupiedAt(*t, Vec3(0.005, 0.005, 0.105)));
+  EXPECT_TRUE(occupiedAt(*t, Vec3(0.015, 0.005, 0.105)));
+  EXPECT_FALSE(occupiedAt(*t, Vec3(0.025, 0.005, 0.105)));
+  EXPECT_FALSE(occupiedAt(*t, Vec3(0.035, 0.005, 0.105)));
+  EXPECT_FALSE(occupiedAt(*sm.tree({3}), Vec3(0.005, 0.005, 0.105))) << "freed once object 3 moved";
+  EXPECT_EQ(sm.unknownObstacleVoxels().size(), 2u);
+  EXPECT_EQ(sm.unknownObstacleVoxels({3}).size(), 1u);
+}
+
+// With the scene's camera model, unknown voxels with nothing in front of them are split into
+// in view (no return) and outside the camera's view.
+TEST(StaticMap, UnknownOutsideTheCameraViewIsCountedApart) {
+  auto map = std::make_shared<OccupancyMap>(0.01);  // nothing observed
+  world_model::Scene scene;
+  world_model::Camera cam;  // 640 x 480, f 525: half-angles about 31 x 24.6 degrees
+  // Camera at (0, 0, 1) looking straight down: optical z = -W z, x = W x, y = -W y.
+  cam.X_WC = Pose::Identity();
+  cam.X_WC.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  cam.X_WC.translation() = Vec3(0, 0, 1);
+  scene.camera = cam;
+  StaticMapConfig c;
+  // A row of 10 voxels along x at z 0.105, x from 0.005 to 0.995: at 0.895 m below the camera
+  // the image reaches x = 0.895 * 320 / 525 = 0.545 m.
+  c.unknown_box_W.min = Vec3(0.0005, 0.0005, 0.1005);
+  c.unknown_box_W.max = Vec3(0.9995, 0.0095, 0.1095);
+  StaticMap sm(map, scene, Vec3(0, 0, 1), c);
+  EXPECT_EQ(sm.counts().unknown, 100u);
+  EXPECT_EQ(sm.counts().unobstructed, 55u);  // x 0.005 .. 0.545
+  EXPECT_EQ(sm.counts().out_of_view, 45u);
+  EXPECT_EQ(sm.counts().obstacles, 0u);
+  EXPECT_EQ(sm.counts().assumed_free, 100u);
+  const auto a = sm.assumptions({});
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[1], "unknown space outside the camera's view assumed free: 45 voxels");
 }
 
 }  // namespace

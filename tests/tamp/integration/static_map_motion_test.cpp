@@ -52,9 +52,11 @@ Fixture makeFixture() {
 
 std::shared_ptr<const StaticMap> staticMap(const Fixture& f, std::shared_ptr<OccupancyMap> map,
                                            const world_model::Scene& scene, const Vec3& sensor,
-                                           UnknownSpacePolicy policy, double box_half_m) {
+                                           UnknownSpacePolicy policy, double box_half_m,
+                                           bool unobstructed_free = true) {
   StaticMapConfig c;
   c.unknown_space = policy;
+  c.unobstructed_free = unobstructed_free;
   c.unknown_box_W.min = f.M - Vec3::Constant(box_half_m);
   c.unknown_box_W.max = f.M + Vec3::Constant(box_half_m);
   return std::make_shared<StaticMap>(map, scene, sensor, c);
@@ -87,8 +89,12 @@ TEST(StaticMapMotion, UnknownSpaceBlocksUnderObstacleOnly) {
   ASSERT_FALSE(f.path.empty());
   auto map = std::make_shared<OccupancyMap>(0.01);  // nothing seen
   RobotMotionConfig mc = f.mc;
-  mc.static_map = staticMap(f, map, f.scene, f.M + Vec3(0, 0, 1), UnknownSpacePolicy::Obstacle, 0.03);
+  // Nothing was seen at all: strict mode (every unknown voxel not seen free blocks); by default
+  // unknown space with nothing in front of it is assumed free.
+  mc.static_map = staticMap(f, map, f.scene, f.M + Vec3(0, 0, 1), UnknownSpacePolicy::Obstacle, 0.03, false);
   EXPECT_TRUE(makeRobotMotion(f.scene, mc)->checkArmPath(f.w, f.path).hits_static);
+  mc.static_map = staticMap(f, map, f.scene, f.M + Vec3(0, 0, 1), UnknownSpacePolicy::Obstacle, 0.03);
+  EXPECT_TRUE(makeRobotMotion(f.scene, mc)->checkArmPath(f.w, f.path).free());
   mc.static_map = staticMap(f, map, f.scene, f.M + Vec3(0, 0, 1), UnknownSpacePolicy::Free, 0.03);
   auto optimistic = makeRobotMotion(f.scene, mc);
   EXPECT_TRUE(optimistic->checkArmPath(f.w, f.path).free());

@@ -90,6 +90,36 @@ std::string runReportMarkdown(const RunRecord& r) {
     md << "- not planned\n";
   }
 
+  if (r.plan.static_map.used) {
+    const auto& sm = r.plan.static_map;
+    const auto& c = sm.counts;
+    md << "\n## Static map (map.bt) and unknown space\n\n";
+    md << "- unknown space: " << sm.unknown_space << "; " << sm.static_voxels
+       << " occupied voxels not owned by an object kept as static obstacles (table voxels left to the table slab)\n";
+    md << "- box over the table: x " << fixed(sm.box_W.min.x(), 2) << ".." << fixed(sm.box_W.max.x(), 2) << ", y "
+       << fixed(sm.box_W.min.y(), 2) << ".." << fixed(sm.box_W.max.y(), 2) << ", z " << fixed(sm.box_W.min.z(), 2)
+       << ".." << fixed(sm.box_W.max.z(), 2) << " m: " << c.box_voxels << " voxels, " << c.unknown << " unknown\n";
+    if (sm.unknown_space == "obstacle") {
+      md << "\n| unknown voxels | count | treated as |\n|---|---|---|\n";
+      md << "| in an object's shadow | " << c.shadow << " | obstacle until the object is moved ("
+         << c.near_shadow << " within 3 cm of their object: its unseen back, free) |\n";
+      md << "| behind table or unassigned voxels | " << c.occluded_static << " | obstacle |\n";
+      md << "| between observed rays (seen free) | " << c.seen_free << " | free |\n";
+      md << "| nothing in front, in the camera's view (no return) | " << c.unobstructed << " | "
+         << (c.obstacles >= c.shadow - c.near_shadow + c.occluded_static + c.unobstructed + c.out_of_view && c.unobstructed + c.out_of_view > 0 ? "obstacle" : "assumed free") << " |\n";
+      md << "| outside the camera's view | " << c.out_of_view << " | "
+         << (c.obstacles >= c.shadow - c.near_shadow + c.occluded_static + c.unobstructed + c.out_of_view && c.unobstructed + c.out_of_view > 0 ? "obstacle" : "assumed free") << " |\n";
+      md << "| **obstacles before anything is moved** | " << c.obstacles << " | |\n";
+      md << "| **assumed free** | " << c.assumed_free << " | |\n";
+    }
+    if (!sm.assumptions.empty()) {
+      md << "\nAssumptions" << (r.plan.success ? " of the plan" : "") << ":\n\n";
+      for (const auto& a : sm.assumptions) md << "- " << a << "\n";
+    }
+    if (!sm.blocking.empty()) md << "\nWhat blocks: " << sm.blocking << "\n";
+    md << "\nStatic map built in " << readableDuration(sm.build_ms) << ".\n";
+  }
+
   md << "\n## Time per phase\n\n| phase | wall time |\n|---|---|\n";
   for (const auto& [name, ms] : r.phases)
     md << "| " << name << " | " << (std::isnan(ms) ? "–" : readableDuration(ms)) << " |\n";
@@ -132,6 +162,29 @@ std::string runReportJson(const RunRecord& r) {
   p["task_planner_calls"] = r.plan.task_planner_calls;
   p["motion_planner_calls"] = r.plan.motion_planner_calls;
   j["plan"] = p;
+  if (r.plan.static_map.used) {
+    const auto& sm = r.plan.static_map;
+    const auto& c = sm.counts;
+    Json m;
+    m["unknown_space"] = sm.unknown_space;
+    m["static_voxels"] = sm.static_voxels;
+    m["box_voxels"] = c.box_voxels;
+    m["unknown_voxels"] = c.unknown;
+    m["shadow_voxels"] = c.shadow;
+    m["near_shadow_voxels"] = c.near_shadow;
+    m["occluded_static_voxels"] = c.occluded_static;
+    m["seen_free_voxels"] = c.seen_free;
+    m["unobstructed_voxels"] = c.unobstructed;
+    m["out_of_view_voxels"] = c.out_of_view;
+    m["obstacle_voxels"] = c.obstacles;
+    m["assumed_free_voxels"] = c.assumed_free;
+    m["assumptions"] = sm.assumptions;
+    m["blocking"] = sm.blocking;
+    Json bv = Json::array();
+    for (const auto& v : sm.blocking_voxels_W) bv.push_back(Json::array({v.x(), v.y(), v.z()}));
+    m["blocking_voxels_W"] = bv;
+    j["static_map"] = m;
+  }
   Json times = Json::object();
   for (const auto& [name, ms] : r.phases) times[name] = std::isnan(ms) ? Json(nullptr) : Json(ms);
   j["times_ms"] = times;
@@ -294,6 +347,24 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   if (!sc.table.support_polygon_W.empty())
     cv::polylines(img, table, true, cv::Scalar(60, 90, 120), 1, cv::LINE_AA);
 
+  // Static map near the table, from above: unknown obstacle columns light grey, static occupied
+  // columns dark grey, the unknown voxels a plan with unknown space free would sweep red.
+  const auto& smap = r.plan.static_map;
+  if (smap.used) {
+    cv::Mat overlay = img.clone();
+    const int half = std::max(1, v.len(smap.cell_m) / 2);
+    auto cells = [&](const std::vector<Vec2>& cs, cv::Scalar colour) {
+      for (const auto& c : cs) {
+        const cv::Point p = v(c);
+        cv::rectangle(overlay, {p.x - half, p.y - half}, {p.x + half, p.y + half}, colour, cv::FILLED);
+      }
+    };
+    cells(smap.unknown_cells_W, cv::Scalar(175, 175, 175));
+    cells(smap.static_cells_W, cv::Scalar(70, 70, 70));
+    cells(smap.blocking_cells_W, cv::Scalar(30, 30, 220));
+    cv::addWeighted(overlay, 0.45, img, 0.55, 0, img);
+  }
+
   // NGR (translucent red cells).
   const auto& pic = r.plan.picture;
   if (!pic.ngr_cells_W.empty()) {
@@ -425,6 +496,19 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     cv::addWeighted(overlay, 0.35, img, 0.65, 0, img);
   }
   row("negative goal region (NGR)");
+  if (smap.used) {
+    cv::Mat overlay = img.clone();
+    cv::rectangle(overlay, {lx, ly - 8}, {lx + 14, ly + 8}, cv::Scalar(175, 175, 175), cv::FILLED);
+    cv::rectangle(overlay, {lx + 16, ly - 8}, {lx + 30, ly + 8}, cv::Scalar(70, 70, 70), cv::FILLED);
+    cv::addWeighted(overlay, 0.45, img, 0.55, 0, img);
+    row("static map: unknown obstacle / occupied");
+    if (!smap.blocking_cells_W.empty()) {
+      cv::Mat o2 = img.clone();
+      cv::rectangle(o2, {lx, ly - 8}, {lx + 30, ly + 8}, cv::Scalar(30, 30, 220), cv::FILLED);
+      cv::addWeighted(o2, 0.45, img, 0.55, 0, img);
+      row("unknown voxels that block (see report.md)");
+    }
+  }
   cv::drawMarker(img, {lx + 15, ly}, cv::Scalar(110, 110, 110), cv::MARKER_TILTED_CROSS, 9, 1);
   row("clearance location candidate");
   arrow(img, {lx, ly}, {lx + 30, ly}, stepColor(1));

@@ -94,11 +94,14 @@ void registerRunCommands(CLI::App& app, Runner& run) {
   addPlanningFlags(r, ro->planning);
   r->add_option("--unknown-space", ro->planning.unknown_space,
                 "Perceived clouds, robot motion level: what unknown (never observed) space over the "
-                "table is when planning against the static map (map.bt). obstacle: space hidden "
-                "behind a seen object (until the plan moves it) or behind static voxels blocks the "
-                "robot; unknown space with nothing in front of it (no return, outside the camera's "
-                "view) is assumed free, and the plan lists every assumption with its voxel count. "
-                "free: all unknown space is free (optimistic, listed as an assumption) "
+                "table is when planning against the static map (map.bt); its occupied voxels that "
+                "belong to no object always block. free: unknown space is free, as an occupancy "
+                "map is usually taken (listed as an assumption). obstacle (conservative): space "
+                "hidden behind a seen object belongs to that object, so a path through it is "
+                "blocked by the object until the plan moves it (the target's shadow excepted); space "
+                "behind static voxels blocks; unknown space with nothing in front of it (no return, "
+                "outside the camera's view) is assumed free; the plan lists every assumption with "
+                "its voxel count "
                 "(default: " + ro->planning.unknown_space + ")")
       ->check(CLI::IsMember({"obstacle", "free"}));
   r->add_option("--out", *out, "Output directory; refused when it exists and is not empty (default: " +

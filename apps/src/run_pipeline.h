@@ -30,8 +30,9 @@ struct PlanningOptions {
   /// Plan against perception's static map (tamp/static_map.h) when a map is given: `run` sets
   /// it; `bench --perceive` leaves it off (its figures are for the objects and the table).
   bool use_static_map = false;
-  /// What unknown space is under the static map: "obstacle" or "free".
-  std::string unknown_space = "obstacle";
+  /// What unknown space is under the static map: "free" (occupied voxels block, unknown space
+  /// is free, as a MoveIt occupancy map treats it) or "obstacle" (conservative).
+  std::string unknown_space = "free";
 };
 
 /// What the static map held and assumed (filled when planning used one).

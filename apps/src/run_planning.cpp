@@ -152,6 +152,7 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
   Vec3 origin_W = Vec3::Zero();
   if (map && planning.use_static_map && planning.motion == "robot") {
     smc.unknown_space = tamp::parseUnknownSpacePolicy(planning.unknown_space);
+    if (scene.target_id) smc.shadow_free_ids = {*scene.target_id};
     origin_W = sensor_origin_W ? *sensor_origin_W
                                : (scene.perception ? Vec3(scene.perception->X_WS.translation()) : Vec3::Zero());
     const auto ts = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 #include "fcl_util.h"
 #include "octoclear/world_model/error.h"
@@ -17,11 +18,78 @@ using detail::Prim;
 
 namespace {
 
+/// An OctoMap as an FCL obstacle, with a coarse broad phase: the cells (kCell metres) that
+/// hold an occupied leaf. A primitive whose AABB touches no such cell cannot collide, which
+/// skips FCL's octree traversal (an OBB test per node) for most checks.
+struct OctreeObstacle {
+  static constexpr double kCell = 0.04;
+  std::shared_ptr<const octomap::OcTree> tree;
+  std::shared_ptr<fcl::OcTreed> fcl_tree;
+  Aabb aabb;
+  std::unordered_set<std::uint64_t> cells;
+
+  static std::uint64_t cellKey(std::int64_t x, std::int64_t y, std::int64_t z) {
+    const auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1fffffull; };
+    return (u(x) << 42) | (u(y) << 21) | u(z);
+  }
+  static std::int64_t cellOf(double v) { return static_cast<std::int64_t>(std::floor(v / kCell)); }
+
+  /// Null when the tree has no occupied leaf.
+  static std::optional<OctreeObstacle> make(std::shared_ptr<const octomap::OcTree> t, double occupancy_threshold) {
+    if (!t) return std::nullopt;
+    OctreeObstacle o;
+    o.tree = t;
+    bool any = false;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (auto it = t->begin_leafs(), end = t->end_leafs(); it != end; ++it) {
+      if (it->getOccupancy() <= occupancy_threshold) continue;
+      any = true;
+      const double h = 0.5 * it.getSize();
+      const Vec3 c(it.getX(), it.getY(), it.getZ());
+      lo = lo.cwiseMin(c - Vec3::Constant(h));
+      hi = hi.cwiseMax(c + Vec3::Constant(h));
+      for (std::int64_t x = cellOf(c.x() - h); x <= cellOf(c.x() + h); ++x)
+        for (std::int64_t y = cellOf(c.y() - h); y <= cellOf(c.y() + h); ++y)
+          for (std::int64_t z = cellOf(c.z() - h); z <= cellOf(c.z() + h); ++z) o.cells.insert(cellKey(x, y, z));
+    }
+    if (!any) return std::nullopt;
+    o.aabb = {lo, hi};
+    auto f = std::make_shared<fcl::OcTreed>(t);
+    f->setOccupancyThres(occupancy_threshold);
+    f->setFreeThres(std::min(occupancy_threshold, 0.5) * 0.999);
+    o.fcl_tree = f;
+    return o;
+  }
+  bool mayTouch(const Aabb& box) const {
+    if (!box.overlaps(aabb)) return false;
+    const Vec3 lo = box.lo.cwiseMax(aabb.lo), hi = box.hi.cwiseMin(aabb.hi);
+    for (std::int64_t x = cellOf(lo.x()); x <= cellOf(hi.x()); ++x)
+      for (std::int64_t y = cellOf(lo.y()); y <= cellOf(hi.y()); ++y)
+        for (std::int64_t z = cellOf(lo.z()); z <= cellOf(hi.z()); ++z)
+          if (cells.count(cellKey(x, y, z))) return true;
+    return false;
+  }
+  bool collides(const Prim& p, const Pose& X, const Aabb& box) const {
+    if (!mayTouch(box)) return false;
+    fcl::CollisionRequestd req;
+    fcl::CollisionResultd res;
+    fcl::Transform3d tp(X.matrix()), tm = fcl::Transform3d::Identity();
+    return fcl::collide(p.geom.get(), tp, fcl_tree.get(), tm, req, res) > 0;
+  }
+};
+
 struct ObjEntry {
   world_model::MovableObject object;
   Prim prim;
   Pose X_WG = Pose::Identity();  // geometry pose (FCL cylinders/boxes are centred)
   Aabb aabb;
+  /// Space hidden behind the object where it was perceived (W, does not move with it):
+  /// an obstacle reported as this object.
+  std::optional<OctreeObstacle> shadow;
+  bool touches(const Prim& p, const Pose& X, const Aabb& box) const {
+    return (box.overlaps(aabb) && detail::collideGeom(p.geom.get(), X, prim.geom.get(), X_WG)) ||
+           (shadow && shadow->collides(p, X, box));
+  }
 };
 
 Prim primOfShape(const world_model::Shape& s, const std::string& what, double shrink_height = 0.0) {
@@ -65,8 +133,7 @@ struct CollisionWorld::Impl {
   std::optional<HeldObject> held;
   Prim held_prim;
   std::shared_ptr<const octomap::OcTree> map;
-  std::shared_ptr<fcl::OcTreed> fcl_map;
-  Aabb map_aabb;
+  std::optional<OctreeObstacle> static_map;
   // table: slab + body (legs/apron) from the floor to the slab
   Prim table_slab, table_body;
   Pose X_W_slab = Pose::Identity(), X_W_body = Pose::Identity();
@@ -145,11 +212,7 @@ struct CollisionWorld::Impl {
   }
 
   bool mapCollides(const Prim& p, const Pose& X, const Aabb& box) const {
-    if (!fcl_map || !box.overlaps(map_aabb)) return false;
-    fcl::CollisionRequestd req;
-    fcl::CollisionResultd res;
-    fcl::Transform3d tp(X.matrix()), tm = fcl::Transform3d::Identity();
-    return fcl::collide(p.geom.get(), tp, fcl_map.get(), tm, req, res) > 0;
+    return static_map && static_map->collides(p, X, box);
   }
 
   // Core check after computePoses(q). Returns true when anything collides.
@@ -194,10 +257,10 @@ struct CollisionWorld::Impl {
       }
       if (o.movable_objects) {
         for (const ObjEntry& e : objects) {
-          if (!a.overlaps(e.aabb) || ignored(o, e.object.id)) continue;
+          if (ignored(o, e.object.id)) continue;
           if (rep && std::find(rep->object_ids.begin(), rep->object_ids.end(), e.object.id) != rep->object_ids.end())
             continue;
-          if (detail::collideGeom(rp.prim.geom.get(), X_WG[i], e.prim.geom.get(), e.X_WG)) {
+          if (e.touches(rp.prim, X_WG[i], a)) {
             hit = true;
             record_obj(e.object.id);
             if (first) return true;
@@ -236,8 +299,8 @@ struct CollisionWorld::Impl {
       }
       if (o.movable_objects) {
         for (const ObjEntry& e : objects) {
-          if (!a.overlaps(e.aabb) || ignored(o, e.object.id)) continue;
-          if (detail::collideGeom(held_prim.geom.get(), X, e.prim.geom.get(), e.X_WG)) {
+          if (ignored(o, e.object.id)) continue;
+          if (e.touches(held_prim, X, a)) {
             held_hit();
             record_obj(e.object.id);
             if (first) return true;
@@ -444,19 +507,19 @@ const std::optional<HeldObject>& CollisionWorld::heldObject() const { return imp
 
 void CollisionWorld::setStaticMap(std::shared_ptr<const octomap::OcTree> map) {
   impl_->map = map;
-  impl_->fcl_map.reset();
-  if (!map) return;
-  auto tree = std::make_shared<fcl::OcTreed>(map);
-  tree->setOccupancyThres(impl_->config.map_occupancy_threshold);
-  tree->setFreeThres(std::min(impl_->config.map_occupancy_threshold, 0.5) * 0.999);
-  impl_->fcl_map = tree;
-  double x0, y0, z0, x1, y1, z1;
-  map->getMetricMin(x0, y0, z0);
-  map->getMetricMax(x1, y1, z1);
-  impl_->map_aabb = {Vec3(x0, y0, z0), Vec3(x1, y1, z1)};
-  if (map->size() == 0) impl_->fcl_map.reset();
+  impl_->static_map = OctreeObstacle::make(map, impl_->config.map_occupancy_threshold);
 }
-bool CollisionWorld::hasStaticMap() const { return impl_->fcl_map != nullptr; }
+bool CollisionWorld::hasStaticMap() const { return impl_->static_map.has_value(); }
+
+void CollisionWorld::setObjectShadow(int id, std::shared_ptr<const octomap::OcTree> shadow) {
+  auto it = impl_->find(id);
+  if (it == impl_->objects.end()) throw Error("CollisionWorld::setObjectShadow: no object with id " + std::to_string(id));
+  it->shadow = OctreeObstacle::make(std::move(shadow), impl_->config.map_occupancy_threshold);
+}
+bool CollisionWorld::hasObjectShadow(int id) const {
+  auto it = impl_->find(id);
+  return it != impl_->objects.end() && it->shadow.has_value();
+}
 
 bool CollisionWorld::isFree(const JointVector& q, const CheckOptions& options) const {
   impl_->computePoses(q);
@@ -546,8 +609,7 @@ bool CollisionWorld::baseFree(const Pose2D& base, const JointVector& q, const Ch
     if (!hit && options.static_map && m.mapCollides(rp.prim, m.X_WG[i], a)) hit = true;
     if (!hit && options.movable_objects)
       for (const auto& e : m.objects)
-        if (!m.ignored(options, e.object.id) && a.overlaps(e.aabb) &&
-            detail::collideGeom(rp.prim.geom.get(), m.X_WG[i], e.prim.geom.get(), e.X_WG)) {
+        if (!m.ignored(options, e.object.id) && e.touches(rp.prim, m.X_WG[i], a)) {
           hit = true;
           break;
         }

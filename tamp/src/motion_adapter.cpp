@@ -46,7 +46,13 @@ class RobotMotion : public MotionInterface {
         robot_(motion::RobotModel::loadForUrdf(cfg.robot_urdf)),
         world_(motion::CollisionWorld::fromScene(robot_, scene)) {
     for (const auto& o : scene.objects) objects_[o.id] = o;
-    if (cfg.static_map) world_.setStaticMap(cfg.static_map->tree({}));
+    if (cfg.static_map) {
+      // The shadows go with their objects: a path through object k's shadow is blocked by k
+      // (moving k reveals the space), not by the static map.
+      world_.setStaticMap(cfg.static_map->treeWithoutShadows());
+      for (const auto& o : scene.objects)
+        if (auto t = cfg.static_map->shadowTree(o.id)) shadows_[o.id] = t;
+    }
     motion::PlannerConfig pc;
     pc.planner = cfg.planner;
     pc.time_limit_s = cfg.time_limit_s;
@@ -456,17 +462,6 @@ class RobotMotion : public MotionInterface {
   }
   void sync(const WorldState& state) {
     world_.setBase(state.base);
-    if (cfg_.static_map) {
-      std::set<int> moved = movedIds(state);
-      for (auto it = moved.begin(); it != moved.end();)
-        it = cfg_.static_map->shadowSize(*it) ? std::next(it) : moved.erase(it);
-      if (moved != map_moved_) {
-        auto it = map_cache_.find(moved);
-        if (it == map_cache_.end()) it = map_cache_.emplace(moved, cfg_.static_map->tree(moved)).first;
-        world_.setStaticMap(it->second);
-        map_moved_ = moved;
-      }
-    }
     const auto& held = world_.heldObject();
     if (held && (!state.held_id || held->object.id != *state.held_id)) {
       const int hid = held->object.id;
@@ -493,6 +488,15 @@ class RobotMotion : public MotionInterface {
         world_.attachObject(ho);
       }
     }
+    // An object keeps its shadow while it stands where it was perceived.
+    if (!shadows_.empty()) {
+      const std::set<int> moved = movedIds(state);
+      for (const auto& [id, t] : shadows_) {
+        if (!world_.hasObject(id)) continue;
+        const bool want = !moved.count(id);
+        if (want != world_.hasObjectShadow(id)) world_.setObjectShadow(id, want ? t : nullptr);
+      }
+    }
   }
 
   RobotMotionConfig cfg_;
@@ -504,9 +508,8 @@ class RobotMotion : public MotionInterface {
   std::vector<motion::GraspReport> last_reports_;
   double reach_m_ = 0.8;
   long calls_ = 0;
-  std::set<int> map_moved_;  ///< moved objects (with shadows) the world's static map reflects
-  /// Static trees by set of moved objects (with shadows): built once each.
-  std::map<std::set<int>, std::shared_ptr<const octomap::OcTree>> map_cache_;
+  /// Far shadows of the perceived objects (tamp/static_map.h), held by their objects.
+  std::map<int, std::shared_ptr<const octomap::OcTree>> shadows_;
 };
 
 }  // namespace

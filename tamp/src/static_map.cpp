@@ -152,10 +152,20 @@ StaticMap::StaticMap(std::shared_ptr<const world_model::OccupancyMap> map,
     }
   else
     far_shadows_ = shadows_;
+  // Objects whose whole shadow is assumed free (the target: it stays until it is grasped, so
+  // what it hides could never be revealed by moving it first).
+  std::size_t freed = 0;
+  for (int id : config_.shadow_free_ids) {
+    auto it = far_shadows_.find(id);
+    if (it == far_shadows_.end()) continue;
+    freed_shadows_[id] = it->second.size();
+    freed += it->second.size();
+    far_shadows_.erase(it);
+  }
   for (const auto& [id, cs] : near_shadows_) counts_.near_shadow += cs.size();
   if (config_.unknown_space == UnknownSpacePolicy::Obstacle) {
-    counts_.assumed_free = counts_.near_shadow + (config_.unobstructed_free ? unobstructed_.size() : 0);
-    counts_.obstacles = counts_.shadow - counts_.near_shadow + counts_.occluded_static +
+    counts_.assumed_free = counts_.near_shadow + freed + (config_.unobstructed_free ? unobstructed_.size() : 0);
+    counts_.obstacles = counts_.shadow - counts_.near_shadow - freed + counts_.occluded_static +
                         (config_.unobstructed_free ? 0 : unobstructed_.size());
   } else {
     counts_.assumed_free = counts_.unknown;
@@ -238,6 +248,24 @@ std::shared_ptr<const octomap::OcTree> StaticMap::tree(const std::set<int>& move
   return t;
 }
 
+std::shared_ptr<const octomap::OcTree> StaticMap::shadowTree(int id) const {
+  if (config_.unknown_space != UnknownSpacePolicy::Obstacle) return nullptr;
+  auto it = far_shadows_.find(id);
+  if (it == far_shadows_.end() || it->second.empty()) return nullptr;
+  auto t = std::make_shared<octomap::OcTree>(map_->tree().getResolution());
+  const float occ_log = t->getClampingThresMaxLog();
+  for (const Vec3& c : it->second) t->setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), occ_log, /*lazy_eval=*/true);
+  t->updateInnerOccupancy();
+  t->prune();
+  return t;
+}
+
+std::shared_ptr<const octomap::OcTree> StaticMap::treeWithoutShadows() const {
+  std::set<int> all;
+  for (const auto& [id, cs] : far_shadows_) all.insert(id);
+  return tree(all);
+}
+
 int StaticMap::shadowOwnerAt(const Vec3& p_W) const {
   octomap::OcTreeKey k;
   if (!map_->tree().coordToKeyChecked(octomap::point3d(p_W.x(), p_W.y(), p_W.z()), k)) return -1;
@@ -272,7 +300,14 @@ std::vector<std::string> StaticMap::assumptions(const std::set<int>& moved_ids) 
       << " m of it assumed free: " << cs.size() << " voxels";
     out.push_back(m.str());
   }
+  for (const auto& [id, n] : freed_shadows_)
+    if (n > 0)
+      out.push_back("space hidden by OBJECT" + std::to_string(id) + " beyond " +
+                    std::to_string(config_.own_shadow_margin_m).substr(0, 4) +
+                    " m assumed free (it stays until it is grasped, so nothing could reveal it first): " +
+                    std::to_string(n) + " voxels");
   for (int id : moved_ids) {
+    if (freed_shadows_.count(id)) continue;
     const std::size_t n = shadowSize(id);
     if (n > 0)
       out.push_back("space hidden by OBJECT" + std::to_string(id) +

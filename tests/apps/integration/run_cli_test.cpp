@@ -32,11 +32,9 @@ class RunCli : public ::testing::Test {
   static void SetUpTestSuite() {
     // One directory per process: ctest runs each test in its own process, in parallel.
     dir_ = new fs::path(scratchDir("run_cli_default_" + std::to_string(::getpid())));
-    // Unknown space free: the planner does not yet learn to move an object to clear its
-    // shadow, so under the default (obstacle) the demo scene's target is out of reach; the
-    // static map (its occupied voxels, the assumption) is still planned against.
-    result_ = new CommandResult(
-        runOctoclear({"run", "--unknown-space", "free", "--out", (*dir_ / "out").string()}, *dir_));
+    // Exactly what scripts/demo.sh runs: the defaults (unknown space free; the static map's
+    // occupied voxels and the assumption are still planned against).
+    result_ = new CommandResult(runOctoclear({"run", "--out", (*dir_ / "out").string()}, *dir_));
   }
   static void TearDownTestSuite() {
     std::error_code ec;
@@ -240,11 +238,11 @@ TEST_F(RunCli, DefaultScenePlansAgainstTheStaticMapAndSaysWhatItAssumed) {
   EXPECT_NE(slurp(out() / "report.md").find("## Static map"), std::string::npos);
 }
 
-// The default policy on the demo scene: every unknown voxel classified, never an internal
+// The conservative policy on the demo scene: every unknown voxel classified, never an internal
 // error; when it blocks, the report names the blocking voxels.
 TEST(RunCliStaticMap, ObstaclePolicyClassifiesTheUnknownSpaceAndExplainsABlock) {
   const fs::path dir = scratchDir("run_cli_obstacle_" + std::to_string(::getpid()));
-  const auto r = runOctoclear({"run", "--out", (dir / "out").string()}, dir);
+  const auto r = runOctoclear({"run", "--unknown-space", "obstacle", "--out", (dir / "out").string()}, dir);
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.out << r.err;
   const json run = json::parse(slurp(dir / "out" / "run.json"));
   ASSERT_TRUE(run.contains("static_map"));

@@ -130,11 +130,15 @@ TEST(StaticMapMotion, ShadowBlocksUntilTheObjectIsMovedAndThePlanSaysSo) {
   mc.static_map = sm;
   auto motion = makeRobotMotion(scene, mc);
   WorldState here = initialWorldState(scene, *motion);
-  EXPECT_TRUE(motion->checkArmPath(here, f.path).hits_static) << "the shadow of OBJECT5";
+  // The shadow belongs to OBJECT5: the path is blocked by that object (the planner learns to
+  // move it), not by the static map.
+  const PathCheck c = motion->checkArmPath(here, f.path);
+  EXPECT_FALSE(c.hits_static);
+  EXPECT_EQ(c.colliding_ids, std::vector<int>{5}) << "the shadow of OBJECT5";
   WorldState moved = here;
   moved.X_WO[5].translation() = f.M + Vec3(0, 0, 2.0);  // carried away
-  EXPECT_FALSE(motion->checkArmPath(moved, f.path).hits_static);
-  EXPECT_TRUE(motion->checkArmPath(here, f.path).hits_static) << "back in place: hidden again";
+  EXPECT_TRUE(motion->checkArmPath(moved, f.path).free());
+  EXPECT_EQ(motion->checkArmPath(here, f.path).colliding_ids, std::vector<int>{5}) << "back in place: hidden again";
   EXPECT_TRUE(motion->assumptions({here}).empty());
   const auto a = motion->assumptions({here, moved, here});
   ASSERT_EQ(a.size(), 1u);

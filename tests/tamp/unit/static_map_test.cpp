@@ -120,6 +120,36 @@ TEST(StaticMap, ShadowBlocksUntilItsObjectIsMovedAndIsRecorded) {
   EXPECT_EQ(a[0], "space hidden by OBJECT3 assumed free after it was moved: 64 voxels");
 }
 
+// A motion level that holds each shadow with its object gets it from shadowTree(), and the
+// rest from treeWithoutShadows(). An object in shadow_free_ids (the target) has none: what it
+// hides is assumed free, and said so.
+TEST(StaticMap, ShadowTreesGoWithTheirObjectsAndTheTargetsIsAssumedFree) {
+  auto map = mapWithShadow();
+  const world_model::Scene scene = sceneWithObject(Vec3(0, 0, 0.45));
+  StaticMapConfig c;
+  c.unknown_box_W.min = Vec3(-0.015, -0.015, 0.205);
+  c.unknown_box_W.max = Vec3(0.015, 0.015, 0.235);
+  const Vec3 inside(0.005, 0.005, 0.215);
+  StaticMap sm(map, scene, Vec3(0, 0, 1.2), c);
+  ASSERT_NE(sm.shadowTree(3), nullptr);
+  EXPECT_TRUE(occupiedAt(*sm.shadowTree(3), inside));
+  EXPECT_EQ(sm.shadowTree(7), nullptr);
+  EXPECT_FALSE(occupiedAt(*sm.treeWithoutShadows(), inside));
+  EXPECT_EQ(sm.counts().obstacles, 64u);
+
+  c.shadow_free_ids = {3};
+  StaticMap target(map, scene, Vec3(0, 0, 1.2), c);
+  EXPECT_EQ(target.shadowTree(3), nullptr);
+  EXPECT_FALSE(occupiedAt(*target.tree({}), inside));
+  EXPECT_EQ(target.counts().obstacles, 0u);
+  EXPECT_EQ(target.counts().assumed_free, 64u);
+  const auto a = target.assumptions({3});
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_NE(a[0].find("space hidden by OBJECT3"), std::string::npos);
+  EXPECT_NE(a[0].find("it stays until it is grasped"), std::string::npos);
+  EXPECT_NE(a[0].find("64 voxels"), std::string::npos);
+}
+
 TEST(StaticMap, ShadowRightBehindItsObjectIsItsBackAndFreeFromTheStart) {
   auto map = mapWithShadow();
   StaticMapConfig c;

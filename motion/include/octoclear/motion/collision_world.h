@@ -138,6 +138,12 @@ class CollisionWorld {
   // --- static map ---
   /// Sets (or clears with nullptr) the static map; occupied voxels are obstacles.
   void setStaticMap(std::shared_ptr<const octomap::OcTree> map);
+  /// Gives movable object `id` a shadow: occupied voxels of `shadow` (W; they stay where they
+  /// are when the object moves) count as part of that object: checks report them as `id`, and
+  /// ignoring the object ignores them. Null clears it. Throws octoclear::Error for an unknown id.
+  void setObjectShadow(int id, std::shared_ptr<const octomap::OcTree> shadow);
+  /// True when object `id` has a non-empty shadow.
+  bool hasObjectShadow(int id) const;
   bool hasStaticMap() const;
 
   // --- queries ---

@@ -70,6 +70,10 @@ struct StaticMapConfig {
   /// return on that line of sight, or outside the camera's view) are free (true, default; the
   /// plan records how many) or obstacles (false: every unknown voxel not seen free blocks).
   bool unobstructed_free = true;
+  /// Objects whose whole shadow is assumed free from the start, recorded in the assumptions:
+  /// `run` puts the target here, which stays until it is grasped, so that moving it could
+  /// never reveal what it hides and every path through its shadow would be impossible.
+  std::set<int> shadow_free_ids;
 };
 
 /// How the unknown voxels inside the box were classified (see StaticMap). Counts of voxels.
@@ -103,6 +107,12 @@ class StaticMap {
   /// unknown space in the box is occupied under Obstacle, except the shadows of moved objects.
   std::shared_ptr<const octomap::OcTree> tree(const std::set<int>& moved_ids) const;
 
+  /// The obstacle tree with no object's shadow in it (tree() with every object moved): for a
+  /// motion level that holds each shadow with its object (shadowTree).
+  std::shared_ptr<const octomap::OcTree> treeWithoutShadows() const;
+  /// Object `id`'s shadow beyond own_shadow_margin_m as a tree of occupied voxels (W): an
+  /// obstacle that belongs to the object until it is moved. Null when empty or under Free.
+  std::shared_ptr<const octomap::OcTree> shadowTree(int id) const;
   /// Number of unknown voxels in object `id`'s shadow (0 for an unknown id, and under Free).
   std::size_t shadowSize(int id) const;
   /// The assumptions a plan that moved `moved_ids` rests on, in a fixed order: one for the Free
@@ -140,6 +150,7 @@ class StaticMap {
   std::map<int, std::vector<Vec3>> near_shadows_;  ///< within own_shadow_margin_m of the object
   std::map<std::array<unsigned, 3>, int> shadow_owner_;  ///< shadow voxel key -> object id
   std::map<int, std::vector<Vec3>> far_shadows_;   ///< the rest: obstacles until moved
+  std::map<int, std::size_t> freed_shadows_;       ///< config.shadow_free_ids: voxels assumed free
   std::vector<Vec3> occluded_static_;  ///< unknown voxels behind static voxels
   std::vector<Vec3> unobstructed_;     ///< unknown, nothing in front (in view or not)
   std::vector<Vec3> seen_free_;        ///< unknown between traced rays

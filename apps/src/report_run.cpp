@@ -325,7 +325,7 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   v.off_x = 20;
   v.off_y = 60;
   const int map_h = static_cast<int>(std::lround((ymax - ymin) * v.scale_px_per_m));
-  const int legend_w = 330;
+  const int legend_w = 420;
   const int W = v.off_x + static_cast<int>(std::lround((xmax - xmin) * v.scale_px_per_m)) + 20 + legend_w;
   const int H = std::max(v.off_y + map_h + 20, 560);
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -474,7 +474,12 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
                       std::to_string(sc.objects.size()) + " objects";
   if (r.target_id) title += ", target " + std::to_string(*r.target_id);
   label(img, title, {20, 26}, 0.65, cv::Scalar(20, 20, 20), 1, false);
-  label(img, r.outcome.substr(0, 110), {20, 48}, 0.48, r.plan.validated ? cv::Scalar(0, 120, 0) : cv::Scalar(0, 0, 170), 1, false);
+  {
+    // As much of the outcome as fits the width (about 8.5 px per character at this size).
+    const std::size_t fit = static_cast<std::size_t>(std::max(20, (W - 40) / 9));
+    std::string line = r.outcome.size() > fit ? r.outcome.substr(0, fit - 3) + "..." : r.outcome;
+    label(img, line, {20, 48}, 0.48, r.plan.validated ? cv::Scalar(0, 120, 0) : cv::Scalar(0, 0, 170), 1, false);
+  }
 
   // Legend.
   const int lx = W - legend_w + 10;
@@ -521,7 +526,10 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   cv::line(img, {lx, ly + 24}, {lx + v.len(0.1), ly + 24}, cv::Scalar(60, 60, 60), 2);
   ly += 50;
   if (!r.planned || !r.plan.success) {
-    label(img, "no plan: the picture shows the scene only", {lx, ly}, 0.45, cv::Scalar(0, 0, 170), 1, false);
+    const bool steps = r.planned && (!pic.arm_paths.empty() || !pic.put_downs.empty() || !pic.base_moves.empty());
+    label(img, steps ? "no plan: drawn are the steps verified before" : "no plan: the picture shows the scene only",
+          {lx, ly}, 0.45, cv::Scalar(0, 0, 170), 1, false);
+    if (steps) label(img, "it failed (see report.md)", {lx, ly + 20}, 0.45, cv::Scalar(0, 0, 170), 1, false);
   }
 
   writeViaTemporary(path, [&](const std::filesystem::path& tmp) {

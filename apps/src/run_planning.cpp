@@ -67,7 +67,7 @@ PlanPicture pictureOf(const tamp::PlanResult& r) {
     }
     where = a.after.X_WO;
   }
-  // The NGR of the last clearance put-down (it holds every part learned by then) and the
+  // The NGR of every put-down (united: each held the parts learned by then) and the
   // candidates every put-down considered.
   std::set<std::pair<long, long>> seen;
   for (const auto& pd : r.put_downs)
@@ -75,14 +75,17 @@ PlanPicture pictureOf(const tamp::PlanResult& r) {
       const auto key = std::make_pair(std::lround(c.x() * 1000), std::lround(c.y() * 1000));
       if (seen.insert(key).second) pic.clearance_candidates_W.push_back(c);
     }
-  const tamp::SweptRegion* ngr = nullptr;
-  for (const auto& pd : r.put_downs)
-    if (!pd.ngr.empty()) ngr = &pd.ngr;
-  if (ngr) {
-    pic.ngr_cell_m = ngr->resolutionM();
-    for (int iy = 0; iy < ngr->rows(); ++iy)
-      for (int ix = 0; ix < ngr->cols(); ++ix)
-        if (std::isfinite(ngr->lowestZ(ix, iy))) pic.ngr_cells_W.push_back(ngr->cellCentre(ix, iy));
+  std::set<std::pair<long, long>> ngr_seen;
+  for (const auto& pd : r.put_downs) {
+    const tamp::SweptRegion& ngr = pd.ngr;
+    if (ngr.empty()) continue;
+    pic.ngr_cell_m = ngr.resolutionM();
+    for (int iy = 0; iy < ngr.rows(); ++iy)
+      for (int ix = 0; ix < ngr.cols(); ++ix) {
+        if (!std::isfinite(ngr.lowestZ(ix, iy))) continue;
+        const Vec2 c = ngr.cellCentre(ix, iy);
+        if (ngr_seen.insert({std::lround(c.x() * 1e4), std::lround(c.y() * 1e4)}).second) pic.ngr_cells_W.push_back(c);
+      }
   }
   return pic;
 }

@@ -48,10 +48,14 @@ std::vector<Grasp> generateGrasps(const world_model::MovableObject& object, Gras
   const double bottom = c.z() - 0.5 * s.height_m;
   const double yaw0 = yawOf(object.X_WO) + config.angle_offset_rad;
   const Vec3 up = Vec3::UnitZ();
+  // A cylinder is grasped at n rotations about its axis (paper 3.3); a box across its faces
+  // (at 60 degrees to a face the fingers would span far more than the face's width).
+  const bool box = s.type == world_model::ShapeType::Box;
+  const int n = box ? 4 : config.rotations;
   if (families != GraspFamilies::Top) {
     const double h = config.side_height_m >= 0.0 ? config.side_height_m : config.side_height_fraction * s.height_m;
-    for (int k = 0; k < config.rotations; ++k) {
-      const double a = yaw0 + 2.0 * M_PI * k / config.rotations;
+    for (int k = 0; k < n; ++k) {
+      const double a = yaw0 + 2.0 * M_PI * k / n;
       const Vec3 out_dir(std::cos(a), std::sin(a), 0.0);  // from the axis towards the gripper
       const Vec3 approach = -out_dir;
       const Vec3 closing = up.cross(approach);
@@ -72,8 +76,8 @@ std::vector<Grasp> generateGrasps(const world_model::MovableObject& object, Gras
   }
   if (families != GraspFamilies::Side) {
     const double h = s.height_m - config.top_depth_m;
-    for (int k = 0; k < config.rotations; ++k) {
-      const double a = yaw0 + 2.0 * M_PI * k / config.rotations;
+    for (int k = 0; k < n; ++k) {
+      const double a = yaw0 + 2.0 * M_PI * k / n;
       const Vec3 closing(std::cos(a), std::sin(a), 0.0);
       const Vec3 approach = -up;
       Grasp g;

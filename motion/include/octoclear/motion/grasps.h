@@ -22,7 +22,7 @@ const char* toString(GraspType type);
 
 /// Grasp generation parameters.
 struct GraspConfig {
-  int rotations = 6;                   ///< n poses per family (paper: 6)
+  int rotations = 6;                   ///< n poses per family for cylinders (paper: 6); boxes: 4, one per face
   /// Side grasps: TCP height above the object's bottom, as a fraction of its height when
   /// side_height_m < 0, else metres.
   double side_height_m = -1.0;
@@ -40,7 +40,7 @@ struct GraspConfig {
 struct Grasp {
   int object_id = -1;
   GraspType type = GraspType::Side;
-  int index = 0;                   ///< 0..rotations-1 within its family
+  int index = 0;                   ///< 0..n-1 within its family (n: rotations, or 4 for a box)
   double angle_rad = 0.0;          ///< rotation about the object's axis, in W (yaw)
   Pose X_WT = Pose::Identity();    ///< TCP at the grasp
   Pose X_WP = Pose::Identity();    ///< TCP at the pre-grasp

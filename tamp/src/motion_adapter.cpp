@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "octoclear/motion/collision_world.h"
 #include "octoclear/motion/grasps.h"
@@ -411,7 +412,10 @@ class RobotMotion : public MotionInterface {
     MotionResult r;
     if (cands.empty()) {
       r.status = MotionStatus::Unreachable;
-      r.message = "no grasp candidate";
+      std::ostringstream m;
+      m << "no grasp candidate: the gripper opens " << grasp_cfg_.max_opening_m * 100.0
+        << " cm, less than object " << id << " is wide across every grasp direction tried";
+      r.message = m.str();
       return r;
     }
     setSeed(query.seed);

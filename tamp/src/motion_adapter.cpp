@@ -290,11 +290,13 @@ class RobotMotion : public MotionInterface {
       if (t.waypoints.empty()) break;
       const Pose2D& a = t.waypoints[i];
       const Pose2D& b = i + 1 < t.waypoints.size() ? t.waypoints[i + 1] : a;
-      const int steps = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / 0.02 +
-                                                               std::abs(wrapAngle(b.yaw - a.yaw)) / 0.05)));
+      // The base planner's own sampling (motion/src/planner.cpp, planBase: one check per 2 cm
+      // of travel plus 0.02 rad of turn), so that a path it accepts is checked at the same poses.
+      const int steps = std::max(1, static_cast<int>(std::ceil((std::hypot(b.x - a.x, b.y - a.y) +
+                                                                std::abs(wrapAngle(b.yaw - a.yaw))) / 0.02)));
       for (int k = 0; k <= steps; ++k) {
         const double s = static_cast<double>(k) / steps;
-        const Pose2D p{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.yaw + s * wrapAngle(b.yaw - a.yaw)};
+        const Pose2D p{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), wrapAngle(a.yaw + s * wrapAngle(b.yaw - a.yaw))};
         if (!world_.baseFree(p, q)) c.hits_static = true;
       }
       if (i + 1 >= t.waypoints.size()) break;

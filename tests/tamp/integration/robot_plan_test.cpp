@@ -79,6 +79,29 @@ world_model::Scene oneObjectScene() {
   return s;
 }
 
+// The first base move of this scene passes the base planner's checks but grazed the table at
+// one of the validator's differently spaced poses; both now check the same poses.
+TEST(RobotPlan, BasePathsPassTheValidatorsCheckAtThePlannersPoses) {
+  auto gc = world_model::generatorPreset("paper");
+  gc.objects = 15;
+  gc.seed = 15044;
+  const world_model::Scene scene = world_model::generateScene(gc);
+  RobotMotionConfig mc;
+  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / scene.robot.urdf;
+  auto motion = makeRobotMotion(scene, mc);
+  auto tp = makeEmbeddedTaskPlanner();
+  TampConfig cfg;
+  cfg.seed = 15044;
+  const PlanResult r = planClearance(scene, cfg, *motion, *tp);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  bool moved = false;
+  for (const auto& a : r.actions) moved |= a.kind == ActionKind::MoveBase && !a.base_trajectory.empty();
+  EXPECT_TRUE(moved) << "the scene needs a base move";
+  auto geometry = makeRobotMotion(scene, mc);
+  const auto report = validatePlan(scene, planFromJson(planToJson(r)), *geometry);
+  EXPECT_TRUE(report.valid) << report.summary();
+}
+
 TEST(RobotPlan, BaseMoveWithAHeldObjectLiftsItAndStowsTheArmFirst) {
   const world_model::Scene scene = oneObjectScene();
   RobotMotionConfig mc;

@@ -335,19 +335,34 @@ class RobotMotion : public MotionInterface {
       };
       motion::LinearResult up = lift(q0);
       if (up.status != motion::PlanStatus::Solved || !up.object_ids.empty()) {
+        // Straight up touches something: pull the object back along the approach axis first,
+        // or back and up at once, or lift less.
         const Pose X_WT = world_.tcpInWorld(q0);
-        const Pose X_back = Eigen::Translation3d(-cfg_.retreat_m * X_WT.linear().col(0)) * X_WT;
-        const motion::LinearResult back = planner_->planLinear(q0, X_back, motion::CheckOptions{});
-        if (back.status != motion::PlanStatus::Solved || !back.object_ids.empty()) {
-          why = "lifting the held object touches objects and so does pulling it back";
+        const Vec3 back_dir = -X_WT.linear().col(0);
+        bool found = false;
+        const motion::LinearResult back =
+            planner_->planLinear(q0, Eigen::Translation3d(cfg_.retreat_m * back_dir) * X_WT, motion::CheckOptions{});
+        if (back.status == motion::PlanStatus::Solved && back.object_ids.empty()) {
+          up = lift(back.path.waypoints.back());
+          if (up.status == motion::PlanStatus::Solved && up.object_ids.empty()) {
+            prefix = back.path;
+            found = true;
+          }
+        }
+        if (!found) {
+          for (const Vec3& d : {Vec3(cfg_.retreat_m * back_dir + Vec3(0, 0, cfg_.place_lift_m)),
+                                Vec3(0, 0, 0.5 * cfg_.place_lift_m)}) {
+            up = planner_->planLinear(q0, Eigen::Translation3d(d) * X_WT, motion::CheckOptions{});
+            if (up.status == motion::PlanStatus::Solved && up.object_ids.empty()) {
+              found = true;
+              break;
+            }
+          }
+        }
+        if (!found) {
+          why = "lifting the held object touches objects, straight up, after pulling it back and diagonally";
           return false;
         }
-        up = lift(back.path.waypoints.back());
-        if (up.status != motion::PlanStatus::Solved || !up.object_ids.empty()) {
-          why = "lifting the held object touches objects";
-          return false;
-        }
-        prefix = back.path;
       }
       for (std::size_t i = 1; i < up.path.waypoints.size(); ++i) prefix.waypoints.push_back(up.path.waypoints[i]);
     }

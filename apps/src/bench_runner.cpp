@@ -96,6 +96,7 @@ Json benchJson(const BenchConfig& c) {
   j["motion"] = c.planning.motion;
   j["grasps"] = c.planning.grasps;
   j["time_budget_s"] = c.planning.time_budget_s;
+  j["max_motion_calls"] = c.planning.max_motion_calls;
   j["max_replans"] = c.planning.max_replans;
   return j;
 }
@@ -242,7 +243,9 @@ const std::vector<std::string>& runColumns() {
       "target_id", "objects_in_scene", "objects_found", "obstacles_moved", "moved_twice",
       "obstacle_moves", "replans", "task_planner_calls", "motion_planner_calls", "plan_actions", "reason",
       "t_generate_ms", "t_render_ms", "t_perceive_ms", "t_plan_ms", "t_task_planner_ms",
-      "t_motion_planner_ms", "t_validate_ms", "t_total_ms", "version", "host"};
+      "t_motion_planner_ms", "t_validate_ms", "t_total_ms", "version", "host",
+      // Appended later (older files end at "host"; they are still read).
+      "time_capped", "obstructions_dropped", "base_moves_merged"};
   return cols;
 }
 
@@ -257,14 +260,20 @@ std::vector<std::string> rowFields(const RunRow& r) {
           std::to_string(r.motion_planner_calls), std::to_string(r.plan_actions), r.reason,
           num(t.generate_ms), num(t.render_ms), num(t.perceive_ms), num(t.plan_ms),
           num(t.task_planner_ms), num(t.motion_planner_ms), num(t.validate_ms),
-          num(t.total_ms), versionString(), hostName()};
+          num(t.total_ms), versionString(), hostName(), r.time_capped ? "1" : "0",
+          std::to_string(r.obstructions_dropped), std::to_string(r.base_moves_merged)};
 }
+
+namespace {
+/// Columns of runs.csv up to "host": rows written before the appended columns.
+constexpr std::size_t kFirstColumns = 29;
+}  // namespace
 
 RunRow rowFromFields(const std::vector<std::string>& f, const std::string& source) {
   const auto& cols = runColumns();
-  if (f.size() != cols.size())
+  if (f.size() != cols.size() && f.size() != kFirstColumns)
     throw Error(source + ": a row has " + std::to_string(f.size()) + " fields, expected " +
-                std::to_string(cols.size()));
+                std::to_string(cols.size()) + " (or " + std::to_string(kFirstColumns) + " from an older version)");
   auto I = [&](std::size_t i) { return static_cast<int>(parseInt(f[i], source + " " + cols[i])); };
   auto D = [&](std::size_t i) { return parseDouble(f[i], source + " " + cols[i]); };
   RunRow r;
@@ -295,6 +304,11 @@ RunRow rowFromFields(const std::vector<std::string>& f, const std::string& sourc
   r.times.motion_planner_ms = D(24);
   r.times.validate_ms = D(25);
   r.times.total_ms = D(26);
+  if (f.size() > kFirstColumns) {
+    r.time_capped = f[29] == "1";
+    r.obstructions_dropped = I(30);
+    r.base_moves_merged = I(31);
+  }
   return r;
 }
 

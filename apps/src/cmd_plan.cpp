@@ -25,7 +25,8 @@ struct PlanOptions {
   std::string method = "ngr";
   std::string grasps = "side";
   std::uint64_t seed = 0;
-  double time_budget_s = 30.0;
+  double time_budget_s = tamp::TampConfig{}.time_budget_s;
+  long max_motion_calls = tamp::TampConfig{}.max_motion_calls;
   int max_replans = 60;
   std::string export_pddl;
   std::string motion = "robot";
@@ -35,6 +36,12 @@ struct PlanOptions {
   bool no_timing = false;
 };
 
+
+std::string fmtSeconds(double s) {
+  std::ostringstream os;
+  os << s;
+  return os.str();
+}
 
 tamp::GoalRegion parseRegion(const std::string& s) {
   std::stringstream ss(s);
@@ -69,6 +76,7 @@ int runPlan(const PlanOptions& o) {
   cfg.grasps = tamp::graspSetFromString(o.grasps);
   cfg.seed = o.seed;
   cfg.time_budget_s = o.time_budget_s;
+  cfg.max_motion_calls = o.max_motion_calls;
   cfg.max_replans = o.max_replans;
   if (o.target >= 0) cfg.target_id = o.target;
   if (!o.goal_region.empty()) cfg.goal_region = parseRegion(o.goal_region);
@@ -98,7 +106,7 @@ int runPlan(const PlanOptions& o) {
             << result.actions.size() << " actions, " << s.obstacles_moved << " obstacles moved, "
             << s.moved_twice_or_more << " moved twice or more, " << s.replanning_rounds << " replanning rounds, "
             << s.task_planner_calls << " task-planner calls, " << s.motion_planner_calls << " motion-planner calls, "
-            << s.total_s << " s\n"
+            << s.total_s << " s" << (result.time_capped ? " (wall-clock cap hit)" : "") << "\n"
             << "  validator: " << (report.valid ? "valid" : "REJECTED") << "\n"
             << "  wrote " << (out / "plan.json").string() << ", plan.txt, plan.png\n";
   if (!report.valid) {
@@ -130,7 +138,13 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
   sub->add_option("--grasps", o->grasps, "Grasp families: side, top or all (default: side, as in the paper)")
       ->check(CLI::IsMember({"side", "top", "all"}));
   sub->add_option("--seed", o->seed, "Seed of every random choice (default: 0)");
-  sub->add_option("--time-budget", o->time_budget_s, "Wall-clock budget of the whole run, seconds (default: 30)")
+  sub->add_option("--max-motion-calls", o->max_motion_calls,
+                  "Deterministic work budget: motion-planner calls (reach, place, base move) the whole run may "
+                  "make, 0 = unlimited (default: " + std::to_string(o->max_motion_calls) + ")")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--time-budget", o->time_budget_s,
+                  "Wall-clock safety cap of the whole run, seconds; hitting it is recorded as time_capped "
+                  "(default: " + fmtSeconds(o->time_budget_s) + ")")
       ->check(CLI::PositiveNumber);
   sub->add_option("--max-replans", o->max_replans, "Replanning rounds after the first (default: 60)")
       ->check(CLI::NonNegativeNumber);

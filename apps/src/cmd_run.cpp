@@ -32,8 +32,13 @@ void addPlanningFlags(CLI::App* sub, PlanningOptions& planning) {
   sub->add_option("--grasps", planning.grasps,
                   "Grasp families: side, top or all (default: " + planning.grasps + ", as in the paper's experiment)")
       ->check(CLI::IsMember({"side", "top", "all"}));
+  sub->add_option("--max-motion-calls", planning.max_motion_calls,
+                  "Deterministic work budget of one planning run: motion-planner calls (reach, place, base "
+                  "move), 0 = unlimited (default: " + std::to_string(planning.max_motion_calls) + ")")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--time-budget", planning.time_budget_s,
-                  "Wall-time budget of one planning run, seconds (default: " + fmt(planning.time_budget_s) + ")")
+                  "Wall-clock safety cap of one planning run, seconds; a run it ends is marked time-capped "
+                  "(default: " + fmt(planning.time_budget_s) + ")")
       ->check(CLI::PositiveNumber);
   sub->add_option("--max-replans", planning.max_replans,
                   "Replanning rounds after the first before the planner gives up (default: " +
@@ -155,7 +160,8 @@ void registerRunCommands(CLI::App& app, Runner& run) {
           << " --preset " << c.preset;
       if (c.seed_base) cmd << " --seed-base " << c.seed_base;
       cmd << " --jobs " << c.jobs << " --motion " << c.planning.motion << " --grasps "
-          << c.planning.grasps << " --time-budget " << c.planning.time_budget_s
+          << c.planning.grasps << " --max-motion-calls " << c.planning.max_motion_calls
+          << " --time-budget " << c.planning.time_budget_s
           << " --max-replans " << c.planning.max_replans << " --out " << c.out.string();
       c.command_line = cmd.str();
       return runBench(c);

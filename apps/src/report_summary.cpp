@@ -97,6 +97,34 @@ CellStats cellStats(const std::vector<RunRow>& rows, int size, const std::string
   return c;
 }
 
+PairedStats pairedStats(const std::vector<RunRow>& rows, int size, const std::vector<std::string>& methods) {
+  PairedStats p;
+  // scene -> method index -> the validated row
+  std::map<int, std::map<std::size_t, const RunRow*>> by_scene;
+  for (const auto& r : rows) {
+    if (r.objects != size || !r.validated) continue;
+    const auto m = std::find(methods.begin(), methods.end(), r.method);
+    if (m == methods.end()) continue;
+    by_scene[r.scene_index][static_cast<std::size_t>(m - methods.begin())] = &r;
+  }
+  std::vector<std::vector<double>> moved(methods.size()), twice(methods.size()), moves(methods.size());
+  for (const auto& [scene, per] : by_scene) {
+    if (per.size() != methods.size()) continue;
+    ++p.scenes;
+    for (const auto& [m, r] : per) {
+      moved[m].push_back(r->obstacles_moved);
+      twice[m].push_back(r->moved_twice);
+      moves[m].push_back(r->obstacle_moves);
+    }
+  }
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    p.moved_mean.push_back(mean(moved[m]));
+    p.twice_mean.push_back(mean(twice[m]));
+    p.moves_mean.push_back(mean(moves[m]));
+  }
+  return p;
+}
+
 std::string summaryMarkdown(const SummaryInput& in) {
   std::ostringstream md;
   md << "# octoclear bench: obstacles moved to grasp the target (the paper's Table 1)\n\n";
@@ -139,6 +167,32 @@ std::string summaryMarkdown(const SummaryInput& in) {
       for (int n : in.sizes) {
         const auto p = paperObstaclesMoved(m, n);
         md << " " << (p ? fixed(*p, 1) : std::string("–")) << " |";
+      }
+      md << "\n";
+    }
+  }
+
+  if (in.methods.size() > 1) {
+    md << "\n## Paired comparison: only the scenes every method solved\n\n"
+          "The means above are over each method's own validated runs, so a method that fails the "
+          "hard scenes looks better than it is. Here each size keeps only the scenes where every "
+          "compared method produced a validated plan (n = that number of scenes): distinct obstacles "
+          "moved / moved twice or more / put-downs counting repeats, mean per scene.\n\n";
+    md << "| objects | n |";
+    for (const auto& m : in.methods) md << " " << methodTitle(m) << " |";
+    md << "\n|---|---|";
+    for (std::size_t i = 0; i < in.methods.size(); ++i) md << "---|";
+    md << "\n";
+    for (int n : in.sizes) {
+      const PairedStats p = pairedStats(in.rows, n, in.methods);
+      md << "| " << n << " | " << p.scenes << " |";
+      for (std::size_t i = 0; i < in.methods.size(); ++i) {
+        if (p.scenes == 0) {
+          md << " – |";
+          continue;
+        }
+        md << " " << fixed(p.moved_mean[i], 2) << " / " << fixed(p.twice_mean[i], 2) << " / "
+           << fixed(p.moves_mean[i], 2) << " |";
       }
       md << "\n";
     }
@@ -254,6 +308,17 @@ std::string summaryTerminal(const SummaryInput& in) {
       out << "  " << cell;
     }
     out << "\n";
+  }
+  if (in.methods.size() > 1) {
+    out << "paired (scenes every method solved): objects, n, then moved / twice per method\n";
+    for (int n : in.sizes) {
+      const PairedStats p = pairedStats(in.rows, n, in.methods);
+      out << "  " << n << "  n=" << p.scenes;
+      for (std::size_t i = 0; i < in.methods.size(); ++i)
+        out << "  " << in.methods[i] << " "
+            << (p.scenes ? fixed(p.moved_mean[i], 2) + " / " + fixed(p.twice_mean[i], 2) : std::string("-"));
+      out << "\n";
+    }
   }
   return out.str();
 }

@@ -39,6 +39,18 @@ struct CellStats {
 /// The statistics of the rows of one size and method (sample standard deviation, n - 1).
 CellStats cellStats(const std::vector<RunRow>& rows, int size, const std::string& method);
 
+/// A paired comparison at one size: only the scenes where every method of `methods` produced
+/// a validated plan, so that no method's mean leaves out the scenes it failed (the hard ones).
+struct PairedStats {
+  int scenes = 0;                   ///< scenes where all methods were validated
+  std::vector<double> moved_mean;   ///< per method (order of `methods`), NaN when scenes == 0
+  std::vector<double> twice_mean;
+  std::vector<double> moves_mean;   ///< put-downs of obstacles, repeats counted
+};
+
+/// The paired statistics of the rows of one size over `methods`.
+PairedStats pairedStats(const std::vector<RunRow>& rows, int size, const std::vector<std::string>& methods);
+
 /// The paper's Table 1 figure for `method` at `size`, when the paper gives one.
 std::optional<double> paperObstaclesMoved(const std::string& method, int size);
 

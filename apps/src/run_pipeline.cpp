@@ -172,6 +172,9 @@ std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::
       row.task_planner_calls = plan.task_planner_calls;
       row.motion_planner_calls = plan.motion_planner_calls;
       row.plan_actions = plan.plan_actions;
+      row.time_capped = plan.time_capped;
+      row.obstructions_dropped = plan.obstructions_dropped;
+      row.base_moves_merged = plan.base_moves_merged;
       row.times.plan_ms = plan.plan_ms;
       row.times.task_planner_ms = plan.task_planner_ms;
       row.times.motion_planner_ms = plan.motion_planner_ms;

@@ -22,7 +22,8 @@ std::uint64_t benchSceneSeed(int objects, int scene_index, std::uint64_t seed_ba
 
 /// How one scene is planned (the parts of the TAMP configuration the command line sets).
 struct PlanningOptions {
-  double time_budget_s = 30.0;  ///< wall time for the whole clearance planning loop
+  double time_budget_s = 120.0; ///< wall-clock safety cap of the clearance planning loop, seconds
+  long max_motion_calls = 4000; ///< deterministic budget: motion-planner calls per run (0 = unlimited)
   int max_replans = 60;         ///< replanning rounds after the first before giving up
   std::string motion = "robot"; ///< motion level: "robot" (URDF, IK, FCL, OMPL) or "point-arm"
   std::string grasps = "side";  ///< grasp families: "side" (the paper's experiment), "top", "all"
@@ -82,6 +83,9 @@ struct PlanOutcome {
   int task_planner_calls = 0;
   int motion_planner_calls = 0;
   int plan_actions = 0;            ///< actions in the plan
+  bool time_capped = false;        ///< the wall-clock safety cap ended the run
+  int obstructions_dropped = 0;    ///< obstructs facts dropped by re-checks before moving an obstacle
+  int base_moves_merged = 0;       ///< base moves folded or dropped by plan compaction
   double plan_ms = 0, task_planner_ms = 0, motion_planner_ms = 0, validate_ms = 0;
   std::string plan_json;           ///< plan.json text ("" when there is no plan)
   std::string listing;             ///< the readable listing ("" when there is no plan)
@@ -118,6 +122,9 @@ struct RunRow {
   int plan_actions = 0;
   std::string reason;
   PhaseTimes times;
+  bool time_capped = false;       ///< the planner's wall-clock safety cap ended the run
+  int obstructions_dropped = 0;
+  int base_moves_merged = 0;
 };
 
 /// Runs one job: generate the scene, optionally render and perceive it, plan, validate.

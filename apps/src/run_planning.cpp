@@ -95,6 +95,7 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
   config.target_id = scene.target_id;
   config.grasps = tamp::graspSetFromString(planning.grasps);
   config.time_budget_s = planning.time_budget_s;
+  config.max_motion_calls = planning.max_motion_calls;
   config.max_replans = planning.max_replans;
 
   PlanOutcome out;
@@ -116,6 +117,9 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* /*map*/,
   out.motion_planner_ms = 1000.0 * r.stats.motion_planning_s;
   out.picture = pictureOf(r);
   out.obstacle_moves = r.stats.obstacle_moves;
+  out.time_capped = r.time_capped;
+  out.obstructions_dropped = r.stats.obstructions_dropped;
+  out.base_moves_merged = r.stats.base_moves_merged;
   out.validate_ms = NAN;
   if (!out.success) return out;
 

@@ -142,6 +142,24 @@ class Run {
     res_.status = s;
     res_.reason = std::move(reason);
   }
+  long motionCalls() const { return motion_.calls() - calls0_; }
+  /// True when the deterministic budget (motion calls) is spent or the wall-clock cap is hit.
+  bool budgetSpent() const {
+    return (cfg_.max_motion_calls > 0 && motionCalls() >= cfg_.max_motion_calls) || elapsed() > cfg_.time_budget_s;
+  }
+  /// Ends the run with budget_exhausted, naming the budget that was spent.
+  void failBudget() {
+    if (cfg_.max_motion_calls > 0 && motionCalls() >= cfg_.max_motion_calls) {
+      fail(PlanStatus::BudgetExhausted, "the motion budget of " + std::to_string(cfg_.max_motion_calls) +
+                                            " motion-planner calls (max_motion_calls) was spent");
+    } else {
+      res_.time_capped = true;
+      std::ostringstream os;
+      os << "the wall-clock safety cap of " << cfg_.time_budget_s << " s (time_budget_s) was hit after "
+         << motionCalls() << " motion-planner calls";
+      fail(PlanStatus::BudgetExhausted, os.str());
+    }
+  }
   unsigned nextSeed() { return static_cast<unsigned>((cfg_.seed * 1000003ull + (++seed_counter_) * 7919ull) & 0xffffffffu); }
   MotionQuery query(int object_id) {
     MotionQuery q;
@@ -162,8 +180,11 @@ class Run {
     return out;
   }
   bool pickPathFree(int id, const ArmTrajectory& t) const { return pickPathCheck(id, t).free(); }
-  /// What a pick path touches, with the validator's rules (its own object only in the contact part).
-  PathCheck pickPathCheck(int id, const ArmTrajectory& t) const;
+  /// What a pick path touches, with the validator's rules (its own object only in the contact
+  /// part), the robot at its current base.
+  PathCheck pickPathCheck(int id, const ArmTrajectory& t) const { return pickPathCheck(id, t, world_.base); }
+  /// The same with the base at `base` (the arm and the objects as they are now).
+  PathCheck pickPathCheck(int id, const ArmTrajectory& t, const Pose2D& base) const;
   /// True when a put-down (path with the object held, the put-down pose, the retreat) passes
   /// the validator's rules in the world `w` (object held, base set).
   bool placeConsistent(const WorldState& w, int id, const MotionResult& place) const;
@@ -176,6 +197,18 @@ class Run {
   SweptRegion fullNgr(int exclude_id);
   MotionResult timedReach(int id);
   void learn(int id, const MotionResult& r, RoundRecord& rr);
+  /// Before obstacle `c` is moved: for every object X that `c` was learned to obstruct, asks
+  /// the motion level (a reach from the current world, `c` kept in place) whether X's path
+  /// still needs `c` moved. Facts that no longer hold are dropped (recorded in rr.learned).
+  /// Replan when `c` obstructs nothing any more, else Verified (go on with the plan).
+  Outcome recheckObstructions(int c, RoundRecord& rr);
+  /// Drops obstacle(b) and b's clearance facts once b obstructs nothing.
+  void forgetIfFree(int b, RoundRecord& rr);
+  /// Adds obstructs(b, LARM_MP_obj, obj) for each blocker b, with obstacle(b) and
+  /// isClearanceLocation(TABLE1_LOCb.., b, obj) unless the method learns no obstacles.
+  void addObstructs(int obj, const std::vector<int>& blockers, RoundRecord& rr);
+  /// Removes obstructs(b, ., x), recorded in rr.learned with `why`, and counts the drop.
+  void dropObstructs(int b, int x, const std::string& why, RoundRecord& rr);
   std::optional<PendingPutDown> choosePutDown(int id, const std::string& loc, bool allow_base_move,
                                               std::string& why);
   Outcome verify(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr);
@@ -183,6 +216,9 @@ class Run {
   Outcome doPickUp(const GroundAction& a, int round, RoundRecord& rr);
   Outcome doPutDown(const GroundAction& a, bool clearance, int round, RoundRecord& rr);
   void exportRound(int round, const std::string& problem);
+  /// Folds each run of consecutive MOVEBASE actions of the verified plan into one (from the
+  /// first's start to the last's goal) and drops moves that end where they start.
+  void compactBaseMoves();
   /// The base pose ROBOT_GP_OBJECT<id> stands for: the home base when the object is in its
   /// workspace, else one at the nearest table edge that reaches it.
   const Pose2D& graspBase(int id);
@@ -195,6 +231,12 @@ class Run {
   PlanResult res_;
   WorldState world_;
   long world_version_ = 0;
+  /// Bumped whenever an object leaves or reaches the table (picks, put-downs).
+  long objects_version_ = 0;
+  /// objects_version_ at which a re-check of obstructs(c, ., x) was last made, per (c, x).
+  std::map<std::pair<int, int>, std::pair<bool, long>> asked_;
+  /// How often obstructs(b, traj, x) was dropped by a re-check, per (b, x): bounds relearning.
+  std::map<std::pair<int, int>, int> drops_;
   SymbolicState sym_;
   GoalSpec goal_;
   Pose2D home_;
@@ -227,26 +269,28 @@ std::vector<int> Run::fixedFor(int id) const {
   return {out.begin(), out.end()};
 }
 
-PathCheck Run::pickPathCheck(int id, const ArmTrajectory& t) const {
+PathCheck Run::pickPathCheck(int id, const ArmTrajectory& t, const Pose2D& base) const {
   PathCheck out;
   if (t.waypoints.size() < 2 || !t.hasContact() || t.waypoints.front() != world_.arm_q) {
     out.hits_static = true;
     return out;
   }
+  WorldState now = world_;
+  now.base = base;
   const auto& w = t.waypoints;
   ArmTrajectory before{{w.begin(), w.begin() + t.contact_begin + 1}};
   ArmTrajectory contact{{w.begin() + t.contact_begin, w.begin() + t.contact_end + 1}};
   ArmTrajectory after{{w.begin() + t.contact_end, w.end()}};
-  WorldState without = world_;
+  WorldState without = now;
   without.X_WO.erase(id);
   std::set<int> ids;
   auto add = [&](const PathCheck& c) {
     ids.insert(c.colliding_ids.begin(), c.colliding_ids.end());
     out.hits_static |= c.hits_static;
   };
-  if (before.waypoints.size() >= 2) add(motion_.checkArmPath(world_, before));
+  if (before.waypoints.size() >= 2) add(motion_.checkArmPath(now, before));
   add(motion_.checkArmPath(without, contact));
-  if (after.waypoints.size() >= 2) add(motion_.checkArmPath(world_, after));
+  if (after.waypoints.size() >= 2) add(motion_.checkArmPath(now, after));
   out.colliding_ids.assign(ids.begin(), ids.end());
   return out;
 }
@@ -321,19 +365,21 @@ MotionResult Run::timedReach(int id) {
   return r;
 }
 
+void Run::addObstructs(int obj, const std::vector<int>& blockers, RoundRecord& rr) {
+  for (int b : blockers) {
+    const std::string traj = refs::armMotionToGrasp(obj);
+    if (sym_.obstructs.insert({b, traj, obj}).second)
+      rr.learned.push_back("(obstructs " + refs::object(b) + " " + traj + " " + refs::object(obj) + ")");
+    if (cfg_.method == Method::Srivastava) continue;
+    if (sym_.obstacles.insert(b).second) rr.learned.push_back("(obstacle " + refs::object(b) + ")");
+    const std::string loc = sym_.nextPutDownLocation(b);
+    if (sym_.clearance.insert({loc, b, obj}).second)
+      rr.learned.push_back("(isClearanceLocation " + loc + " " + refs::object(b) + " " + refs::object(obj) + ")");
+  }
+}
+
 void Run::learn(int id, const MotionResult& r, RoundRecord& rr) {
-  auto addFacts = [&](int obj, const std::vector<int>& blockers) {
-    for (int b : blockers) {
-      const std::string traj = refs::armMotionToGrasp(obj);
-      if (sym_.obstructs.insert({b, traj, obj}).second)
-        rr.learned.push_back("(obstructs " + refs::object(b) + " " + traj + " " + refs::object(obj) + ")");
-      if (cfg_.method == Method::Srivastava) continue;
-      if (sym_.obstacles.insert(b).second) rr.learned.push_back("(obstacle " + refs::object(b) + ")");
-      const std::string loc = sym_.nextPutDownLocation(b);
-      if (sym_.clearance.insert({loc, b, obj}).second)
-        rr.learned.push_back("(isClearanceLocation " + loc + " " + refs::object(b) + " " + refs::object(obj) + ")");
-    }
-  };
+  auto addFacts = [&](int obj, const std::vector<int>& blockers) { addObstructs(obj, blockers, rr); };
   addFacts(id, r.blockers);
   if (cfg_.method != Method::Ngr || !cfg_.probe_obstacle_paths) return;
   // NGR_obstacles needs the path to every known obstacle: plan it now (movables ignored),
@@ -344,12 +390,131 @@ void Run::learn(int id, const MotionResult& r, RoundRecord& rr) {
     const int b = to_probe[i];
     if (probed_.count(b) || !sym_.location.count(b) || unmovable_.count(b)) continue;
     probed_.insert(b);
-    if (elapsed() > cfg_.time_budget_s) return;
+    if (budgetSpent()) return;
     const MotionResult pr = timedReach(b);
     if (pr.status != MotionStatus::Blocked) continue;
     addFacts(b, pr.blockers);
     to_probe.insert(to_probe.end(), pr.blockers.begin(), pr.blockers.end());
   }
+}
+
+void Run::dropObstructs(int b, int x, const std::string& why, RoundRecord& rr) {
+  for (auto f = sym_.obstructs.begin(); f != sym_.obstructs.end();) {
+    if (std::get<0>(*f) == b && std::get<2>(*f) == x) {
+      rr.learned.push_back("dropped (obstructs " + refs::object(b) + " " + std::get<1>(*f) + " " + refs::object(x) +
+                           "): " + why);
+      f = sym_.obstructs.erase(f);
+      ++drops_[{b, x}];
+      ++res_.stats.obstructions_dropped;
+    } else {
+      ++f;
+    }
+  }
+  for (auto f = sym_.clearance.begin(); f != sym_.clearance.end();)
+    f = (std::get<1>(*f) == b && std::get<2>(*f) == x) ? sym_.clearance.erase(f) : std::next(f);
+}
+
+void Run::forgetIfFree(int b, RoundRecord& rr) {
+  if (b == goal_.target_id) return;
+  for (const auto& f : sym_.obstructs)
+    if (std::get<0>(f) == b) return;
+  if (sym_.obstacles.erase(b)) rr.learned.push_back("dropped (obstacle " + refs::object(b) + ")");
+  for (auto f = sym_.clearance.begin(); f != sym_.clearance.end();)
+    f = std::get<1>(*f) == b ? sym_.clearance.erase(f) : std::next(f);
+  // Nobody needs b moved any more: what blocks b's own path no longer matters either.
+  std::set<int> blockers;
+  for (const auto& [o, t, x] : sym_.obstructs)
+    if (x == b) blockers.insert(o);
+  for (int o : blockers) dropObstructs(o, b, refs::object(b) + " need not be moved any more", rr);
+  for (int o : blockers) forgetIfFree(o, rr);
+}
+
+Outcome Run::recheckObstructions(int c, RoundRecord& rr) {
+  if (!cfg_.recheck_obstructions || c == goal_.target_id) return Outcome::Verified;
+  bool ever_dropped = false;
+  for (const auto& [k, n] : drops_) ever_dropped |= k.first == c;
+  std::set<int> waiting;  // objects c was learned to obstruct
+  for (const auto& [b, t, o] : sym_.obstructs)
+    if (b == c) waiting.insert(o);
+  if (waiting.empty()) {
+    // Its facts were dropped earlier in this round's plan: the pick is of no use now.
+    if (!ever_dropped) return Outcome::Verified;
+    rr.outcome = refs::object(c) + " need not be moved any more (its obstructs facts were dropped)";
+    return Outcome::Replan;
+  }
+  const std::size_t learned_before = rr.learned.size();
+  std::vector<std::string> freed;
+  for (int x : waiting) {
+    if (!sym_.location.count(x) || !world_.X_WO.count(x)) continue;  // x is held: nothing to ask
+    auto& asked = asked_[{c, x}];
+    if (asked.first && asked.second == objects_version_) continue;  // same world, same answer
+    if (drops_[{c, x}] >= cfg_.max_obstruction_drops) continue;
+    if (budgetSpent()) {
+      failBudget();
+      rr.outcome = res_.reason;
+      return Outcome::Failed;
+    }
+    asked = {true, objects_version_};
+    // The objects that will be moved anyway: every other object known to obstruct something,
+    // except x itself and those waiting for x (they stay until x is gone).
+    const std::vector<int> fixed = fixedFor(x);
+    std::set<int> movers;
+    for (const auto& [b, t, o] : sym_.obstructs)
+      if (b != c && b != x && sym_.location.count(b) && world_.X_WO.count(b) &&
+          std::find(fixed.begin(), fixed.end(), b) == fixed.end())
+        movers.insert(b);
+    // A reach with c in place and those movers gone: if x's path then needs c no more, the
+    // movers it touches (already to be moved) replace c as x's blockers.
+    MotionQuery q = query(x);
+    q.fixed_ids.push_back(c);
+    std::sort(q.fixed_ids.begin(), q.fixed_ids.end());
+    q.fixed_ids.erase(std::unique(q.fixed_ids.begin(), q.fixed_ids.end()), q.fixed_ids.end());
+    WorldState w = world_;
+    w.base = graspBase(x);
+    for (int b : movers) w.X_WO.erase(b);
+    const auto t = Clock::now();
+    MotionResult r = motion_.reach(w, x, graspsOf(x), q);
+    res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
+    ++res_.stats.obstruction_rechecks;
+    if (r.status != MotionStatus::Ok) continue;
+    // What the path touches in the real world, by the validator's rules.
+    const PathCheck pc = pickPathCheck(x, r.trajectory, w.base);
+    if (pc.hits_static) continue;
+    bool ok = true;
+    for (int b : pc.colliding_ids) ok &= b != c && movers.count(b) > 0;
+    if (!ok) continue;
+    // Accepted: x is picked along this path (and the NGR keeps it free).
+    StoredPath p;
+    p.X_WO = world_.X_WO.at(x);
+    p.base = w.base;
+    p.result = r;
+    if (!pc.colliding_ids.empty()) {
+      p.result.status = MotionStatus::Blocked;
+      p.result.blockers = pc.colliding_ids;
+    }
+    paths_[x] = std::move(p);
+    const std::set<int> now(pc.colliding_ids.begin(), pc.colliding_ids.end());
+    std::set<int> before;
+    for (const auto& [b, tr, o] : sym_.obstructs)
+      if (o == x) before.insert(b);
+    const std::string why = now.empty() ? refs::object(x) + "'s path is free now without moving it"
+                                        : refs::object(x) + "'s path now needs only objects moved anyway";
+    addObstructs(x, pc.colliding_ids, rr);
+    for (int b : before)
+      if (!now.count(b)) dropObstructs(b, x, why, rr);
+    for (int b : before)
+      if (!now.count(b)) forgetIfFree(b, rr);
+    freed.push_back(refs::object(x));
+  }
+  if (rr.learned.size() == learned_before) return Outcome::Verified;  // nothing changed: pick c
+  std::string names;
+  for (const auto& n : freed) names += (names.empty() ? "" : ", ") + n;
+  bool still = false;
+  for (const auto& f : sym_.obstructs) still |= std::get<0>(f) == c;
+  rr.outcome = "before moving " + refs::object(c) + ": " + names + (freed.size() == 1 ? " needs" : " need") +
+               " it moved no more (re-checked in the current world)" +
+               (still ? "; replanning with the updated facts" : "; it stays");
+  return Outcome::Replan;
 }
 
 std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc, bool allow_base_move,
@@ -440,7 +605,7 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
   cands.insert(cands.end(), fallback.begin(), fallback.end());
   for (std::size_t ci = 0; ci < cands.size(); ++ci) {
     const auto& c = cands[ci];
-    if (attempts >= 2 * cfg_.max_put_down_attempts || elapsed() > cfg_.time_budget_s) break;
+    if (attempts >= 2 * cfg_.max_put_down_attempts || budgetSpent()) break;
     if (ci == n_primary && ci > 0) attempts = std::min(attempts, cfg_.max_put_down_attempts);
     if (!(c.base == world_.base) && !allow_base_move) continue;
     ++attempts;
@@ -524,6 +689,11 @@ Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, in
     }
     std::string why;
     auto p = choosePutDown(obj, loc, /*allow_base_move=*/true, why);
+    if (!p && budgetSpent()) {
+      failBudget();
+      rr.outcome = res_.reason;
+      return Outcome::Failed;
+    }
     if (!p) {
       fail(PlanStatus::NoClearanceLocation, why);
       rr.outcome = why;
@@ -693,6 +863,7 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
   world_.held_id = *id;
   world_.X_GO = r.X_OG.inverse();
   ++world_version_;
+  ++objects_version_;
   sym_.held = *id;
   sym_.location.erase(*id);
   for (auto f = sym_.obstructs.begin(); f != sym_.obstructs.end();)
@@ -718,6 +889,11 @@ Outcome Run::doPutDown(const GroundAction& a, bool clearance, int round, RoundRe
   if (!p) {
     std::string why;
     p = choosePutDown(*id, loc, /*allow_base_move=*/false, why);
+    if (!p && budgetSpent()) {
+      failBudget();
+      rr.outcome = res_.reason;
+      return Outcome::Failed;
+    }
     if (!p) {
       fail(PlanStatus::NoClearanceLocation, why);
       rr.outcome = why;
@@ -747,6 +923,7 @@ Outcome Run::doPutDown(const GroundAction& a, bool clearance, int round, RoundRe
   if (!p->place.retreat.empty()) world_.arm_q = p->place.retreat.waypoints.back();
   else if (!p->place.trajectory.empty()) world_.arm_q = p->place.trajectory.waypoints.back();
   ++world_version_;
+  ++objects_version_;
   sym_.held.reset();
   sym_.location[*id] = loc;
   ++sym_.put_downs[*id];
@@ -763,8 +940,27 @@ Outcome Run::doPutDown(const GroundAction& a, bool clearance, int round, RoundRe
 
 Outcome Run::verify(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr) {
   const std::string name = upper(plan[i].name);
-  if (name == "MOVEBASE") return doMoveBase(plan, i, round, rr);
-  if (name == "PICKUP") return doPickUp(plan[i], round, rr);
+  if (name == "MOVEBASE") {
+    // A base move to pick an obstacle: first ask whether it still has to be moved, so that
+    // no base move is made for a pick that is dropped.
+    const auto& a = plan[i];
+    if (a.args.size() == 3 && a.args[1].rfind("ROBOT_GP_", 0) == 0 && i + 1 < plan.size() &&
+        upper(plan[i + 1].name) == "PICKUP" && !plan[i + 1].args.empty()) {
+      const auto c = refs::objectId(plan[i + 1].args[0]);
+      if (c && a.args[1] == refs::graspBase(*c)) {
+        const Outcome o = recheckObstructions(*c, rr);
+        if (o != Outcome::Verified) return o;
+      }
+    }
+    return doMoveBase(plan, i, round, rr);
+  }
+  if (name == "PICKUP") {
+    if (const auto c = refs::objectId(plan[i].args.empty() ? std::string() : plan[i].args[0])) {
+      const Outcome o = recheckObstructions(*c, rr);
+      if (o != Outcome::Verified) return o;
+    }
+    return doPickUp(plan[i], round, rr);
+  }
   if (name == "PUTDOWNGENERAL") return doPutDown(plan[i], false, round, rr);
   if (name == "PUTDOWNFORCLEARANCE") return doPutDown(plan[i], true, round, rr);
   throw Error("task plan: unknown action '" + plan[i].name + "'");
@@ -781,6 +977,62 @@ void Run::exportRound(int round, const std::string& problem) {
   writeFileAtomic(dir / buf, problem);
 }
 
+namespace {
+double baseTrajectoryLength(const Pose2D& from, const BaseTrajectory& t) {
+  double len = 0.0;
+  Pose2D prev = from;
+  for (const auto& p : t.waypoints) {
+    len += std::hypot(p.x - prev.x, p.y - prev.y) + 0.3 * std::abs(wrapAngle(p.yaw - prev.yaw));
+    prev = p;
+  }
+  return len;
+}
+}  // namespace
+
+void Run::compactBaseMoves() {
+  std::vector<PlanAction> out;
+  WorldState before = res_.initial;  // the world before the action being looked at
+  for (std::size_t i = 0; i < res_.actions.size();) {
+    if (res_.actions[i].kind != ActionKind::MoveBase) {
+      before = res_.actions[i].after;
+      out.push_back(std::move(res_.actions[i]));
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < res_.actions.size() && res_.actions[j].kind == ActionKind::MoveBase) ++j;
+    // res_.actions[i, j): consecutive base moves, nothing else changes the world between them.
+    PlanAction m = res_.actions[j - 1];
+    m.base_from = res_.actions[i].base_from;
+    m.args[0] = res_.actions[i].args[0];
+    m.base_trajectory = {};
+    for (std::size_t k = i; k < j; ++k)
+      for (const auto& p : res_.actions[k].base_trajectory.waypoints)
+        if (m.base_trajectory.empty() || !(m.base_trajectory.waypoints.back() == p))
+          m.base_trajectory.waypoints.push_back(p);
+    const int folded = static_cast<int>(j - i);
+    if (m.base_from == m.base_to) {
+      // Back where it started (or never moved): no base move at all.
+      res_.stats.base_moves_merged += folded;
+    } else {
+      if (folded > 1 && cfg_.replan_merged_base_moves) {
+        // A direct path is usually shorter than the detour through the intermediate goals.
+        BaseMoveResult direct = motion_.moveBase(before, m.base_to);
+        if (direct.status == MotionStatus::Ok && !direct.trajectory.empty() && baseConsistent(before, direct) &&
+            direct.trajectory.waypoints.front() == m.base_from && direct.trajectory.waypoints.back() == m.base_to &&
+            baseTrajectoryLength(m.base_from, direct.trajectory) <
+                baseTrajectoryLength(m.base_from, m.base_trajectory) - 1e-9)
+          m.base_trajectory = std::move(direct.trajectory);
+      }
+      res_.stats.base_moves_merged += folded - 1;
+      before = m.after;
+      out.push_back(std::move(m));
+    }
+    i = j;
+  }
+  res_.actions = std::move(out);
+}
+
 PlanResult Run::run() {
   t0_ = Clock::now();
   calls0_ = motion_.calls();
@@ -789,6 +1041,9 @@ PlanResult Run::run() {
   if (!scene_.findObject(*target))
     throw Error("target object " + std::to_string(*target) + " is not in the scene");
   if (cfg_.grid_rows < 1 || cfg_.grid_cols < 1) throw Error("placement grid rows and cols must be >= 1");
+  if (cfg_.max_motion_calls < 0)
+    throw Error("max_motion_calls must be >= 0 (0 = unlimited), got " + std::to_string(cfg_.max_motion_calls));
+  if (!(cfg_.time_budget_s > 0)) throw Error("time_budget_s must be > 0 seconds");
   if (cfg_.goal_region && (cfg_.goal_region->max_W.x() <= cfg_.goal_region->min_W.x() ||
                            cfg_.goal_region->max_W.y() <= cfg_.goal_region->min_W.y()))
     throw Error("goal region: max must exceed min in x and y");
@@ -815,8 +1070,8 @@ PlanResult Run::run() {
       fail(PlanStatus::ReplanLimit, "gave up after " + std::to_string(cfg_.max_replans) + " replanning rounds");
       break;
     }
-    if (elapsed() > cfg_.time_budget_s) {
-      fail(PlanStatus::BudgetExhausted, "the time budget of " + std::to_string(cfg_.time_budget_s) + " s ran out");
+    if (budgetSpent()) {
+      failBudget();
       break;
     }
     const auto t_tp = Clock::now();
@@ -831,8 +1086,10 @@ PlanResult Run::run() {
     if (tp.status != TaskPlan::Status::Solved) {
       rr.outcome = std::string("task planner: ") + toString(tp.status);
       res_.rounds.push_back(rr);
-      if (tp.status == TaskPlan::Status::Timeout && elapsed() > cfg_.time_budget_s)
-        fail(PlanStatus::BudgetExhausted, "the time budget ran out in the task planner");
+      if (tp.status == TaskPlan::Status::Timeout && elapsed() > cfg_.time_budget_s) {
+        res_.time_capped = true;
+        fail(PlanStatus::BudgetExhausted, "the wall-clock safety cap (time_budget_s) was hit in the task planner");
+      }
       else
         fail(PlanStatus::TaskPlannerFailed, std::string("the task planner found no plan (") + toString(tp.status) +
                                                 (tp.message.empty() ? "" : ": " + tp.message) + ")");
@@ -841,8 +1098,9 @@ PlanResult Run::run() {
     rr.planned_actions = static_cast<int>(tp.steps.size());
     Outcome last = Outcome::Verified;
     for (std::size_t i = 0; i < tp.steps.size(); ++i) {
-      if (elapsed() > cfg_.time_budget_s) {
-        fail(PlanStatus::BudgetExhausted, "the time budget of " + std::to_string(cfg_.time_budget_s) + " s ran out");
+      if (budgetSpent()) {
+        failBudget();
+        rr.outcome = res_.reason;
         last = Outcome::Failed;
         break;
       }
@@ -867,6 +1125,7 @@ PlanResult Run::run() {
   }
   // The target's path for pictures.
   if (paths_.count(goal_.target_id)) res_.target_path = sweptOf(goal_.target_id);
+  if (cfg_.compact_base_moves) compactBaseMoves();
 
   std::map<int, int> downs;
   for (const auto& a : res_.actions)

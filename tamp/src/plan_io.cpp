@@ -184,11 +184,15 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   st["path_reuses"] = s.path_reuses;
   st["ngr_relaxed"] = s.ngr_relaxed;
   st["motion_rejected"] = s.motion_rejected;
+  st["obstruction_rechecks"] = s.obstruction_rechecks;
+  st["obstructions_dropped"] = s.obstructions_dropped;
+  st["base_moves_merged"] = s.base_moves_merged;
   st["actions"] = s.actions;
   if (include_timing)
     st["time_s"] = {{"task_planning", s.task_planning_s}, {"motion_planning", s.motion_planning_s},
                     {"pose_generation", s.pose_generation_s}, {"total", s.total_s}};
   j["stats"] = st;
+  j["time_capped"] = p.time_capped;
   j["assumptions"] = p.assumptions;
   ordered_json rounds = ordered_json::array();
   for (const auto& r : p.rounds)
@@ -280,6 +284,9 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
     p.stats.path_reuses = s.value("path_reuses", 0);
     p.stats.ngr_relaxed = s.value("ngr_relaxed", 0);
     p.stats.motion_rejected = s.value("motion_rejected", 0);
+    p.stats.obstruction_rechecks = s.value("obstruction_rechecks", 0);
+    p.stats.obstructions_dropped = s.value("obstructions_dropped", 0);
+    p.stats.base_moves_merged = s.value("base_moves_merged", 0);
     p.stats.actions = s.value("actions", 0);
     if (s.contains("time_s")) {
       const auto& t = s["time_s"];
@@ -289,6 +296,7 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
       p.stats.total_s = t.value("total", 0.0);
     }
   }
+  p.time_capped = j.value("time_capped", false);
   if (j.contains("assumptions"))
     for (const auto& a : j["assumptions"]) p.assumptions.push_back(a.get<std::string>());
   if (j.contains("rounds"))
@@ -353,6 +361,21 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
       << p.stats.motion_planner_calls << " motion-planner calls";
   if (p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
   out << "\n";
+  if (p.stats.base_moves_merged > 0)
+    out << "Compacted: " << p.stats.base_moves_merged
+        << " base move(s) folded into the next one or dropped (the robot already stood there)\n";
+  if (p.stats.obstructions_dropped > 0)
+    out << "Re-checked: " << p.stats.obstructions_dropped << " obstructs fact(s) dropped before moving an obstacle ("
+        << p.stats.obstruction_rechecks << " re-check reaches)\n";
+  if (p.time_capped) out << "Note: the wall-clock safety cap ended the run; the result depends on the machine's load\n";
+  if (!p.rounds.empty()) {
+    out << "\nRounds (Algorithm 1):\n";
+    for (const auto& r : p.rounds) {
+      out << "  round " << r.round << ": " << r.verified_actions << " of " << r.planned_actions
+          << " planned actions verified; " << r.outcome << "\n";
+      for (const auto& f : r.learned) out << "      " << f << "\n";
+    }
+  }
   if (!p.success()) out << "Outcome: " << toString(p.status) << ": " << p.reason << "\n";
   for (const auto& a : p.assumptions) out << "Assumption: " << a << "\n";
   (void)scene;

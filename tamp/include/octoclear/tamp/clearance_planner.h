@@ -48,7 +48,14 @@ struct TampConfig {
   GraspSet grasps = GraspSet::Side;       ///< paper's experiment: side grasps only
   std::uint64_t seed = 0;                 ///< every random choice derives from it
   std::optional<int> target_id;           ///< default: the scene's target_id
-  double time_budget_s = 30.0;            ///< wall clock for the whole run
+  /// Deterministic work budget: motion-level calls (reach, place, base move; counted with
+  /// MotionInterface::calls()) the whole run may make; 0 = unlimited. When spent the run ends
+  /// with budget_exhausted and a reason naming this budget. Same inputs, same outcome.
+  long max_motion_calls = 4000;
+  /// Wall-clock safety cap for the whole run, seconds. Only a guard against a hung machine:
+  /// hitting it ends the run with budget_exhausted and sets PlanResult::time_capped (results
+  /// then depend on machine load).
+  double time_budget_s = 120.0;
   int max_replans = 60;                   ///< replanning rounds after the first
   double task_planner_timeout_s = 10.0;   ///< per task-planner call
   double motion_timeout_s = 0.5;          ///< per motion-planner call
@@ -68,6 +75,20 @@ struct TampConfig {
   /// When no clearance location avoids the whole NGR, fall back to one that avoids the
   /// target's part (counted in stats.ngr_relaxed) instead of failing.
   bool relax_ngr_when_full = true;
+  /// Before an obstacle C is picked, ask the motion level (a reach from the current world,
+  /// C kept in place) whether each object C was learned to obstruct still needs C moved; drop
+  /// the obstructs facts that no longer hold and replan instead of moving C. A path's known
+  /// blockers only shrink this way; see max_obstruction_drops for relearned facts.
+  bool recheck_obstructions = true;
+  /// How often one fact obstructs(b, traj, x) may be dropped by a re-check (it can be learned
+  /// again when a later pick of x finds b in the way): bounds the loop.
+  int max_obstruction_drops = 2;
+  /// After planning, fold consecutive MOVEBASE actions of the plan into one and drop base
+  /// moves that end where they start ("no move needed"); counted in stats.base_moves_merged.
+  bool compact_base_moves = true;
+  /// When base moves are folded, ask the motion level once for a direct path (kept when it
+  /// passes the validator's check and is shorter than the concatenated one).
+  bool replan_merged_base_moves = true;
   std::optional<GoalRegion> goal_region;  ///< goal: target put down there (default: grasped)
   std::string export_pddl_dir;            ///< when set: domain + problem of every round written there
 };
@@ -79,7 +100,7 @@ enum class PlanStatus {
   ObstacleUnreachable,   ///< an obstacle that must be moved cannot be grasped itself
   NoClearanceLocation,   ///< nowhere to put an obstacle down
   TaskPlannerFailed,     ///< the task planner found no plan (unsolvable or timed out)
-  BudgetExhausted,       ///< the time budget ran out
+  BudgetExhausted,       ///< the motion-call budget was spent (or the wall-clock cap hit)
   ReplanLimit,           ///< too many replanning rounds
   MotionFailed,          ///< a base move or other motion failed for another reason
 };
@@ -126,6 +147,9 @@ struct PlanStats {
   int path_reuses = 0;              ///< picks that reused a stored collision-free path
   int ngr_relaxed = 0;              ///< put-downs that had to fall back to the target's NGR
   int motion_rejected = 0;          ///< motion answers that failed the validator's checks (retried)
+  int obstruction_rechecks = 0;     ///< reaches asked before moving an obstacle (recheck_obstructions)
+  int obstructions_dropped = 0;     ///< obstructs facts dropped by those re-checks
+  int base_moves_merged = 0;        ///< MOVEBASE actions folded into a neighbour or dropped (compaction)
   int actions = 0;
   double task_planning_s = 0.0;
   double motion_planning_s = 0.0;
@@ -164,6 +188,9 @@ struct PlanResult {
   SweptRegion target_path;          ///< swept volume of the path to the target (+ its volume)
   WorldState initial;
   PlanStats stats;
+  /// True when the wall-clock safety cap (TampConfig::time_budget_s) ended the run: the result
+  /// then depends on the machine's load, not only on the inputs.
+  bool time_capped = false;
   /// What the plan assumes about space nobody has seen (MotionInterface::assumptions), e.g.
   /// "space hidden by OBJECT3 assumed free after it was moved: 120 voxels".
   std::vector<std::string> assumptions;

@@ -566,6 +566,16 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
       q.rng = &rng_;
     } else {
       ngr = cfg_.method == Method::Ngr ? fullNgr(id) : targetNgr();
+      if (cfg_.method == Method::Dogar) {
+        // isClearanceLocation(loc, id, tar): at loc, id no longer blocks tar. With the target's
+        // part only, an obstacle cleared for another obstacle tar could go straight back onto
+        // tar's path (and be moved again, round after round): keep tar's path out too.
+        for (const auto& [l, o, tar] : sym_.clearance)
+          if (l == loc && o == id && tar != goal_.target_id && world_.X_WO.count(tar)) {
+            if (paths_.count(tar) && samePose(paths_.at(tar).X_WO, world_.X_WO.at(tar))) ngr.unite(sweptOf(tar));
+            else ngr.addObject(scene_.findObject(tar)->shape, world_.X_WO.at(tar));
+          }
+      }
       q.ngr = &ngr;
     }
     cands = putDownCandidates(scene_, world_, id, world_.base, motion_, q, &rec.considered_W);

@@ -335,10 +335,25 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
       << p.stats.replanning_rounds << " replanning rounds, status " << toString(p.status) << "):\n\n";
   int step = 0;
   auto deg = [](double r) { return r * 180.0 / M_PI; };
+  std::string at = refs::kRobotInit;  // the reference the robot's base stands at
+  Pose2D at_pose = p.initial.base;
   for (const auto& a : p.actions) {
     out << ++step << " " << a.name << "\n  (";
     for (std::size_t i = 0; i < a.args.size(); ++i) out << (i ? " " : "") << a.args[i];
     out << ")\n";
+    // Compacted plans leave out base moves that go nowhere: then the action's base reference
+    // names the pose the robot already stands at under another reference.
+    const std::size_t base_arg = a.kind == ActionKind::MoveBase ? 0 : a.kind == ActionKind::PutDownForClearance ? 4 : 3;
+    if (base_arg < a.args.size() && a.args[base_arg] != at)
+      out << "    " << a.args[base_arg] << " = " << at << " (" << at_pose.x << ", " << at_pose.y << ", "
+          << std::setprecision(1) << deg(at_pose.yaw) << std::setprecision(3)
+          << " deg): the robot already stands there, no base move\n";
+    if (a.kind == ActionKind::MoveBase && a.args.size() > 1) {
+      at = a.args[1];
+      at_pose = a.base_to;
+    } else if (base_arg < a.args.size()) {
+      at = a.args[base_arg];
+    }
     if (a.kind == ActionKind::MoveBase) {
       out << "    base (" << a.base_from.x << ", " << a.base_from.y << ", " << std::setprecision(1)
           << deg(a.base_from.yaw) << " deg) -> (" << std::setprecision(3) << a.base_to.x << ", " << a.base_to.y

@@ -1053,7 +1053,7 @@ PlanResult Run::run() {
   if (cfg_.grid_rows < 1 || cfg_.grid_cols < 1) throw Error("placement grid rows and cols must be >= 1");
   if (cfg_.max_motion_calls < 0)
     throw Error("max_motion_calls must be >= 0 (0 = unlimited), got " + std::to_string(cfg_.max_motion_calls));
-  if (!(cfg_.time_budget_s > 0)) throw Error("time_budget_s must be > 0 seconds");
+  if (!(cfg_.time_budget_s >= 0)) throw Error("time_budget_s must be >= 0 seconds");
   if (cfg_.goal_region && (cfg_.goal_region->max_W.x() <= cfg_.goal_region->min_W.x() ||
                            cfg_.goal_region->max_W.y() <= cfg_.goal_region->min_W.y()))
     throw Error("goal region: max must exceed min in x and y");

@@ -134,7 +134,16 @@ TEST(ClearanceStatus, BudgetExhausted) {
   PointArmMotion m(s);
   TampConfig cfg;
   cfg.time_budget_s = 0.0;
-  EXPECT_EQ(run(s, m, cfg).status, PlanStatus::BudgetExhausted);
+  const PlanResult r = run(s, m, cfg);
+  EXPECT_EQ(r.status, PlanStatus::BudgetExhausted);
+  EXPECT_TRUE(r.time_capped);  // the wall-clock cap, not the motion budget
+  PointArmMotion m2(s);
+  TampConfig calls;
+  calls.max_motion_calls = 1;  // the target's reach only
+  const PlanResult c = run(s, m2, calls);
+  EXPECT_EQ(c.status, PlanStatus::BudgetExhausted);
+  EXPECT_FALSE(c.time_capped);
+  EXPECT_EQ(c.stats.motion_planner_calls, 1);
 }
 
 TEST(ClearanceStatus, ReplanLimit) {
@@ -165,6 +174,7 @@ TEST(ClearanceLoop, LearnsFromTheBlockingReportAndKeepsTheVerifiedPrefix) {
   ScriptedMotion m(s);
   TampConfig cfg;
   cfg.method = Method::Ngr;
+  cfg.compact_base_moves = false;  // keep the idle base move of round 0 to see the prefix
   const PlanResult r = run(s, m, cfg);
   ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
   // Round 0: PICKUP 1 blocked by 2 and 3; the NGR probe of 2's path finds 3 in its way.

@@ -8,7 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "octoclear/tamp/footprint.h"
 #include "octoclear/tamp/pose_generation.h"
+#include "octoclear/tamp/validator.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 
@@ -102,6 +104,27 @@ bool samePose(const Pose& a, const Pose& b) {
          (a.linear() - b.linear()).norm() < 1e-9;
 }
 
+/// The validator's rules (validator.h defaults): the loop holds every motion answer to them
+/// before binding it, so that the validator never rejects a plan the loop accepted.
+const ValidatorConfig& rules() {
+  static const ValidatorConfig c{};
+  return c;
+}
+bool closePose(const Pose& a, const Pose& b) {
+  if ((a.translation() - b.translation()).norm() > rules().position_tolerance_m) return false;
+  const Eigen::AngleAxisd d(a.linear().transpose() * b.linear());
+  return std::abs(d.angle()) <= rules().angle_tolerance_rad;
+}
+bool closeBase(const Pose2D& a, const Pose2D& b) {
+  return std::hypot(a.x - b.x, a.y - b.y) <= rules().position_tolerance_m &&
+         std::abs(wrapAngle(a.yaw - b.yaw)) <= rules().angle_tolerance_rad;
+}
+/// True when a TCP position (object frame) lies on the object, as the validator requires.
+bool tcpOnObject(const world_model::Shape& shape, const Vec3& p_O) {
+  return std::abs(p_O.z()) <= 0.5 * shape.height_m + rules().position_tolerance_m &&
+         footprintContains(footprintOf(shape, Pose::Identity()), p_O.head<2>(), rules().position_tolerance_m);
+}
+
 /// A path to an object found with the movable objects ignored (kept for the NGR and reused
 /// when it has become free).
 struct StoredPath {
@@ -168,11 +191,21 @@ class Run {
     if (object_id >= 0) q.fixed_ids = fixedFor(object_id);
     return q;
   }
+  /// The motion level's grasp candidates of an object, without those whose TCP is not on the
+  /// object (the validator rejects such a grasp: e.g. a side grasp's TCP height above a flat box).
   const std::vector<GraspCandidate>& graspsOf(int id) {
     auto it = grasps_.find(id);
     if (it != grasps_.end()) return it->second;
-    return grasps_[id] = motion_.grasps(*scene_.findObject(id), cfg_.grasps);
+    const auto* o = scene_.findObject(id);
+    std::vector<GraspCandidate> kept;
+    for (const auto& g : motion_.grasps(*o, cfg_.grasps))
+      if (tcpOnObject(o->shape, g.X_OG.translation())) kept.push_back(g);
+    return grasps_[id] = std::move(kept);
   }
+  /// Why a pick answer breaks the validator's grasp rules ("" when it does not): the contact
+  /// segment where the validator allows it and short enough, the arm ending at the declared
+  /// grasp, the TCP on the object.
+  std::string pickGraspIssue(int id, const MotionResult& r, const Pose2D& base) const;
   std::vector<int> fixedFor(int id) const;
   std::vector<Vec3> tcpPath(const Pose2D& base, const ArmTrajectory& t) const {
     std::vector<Vec3> out;
@@ -188,9 +221,14 @@ class Run {
   /// True when a put-down (path with the object held, the put-down pose, the retreat) passes
   /// the validator's rules in the world `w` (object held, base set).
   bool placeConsistent(const WorldState& w, int id, const MotionResult& place) const;
+  /// The validator's rule for the part of a path where the gripper may touch its own object:
+  /// it ends the path or starts it, and the TCP travels at most max_contact_travel_m in it.
+  bool contactAllowed(const Pose2D& base, const ArmTrajectory& t) const;
   /// True when a base path passes the validator's check.
-  bool baseConsistent(const WorldState& w, const BaseMoveResult& mb) const {
-    return mb.trajectory.empty() || motion_.checkBasePath(w, mb.trajectory).free();
+  bool baseConsistent(const WorldState& w, const BaseMoveResult& mb, const Pose2D& goal) const {
+    if (mb.trajectory.empty()) return closeBase(w.base, goal);
+    return closeBase(mb.trajectory.waypoints.front(), w.base) && closeBase(mb.trajectory.waypoints.back(), goal) &&
+           motion_.checkBasePath(w, mb.trajectory).free();
   }
   const SweptRegion& sweptOf(int id);
   SweptRegion targetNgr();
@@ -295,12 +333,39 @@ PathCheck Run::pickPathCheck(int id, const ArmTrajectory& t, const Pose2D& base)
   return out;
 }
 
+bool Run::contactAllowed(const Pose2D& base, const ArmTrajectory& t) const {
+  if (!t.hasContact()) return true;
+  const int n = static_cast<int>(t.waypoints.size());
+  if (t.contact_end >= n || !(t.contact_end == n - 1 || t.contact_begin == 0)) return false;
+  const double d = (motion_.tcpPose(base, t.waypoints[t.contact_begin]).translation() -
+                    motion_.tcpPose(base, t.waypoints[t.contact_end]).translation()).norm();
+  return d <= rules().max_contact_travel_m;
+}
+
+std::string Run::pickGraspIssue(int id, const MotionResult& r, const Pose2D& base) const {
+  const ArmTrajectory& t = r.trajectory;
+  if (t.waypoints.size() < 2) return "the pick has no arm trajectory";
+  if (!contactAllowed(base, t)) return "the contact segment is misplaced or longer than the validator allows";
+  const Pose X_WG = motion_.tcpPose(base, t.waypoints.back());
+  const Pose& X_WO = world_.X_WO.at(id);
+  if (!closePose(X_WO.inverse() * X_WG, r.X_OG)) return "the arm ends away from the declared grasp (IK residual)";
+  if (!tcpOnObject(scene_.findObject(id)->shape, X_WO.inverse() * X_WG.translation()))
+    return "the grasp is not on the object";
+  return {};
+}
+
 bool Run::placeConsistent(const WorldState& w, int id, const MotionResult& pl) const {
+  const auto& shape = scene_.findObject(id)->shape;
   if (pl.trajectory.waypoints.size() < 2 || pl.trajectory.waypoints.front() != w.arm_q) return false;
   if (!motion_.checkArmPath(w, pl.trajectory).free()) return false;
+  // Where the gripper really leaves the object (the validator's derivation) must be the
+  // declared put-down pose, position and orientation, upright on the table top.
   const Pose X_put = motion_.tcpPose(w.base, pl.trajectory.waypoints.back()) * w.X_GO;
   if ((X_put.translation() - pl.X_WO_placed.translation()).norm() > 1e-3) return false;
-  if (std::abs(X_put.translation().z() - 0.5 * scene_.findObject(id)->shape.height_m) > 4.9e-3) return false;
+  if (!closePose(X_put, pl.X_WO_placed)) return false;
+  if (pl.X_WO_placed.linear().col(2).z() < std::cos(rules().angle_tolerance_rad)) return false;
+  if (std::abs(X_put.translation().z() - 0.5 * shape.height_m) > 4.9e-3) return false;
+  if (std::abs(pl.X_WO_placed.translation().z() - 0.5 * shape.height_m) > 4.9e-3) return false;
   if (!placementFree(scene_, w, id, pl.X_WO_placed, 0.0, 0.0)) return false;
   if (pl.retreat.empty()) return true;
   WorldState placed = w;
@@ -309,11 +374,14 @@ bool Run::placeConsistent(const WorldState& w, int id, const MotionResult& pl) c
   const auto& r = pl.retreat.waypoints;
   if (r.front() != pl.trajectory.waypoints.back()) return false;
   if (!pl.retreat.hasContact()) return motion_.checkArmPath(placed, pl.retreat).free();
+  if (!contactAllowed(w.base, pl.retreat)) return false;
   WorldState without = placed;
   without.X_WO.erase(id);
+  ArmTrajectory before{{r.begin(), r.begin() + pl.retreat.contact_begin + 1}};
   ArmTrajectory contact{{r.begin() + pl.retreat.contact_begin, r.begin() + pl.retreat.contact_end + 1}};
   ArmTrajectory rest{{r.begin() + pl.retreat.contact_end, r.end()}};
-  return motion_.checkArmPath(without, contact).free() &&
+  return (before.waypoints.size() < 2 || motion_.checkArmPath(placed, before).free()) &&
+         motion_.checkArmPath(without, contact).free() &&
          (rest.waypoints.size() < 2 || motion_.checkArmPath(placed, rest).free());
 }
 
@@ -476,7 +544,7 @@ Outcome Run::recheckObstructions(int c, RoundRecord& rr) {
     MotionResult r = motion_.reach(w, x, graspsOf(x), q);
     res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
     ++res_.stats.obstruction_rechecks;
-    if (r.status != MotionStatus::Ok) continue;
+    if (r.status != MotionStatus::Ok || !pickGraspIssue(x, r, w.base).empty()) continue;
     // What the path touches in the real world, by the validator's rules.
     const PathCheck pc = pickPathCheck(x, r.trajectory, w.base);
     if (pc.hits_static) continue;
@@ -625,7 +693,7 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
     WorldState w = world_;
     if (!(c.base == world_.base)) {
       p.base_move = motion_.moveBase(world_, c.base);
-      if (p.base_move.status == MotionStatus::Ok && !baseConsistent(world_, p.base_move)) {
+      if (p.base_move.status == MotionStatus::Ok && !baseConsistent(world_, p.base_move, c.base)) {
         p.base_move.status = MotionStatus::Unreachable;
         ++res_.stats.motion_rejected;
       }
@@ -717,9 +785,9 @@ Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, in
   if (!have_move) {
     const auto t = Clock::now();
     mb = motion_.moveBase(world_, goal);
-    if (mb.status == MotionStatus::Ok && !baseConsistent(world_, mb)) {
+    if (mb.status == MotionStatus::Ok && !baseConsistent(world_, mb, goal)) {
       mb.status = MotionStatus::Unreachable;
-      mb.message = "the base path found touches the table";
+      mb.message = "the base path found touches the table or does not join the start and the goal";
       ++res_.stats.motion_rejected;
     }
     res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
@@ -769,7 +837,8 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
   MotionResult r;
   auto it = paths_.find(*id);
   if (it != paths_.end() && samePose(it->second.X_WO, world_.X_WO.at(*id)) && it->second.base == world_.base &&
-      pickPathFree(*id, it->second.result.trajectory)) {
+      pickPathFree(*id, it->second.result.trajectory) &&
+      pickGraspIssue(*id, it->second.result, world_.base).empty()) {
     r = it->second.result;
     r.status = MotionStatus::Ok;
     r.blockers.clear();
@@ -780,6 +849,13 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
       if (r.status != MotionStatus::Ok) break;
       // Hold the motion level's answer to the validator's rules; objects it touches after all
       // count as blockers, unless they wait for this object (then plan again, once).
+      if (const std::string issue = pickGraspIssue(*id, r, world_.base); !issue.empty()) {
+        // Breaks the validator's grasp rules: plan again (another seed), else unreachable.
+        ++res_.stats.motion_rejected;
+        r.status = MotionStatus::Unreachable;
+        r.message = issue;
+        continue;
+      }
       const PathCheck c = pickPathCheck(*id, r.trajectory);
       if (c.free()) break;
       ++res_.stats.motion_rejected;
@@ -871,7 +947,9 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
   act.tcp_path_W = tcpPath(world_.base, r.trajectory);
   world_.arm_q = r.trajectory.waypoints.back();
   world_.held_id = *id;
-  world_.X_GO = r.X_OG.inverse();
+  // The object sits in the gripper where the arm really ends (IK's residual included), as the
+  // validator derives it, not at the nominal grasp.
+  world_.X_GO = motion_.tcpPose(world_.base, world_.arm_q).inverse() * world_.X_WO.at(*id);
   ++world_version_;
   ++objects_version_;
   sym_.held = *id;
@@ -1028,7 +1106,7 @@ void Run::compactBaseMoves() {
       if (folded > 1 && cfg_.replan_merged_base_moves) {
         // A direct path is usually shorter than the detour through the intermediate goals.
         BaseMoveResult direct = motion_.moveBase(before, m.base_to);
-        if (direct.status == MotionStatus::Ok && !direct.trajectory.empty() && baseConsistent(before, direct) &&
+        if (direct.status == MotionStatus::Ok && !direct.trajectory.empty() && baseConsistent(before, direct, m.base_to) &&
             direct.trajectory.waypoints.front() == m.base_from && direct.trajectory.waypoints.back() == m.base_to &&
             baseTrajectoryLength(m.base_from, direct.trajectory) <
                 baseTrajectoryLength(m.base_from, m.base_trajectory) - 1e-9)

@@ -371,18 +371,6 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
       out << "\n";
     }
   }
-  out << "\nStatistics: " << p.stats.obstacles_moved << " obstacles moved, " << p.stats.moved_twice_or_more
-      << " moved twice or more (" << p.stats.obstacle_moves << " put-downs), " << p.stats.task_planner_calls << " task-planner calls, "
-      << p.stats.motion_planner_calls << " motion-planner calls";
-  if (p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
-  out << "\n";
-  if (p.stats.base_moves_merged > 0)
-    out << "Compacted: " << p.stats.base_moves_merged
-        << " base move(s) folded into the next one or dropped (the robot already stood there)\n";
-  if (p.stats.obstructions_dropped > 0)
-    out << "Re-checked: " << p.stats.obstructions_dropped << " obstructs fact(s) dropped before moving an obstacle ("
-        << p.stats.obstruction_rechecks << " re-check reaches)\n";
-  if (p.time_capped) out << "Note: the wall-clock safety cap ended the run; the result depends on the machine's load\n";
   if (!p.rounds.empty()) {
     out << "\nRounds (Algorithm 1):\n";
     for (const auto& r : p.rounds) {
@@ -391,6 +379,19 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
       for (const auto& f : r.learned) out << "      " << f << "\n";
     }
   }
+  out << "\n";
+  if (p.stats.base_moves_merged > 0)
+    out << "Compacted: " << p.stats.base_moves_merged
+        << " base move(s) folded into the next one or dropped (the robot already stood there)\n";
+  if (p.stats.obstructions_dropped > 0)
+    out << "Re-checked: " << p.stats.obstructions_dropped << " obstructs fact(s) dropped before moving an obstacle ("
+        << p.stats.obstruction_rechecks << " re-check reaches)\n";
+  if (p.time_capped) out << "Note: the wall-clock safety cap ended the run; the result depends on the machine's load\n";
+  out << "Statistics: " << p.stats.obstacles_moved << " obstacles moved, " << p.stats.moved_twice_or_more
+      << " moved twice or more (" << p.stats.obstacle_moves << " put-downs), " << p.stats.task_planner_calls << " task-planner calls, "
+      << p.stats.motion_planner_calls << " motion-planner calls";
+  if (p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
+  out << "\n";
   if (!p.success()) out << "Outcome: " << toString(p.status) << ": " << p.reason << "\n";
   for (const auto& a : p.assumptions) out << "Assumption: " << a << "\n";
   (void)scene;

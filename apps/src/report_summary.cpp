@@ -271,6 +271,13 @@ std::string summaryMarkdown(const SummaryInput& in) {
     ++failures[r.method][status];
     example.emplace(r.method + "|" + status, r.reason);
   }
+  int capped = 0;
+  for (const auto& r : in.rows) capped += r.time_capped ? 1 : 0;
+  md << "\n## Runs ended by the wall-clock safety cap\n\n"
+     << capped << " of " << in.rows.size()
+     << " runs. The planner's budget is deterministic (motion-planner calls, `--max-motion-calls`); "
+        "the wall clock (`--time-budget`) is only a safety cap, and a run it ends depends on the "
+        "machine's load.\n";
   md << "\n## Runs without a validated plan\n\n";
   if (failures.empty()) {
     md << "None.\n";

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <thread>
 
 #include "e2e_cli_support.h"
@@ -47,6 +48,50 @@ class BenchCli : public ::testing::Test {
 };
 fs::path* BenchCli::ref_dir_ = nullptr;
 CommandResult* BenchCli::ref_result_ = nullptr;
+
+// The paired comparison keeps only the scenes where every method's plan was validated; the
+// columns added later come after "host", so older readers of runs.csv keep working.
+TEST_F(BenchCli, SummaryHasAPairedComparisonAndAppendedColumns) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const auto lines = readLines(refOut() / "runs.csv");
+  ASSERT_GT(lines.size(), 1u);
+  const auto header = csvSplit(lines[0]);
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(col("host"), header.size());
+  EXPECT_EQ(col("time_capped"), col("host") + 1);
+  EXPECT_EQ(col("obstructions_dropped"), col("host") + 2);
+  EXPECT_EQ(col("base_moves_merged"), col("host") + 3);
+  // scene -> method -> moved, validated rows of 15 objects
+  std::map<std::string, std::map<std::string, double>> by_scene;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = csvSplit(lines[i]);
+    EXPECT_EQ(f[col("time_capped")], "0") << lines[i];
+    if (f[col("objects")] == "15" && f[col("validated")] == "1")
+      by_scene[f[col("scene")]][f[col("method")]] = std::stod(f[col("obstacles_moved")]);
+  }
+  int n = 0;
+  double ngr = 0, sri = 0;
+  for (const auto& [scene, m] : by_scene)
+    if (m.size() == 2) {
+      ++n;
+      ngr += m.at("ngr");
+      sri += m.at("srivastava");
+    }
+  const std::string md = slurp(refOut() / "summary.md");
+  EXPECT_NE(md.find("## Paired comparison"), std::string::npos) << md;
+  char row[128];
+  if (n > 0)
+    std::snprintf(row, sizeof row, "| 15 | %d | %.2f / ", n, ngr / n);
+  else
+    std::snprintf(row, sizeof row, "| 15 | 0 | – |");
+  EXPECT_NE(md.find(row), std::string::npos) << "expected '" << row << "' in\n" << md;
+  if (n > 0) {
+    std::snprintf(row, sizeof row, "| %.2f / ", sri / n);
+    EXPECT_NE(md.find(row), std::string::npos) << row;
+  }
+}
 
 TEST_F(BenchCli, WritesRowsSummaryAndPicture) {
   ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;

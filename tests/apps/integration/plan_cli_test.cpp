@@ -85,6 +85,34 @@ TEST(PlanCli, ExpectedFailureIsExitOneWithTheReason) {
   EXPECT_EQ(j["status"], "budget_exhausted");
 }
 
+// The deterministic budget: the same scene and --max-motion-calls end at the same point on
+// any machine, the reason names the budget, and plan.json says the wall clock played no part.
+TEST(PlanCli, MotionCallBudgetIsExitOneAndDeterministic) {
+  const fs::path dir = scratchDir("plan_cli_calls");
+  const fs::path scene = paperScene(dir, 40, 2);
+  std::string first;
+  for (const char* out : {"a", "b"}) {
+    const int rc = runCli("plan --scene " + scene.string() + " --motion point-arm --max-motion-calls 2 --no-timing --out " +
+                              (dir / out).string(),
+                          dir / "log.txt");
+    EXPECT_EQ(rc, 1) << octoclear::readFile(dir / "log.txt");
+    EXPECT_NE(octoclear::readFile(dir / "log.txt").find("max_motion_calls"), std::string::npos)
+        << octoclear::readFile(dir / "log.txt");
+    const std::string text = octoclear::readFile(dir / out / "plan.json");
+    const auto j = nlohmann::json::parse(text);
+    EXPECT_EQ(j["status"], "budget_exhausted");
+    EXPECT_EQ(j["time_capped"], false);
+    EXPECT_GE(j["stats"]["motion_planner_calls"].get<int>(), 2);
+    if (first.empty()) first = text;
+    else EXPECT_EQ(text, first) << "the same budget gives the same file";
+  }
+  // The help names the flag with its default.
+  runCli("plan --help", dir / "help.txt");
+  const std::string help = octoclear::readFile(dir / "help.txt");
+  EXPECT_NE(help.find("--max-motion-calls"), std::string::npos) << help;
+  EXPECT_NE(help.find("default: 4000"), std::string::npos) << help;
+}
+
 TEST(PlanCli, BadInputIsExitTwo) {
   const fs::path dir = scratchDir("plan_cli_bad");
   const fs::path scene = paperScene(dir, 15, 1);

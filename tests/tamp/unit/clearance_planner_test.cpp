@@ -76,7 +76,9 @@ TEST(ClearancePlanner, OneBlockerIsMovedOnceAsInFig13) {
               (std::vector<std::string>{"OBJECT36", "LARM", "LGRIPPER", "ROBOT_GP_OBJECT36", "LARM_GP_OBJECT36",
                                         "LARM_MP_OBJECT36", "LOC_OBJECT36"}));
     EXPECT_EQ(r.result.actions[1].args.back(), "TABLE1_LOC36");
-    if (m != Method::Srivastava) EXPECT_EQ(r.result.actions[1].args[1], "OBJECT1");
+    if (m != Method::Srivastava) {
+      EXPECT_EQ(r.result.actions[1].args[1], "OBJECT1");
+    }
     // The first round learned the obstruction.
     ASSERT_GE(r.result.rounds.size(), 2u);
     EXPECT_EQ(r.result.rounds[0].outcome, "PICKUP OBJECT1 blocked by OBJECT36");
@@ -173,7 +175,9 @@ TEST(ClearancePlanner, ObstructionDropsAreBoundedPerFact) {
         for (const auto& f : rr.learned)
           if (f.rfind("dropped (obstructs ", 0) == 0) ++per_fact[f.substr(0, f.find(')'))];
       for (const auto& [f, n] : per_fact) EXPECT_LE(n, TampConfig{}.max_obstruction_drops) << f;
-      if (r.result.success()) EXPECT_TRUE(r.report.valid) << r.report.summary();
+      if (r.result.success()) {
+        EXPECT_TRUE(r.report.valid) << r.report.summary();
+      }
     }
     TampConfig none;
     none.max_obstruction_drops = 0;
@@ -234,7 +238,9 @@ TEST(ClearancePlanner, CompactedPlansHaveNoIdleOrConsecutiveBaseMoves) {
       ++moves;
       EXPECT_FALSE(a.base_from == a.base_to) << "step " << i + 1;
       EXPECT_FALSE(a.base_trajectory.empty()) << "step " << i + 1;
-      if (i + 1 < r.result.actions.size()) EXPECT_NE(r.result.actions[i + 1].kind, ActionKind::MoveBase);
+      if (i + 1 < r.result.actions.size()) {
+        EXPECT_NE(r.result.actions[i + 1].kind, ActionKind::MoveBase);
+      }
     }
     EXPECT_GE(moves, 1);
     // Without compaction the same run has more MOVEBASE actions, and is valid too.

@@ -224,11 +224,18 @@ class Run {
   /// The validator's rule for the part of a path where the gripper may touch its own object:
   /// it ends the path or starts it, and the TCP travels at most max_contact_travel_m in it.
   bool contactAllowed(const Pose2D& base, const ArmTrajectory& t) const;
-  /// True when a base path passes the validator's check.
+  /// True when a base move (its arm motion first, then the drive) passes the validator's
+  /// checks: the arm motion starts where the arm is and touches nothing, the drive joins the
+  /// start and `goal` and touches nothing.
   bool baseConsistent(const WorldState& w, const BaseMoveResult& mb, const Pose2D& goal) const {
+    WorldState driven = w;
+    if (!mb.arm_before.empty()) {
+      if (mb.arm_before.waypoints.front() != w.arm_q || !motion_.checkArmPath(w, mb.arm_before).free()) return false;
+      driven.arm_q = mb.arm_before.waypoints.back();
+    }
     if (mb.trajectory.empty()) return closeBase(w.base, goal);
     return closeBase(mb.trajectory.waypoints.front(), w.base) && closeBase(mb.trajectory.waypoints.back(), goal) &&
-           motion_.checkBasePath(w, mb.trajectory).free();
+           motion_.checkBasePath(driven, mb.trajectory).free();
   }
   const SweptRegion& sweptOf(int id);
   SweptRegion targetNgr();
@@ -681,11 +688,16 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
   std::optional<PendingPutDown> found;
   const std::size_t n_primary = cands.size();
   cands.insert(cands.end(), fallback.begin(), fallback.end());
+  // Each group (workspace, with a base move, the fallback) gets its own attempts, so that a
+  // crowded workspace does not use up the tries before a base move is considered.
+  std::map<int, int> group_attempts;
   for (std::size_t ci = 0; ci < cands.size(); ++ci) {
     const auto& c = cands[ci];
-    if (attempts >= 2 * cfg_.max_put_down_attempts || budgetSpent()) break;
-    if (ci == n_primary && ci > 0) attempts = std::min(attempts, cfg_.max_put_down_attempts);
+    if (budgetSpent()) break;
+    const int group = ci >= n_primary ? 2 : (c.needs_base_move ? 1 : 0);
+    if (group_attempts[group] >= cfg_.max_put_down_attempts) continue;
     if (!(c.base == world_.base) && !allow_base_move) continue;
+    ++group_attempts[group];
     ++attempts;
     PendingPutDown p;
     p.object_id = id;
@@ -699,6 +711,7 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
       }
       if (p.base_move.status != MotionStatus::Ok) continue;
       w.base = c.base;
+      if (!p.base_move.arm_before.empty()) w.arm_q = p.base_move.arm_before.waypoints.back();
     } else {
       p.base_move.status = MotionStatus::Ok;
     }
@@ -813,6 +826,8 @@ Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, in
   act.base_from = world_.base;
   act.base_to = goal;
   act.base_trajectory = mb.trajectory;
+  act.arm_trajectory = mb.arm_before;
+  if (!mb.arm_before.empty()) world_.arm_q = mb.arm_before.waypoints.back();
   world_.base = goal;
   sym_.robot_at = to;
   act.after = world_;
@@ -1087,30 +1102,39 @@ void Run::compactBaseMoves() {
       ++i;
       continue;
     }
-    std::size_t j = i;
-    while (j < res_.actions.size() && res_.actions[j].kind == ActionKind::MoveBase) ++j;
-    // res_.actions[i, j): consecutive base moves, nothing else changes the world between them.
+    // res_.actions[i, j): consecutive base moves, nothing but the base changing between them
+    // (a later move with an arm motion of its own starts a new group).
+    std::size_t j = i + 1;
+    while (j < res_.actions.size() && res_.actions[j].kind == ActionKind::MoveBase &&
+           res_.actions[j].arm_trajectory.empty())
+      ++j;
     PlanAction m = res_.actions[j - 1];
     m.base_from = res_.actions[i].base_from;
     m.args[0] = res_.actions[i].args[0];
+    m.arm_trajectory = res_.actions[i].arm_trajectory;  // the arm moves first, then the base drives
     m.base_trajectory = {};
     for (std::size_t k = i; k < j; ++k)
       for (const auto& p : res_.actions[k].base_trajectory.waypoints)
         if (m.base_trajectory.empty() || !(m.base_trajectory.waypoints.back() == p))
           m.base_trajectory.waypoints.push_back(p);
     const int folded = static_cast<int>(j - i);
-    if (m.base_from == m.base_to) {
-      // Back where it started (or never moved): no base move at all.
+    if (m.base_from == m.base_to && m.arm_trajectory.empty()) {
+      // Back where it started (or never moved), the arm as it was: no base move at all.
       res_.stats.base_moves_merged += folded;
     } else {
-      if (folded > 1 && cfg_.replan_merged_base_moves) {
+      if (m.base_from == m.base_to) m.base_trajectory = {};  // only the arm moves
+      if (folded > 1 && cfg_.replan_merged_base_moves && !(m.base_from == m.base_to)) {
         // A direct path is usually shorter than the detour through the intermediate goals.
         BaseMoveResult direct = motion_.moveBase(before, m.base_to);
-        if (direct.status == MotionStatus::Ok && !direct.trajectory.empty() && baseConsistent(before, direct, m.base_to) &&
-            direct.trajectory.waypoints.front() == m.base_from && direct.trajectory.waypoints.back() == m.base_to &&
+        const std::vector<double>& arm_end = m.arm_trajectory.empty() ? before.arm_q : m.arm_trajectory.waypoints.back();
+        const std::vector<double>& direct_end = direct.arm_before.empty() ? before.arm_q : direct.arm_before.waypoints.back();
+        if (direct.status == MotionStatus::Ok && !direct.trajectory.empty() && direct_end == arm_end &&
+            baseConsistent(before, direct, m.base_to) &&
             baseTrajectoryLength(m.base_from, direct.trajectory) <
-                baseTrajectoryLength(m.base_from, m.base_trajectory) - 1e-9)
+                baseTrajectoryLength(m.base_from, m.base_trajectory) - 1e-9) {
+          m.arm_trajectory = std::move(direct.arm_before);
           m.base_trajectory = std::move(direct.trajectory);
+        }
       }
       res_.stats.base_moves_merged += folded - 1;
       before = m.after;

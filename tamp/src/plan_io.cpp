@@ -185,11 +185,15 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   st["path_reuses"] = s.path_reuses;
   st["ngr_relaxed"] = s.ngr_relaxed;
   st["motion_rejected"] = s.motion_rejected;
+  st["obstruction_rechecks"] = s.obstruction_rechecks;
+  st["obstructions_dropped"] = s.obstructions_dropped;
+  st["base_moves_merged"] = s.base_moves_merged;
   st["actions"] = s.actions;
   if (include_timing)
     st["time_s"] = {{"task_planning", s.task_planning_s}, {"motion_planning", s.motion_planning_s},
                     {"pose_generation", s.pose_generation_s}, {"total", s.total_s}};
   j["stats"] = st;
+  j["time_capped"] = p.time_capped;
   j["assumptions"] = p.assumptions;
   ordered_json rounds = ordered_json::array();
   for (const auto& r : p.rounds)
@@ -282,6 +286,9 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
     p.stats.path_reuses = s.value("path_reuses", 0);
     p.stats.ngr_relaxed = s.value("ngr_relaxed", 0);
     p.stats.motion_rejected = s.value("motion_rejected", 0);
+    p.stats.obstruction_rechecks = s.value("obstruction_rechecks", 0);
+    p.stats.obstructions_dropped = s.value("obstructions_dropped", 0);
+    p.stats.base_moves_merged = s.value("base_moves_merged", 0);
     p.stats.actions = s.value("actions", 0);
     if (s.contains("time_s")) {
       const auto& t = s["time_s"];
@@ -291,6 +298,7 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
       p.stats.total_s = t.value("total", 0.0);
     }
   }
+  p.time_capped = j.value("time_capped", false);
   if (j.contains("assumptions"))
     for (const auto& a : j["assumptions"]) p.assumptions.push_back(a.get<std::string>());
   if (j.contains("rounds"))
@@ -329,10 +337,25 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
       << p.stats.replanning_rounds << " replanning rounds, status " << toString(p.status) << "):\n\n";
   int step = 0;
   auto deg = [](double r) { return r * 180.0 / M_PI; };
+  std::string at = refs::kRobotInit;  // the reference the robot's base stands at
+  Pose2D at_pose = p.initial.base;
   for (const auto& a : p.actions) {
     out << ++step << " " << a.name << "\n  (";
     for (std::size_t i = 0; i < a.args.size(); ++i) out << (i ? " " : "") << a.args[i];
     out << ")\n";
+    // Compacted plans leave out base moves that go nowhere: then the action's base reference
+    // names the pose the robot already stands at under another reference.
+    const std::size_t base_arg = a.kind == ActionKind::MoveBase ? 0 : a.kind == ActionKind::PutDownForClearance ? 4 : 3;
+    if (base_arg < a.args.size() && a.args[base_arg] != at)
+      out << "    " << a.args[base_arg] << " = " << at << " (" << at_pose.x << ", " << at_pose.y << ", "
+          << std::setprecision(1) << deg(at_pose.yaw) << std::setprecision(3)
+          << " deg): the robot already stands there, no base move\n";
+    if (a.kind == ActionKind::MoveBase && a.args.size() > 1) {
+      at = a.args[1];
+      at_pose = a.base_to;
+    } else if (base_arg < a.args.size()) {
+      at = a.args[base_arg];
+    }
     if (a.kind == ActionKind::MoveBase) {
       out << "    base (" << a.base_from.x << ", " << a.base_from.y << ", " << std::setprecision(1)
           << deg(a.base_from.yaw) << " deg) -> (" << std::setprecision(3) << a.base_to.x << ", " << a.base_to.y
@@ -353,7 +376,23 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
       out << "\n";
     }
   }
-  out << "\nStatistics: " << p.stats.obstacles_moved << " obstacles moved, " << p.stats.moved_twice_or_more
+  if (!p.rounds.empty()) {
+    out << "\nRounds (Algorithm 1):\n";
+    for (const auto& r : p.rounds) {
+      out << "  round " << r.round << ": " << r.verified_actions << " of " << r.planned_actions
+          << " planned actions verified; " << r.outcome << "\n";
+      for (const auto& f : r.learned) out << "      " << f << "\n";
+    }
+  }
+  out << "\n";
+  if (p.stats.base_moves_merged > 0)
+    out << "Compacted: " << p.stats.base_moves_merged
+        << " base move(s) folded into the next one or dropped (the robot already stood there)\n";
+  if (p.stats.obstructions_dropped > 0)
+    out << "Re-checked: " << p.stats.obstructions_dropped << " obstructs fact(s) dropped before moving an obstacle ("
+        << p.stats.obstruction_rechecks << " re-check reaches)\n";
+  if (p.time_capped) out << "Note: the wall-clock safety cap ended the run; the result depends on the machine's load\n";
+  out << "Statistics: " << p.stats.obstacles_moved << " obstacles moved, " << p.stats.moved_twice_or_more
       << " moved twice or more (" << p.stats.obstacle_moves << " put-downs), " << p.stats.task_planner_calls << " task-planner calls, "
       << p.stats.motion_planner_calls << " motion-planner calls";
   if (p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";

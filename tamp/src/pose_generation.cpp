@@ -103,7 +103,10 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
         c.X_WO = X;
         c.grid_level = level;
         c.needs_base_move = !in_ws;
-        c.roomy = q.roomy_gap_m <= q.gap_m || placementFree(scene, state, id, X, edge_margin, q.roomy_gap_m);
+        // The random order (srivastava: "a random free placement location") draws from every
+        // free spot alike; grouping roomy ones first would confine its draw to a few.
+        c.roomy = q.random_order || q.roomy_gap_m <= q.gap_m ||
+                  placementFree(scene, state, id, X, edge_margin, q.roomy_gap_m);
         if (in_ws) {
           c.base = home;
         } else {

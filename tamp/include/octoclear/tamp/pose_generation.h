@@ -40,7 +40,7 @@ struct CandidateQuery {
   double margin_m = 0.05;
   double gap_m = 0.01;
   /// Candidates with no object within this distance (room for the gripper around the object)
-  /// come first; <= gap_m: off.
+  /// come first; <= gap_m: off. Not with random_order, which draws from every free spot.
   double roomy_gap_m = 0.05;
   int max_refinements = 3;     ///< grid levels after the first, each halving the spacing
   const SweptRegion* ngr = nullptr;  ///< positions whose object would intersect it are excluded

@@ -21,6 +21,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
+#include <tuple>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -775,16 +776,35 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
   };
   std::vector<PlanStatus> failures;
   const std::vector<double> yaws = placeYawsFor(request, held, world_.armBaseInWorld());
+  // The object's pose at the put-down turned by `yaw`, the TCP there, and the pre-place above it.
+  auto goalAt = [&](double yaw) {
+    Pose X_WO = request.X_WO_goal;
+    X_WO.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() * X_WO.linear();
+    const Pose X_WT = X_WO * held.X_TO.inverse();
+    Pose X_WP = X_WT;
+    if (request.include_descent) X_WP.translation().z() += request.descent_m;
+    return std::make_tuple(X_WO, X_WT, X_WP);
+  };
+  // An arm plan from the lifted configuration to `goal` under config `c`, counted in the result.
+  auto planFromLift = [&](const PlannerConfig& c, const JointVector& goal, const CheckOptions& check) {
+    config_ = c;
+    ArmPlanRequest ar;
+    ar.start = q0;
+    ar.goals = {goal};
+    ar.check = check;
+    ArmPlanResult pr = planArm(ar);
+    ++result.motion_planner_calls;
+    result.validity_checks += pr.validity_checks;
+    result.time_capped = result.time_capped || pr.time_capped;
+    config_ = saved;
+    return pr;
+  };
   // Pass 1: put-down configurations that touch no object, reached by paths that touch none
   // (a put-down's blockers are not cleared, so only free put-downs are useful). The first yaw
   // aims the gripper's approach from the arm's base, the way a side grasp comes in.
   int planned_yaws = 0;
   for (size_t yi = 0; yi < yaws.size() && !best.ok; ++yi) {
-    Pose X_WO = request.X_WO_goal;
-    X_WO.linear() = Eigen::AngleAxisd(yaws[yi], Vec3::UnitZ()).toRotationMatrix() * X_WO.linear();
-    const Pose X_WT = X_WO * held.X_TO.inverse();
-    Pose X_WP = X_WT;
-    if (request.include_descent) X_WP.translation().z() += request.descent_m;
+    const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
     IkResult pre = ik(X_WP, q0, objects);
     if (pre.status != IkStatus::Solved) {
       failures.push_back(pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk);
@@ -810,16 +830,7 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     // with the avoid budget.
     PlannerConfig c = avoidConfig(saved, std::max(request.avoid_time_s, 0.005));
     c.seed = saved.seed + 31337ull + 7919ull * yi;
-    config_ = c;
-    ArmPlanRequest ar;
-    ar.start = q0;
-    ar.goals = {pre.q};
-    ar.check = objects;
-    ArmPlanResult pr = planArm(ar);
-    ++result.motion_planner_calls;
-    result.validity_checks += pr.validity_checks;
-    result.time_capped = result.time_capped || pr.time_capped;
-    config_ = saved;
+    const ArmPlanResult pr = planFromLift(c, pre.q, objects);
     if (pr.status == PlanStatus::Solved) {
       best.ok = true;
       best.blockers.clear();
@@ -842,11 +853,7 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
   // obstacle, planned with the movable objects ignored; its path's objects are the blockers.
   if (!best.ok) {
     for (size_t yi = 0; yi < yaws.size(); ++yi) {
-      Pose X_WO = request.X_WO_goal;
-      X_WO.linear() = Eigen::AngleAxisd(yaws[yi], Vec3::UnitZ()).toRotationMatrix() * X_WO.linear();
-      const Pose X_WT = X_WO * held.X_TO.inverse();
-      Pose X_WP = X_WT;
-      if (request.include_descent) X_WP.translation().z() += request.descent_m;
+      const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
       IkResult pre = ik(X_WP, q0, fixed);
       if (pre.status != IkStatus::Solved) continue;
       std::vector<int> descent_blockers;
@@ -860,16 +867,7 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
       }
       PlannerConfig c = saved;
       c.seed = saved.seed + 7919ull * yi;
-      config_ = c;
-      ArmPlanRequest ar;
-      ar.start = q0;
-      ar.goals = {pre.q};
-      ar.check = fixed;
-      ArmPlanResult pr = planArm(ar);
-      ++result.motion_planner_calls;
-      result.validity_checks += pr.validity_checks;
-      result.time_capped = result.time_capped || pr.time_capped;
-      config_ = saved;
+      const ArmPlanResult pr = planFromLift(c, pre.q, fixed);
       if (pr.status != PlanStatus::Solved) {
         failures.push_back(pr.status);
         continue;

@@ -43,25 +43,38 @@ TEST(RobotPlan, PaperSceneWithBlockersGivesAValidatedPlan) {
   }
 }
 
+// A generated paper scene planned with the robot and the given seed, and the validator's
+// report on the plan read back from its JSON (a fresh motion level).
+struct PlannedScene {
+  world_model::Scene scene;
+  PlanResult result;
+  ValidationReport report;
+};
+PlannedScene planPaperScene(int objects, std::uint64_t seed) {
+  auto gc = world_model::generatorPreset("paper");
+  gc.objects = objects;
+  gc.seed = seed;
+  PlannedScene p;
+  p.scene = world_model::generateScene(gc);
+  RobotMotionConfig mc;
+  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / p.scene.robot.urdf;
+  auto motion = makeRobotMotion(p.scene, mc);
+  auto tp = makeEmbeddedTaskPlanner();
+  TampConfig cfg;
+  cfg.seed = seed;
+  p.result = planClearance(p.scene, cfg, *motion, *tp);
+  auto geometry = makeRobotMotion(p.scene, mc);
+  p.report = validatePlan(p.scene, planFromJson(planToJson(p.result)), *geometry);
+  return p;
+}
+
 // A target at the far edge, right in front of the robot once it has driven there: the arm's
 // path to the pre-grasp used to pass through the target itself (the motion level ignored it
 // before the approach), which the loop's own checks rejected, ending target_unreachable.
 TEST(RobotPlan, TargetRightInFrontOfTheBaseIsReachedWithoutTouchingItEarly) {
-  auto gc = world_model::generatorPreset("paper");
-  gc.objects = 15;
-  gc.seed = 15008;
-  const world_model::Scene scene = world_model::generateScene(gc);
-  RobotMotionConfig mc;
-  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / scene.robot.urdf;
-  auto motion = makeRobotMotion(scene, mc);
-  auto tp = makeEmbeddedTaskPlanner();
-  TampConfig cfg;
-  cfg.seed = 15008;
-  const PlanResult r = planClearance(scene, cfg, *motion, *tp);
-  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
-  auto geometry = makeRobotMotion(scene, mc);
-  const auto report = validatePlan(scene, planFromJson(planToJson(r)), *geometry);
-  EXPECT_TRUE(report.valid) << report.summary();
+  const PlannedScene p = planPaperScene(15, 15008);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
 }
 
 
@@ -82,24 +95,12 @@ world_model::Scene oneObjectScene() {
 // The first base move of this scene passes the base planner's checks but grazed the table at
 // one of the validator's differently spaced poses; both now check the same poses.
 TEST(RobotPlan, BasePathsPassTheValidatorsCheckAtThePlannersPoses) {
-  auto gc = world_model::generatorPreset("paper");
-  gc.objects = 15;
-  gc.seed = 15044;
-  const world_model::Scene scene = world_model::generateScene(gc);
-  RobotMotionConfig mc;
-  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / scene.robot.urdf;
-  auto motion = makeRobotMotion(scene, mc);
-  auto tp = makeEmbeddedTaskPlanner();
-  TampConfig cfg;
-  cfg.seed = 15044;
-  const PlanResult r = planClearance(scene, cfg, *motion, *tp);
-  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  const PlannedScene p = planPaperScene(15, 15044);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
   bool moved = false;
-  for (const auto& a : r.actions) moved |= a.kind == ActionKind::MoveBase && !a.base_trajectory.empty();
+  for (const auto& a : p.result.actions) moved |= a.kind == ActionKind::MoveBase && !a.base_trajectory.empty();
   EXPECT_TRUE(moved) << "the scene needs a base move";
-  auto geometry = makeRobotMotion(scene, mc);
-  const auto report = validatePlan(scene, planFromJson(planToJson(r)), *geometry);
-  EXPECT_TRUE(report.valid) << report.summary();
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
 }
 
 TEST(RobotPlan, BaseMoveWithAHeldObjectLiftsItAndStowsTheArmFirst) {

@@ -23,6 +23,17 @@ UnknownSpacePolicy parseUnknownSpacePolicy(const std::string& text) {
 
 namespace {
 
+// Calls fn with the centre of every voxel (edge `res`) inside an OctoMap leaf of edge `size`
+// centred at c (a pruned leaf covers several voxels).
+template <typename Fn>
+void forEachVoxelOfLeaf(const octomap::point3d& c, double size, double res, Fn&& fn) {
+  const int n = std::max(1, static_cast<int>(std::lround(size / res)));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        fn(Vec3(c.x() - size / 2 + (i + 0.5) * res, c.y() - size / 2 + (j + 0.5) * res, c.z() - size / 2 + (k + 0.5) * res));
+}
+
 world_model::AlignedBox3 defaultBox(const world_model::Scene& scene) {
   world_model::AlignedBox3 b;
   const auto& t = scene.table;
@@ -173,16 +184,9 @@ StaticMap::StaticMap(std::shared_ptr<const world_model::OccupancyMap> map,
   if (!config_.keep_table_voxels) {
     for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
       if (!t.isNodeOccupied(*it)) continue;
-      const double size = it.getSize();
-      const octomap::point3d c0 = it.getCoordinate();
-      const int n = std::max(1, static_cast<int>(std::lround(size / res)));
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-          for (int k = 0; k < n; ++k) {
-            const Vec3 p(c0.x() - size / 2 + (i + 0.5) * res, c0.y() - size / 2 + (j + 0.5) * res,
-                         c0.z() - size / 2 + (k + 0.5) * res);
-            if (map_->owner(p) == world_model::kOwnerTable) table_voxels_.push_back(p);
-          }
+      forEachVoxelOfLeaf(it.getCoordinate(), it.getSize(), res, [&](const Vec3& p) {
+        if (map_->owner(p) == world_model::kOwnerTable) table_voxels_.push_back(p);
+      });
     }
   }
   base_tree_ = tree({});
@@ -213,21 +217,12 @@ std::vector<Vec3> StaticMap::staticOccupiedVoxels(double margin_m) const {
             end = t.end_leafs_bbx();
        it != end; ++it) {
     if (!t.isNodeOccupied(*it)) continue;
-    const double size = it.getSize();
-    const octomap::point3d c0 = it.getCoordinate();
-    const int n = std::max(1, static_cast<int>(std::lround(size / res)));
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        for (int k = 0; k < n; ++k) {
-          const Vec3 p(c0.x() - size / 2 + (i + 0.5) * res, c0.y() - size / 2 + (j + 0.5) * res,
-                       c0.z() - size / 2 + (k + 0.5) * res);
-          const int owner = map_->owner(p);
-          if (owner >= world_model::ownerOfObject(0) &&
-              object_ids_.count(owner - world_model::ownerOfObject(0)))
-            continue;
-          if (owner == world_model::kOwnerTable && !config_.keep_table_voxels) continue;
-          out.push_back(p);
-        }
+    forEachVoxelOfLeaf(it.getCoordinate(), it.getSize(), res, [&](const Vec3& p) {
+      const int owner = map_->owner(p);
+      if (owner >= world_model::ownerOfObject(0) && object_ids_.count(owner - world_model::ownerOfObject(0))) return;
+      if (owner == world_model::kOwnerTable && !config_.keep_table_voxels) return;
+      out.push_back(p);
+    });
   }
   return out;
 }

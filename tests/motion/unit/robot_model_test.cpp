@@ -56,7 +56,9 @@ TEST(RobotModel, CameraMatchesTheSyntheticCamera) {
       EXPECT_NEAR(p.y(), 0.0, 1e-9);
       EXPECT_NEAR(p.z(), 1.55, 1e-9);
       // optical z axis looks along the head's x (forward at pan = tilt = 0)
-      if (pan == 0.0 && tilt == 0.0) EXPECT_NEAR(X[r->cameraLink()].linear().col(2).x(), 1.0, 1e-9);
+      if (pan == 0.0 && tilt == 0.0) {
+        EXPECT_NEAR(X[r->cameraLink()].linear().col(2).x(), 1.0, 1e-9);
+      }
     }
   }
 }

@@ -107,7 +107,9 @@ TEST(Perceive, LabelsKeepTheCloudsOrderAndOrganization) {
   const auto r = perceive(cloud, PerceptionConfig{});
   ASSERT_EQ(r.labels.size(), cloud.points.size());
   for (std::size_t i = 0; i < cloud.points.size(); ++i)
-    if (!cloud.points[i].isFinite()) ASSERT_EQ(r.labels[i], 0) << "NaN point " << i;
+    if (!cloud.points[i].isFinite()) {
+      ASSERT_EQ(r.labels[i], 0) << "NaN point " << i;
+    }
 }
 
 // ---- Bad and degenerate input.

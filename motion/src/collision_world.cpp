@@ -23,8 +23,7 @@ namespace {
 /// skips FCL's octree traversal (an OBB test per node) for most checks.
 struct OctreeObstacle {
   static constexpr double kCell = 0.04;
-  std::shared_ptr<const octomap::OcTree> tree;
-  std::shared_ptr<fcl::OcTreed> fcl_tree;
+  std::shared_ptr<fcl::OcTreed> fcl_tree;  // holds the octomap tree
   Aabb aabb;
   std::unordered_set<std::uint64_t> cells;
 
@@ -38,7 +37,6 @@ struct OctreeObstacle {
   static std::optional<OctreeObstacle> make(std::shared_ptr<const octomap::OcTree> t, double occupancy_threshold) {
     if (!t) return std::nullopt;
     OctreeObstacle o;
-    o.tree = t;
     bool any = false;
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (auto it = t->begin_leafs(), end = t->end_leafs(); it != end; ++it) {

@@ -193,10 +193,10 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
 }
 
 // Greedy shortcutting: from each kept waypoint jump to the farthest one reachable directly.
-template <class Valid>
-std::vector<JointVector> shortcut(const std::vector<JointVector>& path, Valid&& motionValid) {
+template <class T, class Valid>
+std::vector<T> shortcut(const std::vector<T>& path, Valid&& motionValid) {
   if (path.size() <= 2) return path;
-  std::vector<JointVector> out = {path.front()};
+  std::vector<T> out = {path.front()};
   size_t i = 0;
   while (i + 1 < path.size()) {
     size_t next = i + 1;
@@ -1001,21 +1001,8 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   std::vector<Pose2D> poses;
   for (std::size_t i = 0; i < path->getStateCount(); ++i) poses.push_back(toPose(path->getState(i)));
-  // greedy shortcut with our own dense check
-  std::vector<Pose2D> out = {poses.front()};
-  size_t i = 0;
-  while (i + 1 < poses.size()) {
-    size_t next = i + 1;
-    for (size_t j = poses.size() - 1; j > i + 1; --j)
-      if (motionValid(poses[i], poses[j])) {
-        next = j;
-        break;
-      }
-    out.push_back(poses[next]);
-    i = next;
-  }
   result.status = PlanStatus::Solved;
-  result.path = out;
+  result.path = shortcut(poses, motionValid);  // with our own dense check
   result.planning_time_s = secondsSince(t0);
   result.validity_checks = checks;
   result.time_capped = capped;

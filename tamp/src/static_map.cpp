@@ -189,7 +189,9 @@ StaticMap::StaticMap(std::shared_ptr<const world_model::OccupancyMap> map,
       });
     }
   }
-  base_tree_ = tree({});
+  std::set<int> with_shadows;
+  for (const auto& [id, cs] : far_shadows_) with_shadows.insert(id);
+  no_shadows_tree_ = tree(with_shadows);
 }
 
 std::vector<Vec3> StaticMap::unknownObstacleVoxels(const std::set<int>& moved_ids) const {
@@ -228,7 +230,6 @@ std::vector<Vec3> StaticMap::staticOccupiedVoxels(double margin_m) const {
 }
 
 std::shared_ptr<const octomap::OcTree> StaticMap::tree(const std::set<int>& moved_ids) const {
-  if (moved_ids.empty() && base_tree_) return base_tree_;
   // Observed space as seen (the objects' voxels freed), then the unknown obstacles set occupied;
   // every other unknown voxel stays unknown, which the collision checker treats as free.
   std::shared_ptr<octomap::OcTree> t = map_->staticTree(object_ids_, /*unknown_as_occupied=*/false, box_W_);
@@ -255,11 +256,7 @@ std::shared_ptr<const octomap::OcTree> StaticMap::shadowTree(int id) const {
   return t;
 }
 
-std::shared_ptr<const octomap::OcTree> StaticMap::treeWithoutShadows() const {
-  std::set<int> all;
-  for (const auto& [id, cs] : far_shadows_) all.insert(id);
-  return tree(all);
-}
+std::shared_ptr<const octomap::OcTree> StaticMap::treeWithoutShadows() const { return no_shadows_tree_; }
 
 int StaticMap::shadowOwnerAt(const Vec3& p_W) const {
   octomap::OcTreeKey k;

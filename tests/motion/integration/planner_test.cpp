@@ -12,15 +12,8 @@ namespace {
 
 using test::box;
 using test::cylinder;
+using test::forward;
 
-Pose forward(double x, double y, double z) {
-  Pose X = Pose::Identity();
-  X.linear().col(0) = Vec3::UnitY();
-  X.linear().col(1) = -Vec3::UnitX();
-  X.linear().col(2) = Vec3::UnitZ();
-  X.translation() = Vec3(x, y, z);
-  return X;
-}
 
 // The side grasp whose approach points along +y (the gripper comes from the robot's side).
 Grasp facingGrasp(const world_model::MovableObject& o) {

@@ -9,6 +9,7 @@ namespace {
 
 using test::box;
 using test::cylinder;
+using test::forward;
 
 // An arm configuration whose TCP is at X_WT (IK without collision filter).
 JointVector armAt(const CollisionWorld& w, const Pose& X_WT) {
@@ -19,14 +20,6 @@ JointVector armAt(const CollisionWorld& w, const Pose& X_WT) {
 }
 
 // TCP pointing along +y (away from the robot), fingers horizontal.
-Pose forward(double x, double y, double z) {
-  Pose X = Pose::Identity();
-  X.linear().col(0) = Vec3::UnitY();
-  X.linear().col(1) = -Vec3::UnitX();
-  X.linear().col(2) = Vec3::UnitZ();
-  X.translation() = Vec3(x, y, z);
-  return X;
-}
 
 TEST(CollisionWorld, HomeIsFreeAndTheTableIsAnObstacle) {
   CollisionWorld w = test::defaultWorld();

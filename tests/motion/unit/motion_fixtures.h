@@ -15,6 +15,16 @@ inline std::shared_ptr<const motion::RobotModel> pr2() {
 }
 
 /// The robot on the -y side of the default 1.6 x 0.9 m table, facing +y.
+/// A TCP pose at (x, y, z) in W whose approach axis points along +y (from the robot's side).
+inline Pose forward(double x, double y, double z) {
+  Pose X = Pose::Identity();
+  X.linear().col(0) = Vec3::UnitY();
+  X.linear().col(1) = -Vec3::UnitX();
+  X.linear().col(2) = Vec3::UnitZ();
+  X.translation() = Vec3(x, y, z);
+  return X;
+}
+
 inline Pose2D defaultBase() { return Pose2D{0.0, -0.85, M_PI / 2}; }
 
 inline world_model::MovableObject cylinder(int id, double x, double y, double radius, double height) {

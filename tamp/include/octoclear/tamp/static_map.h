@@ -154,7 +154,7 @@ class StaticMap {
   std::vector<Vec3> occluded_static_;  ///< unknown voxels behind static voxels
   std::vector<Vec3> unobstructed_;     ///< unknown, nothing in front (in view or not)
   std::vector<Vec3> seen_free_;        ///< unknown between traced rays
-  std::shared_ptr<const octomap::OcTree> base_tree_;  ///< nothing moved
+  std::shared_ptr<const octomap::OcTree> no_shadows_tree_;  ///< tree() with every shadowed object moved, built once
 };
 
 }  // namespace octoclear::tamp

@@ -21,6 +21,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
+#include <functional>
 #include <tuple>
 #include <chrono>
 #include <cmath>
@@ -129,6 +130,50 @@ class ArmMotionValidator : public ob::MotionValidator {
   CheckOptions options_;
   double max_step_m_;
   std::int64_t* checks_;
+};
+
+// Base motion validator: the same dense stepping as planBase's own check and the
+// validator's base-path check (step in metres plus radians), so that every segment OMPL keeps
+// passes them.
+class BaseMotionValidator : public ob::MotionValidator {
+ public:
+  BaseMotionValidator(const ob::SpaceInformationPtr& si, std::function<bool(const Pose2D&)> free, double step)
+      : ob::MotionValidator(si), free_(std::move(free)), step_(step) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    std::pair<ob::State*, double> last(nullptr, 0.0);
+    return checkMotion(s1, s2, last);
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    const Pose2D a = pose(s1), b = pose(s2);
+    const double d = std::hypot(b.x - a.x, b.y - a.y) + std::abs(wrapAngle(b.yaw - a.yaw));
+    const int n = std::max(1, static_cast<int>(std::ceil(d / step_)));
+    for (int k = 1; k <= n; ++k) {
+      if (!free_(at(a, b, double(k) / n))) {
+        last.second = double(k - 1) / n;
+        if (last.first) {
+          const Pose2D p = at(a, b, last.second);
+          auto* se = last.first->as<ob::SE2StateSpace::StateType>();
+          se->setXY(p.x, p.y);
+          se->setYaw(p.yaw);
+        }
+        ++invalid_;
+        return false;
+      }
+    }
+    ++valid_;
+    return true;
+  }
+  static Pose2D at(const Pose2D& a, const Pose2D& b, double t) {
+    return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), wrapAngle(a.yaw + t * wrapAngle(b.yaw - a.yaw))};
+  }
+
+ private:
+  static Pose2D pose(const ob::State* s) {
+    const auto* se = s->as<ob::SE2StateSpace::StateType>();
+    return {se->getX(), se->getY(), se->getYaw()};
+  }
+  std::function<bool(const Pose2D&)> free_;
+  double step_;
 };
 
 // Deterministic termination: the planner stops when `checks` reaches the work limit (the
@@ -404,15 +449,9 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   return result;
 }
 
-LinearResult MotionPlanner::planLinear(const JointVector& q_start, const Pose& X_WT_end, const CheckOptions& options) {
-  LinearResult result;
+bool MotionPlanner::followLine(const JointVector& q_start, const Pose& X_WT_end,
+                               std::vector<JointVector>& waypoints) const {
   const RobotModel& robot = world_.robot();
-  CheckOptions fixed = fixedOnly(options);
-  fixed.first_only = true;
-  if (!world_.isFree(q_start, fixed)) {
-    result.status = PlanStatus::StartInCollision;
-    return result;
-  }
   const Pose X_WA = world_.armBaseInWorld();
   const Pose X_AS = robot.tcpInArmBase(q_start);
   const Pose X_AE = X_WA.inverse() * X_WT_end;
@@ -422,7 +461,7 @@ LinearResult MotionPlanner::planLinear(const JointVector& q_start, const Pose& X
   const Eigen::Quaterniond qs(X_AS.linear()), qe(X_AE.linear());
   IkConfig ikc = config_.ik;
   ikc.max_restarts = 0;  // follow the line from the previous solution; no jumps
-  std::vector<JointVector> wps = {q_start};
+  waypoints = {q_start};
   JointVector q = q_start;
   for (int k = 1; k <= steps; ++k) {
     const double t = double(k) / steps;
@@ -430,12 +469,25 @@ LinearResult MotionPlanner::planLinear(const JointVector& q_start, const Pose& X
     X.translation() = (1 - t) * X_AS.translation() + t * X_AE.translation();
     X.linear() = qs.slerp(t, qe).toRotationMatrix();
     IkResult r = solveIk(robot, X, q, ikc);
-    if (r.status != IkStatus::Solved || jointDistance(robot, q, r.q) > 0.35) {
-      result.status = PlanStatus::NoIk;
-      return result;
-    }
+    if (r.status != IkStatus::Solved || jointDistance(robot, q, r.q) > 0.35) return false;
     q = r.q;
-    wps.push_back(q);
+    waypoints.push_back(q);
+  }
+  return true;
+}
+
+LinearResult MotionPlanner::planLinear(const JointVector& q_start, const Pose& X_WT_end, const CheckOptions& options) {
+  LinearResult result;
+  CheckOptions fixed = fixedOnly(options);
+  fixed.first_only = true;
+  if (!world_.isFree(q_start, fixed)) {
+    result.status = PlanStatus::StartInCollision;
+    return result;
+  }
+  std::vector<JointVector> wps;
+  if (!followLine(q_start, X_WT_end, wps)) {
+    result.status = PlanStatus::NoIk;
+    return result;
   }
   PathCheckReport rep = world_.checkPath(wps, options, config_.max_step_m);
   if (rep.fixed_obstacle) {
@@ -721,6 +773,14 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     Pose X_WO;
   };
   Cand best;
+  // Can the gripper back off along its approach axis from the put-down configuration q_put?
+  auto canBackOff = [&](const JointVector& q_put) {
+    if (request.retreat_m <= 0.0) return true;
+    const Pose X_put = world_.tcpInWorld(q_put);
+    const Pose X_back = Eigen::Translation3d(-request.retreat_m * X_put.linear().col(0)) * X_put;
+    std::vector<JointVector> line;
+    return followLine(q_put, X_back, line);
+  };
   // High carry: up until the held object clears every movable object, across, straight down.
   // Returns a candidate only when every part is free of movable objects.
   auto highCarry = [&](const JointVector& q_from, const Pose& X_WO, const Pose& X_WT, const HeldObject& h,
@@ -754,6 +814,7 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     LinearResult down = planLinear(over.q, X_WT, all);
     ++res.motion_planner_calls;
     if (down.status != PlanStatus::Solved || !down.object_ids.empty()) return std::nullopt;
+    if (!canBackOff(down.path.waypoints.back())) return std::nullopt;
     ArmPlanRequest ar;
     ar.start = up.waypoints.back();
     ar.goals = {over.q};
@@ -802,24 +863,58 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
   // Pass 1: put-down configurations that touch no object, reached by paths that touch none
   // (a put-down's blockers are not cleared, so only free put-downs are useful). The first yaw
   // aims the gripper's approach from the arm's base, the way a side grasp comes in.
+  // The pre-place configuration and the straight descent for one yaw: IK from the lifted
+  // configuration first, then from the ready pose (another arm posture), the first whose
+  // put-down configuration can back off along the approach (request.retreat_m) wins.
+  struct PrePlace {
+    PlanStatus status = PlanStatus::NoIk;
+    JointVector q;
+    ArmPath descent;
+    std::vector<int> descent_blockers;
+  };
+  auto prePlace = [&](const Pose& X_WT, const Pose& X_WP, const CheckOptions& ik_check, bool descent_free) {
+    PrePlace out;
+    std::vector<JointVector> seeds = {q0};
+    if (jointDistance(robot, q0, robot.home()) > 1e-6) seeds.push_back(robot.home());
+    for (const JointVector& seed : seeds) {
+      IkResult pre = ik(X_WP, seed, ik_check);
+      if (pre.status != IkStatus::Solved) {
+        out.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
+        continue;
+      }
+      ArmPath descent;
+      std::vector<int> descent_blockers;
+      if (request.include_descent) {
+        LinearResult lin = planLinear(pre.q, X_WT, objects);
+        ++result.motion_planner_calls;
+        if (lin.status != PlanStatus::Solved || (descent_free && !lin.object_ids.empty())) {
+          out.status = lin.status == PlanStatus::Solved ? PlanStatus::GoalInCollision : lin.status;
+          continue;
+        }
+        descent = lin.path;
+        descent_blockers = lin.object_ids;
+      }
+      if (!canBackOff(descent.waypoints.empty() ? pre.q : descent.waypoints.back())) {
+        out.status = PlanStatus::NoIk;
+        continue;
+      }
+      out.status = PlanStatus::Solved;
+      out.q = pre.q;
+      out.descent = std::move(descent);
+      out.descent_blockers = std::move(descent_blockers);
+      break;
+    }
+    return out;
+  };
   int planned_yaws = 0;
   for (size_t yi = 0; yi < yaws.size() && !best.ok; ++yi) {
     const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
-    IkResult pre = ik(X_WP, q0, objects);
-    if (pre.status != IkStatus::Solved) {
-      failures.push_back(pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk);
+    const PrePlace pp = prePlace(X_WT, X_WP, objects, true);
+    if (pp.status != PlanStatus::Solved) {
+      failures.push_back(pp.status);
       continue;
     }
-    ArmPath descent;
-    if (request.include_descent) {
-      LinearResult lin = planLinear(pre.q, X_WT, objects);
-      ++result.motion_planner_calls;
-      if (lin.status != PlanStatus::Solved || !lin.object_ids.empty()) {
-        failures.push_back(lin.status == PlanStatus::Solved ? PlanStatus::GoalInCollision : lin.status);
-        continue;
-      }
-      descent = lin.path;
-    }
+    const ArmPath& descent = pp.descent;
     if (!lift_blockers.empty()) {
       failures.push_back(PlanStatus::Blocked);
       continue;
@@ -830,7 +925,7 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     // with the avoid budget.
     PlannerConfig c = avoidConfig(saved, std::max(request.avoid_time_s, 0.005));
     c.seed = saved.seed + 31337ull + 7919ull * yi;
-    const ArmPlanResult pr = planFromLift(c, pre.q, objects);
+    const ArmPlanResult pr = planFromLift(c, pp.q, objects);
     if (pr.status == PlanStatus::Solved) {
       best.ok = true;
       best.blockers.clear();
@@ -854,20 +949,13 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
   if (!best.ok) {
     for (size_t yi = 0; yi < yaws.size(); ++yi) {
       const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
-      IkResult pre = ik(X_WP, q0, fixed);
-      if (pre.status != IkStatus::Solved) continue;
-      std::vector<int> descent_blockers;
-      ArmPath descent;
-      if (request.include_descent) {
-        LinearResult lin = planLinear(pre.q, X_WT, objects);
-        ++result.motion_planner_calls;
-        if (lin.status != PlanStatus::Solved) continue;
-        descent = lin.path;
-        descent_blockers = lin.object_ids;
-      }
+      const PrePlace pp = prePlace(X_WT, X_WP, fixed, false);
+      if (pp.status != PlanStatus::Solved) continue;
+      const std::vector<int>& descent_blockers = pp.descent_blockers;
+      const ArmPath& descent = pp.descent;
       PlannerConfig c = saved;
       c.seed = saved.seed + 7919ull * yi;
-      const ArmPlanResult pr = planFromLift(c, pre.q, fixed);
+      const ArmPlanResult pr = planFromLift(c, pp.q, fixed);
       if (pr.status != PlanStatus::Solved) {
         failures.push_back(pr.status);
         continue;
@@ -930,15 +1018,15 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   }
   const double step = 0.02;  // m (and rad) between checks along base motions
   std::int64_t checks = 0;
+  auto baseFree = [&](const Pose2D& p) {
+    ++checks;
+    return world_.baseFree(p, arm, opts);
+  };
   auto motionValid = [&](const Pose2D& a, const Pose2D& b) {
     const double d = std::hypot(b.x - a.x, b.y - a.y) + std::abs(wrapAngle(b.yaw - a.yaw));
     const int n = std::max(1, static_cast<int>(std::ceil(d / step)));
-    for (int k = 1; k <= n; ++k) {
-      const double t = double(k) / n;
-      Pose2D p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), wrapAngle(a.yaw + t * wrapAngle(b.yaw - a.yaw))};
-      ++checks;
-      if (!world_.baseFree(p, arm, opts)) return false;
-    }
+    for (int k = 1; k <= n; ++k)
+      if (!baseFree(BaseMotionValidator::at(a, b, double(k) / n))) return false;
     return true;
   };
   if (motionValid(request.start, request.goal)) {
@@ -967,6 +1055,7 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
     return world_.baseFree(toPose(s), arm, opts);
   });
   si->setStateValidityCheckingResolution(step / space->getMaximumExtent());
+  si->setMotionValidator(std::make_shared<BaseMotionValidator>(si, baseFree, step));
   si->setup();
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<ob::SE2StateSpace> s(space), g(space);

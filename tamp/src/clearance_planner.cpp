@@ -183,24 +183,63 @@ class Run {
       fail(PlanStatus::BudgetExhausted, os.str());
     }
   }
-  unsigned nextSeed() { return static_cast<unsigned>((cfg_.seed * 1000003ull + (++seed_counter_) * 7919ull) & 0xffffffffu); }
-  MotionQuery query(int object_id) {
+  /// A motion query about object `object_id` (-1: a put-down at X_goal) in the world `w`.
+  /// Its seed comes from the question itself (the run's seed, the object, the world it is
+  /// asked in, the objects that must stay, the goal), so that runs which ask the same question
+  /// (two methods before their put-downs differ) get the same answer; asking the same
+  /// question again gets a fresh seed.
+  MotionQuery query(const WorldState& w, int object_id, const std::vector<int>& extra_fixed = {},
+                    const Pose* X_goal = nullptr) {
     MotionQuery q;
-    q.seed = nextSeed();
     q.timeout_s = cfg_.motion_timeout_s;
     if (object_id >= 0) q.fixed_ids = fixedFor(object_id);
+    q.fixed_ids.insert(q.fixed_ids.end(), extra_fixed.begin(), extra_fixed.end());
+    std::sort(q.fixed_ids.begin(), q.fixed_ids.end());
+    q.fixed_ids.erase(std::unique(q.fixed_ids.begin(), q.fixed_ids.end()), q.fixed_ids.end());
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the question
+    auto mix = [&h](std::int64_t v) {
+      for (int i = 0; i < 8; ++i) {
+        h ^= static_cast<std::uint64_t>(v >> (8 * i)) & 0xffu;
+        h *= 1099511628211ull;
+      }
+    };
+    auto quant = [](double x) { return static_cast<std::int64_t>(std::llround(x * 1e4)); };  // 0.1 mm, 0.1 mrad
+    auto mixPose = [&](const Pose& X) {
+      for (int k = 0; k < 3; ++k) mix(quant(X.translation()[k]));
+      mix(quant(yawOf(X)));
+    };
+    mix(static_cast<std::int64_t>(cfg_.seed));
+    mix(object_id);
+    mix(quant(w.base.x));
+    mix(quant(w.base.y));
+    mix(quant(w.base.yaw));
+    for (double a : w.arm_q) mix(quant(a));
+    for (const auto& [id, X] : w.X_WO) {
+      mix(id);
+      mixPose(X);
+    }
+    mix(w.held_id ? *w.held_id : -1);
+    for (int f : q.fixed_ids) mix(f);
+    if (X_goal) mixPose(*X_goal);
+    const std::uint64_t n = questions_[h]++;
+    q.seed = static_cast<unsigned>(((h ^ (h >> 32)) + 7919ull * n) & 0xffffffffu);
     return q;
   }
-  /// The motion level's grasp candidates of an object, without those whose TCP is not on the
-  /// object (the validator rejects such a grasp: e.g. a side grasp's TCP height above a flat box).
+  /// The motion level's grasp candidates of an object where it stands now, without those
+  /// whose TCP is not on the object (the validator rejects such a grasp: e.g. a side grasp's
+  /// TCP height above a flat box). Generated again once the object has moved: the candidates
+  /// are spread about W's axes, so an object put down turned has other ones in its own frame.
   const std::vector<GraspCandidate>& graspsOf(int id) {
+    world_model::MovableObject o = *scene_.findObject(id);
+    if (auto w = world_.X_WO.find(id); w != world_.X_WO.end()) o.X_WO = w->second;
     auto it = grasps_.find(id);
-    if (it != grasps_.end()) return it->second;
-    const auto* o = scene_.findObject(id);
+    if (it != grasps_.end() && samePose(it->second.first, o.X_WO)) return it->second.second;
     std::vector<GraspCandidate> kept;
-    for (const auto& g : motion_.grasps(*o, cfg_.grasps))
-      if (tcpOnObject(o->shape, g.X_OG.translation())) kept.push_back(g);
-    return grasps_[id] = std::move(kept);
+    for (const auto& g : motion_.grasps(o, cfg_.grasps))
+      if (tcpOnObject(o.shape, g.X_OG.translation())) kept.push_back(g);
+    auto& slot = grasps_[id];
+    slot = {o.X_WO, std::move(kept)};
+    return slot.second;
   }
   /// Why a pick answer breaks the validator's grasp rules ("" when it does not): the contact
   /// segment where the validator allows it and short enough, the arm ending at the declared
@@ -254,6 +293,9 @@ class Run {
   void addObstructs(int obj, const std::vector<int>& blockers, RoundRecord& rr);
   /// Removes obstructs(b, ., x), recorded in rr.learned with `why`, and counts the drop.
   void dropObstructs(int b, int x, const std::string& why, RoundRecord& rr);
+  /// Plans the paths to `ids` again (they changed: an obstacle on them has to stay) and learns
+  /// their blockers, so that the NGR of the next put-downs keeps the new paths free.
+  void reprobe(const std::set<int>& ids, RoundRecord& rr);
   std::optional<PendingPutDown> choosePutDown(int id, const std::string& loc, bool allow_base_move,
                                               std::string& why);
   Outcome verify(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr);
@@ -286,14 +328,17 @@ class Run {
   GoalSpec goal_;
   Pose2D home_;
   std::map<int, StoredPath> paths_;
-  std::map<int, std::vector<GraspCandidate>> grasps_;
+  std::map<int, std::pair<Pose, std::vector<GraspCandidate>>> grasps_;  ///< per object: where, and its grasps there
   std::map<std::string, PendingPutDown> pending_;
   std::set<int> probed_;
   std::map<int, std::vector<Pose2D>> grasp_bases_;
+  /// Paths to an object avoid these: objects that cannot be moved while it stands (every path
+  /// to them passes it, or something waiting for it). A cycle broken, not an unmovable object.
+  std::map<int, std::set<int>> avoid_;
   std::set<int> unmovable_;  // obstacles that turned out ungraspable: paths must avoid them  // candidate base poses per object, first = current
   Clock::time_point t0_;
   long calls0_ = 0;
-  unsigned long long seed_counter_ = 0;
+  std::map<std::uint64_t, std::uint64_t> questions_;  ///< motion questions asked so far (query())
 };
 
 std::vector<int> Run::fixedFor(int id) const {
@@ -311,6 +356,7 @@ std::vector<int> Run::fixedFor(int id) const {
   if (id != goal_.target_id) out.insert(goal_.target_id);
   for (int u : unmovable_)
     if (u != id) out.insert(u);
+  if (auto a = avoid_.find(id); a != avoid_.end()) out.insert(a->second.begin(), a->second.end());
   return {out.begin(), out.end()};
 }
 
@@ -428,7 +474,26 @@ MotionResult Run::timedReach(int id) {
   const auto t = Clock::now();
   WorldState w = world_;
   w.base = graspBase(id);
-  MotionResult r = motion_.reach(w, id, graspsOf(id), query(id));
+  MotionResult r = motion_.reach(w, id, graspsOf(id), query(w, id));
+  // The paper's method leaves an obstacle where it was cleared to: a path that would need one
+  // moved again (the NGR could not know this path: it was found later, from another base or
+  // around a cycle) is planned again with the cleared obstacles standing, and kept when one
+  // exists.
+  std::vector<int> cleared;
+  for (int pass = 0; pass < 3 && cfg_.method == Method::Ngr && r.status == MotionStatus::Blocked; ++pass) {
+    bool more = false;
+    for (int b : r.blockers)
+      if (b != goal_.target_id && sym_.put_downs.count(b) && sym_.put_downs.at(b) > 0 &&
+          std::find(cleared.begin(), cleared.end(), b) == cleared.end()) {
+        cleared.push_back(b);
+        more = true;
+      }
+    if (!more || budgetSpent()) break;
+    MotionResult around = motion_.reach(w, id, graspsOf(id), query(w, id, cleared));
+    if (around.status != MotionStatus::Ok && around.status != MotionStatus::Blocked) break;
+    r = std::move(around);
+    ++res_.stats.paths_around_cleared;
+  }
   res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
   if (r.status == MotionStatus::Ok || r.status == MotionStatus::Blocked) {
     StoredPath p;
@@ -466,10 +531,27 @@ void Run::learn(int id, const MotionResult& r, RoundRecord& rr) {
     if (probed_.count(b) || !sym_.location.count(b) || unmovable_.count(b)) continue;
     probed_.insert(b);
     if (budgetSpent()) return;
-    const MotionResult pr = timedReach(b);
+    MotionResult pr = timedReach(b);
+    // Out of reach from its first base pose: its pick will stand at the next one, so the NGR
+    // needs the path from there.
+    while (pr.status == MotionStatus::Unreachable && pr.fixed_in_way.empty() && grasp_bases_.count(b) &&
+           grasp_bases_[b].size() > 1 && !budgetSpent()) {
+      grasp_bases_[b].erase(grasp_bases_[b].begin());
+      pr = timedReach(b);
+    }
     if (pr.status != MotionStatus::Blocked) continue;
     addFacts(b, pr.blockers);
     to_probe.insert(to_probe.end(), pr.blockers.begin(), pr.blockers.end());
+  }
+}
+
+void Run::reprobe(const std::set<int>& ids, RoundRecord& rr) {
+  // The NGR needs the new paths before anything is put down (else an obstacle could be
+  // cleared onto one of them): plan them now and learn what blocks them.
+  for (int o : ids) {
+    if (!sym_.location.count(o) || !world_.X_WO.count(o) || budgetSpent()) continue;
+    const MotionResult pr = timedReach(o);
+    if (pr.status == MotionStatus::Blocked) learn(o, pr, rr);
   }
 }
 
@@ -540,13 +622,10 @@ Outcome Run::recheckObstructions(int c, RoundRecord& rr) {
         movers.insert(b);
     // A reach with c in place and those movers gone: if x's path then needs c no more, the
     // movers it touches (already to be moved) replace c as x's blockers.
-    MotionQuery q = query(x);
-    q.fixed_ids.push_back(c);
-    std::sort(q.fixed_ids.begin(), q.fixed_ids.end());
-    q.fixed_ids.erase(std::unique(q.fixed_ids.begin(), q.fixed_ids.end()), q.fixed_ids.end());
     WorldState w = world_;
     w.base = graspBase(x);
     for (int b : movers) w.X_WO.erase(b);
+    const MotionQuery q = query(w, x, {c});
     const auto t = Clock::now();
     MotionResult r = motion_.reach(w, x, graspsOf(x), q);
     res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
@@ -715,7 +794,7 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
     } else {
       p.base_move.status = MotionStatus::Ok;
     }
-    p.place = motion_.place(w, c.X_WO, query(-1));
+    p.place = motion_.place(w, c.X_WO, query(w, -1, {}, &c.X_WO));
     if (p.place.status == MotionStatus::Ok && !placeConsistent(w, id, p.place)) {
       p.place.status = MotionStatus::Blocked;  // the motion level's answer fails the validator's rules
       ++res_.stats.motion_rejected;
@@ -810,7 +889,7 @@ Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, in
       const auto id = refs::objectId(to.substr(9));
       if (id && grasp_bases_.count(*id) && grasp_bases_[*id].size() > 1) {
         // That base pose cannot be reached: try the next one for this object.
-        grasp_bases_[*id].erase(grasp_bases_[*id].begin());
+    grasp_bases_[*id].erase(grasp_bases_[*id].begin());
         rr.outcome = "MOVEBASE to " + to + " failed (" + mb.message + "); trying another base pose";
         return Outcome::Replan;
       }
@@ -903,6 +982,33 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
     rr.outcome = "PICKUP " + a.args[0] + " out of reach from this base; trying another base pose";
     return Outcome::Replan;
   }
+  if (r.status == MotionStatus::Unreachable && *id != goal_.target_id) {
+    // A cycle: every path to this obstacle passes an object that waits (directly or through
+    // others) for it to be moved. Break it at this obstacle: the objects it was learned to
+    // obstruct get paths that avoid it, and it is moved only if it blocks something else.
+    bool cycle = false;
+    for (int b : r.fixed_in_way) cycle |= !unmovable_.count(b);
+    std::set<int> waiting;
+    for (const auto& [b, t, o] : sym_.obstructs)
+      if (b == *id) waiting.insert(o);
+    if (cycle && !waiting.empty()) {
+      std::string names, in_way;
+      for (int o : waiting) {
+        avoid_[o].insert(*id);
+        names += (names.empty() ? "" : ", ") + refs::object(o);
+        dropObstructs(*id, o, refs::object(o) + "'s path will avoid " + a.args[0], rr);
+        paths_.erase(o);
+        probed_.erase(o);
+      }
+      for (int b : r.fixed_in_way) in_way += (in_way.empty() ? "" : ", ") + refs::object(b);
+      forgetIfFree(*id, rr);
+      reprobe(waiting, rr);
+      ++res_.stats.cycles_broken;
+      rr.outcome = "PICKUP " + a.args[0] + ": every path to it passes " + in_way + " (waiting for it); the paths to " +
+                   names + " will avoid it";
+      return Outcome::Replan;
+    }
+  }
   if (r.status == MotionStatus::Unreachable && *id != goal_.target_id && !unmovable_.count(*id)) {
     // An obstacle that cannot be grasped stays where it is: forget what it obstructs, and let
     // the paths to those objects avoid it (they are planned again).
@@ -923,6 +1029,7 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
       paths_.erase(o);
       probed_.erase(o);
     }
+    reprobe(affected, rr);
     rr.outcome = "PICKUP " + a.args[0] + " impossible (" + std::string(toString(r.status)) +
                  "); it stays, the paths past it are planned again";
     rr.learned.push_back("unmovable " + a.args[0]);

@@ -101,6 +101,9 @@ class RobotMotion : public MotionInterface {
     MotionResult r = reachWith(state, id, o, cands, cand_index, query);
     // Paths through objects that must stay (query.fixed_ids): retry with the grasps that avoid them.
     if (r.status == MotionStatus::Blocked && touchesFixed(r.blockers, query.fixed_ids)) {
+      std::vector<int> in_way;
+      for (int b : r.blockers)
+        if (std::find(query.fixed_ids.begin(), query.fixed_ids.end(), b) != query.fixed_ids.end()) in_way.push_back(b);
       std::vector<motion::Grasp> keep;
       std::vector<int> keep_index;
       for (std::size_t i = 0; i < last_reports_.size() && i < cands.size(); ++i)
@@ -113,12 +116,14 @@ class RobotMotion : public MotionInterface {
         r = MotionResult{};
         r.status = MotionStatus::Unreachable;
         r.message = "every path to object " + std::to_string(id) + " passes objects that must stay";
+        r.fixed_in_way = in_way;
       } else {
         r = reachWith(state, id, o, keep, keep_index, query);
         if (r.status == MotionStatus::Blocked && touchesFixed(r.blockers, query.fixed_ids)) {
           r = MotionResult{};
           r.status = MotionStatus::Unreachable;
           r.message = "every path to object " + std::to_string(id) + " passes objects that must stay";
+          r.fixed_in_way = in_way;
         }
       }
     }
@@ -135,6 +140,7 @@ class RobotMotion : public MotionInterface {
     req.start = toJ(state.arm_q);
     req.lift_m = cfg_.place_lift_m;
     req.avoid_time_s = cfg_.place_avoid_time_s;
+    req.retreat_m = cfg_.retreat_m;
     motion::PlaceResult pr = planner_->place(req);
     motion::ArmPath prefix;  // a back-off before the place path, when one was needed
     if (pr.status == motion::PlanStatus::Blocked) {

@@ -186,6 +186,8 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   st["ngr_relaxed"] = s.ngr_relaxed;
   st["motion_rejected"] = s.motion_rejected;
   st["obstruction_rechecks"] = s.obstruction_rechecks;
+  st["cycles_broken"] = s.cycles_broken;
+  st["paths_around_cleared"] = s.paths_around_cleared;
   st["obstructions_dropped"] = s.obstructions_dropped;
   st["base_moves_merged"] = s.base_moves_merged;
   st["actions"] = s.actions;
@@ -287,6 +289,8 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
     p.stats.ngr_relaxed = s.value("ngr_relaxed", 0);
     p.stats.motion_rejected = s.value("motion_rejected", 0);
     p.stats.obstruction_rechecks = s.value("obstruction_rechecks", 0);
+    p.stats.cycles_broken = s.value("cycles_broken", 0);
+    p.stats.paths_around_cleared = s.value("paths_around_cleared", 0);
     p.stats.obstructions_dropped = s.value("obstructions_dropped", 0);
     p.stats.base_moves_merged = s.value("base_moves_merged", 0);
     p.stats.actions = s.value("actions", 0);

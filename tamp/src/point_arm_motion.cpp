@@ -178,6 +178,7 @@ MotionResult PointArmMotion::reach(const WorldState& state, int object_id,
   const std::vector<double> ready = readyConfiguration();
   double best_len = 1e300;
   std::size_t best_n = static_cast<std::size_t>(-1);
+  std::set<int> in_way;  // objects that must stay on the paths of grasps within reach
   for (const auto& g : grasps) {
     const Pose X_WG = X_WO * g.X_OG;
     const Vec3 a = X_WG.linear().col(0);
@@ -205,6 +206,7 @@ MotionResult PointArmMotion::reach(const WorldState& state, int object_id,
     for (int id : hits) {
       if (id == object_id || fixed.count(id)) ok = false;
       else blockers.push_back(id);
+      if (fixed.count(id)) in_way.insert(id);
     }
     if (!ok) continue;
     const double len = pathLength(t);
@@ -218,6 +220,10 @@ MotionResult PointArmMotion::reach(const WorldState& state, int object_id,
       best.X_OG = g.X_OG;
       best.message.clear();
     }
+  }
+  if (best.status == MotionStatus::Unreachable && !in_way.empty()) {
+    best.message = "every path to object " + std::to_string(object_id) + " within reach passes objects that must stay";
+    best.fixed_in_way.assign(in_way.begin(), in_way.end());
   }
   return best;
 }

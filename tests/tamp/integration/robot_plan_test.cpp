@@ -50,7 +50,7 @@ struct PlannedScene {
   PlanResult result;
   ValidationReport report;
 };
-PlannedScene planPaperScene(int objects, std::uint64_t seed) {
+PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Method::Ngr) {
   auto gc = world_model::generatorPreset("paper");
   gc.objects = objects;
   gc.seed = seed;
@@ -62,10 +62,89 @@ PlannedScene planPaperScene(int objects, std::uint64_t seed) {
   auto tp = makeEmbeddedTaskPlanner();
   TampConfig cfg;
   cfg.seed = seed;
+  cfg.method = method;
   p.result = planClearance(p.scene, cfg, *motion, *tp);
   auto geometry = makeRobotMotion(p.scene, mc);
   p.report = validatePlan(p.scene, planFromJson(planToJson(p.result)), *geometry);
   return p;
+}
+
+// Picks of one object in a plan.
+int picksOf(const PlanResult& r, int id) {
+  int n = 0;
+  for (const auto& a : r.actions) n += a.kind == ActionKind::PickUp && a.object_id == id;
+  return n;
+}
+
+// After a base move to the far edge the arm stood in a carry posture, and the put-down IK
+// from there gave configurations the gripper could not back off from (no retreat): every
+// put-down spot of the obstacle failed, ending no_clearance_location. The put-down now
+// demands a configuration that can back off, from the ready posture's IK branch if need be.
+TEST(RobotPlan, PutDownsAfterABaseMoveLeaveRoomToBackOff) {
+  const PlannedScene p = planPaperScene(40, 40007);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+  EXPECT_EQ(p.result.stats.moved_twice_or_more, 0);
+}
+
+// Srivastava's random put-downs turn obstacles about their axis; the grasps of an object moved
+// that way used to be matched against the ones of its first pose and none was found, so it
+// could never be picked again ("no grasp candidate") and the run failed obstacle_unreachable.
+// Now the baseline moves such an obstacle again, as the paper describes.
+TEST(RobotPlan, AnObstacleClearedOnceCanBePickedAgain) {
+  const PlannedScene p = planPaperScene(40, 40014, Method::Srivastava);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+  EXPECT_GE(p.result.stats.moved_twice_or_more, 1);
+  bool twice = false;
+  for (const auto& a : p.result.actions)
+    if (a.kind == ActionKind::PickUp && a.object_id != p.scene.target_id) twice |= picksOf(p.result, a.object_id) >= 2;
+  EXPECT_TRUE(twice);
+}
+
+// Two obstacles each on every path to the other while both wait for the target's path: the
+// cycle is broken (the paths that waited avoid the obstacle) and the new paths are planned
+// before anything is put down, so that no obstacle is cleared onto them and moved twice.
+TEST(RobotPlan, ACycleOfObstaclesIsBrokenWithoutMovingAnyTwice) {
+  const PlannedScene p = planPaperScene(40, 40070);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+  EXPECT_GE(p.result.stats.cycles_broken, 1);
+  EXPECT_EQ(p.result.stats.moved_twice_or_more, 0);
+}
+
+// The base planner's segments are checked with the same stepping as the validator's base
+// path check: OMPL's own coarser check let a path to the far side graze the table, which the
+// loop rejected, ending motion_failed.
+TEST(RobotPlan, BasePathToTheFarSideIsAccepted) {
+  const PlannedScene p = planPaperScene(15, 15021);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+}
+
+// Motion questions are seeded by what they ask (world, object, objects that must stay), not
+// by how many came before. The methods ask different questions only once their put-downs
+// differ (ngr also plans the paths to the obstacles it learns): up to the first put-down,
+// both plans are the same, motion for motion.
+TEST(RobotPlan, MethodsAskingTheSameQuestionsGetTheSameAnswers) {
+  const PlannedScene a = planPaperScene(15, 15062, Method::Ngr);
+  const PlannedScene b = planPaperScene(15, 15062, Method::Srivastava);
+  ASSERT_EQ(a.result.status, PlanStatus::Success) << a.result.reason;
+  ASSERT_EQ(b.result.status, PlanStatus::Success) << b.result.reason;
+  ASSERT_FALSE(a.result.rounds.empty());
+  ASSERT_FALSE(b.result.rounds.empty());
+  EXPECT_EQ(a.result.rounds.front().outcome, b.result.rounds.front().outcome);
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < std::min(a.result.actions.size(), b.result.actions.size()); ++i) {
+    const PlanAction& x = a.result.actions[i];
+    const PlanAction& y = b.result.actions[i];
+    if (x.kind == ActionKind::PutDownForClearance || x.kind == ActionKind::PutDownGeneral) break;
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.object_id, y.object_id);
+    EXPECT_EQ(x.arm_trajectory.waypoints, y.arm_trajectory.waypoints);
+    ++compared;
+  }
+  EXPECT_GE(compared, 1u);
 }
 
 // A target at the far edge, right in front of the robot once it has driven there: the arm's

@@ -164,6 +164,11 @@ struct PlaceRequest {
   /// put-down. Every part is checked against all movable objects.
   bool high_carry = true;
   double carry_clearance_m = 0.03;    ///< gap under the held object while carried high, metres
+  /// When > 0: the put-down configuration must let the gripper back off this far along its
+  /// approach axis after the release (the arm's reach and joint limits; objects are the
+  /// caller's check). A put-down IK solution that cannot is replaced by one from the ready
+  /// pose, and the yaw is dropped when that cannot either.
+  double retreat_m = 0.0;
 };
 
 struct PlaceResult {
@@ -237,6 +242,10 @@ class MotionPlanner {
   static std::vector<std::string> plannerNames();
 
  private:
+  /// The joint waypoints of planLinear's straight TCP line (arm kinematics only: IK from each
+  /// waypoint to the next, no jumps); false when the line leaves the arm's reach or limits.
+  bool followLine(const JointVector& q_start, const Pose& X_WT_end, std::vector<JointVector>& waypoints) const;
+
   CollisionWorld& world_;
   PlannerConfig config_;
 };

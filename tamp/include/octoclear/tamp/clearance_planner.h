@@ -148,6 +148,8 @@ struct PlanStats {
   int path_reuses = 0;              ///< picks that reused a stored collision-free path
   int ngr_relaxed = 0;              ///< put-downs that had to fall back to the target's NGR
   int motion_rejected = 0;          ///< motion answers that failed the validator's checks (retried)
+  int paths_around_cleared = 0;     ///< ngr: paths planned again around obstacles already cleared (so none is moved twice)
+  int cycles_broken = 0;            ///< obstacles left in place because every path to them passed an object waiting for them
   int obstruction_rechecks = 0;     ///< reaches asked before moving an obstacle (recheck_obstructions)
   int obstructions_dropped = 0;     ///< obstructs facts dropped by those re-checks
   int base_moves_merged = 0;        ///< MOVEBASE actions folded into a neighbour or dropped (compaction)

@@ -89,6 +89,9 @@ struct MotionResult {
   Pose X_WO_placed = Pose::Identity();  ///< place only: where the object ends up (as asked, or
                                         ///< an alternative yaw the motion level chose)
   std::string message;            ///< why, for Unreachable/Timeout
+  /// reach only, Unreachable: the objects that must stay (MotionQuery::fixed_ids) that every
+  /// path found passes; empty when the object is out of reach whatever stands around it.
+  std::vector<int> fixed_in_way;
 };
 
 /// The answer of a base move.

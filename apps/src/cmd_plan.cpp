@@ -89,7 +89,7 @@ int runPlan(const PlanOptions& o) {
   const tamp::PlanResult result = tamp::planClearance(scene, cfg, *motion, *tp);
 
   writeFileAtomic(out / "plan.json", tamp::planToJson(result, !o.no_timing));
-  writeFileAtomic(out / "plan.txt", tamp::planListing(scene, result));
+  writeFileAtomic(out / "plan.txt", tamp::planListing(scene, result, !o.no_timing));
   tamp::writePlanPicture(out / "plan.png", scene, result);
 
   // Validate what was written, with a fresh motion level (geometry only).
@@ -158,7 +158,7 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
   sub->add_option("--out", o->out, "Output directory for plan.json, plan.txt, plan.png")->required();
   sub->add_flag("--overwrite", o->overwrite, "Replace the plan files in a non-empty --out (default: refuse)");
   sub->add_flag("--no-timing", o->no_timing,
-                "Leave the times out of plan.json so that reruns give byte-identical files (default: times included)");
+                "Leave the times out of plan.json and plan.txt so that reruns give byte-identical files (default: times included)");
   sub->callback([o, &run]() { run = [o]() { return runPlan(*o); }; });
 }
 

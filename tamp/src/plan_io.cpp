@@ -319,7 +319,7 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
   return p;
 }
 
-std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
+std::string planListing(const world_model::Scene& scene, const PlanResult& p, bool include_timing) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3);
   // Which objects blocked the target directly.
@@ -399,7 +399,7 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p) {
   out << "Statistics: " << p.stats.obstacles_moved << " obstacles moved, " << p.stats.moved_twice_or_more
       << " moved twice or more (" << p.stats.obstacle_moves << " put-downs), " << p.stats.task_planner_calls << " task-planner calls, "
       << p.stats.motion_planner_calls << " motion-planner calls";
-  if (p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
+  if (include_timing && p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
   out << "\n";
   if (!p.success()) out << "Outcome: " << toString(p.status) << ": " << p.reason << "\n";
   for (const auto& a : p.assumptions) out << "Assumption: " << a << "\n";

@@ -50,15 +50,20 @@ TEST(PlanCli, PlansAValidatedPlanAndWritesItsFiles) {
   EXPECT_EQ(octoclear::readFile(dir / "out" / "plan.txt").rfind("Goal: grasp the OBJECT", 0), 0u);
 }
 
-TEST(PlanCli, SameSeedGivesTheSameFileWithoutTimes) {
+TEST(PlanCli, SameSeedGivesTheSameFilesWithoutTimes) {
   const fs::path dir = scratchDir("plan_cli_determinism");
   const fs::path scene = paperScene(dir, 30, 4);
-  for (const char* o : {"a", "b"})
-    ASSERT_EQ(runCli("plan --scene " + scene.string() + " --motion point-arm --method srivastava --seed 7 "
-                     "--no-timing --out " + (dir / o).string(),
-                     dir / "log.txt"),
-              0);
-  EXPECT_EQ(octoclear::readFile(dir / "a" / "plan.json"), octoclear::readFile(dir / "b" / "plan.json"));
+  for (const char* motion : {"point-arm", "robot"}) {
+    const std::string m = motion;
+    for (const char* o : {"a", "b"})
+      ASSERT_EQ(runCli("plan --scene " + scene.string() + " --motion " + m + " --method srivastava --seed 7 "
+                       "--no-timing --out " + (dir / (m + o)).string(),
+                       dir / "log.txt"),
+                0)
+          << octoclear::readFile(dir / "log.txt");
+    for (const char* f : {"plan.json", "plan.txt", "plan.png"})
+      EXPECT_EQ(octoclear::readFile(dir / (m + "a") / f), octoclear::readFile(dir / (m + "b") / f)) << m << " " << f;
+  }
 }
 
 TEST(PlanCli, RefusesANonEmptyOutputDirectoryUnlessOverwrite) {

@@ -24,7 +24,8 @@ PlanResult planFromJson(const std::string& text, const std::string& source = "pl
 
 /// The listing in the style of the paper's Fig. 13: goal, then each action with its
 /// references and, indented, the values bound to them.
-std::string planListing(const world_model::Scene& scene, const PlanResult& plan);
+/// With `include_timing` false the run's time is left out (reruns give the same text).
+std::string planListing(const world_model::Scene& scene, const PlanResult& plan, bool include_timing = true);
 
 /// Draws the table from above: the objects (target red, moved obstacles orange, their
 /// put-down spots outlined), the NGR of the last clearance put-down (shaded), the clearance

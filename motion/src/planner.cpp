@@ -541,7 +541,9 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
   CheckOptions fixed_and_target;
   fixed_and_target.first_only = true;
   for (int id : world_.objectIds())
-    if (id != request.object_id) fixed_and_target.ignore_object_ids.push_back(id);
+    if (id != request.object_id &&
+        std::find(request.keep_ids.begin(), request.keep_ids.end(), id) == request.keep_ids.end())
+      fixed_and_target.ignore_object_ids.push_back(id);
   if (!world_.isFree(start, fixed)) {
     result.status = PlanStatus::StartInCollision;
     result.planning_time_s = secondsSince(t0);

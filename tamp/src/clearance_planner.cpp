@@ -622,20 +622,32 @@ Outcome Run::recheckObstructions(int c, RoundRecord& rr) {
         movers.insert(b);
     // A reach with c in place and those movers gone: if x's path then needs c no more, the
     // movers it touches (already to be moved) replace c as x's blockers.
+    // Then, if that finds nothing, a reach in the world as it stands (a path free of every
+    // object now, the question a pick of x would ask).
+    MotionResult r;
+    PathCheck pc;
+    bool ok = false;
     WorldState w = world_;
     w.base = graspBase(x);
-    for (int b : movers) w.X_WO.erase(b);
-    const MotionQuery q = query(w, x, {c});
-    const auto t = Clock::now();
-    MotionResult r = motion_.reach(w, x, graspsOf(x), q);
-    res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
-    ++res_.stats.obstruction_rechecks;
-    if (r.status != MotionStatus::Ok || !pickGraspIssue(x, r, w.base).empty()) continue;
-    // What the path touches in the real world, by the validator's rules.
-    const PathCheck pc = pickPathCheck(x, r.trajectory, w.base);
-    if (pc.hits_static) continue;
-    bool ok = true;
-    for (int b : pc.colliding_ids) ok &= b != c && movers.count(b) > 0;
+    for (int variant = 0; variant < 2 && !ok; ++variant) {
+      if (variant == 1 && movers.empty()) break;
+      w = world_;
+      w.base = graspBase(x);
+      if (variant == 0)
+        for (int b : movers) w.X_WO.erase(b);
+      if (variant == 1 && budgetSpent()) break;
+      const MotionQuery q = query(w, x, {c});
+      const auto t = Clock::now();
+      r = motion_.reach(w, x, graspsOf(x), q);
+      res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
+      ++res_.stats.obstruction_rechecks;
+      if (r.status != MotionStatus::Ok || !pickGraspIssue(x, r, w.base).empty()) continue;
+      // What the path touches in the real world, by the validator's rules.
+      pc = pickPathCheck(x, r.trajectory, w.base);
+      if (pc.hits_static) continue;
+      ok = true;
+      for (int b : pc.colliding_ids) ok &= b != c && movers.count(b) > 0;
+    }
     if (!ok) continue;
     // Accepted: x is picked along this path (and the NGR keeps it free).
     StoredPath p;

@@ -448,6 +448,8 @@ class RobotMotion : public MotionInterface {
     req.start = toJ(state.arm_q);
     req.paths_per_grasp = cfg_.paths_per_grasp;
     req.stop_at_first_free = true;
+    for (int k : query.fixed_ids)
+      if (k != id) req.keep_ids.push_back(k);
     const motion::ReachResult rr = planner_->reach(req);
     last_reports_ = rr.per_grasp;
     r.status = toStatus(rr.status);
@@ -494,6 +496,10 @@ class RobotMotion : public MotionInterface {
       const int hid = held->object.id;
       world_.detachObject(toJ(state.arm_q), state.X_WO.count(hid) ? std::optional<Pose>(state.X_WO.at(hid)) : std::nullopt);
     }
+    // Objects the state leaves out are not there (a question asked with some objects taken
+    // away, e.g. the loop's re-check of an obstruction).
+    for (int id : world_.objectIds())
+      if (!state.X_WO.count(id) && !(state.held_id && id == *state.held_id)) world_.removeObject(id);
     for (const auto& [id, X] : state.X_WO) {
       if (state.held_id && id == *state.held_id) continue;
       if (world_.hasObject(id)) {

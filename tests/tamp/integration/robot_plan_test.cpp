@@ -2,6 +2,8 @@
 // scene: a validated plan, checked by a second, fresh motion level.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/motion_adapter.h"
 #include "octoclear/tamp/plan_io.h"
@@ -67,6 +69,36 @@ PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Met
   auto geometry = makeRobotMotion(p.scene, mc);
   p.report = validatePlan(p.scene, planFromJson(planToJson(p.result)), *geometry);
   return p;
+}
+
+// A question asked with some objects taken away (the loop's re-check of an obstruction) is
+// answered in that world: the robot motion level used to keep the objects the state left out
+// where they stood, so a re-check never found a path that needed them gone.
+TEST(RobotPlan, ObjectsLeftOutOfTheStateAreNotThere) {
+  auto gc = world_model::generatorPreset("paper");
+  gc.objects = 25;
+  gc.seed = 3;
+  const world_model::Scene scene = world_model::generateScene(gc);
+  RobotMotionConfig mc;
+  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / scene.robot.urdf;
+  auto motion = makeRobotMotion(scene, mc);
+  const WorldState w = initialWorldState(scene, *motion);
+  MotionQuery q;
+  int tested = 0;
+  for (const auto& o : scene.objects) {
+    const auto grasps = motion->grasps(o, GraspSet::Side);
+    const MotionResult blocked = motion->reach(w, o.id, grasps, q);
+    if (blocked.status != MotionStatus::Blocked) continue;
+    WorldState without = w;
+    for (int b : blocked.blockers) without.X_WO.erase(b);
+    const MotionResult r = motion->reach(without, o.id, grasps, q);
+    ASSERT_TRUE(r.status == MotionStatus::Ok || r.status == MotionStatus::Blocked) << r.message;
+    for (int b : r.blockers) EXPECT_EQ(std::count(blocked.blockers.begin(), blocked.blockers.end(), b), 0) << b;
+    // The full world again: the objects are back.
+    EXPECT_EQ(motion->reach(w, o.id, grasps, q).status, MotionStatus::Blocked);
+    if (++tested == 3) break;
+  }
+  EXPECT_GE(tested, 1);
 }
 
 // Picks of one object in a plan.

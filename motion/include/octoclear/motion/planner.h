@@ -112,6 +112,9 @@ struct ReachRequest {
   /// Stop at the first grasp (in candidate order) with a collision-free path; false: evaluate
   /// every grasp and return the shortest free one.
   bool stop_at_first_free = true;
+  /// Movable objects that must stay where they are (the caller's objects waiting for this
+  /// one): the paths planned with the movable objects ignored avoid these, as fixed obstacles.
+  std::vector<int> keep_ids;
 };
 
 /// What one candidate grasp gave.

@@ -286,6 +286,9 @@ class Run {
   /// still needs `c` moved. Facts that no longer hold are dropped (recorded in rr.learned).
   /// Replan when `c` obstructs nothing any more, else Verified (go on with the plan).
   Outcome recheckObstructions(int c, RoundRecord& rr);
+  /// The re-check of the facts obstructs(c, _, x) (recheckObstructions), after those of the
+  /// obstacles x themselves (top down, each object once: `visiting`); false when the budget ran out.
+  bool recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& visiting, RoundRecord& rr);
   /// Drops obstacle(b) and b's clearance facts once b obstructs nothing.
   void forgetIfFree(int b, RoundRecord& rr);
   /// Adds obstructs(b, LARM_MP_obj, obj) for each blocker b, with obstacle(b) and
@@ -601,16 +604,44 @@ Outcome Run::recheckObstructions(int c, RoundRecord& rr) {
   }
   const std::size_t learned_before = rr.learned.size();
   std::vector<std::string> freed;
+  std::set<int> visiting{c};
+  if (!recheckFacts(c, freed, visiting, rr)) {
+    failBudget();
+    rr.outcome = res_.reason;
+    return Outcome::Failed;
+  }
+  if (rr.learned.size() == learned_before) return Outcome::Verified;  // nothing changed: pick c
+  std::string names;
+  for (const auto& n : freed) names += (names.empty() ? "" : ", ") + n;
+  bool still = false;
+  for (const auto& f : sym_.obstructs) still |= std::get<0>(f) == c;
+  rr.outcome = "before moving " + refs::object(c) + ": " + names + " moved no more (re-checked in the current world)" +
+               (still ? "; replanning with the updated facts" : "; it stays");
+  return Outcome::Replan;
+}
+
+
+bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& visiting, RoundRecord& rr) {
+  auto waitingFor = [&](int b) {
+    std::set<int> out;
+    for (const auto& [o, t, x] : sym_.obstructs)
+      if (o == b) out.insert(x);
+    return out;
+  };
+  // First, top down: do the obstacles c is moved for still have to be moved themselves? An
+  // obstacle that need not move any more takes the facts about its own path with it.
+  for (int x : waitingFor(c))
+    if (x != goal_.target_id && !visiting.count(x)) {
+      visiting.insert(x);
+      if (!recheckFacts(x, freed, visiting, rr)) return false;
+    }
+  const std::set<int> waiting = waitingFor(c);
   for (int x : waiting) {
     if (!sym_.location.count(x) || !world_.X_WO.count(x)) continue;  // x is held: nothing to ask
     auto& asked = asked_[{c, x}];
     if (asked.first && asked.second == objects_version_) continue;  // same world, same answer
     if (drops_[{c, x}] >= cfg_.max_obstruction_drops) continue;
-    if (budgetSpent()) {
-      failBudget();
-      rr.outcome = res_.reason;
-      return Outcome::Failed;
-    }
+    if (budgetSpent()) return false;
     asked = {true, objects_version_};
     // The objects that will be moved anyway: every other object known to obstruct something,
     // except x itself and those waiting for x (they stay until x is gone).
@@ -623,19 +654,21 @@ Outcome Run::recheckObstructions(int c, RoundRecord& rr) {
     // A reach with c in place and those movers gone: if x's path then needs c no more, the
     // movers it touches (already to be moved) replace c as x's blockers.
     // Then, if that finds nothing, a reach in the world as it stands (a path free of every
-    // object now, the question a pick of x would ask).
+    // object now, the question a pick of x would ask). Both from x's grasp base: another
+    // base would trade the clearance for a drive around the table, which the method's
+    // experiment does not do.
     MotionResult r;
     PathCheck pc;
     bool ok = false;
+    std::vector<bool> asks = {true};  // movers taken away
+    if (!movers.empty()) asks.push_back(false);
     WorldState w = world_;
-    w.base = graspBase(x);
-    for (int variant = 0; variant < 2 && !ok; ++variant) {
-      if (variant == 1 && movers.empty()) break;
+    for (std::size_t ai = 0; ai < asks.size() && !ok; ++ai) {
+      if (ai > 0 && budgetSpent()) break;
       w = world_;
       w.base = graspBase(x);
-      if (variant == 0)
+      if (asks[ai])
         for (int b : movers) w.X_WO.erase(b);
-      if (variant == 1 && budgetSpent()) break;
       const MotionQuery q = query(w, x, {c});
       const auto t = Clock::now();
       r = motion_.reach(w, x, graspsOf(x), q);
@@ -670,17 +703,9 @@ Outcome Run::recheckObstructions(int c, RoundRecord& rr) {
       if (!now.count(b)) dropObstructs(b, x, why, rr);
     for (int b : before)
       if (!now.count(b)) forgetIfFree(b, rr);
-    freed.push_back(refs::object(x));
+    freed.push_back(refs::object(x) + " needs " + refs::object(c));
   }
-  if (rr.learned.size() == learned_before) return Outcome::Verified;  // nothing changed: pick c
-  std::string names;
-  for (const auto& n : freed) names += (names.empty() ? "" : ", ") + n;
-  bool still = false;
-  for (const auto& f : sym_.obstructs) still |= std::get<0>(f) == c;
-  rr.outcome = "before moving " + refs::object(c) + ": " + names + (freed.size() == 1 ? " needs" : " need") +
-               " it moved no more (re-checked in the current world)" +
-               (still ? "; replanning with the updated facts" : "; it stays");
-  return Outcome::Replan;
+  return true;
 }
 
 std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc, bool allow_base_move,

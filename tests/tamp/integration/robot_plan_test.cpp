@@ -179,6 +179,22 @@ TEST(RobotPlan, MethodsAskingTheSameQuestionsGetTheSameAnswers) {
   EXPECT_GE(compared, 1u);
 }
 
+// Before an obstacle C is moved for X, the loop first asks whether X itself still has to be
+// moved (top down, from the target). Here OBJECT1 was to be moved for OBJECT4, and OBJECT4 for
+// OBJECT16; OBJECT16's path needs OBJECT4 no more, so OBJECT4 and everything moved for it stay
+// (3 obstacles were moved before, 2 now).
+TEST(RobotPlan, ReCheckGoesTopDownAndMovesNothingNeedlessly) {
+  const PlannedScene p = planPaperScene(25, 25048);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+  EXPECT_EQ(p.result.stats.obstacles_moved, 2);
+  for (const auto& a : p.result.actions) EXPECT_FALSE(a.kind == ActionKind::PickUp && (a.object_id == 1 || a.object_id == 4));
+  bool top_down = false;
+  for (const auto& rr : p.result.rounds)
+    top_down |= rr.outcome.find("before moving OBJECT1: OBJECT16 needs OBJECT4 moved no more") != std::string::npos;
+  EXPECT_TRUE(top_down);
+}
+
 // A target at the far edge, right in front of the robot once it has driven there: the arm's
 // path to the pre-grasp used to pass through the target itself (the motion level ignored it
 // before the approach), which the loop's own checks rejected, ending target_unreachable.

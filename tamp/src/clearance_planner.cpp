@@ -662,6 +662,11 @@ bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& vi
     bool ok = false;
     std::vector<bool> asks = {true};  // movers taken away
     if (!movers.empty()) asks.push_back(false);
+    // ngr leaves an obstacle where it was cleared to: the path is asked around those too.
+    std::vector<int> keep = {c};
+    if (cfg_.method == Method::Ngr)
+      for (const auto& [b, n] : sym_.put_downs)
+        if (n > 0 && b != x && b != goal_.target_id && world_.X_WO.count(b) && !movers.count(b)) keep.push_back(b);
     WorldState w = world_;
     for (std::size_t ai = 0; ai < asks.size() && !ok; ++ai) {
       if (ai > 0 && budgetSpent()) break;
@@ -669,7 +674,7 @@ bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& vi
       w.base = graspBase(x);
       if (asks[ai])
         for (int b : movers) w.X_WO.erase(b);
-      const MotionQuery q = query(w, x, {c});
+      const MotionQuery q = query(w, x, keep);
       const auto t = Clock::now();
       r = motion_.reach(w, x, graspsOf(x), q);
       res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();

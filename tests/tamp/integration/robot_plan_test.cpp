@@ -195,6 +195,19 @@ TEST(RobotPlan, ReCheckGoesTopDownAndMovesNothingNeedlessly) {
   EXPECT_TRUE(top_down);
 }
 
+// ngr's re-check asks for the waiting object's path around the obstacles already cleared as
+// well: here, with OBJECT21 kept, the target's other path ran through the spot where OBJECT8
+// had been cleared to, so OBJECT21 was moved too (5 obstacles; the baseline moved 4). Around
+// OBJECT8 a path is found and OBJECT21 stays.
+TEST(RobotPlan, ReCheckAsksAroundTheClearedObstacles) {
+  const PlannedScene p = planPaperScene(25, 25045);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+  EXPECT_EQ(p.result.stats.obstacles_moved, 4);
+  EXPECT_EQ(p.result.stats.moved_twice_or_more, 0);
+  for (const auto& a : p.result.actions) EXPECT_FALSE(a.kind == ActionKind::PickUp && a.object_id == 21);
+}
+
 // A target at the far edge, right in front of the robot once it has driven there: the arm's
 // path to the pre-grasp used to pass through the target itself (the motion level ignored it
 // before the approach), which the loop's own checks rejected, ending target_unreachable.

@@ -98,6 +98,7 @@ Json benchJson(const BenchConfig& c) {
   j["time_budget_s"] = c.planning.time_budget_s;
   j["max_motion_calls"] = c.planning.max_motion_calls;
   j["max_replans"] = c.planning.max_replans;
+  j["drive_around"] = c.planning.drive_around;
   return j;
 }
 

@@ -34,6 +34,7 @@ struct PlanOptions {
   std::string out;
   bool overwrite = false;
   bool no_timing = false;
+  bool drive_around = false;
 };
 
 
@@ -78,6 +79,7 @@ int runPlan(const PlanOptions& o) {
   cfg.time_budget_s = o.time_budget_s;
   cfg.max_motion_calls = o.max_motion_calls;
   cfg.max_replans = o.max_replans;
+  cfg.drive_around = o.drive_around;
   if (o.target >= 0) cfg.target_id = o.target;
   if (!o.goal_region.empty()) cfg.goal_region = parseRegion(o.goal_region);
   cfg.export_pddl_dir = o.export_pddl;
@@ -157,6 +159,9 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
                   "Also put the target down in this region, xmin,ymin,xmax,ymax in metres in W (default: grasp only)");
   sub->add_option("--out", o->out, "Output directory for plan.json, plan.txt, plan.png")->required();
   sub->add_flag("--overwrite", o->overwrite, "Replace the plan files in a non-empty --out (default: refuse)");
+  sub->add_flag("--drive-around", o->drive_around,
+                "Before moving an obstacle, try picking the object that waits for it from another side of the "
+                "table; drive there instead of clearing when that works (default: off, as in the paper)");
   sub->add_flag("--no-timing", o->no_timing,
                 "Leave the times out of plan.json and plan.txt so that reruns give byte-identical files (default: times included)");
   sub->callback([o, &run]() { run = [o]() { return runPlan(*o); }; });

@@ -44,6 +44,10 @@ void addPlanningFlags(CLI::App* sub, PlanningOptions& planning) {
                   "Replanning rounds after the first before the planner gives up (default: " +
                       std::to_string(planning.max_replans) + ")")
       ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--drive-around", planning.drive_around,
+                "Before moving an obstacle, try picking the object that waits for it from another side of "
+                "the table; drive there instead of clearing when that works (default: off, the robot clears "
+                "as in the paper's experiment)");
 }
 
 }  // namespace
@@ -174,7 +178,8 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       cmd << " --jobs " << c.jobs << " --motion " << c.planning.motion << " --grasps "
           << c.planning.grasps << " --max-motion-calls " << c.planning.max_motion_calls
           << " --time-budget " << c.planning.time_budget_s
-          << " --max-replans " << c.planning.max_replans << " --out " << c.out.string();
+          << " --max-replans " << c.planning.max_replans << (c.planning.drive_around ? " --drive-around" : "")
+          << " --out " << c.out.string();
       c.command_line = cmd.str();
       return runBench(c);
     };

@@ -26,6 +26,9 @@ struct PlanningOptions {
   double time_budget_s = 120.0; ///< wall-clock safety cap of the clearance planning loop, seconds
   long max_motion_calls = 4000; ///< deterministic budget: motion-planner calls per run (0 = unlimited)
   int max_replans = 60;         ///< replanning rounds after the first before giving up
+  /// Before moving an obstacle, try the waiting object's other grasp base poses (a base move
+  /// instead of a clearance; tamp::TampConfig::drive_around).
+  bool drive_around = false;
   std::string motion = "robot"; ///< motion level: "robot" (URDF, IK, FCL, OMPL) or "point-arm"
   std::string grasps = "side";  ///< grasp families: "side" (the paper's experiment), "top", "all"
   /// Plan against perception's static map (tamp/static_map.h) when a map is given: `run` sets

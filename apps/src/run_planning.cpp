@@ -147,6 +147,7 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
   config.time_budget_s = planning.time_budget_s;
   config.max_motion_calls = planning.max_motion_calls;
   config.max_replans = planning.max_replans;
+  config.drive_around = planning.drive_around;
 
   PlanOutcome out;
   // The static map of a perceived scene: the same obstacles for the planner and the validator.

@@ -654,14 +654,18 @@ bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& vi
     // A reach with c in place and those movers gone: if x's path then needs c no more, the
     // movers it touches (already to be moved) replace c as x's blockers.
     // Then, if that finds nothing, a reach in the world as it stands (a path free of every
-    // object now, the question a pick of x would ask). Both from x's grasp base: another
-    // base would trade the clearance for a drive around the table, which the method's
-    // experiment does not do.
+    // object now, the question a pick of x would ask). Both from x's grasp base; with
+    // drive_around also the first question from x's other grasp base poses (a base move
+    // instead of moving c).
     MotionResult r;
     PathCheck pc;
     bool ok = false;
-    std::vector<bool> asks = {true};  // movers taken away
-    if (!movers.empty()) asks.push_back(false);
+    std::vector<std::pair<Pose2D, bool>> asks = {{graspBase(x), true}};  // base, movers taken away
+    if (!movers.empty()) asks.push_back({graspBase(x), false});
+    if (cfg_.drive_around) {
+      const std::vector<Pose2D> bases = grasp_bases_[x];
+      for (std::size_t k = 1; k < bases.size(); ++k) asks.push_back({bases[k], true});
+    }
     // ngr leaves an obstacle where it was cleared to: the path is asked around those too.
     std::vector<int> keep = {c};
     if (cfg_.method == Method::Ngr)
@@ -671,8 +675,8 @@ bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& vi
     for (std::size_t ai = 0; ai < asks.size() && !ok; ++ai) {
       if (ai > 0 && budgetSpent()) break;
       w = world_;
-      w.base = graspBase(x);
-      if (asks[ai])
+      w.base = asks[ai].first;
+      if (asks[ai].second)
         for (int b : movers) w.X_WO.erase(b);
       const MotionQuery q = query(w, x, keep);
       const auto t = Clock::now();
@@ -687,6 +691,12 @@ bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& vi
       for (int b : pc.colliding_ids) ok &= b != c && movers.count(b) > 0;
     }
     if (!ok) continue;
+    if (!(w.base == graspBase(x))) {
+      // drive_around: x is picked from that base now, first in its list.
+      auto& list = grasp_bases_[x];
+      const auto it = std::find(list.begin(), list.end(), w.base);
+      if (it != list.end()) std::rotate(list.begin(), it, it + 1);
+    }
     // Accepted: x is picked along this path (and the NGR keeps it free).
     StoredPath p;
     p.X_WO = world_.X_WO.at(x);

@@ -66,6 +66,25 @@ TEST(PlanCli, SameSeedGivesTheSameFilesWithoutTimes) {
   }
 }
 
+// Seed 25021 (robot): clearing moves 2 obstacles; driving to the other side reaches the target
+// with none moved.
+TEST(PlanCli, DriveAroundDrivesInsteadOfClearing) {
+  const fs::path dir = scratchDir("plan_cli_drive_around");
+  const fs::path scene = paperScene(dir, 25, 25021);
+  int moved[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = dir / (k ? "drive" : "clear");
+    ASSERT_EQ(runCli("plan --scene " + scene.string() + " --seed 25021 " + (k ? "--drive-around " : "") + "--out " +
+                         out.string(),
+                     dir / "log.txt"),
+              0)
+        << octoclear::readFile(dir / "log.txt");
+    moved[k] = nlohmann::json::parse(octoclear::readFile(out / "plan.json"))["stats"]["obstacles_moved"];
+  }
+  EXPECT_EQ(moved[0], 2);
+  EXPECT_EQ(moved[1], 0);
+}
+
 TEST(PlanCli, RefusesANonEmptyOutputDirectoryUnlessOverwrite) {
   const fs::path dir = scratchDir("plan_cli_overwrite");
   const fs::path scene = paperScene(dir, 15, 1);

@@ -86,6 +86,24 @@ TEST(ClearancePlanner, OneBlockerIsMovedOnceAsInFig13) {
   }
 }
 
+
+// --drive-around: before the blocker is moved, the loop asks whether the target can be picked
+// from another side of the table without it; in Fig. 13's scene it can, so the robot drives
+// there and nothing is moved. Off (the default), the blocker is cleared as in the paper.
+TEST(ClearancePlanner, DriveAroundPicksFromAnotherSideInsteadOfClearing) {
+  const auto s = test::oneBlockerScene();
+  TampConfig cfg;
+  cfg.drive_around = true;
+  for (Method m : {Method::Ngr, Method::Srivastava}) {
+    SCOPED_TRACE(toString(m));
+    const Outcome r = plan(s, m, 0, cfg);
+    ASSERT_EQ(r.result.status, PlanStatus::Success) << r.result.reason;
+    EXPECT_TRUE(r.report.valid) << r.report.summary();
+    EXPECT_EQ(r.result.stats.obstacles_moved, 0);
+    EXPECT_EQ(names(r.result), (std::vector<std::string>{"MOVEBASE", "PICKUP 1"}));
+    EXPECT_FALSE(r.result.actions.front().base == r.result.initial.base);
+  }
+}
 TEST(ClearancePlanner, ChainOfTwoBlockersIsClearedFrontFirst) {
   const auto s = test::chainScene();
   for (Method m : {Method::Ngr, Method::Srivastava, Method::Dogar}) {

@@ -80,6 +80,10 @@ struct TampConfig {
   /// the obstructs facts that no longer hold and replan instead of moving C. A path's known
   /// blockers only shrink this way; see max_obstruction_drops for relearned facts.
   bool recheck_obstructions = true;
+  /// With the re-check: also ask whether the object waiting for C can be picked without C from
+  /// another of its grasp base poses, and drive there instead of moving C (fewer obstacles
+  /// moved, more base moves). Off in the paper's experiment, whose robot clears.
+  bool drive_around = false;
   /// How often one fact obstructs(b, traj, x) may be dropped by a re-check (it can be learned
   /// again when a later pick of x finds b in the way): bounds the loop.
   int max_obstruction_drops = 2;

@@ -334,11 +334,11 @@ class Run {
   std::map<int, std::pair<Pose, std::vector<GraspCandidate>>> grasps_;  ///< per object: where, and its grasps there
   std::map<std::string, PendingPutDown> pending_;
   std::set<int> probed_;
-  std::map<int, std::vector<Pose2D>> grasp_bases_;
+  std::map<int, std::vector<Pose2D>> grasp_bases_;  ///< candidate base poses per object, first = current
   /// Paths to an object avoid these: objects that cannot be moved while it stands (every path
   /// to them passes it, or something waiting for it). A cycle broken, not an unmovable object.
   std::map<int, std::set<int>> avoid_;
-  std::set<int> unmovable_;  // obstacles that turned out ungraspable: paths must avoid them  // candidate base poses per object, first = current
+  std::set<int> unmovable_;  ///< obstacles that turned out ungraspable: paths must avoid them
   Clock::time_point t0_;
   long calls0_ = 0;
   std::map<std::uint64_t, std::uint64_t> questions_;  ///< motion questions asked so far (query())
@@ -619,7 +619,6 @@ Outcome Run::recheckObstructions(int c, RoundRecord& rr) {
                (still ? "; replanning with the updated facts" : "; it stays");
   return Outcome::Replan;
 }
-
 
 bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& visiting, RoundRecord& rr) {
   auto waitingFor = [&](int b) {
@@ -941,7 +940,7 @@ Outcome Run::doMoveBase(const std::vector<GroundAction>& plan, std::size_t i, in
       const auto id = refs::objectId(to.substr(9));
       if (id && grasp_bases_.count(*id) && grasp_bases_[*id].size() > 1) {
         // That base pose cannot be reached: try the next one for this object.
-    grasp_bases_[*id].erase(grasp_bases_[*id].begin());
+        grasp_bases_[*id].erase(grasp_bases_[*id].begin());
         rr.outcome = "MOVEBASE to " + to + " failed (" + mb.message + "); trying another base pose";
         return Outcome::Replan;
       }
@@ -1056,8 +1055,8 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
       forgetIfFree(*id, rr);
       reprobe(waiting, rr);
       ++res_.stats.cycles_broken;
-      rr.outcome = "PICKUP " + a.args[0] + ": every path to it passes " + in_way + " (waiting for it); the paths to " +
-                   names + " will avoid it";
+      rr.outcome = "PICKUP " + a.args[0] + ": every path to it passes " + in_way +
+                   ", which must stay while it is there; the paths to " + names + " will avoid it";
       return Outcome::Replan;
     }
   }

@@ -449,6 +449,23 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   return result;
 }
 
+template <class Result>
+ArmPlanResult MotionPlanner::planArmCounted(const PlannerConfig& config, const JointVector& start,
+                                            const JointVector& goal, const CheckOptions& check, Result& result) {
+  const PlannerConfig before = config_;
+  config_ = config;
+  ArmPlanRequest ar;
+  ar.start = start;
+  ar.goals = {goal};
+  ar.check = check;
+  ArmPlanResult pr = planArm(ar);
+  config_ = before;
+  ++result.motion_planner_calls;
+  result.validity_checks += pr.validity_checks;
+  result.time_capped = result.time_capped || pr.time_capped;
+  return pr;
+}
+
 bool MotionPlanner::followLine(const JointVector& q_start, const Pose& X_WT_end,
                                std::vector<JointVector>& waypoints) const {
   const RobotModel& robot = world_.robot();
@@ -602,18 +619,10 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
     for (int k = 0; k < std::max(1, request.paths_per_grasp); ++k) {
       PlannerConfig c = saved;
       c.seed = saved.seed + 7919ull * gi + 104729ull * k;
-      config_ = c;
-      ArmPlanRequest ar;
-      ar.start = start;
-      ar.goals = {pre.q};
-      ar.check = fixed_and_target;
-      ArmPlanResult pr = planArm(ar);
-      ++result.motion_planner_calls;
-      result.validity_checks += pr.validity_checks;
-      result.time_capped = result.time_capped || pr.time_capped;
+      const ArmPlanResult pr = planArmCounted(c, start, pre.q, fixed_and_target, result);
       last = pr.status;
       if (pr.status != PlanStatus::Solved) continue;
-      PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, config_.max_step_m);
+      PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, saved.max_step_m);
       Cand cand;
       cand.ok = true;
       cand.blockers = unite(rep.object_ids, approach_blockers[gi]);
@@ -624,7 +633,6 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
       if (best.ok && best.blockers.empty()) break;
       if (pr.path.waypoints.size() == 2 && k == 0 && rep.object_ids.empty()) break;
     }
-    config_ = saved;
     if (!best.ok) {
       gr.status = last;
       failures.push_back(last);
@@ -649,16 +657,7 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
       with.first_only = true;
       PlannerConfig c = avoidConfig(saved, request.avoid_time_s);
       c.seed = saved.seed + 31337ull + 7919ull * gi;
-      config_ = c;
-      ArmPlanRequest ar;
-      ar.start = start;
-      ar.goals = {pre_q[gi]};
-      ar.check = with;
-      ArmPlanResult pr = planArm(ar);
-      ++result.motion_planner_calls;
-      result.validity_checks += pr.validity_checks;
-      result.time_capped = result.time_capped || pr.time_capped;
-      config_ = saved;
+      const ArmPlanResult pr = planArmCounted(c, start, pre_q[gi], with, result);
       if (pr.status != PlanStatus::Solved) continue;
       Cand cand;
       cand.ok = true;
@@ -678,7 +677,6 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
       if (request.stop_at_first_free) break;
     }
   }
-  config_ = saved;
   int best = -1;
   for (size_t gi = 0; gi < cands.size(); ++gi)
     if (cands[gi].ok && (best < 0 || better(cands[gi], cands[best]))) best = static_cast<int>(gi);
@@ -817,17 +815,9 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     ++res.motion_planner_calls;
     if (down.status != PlanStatus::Solved || !down.object_ids.empty()) return std::nullopt;
     if (!canBackOff(down.path.waypoints.back())) return std::nullopt;
-    ArmPlanRequest ar;
-    ar.start = up.waypoints.back();
-    ar.goals = {over.q};
-    ar.check = all;
-    config_ = avoidConfig(saved, std::max(request.avoid_time_s, 0.005));
-    config_.seed = saved.seed + 4241ull;
-    ArmPlanResult across = planArm(ar);
-    config_ = saved;
-    ++res.motion_planner_calls;
-    res.validity_checks += across.validity_checks;
-    res.time_capped = res.time_capped || across.time_capped;
+    PlannerConfig cc = avoidConfig(saved, std::max(request.avoid_time_s, 0.005));
+    cc.seed = saved.seed + 4241ull;
+    const ArmPlanResult across = planArmCounted(cc, up.waypoints.back(), over.q, all, res);
     if (across.status != PlanStatus::Solved) return std::nullopt;
     Cand c;
     c.ok = true;
@@ -850,17 +840,7 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
   };
   // An arm plan from the lifted configuration to `goal` under config `c`, counted in the result.
   auto planFromLift = [&](const PlannerConfig& c, const JointVector& goal, const CheckOptions& check) {
-    config_ = c;
-    ArmPlanRequest ar;
-    ar.start = q0;
-    ar.goals = {goal};
-    ar.check = check;
-    ArmPlanResult pr = planArm(ar);
-    ++result.motion_planner_calls;
-    result.validity_checks += pr.validity_checks;
-    result.time_capped = result.time_capped || pr.time_capped;
-    config_ = saved;
-    return pr;
+    return planArmCounted(c, q0, goal, check, result);
   };
   // Pass 1: put-down configurations that touch no object, reached by paths that touch none
   // (a put-down's blockers are not cleared, so only free put-downs are useful). The first yaw
@@ -976,7 +956,6 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
       break;
     }
   }
-  config_ = saved;
   if (!best.ok) {
     result.status = aggregate(failures);
   } else {

@@ -245,6 +245,12 @@ class MotionPlanner {
   static std::vector<std::string> plannerNames();
 
  private:
+  /// One arm plan from `start` to `goal` under `config` (the planner's own configuration is
+  /// restored after), its work added to `result`'s motion_planner_calls, validity_checks and
+  /// time_capped (a ReachResult or a PlaceResult).
+  template <class Result>
+  ArmPlanResult planArmCounted(const PlannerConfig& config, const JointVector& start, const JointVector& goal,
+                               const CheckOptions& check, Result& result);
   /// The joint waypoints of planLinear's straight TCP line (arm kinematics only: IK from each
   /// waypoint to the next, no jumps); false when the line leaves the arm's reach or limits.
   bool followLine(const JointVector& q_start, const Pose& X_WT_end, std::vector<JointVector>& waypoints) const;

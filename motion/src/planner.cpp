@@ -612,6 +612,16 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
     } else {
       approach.waypoints = {pre.q};
     }
+    if (request.lift_m > 0.0) {
+      Pose X_up = world_.tcpInWorld(approach.waypoints.back());
+      X_up.translation().z() += request.lift_m;
+      std::vector<JointVector> line;
+      if (!followLine(approach.waypoints.back(), X_up, line)) {
+        gr.status = PlanStatus::NoIk;
+        failures.push_back(gr.status);
+        continue;
+      }
+    }
     pre_q[gi] = pre.q;
     pre_ok[gi] = true;
     Cand best;

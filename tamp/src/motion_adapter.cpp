@@ -448,6 +448,7 @@ class RobotMotion : public MotionInterface {
     req.start = toJ(state.arm_q);
     req.paths_per_grasp = cfg_.paths_per_grasp;
     req.stop_at_first_free = true;
+    req.lift_m = cfg_.place_lift_m;  // a grasp it could not lift from is no pick
     for (int k : query.fixed_ids)
       if (k != id) req.keep_ids.push_back(k);
     const motion::ReachResult rr = planner_->reach(req);

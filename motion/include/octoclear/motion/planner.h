@@ -115,6 +115,11 @@ struct ReachRequest {
   /// Movable objects that must stay where they are (the caller's objects waiting for this
   /// one): the paths planned with the movable objects ignored avoid these, as fixed obstacles.
   std::vector<int> keep_ids;
+  /// When > 0: the grasp configuration must let the gripper lift the object straight up this
+  /// far (the arm's reach and joint limits; objects are the place's check). A grasp at the
+  /// edge of the workspace that cannot lift is NoIk: it could pick the object but never put it
+  /// anywhere.
+  double lift_m = 0.0;
 };
 
 /// What one candidate grasp gave.

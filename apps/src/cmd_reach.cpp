@@ -95,6 +95,10 @@ std::string renderTopView(const wm::Scene& scene, const CollisionWorld& world, c
   cv::rectangle(img, px(-t.length_m / 2, t.width_m / 2), px(t.length_m / 2, -t.width_m / 2), cv::Scalar(190, 215, 230),
                 cv::FILLED);
   cv::rectangle(img, px(-t.length_m / 2, t.width_m / 2), px(t.length_m / 2, -t.width_m / 2), cv::Scalar(90, 110, 130), 2);
+  for (const auto& w : wm::wallBoxes(t))  // the walls the table stands against
+    cv::rectangle(img, px(w.center_W.x() - 0.5 * w.size_m.x(), w.center_W.y() + 0.5 * w.size_m.y()),
+                  px(w.center_W.x() + 0.5 * w.size_m.x(), w.center_W.y() - 0.5 * w.size_m.y()), cv::Scalar(90, 90, 90),
+                  cv::FILLED);
   // swept volume, projected (voxels above the floor)
   cv::Mat overlay = img.clone();
   const double res = swept.resolution();

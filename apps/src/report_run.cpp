@@ -305,6 +305,13 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     ymax = std::max(ymax, y + m);
   };
   for (const auto& p : sc.table.support_polygon_W) grow(p.x(), p.y(), 0);
+  for (const auto& w : wm::wallBoxes(sc.table)) {  // the wall's band beside the table
+    const double hx = sc.table.length_m / 2, hy = sc.table.width_m / 2;
+    grow(std::clamp(w.center_W.x() - 0.5 * w.size_m.x(), -hx - 0.1, hx + 0.1),
+         std::clamp(w.center_W.y() - 0.5 * w.size_m.y(), -hy - 0.1, hy + 0.1), 0);
+    grow(std::clamp(w.center_W.x() + 0.5 * w.size_m.x(), -hx - 0.1, hx + 0.1),
+         std::clamp(w.center_W.y() + 0.5 * w.size_m.y(), -hy - 0.1, hy + 0.1), 0);
+  }
   grow(sc.robot.base.x, sc.robot.base.y, 0.35);
   for (const auto& o : sc.objects) grow(o.X_WO.translation().x(), o.X_WO.translation().y(), 0.1);
   for (const auto& pd : r.plan.picture.put_downs) grow(pd.to_W.x(), pd.to_W.y(), 0.1);
@@ -346,6 +353,15 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   }
   if (!sc.table.support_polygon_W.empty())
     cv::polylines(img, table, true, cv::Scalar(60, 90, 120), 1, cv::LINE_AA);
+  for (const auto& w : wm::wallBoxes(sc.table)) {  // the walls the table stands against
+    // Clipped to the map (a wall runs on well past the table).
+    const double x0 = std::max(xmin, w.center_W.x() - 0.5 * w.size_m.x());
+    const double x1 = std::min(xmax, w.center_W.x() + 0.5 * w.size_m.x());
+    const double y0 = std::max(ymin, w.center_W.y() - 0.5 * w.size_m.y());
+    const double y1 = std::min(ymax, w.center_W.y() + 0.5 * w.size_m.y());
+    std::vector<cv::Point> rect{v(x0, y0), v(x1, y0), v(x1, y1), v(x0, y1)};
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{rect}, cv::Scalar(90, 90, 90), cv::LINE_AA);
+  }
 
   // Static map near the table, from above: unknown obstacle columns light grey, static occupied
   // columns dark grey, the unknown voxels a plan with unknown space free would sweep red.

@@ -1,4 +1,4 @@
-// CollisionWorld: robot links, table, movable objects, held object and static map (FCL).
+// CollisionWorld: robot links, table (and its walls), movable objects, held object and static map (FCL).
 #include "octoclear/motion/collision_world.h"
 
 #include <fcl/geometry/octree/octree.h>
@@ -132,10 +132,14 @@ struct CollisionWorld::Impl {
   Prim held_prim;
   std::shared_ptr<const octomap::OcTree> map;
   std::optional<OctreeObstacle> static_map;
-  // table: slab + body (legs/apron) from the floor to the slab
-  Prim table_slab, table_body;
-  Pose X_W_slab = Pose::Identity(), X_W_body = Pose::Identity();
-  Aabb slab_aabb, body_aabb;
+  // The table and what stands with it: its slab, its body (legs/apron) from the floor to the
+  // slab, and the walls at its walled edges. Reported as `table`.
+  struct FixedBox {
+    Prim prim;
+    Pose X_W = Pose::Identity();
+    Aabb aabb;
+  };
+  std::vector<FixedBox> table_boxes;
   // scratch
   mutable std::vector<Pose> X_WL;
   mutable std::vector<Pose> X_WG;
@@ -145,21 +149,27 @@ struct CollisionWorld::Impl {
     const double L = table.length_m, Wd = table.width_m, H = table.height_m, T = table.thickness_m;
     if (!(L > 0 && Wd > 0 && H > 0 && T > 0 && T < H))
       throw Error("table: length_m, width_m, height_m, thickness_m must be positive with thickness < height");
-    CollisionPrimitive slab;
-    slab.type = PrimitiveType::Box;
-    slab.size_m = Vec3(L, Wd, T);
-    table_slab = detail::makePrim(slab, 0.0);
-    X_W_slab = Pose::Identity();
-    X_W_slab.translation() = Vec3(0, 0, -T / 2);
-    CollisionPrimitive body;
-    body.type = PrimitiveType::Box;
+    table_boxes.clear();
+    auto add = [&](const Vec3& size, const Vec3& center) {
+      CollisionPrimitive box;
+      box.type = PrimitiveType::Box;
+      box.size_m = size;
+      FixedBox f;
+      f.prim = detail::makePrim(box, 0.0);
+      f.X_W.translation() = center;
+      f.aabb = detail::aabbOf(f.prim, f.X_W);
+      table_boxes.push_back(std::move(f));
+    };
+    add(Vec3(L, Wd, T), Vec3(0, 0, -T / 2));  // the slab
     const double inset = 0.05;
-    body.size_m = Vec3(std::max(0.01, L - 2 * inset), std::max(0.01, Wd - 2 * inset), H - T);
-    table_body = detail::makePrim(body, 0.0);
-    X_W_body = Pose::Identity();
-    X_W_body.translation() = Vec3(0, 0, -T - (H - T) / 2);
-    slab_aabb = detail::aabbOf(table_slab, X_W_slab);
-    body_aabb = detail::aabbOf(table_body, X_W_body);
+    add(Vec3(std::max(0.01, L - 2 * inset), std::max(0.01, Wd - 2 * inset), H - T), Vec3(0, 0, -T - (H - T) / 2));
+    for (const world_model::WallBox& w : world_model::wallBoxes(table)) add(w.size_m, w.center_W);
+  }
+
+  bool hitsTable(const Prim& p, const Pose& X, const Aabb& a) const {
+    for (const FixedBox& f : table_boxes)
+      if (a.overlaps(f.aabb) && detail::collideGeom(p.geom.get(), X, f.prim.geom.get(), f.X_W)) return true;
+    return false;
   }
 
   void updateFixedPoses() {
@@ -227,8 +237,7 @@ struct CollisionWorld::Impl {
       if (!rp.arm) continue;  // base, torso and head are placed by the caller; they never move here
       const Aabb& a = aabbs[i];
       if (o.table && !(rep && rep->table)) {
-        if ((a.overlaps(slab_aabb) && detail::collideGeom(rp.prim.geom.get(), X_WG[i], table_slab.geom.get(), X_W_slab)) ||
-            (a.overlaps(body_aabb) && detail::collideGeom(rp.prim.geom.get(), X_WG[i], table_body.geom.get(), X_W_body))) {
+        if (hitsTable(rp.prim, X_WG[i], a)) {
           hit = true;
           if (rep) rep->table = true;
           if (first) return true;
@@ -273,8 +282,7 @@ struct CollisionWorld::Impl {
         hit = true;
         if (rep) rep->held_object = true;
       };
-      if (o.table && ((a.overlaps(slab_aabb) && detail::collideGeom(held_prim.geom.get(), X, table_slab.geom.get(), X_W_slab)) ||
-                      (a.overlaps(body_aabb) && detail::collideGeom(held_prim.geom.get(), X, table_body.geom.get(), X_W_body)))) {
+      if (o.table && hitsTable(held_prim, X, a)) {
         held_hit();
         if (rep) rep->table = true;
         if (first) return true;
@@ -600,10 +608,7 @@ bool CollisionWorld::baseFree(const Pose2D& base, const JointVector& q, const Ch
   for (size_t i = 0; i < m.robot_prims.size() && !hit; ++i) {
     const auto& rp = m.robot_prims[i];
     const Aabb& a = m.aabbs[i];
-    if (options.table &&
-        ((a.overlaps(m.slab_aabb) && detail::collideGeom(rp.prim.geom.get(), m.X_WG[i], m.table_slab.geom.get(), m.X_W_slab)) ||
-         (a.overlaps(m.body_aabb) && detail::collideGeom(rp.prim.geom.get(), m.X_WG[i], m.table_body.geom.get(), m.X_W_body))))
-      hit = true;
+    if (options.table && m.hitsTable(rp.prim, m.X_WG[i], a)) hit = true;
     if (!hit && options.static_map && m.mapCollides(rp.prim, m.X_WG[i], a)) hit = true;
     if (!hit && options.movable_objects)
       for (const auto& e : m.objects)

@@ -413,6 +413,12 @@ void writePlanPicture(const std::filesystem::path& png, const world_model::Scene
   supportBounds(scene.table, lo, hi);
   // Include the robot's base poses.
   Vec2 vlo = lo - Vec2(0.15, 0.15), vhi = hi + Vec2(0.15, 0.15);
+  const std::vector<world_model::WallBox> walls = world_model::wallBoxes(scene.table);
+  for (const auto& w : walls) {  // the wall's band beside the table (the view clips the rest)
+    const Vec2 c = w.center_W.head<2>(), h = 0.5 * w.size_m.head<2>();
+    vlo = vlo.cwiseMin((c - h).cwiseMax(lo - Vec2(0.15, 0.15)) - Vec2(0.02, 0.02));
+    vhi = vhi.cwiseMax((c + h).cwiseMin(hi + Vec2(0.15, 0.15)) + Vec2(0.02, 0.02));
+  }
   auto includeBase = [&](const Pose2D& b) {
     vlo = vlo.cwiseMin(Vec2(b.x - 0.4, b.y - 0.4));
     vhi = vhi.cwiseMax(Vec2(b.x + 0.4, b.y + 0.4));
@@ -436,6 +442,12 @@ void writePlanPicture(const std::filesystem::path& png, const world_model::Scene
   // Table.
   cv::rectangle(img, px(Vec2(lo.x(), hi.y())), px(Vec2(hi.x(), lo.y())), cv::Scalar(200, 225, 235), cv::FILLED);
   cv::rectangle(img, px(Vec2(lo.x(), hi.y())), px(Vec2(hi.x(), lo.y())), cv::Scalar(120, 140, 150), 2);
+  // Walls, dark grey.
+  for (const auto& w : walls) {
+    const Vec2 c = w.center_W.head<2>(), h = 0.5 * w.size_m.head<2>();
+    cv::rectangle(img, px(Vec2(c.x() - h.x(), c.y() + h.y())), px(Vec2(c.x() + h.x(), c.y() - h.y())),
+                  cv::Scalar(90, 90, 90), cv::FILLED);
+  }
   // NGR of the last clearance put-down (or the target's path), shaded blue.
   const SweptRegion* ngr = nullptr;
   for (const auto& r : p.put_downs)

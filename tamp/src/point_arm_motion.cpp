@@ -45,6 +45,15 @@ double pathLength(const ArmTrajectory& t) {
 PointArmMotion::PointArmMotion(const world_model::Scene& scene, PointArmConfig config)
     : table_(scene.table), config_(config) {
   for (const auto& o : scene.objects) shapes_[o.id] = o.shape;
+  // The walls reach 2 m above the floor, higher than the gripper ever goes: a footprint test.
+  for (const auto& w : world_model::wallBoxes(scene.table)) {
+    Footprint f;
+    f.type = world_model::ShapeType::Box;
+    f.centre_W = w.center_W.head<2>();
+    f.half_x_m = 0.5 * w.size_m.x();
+    f.half_y_m = 0.5 * w.size_m.y();
+    walls_.push_back(f);
+  }
 }
 
 const world_model::Shape& PointArmMotion::shapeOf(int id) const {
@@ -113,8 +122,9 @@ bool PointArmMotion::inWorkspace(const Pose2D& base, const Vec3& p_W) const {
 }
 
 std::vector<int> PointArmMotion::touched(const WorldState& state, const ArmTrajectory& t,
-                                         int skip_id, bool skip_only_last) const {
+                                         int skip_id, bool skip_only_last, bool* wall) const {
   std::set<int> hit;
+  if (wall) *wall = false;
   const std::size_t n = t.waypoints.size();
   if (n == 0) return {};
   const double r = config_.gripper_radius_m;
@@ -131,6 +141,9 @@ std::vector<int> PointArmMotion::touched(const WorldState& state, const ArmTraje
       held_lo = X_WH.translation().z() - 0.5 * held->height_m;
       held_hi = X_WH.translation().z() + 0.5 * held->height_m;
     }
+    if (wall)
+      for (const Footprint& w : walls_)
+        if (footprintContains(w, p.head<2>(), r) || (held_fp && footprintsOverlap(*held_fp, w, 0.0))) *wall = true;
     for (const auto& [id, X_WO] : state.X_WO) {
       if (state.held_id && id == *state.held_id) continue;
       if (id == skip_id && (!skip_only_last || last_segment)) continue;
@@ -156,7 +169,9 @@ std::vector<int> PointArmMotion::touched(const WorldState& state, const ArmTraje
 
 PathCheck PointArmMotion::checkArmPath(const WorldState& state, const ArmTrajectory& t) const {
   PathCheck c;
-  c.colliding_ids = touched(state, t, -1, false);
+  bool wall = false;
+  c.colliding_ids = touched(state, t, -1, false, &wall);
+  if (wall) c.hits_static = true;
   for (const auto& q : t.waypoints) {
     const Vec3 p = tcpPose(state.base, q).translation();
     if (p.z() - config_.gripper_radius_m < -1e-9 && pointOnSupport(table_, p.head<2>(), -config_.gripper_radius_m))
@@ -200,8 +215,9 @@ MotionResult PointArmMotion::reach(const WorldState& state, int object_id,
     t.contact_end = static_cast<int>(t.waypoints.size()) - 1;
     WorldState s = state;
     s.held_id.reset();
-    const std::vector<int> hits = touched(s, t, object_id, true);
-    bool ok = true;
+    bool wall = false;
+    const std::vector<int> hits = touched(s, t, object_id, true, &wall);
+    bool ok = !wall;  // a path into a wall is no path
     std::vector<int> blockers;
     for (int id : hits) {
       if (id == object_id || fixed.count(id)) ok = false;
@@ -259,13 +275,19 @@ MotionResult PointArmMotion::place(const WorldState& state, const Pose& X_WO_goa
   r.retreat.contact_begin = 0;
   r.retreat.contact_end = 1;
   std::set<int> hit;
-  for (int id : touched(state, r.trajectory, -1, false)) hit.insert(id);
+  bool wall[3] = {false, false, false};
+  for (int id : touched(state, r.trajectory, -1, false, &wall[0])) hit.insert(id);
   WorldState after = state;
   after.X_WO[*state.held_id] = X_WO_goal;
   after.held_id.reset();
   ArmTrajectory first{{goal, back}}, rest{{back, back_up, ready_up, ready}};
-  for (int id : touched(after, first, *state.held_id, false)) hit.insert(id);
-  for (int id : touched(after, rest, -1, false)) hit.insert(id);
+  for (int id : touched(after, first, *state.held_id, false, &wall[1])) hit.insert(id);
+  for (int id : touched(after, rest, -1, false, &wall[2])) hit.insert(id);
+  if (wall[0] || wall[1] || wall[2]) {
+    r.status = MotionStatus::Unreachable;
+    r.message = "the put-down path runs into a wall";
+    return r;
+  }
   r.blockers.assign(hit.begin(), hit.end());
   r.status = r.blockers.empty() ? MotionStatus::Ok : MotionStatus::Blocked;
   return r;
@@ -279,7 +301,7 @@ BaseMoveResult PointArmMotion::moveBase(const WorldState& state, const Pose2D& g
     return r;
   }
   // Straight, or around the table through one or two corners of a rectangle that keeps the
-  // base clear of it; the shortest free route wins.
+  // base clear of it; the shortest free route wins (a route through a wall is not free).
   const double hx = 0.5 * table_.length_m + config_.base_radius_m + 0.05;
   const double hy = 0.5 * table_.width_m + config_.base_radius_m + 0.05;
   const Pose2D corners[4] = {{hx, hy, 0}, {-hx, hy, 0}, {-hx, -hy, 0}, {hx, -hy, 0}};
@@ -327,6 +349,8 @@ PathCheck PointArmMotion::checkBasePath(const WorldState&, const BaseTrajectory&
       const double s = static_cast<double>(k) / steps;
       const Vec2 p(a.x + s * (b.x - a.x), a.y + s * (b.y - a.y));
       if (footprintContains(table_fp, p, config_.base_radius_m - 1e-9)) c.hits_static = true;
+      for (const Footprint& w : walls_)
+        if (footprintContains(w, p, config_.base_radius_m - 1e-9)) c.hits_static = true;
     }
   }
   return c;

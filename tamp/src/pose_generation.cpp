@@ -52,10 +52,14 @@ std::vector<Pose2D> basePosesFor(const world_model::Table& table, const Pose2D& 
   };
   std::vector<Side> sides;
   const double cx = std::clamp(p.x(), -hx, hx), cy = std::clamp(p.y(), -hy, hy);
-  sides.push_back({p.y() + hy, {cx, -hy - standoff, M_PI / 2}});   // -y edge
-  sides.push_back({hy - p.y(), {cx, hy + standoff, -M_PI / 2}});   // +y edge
-  sides.push_back({p.x() + hx, {-hx - standoff, cy, 0.0}});        // -x edge
-  sides.push_back({hx - p.x(), {hx + standoff, cy, M_PI}});        // +x edge
+  auto open = [&](world_model::TableEdge e) {  // no standing at a walled edge
+    return std::find(table.walls.begin(), table.walls.end(), e) == table.walls.end();
+  };
+  using world_model::TableEdge;
+  if (open(TableEdge::MinusY)) sides.push_back({p.y() + hy, {cx, -hy - standoff, M_PI / 2}});
+  if (open(TableEdge::PlusY)) sides.push_back({hy - p.y(), {cx, hy + standoff, -M_PI / 2}});
+  if (open(TableEdge::MinusX)) sides.push_back({p.x() + hx, {-hx - standoff, cy, 0.0}});
+  if (open(TableEdge::PlusX)) sides.push_back({hx - p.x(), {hx + standoff, cy, M_PI}});
   std::stable_sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) { return a.dist < b.dist; });
   std::vector<Pose2D> out;
   for (const auto& s : sides)

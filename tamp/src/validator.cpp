@@ -80,7 +80,7 @@ class Replay {
       if (part.waypoints.size() < 2 && parts.size() > 1) continue;  // a shared endpoint only
       const PathCheck c = geo_.checkArmPath(loose ? without : w, part);
       if (!c.colliding_ids.empty()) issue(step, std::string(what) + " collides with " + names(c.colliding_ids));
-      if (c.hits_static) issue(step, std::string(what) + " hits the table or the static map");
+      if (c.hits_static) issue(step, std::string(what) + " hits the table, a wall or the static map");
     }
   }
   void checkOnTable(int step, int id, const Pose& X, const WorldState& w) {
@@ -134,7 +134,7 @@ ValidationReport Replay::run() {
           issue(step, "the base trajectory does not join its start and goal");
         const PathCheck c = geo_.checkBasePath(w, a.base_trajectory);
         if (!c.colliding_ids.empty()) issue(step, "the base path collides with " + names(c.colliding_ids));
-        if (c.hits_static) issue(step, "the base path hits the table or the static map");
+        if (c.hits_static) issue(step, "the base path hits the table, a wall or the static map");
       }
       w.base = a.base_to;
     } else if (a.kind == ActionKind::PickUp) {

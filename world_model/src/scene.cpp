@@ -21,4 +21,41 @@ MovableObject* Scene::findObject(int id) {
   return nullptr;
 }
 
+std::string tableEdgeName(TableEdge edge) {
+  switch (edge) {
+    case TableEdge::MinusX: return "-x";
+    case TableEdge::PlusX: return "+x";
+    case TableEdge::MinusY: return "-y";
+    case TableEdge::PlusY: return "+y";
+  }
+  return "?";
+}
+
+std::optional<TableEdge> tableEdgeFromName(const std::string& name) {
+  for (TableEdge e : {TableEdge::MinusX, TableEdge::PlusX, TableEdge::MinusY, TableEdge::PlusY})
+    if (tableEdgeName(e) == name) return e;
+  return std::nullopt;
+}
+
+std::vector<WallBox> wallBoxes(const Table& table) {
+  const double hx = 0.5 * table.length_m, hy = 0.5 * table.width_m, t = kWallThickness_m;
+  const double zc = -table.height_m + 0.5 * kWallHeightAboveFloor_m;
+  std::vector<WallBox> out;
+  for (TableEdge e : table.walls) {
+    WallBox w;
+    w.edge = e;
+    const bool along_x = e == TableEdge::MinusY || e == TableEdge::PlusY;
+    const double sign = (e == TableEdge::PlusX || e == TableEdge::PlusY) ? 1.0 : -1.0;
+    if (along_x) {
+      w.center_W = Vec3(0.0, sign * (hy + 0.5 * t), zc);
+      w.size_m = Vec3(table.length_m + 2.0 * kWallOverhang_m, t, kWallHeightAboveFloor_m);
+    } else {
+      w.center_W = Vec3(sign * (hx + 0.5 * t), 0.0, zc);
+      w.size_m = Vec3(t, table.width_m + 2.0 * kWallOverhang_m, kWallHeightAboveFloor_m);
+    }
+    out.push_back(w);
+  }
+  return out;
+}
+
 }  // namespace octoclear::world_model

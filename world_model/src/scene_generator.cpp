@@ -66,6 +66,9 @@ void checkConfig(const GeneratorConfig& c) {
     throw Error("generator config: target id " + std::to_string(*c.target_id) + " is not an object of this scene (ids 0.." +
                 std::to_string(c.objects - 1) + ")");
   if (!(c.robot_standoff_m > 0.0)) throw Error("generator config: robot_standoff_m must be > 0 metres");
+  if (!(c.auto_target_min_y_fraction <= c.auto_target_max_y_fraction))
+    throw Error("generator config: auto_target_min_y_fraction (" + num(c.auto_target_min_y_fraction) +
+                ") must not exceed auto_target_max_y_fraction (" + num(c.auto_target_max_y_fraction) + ")");
 }
 
 Shape drawShape(const GeneratorConfig& c, detail::Rng& rng) {
@@ -83,7 +86,7 @@ Shape drawShape(const GeneratorConfig& c, detail::Rng& rng) {
 
 }  // namespace
 
-std::vector<std::string> generatorPresetNames() { return {"default", "paper"}; }
+std::vector<std::string> generatorPresetNames() { return {"default", "paper", "paper-counter"}; }
 
 GeneratorConfig generatorPreset(const std::string& name) {
   GeneratorConfig c;
@@ -115,6 +118,28 @@ GeneratorConfig generatorPreset(const std::string& name) {
     c.min_gap_m = 0.02;
     c.cylinder_radius_m = {0.03, 0.04};
     c.cylinder_height_m = {0.10, 0.22};
+    return c;
+  }
+  if (name == "paper-counter") {
+    // The paper's cylinders on a kitchen counter: 1.6 x 0.5 m, against the wall behind it
+    // and between cabinets at both ends, so the robot reaches it from the front only (its
+    // side reach covers about 0.4 m of the depth). The target stands 0.20-0.35 m behind the
+    // front edge: within reach, with clutter in front of it. Every path then crosses the
+    // front strip, which is also the only place an obstacle can go ("clearance locations
+    // become very limited", as the paper says of its crowded tables). 1.6 x 0.5 m holds 40
+    // objects at about the `paper` table's density (see docs/scenes.md).
+    c.objects = 40;
+    c.shapes = {ShapeType::Cylinder};
+    c.table.length_m = 1.6;
+    c.table.width_m = 0.5;
+    c.table.height_m = 0.74;
+    c.table.thickness_m = 0.04;
+    c.table.walls = {TableEdge::PlusY};
+    c.min_gap_m = 0.02;
+    c.cylinder_radius_m = {0.03, 0.04};
+    c.cylinder_height_m = {0.10, 0.22};
+    c.auto_target_min_y_fraction = -0.2;  // 0.20 m behind the front edge
+    c.auto_target_max_y_fraction = 0.4;   // 0.35 m behind the front edge
     return c;
   }
   std::string known;
@@ -181,7 +206,9 @@ Scene generateScene(const GeneratorConfig& c) {
     detail::Rng target_rng(c.seed ^ 0x7461726765742121ull);
     std::vector<int> far;
     for (const auto& o : scene.objects)
-      if (o.X_WO.translation().y() >= c.auto_target_min_y_fraction * 0.5 * c.table.width_m) far.push_back(o.id);
+      if (o.X_WO.translation().y() >= c.auto_target_min_y_fraction * 0.5 * c.table.width_m &&
+          o.X_WO.translation().y() <= c.auto_target_max_y_fraction * 0.5 * c.table.width_m)
+        far.push_back(o.id);
     if (far.empty())
       for (const auto& o : scene.objects) far.push_back(o.id);
     scene.target_id = far[target_rng.below(far.size())];

@@ -219,6 +219,15 @@ Table readTable(Reader r) {
     const std::vector<double> p = numbers(r, poly[i], r.field("support_polygon_W") + "[" + std::to_string(i) + "]", 2);
     t.support_polygon_W.emplace_back(p[0], p[1]);
   }
+  if (r.has("walls")) {  // optional: scenes written before walls existed have none
+    const Json& walls = r.array("walls");
+    for (std::size_t i = 0; i < walls.size(); ++i) {
+      const std::string f = r.field("walls") + "[" + std::to_string(i) + "]";
+      const auto e = walls[i].is_string() ? tableEdgeFromName(walls[i].get<std::string>()) : std::nullopt;
+      if (!e) fail(r.context(), f, "expected one of \"-x\", \"+x\", \"-y\", \"+y\" (a table edge), got " + shortDump(walls[i]));
+      t.walls.push_back(*e);
+    }
+  }
   r.finish();
   return t;
 }
@@ -232,6 +241,11 @@ Json writeTable(const Table& t) {
   Json poly = Json::array();
   for (const Vec2& p : t.support_polygon_W) poly.push_back(Json::array({p.x(), p.y()}));
   j["support_polygon_W"] = poly;
+  if (!t.walls.empty()) {  // left out when empty, so wall-less scene files stay as they were
+    Json walls = Json::array();
+    for (TableEdge e : t.walls) walls.push_back(tableEdgeName(e));
+    j["walls"] = walls;
+  }
   return j;
 }
 
@@ -488,6 +502,11 @@ void validateTable(Validator& v, const Table& t) {
   v.positive("table.width_m", t.width_m);
   v.positive("table.height_m", t.height_m);
   v.positive("table.thickness_m", t.thickness_m);
+  for (std::size_t i = 0; i < t.walls.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (t.walls[k] == t.walls[i])
+        fail(v.context(), "table.walls[" + std::to_string(i) + "]",
+             "the edge " + tableEdgeName(t.walls[i]) + " is listed twice");
   const auto& poly = t.support_polygon_W;
   if (poly.empty()) return;
   const std::string f = "table.support_polygon_W";
@@ -595,6 +614,18 @@ void validateScene(const Scene& s, const std::string& source, const SceneValidat
   v.finite("robot.base.y_m", s.robot.base.y);
   v.finite("robot.base.yaw_rad", s.robot.base.yaw);
   v.nonNegative("robot.torso_lift_m", s.robot.torso_lift_m);
+  for (std::size_t i = 0; i < s.table.walls.size(); ++i) {
+    // The robot stands on the room's side of every wall (a wall behind it would shut it out).
+    const TableEdge e = s.table.walls[i];
+    const double hx = 0.5 * s.table.length_m, hy = 0.5 * s.table.width_m;
+    const double bx = s.robot.base.x, by = s.robot.base.y;
+    const bool beyond = (e == TableEdge::MinusX && bx < -hx) || (e == TableEdge::PlusX && bx > hx) ||
+                        (e == TableEdge::MinusY && by < -hy) || (e == TableEdge::PlusY && by > hy);
+    if (beyond)
+      fail(v.context(), "table.walls[" + std::to_string(i) + "]",
+           "a wall at the " + tableEdgeName(e) + " edge stands between the table and the robot (base at (" + num(bx) +
+               ", " + num(by) + ")); the robot must be on the open side of every wall");
+  }
   if (s.camera) validateCamera(v, *s.camera);
   validateObjects(v, s);
   if (s.target_id && !s.findObject(*s.target_id))

@@ -85,6 +85,35 @@ TEST(PlanCli, DriveAroundDrivesInsteadOfClearing) {
   EXPECT_EQ(moved[1], 0);
 }
 
+// A counter against a wall, from the generator's command line to a validated plan: the scene
+// file carries the wall, and the plan's base poses all stay on the open side.
+TEST(PlanCli, CounterAgainstAWallFromGenerateToPlan) {
+  const fs::path dir = scratchDir("plan_cli_counter");
+  ASSERT_EQ(runCli("scene generate --preset paper-counter --objects 25 --seed 25003 --quiet --out " +
+                       (dir / "scene").string(),
+                   dir / "log.txt"),
+            0)
+      << octoclear::readFile(dir / "log.txt");
+  const auto scene = nlohmann::json::parse(octoclear::readFile(dir / "scene" / "scene.json"));
+  EXPECT_EQ(scene["table"]["walls"], nlohmann::json::array({"+y"}));
+  const fs::path out = dir / "plan";
+  ASSERT_EQ(runCli("plan --scene " + (dir / "scene" / "scene.json").string() + " --motion point-arm --out " + out.string(),
+                   dir / "log.txt"),
+            0)
+      << octoclear::readFile(dir / "log.txt");
+  const auto plan = nlohmann::json::parse(octoclear::readFile(out / "plan.json"));
+  EXPECT_EQ(plan["status"], "success");
+  const double hy = 0.5 * scene["table"]["width_m"].get<double>();
+  int base_moves = 0;
+  for (const auto& a : plan["actions"])
+    if (a.contains("state_after") && a["state_after"].contains("base")) {
+      EXPECT_LT(a["state_after"]["base"]["y"].get<double>(), hy) << a.dump();
+      ++base_moves;
+    }
+  EXPECT_GT(base_moves, 0) << "every action records the base pose after it";
+  EXPECT_TRUE(fs::exists(out / "plan.png"));
+}
+
 TEST(PlanCli, RefusesANonEmptyOutputDirectoryUnlessOverwrite) {
   const fs::path dir = scratchDir("plan_cli_overwrite");
   const fs::path scene = paperScene(dir, 15, 1);

@@ -285,5 +285,76 @@ TEST(BasePlanner, GoalYawOfPiIsPlanned) {
   EXPECT_NEAR(std::abs(wrapAngle(r.path.back().yaw - M_PI)), 0.0, 1e-9);
 }
 
+// With a wall along the far edge the far side cannot be reached, and the base keeps in front
+// of the wall on its way to an end of the table.
+TEST(BasePlanner, KeepsInFrontOfTheWall) {
+  world_model::Table t;
+  t.walls = {world_model::TableEdge::PlusY};
+  CollisionWorld w(test::pr2(), t);
+  w.setBase(test::defaultBase());
+  w.setTorso(0.2);
+  MotionPlanner p(w);
+  BasePlanRequest req;
+  req.start = test::defaultBase();
+  req.arm = w.robot().home();
+  req.goal = Pose2D{0.0, 0.85, -M_PI / 2};
+  EXPECT_EQ(p.planBase(req).status, PlanStatus::GoalInCollision);
+  req.goal = Pose2D{0.5 * t.length_m + 0.45, 0.0, M_PI};
+  const BasePlanResult r = p.planBase(req);
+  ASSERT_EQ(r.status, PlanStatus::Solved);
+  for (const auto& b : r.path) {
+    EXPECT_TRUE(w.baseFree(b, req.arm));
+    EXPECT_LT(b.y, 0.5 * t.width_m);
+  }
+}
+
+// A grasp the arm reaches only at the edge of its workspace (cramped in front of the robot, or
+// stretched out to the side) can close on the object but not lift it. With ReachRequest::lift_m such a grasp is
+// NoIk; the same grasp alone, without lift_m, is Solved and its end configuration indeed cannot
+// follow a line straight up.
+TEST(Reach, AGraspThatCannotLiftIsNoPick) {
+  CollisionWorld w = test::defaultWorld();
+  w.addObject(cylinder(1, 0.19, -0.15, 0.03, 0.16));
+  MotionPlanner p(w);
+  CheckOptions none;
+  none.movable_objects = false;
+  int rejected = 0, kept = 0;
+  // Found by a scan of the table: the cramped spots just in front of the robot and the far
+  // right end have grasps that close but cannot lift; the others lift.
+  for (double x : {0.0, 0.3, 0.6})
+    for (double y : {-0.35, -0.3, 0.0, 0.2}) {
+      w.moveObject(1, poseFromXYZYaw(x, y, 0.08, 0.0));
+      ReachRequest rr;
+      rr.object_id = 1;
+      rr.avoid_time_s = 0.0;
+      rr.stop_at_first_free = false;
+      const ReachResult plain = p.reach(rr);
+      rr.lift_m = 0.10;
+      const ReachResult lifted = p.reach(rr);
+      ASSERT_EQ(plain.per_grasp.size(), lifted.per_grasp.size());
+      for (std::size_t gi = 0; gi < plain.per_grasp.size(); ++gi) {
+        if (plain.per_grasp[gi].status != PlanStatus::Solved) continue;
+        if (lifted.per_grasp[gi].status == PlanStatus::Solved) {
+          ++kept;
+          continue;
+        }
+        ASSERT_EQ(lifted.per_grasp[gi].status, PlanStatus::NoIk) << x << ", " << y << " grasp " << gi;
+        ReachRequest one;
+        one.object_id = 1;
+        one.avoid_time_s = 0.0;
+        one.grasps = {plain.per_grasp[gi].grasp};
+        const ReachResult r = p.reach(one);
+        ASSERT_EQ(r.status, PlanStatus::Solved);
+        const JointVector q = r.fullPath().waypoints.back();
+        Pose X_up = w.tcpInWorld(q);
+        X_up.translation().z() += 0.10;
+        EXPECT_NE(p.planLinear(q, X_up, none).status, PlanStatus::Solved) << x << ", " << y << " grasp " << gi;
+        ++rejected;
+      }
+    }
+  EXPECT_GE(rejected, 1) << "no grasp at the edge of the workspace that cannot lift";
+  EXPECT_GE(kept, 10) << "grasps that can lift are kept";
+}
+
 }  // namespace
 }  // namespace octoclear::motion

@@ -150,5 +150,28 @@ TEST(CollisionWorld, BaseFootprintAgainstTheTable) {
   EXPECT_FALSE(w.baseFree(Pose2D{0.0, 0.0, 0.0}, home));
 }
 
+// A table against a wall (+y): the wall is an obstacle for the base and the arm, reported as
+// the table; the same poses are free at a free-standing table.
+TEST(CollisionWorld, TheWallBehindATableIsAnObstacle) {
+  world_model::Table shallow;  // 1.6 x 0.2: the arm reaches past its far edge
+  shallow.width_m = 0.2;
+  world_model::Table walled = shallow;
+  walled.walls = {world_model::TableEdge::PlusY};
+  const Pose2D front{0.0, -0.1 - 0.45, M_PI / 2};
+  const Pose2D behind{0.0, 0.1 + 0.3, -M_PI / 2};  // base 0.3 m off the far edge: in the wall
+  for (bool with_wall : {false, true}) {
+    CollisionWorld w(test::pr2(), with_wall ? walled : shallow);
+    w.setBase(front);
+    w.setTorso(0.2);
+    const JointVector home = w.robot().home();
+    EXPECT_TRUE(w.baseFree(front, home));
+    EXPECT_EQ(w.baseFree(behind, home), !with_wall);
+    const JointVector q = armAt(w, forward(0.19, 0.15, 0.10));  // TCP 5 cm past the far edge
+    const CollisionReport rep = w.check(q);
+    EXPECT_EQ(rep.table, with_wall) << (with_wall ? "walled" : "free-standing");
+    EXPECT_TRUE(rep.object_ids.empty());
+  }
+}
+
 }  // namespace
 }  // namespace octoclear::motion

@@ -52,8 +52,9 @@ struct PlannedScene {
   PlanResult result;
   ValidationReport report;
 };
-PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Method::Ngr) {
-  auto gc = world_model::generatorPreset("paper");
+PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Method::Ngr,
+                           const std::string& preset = "paper") {
+  auto gc = world_model::generatorPreset(preset);
   gc.objects = objects;
   gc.seed = seed;
   PlannedScene p;
@@ -117,6 +118,25 @@ TEST(RobotPlan, PutDownsAfterABaseMoveLeaveRoomToBackOff) {
   ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
   EXPECT_TRUE(p.report.valid) << p.report.summary();
   EXPECT_EQ(p.result.stats.moved_twice_or_more, 0);
+}
+
+// On the counter (a wall behind it) the robot reaches from the front and the ends only: no
+// base pose stands behind, and no path (the validator's robot checks them) enters the wall.
+// Seed 15019 also grasps an obstacle at the edge of the arm's workspace: the grasp closed but
+// could not lift the object, so every put-down failed ("none of the 32 put-down locations
+// could be reached (0 blocked)"); a grasp must now leave room to lift (ReachRequest::lift_m).
+TEST(RobotPlan, OnTheCounterNothingStandsBehindAndEveryPickCanLift) {
+  const PlannedScene p = planPaperScene(15, 15019, Method::Ngr, "paper-counter");
+  ASSERT_EQ(p.scene.table.walls, (std::vector<world_model::TableEdge>{world_model::TableEdge::PlusY}));
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+  EXPECT_GE(p.result.stats.obstacles_moved, 1);
+  for (const auto& a : p.result.actions) {
+    EXPECT_LT(a.base.y, 0.5 * p.scene.table.width_m);
+    if (a.kind == ActionKind::MoveBase) {
+      EXPECT_LT(a.base_to.y, 0.5 * p.scene.table.width_m);
+    }
+  }
 }
 
 // Srivastava's random put-downs turn obstacles about their axis; the grasps of an object moved

@@ -135,6 +135,27 @@ TEST_F(PlanValidatorTest, RejectsAWrongWorldStateAfterAStep) {
   EXPECT_TRUE(mentions(r, "state_after: object 36")) << r.summary();
 }
 
+// The same plan at a table against a wall (+y): its paths keep clear of the wall; a pick path
+// with a detour into the wall is rejected.
+TEST_F(PlanValidatorTest, RejectsAnArmPathIntoAWall) {
+  scene_.table.walls = {world_model::TableEdge::PlusY};
+  geometry_ = std::make_unique<PointArmMotion>(scene_);
+  const auto ok = check(plan_);
+  EXPECT_TRUE(ok.valid) << ok.summary();
+  PlanResult p = plan_;
+  auto& pick = p.actions[index(ActionKind::PickUp, 36)];
+  auto& wp = pick.arm_trajectory.waypoints;
+  std::vector<double> into = wp.front();
+  into[0] = 0.40 - scene_.robot.base.y;  // TCP at world y = 0.40: the wall runs from 0.35 to 0.45
+  into[1] = 0.0;
+  wp.insert(wp.begin() + 1, {into, wp.front()});
+  pick.arm_trajectory.contact_begin += 2;
+  pick.arm_trajectory.contact_end += 2;
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "hits the table, a wall or the static map")) << r.summary();
+}
+
 TEST_F(PlanValidatorTest, RejectsATrajectoryThatJumps) {
   PlanResult p = plan_;
   auto& pick = p.actions[index(ActionKind::PickUp, 1)];

@@ -50,5 +50,62 @@ TEST(PutDownCandidates, RoomyPointsComeBeforeCrampedOnes) {
   EXPECT_TRUE(seen_cramped);
 }
 
+// Base poses never stand at a walled edge: a point near the far edge of a table against a wall
+// is reached from the front (or an end), not from behind.
+TEST(BasePoses, NeverAtAWalledEdge) {
+  auto s = test::emptyScene();
+  PointArmMotion motion(s);
+  const Vec2 far(0.0, 0.30);  // 5 cm from the +y edge
+  const auto open = basePosesFor(s.table, s.robot.base, far, motion);
+  ASSERT_FALSE(open.empty());
+  EXPECT_GT(open.front().y, 0.35) << "a free-standing table is reached from the nearest edge";
+  s.table.walls = {world_model::TableEdge::PlusY};
+  const auto walled = basePosesFor(s.table, s.robot.base, far, motion);
+  ASSERT_FALSE(walled.empty());
+  for (const auto& b : walled) EXPECT_LT(b.y, 0.35) << b.x << ", " << b.y;
+  s.table.walls = {world_model::TableEdge::PlusY, world_model::TableEdge::MinusX, world_model::TableEdge::PlusX};
+  for (const auto& b : basePosesFor(s.table, s.robot.base, Vec2(0.55, 0.0), motion)) {
+    EXPECT_NEAR(b.y, s.robot.base.y, 1e-12) << "only the front is open";
+    EXPECT_NEAR(b.yaw, M_PI / 2, 1e-12);
+  }
+}
+
+// The point arm treats walls as fixed: no base route behind a walled table, no grasp whose path
+// runs into the wall, and its path checks report the wall.
+TEST(PointArmWalls, NoRouteBehindTheWallNoGraspThroughIt) {
+  auto s = test::emptyScene();
+  test::addCylinder(s, 1, 0.0, 0.30);  // 2 cm of table behind it, then the wall
+  WorldState w0;
+  {
+    PointArmMotion free_standing(s);
+    w0 = initialWorldState(s, free_standing);
+    EXPECT_EQ(free_standing.moveBase(w0, Pose2D{0.0, 0.8, -M_PI / 2}).status, MotionStatus::Ok);
+  }
+  s.table.walls = {world_model::TableEdge::PlusY};
+  PointArmMotion motion(s);
+  const WorldState w = initialWorldState(s, motion);
+  EXPECT_NE(motion.moveBase(w, Pose2D{0.0, 0.8, -M_PI / 2}).status, MotionStatus::Ok);
+  const BaseMoveResult end = motion.moveBase(w, Pose2D{0.6 + 0.45, 0.0, M_PI});
+  ASSERT_EQ(end.status, MotionStatus::Ok);
+  for (const auto& b : end.trajectory.waypoints) EXPECT_LT(b.y, 0.35);
+  // Every grasp whose pre-grasp lies beyond the object, in the wall, is dropped.
+  const auto grasps = motion.grasps(*s.findObject(1), GraspSet::Side);
+  MotionQuery q;
+  const MotionResult r = motion.reach(w, 1, grasps, q);
+  ASSERT_EQ(r.status, MotionStatus::Ok);
+  EXPECT_FALSE(motion.checkArmPath(w, r.trajectory).hits_static);
+  int into_wall = 0;
+  for (const auto& g : grasps) {
+    const MotionResult one = motion.reach(w, 1, {g}, q);
+    const Pose X_WG = s.findObject(1)->X_WO * g.X_OG;
+    const Vec3 pre = X_WG.translation() - motion.config().approach_m * X_WG.linear().col(0);
+    if (pre.y() + motion.config().gripper_radius_m > 0.35) {
+      ++into_wall;
+      EXPECT_EQ(one.status, MotionStatus::Unreachable) << "grasp " << g.index;
+    }
+  }
+  EXPECT_GE(into_wall, 1);
+}
+
 }  // namespace
 }  // namespace octoclear::tamp

@@ -48,6 +48,30 @@ TEST(SceneGenerator, PresetsHaveTheDocumentedNumbers) {
   EXPECT_DOUBLE_EQ(p.table.length_m, 1.2);
   EXPECT_DOUBLE_EQ(p.table.width_m, 0.7);
   EXPECT_THROW(wm::generatorPreset("nope"), octoclear::Error);
+  const wm::GeneratorConfig k = wm::generatorPreset("paper-counter");
+  EXPECT_EQ(k.objects, 40);
+  EXPECT_DOUBLE_EQ(k.table.length_m, 1.6);
+  EXPECT_DOUBLE_EQ(k.table.width_m, 0.5);
+  EXPECT_EQ(k.table.walls, (std::vector<wm::TableEdge>{wm::TableEdge::PlusY}));
+}
+
+// The counter's target stands 0.20-0.35 m behind the front edge (within a side reach, with
+// clutter in front of it), and the wall is written into the scene.
+TEST(SceneGenerator, CounterTargetIsWithinReachBehindTheFrontRow) {
+  int in_band = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const wm::Scene s = wm::generateScene(preset("paper-counter", 25, seed));
+    ASSERT_EQ(s.table.walls.size(), 1u);
+    ASSERT_TRUE(s.target_id.has_value());
+    const double depth = s.findObject(*s.target_id)->X_WO.translation().y() + 0.5 * s.table.width_m;
+    if (depth >= 0.20 - 1e-9 && depth <= 0.35 + 1e-9) ++in_band;
+    EXPECT_NO_THROW(wm::validateScene(s));
+    EXPECT_EQ(wm::sceneFromJson(wm::sceneToJson(s), "counter").table.walls, s.table.walls);
+  }
+  EXPECT_EQ(in_band, 20);  // 25 objects always leave one in the band
+  wm::GeneratorConfig c = wm::generatorPreset("paper-counter");
+  c.auto_target_max_y_fraction = -0.5;  // below the minimum
+  EXPECT_THROW(wm::generateScene(c), octoclear::Error);
 }
 
 TEST(SceneGenerator, NoOverlapMinGapOnTable) {

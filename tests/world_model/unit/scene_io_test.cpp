@@ -287,3 +287,52 @@ TEST(SceneIo, SupportPolygonLimitsPlacement) {
   s.target_id.reset();
   expectMentions(messageOf([&] { wm::validateScene(s, "p.json"); }), {"object 0", "off the table"});
 }
+
+TEST(SceneIo, WallsRoundTripAndAreLeftOutWhenNone) {
+  wm::Scene s = makeScene();
+  EXPECT_EQ(wm::sceneToJson(s).find("walls"), std::string::npos);  // older files stay as they were
+  s.table.walls = {wm::TableEdge::PlusY, wm::TableEdge::MinusX};
+  const std::string text = wm::sceneToJson(s);
+  EXPECT_NE(text.find("\"walls\": [\"+y\", \"-x\"]"), std::string::npos) << text;
+  const wm::Scene back = wm::sceneFromJson(text, "walls.json");
+  EXPECT_EQ(back.table.walls, s.table.walls);
+  EXPECT_EQ(wm::sceneToJson(back), text);
+}
+
+TEST(SceneIo, RejectsBadWalls) {
+  json j = json::parse(wm::sceneToJson(makeScene()));
+  j["table"]["walls"] = {"+y", "back"};
+  std::string m = loadMessage(j);
+  EXPECT_NE(m.find("bad.json"), std::string::npos) << m;
+  EXPECT_NE(m.find("table.walls[1]"), std::string::npos) << m;
+  EXPECT_NE(m.find("\"back\""), std::string::npos) << m;
+  j["table"]["walls"] = {"+y", "+y"};
+  m = loadMessage(j);
+  EXPECT_NE(m.find("table.walls[1]"), std::string::npos) << m;
+  EXPECT_NE(m.find("twice"), std::string::npos) << m;
+  j["table"]["walls"] = "+y";
+  EXPECT_NE(loadMessage(j).find("expected an array"), std::string::npos);
+  // The robot stands on the -y side: a wall there would shut it out.
+  j["table"]["walls"] = {"+x", "-y"};
+  m = loadMessage(j);
+  EXPECT_NE(m.find("table.walls[1]"), std::string::npos) << m;
+  EXPECT_NE(m.find("between the table and the robot"), std::string::npos) << m;
+}
+
+TEST(SceneIo, WallBoxesStandAgainstTheirEdges) {
+  wm::Table t;  // 1.6 x 0.9, 0.74 high
+  t.walls = {wm::TableEdge::PlusY, wm::TableEdge::MinusX};
+  const auto walls = wm::wallBoxes(t);
+  ASSERT_EQ(walls.size(), 2u);
+  EXPECT_EQ(walls[0].edge, wm::TableEdge::PlusY);
+  EXPECT_NEAR(walls[0].center_W.y() - 0.5 * walls[0].size_m.y(), 0.45, 1e-12);  // inner face on the edge
+  EXPECT_NEAR(walls[0].size_m.y(), wm::kWallThickness_m, 1e-12);
+  EXPECT_NEAR(walls[0].size_m.x(), 1.6 + 2 * wm::kWallOverhang_m, 1e-12);
+  EXPECT_NEAR(walls[0].center_W.z() - 0.5 * walls[0].size_m.z(), -0.74, 1e-12);  // on the floor
+  EXPECT_NEAR(walls[1].center_W.x() + 0.5 * walls[1].size_m.x(), -0.8, 1e-12);
+  EXPECT_NEAR(walls[1].size_m.y(), 0.9 + 2 * wm::kWallOverhang_m, 1e-12);
+  for (auto e : {wm::TableEdge::MinusX, wm::TableEdge::PlusX, wm::TableEdge::MinusY, wm::TableEdge::PlusY})
+    EXPECT_EQ(wm::tableEdgeFromName(wm::tableEdgeName(e)), e);
+  EXPECT_FALSE(wm::tableEdgeFromName("back").has_value());
+}
+

@@ -1,5 +1,6 @@
 #pragma once
-/// The collision world (FCL inside): the robot's links, the table slab, the movable objects as
+/// The collision world (FCL inside): the robot's links, the table (slab, body and the walls at
+/// its walled edges, world_model::wallBoxes), the movable objects as
 /// primitives, an optional held object fixed to the TCP, and the static map as an OcTree.
 /// Built once per scene and updated in place as the TAMP loop moves objects (move / remove /
 /// add / attach / detach are cheap). Queries are const and thread-compatible (one world per
@@ -35,7 +36,7 @@ struct CollisionConfig {
 
 /// What to check in a query.
 struct CheckOptions {
-  bool table = true;
+  bool table = true;                    ///< the table and its walls
   bool self = true;
   bool static_map = true;
   bool movable_objects = true;          ///< false: ignore all movable objects
@@ -47,7 +48,7 @@ struct CheckOptions {
 
 /// Outcome of a configuration check.
 struct CollisionReport {
-  bool table = false;
+  bool table = false;  ///< the table or one of its walls
   bool self = false;
   bool static_map = false;
   std::vector<int> object_ids;   ///< movable objects touched, ascending, unique

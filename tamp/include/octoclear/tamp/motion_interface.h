@@ -106,7 +106,7 @@ struct BaseMoveResult {
 };
 
 /// What a path touches: ids of movable objects it collides with, and whether it hits the
-/// table or the static map.
+/// table, one of its walls or the static map.
 struct PathCheck {
   std::vector<int> colliding_ids;
   bool hits_static = false;

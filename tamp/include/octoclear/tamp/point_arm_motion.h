@@ -7,6 +7,7 @@
 /// blocks it: the geometry of the paper's clearance problem without IK or sampling. It is
 /// deterministic, fast (microseconds per query) and exact, which makes it the scripted fake
 /// of the TAMP tests and a fallback for the real motion module (motion_adapter.h).
+#include "octoclear/tamp/footprint.h"
 #include "octoclear/tamp/motion_interface.h"
 
 namespace octoclear::tamp {
@@ -58,11 +59,13 @@ class PointArmMotion : public MotionInterface {
   const world_model::Shape& shapeOf(int id) const;
   std::vector<double> qFromTcp(const Pose2D& base, const Pose& X_WG) const;
   /// Ids of objects the gripper (and held object) touch along the path, sorted; `skip_last`
-  /// excludes `skip_id` from the check on the last segment only (the grasp approach).
+  /// excludes `skip_id` from the check on the last segment only (the grasp approach). When
+  /// `wall` is given, it is set when the gripper or the held object enters a wall.
   std::vector<int> touched(const WorldState& state, const ArmTrajectory& t, int skip_id,
-                           bool skip_only_last_segment) const;
+                           bool skip_only_last_segment, bool* wall = nullptr) const;
 
   world_model::Table table_;
+  std::vector<Footprint> walls_;  ///< the table's walls (world_model::wallBoxes), seen from above
   std::map<int, world_model::Shape> shapes_;
   PointArmConfig config_;
   long calls_ = 0;

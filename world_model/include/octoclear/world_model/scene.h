@@ -69,13 +69,40 @@ struct MovableObject {
 /// `support_polygon_W` is not empty, that convex polygon (counter-clockwise, in W's xy plane)
 /// which then lies inside the rectangle (perception fills both: the convex hull, and the
 /// oriented rectangle that W's axes were aligned with).
+/// An edge of the table rectangle, named by its outward direction in W ("-y" is the robot's
+/// side by default).
+enum class TableEdge { MinusX, PlusX, MinusY, PlusY };
+
+/// "-x", "+x", "-y" or "+y".
+std::string tableEdgeName(TableEdge edge);
+/// Parses "-x", "+x", "-y", "+y"; nullopt for anything else.
+std::optional<TableEdge> tableEdgeFromName(const std::string& name);
+
 struct Table {
   double length_m = 1.6;     ///< along x
   double width_m = 0.9;      ///< along y
   double height_m = 0.74;    ///< table top above the floor
   double thickness_m = 0.04; ///< of the top slab
   std::vector<Vec2> support_polygon_W;
+  /// Edges the table stands against: a wall (or a cabinet side) along each, so the robot
+  /// can neither stand nor reach there (see wallBoxes). Empty: a free-standing table.
+  std::vector<TableEdge> walls;
 };
+
+/// The wall along a walled edge: a wall of the room, 10 cm thick, its inner face on the
+/// table's edge, from the floor to 2 m above it, running on 1.5 m past both corners of the
+/// table (as far as the base planner looks), so the robot cannot drive around it. An
+/// axis-aligned box in W.
+inline constexpr double kWallThickness_m = 0.10;
+inline constexpr double kWallHeightAboveFloor_m = 2.0;
+inline constexpr double kWallOverhang_m = 1.5;
+struct WallBox {
+  TableEdge edge = TableEdge::PlusY;
+  Vec3 center_W = Vec3::Zero();
+  Vec3 size_m = Vec3::Zero();  ///< full extents along W's x, y, z
+};
+/// One box per entry of table.walls, in that order.
+std::vector<WallBox> wallBoxes(const Table& table);
 
 /// Where the robot's base stands on the floor (W's xy, yaw about +z) and its URDF.
 struct RobotPlacement {

@@ -39,20 +39,23 @@ struct GeneratorConfig {
   SizeRange box_height_m{0.06, 0.22};
   /// Random positions tried for one object before giving up on the whole scene.
   int max_attempts_per_object = 2000;
-  /// Auto target: chosen among objects whose centre has y >= this fraction of the table's
-  /// half width (the far side from the robot), or among all when none does.
+  /// Auto target: chosen among objects whose centre has y between these fractions of the
+  /// table's half width (0 to 1: the far half from the robot), or among all when none does.
   double auto_target_min_y_fraction = 0.0;
+  double auto_target_max_y_fraction = 1.0;
   double robot_standoff_m = kBaseStandoffFromTableEdge_m;  ///< base centre to the near table edge
   Camera camera;                    ///< intrinsics and ranges; X_WC is set to the head camera
 };
 
-/// The preset names, in a stable order: "default", "paper".
+/// The preset names, in a stable order: "default", "paper", "paper-counter".
 std::vector<std::string> generatorPresetNames();
 
 /// The config of a named preset (see docs/scenes.md for the numbers and why):
 /// - "default": 25 objects, cylinders and boxes, 1.6 x 0.9 m table, gap 2 cm.
 /// - "paper": the paper's experiment (15 to 40 cylinders of household size on a 1.2 x 0.7 m
 ///   table, gap 2 cm), 40 objects by default.
+/// - "paper-counter": the same cylinders on a 1.6 x 0.5 m counter with walls behind and at
+///   both ends (reached from the front only), the target 0.20-0.35 m behind the front edge.
 /// Throws octoclear::Error for an unknown name, listing the known ones.
 GeneratorConfig generatorPreset(const std::string& name);
 

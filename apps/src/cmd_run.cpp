@@ -5,6 +5,7 @@
 #include "bench_runner.h"
 #include "command.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/scene_generator.h"
 #include "run_single.h"
 
 namespace octoclear::apps {
@@ -74,8 +75,19 @@ void registerRunCommands(CLI::App& app, Runner& run) {
                 "Ground-truth scene.json to plan on directly, without perception (default: none)")
       ->check(CLI::ExistingFile)
       ->excludes("--cloud");
+  std::string preset_names;
+  for (const auto& n : world_model::generatorPresetNames()) preset_names += (preset_names.empty() ? "" : ", ") + n;
   r->add_option("--preset", ro->preset,
-                "Embedded default only: generator preset, default or paper (default: " + ro->preset + ")");
+                "Embedded default only: generator preset, " + preset_names + " (default: " + ro->preset + ")");
+  auto walls = std::make_shared<std::vector<std::string>>();
+  r->add_option("--walls", *walls,
+                "Perceived clouds: table edges that stand against a wall, comma-separated from -x, +x, "
+                "-y, +y in the perceived world frame (x along the table, the robot on the -y side); the "
+                "robot neither stands nor reaches there (default: none for --cloud; a generated "
+                "scene's own)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"-x", "+x", "-y", "+y"}))
+      ->excludes("--scene");
   r->add_option("--objects", ro->objects, "Embedded default only: number of objects (default: " + std::to_string(ro->objects) + ")")
       ->check(CLI::Range(1, 200));
   r->add_option("--seed", ro->seed,
@@ -117,9 +129,13 @@ void registerRunCommands(CLI::App& app, Runner& run) {
                                     *out + ")");
   r->add_flag("--overwrite", ro->overwrite,
               "Replace the outputs of an earlier run in a non-empty --out; other files stay (default: off)");
-  r->callback([&run, ro, origin, cloud, scene, pconf, out]() {
-    run = [ro, origin, cloud, scene, pconf, out]() {
+  r->callback([&run, ro, origin, cloud, scene, pconf, out, walls]() {
+    run = [ro, origin, cloud, scene, pconf, out, walls]() {
       RunOptions o = *ro;
+      if (!walls->empty()) {
+        o.walls.emplace();
+        for (const auto& w : *walls) o.walls->push_back(*world_model::tableEdgeFromName(w));
+      }
       if (!cloud->empty()) o.cloud = *cloud;
       if (!scene->empty()) o.scene = *scene;
       if (!pconf->empty()) o.perception_config = *pconf;

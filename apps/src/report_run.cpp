@@ -507,6 +507,10 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   label(img, "legend (top view, x right, y up)", {lx, 70}, 0.48, cv::Scalar(20, 20, 20), 1, false);
   cv::rectangle(img, {lx, ly - 8}, {lx + 30, ly + 8}, cv::Scalar(205, 225, 240), cv::FILLED);
   row("table top");
+  if (!sc.table.walls.empty()) {
+    cv::rectangle(img, {lx, ly - 8}, {lx + 30, ly + 8}, cv::Scalar(90, 90, 90), cv::FILLED);
+    row("wall the table stands against");
+  }
   cv::circle(img, {lx + 15, ly}, 9, cv::Scalar(0, 170, 0), 3, cv::LINE_AA);
   row("target object");
   cv::circle(img, {lx + 15, ly}, 9, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);

@@ -124,6 +124,7 @@ std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::
         return rowsFrom(base, msSince(t_start));
       }
       planned = perceived.scene;
+      planned.table.walls = truth.table.walls;  // the room is known, not perceived
       planned.target_id.reset();
       if (truth.target_id) planned.target_id = matchPerceivedObject(truth, *truth.target_id, planned);
       if (!planned.target_id) {

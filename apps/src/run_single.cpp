@@ -186,6 +186,11 @@ int runSingle(const RunOptions& o) {
     rec.phases.push_back({"perceive", msSince(t0)});
     rec.perception_status = perception::toString(pr.status);
     rec.scene = pr.scene;
+    // Walls are facts of the room, not perceived: from --walls, else from the generated scene.
+    if (o.walls) rec.scene.table.walls = *o.walls;
+    else if (truth) rec.scene.table.walls = truth->table.walls;
+    if (!rec.scene.table.walls.empty() && pr.status == perception::PerceptionStatus::Ok)
+      wm::validateScene(rec.scene, "the perceived scene with its walls (--walls)");
     if (pr.scene.perception) rec.perception_warnings = pr.scene.perception->warnings;
     for (const auto& m : pr.suspected_merges)
       rec.suspected_merges.push_back("object " + std::to_string(m.object_id) + ": " + m.reason);

@@ -27,6 +27,10 @@ struct RunOptions {
   std::string method = "ngr";
   std::optional<Vec3> sensor_origin_S;
   std::optional<std::filesystem::path> perception_config;
+  /// Table edges standing against a wall (Table::walls) for a perceived cloud: the room is
+  /// known, not seen. nullopt: a recorded cloud's table stands free, a generated scene keeps
+  /// its own walls.
+  std::optional<std::vector<world_model::TableEdge>> walls;
   PlanningOptions planning = [] {
     PlanningOptions p;
     p.use_static_map = true;  // perceived clouds plan against map.bt

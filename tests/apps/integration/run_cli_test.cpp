@@ -147,6 +147,27 @@ TEST_F(RunCli, TargetByIdAndNearestTo) {
   EXPECT_EQ(json::parse(slurp(dir / "b" / "run.json"))["target_id"].get<int>(), id) << n.out;
 }
 
+// Walls are facts of the room: a generated counter keeps its wall through perception, and a
+// recorded cloud gets its walls from --walls, checked like a scene file's.
+TEST(RunCliInput, WallsSurvivePerceptionAndComeFromTheCommandLine) {
+  const fs::path dir = scratchDir("run_cli_walls");
+  auto r = runOctoclear({"run", "--preset", "paper-counter", "--objects", "15", "--seed", "15019", "--motion",
+                         "point-arm", "--out", (dir / "a").string()}, dir);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  EXPECT_EQ(json::parse(slurp(dir / "a" / "scene.json"))["table"]["walls"], json::array({"+y"}));
+  const std::string cloud = (dir / "a" / "input_cloud.pcd").string();
+  r = runOctoclear({"run", "--cloud", cloud, "--walls", "+y,-x", "--motion", "point-arm", "--out",
+                    (dir / "b").string()}, dir);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  EXPECT_EQ(json::parse(slurp(dir / "b" / "scene.json"))["table"]["walls"], json::array({"+y", "-x"}));
+  r = runOctoclear({"run", "--cloud", cloud, "--walls", "+y,-y", "--out", (dir / "c").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("between the table and the robot"), std::string::npos) << r.err;
+  r = runOctoclear({"run", "--cloud", cloud, "--walls", "back", "--out", (dir / "d").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--walls"), std::string::npos) << r.err;
+}
+
 TEST(RunCliInput, BadInputIsExitTwoWithAReason) {
   const fs::path dir = scratchDir("run_cli_bad");
   auto r = runOctoclear({"run", "--cloud", (dir / "missing.pcd").string(), "--out", (dir / "o").string()}, dir);

@@ -51,11 +51,15 @@ std::vector<Pose2D> basePosesFor(const world_model::Table& table, const Pose2D& 
     Pose2D base;
   };
   std::vector<Side> sides;
-  const double cx = std::clamp(p.x(), -hx, hx), cy = std::clamp(p.y(), -hy, hy);
   auto open = [&](world_model::TableEdge e) {  // no standing at a walled edge
     return std::find(table.walls.begin(), table.walls.end(), e) == table.walls.end();
   };
   using world_model::TableEdge;
+  // Along an edge the base keeps the standoff from a wall at the edge's end too (a base at the
+  // end of the counter, next to the wall behind it, would stand in the wall).
+  auto along = [](double v, double lo, double hi) { return lo <= hi ? std::clamp(v, lo, hi) : 0.5 * (lo + hi); };
+  const double cx = along(p.x(), open(TableEdge::MinusX) ? -hx : -hx + standoff, open(TableEdge::PlusX) ? hx : hx - standoff);
+  const double cy = along(p.y(), open(TableEdge::MinusY) ? -hy : -hy + standoff, open(TableEdge::PlusY) ? hy : hy - standoff);
   if (open(TableEdge::MinusY)) sides.push_back({p.y() + hy, {cx, -hy - standoff, M_PI / 2}});
   if (open(TableEdge::PlusY)) sides.push_back({hy - p.y(), {cx, hy + standoff, -M_PI / 2}});
   if (open(TableEdge::MinusX)) sides.push_back({p.x() + hx, {-hx - standoff, cy, 0.0}});

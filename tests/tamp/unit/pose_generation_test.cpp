@@ -63,6 +63,15 @@ TEST(BasePoses, NeverAtAWalledEdge) {
   const auto walled = basePosesFor(s.table, s.robot.base, far, motion);
   ASSERT_FALSE(walled.empty());
   for (const auto& b : walled) EXPECT_LT(b.y, 0.35) << b.x << ", " << b.y;
+  // From an end of the table the base keeps the standoff from the wall behind it (a base at the
+  // corner would stand in the wall).
+  int from_the_end = 0;
+  for (const auto& b : basePosesFor(s.table, s.robot.base, Vec2(0.55, 0.30), motion)) {
+    if (std::abs(b.yaw - M_PI) > 1e-9) continue;
+    ++from_the_end;
+    EXPECT_LE(b.y, 0.35 - (std::abs(s.robot.base.y) - 0.35) + 1e-9);
+  }
+  EXPECT_EQ(from_the_end, 1);
   s.table.walls = {world_model::TableEdge::PlusY, world_model::TableEdge::MinusX, world_model::TableEdge::PlusX};
   for (const auto& b : basePosesFor(s.table, s.robot.base, Vec2(0.55, 0.0), motion)) {
     EXPECT_NEAR(b.y, s.robot.base.y, 1e-12) << "only the front is open";

@@ -535,10 +535,11 @@ void Run::learn(int id, const MotionResult& r, RoundRecord& rr) {
     probed_.insert(b);
     if (budgetSpent()) return;
     MotionResult pr = timedReach(b);
-    // Out of reach from its first base pose: its pick will stand at the next one, so the NGR
-    // needs the path from there.
-    while (pr.status == MotionStatus::Unreachable && pr.fixed_in_way.empty() && grasp_bases_.count(b) &&
-           grasp_bases_[b].size() > 1 && !budgetSpent()) {
+    // Out of reach from its first base pose, or every path from there passes an object that
+    // must stay: its pick will stand at the next base (doPickUp tries the next base before it
+    // treats a cycle), so the NGR needs the path from there.
+    while (pr.status == MotionStatus::Unreachable && grasp_bases_.count(b) && grasp_bases_[b].size() > 1 &&
+           !budgetSpent()) {
       grasp_bases_[b].erase(grasp_bases_[b].begin());
       pr = timedReach(b);
     }

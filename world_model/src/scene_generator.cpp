@@ -121,23 +121,18 @@ GeneratorConfig generatorPreset(const std::string& name) {
     return c;
   }
   if (name == "paper-counter") {
-    // The paper's cylinders on a kitchen counter: 1.6 x 0.5 m, against the wall behind it
-    // and between cabinets at both ends, so the robot reaches it from the front only (its
-    // side reach covers about 0.4 m of the depth). The target stands 0.20-0.35 m behind the
-    // front edge: within reach, with clutter in front of it. Every path then crosses the
-    // front strip, which is also the only place an obstacle can go ("clearance locations
-    // become very limited", as the paper says of its crowded tables). 1.6 x 0.5 m holds 40
-    // objects at about the `paper` table's density (see docs/scenes.md).
-    c.objects = 40;
-    c.shapes = {ShapeType::Cylinder};
+    // The paper's cylinders on a kitchen counter: 1.6 x 0.5 m against the wall behind it, so
+    // the robot reaches it from the front and the two ends only (its side reach covers about
+    // 0.4 m of the depth from the front). The target stands 0.20-0.35 m behind the front
+    // edge: within reach, with clutter in front of it. Most paths then cross the front strip,
+    // which is also where the obstacles can go ("clearance locations become very limited",
+    // as the paper says of its crowded tables). 1.6 x 0.5 m holds 40 objects at about the
+    // `paper` table's density (see docs/scenes.md).
+    c = generatorPreset("paper");
+    c.preset = name;
     c.table.length_m = 1.6;
     c.table.width_m = 0.5;
-    c.table.height_m = 0.74;
-    c.table.thickness_m = 0.04;
     c.table.walls = {TableEdge::PlusY};
-    c.min_gap_m = 0.02;
-    c.cylinder_radius_m = {0.03, 0.04};
-    c.cylinder_height_m = {0.10, 0.22};
     c.auto_target_min_y_fraction = -0.2;  // 0.20 m behind the front edge
     c.auto_target_max_y_fraction = 0.4;   // 0.35 m behind the front edge
     return c;

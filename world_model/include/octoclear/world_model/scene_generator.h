@@ -54,8 +54,8 @@ std::vector<std::string> generatorPresetNames();
 /// - "default": 25 objects, cylinders and boxes, 1.6 x 0.9 m table, gap 2 cm.
 /// - "paper": the paper's experiment (15 to 40 cylinders of household size on a 1.2 x 0.7 m
 ///   table, gap 2 cm), 40 objects by default.
-/// - "paper-counter": the same cylinders on a 1.6 x 0.5 m counter with walls behind and at
-///   both ends (reached from the front only), the target 0.20-0.35 m behind the front edge.
+/// - "paper-counter": the same cylinders on a 1.6 x 0.5 m counter against the wall behind it
+///   (reached from the front and the ends), the target 0.20-0.35 m behind the front edge.
 /// Throws octoclear::Error for an unknown name, listing the known ones.
 GeneratorConfig generatorPreset(const std::string& name);
 

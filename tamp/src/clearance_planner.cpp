@@ -289,6 +289,9 @@ class Run {
   /// The re-check of the facts obstructs(c, _, x) (recheckObstructions), after those of the
   /// obstacles x themselves (top down, each object once: `visiting`); false when the budget ran out.
   bool recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& visiting, RoundRecord& rr);
+  /// How many objects would be moved for x alone to clear `ids`: those of them, and of what
+  /// obstructs them in turn, that wait for nothing but x and this chain.
+  std::size_t chainCost(const std::vector<int>& ids, int x) const;
   /// Drops obstacle(b) and b's clearance facts once b obstructs nothing.
   void forgetIfFree(int b, RoundRecord& rr);
   /// Adds obstructs(b, LARM_MP_obj, obj) for each blocker b, with obstacle(b) and
@@ -343,6 +346,26 @@ class Run {
   long calls0_ = 0;
   std::map<std::uint64_t, std::uint64_t> questions_;  ///< motion questions asked so far (query())
 };
+
+std::size_t Run::chainCost(const std::vector<int>& ids, int x) const {
+  // The objects moved for x alone: the given ones and, transitively, what obstructs them, as
+  // long as each waits for nothing but x and this chain. An object also needed elsewhere is
+  // moved anyway and costs nothing here.
+  std::set<int> chain(ids.begin(), ids.end());
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& [b, t, o] : sym_.obstructs)
+      if (chain.count(o) && !chain.count(b) && b != x) grew |= chain.insert(b).second;
+  }
+  std::size_t n = 0;
+  for (int b : chain) {
+    bool only_here = true;
+    for (const auto& [o, t, w] : sym_.obstructs)
+      if (o == b && w != x && !chain.count(w)) only_here = false;
+    if (only_here) ++n;
+  }
+  return n;
+}
 
 std::vector<int> Run::fixedFor(int id) const {
   // Every object waiting (directly or transitively) for `id` to be moved, and the target.
@@ -691,6 +714,37 @@ bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& vi
       for (int b : pc.colliding_ids) ok &= b != c && movers.count(b) > 0;
     }
     if (!ok) continue;
+    // The other way about: when this path, which leaves c standing, needs a longer chain of
+    // moves than c does (what it touches needs other objects moved in turn), ask for a path
+    // with c gone and those objects standing. The cheaper answer wins; before, the first
+    // question asked decided (seed 15098: two objects cleared where one would do).
+    bool keep_c = false;
+    const std::size_t cost_without_c = chainCost(pc.colliding_ids, x);
+    if (cost_without_c > chainCost({c}, x) && !budgetSpent()) {
+      WorldState wb = world_;
+      wb.base = graspBase(x);
+      wb.X_WO.erase(c);
+      for (int b : movers)
+        if (std::find(pc.colliding_ids.begin(), pc.colliding_ids.end(), b) == pc.colliding_ids.end()) wb.X_WO.erase(b);
+      std::vector<int> keep_b = pc.colliding_ids;
+      for (int b : keep)
+        if (b != c) keep_b.push_back(b);
+      const auto t = Clock::now();
+      MotionResult rb = motion_.reach(wb, x, graspsOf(x), query(wb, x, keep_b));
+      res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t).count();
+      ++res_.stats.obstruction_rechecks;
+      if (rb.status == MotionStatus::Ok && pickGraspIssue(x, rb, wb.base).empty()) {
+        const PathCheck pb = pickPathCheck(x, rb.trajectory, wb.base);
+        bool okb = !pb.hits_static;
+        for (int b : pb.colliding_ids) okb &= b == c || movers.count(b) > 0;
+        if (okb && chainCost(pb.colliding_ids, x) < cost_without_c) {
+          r = std::move(rb);
+          pc = pb;
+          w = wb;
+          keep_c = true;
+        }
+      }
+    }
     if (!(w.base == graspBase(x))) {
       // drive_around: x is picked from that base now, first in its list.
       auto& list = grasp_bases_[x];
@@ -711,14 +765,21 @@ bool Run::recheckFacts(int c, std::vector<std::string>& freed, std::set<int>& vi
     std::set<int> before;
     for (const auto& [b, tr, o] : sym_.obstructs)
       if (o == x) before.insert(b);
-    const std::string why = now.empty() ? refs::object(x) + "'s path is free now without moving it"
-                                        : refs::object(x) + "'s path now needs only objects moved anyway";
+    const std::string why = keep_c     ? refs::object(x) + "'s path with " + refs::object(c) +
+                                             " moved needs fewer objects moved than one around it"
+                            : now.empty() ? refs::object(x) + "'s path is free now without moving it"
+                                          : refs::object(x) + "'s path now needs only objects moved anyway";
     addObstructs(x, pc.colliding_ids, rr);
     for (int b : before)
       if (!now.count(b)) dropObstructs(b, x, why, rr);
     for (int b : before)
       if (!now.count(b)) forgetIfFree(b, rr);
-    freed.push_back(refs::object(x) + " needs " + refs::object(c));
+    if (!keep_c) {
+      freed.push_back(refs::object(x) + " needs " + refs::object(c));
+    } else {
+      for (int b : before)
+        if (!now.count(b)) freed.push_back(refs::object(x) + " needs " + refs::object(b));
+    }
   }
   return true;
 }

@@ -104,13 +104,13 @@ TEST(PlanCli, CounterAgainstAWallFromGenerateToPlan) {
   const auto plan = nlohmann::json::parse(octoclear::readFile(out / "plan.json"));
   EXPECT_EQ(plan["status"], "success");
   const double hy = 0.5 * scene["table"]["width_m"].get<double>();
-  int base_moves = 0;
+  int checked = 0;
   for (const auto& a : plan["actions"])
     if (a.contains("state_after") && a["state_after"].contains("base")) {
       EXPECT_LT(a["state_after"]["base"]["y"].get<double>(), hy) << a.dump();
-      ++base_moves;
+      ++checked;
     }
-  EXPECT_GT(base_moves, 0) << "every action records the base pose after it";
+  EXPECT_EQ(checked, static_cast<int>(plan["actions"].size())) << "every action records the base pose after it";
   EXPECT_TRUE(fs::exists(out / "plan.png"));
 }
 

@@ -309,9 +309,9 @@ TEST(BasePlanner, KeepsInFrontOfTheWall) {
 }
 
 // A grasp the arm reaches only at the edge of its workspace (cramped in front of the robot, or
-// stretched out to the side) can close on the object but not lift it. With ReachRequest::lift_m such a grasp is
-// NoIk; the same grasp alone, without lift_m, is Solved and its end configuration indeed cannot
-// follow a line straight up.
+// stretched out to the side) can close on the object but not lift it. With
+// ReachRequest::lift_m such a grasp is NoIk; the same grasp alone, without lift_m, is Solved
+// and its end configuration indeed cannot follow a line straight up.
 TEST(Reach, AGraspThatCannotLiftIsNoPick) {
   CollisionWorld w = test::defaultWorld();
   w.addObject(cylinder(1, 0.19, -0.15, 0.03, 0.16));

@@ -120,6 +120,22 @@ TEST(RobotPlan, PutDownsAfterABaseMoveLeaveRoomToBackOff) {
   EXPECT_EQ(p.result.stats.moved_twice_or_more, 0);
 }
 
+// Seed 15098: the target is blocked by 4 and by 12, and 12 by 13. Either 4 or 12 alone clears
+// the way. The re-check before moving 4 found a path around 4 needing only 12 (which is to be
+// moved anyway) and dropped 4, so ngr cleared 13 and 12; the baseline, moving 4 first, needed
+// one. The re-check now also asks the other way about (4 gone, 12 standing) and keeps the
+// cheaper clearing.
+TEST(RobotPlan, ReCheckKeepsTheCheaperOfTwoWaysAround) {
+  const PlannedScene p = planPaperScene(15, 15098);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+  EXPECT_EQ(p.result.stats.obstacles_moved, 1);
+  bool kept_cheaper = false;
+  for (const auto& rr : p.result.rounds)
+    for (const auto& f : rr.learned) kept_cheaper |= f.find("needs fewer objects moved than one around it") != std::string::npos;
+  EXPECT_TRUE(kept_cheaper);
+}
+
 // On the counter (a wall behind it) the robot reaches from the front and the ends only: no
 // base pose stands behind, and no path (the validator's robot checks them) enters the wall.
 // Seed 15019 also grasps an obstacle at the edge of the arm's workspace: the grasp closed but

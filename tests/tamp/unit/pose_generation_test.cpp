@@ -73,7 +73,9 @@ TEST(BasePoses, NeverAtAWalledEdge) {
   }
   EXPECT_EQ(from_the_end, 1);
   s.table.walls = {world_model::TableEdge::PlusY, world_model::TableEdge::MinusX, world_model::TableEdge::PlusX};
-  for (const auto& b : basePosesFor(s.table, s.robot.base, Vec2(0.55, 0.0), motion)) {
+  const auto front_only = basePosesFor(s.table, s.robot.base, Vec2(0.55, 0.0), motion);
+  ASSERT_FALSE(front_only.empty());
+  for (const auto& b : front_only) {
     EXPECT_NEAR(b.y, s.robot.base.y, 1e-12) << "only the front is open";
     EXPECT_NEAR(b.yaw, M_PI / 2, 1e-12);
   }

@@ -160,8 +160,9 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
   sub->add_option("--out", o->out, "Output directory for plan.json, plan.txt, plan.png")->required();
   sub->add_flag("--overwrite", o->overwrite, "Replace the plan files in a non-empty --out (default: refuse)");
   sub->add_flag("--drive-around", o->drive_around,
-                "Before moving an obstacle, try picking the object that waits for it from another side of the "
-                "table; drive there instead of clearing when that works (default: off, as in the paper)");
+                "Drive rather than clear: pick each object from the side of the table where the fewest objects "
+                "are in its way, and before moving an obstacle try the object waiting for it from another side "
+                "(default: off, as in the paper)");
   sub->add_flag("--no-timing", o->no_timing,
                 "Leave the times out of plan.json and plan.txt so that reruns give byte-identical files (default: times included)");
   sub->callback([o, &run]() { run = [o]() { return runPlan(*o); }; });

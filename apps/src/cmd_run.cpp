@@ -46,9 +46,9 @@ void addPlanningFlags(CLI::App* sub, PlanningOptions& planning) {
                       std::to_string(planning.max_replans) + ")")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--drive-around", planning.drive_around,
-                "Before moving an obstacle, try picking the object that waits for it from another side of "
-                "the table; drive there instead of clearing when that works (default: off, the robot clears "
-                "as in the paper's experiment)");
+                "Drive rather than clear: pick each object from the side of the table where the fewest "
+                "objects are in its way, and before moving an obstacle try the object waiting for it from "
+                "another side (default: off, the robot clears as in the paper's experiment)");
 }
 
 }  // namespace

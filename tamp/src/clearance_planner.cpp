@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -337,6 +338,8 @@ class Run {
   std::map<int, std::pair<Pose, std::vector<GraspCandidate>>> grasps_;  ///< per object: where, and its grasps there
   std::map<std::string, PendingPutDown> pending_;
   std::set<int> probed_;
+  /// Objects whose grasp bases were compared (timedReach), with the pose they were compared at.
+  std::map<int, Pose> based_;
   std::map<int, std::vector<Pose2D>> grasp_bases_;  ///< candidate base poses per object, first = current
   /// Paths to an object avoid these: objects that cannot be moved while it stands (every path
   /// to them passes it, or something waiting for it). A cycle broken, not an unmovable object.
@@ -501,6 +504,38 @@ MotionResult Run::timedReach(int id) {
   WorldState w = world_;
   w.base = graspBase(id);
   MotionResult r = motion_.reach(w, id, graspsOf(id), query(w, id));
+  // The first question about an object where it stands: when its path from the first grasp
+  // base is blocked (or there is none), ask from its other grasp bases too and stand where
+  // the fewest objects are in the way (seed 40046: 5 from the home side, none from the far
+  // one). Ties keep the earlier base (the home side first).
+  if (cfg_.drive_around && r.status != MotionStatus::Ok && r.status != MotionStatus::Timeout) {
+    auto& bases = grasp_bases_[id];
+    const auto seen = based_.find(id);
+    if (bases.size() > 1 && (seen == based_.end() || !samePose(seen->second, world_.X_WO.at(id)))) {
+      based_[id] = world_.X_WO.at(id);
+      auto cost = [](const MotionResult& m) {
+        return m.status == MotionStatus::Ok        ? std::size_t{0}
+               : m.status == MotionStatus::Blocked ? m.blockers.size()
+                                                   : std::numeric_limits<std::size_t>::max();
+      };
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < bases.size() && cost(r) > 0 && !budgetSpent(); ++k) {
+        WorldState wk = world_;
+        wk.base = bases[k];
+        MotionResult rk = motion_.reach(wk, id, graspsOf(id), query(wk, id));
+        ++res_.stats.grasp_base_queries;
+        if (rk.status == MotionStatus::Timeout || cost(rk) >= cost(r)) continue;
+        r = std::move(rk);
+        best = k;
+      }
+      if (best > 0) {
+        std::rotate(bases.begin(), bases.begin() + static_cast<std::ptrdiff_t>(best),
+                    bases.begin() + static_cast<std::ptrdiff_t>(best) + 1);
+        w.base = bases.front();
+        ++res_.stats.grasp_bases_chosen;
+      }
+    }
+  }
   // The paper's method leaves an obstacle where it was cleared to: a path that would need one
   // moved again (the NGR could not know this path: it was found later, from another base or
   // around a cycle) is planned again with the cleared obstacles standing, and kept when one
@@ -1042,6 +1077,7 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
     if (o != Outcome::Verified) return o;
   }
   MotionResult r;
+  bool moved_base = false;
   auto it = paths_.find(*id);
   if (it != paths_.end() && samePose(it->second.X_WO, world_.X_WO.at(*id)) && it->second.base == world_.base &&
       pickPathFree(*id, it->second.result.trajectory) &&
@@ -1053,6 +1089,10 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
   } else {
     for (int attempt = 0; attempt < 3; ++attempt) {
       r = timedReach(*id);
+      if (!(world_.base == graspBase(*id))) {
+        moved_base = true;  // another grasp base has fewer objects in the way
+        break;
+      }
       if (r.status != MotionStatus::Ok) break;
       // Hold the motion level's answer to the validator's rules; objects it touches after all
       // count as blockers, unless they wait for this object (then plan again, once).
@@ -1081,10 +1121,15 @@ Outcome Run::doPickUp(const GroundAction& a, int round, RoundRecord& rr) {
       r.message = "the paths found touch objects that must stay, or the table";
     }
   }
+  if (moved_base && r.status == MotionStatus::Ok) {
+    rr.outcome = "PICKUP " + a.args[0] + " has a free path from another base pose; moving there";
+    return Outcome::Replan;
+  }
   if (r.status == MotionStatus::Blocked) {
     std::ostringstream os;
     os << "PICKUP " << a.args[0] << " blocked by";
     for (int b : r.blockers) os << " " << refs::object(b);
+    if (moved_base) os << " (from another base pose, where the fewest objects are in the way)";
     rr.outcome = os.str();
     learn(*id, r, rr);
     return Outcome::Replan;

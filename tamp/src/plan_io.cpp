@@ -190,6 +190,8 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   st["paths_around_cleared"] = s.paths_around_cleared;
   st["obstructions_dropped"] = s.obstructions_dropped;
   st["base_moves_merged"] = s.base_moves_merged;
+  st["grasp_base_queries"] = s.grasp_base_queries;
+  st["grasp_bases_chosen"] = s.grasp_bases_chosen;
   st["actions"] = s.actions;
   if (include_timing)
     st["time_s"] = {{"task_planning", s.task_planning_s}, {"motion_planning", s.motion_planning_s},
@@ -293,6 +295,8 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
     p.stats.paths_around_cleared = s.value("paths_around_cleared", 0);
     p.stats.obstructions_dropped = s.value("obstructions_dropped", 0);
     p.stats.base_moves_merged = s.value("base_moves_merged", 0);
+    p.stats.grasp_base_queries = s.value("grasp_base_queries", 0);
+    p.stats.grasp_bases_chosen = s.value("grasp_bases_chosen", 0);
     p.stats.actions = s.value("actions", 0);
     if (s.contains("time_s")) {
       const auto& t = s["time_s"];

@@ -53,7 +53,7 @@ struct PlannedScene {
   ValidationReport report;
 };
 PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Method::Ngr,
-                           const std::string& preset = "paper") {
+                           const std::string& preset = "paper", bool drive_around = false) {
   auto gc = world_model::generatorPreset(preset);
   gc.objects = objects;
   gc.seed = seed;
@@ -66,6 +66,7 @@ PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Met
   TampConfig cfg;
   cfg.seed = seed;
   cfg.method = method;
+  cfg.drive_around = drive_around;
   p.result = planClearance(p.scene, cfg, *motion, *tp);
   auto geometry = makeRobotMotion(p.scene, mc);
   p.report = validatePlan(p.scene, planFromJson(planToJson(p.result)), *geometry);
@@ -134,6 +135,30 @@ TEST(RobotPlan, ReCheckKeepsTheCheaperOfTwoWaysAround) {
   for (const auto& rr : p.result.rounds)
     for (const auto& f : rr.learned) kept_cheaper |= f.find("needs fewer objects moved than one around it") != std::string::npos;
   EXPECT_TRUE(kept_cheaper);
+}
+
+// Seed 40046: from the home side five objects stand in the target's way, from the far side
+// none. The paper's robot clears from where it stands; with drive_around the first question
+// about the target is asked from each grasp base and the robot stands where the fewest objects
+// are in the way: it drives round and moves nothing.
+TEST(RobotPlan, DriveAroundStandsWhereTheFewestObjectsAreInTheWay) {
+  const PlannedScene clears = planPaperScene(40, 40046);
+  ASSERT_EQ(clears.result.status, PlanStatus::Success) << clears.result.reason;
+  EXPECT_GE(clears.result.stats.obstacles_moved, 3);
+  EXPECT_EQ(clears.result.stats.grasp_base_queries, 0);
+  const PlannedScene drives = planPaperScene(40, 40046, Method::Ngr, "paper", true);
+  ASSERT_EQ(drives.result.status, PlanStatus::Success) << drives.result.reason;
+  EXPECT_TRUE(drives.report.valid) << drives.report.summary();
+  EXPECT_EQ(drives.result.stats.obstacles_moved, 0);
+  EXPECT_EQ(drives.result.stats.grasp_bases_chosen, 1);
+  ASSERT_FALSE(drives.result.actions.empty());
+  const PlanAction& pick = drives.result.actions.back();
+  EXPECT_EQ(pick.kind, ActionKind::PickUp);
+  EXPECT_EQ(pick.object_id, drives.result.target_id);
+  EXPECT_FALSE(pick.base == drives.scene.robot.base);  // not from where it started
+  bool said = false;
+  for (const auto& rr : drives.result.rounds) said |= rr.outcome.find("from another base pose") != std::string::npos;
+  EXPECT_TRUE(said);
 }
 
 // On the counter (a wall behind it) the robot reaches from the front and the ends only: no

@@ -2,6 +2,9 @@
 // for its own reason.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
+
 #include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/plan_io.h"
 #include "octoclear/tamp/point_arm_motion.h"
@@ -30,8 +33,9 @@ class PlanValidatorTest : public ::testing::Test {
   std::size_t index(ActionKind k, int object) const {
     for (std::size_t i = 0; i < plan_.actions.size(); ++i)
       if (plan_.actions[i].kind == k && plan_.actions[i].object_id == object) return i;
-    ADD_FAILURE() << "no such action";
-    return 0;
+    // Thrown, not returned: the tests edit the action they get, and a made-up index would
+    // edit another one (or none, in an empty plan) instead of failing.
+    throw std::runtime_error(std::string("the plan has no ") + toString(k) + " of object " + std::to_string(object));
   }
   // Moves a point-arm configuration (TCP in the base frame facing +y: base x = world y).
   static void shiftTcpW(std::vector<double>& q, double dx_W, double dy_W) {

@@ -80,9 +80,13 @@ struct TampConfig {
   /// the obstructs facts that no longer hold and replan instead of moving C. A path's known
   /// blockers only shrink this way; see max_obstruction_drops for relearned facts.
   bool recheck_obstructions = true;
-  /// With the re-check: also ask whether the object waiting for C can be picked without C from
-  /// another of its grasp base poses, and drive there instead of moving C (fewer obstacles
-  /// moved, more base moves). Off in the paper's experiment, whose robot clears.
+  /// Drive rather than clear. (1) The first time an object's path is asked for where it
+  /// stands and it is blocked from its first grasp base pose, ask from its other grasp bases
+  /// too and stand where the fewest objects are in the way (ties: the earlier base, the home
+  /// side first). (2) With the re-check: also ask whether the object waiting for C can be
+  /// picked without C from another of its grasp base poses, and drive there instead of moving
+  /// C. Fewer obstacles moved, more base moves. Off in the paper's experiment, whose robot
+  /// clears from where it stands.
   bool drive_around = false;
   /// How often one fact obstructs(b, traj, x) may be dropped by a re-check (it can be learned
   /// again when a later pick of x finds b in the way): bounds the loop.
@@ -157,6 +161,8 @@ struct PlanStats {
   int obstruction_rechecks = 0;     ///< reaches asked before moving an obstacle (recheck_obstructions)
   int obstructions_dropped = 0;     ///< obstructs facts dropped by those re-checks
   int base_moves_merged = 0;        ///< MOVEBASE actions folded into a neighbour or dropped (compaction)
+  int grasp_base_queries = 0;       ///< drive_around: reaches asked from an object's other grasp bases on its first question
+  int grasp_bases_chosen = 0;       ///< objects picked from another grasp base because fewer objects were in the way
   int actions = 0;
   double task_planning_s = 0.0;
   double motion_planning_s = 0.0;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "octoclear/perception/perception.h"
+#include "octoclear/tamp/pose_generation.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/scene_generator.h"
 #include "run_render.h"
@@ -36,6 +37,22 @@ std::optional<int> farthestFromRobot(const wm::Scene& scene) {
     }
   }
   return best;
+}
+
+std::optional<int> farthestPickable(const wm::Scene& scene, const tamp::MotionInterface& motion,
+                                    tamp::GraspSet grasps, std::size_t* candidates) {
+  wm::Scene kept = scene;
+  kept.objects.clear();
+  for (const auto& o : scene.objects) {
+    if (motion.grasps(o, grasps).empty()) continue;
+    const Vec3 c = o.X_WO.translation();
+    if (!motion.inWorkspace(scene.robot.base, c) &&
+        tamp::basePosesFor(scene.table, scene.robot.base, c.head<2>(), motion).empty())
+      continue;
+    kept.objects.push_back(o);
+  }
+  if (candidates) *candidates = kept.objects.size();
+  return farthestFromRobot(kept);
 }
 
 std::optional<int> nearestTo(const wm::Scene& scene, double x_m, double y_m) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "octoclear/tamp/motion_interface.h"
 #include "octoclear/tamp/static_map.h"
 #include "octoclear/world_model/occupancy_map.h"
 #include "octoclear/world_model/scene.h"
@@ -183,6 +184,15 @@ std::optional<int> matchPerceivedObject(const world_model::Scene& truth, int gt_
 
 /// The object farthest from the robot's base (ties: the smaller id); nullopt when no objects.
 std::optional<int> farthestFromRobot(const world_model::Scene& scene);
+/// The object farthest from the robot among those it could pick up: one of `motion`'s grasp
+/// candidates (families `grasps`) fits it, and the arm's workspace holds its centre from the
+/// home base or from a base pose off an open table edge (tamp::basePosesFor). No IK or
+/// collision check: a cheap filter against choosing a bowl wider than the gripper or an object
+/// in the middle of a large table. It does not judge how well an object was seen: a target
+/// hidden behind others (63 points in datasets/scenes/paper_40_s7) is the point of the task.
+/// `candidates` (when given) gets how many objects passed.
+std::optional<int> farthestPickable(const world_model::Scene& scene, const tamp::MotionInterface& motion,
+                                    tamp::GraspSet grasps, std::size_t* candidates = nullptr);
 
 /// The object nearest to (x, y) in W (ties: the smaller id); nullopt when no objects.
 std::optional<int> nearestTo(const world_model::Scene& scene, double x_m, double y_m);

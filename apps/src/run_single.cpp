@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "command.h"
+#include "motion_factory.h"
 #include "octoclear/perception/perception.h"
+#include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/cloud_io.h"
 #include "octoclear/world_model/error.h"
@@ -56,7 +58,8 @@ Vec2 parseXY(const std::string& text) {
 /// Chooses the target in the scene to plan on; sets record.target_id / target_rule.
 /// `truth` is the generated ground truth when there is one.
 void chooseTarget(const std::vector<std::string>& spec, const wm::Scene& planned,
-                  const wm::Scene* truth, bool planned_is_truth, RunRecord& rec) {
+                  const wm::Scene* truth, bool planned_is_truth, const PlanningOptions& planning,
+                  std::uint64_t seed, RunRecord& rec) {
   std::string kind = spec.empty() ? "auto" : spec[0];
   std::string arg = spec.size() > 1 ? spec[1] : "";
   for (const char* prefix : {"nearest-to=", "nearest-to:"}) {
@@ -85,7 +88,20 @@ void chooseTarget(const std::vector<std::string>& spec, const wm::Scene& planned
       rec.target_rule = "the scene's target";
       return;
     }
-    kind = "farthest";
+    // A recorded cloud names no target: the farthest object the robot could pick up (farthest
+    // alone chose bowls wider than the gripper and objects mid-table out of every reach).
+    std::size_t pickable = 0;
+    const auto motion = makeMotion(planning.motion, planned, seed);
+    rec.target_id = farthestPickable(planned, *motion, tamp::graspSetFromString(planning.grasps), &pickable);
+    if (rec.target_id) {
+      rec.target_rule = "the object farthest from the robot among the " + std::to_string(pickable) + " of " +
+                        std::to_string(planned.objects.size()) +
+                        " that fit a grasp and lie in the arm's workspace from some base pose";
+      return;
+    }
+    rec.target_id = farthestFromRobot(planned);
+    rec.target_rule = "the object farthest from the robot; no object fits a grasp and lies in the arm's workspace";
+    return;
   }
   if (kind == "farthest") {
     rec.target_id = farthestFromRobot(planned);
@@ -243,7 +259,7 @@ int runSingle(const RunOptions& o) {
   }
   if (rec.scene.objects.empty()) return finish(kExitNoResult, "nothing to plan: no objects on the table");
 
-  chooseTarget(o.target, rec.scene, truth ? &*truth : nullptr, !cloud, rec);
+  chooseTarget(o.target, rec.scene, truth ? &*truth : nullptr, !cloud, o.planning, o.seed, rec);
   if (!rec.target_id) return finish(kExitNoResult, "no target: " + rec.target_rule);
 
   wm::Scene planned = rec.scene;

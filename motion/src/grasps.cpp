@@ -1,6 +1,7 @@
 // Grasp generation for upright cylinders and boxes (paper 3.3).
 #include "octoclear/motion/grasps.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "octoclear/world_model/error.h"
@@ -36,6 +37,13 @@ Pose tcpFrame(const Vec3& p, const Vec3& x_axis, const Vec3& y_axis) {
 }
 }  // namespace
 
+bool sideGraspFitsHeight(const world_model::Shape& shape, const GraspConfig& config) {
+  const double h = std::max(config.side_min_height_m, config.side_height_m >= 0.0
+                                                          ? config.side_height_m
+                                                          : config.side_height_fraction * shape.height_m);
+  return h <= shape.height_m - config.side_min_overlap_m;
+}
+
 std::vector<Grasp> generateGrasps(const world_model::MovableObject& object, GraspFamilies families,
                                   const GraspConfig& config) {
   const auto& s = object.shape;
@@ -53,8 +61,11 @@ std::vector<Grasp> generateGrasps(const world_model::MovableObject& object, Gras
   const bool box = s.type == world_model::ShapeType::Box;
   const int n = box ? 4 : config.rotations;
   if (families != GraspFamilies::Top) {
-    const double h = config.side_height_m >= 0.0 ? config.side_height_m : config.side_height_fraction * s.height_m;
-    for (int k = 0; k < n; ++k) {
+    const double h = std::max(config.side_min_height_m, config.side_height_m >= 0.0
+                                                            ? config.side_height_m
+                                                            : config.side_height_fraction * s.height_m);
+    const bool hand_clears = sideGraspFitsHeight(s, config);
+    for (int k = 0; k < n && hand_clears; ++k) {
       const double a = yaw0 + 2.0 * M_PI * k / n;
       const Vec3 out_dir(std::cos(a), std::sin(a), 0.0);  // from the axis towards the gripper
       const Vec3 approach = -out_dir;

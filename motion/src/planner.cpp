@@ -543,6 +543,7 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
   if (candidates.empty()) {
     GraspConfig gc = request.grasp_config;
     gc.max_opening_m = std::min(gc.max_opening_m, robot.config().gripper_max_opening_m);
+    gc.side_min_height_m = std::max(gc.side_min_height_m, robot.config().gripper_side_grasp_min_height_m);
     candidates = generateGrasps(target, request.families, gc);
   }
   const JointVector start = request.start ? *request.start : robot.home();

@@ -135,6 +135,11 @@ RobotConfig loadRobotConfig(const std::filesystem::path& config_path) {
     c.gripper_closed_position = needNumber(g, "closed_position", source, "gripper.");
     c.gripper_max_opening_m = needNumber(g, "max_opening_m", source, "gripper.");
     c.gripper_finger_length_m = needNumber(g, "finger_length_m", source, "gripper.");
+    if (g.contains("side_grasp_min_height_m")) {
+      c.gripper_side_grasp_min_height_m = needNumber(g, "side_grasp_min_height_m", source, "gripper.");
+      if (c.gripper_side_grasp_min_height_m < 0.0)
+        throw Error(fieldError(source, "gripper.side_grasp_min_height_m", "must be >= 0"));
+    }
     if (c.gripper_max_opening_m <= 0.0)
       throw Error(fieldError(source, "gripper.max_opening_m", "must be > 0"));
   }

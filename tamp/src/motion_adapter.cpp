@@ -61,6 +61,7 @@ class RobotMotion : public MotionInterface {
     planner_ = std::make_unique<motion::MotionPlanner>(world_, pc);
     grasp_cfg_.rotations = cfg.grasp_rotations;
     grasp_cfg_.max_opening_m = std::min(grasp_cfg_.max_opening_m, robot_->config().gripper_max_opening_m);
+    grasp_cfg_.side_min_height_m = std::max(grasp_cfg_.side_min_height_m, robot_->config().gripper_side_grasp_min_height_m);
     const auto& d = robot_->armJointTcpDistance();
     reach_m_ = (d.empty() ? 0.8 : d.front()) * cfg.reach_radius_scale;
   }
@@ -436,8 +437,17 @@ class RobotMotion : public MotionInterface {
     if (cands.empty()) {
       r.status = MotionStatus::Unreachable;
       std::ostringstream m;
-      m << "no grasp candidate: the gripper opens " << grasp_cfg_.max_opening_m * 100.0
-        << " cm, less than object " << id << " is wide across every grasp direction tried";
+      if (!motion::sideGraspFitsHeight(o.shape, grasp_cfg_)) {
+        m << "no grasp candidate: object " << id << " is " << o.shape.height_m * 100.0
+          << " cm tall, too low for a side grasp (the hand needs the TCP "
+          << grasp_cfg_.side_min_height_m * 100.0 << " cm above the table and "
+          << grasp_cfg_.side_min_overlap_m * 100.0
+          << " cm below the object's top), and no other grasp tried fits the gripper's "
+          << grasp_cfg_.max_opening_m * 100.0 << " cm opening";
+      } else {
+        m << "no grasp candidate: the gripper opens " << grasp_cfg_.max_opening_m * 100.0
+          << " cm, less than object " << id << " is wide across every grasp direction tried";
+      }
       r.message = m.str();
       return r;
     }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "e2e_cli_support.h"
+#include "octoclear/world_model/scene_generator.h"
 #include "octoclear/world_model/scene_io.h"
 
 namespace octoclear::test {
@@ -166,6 +167,39 @@ TEST(RunCliInput, WallsSurvivePerceptionAndComeFromTheCommandLine) {
   r = runOctoclear({"run", "--cloud", cloud, "--walls", "back", "--out", (dir / "d").string()}, dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--walls"), std::string::npos) << r.err;
+}
+
+// A scene without a target (a recorded cloud names none): the auto rule takes the farthest
+// object the robot could pick up. The farthest here is a bowl wider than the gripper opens,
+// the next a can seen by only 100 points (hidden behind others, as a target often is); the
+// rule skips the bowl only. `--target farthest` takes the bowl.
+TEST(RunCliInput, AutoTargetIsTheFarthestObjectTheRobotCouldPickUp) {
+  const fs::path dir = scratchDir("run_cli_auto_target");
+  auto gc = world_model::generatorPreset("paper");
+  gc.objects = 3;
+  gc.seed = 1;
+  world_model::Scene scene = world_model::generateScene(gc);
+  scene.target_id.reset();
+  ASSERT_EQ(scene.objects.size(), 3u);
+  auto place = [&](world_model::MovableObject& o, double x, double y, double r, int points) {
+    o.shape = world_model::Shape::cylinder(r, 0.15);
+    o.X_WO = poseFromXYZYaw(x, y, 0.075, 0.0);  // the frame's z = 0 is the table top
+    o.point_count = points;
+  };
+  place(scene.objects[0], 0.0, 0.25, 0.08, 5000);   // the bowl: 16 cm across
+  place(scene.objects[1], 0.3, 0.15, 0.035, 100);   // next farthest, barely seen
+  place(scene.objects[2], -0.3, 0.10, 0.035, 5000);  // a can
+  world_model::saveScene(dir / "scene.json", scene);
+  auto r = runOctoclear({"run", "--scene", (dir / "scene.json").string(), "--out", (dir / "a").string()}, dir);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  json run = json::parse(slurp(dir / "a" / "run.json"));
+  EXPECT_EQ(run["target_id"], scene.objects[1].id);
+  EXPECT_NE(run["target_rule"].get<std::string>().find("among the 2 of 3"), std::string::npos) << run["target_rule"];
+  r = runOctoclear({"run", "--scene", (dir / "scene.json").string(), "--target", "farthest", "--out",
+                    (dir / "b").string()}, dir);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  run = json::parse(slurp(dir / "b" / "run.json"));
+  EXPECT_EQ(run["target_id"], scene.objects[0].id);
 }
 
 TEST(RunCliInput, BadInputIsExitTwoWithAReason) {

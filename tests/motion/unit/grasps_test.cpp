@@ -39,5 +39,30 @@ TEST(Grasps, BoxIsGraspedAcrossItsFaces) {
   }
 }
 
+// A horizontal grasp at half the height of a 6 cm can would put the PR2's wrist (a 4 cm
+// sphere at the TCP's height) into the table: recorded cans and boxes failed GoalInCollision.
+// The TCP goes no lower than side_min_height_m; an object too low for that and the fingers'
+// overlap gets no side grasp (top grasps are unaffected).
+TEST(Grasps, SideGraspsKeepTheHandAboveTheTable) {
+  GraspConfig gc;
+  gc.side_min_height_m = 0.045;
+  const auto can = object(world_model::Shape::cylinder(0.03, 0.06), 0.0);
+  const double bottom = can.X_WO.translation().z() - 0.03;
+  const auto side = generateGrasps(can, GraspFamilies::Side, gc);
+  ASSERT_EQ(side.size(), 6u);
+  for (const auto& g : side) EXPECT_NEAR(g.X_WT.translation().z() - bottom, 0.045, 1e-9);
+  EXPECT_TRUE(sideGraspFitsHeight(can.shape, gc));
+  // A tall one keeps the half-height grasp.
+  const auto tall = object(world_model::Shape::cylinder(0.03, 0.20), 0.0);
+  EXPECT_NEAR(generateGrasps(tall, GraspFamilies::Side, gc).at(0).X_WT.translation().z(), 0.10, 1e-9);
+  // 5 cm: the TCP at 4.5 cm would be 5 mm under the top, less than the 1 cm overlap.
+  const auto low = object(world_model::Shape::box(0.05, 0.05, 0.05), 0.0);
+  EXPECT_FALSE(sideGraspFitsHeight(low.shape, gc));
+  EXPECT_TRUE(generateGrasps(low, GraspFamilies::Side, gc).empty());
+  EXPECT_EQ(generateGrasps(low, GraspFamilies::All, gc).size(), 4u);  // its top grasps
+  // Without a limit (the default) the low box is grasped at half its height.
+  EXPECT_EQ(generateGrasps(low, GraspFamilies::Side, GraspConfig{}).size(), 4u);
+}
+
 }  // namespace
 }  // namespace octoclear::motion

@@ -196,6 +196,18 @@ TEST(RobotModel, BadConfigNamesTheField) {
   expectErrorMentions([&] { loadRobotConfig(dir / "b.json"); }, "format");
   std::ofstream(dir / "c.json") << R"({"format": "octoclear.robot/1", "urdf": "x.urdf", "arms": 1})";
   expectErrorMentions([&] { loadRobotConfig(dir / "c.json"); }, "arms");
+  std::ofstream(dir / "d.json") << R"({"format": "octoclear.robot/1", "urdf": "x.urdf",
+    "arm": {"base_link": "a", "tip_link": "b"}, "tcp": {"parent_link": "b", "xyz": [0, 0, 0], "rpy": [0, 0, 0]},
+    "gripper": {"joints": [], "open_position": 0, "closed_position": 0, "max_opening_m": 0.09,
+                "finger_length_m": 0.07, "side_grasp_min_height_m": -0.01}})";
+  expectErrorMentions([&] { loadRobotConfig(dir / "d.json"); }, "gripper.side_grasp_min_height_m");
+}
+
+// The PR2-like hand needs its TCP 4.5 cm above a surface for a horizontal grasp (its wrist is
+// a 4 cm sphere at the TCP's height); the field is optional (0: no limit).
+TEST(RobotModel, SideGraspMinimumHeightComesFromTheRobotFile) {
+  EXPECT_NEAR(loadRobotConfig(datasetsDir() / "robots" / "pr2_like.json").gripper_side_grasp_min_height_m, 0.045, 1e-12);
+  EXPECT_EQ(loadRobotConfig(datasetsDir() / "robots" / "simple_arm6.json").gripper_side_grasp_min_height_m, 0.0);
 }
 
 }  // namespace

@@ -28,6 +28,12 @@ struct GraspConfig {
   double side_height_m = -1.0;
   double side_height_fraction = 0.5;
   double side_axis_distance_m = 0.0;   ///< TCP distance from the axis (towards the robot side)
+  /// Side grasps: the lowest TCP height above the object's bottom at which the hand (palm,
+  /// wrist) clears the surface it stands on; a low object is grasped there instead.
+  double side_min_height_m = 0.0;
+  /// Side grasps: the TCP at least this far below the object's top (the fingers must close on
+  /// it); an object too low for both gets no side grasp.
+  double side_min_overlap_m = 0.01;
   /// Top grasps: TCP depth below the object's top, metres (TCP height = height - this).
   double top_depth_m = 0.03;
   double top_axis_distance_m = 0.0;    ///< TCP distance from the axis, horizontal
@@ -49,6 +55,10 @@ struct Grasp {
   /// Readable name, e.g. "side3" (used in references and reports).
   std::string name() const;
 };
+
+/// True when a side grasp of an object of this shape leaves the hand clear of the surface
+/// (config.side_min_height_m) with the fingers still on the object (side_min_overlap_m).
+bool sideGraspFitsHeight(const world_model::Shape& shape, const GraspConfig& config);
 
 /// The grasps of `object` (side first, then top; each family in rotation order). Grasps whose
 /// object width across the fingers exceeds config.max_opening_m are left out.

@@ -69,6 +69,9 @@ struct RobotConfig {
   double gripper_closed_position = 0.0; ///< finger joint value when closed
   double gripper_max_opening_m = 0.08;  ///< widest object the open gripper takes, metres
   double gripper_finger_length_m = 0.04;  ///< depth of the fingers along the TCP x axis
+  /// Lowest TCP height above a surface at which a horizontal (side) grasp keeps the hand and
+  /// wrist clear of it, metres (0: no limit).
+  double gripper_side_grasp_min_height_m = 0.0;
   std::string camera_link;              ///< "" when the robot has no camera
   std::string torso_joint;              ///< "" when there is none
   std::vector<double> home;             ///< arm joint values of the home (tucked) pose

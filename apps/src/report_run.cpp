@@ -317,7 +317,11 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
   for (const auto& pd : r.plan.picture.put_downs) grow(pd.to_W.x(), pd.to_W.y(), 0.1);
   for (const auto& path : r.plan.picture.arm_paths)
     for (const auto& q : path.xy_W) grow(q.x(), q.y(), 0.03);
-  for (const auto& m : r.plan.picture.base_moves) grow(m.path.back().x, m.path.back().y, 0.35);
+  for (const auto& m : r.plan.picture.base_moves) {
+    grow(m.path.back().x, m.path.back().y, 0.35);
+    // The drive itself too: one round the table used to run off the map into the legend.
+    for (const auto& b : m.path) grow(b.x, b.y, 0.05);
+  }
   xmin -= 0.05;
   xmax += 0.05;
   ymin -= 0.05;

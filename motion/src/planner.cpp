@@ -614,14 +614,19 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
       approach.waypoints = {pre.q};
     }
     if (request.lift_m > 0.0) {
+      // The lift that every put-down starts with, checked now: the arm must rise clear of the
+      // table, its walls and the static map (else the grasp is no use: every put-down fails
+      // "StartInCollision", counter seed 25100), and what it touches on the way up is in the
+      // way of this pick as much as what the approach touches (learn39: 13 put-downs blocked).
       Pose X_up = world_.tcpInWorld(approach.waypoints.back());
       X_up.translation().z() += request.lift_m;
-      std::vector<JointVector> line;
-      if (!followLine(approach.waypoints.back(), X_up, line)) {
-        gr.status = PlanStatus::NoIk;
+      const LinearResult up = planLinear(approach.waypoints.back(), X_up, objects);
+      if (up.status != PlanStatus::Solved) {
+        gr.status = up.status == PlanStatus::NoIk ? PlanStatus::NoIk : PlanStatus::GoalInCollision;
         failures.push_back(gr.status);
         continue;
       }
+      approach_blockers[gi] = unite(approach_blockers[gi], up.object_ids);
     }
     pre_q[gi] = pre.q;
     pre_ok[gi] = true;

@@ -180,6 +180,31 @@ TEST(RobotPlan, OnTheCounterNothingStandsBehindAndEveryPickCanLift) {
   }
 }
 
+// Counter seed 25100 (the bench's seeds): the first obstacle's grasp closed, but lifting it hit
+// a fixed obstacle, so every put-down failed "StartInCollision" and the run ended
+// no_clearance_location ("none of the 32 put-down locations ... (0 blocked)"). The reach now
+// checks the lift against the table, walls and static map (and counts what it touches as
+// blockers), so the pick uses a grasp it can lift.
+TEST(RobotPlan, APickChoosesAGraspItCanLiftClearOfTheWall) {
+  auto gc = world_model::generatorPreset("paper-counter");
+  gc.objects = 25;
+  gc.seed = 25100;
+  const world_model::Scene scene = world_model::generateScene(gc);
+  RobotMotionConfig mc;
+  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / scene.robot.urdf;
+  mc.seed = 25101;  // as `octoclear bench` seeds the motion level
+  auto motion = makeRobotMotion(scene, mc);
+  auto tp = makeEmbeddedTaskPlanner();
+  TampConfig cfg;
+  cfg.seed = 25100;
+  const PlanResult r = planClearance(scene, cfg, *motion, *tp);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  auto geometry = makeRobotMotion(scene, mc);
+  const ValidationReport v = validatePlan(scene, planFromJson(planToJson(r)), *geometry);
+  EXPECT_TRUE(v.valid) << v.summary();
+  EXPECT_GE(r.stats.obstacles_moved, 1);
+}
+
 // Srivastava's random put-downs turn obstacles about their axis; the grasps of an object moved
 // that way used to be matched against the ones of its first pose and none was found, so it
 // could never be picked again ("no grasp candidate") and the run failed obstacle_unreachable.
@@ -241,18 +266,23 @@ TEST(RobotPlan, MethodsAskingTheSameQuestionsGetTheSameAnswers) {
 }
 
 // Before an obstacle C is moved for X, the loop first asks whether X itself still has to be
-// moved (top down, from the target). Here OBJECT1 was to be moved for OBJECT4, and OBJECT4 for
-// OBJECT16; OBJECT16's path needs OBJECT4 no more, so OBJECT4 and everything moved for it stay
-// (3 obstacles were moved before, 2 now).
+// moved (top down, from the target). Seed 25021: the target OBJECT15 is blocked by OBJECT11
+// and OBJECT19, and OBJECT19 by OBJECT3 and OBJECT10. Before OBJECT3 is moved, the target's
+// path turns out to need no more than OBJECT3 and OBJECT11: OBJECT19 and OBJECT10 stay, and 2
+// obstacles or fewer are moved instead of 4 (`octoclear plan`'s motion seed moves OBJECT3 and
+// OBJECT11, this test's only OBJECT11). Seed 25048 showed this until the pick's lift check
+// found it a path with one obstacle.
 TEST(RobotPlan, ReCheckGoesTopDownAndMovesNothingNeedlessly) {
-  const PlannedScene p = planPaperScene(25, 25048);
+  const PlannedScene p = planPaperScene(25, 25021);
   ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
   EXPECT_TRUE(p.report.valid) << p.report.summary();
-  EXPECT_EQ(p.result.stats.obstacles_moved, 2);
-  for (const auto& a : p.result.actions) EXPECT_FALSE(a.kind == ActionKind::PickUp && (a.object_id == 1 || a.object_id == 4));
+  EXPECT_LE(p.result.stats.obstacles_moved, 2);
+  for (const auto& a : p.result.actions) {
+    EXPECT_FALSE(a.kind == ActionKind::PickUp && (a.object_id == 19 || a.object_id == 10));
+  }
   bool top_down = false;
   for (const auto& rr : p.result.rounds)
-    top_down |= rr.outcome.find("before moving OBJECT1: OBJECT16 needs OBJECT4 moved no more") != std::string::npos;
+    top_down |= rr.outcome.find("before moving OBJECT3: OBJECT15 needs OBJECT19 moved no more") != std::string::npos;
   EXPECT_TRUE(top_down);
 }
 

@@ -116,9 +116,10 @@ struct ReachRequest {
   /// one): the paths planned with the movable objects ignored avoid these, as fixed obstacles.
   std::vector<int> keep_ids;
   /// When > 0: the grasp configuration must let the gripper lift the object straight up this
-  /// far (the arm's reach and joint limits; objects are the place's check). A grasp at the
-  /// edge of the workspace that cannot lift is NoIk: it could pick the object but never put it
-  /// anywhere.
+  /// far. A grasp at the edge of the workspace that cannot lift is NoIk, one whose lift hits
+  /// the table, a wall or the static map GoalInCollision: it could pick the object but never
+  /// put it anywhere. Movable objects the arm touches on the way up (the object itself not
+  /// attached yet) are blockers of the pick, as on the approach.
   double lift_m = 0.0;
 };
 

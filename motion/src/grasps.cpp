@@ -37,11 +37,16 @@ Pose tcpFrame(const Vec3& p, const Vec3& x_axis, const Vec3& y_axis) {
 }
 }  // namespace
 
+namespace {
+// TCP height of a side grasp above the object's bottom.
+double sideGraspHeight(const world_model::Shape& shape, const GraspConfig& config) {
+  return std::max(config.side_min_height_m,
+                  config.side_height_m >= 0.0 ? config.side_height_m : config.side_height_fraction * shape.height_m);
+}
+}  // namespace
+
 bool sideGraspFitsHeight(const world_model::Shape& shape, const GraspConfig& config) {
-  const double h = std::max(config.side_min_height_m, config.side_height_m >= 0.0
-                                                          ? config.side_height_m
-                                                          : config.side_height_fraction * shape.height_m);
-  return h <= shape.height_m - config.side_min_overlap_m;
+  return sideGraspHeight(shape, config) <= shape.height_m - config.side_min_overlap_m;
 }
 
 std::vector<Grasp> generateGrasps(const world_model::MovableObject& object, GraspFamilies families,
@@ -61,9 +66,7 @@ std::vector<Grasp> generateGrasps(const world_model::MovableObject& object, Gras
   const bool box = s.type == world_model::ShapeType::Box;
   const int n = box ? 4 : config.rotations;
   if (families != GraspFamilies::Top) {
-    const double h = std::max(config.side_min_height_m, config.side_height_m >= 0.0
-                                                            ? config.side_height_m
-                                                            : config.side_height_fraction * s.height_m);
+    const double h = sideGraspHeight(s, config);
     const bool hand_clears = sideGraspFitsHeight(s, config);
     for (int k = 0; k < n && hand_clears; ++k) {
       const double a = yaw0 + 2.0 * M_PI * k / n;

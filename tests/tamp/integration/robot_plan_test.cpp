@@ -53,7 +53,8 @@ struct PlannedScene {
   ValidationReport report;
 };
 PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Method::Ngr,
-                           const std::string& preset = "paper", bool drive_around = false) {
+                           const std::string& preset = "paper", bool drive_around = false,
+                           std::uint64_t motion_seed = RobotMotionConfig{}.seed) {
   auto gc = world_model::generatorPreset(preset);
   gc.objects = objects;
   gc.seed = seed;
@@ -61,6 +62,7 @@ PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Met
   p.scene = world_model::generateScene(gc);
   RobotMotionConfig mc;
   mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / p.scene.robot.urdf;
+  mc.seed = motion_seed;
   auto motion = makeRobotMotion(p.scene, mc);
   auto tp = makeEmbeddedTaskPlanner();
   TampConfig cfg;
@@ -186,23 +188,11 @@ TEST(RobotPlan, OnTheCounterNothingStandsBehindAndEveryPickCanLift) {
 // checks the lift against the table, walls and static map (and counts what it touches as
 // blockers), so the pick uses a grasp it can lift.
 TEST(RobotPlan, APickChoosesAGraspItCanLiftClearOfTheWall) {
-  auto gc = world_model::generatorPreset("paper-counter");
-  gc.objects = 25;
-  gc.seed = 25100;
-  const world_model::Scene scene = world_model::generateScene(gc);
-  RobotMotionConfig mc;
-  mc.robot_urdf = octoclear::test::datasetsDir() / "robots" / scene.robot.urdf;
-  mc.seed = 25101;  // as `octoclear bench` seeds the motion level
-  auto motion = makeRobotMotion(scene, mc);
-  auto tp = makeEmbeddedTaskPlanner();
-  TampConfig cfg;
-  cfg.seed = 25100;
-  const PlanResult r = planClearance(scene, cfg, *motion, *tp);
-  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
-  auto geometry = makeRobotMotion(scene, mc);
-  const ValidationReport v = validatePlan(scene, planFromJson(planToJson(r)), *geometry);
-  EXPECT_TRUE(v.valid) << v.summary();
-  EXPECT_GE(r.stats.obstacles_moved, 1);
+  // The motion level seeded as `octoclear bench` seeds it (scene seed + 1).
+  const PlannedScene p = planPaperScene(25, 25100, Method::Ngr, "paper-counter", false, 25101);
+  ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
+  EXPECT_TRUE(p.report.valid) << p.report.summary();
+  EXPECT_GE(p.result.stats.obstacles_moved, 1);
 }
 
 // Srivastava's random put-downs turn obstacles about their axis; the grasps of an object moved

@@ -198,9 +198,10 @@ TEST(RobotPlan, APickChoosesAGraspItCanLiftClearOfTheWall) {
 // Srivastava's random put-downs turn obstacles about their axis; the grasps of an object moved
 // that way used to be matched against the ones of its first pose and none was found, so it
 // could never be picked again ("no grasp candidate") and the run failed obstacle_unreachable.
-// Now the baseline moves such an obstacle again, as the paper describes.
+// Now the baseline moves such an obstacle again, as the paper describes. (Seed 40014 showed it
+// until the put-down budget grew to 48 candidates and the baseline's random draw changed.)
 TEST(RobotPlan, AnObstacleClearedOnceCanBePickedAgain) {
-  const PlannedScene p = planPaperScene(40, 40014, Method::Srivastava);
+  const PlannedScene p = planPaperScene(40, 40004, Method::Srivastava);
   ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
   EXPECT_TRUE(p.report.valid) << p.report.summary();
   EXPECT_GE(p.result.stats.moved_twice_or_more, 1);

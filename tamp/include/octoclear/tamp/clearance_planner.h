@@ -65,7 +65,10 @@ struct TampConfig {
   double grid_margin_m = 0.05;
   int grid_refinements = 3;
   double placement_gap_m = 0.01;          ///< min clearance of a put-down object to others
-  int max_put_down_attempts = 16;         ///< candidate put-downs tried per action
+  /// Candidate put-downs tried per action and group (workspace, base move, relaxed NGR). 16
+  /// gave up on crowded counters where the first spots' paths were all blocked (seeds 30057,
+  /// 40022); 48 found a free one there.
+  int max_put_down_attempts = 48;
   // NGR.
   double ngr_resolution_m = 0.01;
   double ngr_inflate_m = 0.005;           ///< margin between a put-down object and the NGR

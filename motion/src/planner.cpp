@@ -617,7 +617,7 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
       // The lift that every put-down starts with, checked now: the arm must rise clear of the
       // table, its walls and the static map (else the grasp is no use: every put-down fails
       // "StartInCollision", counter seed 25100), and what it touches on the way up is in the
-      // way of this pick as much as what the approach touches (learn39: 13 put-downs blocked).
+      // way of this pick as much as what the approach touches (else it blocks every put-down).
       Pose X_up = world_.tcpInWorld(approach.waypoints.back());
       X_up.translation().z() += request.lift_m;
       const LinearResult up = planLinear(approach.waypoints.back(), X_up, objects);

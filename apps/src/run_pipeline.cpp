@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "octoclear/perception/perception.h"
+#include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/pose_generation.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/scene_generator.h"
@@ -39,20 +40,44 @@ std::optional<int> farthestFromRobot(const wm::Scene& scene) {
   return best;
 }
 
-std::optional<int> farthestPickable(const wm::Scene& scene, const tamp::MotionInterface& motion,
-                                    tamp::GraspSet grasps, std::size_t* candidates) {
-  wm::Scene kept = scene;
-  kept.objects.clear();
+PickableTarget farthestPickable(const wm::Scene& scene, tamp::MotionInterface& motion, tamp::GraspSet grasps,
+                                std::uint64_t seed) {
+  PickableTarget out;
+  // The cheap filter: a grasp fits, and the workspace holds the centre from some base pose.
+  std::vector<std::pair<double, const wm::MovableObject*>> kept;
   for (const auto& o : scene.objects) {
     if (motion.grasps(o, grasps).empty()) continue;
     const Vec3 c = o.X_WO.translation();
     if (!motion.inWorkspace(scene.robot.base, c) &&
         tamp::basePosesFor(scene.table, scene.robot.base, c.head<2>(), motion).empty())
       continue;
-    kept.objects.push_back(o);
+    kept.push_back({std::hypot(c.x() - scene.robot.base.x, c.y() - scene.robot.base.y), &o});
   }
-  if (candidates) *candidates = kept.objects.size();
-  return farthestFromRobot(kept);
+  out.candidates = kept.size();
+  // Farthest first (ties: the smaller id); the first the arm reaches with the others ignored.
+  std::stable_sort(kept.begin(), kept.end(), [](const auto& l, const auto& r) {
+    if (std::abs(l.first - r.first) > 1e-12) return l.first > r.first;
+    return l.second->id < r.second->id;
+  });
+  const tamp::WorldState start = tamp::initialWorldState(scene, motion);
+  unsigned query = 0;
+  for (const auto& [d, o] : kept) {
+    (void)d;
+    const auto candidates = motion.grasps(*o, grasps);
+    for (const auto& base : tamp::graspBaseCandidates(scene.table, scene.robot.base, o->X_WO.translation(), motion)) {
+      tamp::WorldState state = start;
+      state.base = base;
+      tamp::MotionQuery q;
+      q.seed = static_cast<unsigned>((seed * 0x9E3779B97F4A7C15ull + 7919ull * ++query) >> 32);
+      const tamp::MotionResult r = motion.reach(state, o->id, candidates, q);
+      if (r.status == tamp::MotionStatus::Ok || r.status == tamp::MotionStatus::Blocked) {
+        out.id = o->id;
+        return out;
+      }
+    }
+    ++out.out_of_reach;
+  }
+  return out;
 }
 
 std::optional<int> nearestTo(const wm::Scene& scene, double x_m, double y_m) {

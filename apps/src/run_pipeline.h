@@ -184,15 +184,24 @@ std::optional<int> matchPerceivedObject(const world_model::Scene& truth, int gt_
 
 /// The object farthest from the robot's base (ties: the smaller id); nullopt when no objects.
 std::optional<int> farthestFromRobot(const world_model::Scene& scene);
-/// The object farthest from the robot among those it could pick up: one of `motion`'s grasp
-/// candidates (families `grasps`) fits it, and the arm's workspace holds its centre from the
-/// home base or from a base pose off an open table edge (tamp::basePosesFor). No IK or
-/// collision check: a cheap filter against choosing a bowl wider than the gripper or an object
-/// in the middle of a large table. It does not judge how well an object was seen: a target
-/// hidden behind others (63 points in datasets/scenes/paper_40_s7) is the point of the task.
-/// `candidates` (when given) gets how many objects passed.
-std::optional<int> farthestPickable(const world_model::Scene& scene, const tamp::MotionInterface& motion,
-                                    tamp::GraspSet grasps, std::size_t* candidates = nullptr);
+/// The auto target of a scene that names none (a recorded cloud).
+struct PickableTarget {
+  std::optional<int> id;          ///< nullopt when no object passed
+  std::size_t candidates = 0;     ///< objects that passed the cheap filter
+  std::size_t out_of_reach = 0;   ///< of those, farther than `id` and out of the arm's reach
+};
+/// The object farthest from the robot among those it could pick up with every other object
+/// moved. First a cheap filter: one of `motion`'s grasp candidates (families `grasps`) fits
+/// it, and the arm's workspace holds its centre from the home base or from a base pose off an
+/// open table edge (tamp::basePosesFor). Then, farthest first, a reach query
+/// (MotionInterface::reach, from each base pose the loop would try, tamp::graspBaseCandidates):
+/// the first object that IK and the planner reach (Ok, or Blocked by movable objects) is the
+/// one. Against a bowl wider than the gripper, an object in the middle of a large table, or a
+/// tall box whose only grasps face away from every edge. It does not judge how well an object
+/// was seen: a target hidden behind others (63 points in datasets/scenes/paper_40_s7) is the
+/// point of the task. `seed` fixes the queries' random choices.
+PickableTarget farthestPickable(const world_model::Scene& scene, tamp::MotionInterface& motion,
+                                tamp::GraspSet grasps, std::uint64_t seed);
 
 /// The object nearest to (x, y) in W (ties: the smaller id); nullopt when no objects.
 std::optional<int> nearestTo(const world_model::Scene& scene, double x_m, double y_m);

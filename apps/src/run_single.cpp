@@ -90,17 +90,23 @@ void chooseTarget(const std::vector<std::string>& spec, const wm::Scene& planned
     }
     // A recorded cloud names no target: the farthest object the robot could pick up (farthest
     // alone chose bowls wider than the gripper and objects mid-table out of every reach).
-    std::size_t pickable = 0;
     const auto motion = makeMotion(planning.motion, planned, seed);
-    rec.target_id = farthestPickable(planned, *motion, tamp::graspSetFromString(planning.grasps), &pickable);
-    if (rec.target_id) {
-      rec.target_rule = "the object farthest from the robot among the " + std::to_string(pickable) + " of " +
+    const PickableTarget pick = farthestPickable(planned, *motion, tamp::graspSetFromString(planning.grasps), seed);
+    if (pick.id) {
+      rec.target_id = pick.id;
+      rec.target_rule = "the object farthest from the robot among the " + std::to_string(pick.candidates) + " of " +
                         std::to_string(planned.objects.size()) +
                         " that fit a grasp and lie in the arm's workspace from some base pose";
+      if (pick.out_of_reach > 0)
+        rec.target_rule += ", after " + std::to_string(pick.out_of_reach) + " farther one" +
+                           (pick.out_of_reach == 1 ? "" : "s") + " the arm cannot reach even with every other object moved";
       return;
     }
     rec.target_id = farthestFromRobot(planned);
-    rec.target_rule = "the object farthest from the robot; no object fits a grasp and lies in the arm's workspace";
+    rec.target_rule = pick.candidates == 0
+                          ? "the object farthest from the robot; no object fits a grasp and lies in the arm's workspace"
+                          : "the object farthest from the robot; none of the " + std::to_string(pick.candidates) +
+                                " that fit a grasp can be reached by the arm even with every other object moved";
     return;
   }
   if (kind == "farthest") {

@@ -965,18 +965,7 @@ std::optional<PendingPutDown> Run::choosePutDown(int id, const std::string& loc,
 const Pose2D& Run::graspBase(int id) {
   auto it = grasp_bases_.find(id);
   if (it == grasp_bases_.end() || it->second.empty()) {
-    std::vector<Pose2D> c;
-    const Vec3 p = world_.X_WO.at(id).translation();
-    if (motion_.inWorkspace(home_, p)) c.push_back(home_);
-    // Then the home side first (a small base move along the edge), then the other edges.
-    std::vector<Pose2D> others;
-    for (const auto& b : basePosesFor(scene_.table, home_, p.head<2>(), motion_)) {
-      if (b == home_) continue;
-      if (std::abs(wrapAngle(b.yaw - home_.yaw)) < 1e-6) c.push_back(b);
-      else others.push_back(b);
-    }
-    c.insert(c.end(), others.begin(), others.end());
-    if (c.empty()) c.push_back(home_);
+    const auto c = graspBaseCandidates(scene_.table, home_, world_.X_WO.at(id).translation(), motion_);
     it = grasp_bases_.insert_or_assign(id, c).first;
   }
   return it->second.front();

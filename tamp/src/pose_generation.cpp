@@ -144,4 +144,19 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
   return out;
 }
 
+std::vector<Pose2D> graspBaseCandidates(const world_model::Table& table, const Pose2D& home,
+                                        const Vec3& p, const MotionInterface& motion) {
+  std::vector<Pose2D> c;
+  if (motion.inWorkspace(home, p)) c.push_back(home);
+  std::vector<Pose2D> others;
+  for (const auto& b : basePosesFor(table, home, p.head<2>(), motion)) {
+    if (b == home) continue;
+    if (std::abs(wrapAngle(b.yaw - home.yaw)) < 1e-6) c.push_back(b);
+    else others.push_back(b);
+  }
+  c.insert(c.end(), others.begin(), others.end());
+  if (c.empty()) c.push_back(home);
+  return c;
+}
+
 }  // namespace octoclear::tamp

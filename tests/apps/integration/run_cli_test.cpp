@@ -202,6 +202,36 @@ TEST(RunCliInput, AutoTargetIsTheFarthestObjectTheRobotCouldPickUp) {
   EXPECT_EQ(run["target_id"], scene.objects[0].id);
 }
 
+TEST(RunCliInput, AutoTargetSkipsAFartherObjectTheArmCannotReach) {
+  // A tall box only 6 cm deep across y in the middle of the table: the fingers close along y,
+  // so the hand must come along x, from a short end of the table 0.6 m away, or sideways from
+  // a long side 0.3 m away. Its centre lies in the workspace from the long side, so the cheap
+  // filter keeps it; IK does not reach it.
+  const fs::path dir = scratchDir("run_cli_auto_target_reach");
+  auto gc = world_model::generatorPreset("paper");
+  gc.objects = 2;
+  gc.seed = 1;
+  world_model::Scene scene = world_model::generateScene(gc);
+  scene.target_id.reset();
+  ASSERT_EQ(scene.objects.size(), 2u);
+  scene.objects[0].shape = world_model::Shape::box(0.15, 0.06, 0.24);
+  scene.objects[0].X_WO = poseFromXYZYaw(0.0, 0.05, 0.12, 0.0);
+  scene.objects[1].shape = world_model::Shape::cylinder(0.035, 0.15);
+  scene.objects[1].X_WO = poseFromXYZYaw(0.25, -0.2, 0.075, 0.0);  // nearer the robot
+  world_model::saveScene(dir / "scene.json", scene);
+  auto r = runOctoclear({"run", "--scene", (dir / "scene.json").string(), "--target", "0", "--out",
+                         (dir / "box").string()}, dir);
+  ASSERT_EQ(r.exit_code, 1) << r.err;  // the box itself: no plan, out of reach
+  EXPECT_EQ(json::parse(slurp(dir / "box" / "run.json"))["plan"]["status"], "target_unreachable");
+  r = runOctoclear({"run", "--scene", (dir / "scene.json").string(), "--out", (dir / "auto").string()}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json run = json::parse(slurp(dir / "auto" / "run.json"));
+  EXPECT_EQ(run["target_id"], scene.objects[1].id);
+  EXPECT_NE(run["target_rule"].get<std::string>().find("among the 2 of 2"), std::string::npos) << run["target_rule"];
+  EXPECT_NE(run["target_rule"].get<std::string>().find("after 1 farther one the arm cannot reach"), std::string::npos)
+      << run["target_rule"];
+}
+
 TEST(RunCliInput, BadInputIsExitTwoWithAReason) {
   const fs::path dir = scratchDir("run_cli_bad");
   auto r = runOctoclear({"run", "--cloud", (dir / "missing.pcd").string(), "--out", (dir / "o").string()}, dir);

@@ -68,4 +68,10 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
 std::vector<Pose2D> basePosesFor(const world_model::Table& table, const Pose2D& home_base,
                                  const Vec2& p_W, const MotionInterface& motion);
 
+/// The base poses to grasp an object at p_W from, in the order the loop tries them: the home
+/// base when its workspace holds p_W, then basePosesFor's poses on the home side (a small move
+/// along the edge), then those off the other edges. The home base alone when none is in reach.
+std::vector<Pose2D> graspBaseCandidates(const world_model::Table& table, const Pose2D& home_base,
+                                        const Vec3& p_W, const MotionInterface& motion);
+
 }  // namespace octoclear::tamp

@@ -29,7 +29,8 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr const char* kJournalMagic = "octoclear.bench.journal/1";
+// /2: rows end in the repeat and plan_seed columns (bench --repeats).
+constexpr const char* kJournalMagic = "octoclear.bench.journal/2";
 constexpr const char* kBenchFormat = "octoclear.bench/1";
 
 std::atomic<bool> g_interrupted{false};
@@ -53,6 +54,16 @@ double parseDouble(const std::string& s, const std::string& what) {
     return v;
   } catch (const std::exception&) {
     throw Error(what + ": '" + s + "' is not a number");
+  }
+}
+
+std::uint64_t parseUnsigned(const std::string& s, const std::string& what) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
+    throw Error(what + ": '" + s + "' is not an unsigned integer");
+  try {
+    return std::stoull(s);
+  } catch (const std::exception&) {
+    throw Error(what + ": '" + s + "' is larger than 18446744073709551615");
   }
 }
 
@@ -93,6 +104,8 @@ Json benchJson(const BenchConfig& c) {
   j["perceive"] = c.perceive;
   j["seed_base"] = c.seed_base;
   j["seed_rule"] = "seed = seed_base + 1000 * objects + scene + 1";
+  j["repeats"] = c.repeats;
+  j["plan_seed_rule"] = "plan_seed = seed + 1000003 * repeat (repeat 0 plans with the scene's seed)";
   j["motion"] = c.planning.motion;
   j["grasps"] = c.planning.grasps;
   j["time_budget_s"] = c.planning.time_budget_s;
@@ -105,9 +118,11 @@ Json benchJson(const BenchConfig& c) {
 struct JobKey {
   int objects;
   int scene;
+  int repeat;
   int method_index;
   bool operator<(const JobKey& o) const {
-    return std::tie(objects, scene, method_index) < std::tie(o.objects, o.scene, o.method_index);
+    return std::tie(objects, scene, repeat, method_index) <
+           std::tie(o.objects, o.scene, o.repeat, o.method_index);
   }
 };
 
@@ -191,9 +206,9 @@ std::vector<RunRow> readJournal(const fs::path& path, const std::string& expecte
 /// The progress display: a bar redrawn in place on a terminal, one line per job otherwise.
 class Progress {
  public:
-  Progress(std::size_t total, std::size_t already_done, int jobs)
+  Progress(std::size_t total, std::size_t already_done, int jobs, int repeats)
       : total_(total), done_(already_done), start_done_(already_done), jobs_(jobs),
-        tty_(stderrIsTerminal()), start_(std::chrono::steady_clock::now()) {
+        repeats_(repeats), tty_(stderrIsTerminal()), start_(std::chrono::steady_clock::now()) {
     if (already_done > 0)
       std::cerr << "bench: resuming, " << already_done << " of " << total
                 << " jobs already in the journal\n";
@@ -217,10 +232,11 @@ class Progress {
       if (done_ == total_) std::fprintf(stderr, "\n");
       std::fflush(stderr);
     } else {
+      const std::string repeat = repeats_ > 1 ? " repeat=" + std::to_string(row.repeat) : "";
       std::fprintf(stderr,
-                   "bench: %zu/%zu objects=%d scene=%d method=%s status=%s moved=%d "
+                   "bench: %zu/%zu objects=%d scene=%d%s method=%s status=%s moved=%d "
                    "moved_twice=%d (%s)\n",
-                   done_, total_, row.objects, row.scene_index, row.method.c_str(),
+                   done_, total_, row.objects, row.scene_index, repeat.c_str(), row.method.c_str(),
                    row.status.c_str(), row.obstacles_moved, row.moved_twice,
                    readableDuration(row.times.total_ms).c_str());
     }
@@ -232,6 +248,7 @@ class Progress {
  private:
   std::size_t total_, done_, start_done_, ok_ = 0;
   int jobs_;
+  int repeats_;
   bool tty_;
   std::chrono::steady_clock::time_point start_;
 };
@@ -246,7 +263,9 @@ const std::vector<std::string>& runColumns() {
       "t_generate_ms", "t_render_ms", "t_perceive_ms", "t_plan_ms", "t_task_planner_ms",
       "t_motion_planner_ms", "t_validate_ms", "t_total_ms", "version", "host",
       // Appended later (older files end at "host"; they are still read).
-      "time_capped", "obstructions_dropped", "base_moves_merged"};
+      "time_capped", "obstructions_dropped", "base_moves_merged",
+      // bench --repeats (older files end at "base_moves_merged": repeat 0, planned with "seed").
+      "repeat", "plan_seed"};
   return cols;
 }
 
@@ -262,26 +281,34 @@ std::vector<std::string> rowFields(const RunRow& r) {
           num(t.generate_ms), num(t.render_ms), num(t.perceive_ms), num(t.plan_ms),
           num(t.task_planner_ms), num(t.motion_planner_ms), num(t.validate_ms),
           num(t.total_ms), versionString(), hostName(), r.time_capped ? "1" : "0",
-          std::to_string(r.obstructions_dropped), std::to_string(r.base_moves_merged)};
+          std::to_string(r.obstructions_dropped), std::to_string(r.base_moves_merged),
+          std::to_string(r.repeat), std::to_string(r.plan_seed)};
+}
+
+std::uint64_t benchPlanSeed(std::uint64_t scene_seed, int repeat) {
+  return scene_seed + 1000003ull * static_cast<std::uint64_t>(repeat);
 }
 
 namespace {
 /// Columns of runs.csv up to "host": rows written before the appended columns.
 constexpr std::size_t kFirstColumns = 29;
+/// Columns up to "base_moves_merged": rows written before bench --repeats.
+constexpr std::size_t kBeforeRepeatColumns = 32;
 }  // namespace
 
 RunRow rowFromFields(const std::vector<std::string>& f, const std::string& source) {
   const auto& cols = runColumns();
-  if (f.size() != cols.size() && f.size() != kFirstColumns)
+  if (f.size() != cols.size() && f.size() != kBeforeRepeatColumns && f.size() != kFirstColumns)
     throw Error(source + ": a row has " + std::to_string(f.size()) + " fields, expected " +
-                std::to_string(cols.size()) + " (or " + std::to_string(kFirstColumns) + " from an older version)");
+                std::to_string(cols.size()) + " (or " + std::to_string(kBeforeRepeatColumns) + " or " +
+                std::to_string(kFirstColumns) + " from an older version)");
   auto I = [&](std::size_t i) { return static_cast<int>(parseInt(f[i], source + " " + cols[i])); };
   auto D = [&](std::size_t i) { return parseDouble(f[i], source + " " + cols[i]); };
   RunRow r;
   r.objects = I(0);
   r.scene_index = I(1);
   r.method = f[2];
-  r.seed = static_cast<std::uint64_t>(parseInt(f[3], source + " seed"));
+  r.seed = parseUnsigned(f[3], source + " seed");
   r.perceive = f[4] == "1";
   r.status = f[5];
   r.success = f[6] == "1";
@@ -310,6 +337,13 @@ RunRow rowFromFields(const std::vector<std::string>& f, const std::string& sourc
     r.obstructions_dropped = I(30);
     r.base_moves_merged = I(31);
   }
+  r.plan_seed = r.seed;
+  if (f.size() > kBeforeRepeatColumns) {
+    r.repeat = I(32);
+    if (r.repeat < 0)
+      throw Error(source + " repeat: '" + f[32] + "' is negative (expected a repeat number from 0)");
+    r.plan_seed = parseUnsigned(f[33], source + " plan_seed");
+  }
   return r;
 }
 
@@ -327,6 +361,7 @@ int runBench(const BenchConfig& c) {
   if (std::set<int>(c.objects.begin(), c.objects.end()).size() != c.objects.size())
     throw Error("--objects: a size is listed twice");
   if (c.jobs < 1) throw Error("--jobs: " + std::to_string(c.jobs) + " must be >= 1");
+  if (c.repeats < 1) throw Error("--repeats: " + std::to_string(c.repeats) + " must be >= 1");
 
   const std::vector<std::string> outputs{"bench.json", "runs.journal", "runs.csv", "summary.md",
                                          "summary.png"};
@@ -355,20 +390,23 @@ int runBench(const BenchConfig& c) {
   // The job list, in the order runs.csv lists them.
   std::vector<SceneJob> jobs;
   std::vector<JobKey> keys;
+  std::vector<int> repeat_of;
   for (int n : c.objects)
     for (int s = 0; s < c.scenes; ++s)
-      for (std::size_t m = 0; m < c.methods.size(); ++m) {
-        SceneJob job;
-        job.preset = c.preset;
-        job.objects = n;
-        job.scene_index = s;
-        job.seed = benchSceneSeed(n, s, c.seed_base);
-        job.method = c.methods[m];
-        job.perceive = c.perceive;
-        job.planning = c.planning;
-        jobs.push_back(job);
-        keys.push_back({n, s, static_cast<int>(m)});
-      }
+      for (int rep = 0; rep < c.repeats; ++rep)
+        for (std::size_t m = 0; m < c.methods.size(); ++m) {
+          SceneJob job;
+          job.preset = c.preset;
+          job.objects = n;
+          job.scene_index = s;
+          job.seed = benchSceneSeed(n, s, c.seed_base);
+          job.method = c.methods[m];
+          job.perceive = c.perceive;
+          job.planning = c.planning;
+          jobs.push_back(job);
+          keys.push_back({n, s, rep, static_cast<int>(m)});
+          repeat_of.push_back(rep);
+        }
   std::map<JobKey, std::size_t> index_of;
   for (std::size_t i = 0; i < keys.size(); ++i) index_of[keys[i]] = i;
 
@@ -382,7 +420,7 @@ int runBench(const BenchConfig& c) {
     const auto rows = readJournal(journal_path, header, dropped);
     for (const auto& r : rows) {
       const auto m = std::find(c.methods.begin(), c.methods.end(), r.method) - c.methods.begin();
-      const auto it = index_of.find({r.objects, r.scene_index, static_cast<int>(m)});
+      const auto it = index_of.find({r.objects, r.scene_index, r.repeat, static_cast<int>(m)});
       if (it == index_of.end() || results[it->second]) continue;
       results[it->second] = r;
       ++already;
@@ -404,7 +442,7 @@ int runBench(const BenchConfig& c) {
   }
 
   // Work units: the unfinished jobs of one scene, so that the scene is generated (and
-  // perceived) once for all its methods.
+  // perceived) once for all its methods and repeats.
   std::vector<std::vector<std::size_t>> todo;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (results[i]) continue;
@@ -417,7 +455,7 @@ int runBench(const BenchConfig& c) {
 
   const auto wall_start = std::chrono::steady_clock::now();
   Journal journal(journal_path);
-  Progress progress(jobs.size(), already, c.jobs);
+  Progress progress(jobs.size(), already, c.jobs, c.repeats);
   std::mutex mutex;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> internal_error{false};
@@ -430,9 +468,10 @@ int runBench(const BenchConfig& c) {
     while (!g_interrupted.load()) {
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
-      std::vector<std::string> methods;
-      for (std::size_t i : todo[k]) methods.push_back(jobs[i].method);
-      const std::vector<RunRow> rows = runSceneMethods(jobs[todo[k].front()], methods);
+      std::vector<PlanRun> runs;
+      for (std::size_t i : todo[k])
+        runs.push_back({jobs[i].method, repeat_of[i], benchPlanSeed(jobs[i].seed, repeat_of[i])});
+      const std::vector<RunRow> rows = runScenePlans(jobs[todo[k].front()], runs);
       std::lock_guard<std::mutex> lock(mutex);
       for (std::size_t r = 0; r < rows.size(); ++r) {
         if (rows[r].status == "internal_error") internal_error.store(true);
@@ -472,7 +511,7 @@ int runBench(const BenchConfig& c) {
 
   std::vector<RunRow> rows;
   rows.reserve(results.size());
-  for (auto& r : results) rows.push_back(*r);  // in job order: objects, scene, method
+  for (auto& r : results) rows.push_back(*r);  // in job order: objects, scene, repeat, method
 
   std::string csv = joinCsv(runColumns()) + "\n";
   for (const auto& r : rows) csv += joinCsv(rowFields(r)) + "\n";
@@ -485,6 +524,7 @@ int runBench(const BenchConfig& c) {
   in.perceive = c.perceive;
   in.preset = c.preset;
   in.scenes = c.scenes;
+  in.repeats = c.repeats;
   in.command_line = c.command_line;
   in.wall_s = already == 0 ? wall_s : NAN;
   in.jobs = c.jobs;

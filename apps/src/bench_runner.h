@@ -19,11 +19,19 @@ struct BenchConfig {
   std::string preset = "paper";
   std::uint64_t seed_base = 0;
   int jobs = 1;
+  /// Plannings of every (scene, method), each with its own planning seed (benchPlanSeed); the
+  /// scene is the same for all of them.
+  int repeats = 1;
   PlanningOptions planning;
   std::filesystem::path out;
   ExistingOutput existing = ExistingOutput::Refuse;
   std::string command_line;  ///< recorded in summary.md
 };
+
+/// The planning seed of repeat `repeat` (0-based) of a scene whose seed is `scene_seed`:
+/// scene_seed + 1000003 * repeat, so repeat 0 plans with the scene's own seed (a bench with one
+/// repeat is the bench without repeats) and every repeat of a scene has a seed of its own.
+std::uint64_t benchPlanSeed(std::uint64_t scene_seed, int repeat);
 
 /// The columns of runs.csv, in order. Columns whose name starts with "t_" are measured wall
 /// times; "host" names the machine: these are the only columns that may differ between two

@@ -19,6 +19,18 @@ std::string joinList(const std::vector<T>& v) {
   return s.str();
 }
 
+// --repeats: a whole number from 1 (CLI11's own range check prints its bounds as doubles).
+CLI::Validator positiveCount() {
+  return CLI::Validator(
+      [](std::string& s) {
+        const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || s.size() > 9 || std::stol(s) < 1)
+          return "expected a whole number from 1 to 999999999, got '" + s + "'";
+        return std::string();
+      },
+      "INT>=1");
+}
+
 std::string fmt(double v) {
   std::ostringstream s;
   s << v;
@@ -172,6 +184,12 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       ->check(CLI::NonNegativeNumber);
   b->add_option("--jobs", bc->jobs, "Scenes run in parallel (threads); the results do not depend on it (default: 1)")
       ->check(CLI::Range(1, 64));
+  b->add_option("--repeats", bc->repeats,
+                "Plan every scene with every method this many times, repeat r (from 0) with planning seed "
+                "scene seed + 1000003 r on the same scene (repeat 0: the scene's seed), to average over "
+                "the planners' random choices; the paired statistics pair (scene, repeat) (default: " +
+                    std::to_string(bc->repeats) + ")")
+      ->check(positiveCount());
   addPlanningFlags(b, bc->planning);
   b->add_option("--out", *bout, "Output directory (required); refused when not empty unless --overwrite or --resume")
       ->required();
@@ -191,6 +209,7 @@ void registerRunCommands(CLI::App& app, Runner& run) {
           << " --methods " << joinList(c.methods) << (c.perceive ? " --perceive" : "")
           << " --preset " << c.preset;
       if (c.seed_base) cmd << " --seed-base " << c.seed_base;
+      if (c.repeats != 1) cmd << " --repeats " << c.repeats;
       cmd << " --jobs " << c.jobs << " --motion " << c.planning.motion << " --grasps "
           << c.planning.grasps << " --max-motion-calls " << c.planning.max_motion_calls
           << " --time-budget " << c.planning.time_budget_s

@@ -99,31 +99,59 @@ CellStats cellStats(const std::vector<RunRow>& rows, int size, const std::string
 
 PairedStats pairedStats(const std::vector<RunRow>& rows, int size, const std::vector<std::string>& methods) {
   PairedStats p;
-  // scene -> method index -> the validated row
-  std::map<int, std::map<std::size_t, const RunRow*>> by_scene;
+  // (scene, repeat) -> method index -> the validated row
+  std::map<std::pair<int, int>, std::map<std::size_t, const RunRow*>> by_unit;
   for (const auto& r : rows) {
     if (r.objects != size || !r.validated) continue;
     const auto m = std::find(methods.begin(), methods.end(), r.method);
     if (m == methods.end()) continue;
-    by_scene[r.scene_index][static_cast<std::size_t>(m - methods.begin())] = &r;
+    by_unit[{r.scene_index, r.repeat}][static_cast<std::size_t>(m - methods.begin())] = &r;
   }
   std::vector<std::vector<double>> moved(methods.size()), twice(methods.size()), moves(methods.size());
-  for (const auto& [scene, per] : by_scene) {
+  // scene -> per method, its put-downs summed over the scene's paired repeats (the bootstrap
+  // resamples scenes, each with all its paired repeats)
+  std::map<int, std::vector<double>> scene_moves;
+  for (const auto& [unit, per] : by_unit) {
     if (per.size() != methods.size()) continue;
-    ++p.scenes;
+    ++p.units;
+    auto& sums = scene_moves[unit.first];
+    sums.resize(methods.size(), 0.0);
     for (const auto& [m, r] : per) {
       moved[m].push_back(r->obstacles_moved);
       twice[m].push_back(r->moved_twice);
       moves[m].push_back(r->obstacle_moves);
+      sums[m] += r->obstacle_moves;
     }
   }
+  p.scenes = static_cast<int>(scene_moves.size());
   for (std::size_t m = 0; m < methods.size(); ++m) {
     p.moved_mean.push_back(mean(moved[m]));
     p.twice_mean.push_back(mean(twice[m]));
     p.moves_mean.push_back(mean(moves[m]));
   }
+  const auto ref = std::find(methods.begin(), methods.end(), "srivastava");
+  if (ref != methods.end()) {
+    const std::size_t ri = static_cast<std::size_t>(ref - methods.begin());
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      std::vector<RatioScene> per_scene;
+      for (const auto& [scene, sums] : scene_moves) per_scene.push_back({sums[m], sums[ri]});
+      p.moves_ratio.push_back(bootstrapRatio(per_scene));
+    }
+  }
   return p;
 }
+
+namespace {
+
+/// "0.72 [0.61, 0.84]": a ratio and its interval; "–" (`dash`) when there is no ratio or fewer
+/// than 2 scenes, and for an unbounded bound.
+std::string ratioCell(const RatioInterval& r, const std::string& dash) {
+  if (std::isnan(r.ratio) || r.scenes < 2 || std::isnan(r.low) || std::isnan(r.high)) return dash;
+  auto bound = [&](double v) { return std::isinf(v) ? dash : fixed(v, 2); };
+  return fixed(r.ratio, 2) + " [" + bound(r.low) + ", " + bound(r.high) + "]";
+}
+
+}  // namespace
 
 std::string summaryMarkdown(const SummaryInput& in) {
   std::ostringstream md;
@@ -132,6 +160,10 @@ std::string summaryMarkdown(const SummaryInput& in) {
   md << "- scenes: preset `" << in.preset << "`, " << in.scenes
      << " per size, seed = 1000 * objects + scene + 1 (scene 0-based), the same scenes for every "
         "method\n";
+  if (in.repeats > 1)
+    md << "- repeats: every scene planned " << in.repeats
+       << " times by every method, repeat r (0-based) with planning seed = seed + 1000003 r (repeat "
+          "0 with the scene's seed), on the same scene\n";
   md << "- input: "
      << (in.perceive ? "through the simulated depth camera and perception"
                      : "ground truth (the generated scene)")
@@ -175,9 +207,17 @@ std::string summaryMarkdown(const SummaryInput& in) {
   if (in.methods.size() > 1) {
     md << "\n## Paired comparison: only the scenes every method solved\n\n"
           "The means above are over each method's own validated runs, so a method that fails the "
-          "hard scenes looks better than it is. Here each size keeps only the scenes where every "
-          "compared method produced a validated plan (n = that number of scenes): distinct obstacles "
-          "moved / moved twice or more / put-downs counting repeats, mean per scene.\n\n";
+          "hard scenes looks better than it is. ";
+    if (in.repeats > 1)
+      md << "Here each size keeps only the (scene, repeat) units where every compared method "
+            "produced a validated plan in that repeat (n = that number of units, of "
+         << in.repeats
+         << " repeats per scene): distinct obstacles moved / moved twice or more / put-downs "
+            "counting repeats, mean per unit.\n\n";
+    else
+      md << "Here each size keeps only the scenes where every "
+            "compared method produced a validated plan (n = that number of scenes): distinct obstacles "
+            "moved / moved twice or more / put-downs counting repeats, mean per scene.\n\n";
     md << "| objects | n |";
     for (const auto& m : in.methods) md << " " << methodTitle(m) << " |";
     md << "\n|---|---|";
@@ -185,9 +225,9 @@ std::string summaryMarkdown(const SummaryInput& in) {
     md << "\n";
     for (int n : in.sizes) {
       const PairedStats p = pairedStats(in.rows, n, in.methods);
-      md << "| " << n << " | " << p.scenes << " |";
+      md << "| " << n << " | " << p.units << " |";
       for (std::size_t i = 0; i < in.methods.size(); ++i) {
-        if (p.scenes == 0) {
+        if (p.units == 0) {
           md << " – |";
           continue;
         }
@@ -195,6 +235,33 @@ std::string summaryMarkdown(const SummaryInput& in) {
            << fixed(p.moves_mean[i], 2) << " |";
       }
       md << "\n";
+    }
+    const auto ref = std::find(in.methods.begin(), in.methods.end(), "srivastava");
+    if (ref != in.methods.end()) {
+      md << "\n### Put-down ratio vs srivastava [95% CI]\n\n"
+            "Put-downs counting repeats on the paired "
+         << (in.repeats > 1 ? "units" : "scenes")
+         << " above: the method's mean over srivastava's (below 1: fewer put-downs than the "
+            "baseline). The interval is a percentile bootstrap over scenes: "
+         << kRatioBootstrapResamples
+         << " resamples of the paired scenes with replacement"
+         << (in.repeats > 1 ? ", each scene with all its paired repeats" : "")
+         << ", from a fixed seed (the same interval on every machine). – when fewer than 2 scenes "
+            "are paired or srivastava made no put-down; an upper bound – when more than 2.5% of the "
+            "resamples hold no srivastava put-down.\n\n";
+      md << "| objects | n | scenes |";
+      for (const auto& m : in.methods)
+        if (m != "srivastava") md << " " << methodTitle(m) << " |";
+      md << "\n|---|---|---|";
+      for (std::size_t i = 1; i < in.methods.size(); ++i) md << "---|";
+      md << "\n";
+      for (int n : in.sizes) {
+        const PairedStats p = pairedStats(in.rows, n, in.methods);
+        md << "| " << n << " | " << p.units << " | " << p.scenes << " |";
+        for (std::size_t i = 0; i < in.methods.size(); ++i)
+          if (in.methods[i] != "srivastava") md << " " << ratioCell(p.moves_ratio[i], "–") << " |";
+        md << "\n";
+      }
     }
   }
 
@@ -317,14 +384,28 @@ std::string summaryTerminal(const SummaryInput& in) {
     out << "\n";
   }
   if (in.methods.size() > 1) {
-    out << "paired (scenes every method solved): objects, n, then moved / twice per method\n";
+    out << (in.repeats > 1 ? "paired ((scene, repeat) units every method solved)"
+                           : "paired (scenes every method solved)")
+        << ": objects, n, then moved / twice per method\n";
     for (int n : in.sizes) {
       const PairedStats p = pairedStats(in.rows, n, in.methods);
-      out << "  " << n << "  n=" << p.scenes;
+      out << "  " << n << "  n=" << p.units;
       for (std::size_t i = 0; i < in.methods.size(); ++i)
         out << "  " << in.methods[i] << " "
-            << (p.scenes ? fixed(p.moved_mean[i], 2) + " / " + fixed(p.twice_mean[i], 2) : std::string("-"));
+            << (p.units ? fixed(p.moved_mean[i], 2) + " / " + fixed(p.twice_mean[i], 2) : std::string("-"));
       out << "\n";
+    }
+    if (std::find(in.methods.begin(), in.methods.end(), "srivastava") != in.methods.end()) {
+      out << "put-down ratio vs srivastava [95% CI] (paired; bootstrap over scenes): objects, n, "
+             "scenes, then the ratio per method\n";
+      for (int n : in.sizes) {
+        const PairedStats p = pairedStats(in.rows, n, in.methods);
+        out << "  " << n << "  n=" << p.units << "  scenes=" << p.scenes;
+        for (std::size_t i = 0; i < in.methods.size(); ++i)
+          if (in.methods[i] != "srivastava")
+            out << "  " << in.methods[i] << " " << ratioCell(p.moves_ratio[i], "-");
+        out << "\n";
+      }
     }
   }
   return out.str();

@@ -117,6 +117,12 @@ std::optional<int> matchPerceivedObject(const wm::Scene& truth, int gt_id,
 RunRow runScene(const SceneJob& job) { return runSceneMethods(job, {job.method}).front(); }
 
 std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::string>& methods) {
+  std::vector<PlanRun> runs;
+  for (const auto& m : methods) runs.push_back({m, 0, job.seed});
+  return runScenePlans(job, runs);
+}
+
+std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun>& runs) {
   RunRow base;
   base.objects = job.objects;
   base.scene_index = job.scene_index;
@@ -130,9 +136,11 @@ std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::
   base.times.validate_ms = NAN;
   auto rowsFrom = [&](const RunRow& r, double shared_ms) {
     std::vector<RunRow> rows;
-    for (const auto& m : methods) {
+    for (const auto& run : runs) {
       RunRow row = r;
-      row.method = m;
+      row.method = run.method;
+      row.repeat = run.repeat;
+      row.plan_seed = run.plan_seed;
       row.times.total_ms = shared_ms;
       rows.push_back(row);
     }
@@ -197,13 +205,15 @@ std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::
   const double shared_ms = msSince(t_start);
 
   std::vector<RunRow> rows;
-  for (const auto& method : methods) {
+  for (const auto& run : runs) {
     RunRow row = base;
-    row.method = method;
+    row.method = run.method;
+    row.repeat = run.repeat;
+    row.plan_seed = run.plan_seed;
     const auto t0 = std::chrono::steady_clock::now();
     try {
       const PlanOutcome plan =
-          planScene(planned, map ? &*map : nullptr, method, job.seed, job.planning);
+          planScene(planned, map ? &*map : nullptr, run.method, run.plan_seed, job.planning);
       row.status = plan.status;
       row.success = plan.success;
       row.validated = plan.validated;

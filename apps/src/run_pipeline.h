@@ -163,6 +163,8 @@ struct RunRow {
   bool time_capped = false;       ///< the planner's wall-clock safety cap ended the run
   int obstructions_dropped = 0;
   int base_moves_merged = 0;
+  int repeat = 0;                 ///< `bench --repeats`: which planning of the scene (0-based)
+  std::uint64_t plan_seed = 0;    ///< the seed the planner got (the scene's seed for repeat 0)
 };
 
 /// Runs one job: generate the scene, optionally render and perceive it, plan, validate.
@@ -174,6 +176,19 @@ RunRow runScene(const SceneJob& job);
 /// rendered and perceived, once, then each method plans on it. One row per method, in the
 /// order given; the shared phases' times are repeated in every row. Never throws.
 std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::string>& methods);
+
+/// One planning of a scene in runScenePlans(): the method, which repeat it is, and the seed the
+/// planner gets (the scene itself is always generated from job.seed).
+struct PlanRun {
+  std::string method;
+  int repeat = 0;
+  std::uint64_t plan_seed = 0;
+};
+
+/// As runSceneMethods(), for any list of plannings: the scene of `job` is generated (and
+/// rendered and perceived) once, then planned once per entry of `runs`, each with its own
+/// method and planning seed. One row per entry, in the order given. Never throws.
+std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun>& runs);
 
 /// The perceived object that corresponds to ground-truth object `gt_id` of `truth`: the one
 /// whose centre (mapped into the perceived scene's frame through the sensor pose) is nearest,

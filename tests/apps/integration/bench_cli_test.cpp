@@ -1,6 +1,6 @@
 // `octoclear bench` from the command line: a tiny benchmark (2 sizes x 2 scenes x 2 methods),
 // its files, --jobs 2 equal to --jobs 1, resuming after an interruption, refusing to mix
-// results.
+// results, --repeats and the put-down ratio's interval.
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -11,6 +11,8 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <regex>
+#include <set>
 #include <thread>
 
 #include "e2e_cli_support.h"
@@ -25,6 +27,77 @@ std::vector<std::string> tinyBench(const fs::path& out, int jobs) {
   // The point-arm motion level keeps this test of the bench machinery fast.
   return {"bench", "--objects", "15,20", "--scenes", "2", "--methods", "ngr,srivastava",
           "--motion", "point-arm", "--jobs", std::to_string(jobs), "--out", out.string()};
+}
+
+std::vector<std::string> tinyBenchRepeats(const fs::path& out, int repeats, int jobs = 1) {
+  auto args = tinyBench(out, jobs);
+  args.push_back("--repeats");
+  args.push_back(std::to_string(repeats));
+  return args;
+}
+
+/// runs.csv as rows of named fields.
+std::vector<std::map<std::string, std::string>> csvRows(const fs::path& p) {
+  const auto lines = readLines(p);
+  std::vector<std::map<std::string, std::string>> rows;
+  if (lines.empty()) return rows;
+  const auto header = csvSplit(lines[0]);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = csvSplit(lines[i]);
+    std::map<std::string, std::string> row;
+    for (std::size_t c = 0; c < header.size() && c < f.size(); ++c) row[header[c]] = f[c];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// The put-down ratio ngr / srivastava at `objects` from runs.csv: paired (scene, repeat) units,
+/// the number of units and of distinct scenes, the sums of put-downs.
+struct CsvRatio {
+  int units = 0, scenes = 0;
+  double ngr = 0, srivastava = 0;
+};
+CsvRatio ratioFromCsv(const fs::path& csv, const std::string& objects) {
+  std::map<std::pair<std::string, std::string>, std::map<std::string, double>> by_unit;
+  for (const auto& r : csvRows(csv))
+    if (r.at("objects") == objects && r.at("validated") == "1")
+      by_unit[{r.at("scene"), r.at("repeat")}][r.at("method")] = std::stod(r.at("obstacle_moves"));
+  CsvRatio out;
+  std::set<std::string> scenes;
+  for (const auto& [unit, m] : by_unit)
+    if (m.size() == 2) {
+      ++out.units;
+      scenes.insert(unit.first);
+      out.ngr += m.at("ngr");
+      out.srivastava += m.at("srivastava");
+    }
+  out.scenes = static_cast<int>(scenes.size());
+  return out;
+}
+
+/// Checks summary.md's ratio row at `objects` against the runs: "| 15 | n | scenes | r [lo, hi] |"
+/// with r = the ratio of the paired means and lo <= r <= hi, or "–" when it is undefined.
+void expectRatioRow(const std::string& md, const CsvRatio& c, const std::string& objects) {
+  ASSERT_NE(md.find("### Put-down ratio vs srivastava [95% CI]"), std::string::npos) << md;
+  const std::string prefix = "| " + objects + " | " + std::to_string(c.units) + " | " +
+                             std::to_string(c.scenes) + " | ";
+  const auto at = md.find(prefix, md.find("### Put-down ratio vs srivastava"));
+  ASSERT_NE(at, std::string::npos) << "expected '" << prefix << "' in\n" << md;
+  const std::string cell = md.substr(at + prefix.size(), md.find('\n', at) - at - prefix.size());
+  if (c.scenes < 2 || c.srivastava == 0) {
+    EXPECT_EQ(cell, "– |") << md;
+    return;
+  }
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(cell, m, std::regex(R"(([0-9.]+) \[([0-9.]+), ([0-9.]+|–)\] \|)")))
+      << "not 'ratio [low, high]': '" << cell << "'";
+  char expected[32];
+  std::snprintf(expected, sizeof expected, "%.2f", c.ngr / c.srivastava);
+  EXPECT_EQ(m[1].str(), expected) << md;
+  EXPECT_LE(std::stod(m[2].str()), std::stod(m[1].str())) << cell;
+  if (m[3].str() != "–") {
+    EXPECT_GE(std::stod(m[3].str()), std::stod(m[1].str())) << cell;
+  }
 }
 
 /// The reference run, made once for the whole suite (it is the slowest part).
@@ -63,11 +136,15 @@ TEST_F(BenchCli, SummaryHasAPairedComparisonAndAppendedColumns) {
   EXPECT_EQ(col("time_capped"), col("host") + 1);
   EXPECT_EQ(col("obstructions_dropped"), col("host") + 2);
   EXPECT_EQ(col("base_moves_merged"), col("host") + 3);
+  EXPECT_EQ(col("repeat"), col("host") + 4);
+  EXPECT_EQ(col("plan_seed"), col("host") + 5);
   // scene -> method -> moved, validated rows of 15 objects
   std::map<std::string, std::map<std::string, double>> by_scene;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const auto f = csvSplit(lines[i]);
     EXPECT_EQ(f[col("time_capped")], "0") << lines[i];
+    EXPECT_EQ(f[col("repeat")], "0") << "one repeat by default: " << lines[i];
+    EXPECT_EQ(f[col("plan_seed")], f[col("seed")]) << "repeat 0 plans with the scene's seed: " << lines[i];
     if (f[col("objects")] == "15" && f[col("validated")] == "1")
       by_scene[f[col("scene")]][f[col("method")]] = std::stod(f[col("obstacles_moved")]);
   }
@@ -91,6 +168,109 @@ TEST_F(BenchCli, SummaryHasAPairedComparisonAndAppendedColumns) {
     std::snprintf(row, sizeof row, "| %.2f / ", sri / n);
     EXPECT_NE(md.find(row), std::string::npos) << row;
   }
+  // The ratio of put-downs with its interval, in summary.md and on the terminal.
+  for (const char* objects : {"15", "20"})
+    expectRatioRow(md, ratioFromCsv(refOut() / "runs.csv", objects), objects);
+  EXPECT_NE(ref_result_->out.find("put-down ratio vs srivastava [95% CI]"), std::string::npos)
+      << ref_result_->out;
+  EXPECT_EQ(md.find("repeats:"), std::string::npos) << "no repeats line for one repeat";
+}
+
+// Every scene planned twice by every method: repeat 0 is the bench without --repeats, repeat 1
+// plans the same scene with its own seed, and the pairs are (scene, repeat).
+TEST_F(BenchCli, RepeatsPlanTheSameScenesAgainWithTheirOwnSeeds) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const fs::path dir = scratchDir("bench_cli_repeats");
+  const auto r = runOctoclear(tinyBenchRepeats(dir / "out", 2, 2), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = csvRows(dir / "out" / "runs.csv");
+  ASSERT_EQ(rows.size(), 2u * 2 * 2 * 2) << "one row per size, scene, repeat and method";
+  // Job order: objects, scene, repeat, method; the scene's seed for both repeats.
+  const char* order[][4] = {{"15", "0", "0", "ngr"}, {"15", "0", "0", "srivastava"},
+                            {"15", "0", "1", "ngr"}, {"15", "0", "1", "srivastava"},
+                            {"15", "1", "0", "ngr"}};
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(rows[i].at("objects"), order[i][0]) << i;
+    EXPECT_EQ(rows[i].at("scene"), order[i][1]) << i;
+    EXPECT_EQ(rows[i].at("repeat"), order[i][2]) << i;
+    EXPECT_EQ(rows[i].at("method"), order[i][3]) << i;
+  }
+  int repeat1 = 0;
+  for (const auto& row : rows) {
+    const std::uint64_t seed = std::stoull(row.at("seed")), rep = std::stoull(row.at("repeat"));
+    EXPECT_EQ(row.at("plan_seed"), std::to_string(seed + 1000003ull * rep)) << "documented rule";
+    EXPECT_EQ(row.at("seed"), std::to_string(1000 * std::stoi(row.at("objects")) + std::stoi(row.at("scene")) + 1))
+        << "the scene's seed does not change with the repeat";
+    EXPECT_NE(row.at("status"), "error");
+    EXPECT_NE(row.at("status"), "internal_error");
+    repeat1 += rep == 1;
+  }
+  EXPECT_EQ(repeat1, 8);
+  // Repeat 0 is the run without --repeats, field for field (times and host aside).
+  const auto all = deterministicCsv(dir / "out" / "runs.csv");
+  const auto header = csvSplit(readLines(dir / "out" / "runs.csv")[0]);
+  const auto repeat_col = std::find(header.begin(), header.end(), "repeat") - header.begin();
+  std::vector<std::string> repeat0{all[0]};
+  const auto lines = readLines(dir / "out" / "runs.csv");
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    if (csvSplit(lines[i])[repeat_col] == "0") repeat0.push_back(all[i]);
+  EXPECT_EQ(repeat0, deterministicCsv(refOut() / "runs.csv"));
+  // The settings and the journal name the repeats.
+  EXPECT_NE(slurp(dir / "out" / "bench.json").find("\"repeats\": 2"), std::string::npos);
+  const auto journal = readLines(dir / "out" / "runs.journal");
+  ASSERT_EQ(journal.size(), 17u);
+  EXPECT_EQ(journal[0].rfind("octoclear.bench.journal/2 config=", 0), 0u) << journal[0];
+  // The summary pairs (scene, repeat) and bootstraps over scenes.
+  const std::string md = slurp(dir / "out" / "summary.md");
+  EXPECT_NE(md.find("--repeats 2"), std::string::npos) << "the command line";
+  EXPECT_NE(md.find("repeats: every scene planned 2 times"), std::string::npos) << md;
+  EXPECT_NE(md.find("(scene, repeat) units"), std::string::npos) << md;
+  const std::string success = md.substr(md.find("## Success"));
+  EXPECT_TRUE(std::regex_search(success, std::regex(R"(\| ngr \(paper's method\) \| \d / \d / 4 \| \d / \d / 4 \|)")))
+      << "success counts every repeat: " << success;
+  for (const char* objects : {"15", "20"}) {
+    const CsvRatio c = ratioFromCsv(dir / "out" / "runs.csv", objects);
+    EXPECT_LE(c.scenes, 2);
+    EXPECT_LE(c.units, 4);
+    expectRatioRow(md, c, objects);
+  }
+  EXPECT_NE(r.out.find("put-down ratio vs srivastava [95% CI]"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find(" repeat=1 "), std::string::npos) << "progress names the repeat: " << r.err;
+}
+
+TEST_F(BenchCli, ResumesABenchWithRepeats) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const fs::path dir = scratchDir("bench_cli_repeats_resume");
+  const auto full = runOctoclear(tinyBenchRepeats(dir / "full", 2), dir);
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  // Interrupted after 5 rows: the first scene's 4 plannings and one of the next.
+  fs::create_directories(dir / "cut");
+  fs::copy_file(dir / "full" / "bench.json", dir / "cut" / "bench.json");
+  const auto journal = readLines(dir / "full" / "runs.journal");
+  ASSERT_EQ(journal.size(), 17u);
+  {
+    std::ofstream j(dir / "cut" / "runs.journal", std::ios::binary);
+    for (int i = 0; i < 6; ++i) j << journal[i] << "\n";
+  }
+  auto args = tinyBenchRepeats(dir / "cut", 2);
+  args.push_back("--resume");
+  const auto r = runOctoclear(args, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("5 of 16 jobs already in the journal"), std::string::npos) << r.err;
+  EXPECT_EQ(deterministicCsv(dir / "cut" / "runs.csv"), deterministicCsv(dir / "full" / "runs.csv"));
+}
+
+TEST_F(BenchCli, RefusesToResumeWithOtherRepeats) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const fs::path dir = scratchDir("bench_cli_other_repeats");
+  fs::copy(refOut(), dir / "out");
+  auto args = tinyBenchRepeats(dir / "out", 2);
+  args.push_back("--resume");
+  const auto r = runOctoclear(args, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("repeats = 1, this command has 2"), std::string::npos) << r.err;
+  EXPECT_EQ(deterministicCsv(dir / "out" / "runs.csv"), deterministicCsv(refOut() / "runs.csv"))
+      << "the results are left alone";
 }
 
 TEST_F(BenchCli, WritesRowsSummaryAndPicture) {
@@ -268,12 +448,27 @@ TEST(BenchCliInput, BadFlagsAreBadInput) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+TEST(BenchCliInput, RepeatsMustBeAWholeNumberFromOne) {
+  const fs::path dir = scratchDir("bench_cli_bad_repeats");
+  for (const char* bad : {"0", "abc", "-1", "1.5", ""}) {
+    const auto r = runOctoclear({"bench", "--scenes", "1", "--objects", "15", "--motion", "point-arm",
+                                 "--repeats", bad, "--out", (dir / "o").string()},
+                                dir);
+    EXPECT_EQ(r.exit_code, 2) << "--repeats '" << bad << "': " << r.err;
+    EXPECT_NE(r.err.find("--repeats"), std::string::npos) << r.err;
+    if (*bad) {
+      EXPECT_NE(r.err.find("expected a whole number from 1"), std::string::npos) << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "o" / "runs.csv")) << bad;
+  }
+}
+
 TEST(BenchCliInput, HelpListsEveryFlagWithItsDefault) {
   const fs::path dir = scratchDir("bench_cli_help");
   const auto r = runOctoclear({"bench", "--help"}, dir);
   ASSERT_EQ(r.exit_code, 0);
   for (const char* flag : {"--objects", "--scenes", "--methods", "--perceive", "--preset",
-                           "--seed-base", "--jobs", "--time-budget", "--max-replans", "--out",
+                           "--seed-base", "--jobs", "--repeats", "--time-budget", "--max-replans", "--out",
                            "--overwrite", "--resume"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
   EXPECT_NE(r.out.find("15,20,25,30,35,40"), std::string::npos) << r.out;

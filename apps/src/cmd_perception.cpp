@@ -177,7 +177,9 @@ void scoreOne(const std::string& name, const world_model::PointCloud& cloud, con
   std::vector<GtScheme> schemes{scheme};
   if (scheme == GtScheme::MosdParts) schemes.push_back(GtScheme::MosdObjects);
   for (GtScheme s : schemes) {
-    const auto sc = perception::scoreSegmentation(gt_labels, r.labels, s, min_points);
+    // mOSD parts are scored against the segments before containers' insides joined them.
+    const auto sc = perception::scoreSegmentation(gt_labels, s == GtScheme::MosdParts ? r.part_labels : r.labels, s,
+                                                  min_points);
     FileSummary fsum;
     fsum.file = name;
     fsum.scheme = s == GtScheme::Objects ? "objects" : s == GtScheme::MosdParts ? "mosd-parts" : "mosd-objects";

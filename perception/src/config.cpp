@@ -90,6 +90,8 @@ const std::map<std::string, Setter>& fields() {
       {"part_max_extent_m", num(&PerceptionConfig::part_max_extent_m)},
       {"part_touch_distance_m", num(&PerceptionConfig::part_touch_distance_m)},
       {"part_footprint_margin_m", num(&PerceptionConfig::part_footprint_margin_m)},
+      {"inside_wall_max_residual_m", num(&PerceptionConfig::inside_wall_max_residual_m)},
+      {"inside_wall_top_tolerance_m", num(&PerceptionConfig::inside_wall_top_tolerance_m)},
       {"min_object_points", integer(&PerceptionConfig::min_object_points)},
       {"normal_window_px", integer(&PerceptionConfig::normal_window_px)},
       {"normal_knn", integer(&PerceptionConfig::normal_knn)},
@@ -154,6 +156,9 @@ void validateConfig(const PerceptionConfig& c) {
   require(c.part_touch_distance_m > 0 && c.part_touch_distance_m <= 0.2, "part_touch_distance_m",
           c.part_touch_distance_m, "in (0, 0.2] m");
   require(c.part_footprint_margin_m >= 0, "part_footprint_margin_m", c.part_footprint_margin_m, ">= 0 m");
+  require(c.inside_wall_max_residual_m >= 0, "inside_wall_max_residual_m", c.inside_wall_max_residual_m,
+          ">= 0 m (0: off)");
+  require(c.inside_wall_top_tolerance_m >= 0, "inside_wall_top_tolerance_m", c.inside_wall_top_tolerance_m, ">= 0 m");
   require(c.min_object_points >= 1, "min_object_points", c.min_object_points, ">= 1");
   require(c.normal_window_px >= 1 && c.normal_window_px <= 10, "normal_window_px", c.normal_window_px, "in [1, 10]");
   require(c.normal_knn >= 4 && c.normal_knn <= 100, "normal_knn", c.normal_knn, "in [4, 100]");

@@ -476,6 +476,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   R.scene.perception = world_model::PerceptionInfo{};
   auto& info = *R.scene.perception;
   R.labels.assign(cloud.points.size(), 0);
+  R.part_labels = R.labels;  // filled again once the objects are known
   R.map = world_model::OccupancyMap(cfg.map_resolution_m);
   const std::size_t npts = cloud.points.size();
   const Vec3 origin_S = cfg.sensor_origin_S ? *cfg.sensor_origin_S : Vec3(cloud.sensor_pose.translation());
@@ -978,6 +979,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     seg_of[k] = suf.find(patch_of[k]);
     segs[seg_of[k]].push_back(static_cast<int>(k));
   }
+  std::map<int, std::vector<int>> part_segs;  // the segments before containers joined; empty: none did
   // Small segments (a cap, a handle, a fragment of a noisy surface) join the larger segment
   // they touch (points within attach_distance_m) most: caps sit concavely on bottles, so the
   // convexity merge alone keeps them apart.
@@ -1196,6 +1198,153 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       }
       segs.swap(joined2);
     }
+
+    // The inside of an open container: a cup seen from above and in front shows its outer
+    // wall and, over the rim, the far half of its inner wall, two segments (a depth jump at
+    // the rim) that overlap in the footprint. As two objects they would interpenetrate. A
+    // segment joins a segment it touches when the points of both lie on one vertical cylinder
+    // wall, it ends no higher than that one's rim, and it is that wall's inside: its normals
+    // (towards the sensor) point to the wall's axis, the other's away from it. The segments
+    // before this are kept as the parts (PerceptionResult::part_labels).
+    if (cfg.inside_wall_max_residual_m > 0 && segs.size() > 1) {
+      std::map<int, double> top;  // 98th percentile height above the table
+      for (const auto& [root, members] : segs) {
+        std::vector<double> z;
+        z.reserve(members.size());
+        for (int k : members) z.push_back(PW[cand[k]].z());
+        top[root] = percentile(z, 0.98);
+      }
+      const Eigen::Matrix3d R_WS_seg = X_WS.linear();
+      // Fraction of a subsample of `mem` whose horizontal normal points towards `c`.
+      auto inwardFraction = [&](const std::vector<int>& mem, const Vec2& c) {
+        const std::size_t st = std::max<std::size_t>(1, mem.size() / 400);
+        int in = 0, total = 0;
+        for (std::size_t m = 0; m < mem.size(); m += st) {
+          const Vec3 n = R_WS_seg * normals[mem[m]];
+          const Vec2 nh(n.x(), n.y());
+          const Vec2 to_c = c - Vec2(PW[cand[mem[m]]].x(), PW[cand[mem[m]]].y());
+          if (nh.norm() < 0.3 || to_c.norm() < 1e-6) continue;  // a rim or floor point
+          ++total;
+          in += nh.dot(to_c) > 0.0 ? 1 : 0;
+        }
+        return total == 0 ? 0.5 : static_cast<double>(in) / total;
+      };
+      // `am` is the inside of the wall `om`: one circle fits both footprints (about 400
+      // points each), `am` faces its axis and `om` faces away. The circle (centre, radius,
+      // RMS distance), or nullopt.
+      struct Wall {
+        Vec2 centre;
+        double radius, rms;
+      };
+      auto insideOf = [&](const std::vector<int>& am, const std::vector<int>& om) -> std::optional<Wall> {
+        std::vector<Vec2> wall;
+        for (const auto* mem : {&am, &om}) {
+          const std::size_t st = std::max<std::size_t>(1, mem->size() / 400);
+          for (std::size_t m = 0; m < mem->size(); m += st)
+            wall.emplace_back(PW[cand[(*mem)[m]]].x(), PW[cand[(*mem)[m]]].y());
+        }
+        Vec2 wc;
+        double wr = 0;
+        if (!fitCircle(wall, wc, wr) || wr > cfg.max_cylinder_radius_m) return std::nullopt;
+        double sum = 0;
+        for (const auto& q : wall) sum += ((q - wc).norm() - wr) * ((q - wc).norm() - wr);
+        const double rms = std::sqrt(sum / static_cast<double>(wall.size()));
+        if (rms > cfg.inside_wall_max_residual_m) return std::nullopt;
+        if (inwardFraction(am, wc) < 0.8 || inwardFraction(om, wc) > 0.2) return std::nullopt;
+        return Wall{wc, wr, rms};
+      };
+      // Footprint bounding boxes (W, xy), grown by part_touch_distance_m: only segments whose
+      // boxes overlap can be one wall (a wide one touches the other only at its two ends).
+      auto box = [&](const std::vector<int>& mem) {
+        Eigen::AlignedBox2d b;
+        for (int k : mem) b.extend(Vec2(PW[cand[k]].x(), PW[cand[k]].y()));
+        b.min() -= Vec2::Constant(cfg.part_touch_distance_m);
+        b.max() += Vec2::Constant(cfg.part_touch_distance_m);
+        return b;
+      };
+      std::vector<std::pair<int, int>> order;  // (size, root), smallest first
+      for (const auto& [root, members] : segs)
+        if (static_cast<int>(members.size()) >= cfg.min_object_points)
+          order.emplace_back(static_cast<int>(members.size()), root);
+      std::sort(order.begin(), order.end());
+      UnionFind wuf(nc);
+      std::map<int, std::vector<int>> wmembers;  // members per current root, of the sizeable ones
+      std::map<int, Eigen::AlignedBox2d> wbox;
+      for (const auto& [n, root] : order) {
+        wmembers[root] = segs[root];
+        wbox[root] = box(segs[root]);
+      }
+      bool joined_any = false;
+      std::map<int, Wall> containers;  // root -> its wall, for the segments that joined one
+      for (const auto& [n, root] : order) {
+        const int self = wuf.find(root);
+        const auto& members = segs[root];
+        const Eigen::AlignedBox2d self_box = box(members);
+        int best_seg = -1;
+        Wall best{Vec2::Zero(), 0.0, 0.0};
+        for (const auto& [other, om] : wmembers) {
+          if (other == self || !wbox[other].intersects(self_box)) continue;
+          if (top[root] > top[other] + cfg.inside_wall_top_tolerance_m) continue;
+          const auto wall = insideOf(members, om);
+          if (!wall || (best_seg >= 0 && wall->rms >= best.rms)) continue;
+          best = *wall;
+          best_seg = other;
+        }
+        if (best_seg < 0) continue;
+        joined_any = true;
+        wuf.unite(self, best_seg);
+        const int r = wuf.find(self);
+        std::vector<int> merged = wmembers[self];
+        merged.insert(merged.end(), wmembers[best_seg].begin(), wmembers[best_seg].end());
+        const double rim = top[best_seg];  // the outer wall's
+        for (int gone : {self, best_seg}) {
+          wmembers.erase(gone);
+          wbox.erase(gone);
+        }
+        wbox[r] = box(merged);
+        wmembers[r] = std::move(merged);
+        top[r] = rim;
+        containers.erase(self);
+        containers.erase(best_seg);
+        containers[r] = best;
+      }
+      // What lies within a container's wall and below its rim (a sliver of the rim, the
+      // contents) belongs to it: points at most 1 cm outside the wall's circle, the top at
+      // most inside_wall_top_tolerance_m above the rim.
+      for (const auto& [root, members] : segs) {
+        const int self = wuf.find(root);
+        if (containers.count(self)) continue;
+        for (const auto& [c, wall_ref] : containers) {
+          const Wall wall = wall_ref;
+          if (!wbox[c].intersects(box(members)) || top[root] > top[c] + cfg.inside_wall_top_tolerance_m) continue;
+          int inside = 0;
+          for (int k : members)
+            inside += (Vec2(PW[cand[k]].x(), PW[cand[k]].y()) - wall.centre).norm() <= wall.radius + 0.01 ? 1 : 0;
+          if (inside < 0.9 * static_cast<double>(members.size())) continue;
+          wuf.unite(self, c);
+          const int r = wuf.find(self);
+          if (r != c) {
+            const Eigen::AlignedBox2d b = wbox[c];
+            const double rim = top[c];
+            containers.erase(c);
+            containers[r] = wall;
+            wbox[r] = b;
+            top[r] = rim;
+          }
+          joined_any = true;
+          break;
+        }
+      }
+      if (joined_any) {
+        part_segs = segs;
+        std::map<int, std::vector<int>> joined3;
+        for (std::size_t k = 0; k < nc; ++k) {
+          seg_of[k] = wuf.find(seg_of[k]);
+          joined3[seg_of[k]].push_back(static_cast<int>(k));
+        }
+        segs.swap(joined3);
+      }
+    }
   }
   // Keep segments large enough; order by their first point index (deterministic ids).
   std::vector<std::vector<int>> objects;
@@ -1203,6 +1352,19 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     if (static_cast<int>(members.size()) >= cfg.min_object_points) objects.push_back(std::move(members));
   std::sort(objects.begin(), objects.end(),
             [&](const auto& a, const auto& b) { return cand[a.front()] < cand[b.front()]; });
+  R.part_labels = R.labels;  // the table so far
+  {
+    std::vector<std::vector<int>> parts;
+    if (part_segs.empty()) {
+      parts = objects;
+    } else {
+      for (auto& [root, members] : part_segs)
+        if (static_cast<int>(members.size()) >= cfg.min_object_points) parts.push_back(std::move(members));
+      std::sort(parts.begin(), parts.end(), [&](const auto& a, const auto& b) { return cand[a.front()] < cand[b.front()]; });
+    }
+    for (std::size_t k = 0; k < parts.size(); ++k)
+      for (int m : parts[k]) R.part_labels[cand[m]] = 2 + static_cast<int>(k);
+  }
   R.timings.segmentation_ms = msSince(t0);
   R.timings.segmentation_cpu_ms = threadCpuMs() - cpu_start;
 

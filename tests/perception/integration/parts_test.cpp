@@ -1,9 +1,12 @@
-// Object parts (a cap on a bottle, a handle beside a mug) join their object; stacked boxes and
-// separate small objects stay apart. Hand-built scenes rendered with the Kinect noise.
+// Object parts (a cap on a bottle, a handle beside a mug, a cup's inner wall) join their
+// object; stacked boxes, separate small objects and an object hidden behind a can stay apart. Hand-built scenes rendered with the Kinect noise.
 #include <gtest/gtest.h>
 
 #include "../synthetic_scenes.h"
 #include "octoclear/perception/perception.h"
+
+#include <cmath>
+#include <set>
 
 namespace octoclear::perception {
 namespace {
@@ -80,6 +83,77 @@ TEST(PerceiveParts, WideningLeavesCorrectCylinderFitsAlone) {
     ASSERT_NE(gt, nullptr);
     EXPECT_NEAR(o.shape.radius_m, gt->shape.radius_m, 0.006) << "object " << o.id;
   }
+}
+
+// An open cup: the cloud of a closed cylinder whose top-cap points are replaced by what a ray
+// through the opening meets: the far side of the inner wall (radius - wall), or the inner floor.
+world_model::PointCloud hollowOut(world_model::PointCloud cloud, const world_model::Scene& scene,
+                                  const MovableObject& cup, double wall_m, double floor_m) {
+  const Pose X_WC = scene.camera->X_WC;
+  const Vec3 eye = X_WC.translation();
+  const Vec2 c = cup.X_WO.translation().head<2>();
+  const double h = cup.shape.height_m, ri = cup.shape.radius_m - wall_m;
+  for (auto& p : cloud.points) {
+    if (!p.isFinite()) continue;
+    const Vec3 q_W = X_WC * Vec3(p.x, p.y, p.z);
+    if (std::abs(q_W.z() - h) > 0.004 || (q_W.head<2>() - c).norm() > cup.shape.radius_m) continue;
+    const Vec3 d = (q_W - eye).normalized();
+    // |eye_xy + t d_xy - c| = ri, the far root.
+    const Vec2 o = eye.head<2>() - c, dx = d.head<2>();
+    const double a = dx.squaredNorm(), b = 2 * o.dot(dx), cc = o.squaredNorm() - ri * ri;
+    const double disc = b * b - 4 * a * cc;
+    if (disc < 0) continue;
+    double t = (-b + std::sqrt(disc)) / (2 * a);
+    Vec3 hit = eye + t * d;
+    if (hit.z() < floor_m) {
+      t = (floor_m - eye.z()) / d.z();
+      hit = eye + t * d;
+    }
+    const Vec3 s_C = X_WC.inverse() * hit;
+    p.x = static_cast<float>(s_C.x());
+    p.y = static_cast<float>(s_C.y());
+    p.z = static_cast<float>(s_C.z());
+  }
+  return cloud;
+}
+
+TEST(PerceiveParts, ACupsInnerWallJoinsTheCup) {
+  // A 4 cm radius, 10 cm open cup (3 mm wall) near the robot, seen over its rim; a box apart.
+  const auto scene = test::tableScene({test::cylinderAt(0, 0.0, -0.15, 0.04, 0.10),
+                                       test::boxAt(1, 0.3, 0.0, 0.08, 0.06, 0.12, 0.3)});
+  const auto cloud = hollowOut(test::render(scene, true), scene, scene.objects[0], 0.003, 0.008);
+  const PerceptionResult r = perceive(cloud, PerceptionConfig{});
+  ASSERT_EQ(r.status, PerceptionStatus::Ok);
+  ASSERT_EQ(r.scene.objects.size(), 2u);
+  ASSERT_EQ(objectsNear(r, 0.0, -0.15, 0.06), 1);
+  for (const auto& o : r.scene.objects) {
+    if (std::hypot(o.X_WO.translation().x(), o.X_WO.translation().y() + 0.15) > 0.06) continue;
+    ASSERT_EQ(o.shape.type, world_model::ShapeType::Cylinder);
+    EXPECT_NEAR(o.shape.radius_m, 0.04, 0.01);
+    // Its points are two parts (outer and inner wall) of one object.
+    std::set<int> parts;
+    for (std::size_t i = 0; i < r.labels.size(); ++i)
+      if (r.labels[i] == 2 + o.id) parts.insert(r.part_labels[i]);
+    EXPECT_EQ(parts.size(), 2u);
+  }
+  // Without the rule the inside is an object of its own, overlapping the cup.
+  PerceptionConfig off;
+  off.inside_wall_max_residual_m = 0;
+  const PerceptionResult apart = perceive(cloud, off);
+  EXPECT_EQ(objectsNear(apart, 0.0, -0.15, 0.06), 2);
+  EXPECT_EQ(apart.part_labels, apart.labels);
+}
+
+TEST(PerceiveParts, AnObjectHiddenBehindACanIsNotItsInside) {
+  // A short box 2 cm behind a taller can, the paper's hidden target: its visible part floats
+  // above the table, lies behind the can's front and faces the sensor, but on no wall of the can.
+  const auto scene = test::tableScene({test::cylinderAt(0, 0.0, -0.05, 0.035, 0.15),
+                                       test::boxAt(1, 0.0, 0.04, 0.07, 0.03, 0.10, 0.0),
+                                       test::cylinderAt(2, 0.02, 0.09, 0.03, 0.08)});
+  const PerceptionResult r = perceive(test::render(scene, true), PerceptionConfig{});
+  ASSERT_EQ(r.status, PerceptionStatus::Ok);
+  EXPECT_EQ(r.scene.objects.size(), 3u);
+  EXPECT_EQ(r.part_labels, r.labels);
 }
 
 }  // namespace

@@ -72,6 +72,14 @@ struct PerceptionConfig {
   double part_max_extent_m = 0.06;        ///< "small": its largest extent (4 sigma, 3D) is below this (a 4-5 cm cap)
   double part_touch_distance_m = 0.03;    ///< "touch" for parts (bridges stereo gaps at a handle)
   double part_footprint_margin_m = 0.04;  ///< beside the footprint: within this of its radius
+  /// The inside of an open container (a cup's inner wall seen over its rim): a segment that
+  /// floats (attach_min_lift_m), whose top is at most inside_wall_top_tolerance_m above the
+  /// top of a segment standing on the table that it touches, and whose points lie on one
+  /// vertical cylinder wall with that segment's (a circle fitted to both footprints, RMS
+  /// distance at most this, radius at most max_cylinder_radius_m) joins it, whatever its size.
+  /// 0: off.
+  double inside_wall_max_residual_m = 0.004;
+  double inside_wall_top_tolerance_m = 0.01;
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels
@@ -131,6 +139,11 @@ struct PerceptionResult {
   PerceptionStatus status = PerceptionStatus::NoPoints;
   world_model::Scene scene;          ///< scene.perception always set
   std::vector<std::int32_t> labels;  ///< one per input point, original order; GT scheme
+  /// As `labels`, one level finer: the segments before the insides of containers joined their
+  /// walls (PerceptionConfig::inside_wall_max_residual_m), 2 + k in the order of their first
+  /// point; the same as `labels` when none joined. mOSD labels a cup's outer and inner wall as
+  /// two parts of one object: the per-part scores compare against these.
+  std::vector<std::int32_t> part_labels;
   world_model::OccupancyMap map;     ///< W frame; empty when there is no table
   /// The sensor origin the map's rays start from (W, metres; valid when there is a table).
   Vec3 sensor_origin_W = Vec3::Zero();

@@ -104,6 +104,9 @@ int runPerceive(const PerceiveArgs& a) {
   std::printf("%s: %s\n", a.cloud.c_str(), perception::toString(r.status));
   std::printf("table: %.3f x %.3f m, height %.3f m, %zu points; unknown near the table %.1f %%\n",
               t.length_m, t.width_m, t.height_m, r.table_points, 100.0 * scene.perception->unknown_fraction);
+  for (const auto& w : r.walls)
+    std::printf("wall %s: a vertical plane %.2f m outside the edge, %.2f m along it, up to %.2f m above the top\n",
+                world_model::tableEdgeName(w.edge).c_str(), w.offset_m, w.width_m, w.height_m);
   std::printf("%zu objects:\n", scene.objects.size());
   for (const auto& o : scene.objects) {
     const Vec3 c = o.X_WO.translation();

@@ -62,6 +62,7 @@ std::string runReportMarkdown(const RunRecord& r) {
        << " %\n";
   for (const auto& w : r.perception_warnings) md << "- warning: " << w << "\n";
   for (const auto& m : r.suspected_merges) md << "- suspected merge: " << m << "\n";
+  for (const auto& w : r.walls) md << "- wall: " << w << "\n";
   md << "\n" << r.scene.objects.size() << " objects:\n\n";
   if (!r.scene.objects.empty()) {
     md << "| id | shape | centre x, y (m) | points | confidence |\n|---|---|---|---|---|\n";
@@ -147,6 +148,10 @@ std::string runReportJson(const RunRecord& r) {
   j["target_xy_m"] = target ? Json::array({target->X_WO.translation().x(), target->X_WO.translation().y()})
                             : Json(nullptr);
   j["target_rule"] = r.target_rule;
+  Json walls = Json::array();
+  for (const auto& e : r.scene.table.walls) walls.push_back(wm::tableEdgeName(e));
+  j["walls"] = walls;
+  j["walls_source"] = r.walls;
   j["method"] = r.method;
   Json p;
   p["ran"] = r.planned;

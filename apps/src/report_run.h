@@ -19,6 +19,9 @@ struct RunRecord {
   std::string perception_status = "not_run";  ///< "ok", "no_objects", ..., "not_run"
   std::vector<std::string> perception_warnings;
   std::vector<std::string> suspected_merges;
+  /// The walls the plan assumed (scene.table.walls) and where each came from, one sentence
+  /// each ("+y: seen, a vertical plane 0.02 m outside the edge ...", "+x: given by --walls").
+  std::vector<std::string> walls;
   int ground_truth_objects = -1;  ///< -1: unknown (a recorded cloud)
   world_model::Scene scene;       ///< the scene planned on (perceived or ground truth)
   std::optional<int> target_id;

@@ -1,5 +1,6 @@
 #include "run_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -174,7 +175,10 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
         return rowsFrom(base, msSince(t_start));
       }
       planned = perceived.scene;
-      planned.table.walls = truth.table.walls;  // the room is known, not perceived
+      // The walls perception saw, and the generated room's (known even where unseen).
+      for (const auto e : truth.table.walls)
+        if (std::find(planned.table.walls.begin(), planned.table.walls.end(), e) == planned.table.walls.end())
+          planned.table.walls.push_back(e);
       planned.target_id.reset();
       if (truth.target_id) planned.target_id = matchPerceivedObject(truth, *truth.target_id, planned);
       if (!planned.target_id) {

@@ -1,5 +1,6 @@
 #include "run_single.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -208,9 +209,24 @@ int runSingle(const RunOptions& o) {
     rec.phases.push_back({"perceive", msSince(t0)});
     rec.perception_status = perception::toString(pr.status);
     rec.scene = pr.scene;
-    // Walls are facts of the room, not perceived: from --walls, else from the generated scene.
-    if (o.walls) rec.scene.table.walls = *o.walls;
-    else if (truth) rec.scene.table.walls = truth->table.walls;
+    // Walls: exactly those of --walls when given; else what perception saw, and the generated
+    // room's (a known fact of the room, also when the camera did not see it).
+    if (o.walls) {
+      rec.scene.table.walls = *o.walls;
+      for (const auto e : *o.walls) rec.walls.push_back(wm::tableEdgeName(e) + ": given by --walls");
+    } else {
+      for (const auto& w : pr.walls)
+        rec.walls.push_back(wm::tableEdgeName(w.edge) + ": seen, a vertical plane " + fixed(w.offset_m, 2) +
+                            " m outside the edge, " + fixed(w.width_m, 2) + " m along it, up to " +
+                            fixed(w.height_m, 2) + " m above the top (" + std::to_string(w.points) +
+                            " plane points)");
+      if (truth)
+        for (const auto e : truth->table.walls)
+          if (std::find(rec.scene.table.walls.begin(), rec.scene.table.walls.end(), e) == rec.scene.table.walls.end()) {
+            rec.scene.table.walls.push_back(e);
+            rec.walls.push_back(wm::tableEdgeName(e) + ": the generated room's, not seen");
+          }
+    }
     if (!rec.scene.table.walls.empty() && pr.status == perception::PerceptionStatus::Ok)
       wm::validateScene(rec.scene, "the perceived scene with its walls (--walls)");
     if (pr.scene.perception) rec.perception_warnings = pr.scene.perception->warnings;

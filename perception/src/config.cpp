@@ -90,6 +90,10 @@ const std::map<std::string, Setter>& fields() {
       {"part_max_extent_m", num(&PerceptionConfig::part_max_extent_m)},
       {"part_touch_distance_m", num(&PerceptionConfig::part_touch_distance_m)},
       {"part_footprint_margin_m", num(&PerceptionConfig::part_footprint_margin_m)},
+      {"wall_max_tilt_deg", num(&PerceptionConfig::wall_max_tilt_deg)},
+      {"wall_max_offset_m", num(&PerceptionConfig::wall_max_offset_m)},
+      {"wall_min_coverage", num(&PerceptionConfig::wall_min_coverage)},
+      {"wall_min_height_m", num(&PerceptionConfig::wall_min_height_m)},
       {"inside_wall_max_residual_m", num(&PerceptionConfig::inside_wall_max_residual_m)},
       {"inside_wall_top_tolerance_m", num(&PerceptionConfig::inside_wall_top_tolerance_m)},
       {"min_object_points", integer(&PerceptionConfig::min_object_points)},
@@ -156,6 +160,10 @@ void validateConfig(const PerceptionConfig& c) {
   require(c.part_touch_distance_m > 0 && c.part_touch_distance_m <= 0.2, "part_touch_distance_m",
           c.part_touch_distance_m, "in (0, 0.2] m");
   require(c.part_footprint_margin_m >= 0, "part_footprint_margin_m", c.part_footprint_margin_m, ">= 0 m");
+  require(c.wall_max_tilt_deg >= 0 && c.wall_max_tilt_deg < 45, "wall_max_tilt_deg", c.wall_max_tilt_deg, "in [0, 45) degrees");
+  require(c.wall_max_offset_m >= 0, "wall_max_offset_m", c.wall_max_offset_m, ">= 0 m");
+  require(c.wall_min_coverage >= 0 && c.wall_min_coverage <= 1, "wall_min_coverage", c.wall_min_coverage, "in [0, 1] (0: off)");
+  require(c.wall_min_height_m >= 0, "wall_min_height_m", c.wall_min_height_m, ">= 0 m");
   require(c.inside_wall_max_residual_m >= 0, "inside_wall_max_residual_m", c.inside_wall_max_residual_m,
           ">= 0 m (0: off)");
   require(c.inside_wall_top_tolerance_m >= 0, "inside_wall_top_tolerance_m", c.inside_wall_top_tolerance_m, ">= 0 m");

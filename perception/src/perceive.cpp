@@ -295,6 +295,39 @@ double percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
+// fitCircle, then refitted (up to three times) without the points farther from the circle than
+// max(5 mm, 3 robust sigmas): a handle beside a mug's body, a sliver of another surface. Such
+// outliers on one side widen the circle; a refit that comes out wider than the plain fit is a
+// short noisy arc's instability, and the plain fit stands, as it does for fewer than 100
+// points or when fewer than 60 % would stay. `trimmed_m` gets the last threshold used, 0 when
+// no point was left out.
+bool fitCircleRobust(const std::vector<Vec2>& q, Vec2& c, double& r, double& trimmed_m) {
+  trimmed_m = 0.0;
+  if (!fitCircle(q, c, r)) return false;
+  if (q.size() < 100) return true;
+  const double r_plain = r;
+  std::size_t kept = q.size();
+  for (int it = 0; it < 3; ++it) {
+    std::vector<double> res;
+    res.reserve(q.size());
+    for (const auto& p : q) res.push_back(std::abs((p - c).norm() - r));
+    const double thr = std::max(0.005, 3.0 * 1.4826 * percentile(res, 0.5));
+    std::vector<Vec2> in;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      if (res[i] <= thr) in.push_back(q[i]);
+    if (in.size() == kept || in.size() < 20 || static_cast<double>(in.size()) < 0.6 * static_cast<double>(q.size()))
+      break;
+    Vec2 c2;
+    double r2 = 0;
+    if (!fitCircle(in, c2, r2) || r2 > r_plain) break;
+    c = c2;
+    r = r2;
+    kept = in.size();
+    trimmed_m = in.size() < q.size() ? thr : 0.0;
+  }
+  return true;
+}
+
 FittedShape fitShape(const std::vector<Vec3>& P, const std::vector<Vec3>& N, const Vec3& sensor_W,
                      const PerceptionConfig& cfg) {
   FittedShape out;
@@ -333,7 +366,8 @@ FittedShape fitShape(const std::vector<Vec3>& P, const std::vector<Vec3>& N, con
   double cr = 0.0;
   double cyl_res = 1e9;
   bool cyl_ok = false;
-  if (side.size() >= 20 && fitCircle(side, cc, cr) && cr <= cfg.max_cylinder_radius_m && cr > 0.005) {
+  double trimmed_m = 0.0;  // side points farther than this from the circle were left out of it
+  if (side.size() >= 20 && fitCircleRobust(side, cc, cr, trimmed_m) && cr <= cfg.max_cylinder_radius_m && cr > 0.005) {
     // The visible arc must face the sensor: the centre lies behind the points.
     double sum = 0;
     int n = 0;
@@ -412,17 +446,21 @@ FittedShape fitShape(const std::vector<Vec3>& P, const std::vector<Vec3>& N, con
     // A cylinder is at least as wide as what the sensor sees of it: a circle fitted to a
     // flattish, noisy far arc can come out far too small. Across the viewing direction the
     // visible points span (2nd to 98th percentile) at most the diameter; when the fit is
-    // narrower, widen it and put its centre a radius behind the visible front.
+    // narrower, widen it and put its centre a radius behind the visible front. Points the
+    // robust fit left out beyond the circle (a handle) do not count.
     {
+      std::vector<Vec2> body;
+      for (const auto& q : all)
+        if (trimmed_m == 0.0 || (q - cc).norm() <= cr + trimmed_m) body.push_back(q);
       Vec2 mean = Vec2::Zero();
-      for (const auto& q : all) mean += q;
-      mean /= static_cast<double>(std::max<std::size_t>(1, all.size()));
+      for (const auto& q : body) mean += q;
+      mean /= static_cast<double>(std::max<std::size_t>(1, body.size()));
       Vec2 d = mean - Vec2(sensor_W.x(), sensor_W.y());
-      if (d.norm() > 1e-6 && all.size() >= 20) {
+      if (d.norm() > 1e-6 && body.size() >= 20) {
         d.normalize();
         const Vec2 e(-d.y(), d.x());
         std::vector<double> across, along;
-        for (const auto& q : all) {
+        for (const auto& q : body) {
           across.push_back(q.dot(e));
           along.push_back(q.dot(d));
         }
@@ -726,6 +764,50 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   if (!floor_seen) {
     info.warnings.push_back("no floor seen below the table: table height set to the default " +
                             std::to_string(cfg.table_default_height_m) + " m");
+  }
+  // Walls: the other candidate planes that stand upright beside an edge and face the table.
+  if (cfg.wall_min_coverage > 0) {
+    const double cos_tilt = std::cos(cfg.wall_max_tilt_deg * M_PI / 180.0);
+    const double hx = 0.5 * tbl.length_m, hy = 0.5 * tbl.width_m;
+    struct EdgeAxis {
+      world_model::TableEdge edge;
+      Vec2 out;         // outward unit normal of the edge in W
+      Vec2 along;       // unit direction along it
+      double half, half_along;
+    };
+    const EdgeAxis axes[] = {{world_model::TableEdge::MinusX, {-1, 0}, {0, 1}, hx, hy},
+                             {world_model::TableEdge::PlusX, {1, 0}, {0, 1}, hx, hy},
+                             {world_model::TableEdge::PlusY, {0, 1}, {1, 0}, hy, hx}};
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      if (static_cast<int>(k) == best) continue;
+      const Vec3 n_W = X_WS.linear() * cands[k].plane.n;  // towards the sensor
+      if (std::abs(n_W.z()) > std::sin(cfg.wall_max_tilt_deg * M_PI / 180.0)) continue;
+      const Vec2 n2 = Vec2(n_W.x(), n_W.y()).normalized();
+      for (const auto& ax : axes) {
+        if (-n2.dot(ax.out) < cos_tilt) continue;  // it must face the table across this edge
+        std::vector<double> off, along, up;
+        for (int i : cands[k].inliers) {
+          const Vec3 p = X_WS * P[i];
+          off.push_back(Vec2(p.x(), p.y()).dot(ax.out) - ax.half);
+          along.push_back(Vec2(p.x(), p.y()).dot(ax.along));
+          up.push_back(p.z());
+        }
+        WallReport w;
+        w.edge = ax.edge;
+        w.offset_m = percentile(off, 0.5);
+        w.width_m = percentile(along, 0.95) - percentile(along, 0.05);
+        w.height_m = percentile(up, 0.95);
+        w.points = static_cast<int>(cands[k].inliers.size());
+        if (w.offset_m < -0.05 || w.offset_m > cfg.wall_max_offset_m) continue;
+        if (w.width_m < cfg.wall_min_coverage * 2.0 * ax.half_along || w.height_m < cfg.wall_min_height_m) continue;
+        bool known = false;
+        for (const auto& o : R.walls) known |= o.edge == w.edge;
+        if (!known) R.walls.push_back(w);
+      }
+    }
+    std::sort(R.walls.begin(), R.walls.end(),
+              [](const WallReport& a, const WallReport& b) { return a.edge < b.edge; });
+    for (const auto& w : R.walls) tbl.walls.push_back(w.edge);
   }
   R.timings.table_ms = msSince(t0);
 

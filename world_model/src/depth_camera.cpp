@@ -223,6 +223,9 @@ PointCloud renderDepthCloud(const Scene& scene, const DepthCameraConfig& config)
   const Vec3 table_lo(-0.5 * table.length_m, -0.5 * table.width_m, -table.thickness_m);
   const Vec3 table_hi(0.5 * table.length_m, 0.5 * table.width_m, 0.0);
   const double floor_z = -table.height_m;
+  std::vector<std::pair<Vec3, Vec3>> walls;  // axis-aligned boxes in W: min, max
+  if (config.render_walls)
+    for (const auto& w : wallBoxes(table)) walls.emplace_back(w.center_W - 0.5 * w.size_m, w.center_W + 0.5 * w.size_m);
   const std::uint64_t noise_key = detail::splitMix64(config.seed ^ 0x6E6F697365ull);
   const bool noisy = config.noise != DepthNoiseModel::None;
 
@@ -259,6 +262,16 @@ PointCloud renderDepthCloud(const Scene& scene, const DepthCameraConfig& config)
           intersectCylinder(p, o, d, hit);
         else
           intersectBox(p, o, d, hit);
+      }
+      for (const auto& [lo, hi] : walls) {
+        double t;
+        Vec3 n;
+        if (rayAabb(o, d, lo, hi, t, n) && t < hit.t) {
+          hit.t = t;
+          hit.normal_W = n;
+          hit.label = 0;
+          hit.color = config.wall_color;
+        }
       }
       if (config.render_floor && d.z() < 0.0) {
         const double t = (floor_z - o.z()) / d.z();

@@ -156,5 +156,25 @@ TEST(PerceiveParts, AnObjectHiddenBehindACanIsNotItsInside) {
   EXPECT_EQ(r.part_labels, r.labels);
 }
 
+TEST(PerceiveParts, AMugIsFittedByItsBodyNotItsHandle) {
+  // A 4 cm radius mug with a handle on its right: 3 cm out, 1.2 cm thin, 6 cm tall, 2 cm off
+  // the table. The handle joins the mug; the circle is fitted to the body, the handle's points
+  // left out of it, so the mug is as wide as its body (the gripper opens 9 cm).
+  const auto scene = test::tableScene({test::cylinderAt(0, 0.0, -0.15, 0.04, 0.10),
+                                       lifted(test::boxAt(1, 0.055, -0.15, 0.03, 0.012, 0.06, 0.0), 0.02),
+                                       test::boxAt(2, 0.3, 0.0, 0.08, 0.06, 0.12, 0.3)});
+  const PerceptionResult r = perceive(test::render(scene, true), PerceptionConfig{});
+  ASSERT_EQ(r.status, PerceptionStatus::Ok);
+  ASSERT_EQ(r.scene.objects.size(), 2u);
+  ASSERT_EQ(objectsNear(r, 0.0, -0.15, 0.03), 1);
+  for (const auto& o : r.scene.objects) {
+    const Vec3 c = o.X_WO.translation();
+    if (std::hypot(c.x(), c.y() + 0.15) > 0.03) continue;
+    ASSERT_EQ(o.shape.type, world_model::ShapeType::Cylinder);
+    EXPECT_NEAR(o.shape.radius_m, 0.04, 0.006);
+    EXPECT_LT(std::hypot(c.x(), c.y() + 0.15), 0.01) << c.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace octoclear::perception

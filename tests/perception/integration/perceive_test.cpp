@@ -93,6 +93,31 @@ TEST(Perceive, GeneratedPaperSceneWithNoiseFindsEveryWellSeenObject) {
   EXPECT_GT(score.mean_iou, 0.9);
 }
 
+TEST(Perceive, AWallBehindTheCounterIsFoundAndAFreeTableHasNone) {
+  auto gcfg = world_model::generatorPreset("paper-counter");
+  gcfg.objects = 25;
+  gcfg.seed = 3;
+  const auto counter = world_model::generateScene(gcfg);
+  ASSERT_EQ(counter.table.walls, std::vector<world_model::TableEdge>{world_model::TableEdge::PlusY});
+  const PerceptionResult r = perceive(test::render(counter, true), PerceptionConfig{});
+  ASSERT_EQ(r.status, PerceptionStatus::Ok);
+  EXPECT_EQ(r.scene.table.walls, counter.table.walls);
+  ASSERT_EQ(r.walls.size(), 1u);
+  EXPECT_NEAR(r.walls[0].offset_m, 0.0, 0.03);   // its face on the edge
+  EXPECT_GT(r.walls[0].width_m, 0.6 * counter.table.length_m);  // 5th to 95th percentile
+  // The wall in the cloud is what is found: not rendered, not found.
+  world_model::DepthCameraConfig no_walls;
+  no_walls.render_walls = false;
+  EXPECT_TRUE(perceive(world_model::renderDepthCloud(counter, no_walls), PerceptionConfig{}).scene.table.walls.empty());
+  // A free-standing table with tall objects near its far edge: no wall.
+  auto pcfg = world_model::generatorPreset("paper");
+  pcfg.objects = 40;
+  pcfg.seed = 7;
+  const PerceptionResult free_table = perceive(test::render(world_model::generateScene(pcfg), true), PerceptionConfig{});
+  ASSERT_EQ(free_table.status, PerceptionStatus::Ok);
+  EXPECT_TRUE(free_table.scene.table.walls.empty());
+}
+
 TEST(Perceive, IsDeterministic) {
   const PointCloud cloud = test::render(test::threeObjectScene(), true);
   const auto a = perceive(cloud, PerceptionConfig{});

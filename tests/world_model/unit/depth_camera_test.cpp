@@ -117,6 +117,25 @@ TEST(DepthCamera, TableTopAndFloorAtKnownDepth) {
   EXPECT_NEAR(f.z, 1.24 * 525.0 / 172.0, 1e-5);
 }
 
+TEST(DepthCamera, AWallBehindTheTableIsSeenAtItsFace) {
+  wm::Scene s;
+  wm::Camera cam = horizontalCamera();
+  cam.cx = 320.0;
+  cam.cy = 240.0;
+  s.camera = cam;
+  s.table.walls = {wm::TableEdge::PlusY};  // inner face on y = 0.45 (the default table is 0.9 wide)
+  const wm::PointCloud cloud = wm::renderDepthCloud(s, exact());
+  // Straight ahead above the table the ray now meets the wall 1.45 m away, labelled 0.
+  const wm::CloudPoint& p = cloud.at(320, 100);
+  ASSERT_TRUE(p.isFinite());
+  EXPECT_EQ(p.label, 0);
+  EXPECT_FLOAT_EQ(p.z, 1.45f);
+  // Without walls the same ray sees nothing (as in TableTopAndFloorAtKnownDepth).
+  wm::DepthCameraConfig off = exact();
+  off.render_walls = false;
+  EXPECT_FALSE(wm::renderDepthCloud(s, off).at(320, 100).isFinite());
+}
+
 TEST(DepthCamera, OutOfRangeIsNaN) {
   wm::Scene s;
   wm::Camera cam = horizontalCamera();

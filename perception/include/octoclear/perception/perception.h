@@ -35,6 +35,15 @@ struct PerceptionConfig {
   double plane_sample_leaf_m = 0.02;      ///< voxel size of the subsample RANSAC runs on
   double plane_distance_m = 0.015;        ///< RANSAC inlier distance
   int plane_max_candidates = 6;           ///< planes extracted one after another
+  /// Walls: a candidate plane within wall_max_tilt_deg of vertical, facing the table across
+  /// one of its edges (not the sensor's side) within the same angle, its points at most
+  /// wall_max_offset_m outside that edge (and at most 5 cm inside it), along at least
+  /// wall_min_coverage of the edge's length, rising at least wall_min_height_m above the
+  /// table top. wall_min_coverage = 0 turns it off.
+  double wall_max_tilt_deg = 10.0;
+  double wall_max_offset_m = 0.30;
+  double wall_min_coverage = 0.5;
+  double wall_min_height_m = 0.15;
   double plane_min_fraction = 0.03;       ///< of the subsample, for a plane to count
   int ransac_iterations = 300;            ///< per plane
   unsigned ransac_seed = 1;               ///< RANSAC is seeded: same cloud, same result
@@ -130,6 +139,16 @@ struct StageTimings {
 
 /// A pair of objects that may be one physical object split, or two merged: what is known to
 /// still go wrong, reported rather than hidden.
+/// A wall the table stands against, found as a vertical plane beside one of its edges
+/// (PerceptionConfig::wall_*); it goes into scene.table.walls.
+struct WallReport {
+  world_model::TableEdge edge = world_model::TableEdge::PlusY;
+  double offset_m = 0.0;   ///< the plane's distance outside the edge (median of its points), metres
+  double width_m = 0.0;    ///< its extent along the edge (5th to 95th percentile), metres
+  double height_m = 0.0;   ///< how far it rises above the table top (95th percentile), metres
+  int points = 0;          ///< its inliers in the plane subsample
+};
+
 struct MergeReport {
   int object_id = 0;
   std::string reason;  ///< e.g. "footprint 0.31 x 0.12 m larger than the largest expected"
@@ -149,6 +168,7 @@ struct PerceptionResult {
   Vec3 sensor_origin_W = Vec3::Zero();
   StageTimings timings;
   std::vector<MergeReport> suspected_merges;
+  std::vector<WallReport> walls;     ///< in the order of scene.table.walls
   std::size_t finite_points = 0;
   std::size_t table_points = 0;
   bool organized_path = false;       ///< the image-grid segmentation was used

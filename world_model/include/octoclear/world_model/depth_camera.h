@@ -5,8 +5,9 @@
 /// sensor writes it.
 ///
 /// Labels (the ground-truth scheme of point_cloud.h): 0 = no return (NaN point) or the floor,
-/// 1 = the table, 2 + k = object k. The table legs and room walls are not modelled; rays that
-/// miss everything, or whose measured depth is outside [min_range_m, max_range_m], give NaN.
+/// 1 = the table, 2 + k = object k; the walls of table.walls (wallBoxes) return points
+/// labelled 0 like the floor. The table legs are not modelled; rays that miss everything, or
+/// whose measured depth is outside [min_range_m, max_range_m], give NaN.
 /// Noise (Nguyen, Izadi, Lovell, "Modeling Kinect Sensor Noise for Improved 3D Reconstruction
 /// and Tracking", 3DIMPVT 2012, eq. for the axial noise): sigma_z(z) = a + b (z - z0)^2 with
 /// a = 0.0012 m, b = 0.0019 m^-1, z0 = 0.4 m, z the depth along the optical axis in metres;
@@ -38,8 +39,10 @@ struct DepthCameraConfig {
   double noise_z0_m = 0.4;        ///< depth where sigma_z is smallest, metres
   std::uint64_t seed = 1;         ///< noise seed; the noise of pixel (u, v) depends only on it
   bool render_floor = true;       ///< whether the floor (z = -table.height_m) returns points
+  bool render_walls = true;       ///< whether the walls of table.walls return points
   Color table_color{150, 110, 70};
   Color floor_color{95, 95, 100};
+  Color wall_color{205, 200, 190};
   /// Colours are shaded by the angle between the surface and the ray (0 = flat colour).
   double shading = 0.35;
 };

@@ -148,15 +148,24 @@ TEST_F(RunCli, TargetByIdAndNearestTo) {
   EXPECT_EQ(json::parse(slurp(dir / "b" / "run.json"))["target_id"].get<int>(), id) << n.out;
 }
 
-// Walls are facts of the room: a generated counter keeps its wall through perception, and a
-// recorded cloud gets its walls from --walls, checked like a scene file's.
-TEST(RunCliInput, WallsSurvivePerceptionAndComeFromTheCommandLine) {
+// A generated counter's wall is in its cloud and perception finds it; the same cloud run as a
+// recorded one gets it from perception too, and --walls states the walls exactly, checked like
+// a scene file's.
+TEST(RunCliInput, WallsArePerceivedOrComeFromTheCommandLine) {
   const fs::path dir = scratchDir("run_cli_walls");
   auto r = runOctoclear({"run", "--preset", "paper-counter", "--objects", "15", "--seed", "15019", "--motion",
                          "point-arm", "--out", (dir / "a").string()}, dir);
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
   EXPECT_EQ(json::parse(slurp(dir / "a" / "scene.json"))["table"]["walls"], json::array({"+y"}));
+  const json seen = json::parse(slurp(dir / "a" / "run.json"));
+  EXPECT_EQ(seen["walls"], json::array({"+y"}));
+  ASSERT_EQ(seen["walls_source"].size(), 1u);
+  EXPECT_EQ(seen["walls_source"][0].get<std::string>().rfind("+y: seen, a vertical plane", 0), 0u) << seen["walls_source"];
   const std::string cloud = (dir / "a" / "input_cloud.pcd").string();
+  r = runOctoclear({"run", "--cloud", cloud, "--motion", "point-arm", "--out", (dir / "recorded").string()}, dir);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  EXPECT_EQ(json::parse(slurp(dir / "recorded" / "scene.json"))["table"]["walls"], json::array({"+y"}));
+  EXPECT_NE(slurp(dir / "recorded" / "report.md").find("- wall: +y: seen"), std::string::npos);
   r = runOctoclear({"run", "--cloud", cloud, "--walls", "+y,-x", "--motion", "point-arm", "--out",
                     (dir / "b").string()}, dir);
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;

@@ -1297,6 +1297,22 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
         top[root] = percentile(z, 0.98);
       }
       const Eigen::Matrix3d R_WS_seg = X_WS.linear();
+      const Vec3 eye_W = X_WS * origin_S;
+      auto centroid = [&](const std::vector<int>& mem) {
+        Vec2 c = Vec2::Zero();
+        for (int k : mem) c += Vec2(PW[cand[k]].x(), PW[cand[k]].y());
+        return Vec2(c / static_cast<double>(std::max<std::size_t>(1, mem.size())));
+      };
+      // A cheap test first: an inside seen over the rim lies behind the outer wall, as seen
+      // from the sensor, and not off to its side (side-by-side neighbours do).
+      auto behind = [&](const Vec2& ca, const Vec2& co, const Eigen::AlignedBox2d& o_box) {
+        Vec2 d = co - eye_W.head<2>();
+        if (d.norm() < 1e-6) return false;
+        d.normalize();
+        const Vec2 e(-d.y(), d.x());
+        const double half = 0.5 * (o_box.sizes().maxCoeff() - 2.0 * cfg.part_touch_distance_m);
+        return (ca - co).dot(d) > 0.0 && std::abs((ca - co).dot(e)) <= std::max(0.01, half);
+      };
       // Fraction of a subsample of `mem` whose horizontal normal points towards `c`.
       auto inwardFraction = [&](const std::vector<int>& mem, const Vec2& c) {
         const std::size_t st = std::max<std::size_t>(1, mem.size() / 400);
@@ -1352,9 +1368,11 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       UnionFind wuf(nc);
       std::map<int, std::vector<int>> wmembers;  // members per current root, of the sizeable ones
       std::map<int, Eigen::AlignedBox2d> wbox;
+      std::map<int, Vec2> wcentre;
       for (const auto& [n, root] : order) {
         wmembers[root] = segs[root];
         wbox[root] = box(segs[root]);
+        wcentre[root] = centroid(segs[root]);
       }
       bool joined_any = false;
       std::map<int, Wall> containers;  // root -> its wall, for the segments that joined one
@@ -1367,6 +1385,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
         for (const auto& [other, om] : wmembers) {
           if (other == self || !wbox[other].intersects(self_box)) continue;
           if (top[root] > top[other] + cfg.inside_wall_top_tolerance_m) continue;
+          if (!behind(wcentre[root], wcentre[other], wbox[other])) continue;
           const auto wall = insideOf(members, om);
           if (!wall || (best_seg >= 0 && wall->rms >= best.rms)) continue;
           best = *wall;
@@ -1384,6 +1403,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
           wbox.erase(gone);
         }
         wbox[r] = box(merged);
+        wcentre[r] = wcentre[best_seg];  // the outer wall's: what lies behind it is judged from it
         wmembers[r] = std::move(merged);
         top[r] = rim;
         containers.erase(self);

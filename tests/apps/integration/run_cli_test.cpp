@@ -178,17 +178,23 @@ TEST(RunCliInput, WallsArePerceivedOrComeFromTheCommandLine) {
   EXPECT_NE(r.err.find("--walls"), std::string::npos) << r.err;
 }
 
+// A generated `paper` scene of n objects (seed 1) that names no target, as a recorded cloud.
+world_model::Scene sceneWithoutTarget(int n) {
+  auto gc = world_model::generatorPreset("paper");
+  gc.objects = n;
+  gc.seed = 1;
+  world_model::Scene scene = world_model::generateScene(gc);
+  scene.target_id.reset();
+  return scene;
+}
+
 // A scene without a target (a recorded cloud names none): the auto rule takes the farthest
 // object the robot could pick up. The farthest here is a bowl wider than the gripper opens,
 // the next a can seen by only 100 points (hidden behind others, as a target often is); the
 // rule skips the bowl only. `--target farthest` takes the bowl.
 TEST(RunCliInput, AutoTargetIsTheFarthestObjectTheRobotCouldPickUp) {
   const fs::path dir = scratchDir("run_cli_auto_target");
-  auto gc = world_model::generatorPreset("paper");
-  gc.objects = 3;
-  gc.seed = 1;
-  world_model::Scene scene = world_model::generateScene(gc);
-  scene.target_id.reset();
+  world_model::Scene scene = sceneWithoutTarget(3);
   ASSERT_EQ(scene.objects.size(), 3u);
   auto place = [&](world_model::MovableObject& o, double x, double y, double r, int points) {
     o.shape = world_model::Shape::cylinder(r, 0.15);
@@ -217,11 +223,7 @@ TEST(RunCliInput, AutoTargetSkipsAFartherObjectTheArmCannotReach) {
   // a long side 0.3 m away. Its centre lies in the workspace from the long side, so the cheap
   // filter keeps it; IK does not reach it.
   const fs::path dir = scratchDir("run_cli_auto_target_reach");
-  auto gc = world_model::generatorPreset("paper");
-  gc.objects = 2;
-  gc.seed = 1;
-  world_model::Scene scene = world_model::generateScene(gc);
-  scene.target_id.reset();
+  world_model::Scene scene = sceneWithoutTarget(2);
   ASSERT_EQ(scene.objects.size(), 2u);
   scene.objects[0].shape = world_model::Shape::box(0.15, 0.06, 0.24);
   scene.objects[0].X_WO = poseFromXYZYaw(0.0, 0.05, 0.12, 0.0);

@@ -817,9 +817,21 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   std::vector<int> cand;
   std::vector<int> cand_of(npts, -1);
   const PolygonRaster hull_raster(hull_W, std::max(0.03, cfg.hull_margin_m + 0.01), 0.01);
+  // A wall's face (and 1.5 cm in front of it, its noise) is no object: along each walled
+  // edge's outward normal, how far from W's origin the points stop counting.
+  std::vector<std::pair<Vec2, double>> wall_faces;
+  for (const auto& wr : R.walls) {
+    const bool x_edge = wr.edge == world_model::TableEdge::PlusX || wr.edge == world_model::TableEdge::MinusX;
+    const double sign = (wr.edge == world_model::TableEdge::PlusX || wr.edge == world_model::TableEdge::PlusY) ? 1.0 : -1.0;
+    const Vec2 out = x_edge ? Vec2(sign, 0.0) : Vec2(0.0, sign);
+    wall_faces.emplace_back(out, 0.5 * (x_edge ? tbl.length_m : tbl.width_m) + wr.offset_m - 0.015);
+  }
   for (int i : valid) {
     PW[i] = X_WS * P[i];
     const Vec3& w = PW[i];
+    bool on_wall = false;
+    for (const auto& [out, face] : wall_faces) on_wall |= Vec2(w.x(), w.y()).dot(out) >= face;
+    if (on_wall) continue;
     const double range = (P[i] - origin_S).norm();
     const double min_h = std::max(cfg.object_min_height_m, 2.5 * kinectSigma(range));
     const double sd = hull_raster.at(Vec2(w.x(), w.y()));

@@ -123,6 +123,15 @@ void writePerceptionImage(const std::filesystem::path& path, const world_model::
     for (const auto& q : t.support_polygon_W) poly.push_back(px(q.x(), q.y()));
     cv::polylines(top, poly, true, cv::Scalar(0, 150, 0), 2);
   }
+  // Walls found along the table's edges: a thick dark bar just outside the edge.
+  for (const auto& w : result.walls) {
+    const double hx = 0.5 * t.length_m, hy = 0.5 * t.width_m, th = 0.02;
+    const bool along_x = w.edge == world_model::TableEdge::PlusY || w.edge == world_model::TableEdge::MinusY;
+    const double s = (w.edge == world_model::TableEdge::PlusX || w.edge == world_model::TableEdge::PlusY) ? 1.0 : -1.0;
+    const cv::Point a = along_x ? px(-hx, s * hy) : px(s * hx, -hy);
+    const cv::Point b = along_x ? px(hx, s * (hy + th)) : px(s * (hx + th), hy);
+    cv::rectangle(top, a, b, cv::Scalar(70, 70, 70), cv::FILLED);
+  }
   // Object points, then shapes.
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (result.labels[i] < 2 || i % 3 != 0) continue;
@@ -158,8 +167,9 @@ void writePerceptionImage(const std::filesystem::path& path, const world_model::
   cv::circle(top, bp, 6, cv::Scalar(200, 0, 0), 2);
   cv::line(top, bp, px(b.x + 0.15 * std::cos(b.yaw), b.y + 0.15 * std::sin(b.yaw)), cv::Scalar(200, 0, 0), 2);
   char caption[160];
-  std::snprintf(caption, sizeof caption, "top view (W): table %.2f x %.2f m, height %.2f m, unknown %.0f%%",
-                t.length_m, t.width_m, t.height_m, 100.0 * info.unknown_fraction);
+  std::snprintf(caption, sizeof caption, "top view (W): table %.2f x %.2f m, height %.2f m, unknown %.0f%%%s",
+                t.length_m, t.width_m, t.height_m, 100.0 * info.unknown_fraction,
+                result.walls.empty() ? "" : result.walls.size() == 1 ? ", 1 wall (dark)" : ", walls (dark)");
   cv::putText(top, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1);
 
   cv::Mat out;

@@ -105,6 +105,12 @@ TEST(Perceive, AWallBehindTheCounterIsFoundAndAFreeTableHasNone) {
   ASSERT_EQ(r.walls.size(), 1u);
   EXPECT_NEAR(r.walls[0].offset_m, 0.0, 0.03);   // its face on the edge
   EXPECT_GT(r.walls[0].width_m, 0.6 * counter.table.length_m);  // 5th to 95th percentile
+  // The wall's face is no object: every object found is one of the cylinders (8 cm at most).
+  for (const auto& o : r.scene.objects) {
+    const double foot = o.shape.type == world_model::ShapeType::Cylinder ? 2 * o.shape.radius_m
+                                                                        : std::max(o.shape.size_x_m, o.shape.size_y_m);
+    EXPECT_LE(foot, 0.09) << "object " << o.id;
+  }
   // The wall in the cloud is what is found: not rendered, not found.
   world_model::DepthCameraConfig no_walls;
   no_walls.render_walls = false;

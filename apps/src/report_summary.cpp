@@ -449,6 +449,8 @@ struct Series {
   std::string method;
   cv::Scalar color;
   std::vector<std::pair<int, std::pair<double, double>>> points;  // size -> (mean, std)
+  /// When not empty, one (low, high) per point: the bar spans that interval instead of +- std.
+  std::vector<std::pair<double, double>> bounds;
 };
 
 struct PaperMark {
@@ -467,9 +469,12 @@ void drawPanel(cv::Mat& img, cv::Rect area, const std::string& title, const std:
   const int max_size = *std::max_element(sizes.begin(), sizes.end());
   const double x0 = min_size - 2.5, x1 = max_size + 2.5;
   double ymax = 1.0;
-  for (const auto& s : series)
+  for (const auto& s : series) {
     for (const auto& [n, ms] : s.points)
       if (!std::isnan(ms.first)) ymax = std::max(ymax, ms.first + (std::isnan(ms.second) ? 0 : ms.second));
+    for (const auto& [lo, hi] : s.bounds)
+      if (std::isfinite(hi)) ymax = std::max(ymax, hi);
+  }
   for (const auto& m : marks) ymax = std::max(ymax, m.y);
   for (const auto& h : hlines) ymax = std::max(ymax, h.first);
   const double ystep = niceStep(ymax * 1.1, 6);
@@ -523,10 +528,20 @@ void drawPanel(cv::Mat& img, cv::Rect area, const std::string& title, const std:
     const auto& s = series[si];
     const double dx = (static_cast<double>(si) - (series.size() - 1) / 2.0) * 0.35;
     std::vector<cv::Point> line;
-    for (const auto& [n, ms] : s.points) {
+    for (std::size_t pi = 0; pi < s.points.size(); ++pi) {
+      const auto& [n, ms] = s.points[pi];
       if (std::isnan(ms.first)) continue;
       const cv::Point p(X(n + dx), Y(ms.first));
-      if (!std::isnan(ms.second) && ms.second > 0) {
+      if (!s.bounds.empty()) {
+        // An interval: both ends capped; an unbounded end runs to the top of the plot.
+        const auto [blo, bhi] = s.bounds[pi];
+        if (!std::isnan(blo) && !std::isnan(bhi)) {
+          const int lo = Y(std::max(0.0, blo)), hi = std::isfinite(bhi) ? Y(std::min(bhi, ymax)) : Y(ymax);
+          cv::line(img, {p.x, lo}, {p.x, hi}, s.color, 1, cv::LINE_AA);
+          cv::line(img, {p.x - 4, lo}, {p.x + 4, lo}, s.color, 1);
+          if (std::isfinite(bhi)) cv::line(img, {p.x - 4, hi}, {p.x + 4, hi}, s.color, 1);
+        }
+      } else if (!std::isnan(ms.second) && ms.second > 0) {
         // Counts cannot be negative: the bar stops at the axis.
         const int lo = Y(std::max(0.0, ms.first - ms.second)), hi = Y(ms.first + ms.second);
         cv::line(img, {p.x, lo}, {p.x, hi}, s.color, 1, cv::LINE_AA);
@@ -559,14 +574,18 @@ void drawPanel(cv::Mat& img, cv::Rect area, const std::string& title, const std:
 
 void writeSummaryImage(const std::filesystem::path& path, const SummaryInput& in) {
   if (in.sizes.empty()) throw Error("summary: no sizes to plot");
-  const int W = 1400, H = 560;
+  // A third panel, the paired put-down ratio against the baseline, when it is in the bench.
+  const bool ratio_panel = in.methods.size() > 1 &&
+                           std::find(in.methods.begin(), in.methods.end(), "srivastava") != in.methods.end();
+  const int panel_w = 700, H = 560;
+  const int W = panel_w * (ratio_panel ? 3 : 2);
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   std::vector<Series> moved, twice;
   std::vector<PaperMark> moved_marks, twice_marks;
   std::vector<std::pair<double, std::string>> hlines;
   for (std::size_t mi = 0; mi < in.methods.size(); ++mi) {
     const auto& m = in.methods[mi];
-    Series a{m, methodColor(m, mi), {}}, b{m, methodColor(m, mi), {}};
+    Series a{m, methodColor(m, mi), {}, {}}, b{m, methodColor(m, mi), {}, {}};
     for (int n : in.sizes) {
       const auto c = cellStats(in.rows, n, m);
       a.points.push_back({n, {c.moved_mean, c.moved_std}});
@@ -582,11 +601,38 @@ void writeSummaryImage(const std::filesystem::path& path, const SummaryInput& in
     }
   }
   const std::string input = in.perceive ? "perceived" : "ground truth";
-  drawPanel(img, cv::Rect(0, 0, W / 2, H), "Obstacles moved (" + input + ", " + in.preset + ")",
+  drawPanel(img, cv::Rect(0, 0, panel_w, H), "Obstacles moved (" + input + ", " + in.preset + ")",
             "obstacles moved (mean +- std)", in.sizes, moved, moved_marks, {}, {});
-  drawPanel(img, cv::Rect(W / 2, 0, W / 2, H), "Obstacles moved twice or more",
+  drawPanel(img, cv::Rect(panel_w, 0, panel_w, H), "Obstacles moved twice or more",
             "obstacles moved twice or more (mean +- std)", in.sizes, twice, twice_marks, hlines,
             methodColor("srivastava", 1));
+  if (ratio_panel) {
+    // Paired put-downs over srivastava's with the 95 % bootstrap interval; the paper's ratio
+    // (its obstacles moved, 3.0 / 3.4 at 15 objects and 6.0 / 11.2 at 40) as diamonds.
+    std::vector<Series> ratios;
+    std::vector<PaperMark> ratio_marks;
+    std::vector<PairedStats> paired;
+    for (int n : in.sizes) paired.push_back(pairedStats(in.rows, n, in.methods));
+    for (std::size_t mi = 0; mi < in.methods.size(); ++mi) {
+      const auto& m = in.methods[mi];
+      if (m == "srivastava") continue;
+      Series r{m, methodColor(m, mi), {}, {}};
+      for (std::size_t k = 0; k < in.sizes.size(); ++k) {
+        const auto& p = paired[k];
+        const RatioInterval ri = mi < p.moves_ratio.size() ? p.moves_ratio[mi] : RatioInterval{};
+        r.points.push_back({in.sizes[k], {ri.ratio, NAN}});
+        r.bounds.push_back({ri.low, ri.high});
+        if (m == "ngr") {
+          const auto a = paperObstaclesMoved("ngr", in.sizes[k]), b = paperObstaclesMoved("srivastava", in.sizes[k]);
+          if (a && b && *b > 0) ratio_marks.push_back({double(in.sizes[k]), *a / *b, r.color});
+        }
+      }
+      ratios.push_back(r);
+    }
+    drawPanel(img, cv::Rect(2 * panel_w, 0, panel_w, H), "Put-downs over srivastava's (paired, 95% interval)",
+              "put-down ratio against srivastava", in.sizes, ratios, ratio_marks,
+              {{1.0, "as many as srivastava"}}, {120, 120, 120});
+  }
   writeViaTemporary(path, [&](const std::filesystem::path& tmp) {
     if (!cv::imwrite(tmp.string(), img)) throw Error("cannot write '" + path.string() + "'");
   });

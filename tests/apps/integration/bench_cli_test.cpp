@@ -329,8 +329,12 @@ TEST_F(BenchCli, WritesRowsSummaryAndPicture) {
   EXPECT_NE(md.find("3.0"), std::string::npos) << "the paper's figure at 15 objects";
   EXPECT_NE(md.find("3.4"), std::string::npos) << "Srivastava's figure at 15 objects";
   const std::string png = slurp(refOut() / "summary.png");
-  ASSERT_GT(png.size(), 8u);
+  ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  // Three 700-pixel panels (the third the put-down ratio, since srivastava is in the bench):
+  // the IHDR width, big-endian at byte 16.
+  const auto byte = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(png[i])); };
+  EXPECT_EQ((byte(16) << 24) | (byte(17) << 16) | (byte(18) << 8) | byte(19), 2100u);
   // The non-terminal progress display: one line per finished job.
   std::size_t progress_lines = 0;
   for (std::size_t p = ref_result_->err.find("bench: "); p != std::string::npos;

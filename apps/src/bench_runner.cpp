@@ -390,7 +390,6 @@ int runBench(const BenchConfig& c) {
   // The job list, in the order runs.csv lists them.
   std::vector<SceneJob> jobs;
   std::vector<JobKey> keys;
-  std::vector<int> repeat_of;
   for (int n : c.objects)
     for (int s = 0; s < c.scenes; ++s)
       for (int rep = 0; rep < c.repeats; ++rep)
@@ -405,7 +404,6 @@ int runBench(const BenchConfig& c) {
           job.planning = c.planning;
           jobs.push_back(job);
           keys.push_back({n, s, rep, static_cast<int>(m)});
-          repeat_of.push_back(rep);
         }
   std::map<JobKey, std::size_t> index_of;
   for (std::size_t i = 0; i < keys.size(); ++i) index_of[keys[i]] = i;
@@ -470,7 +468,7 @@ int runBench(const BenchConfig& c) {
       if (k >= todo.size()) return;
       std::vector<PlanRun> runs;
       for (std::size_t i : todo[k])
-        runs.push_back({jobs[i].method, repeat_of[i], benchPlanSeed(jobs[i].seed, repeat_of[i])});
+        runs.push_back({jobs[i].method, keys[i].repeat, benchPlanSeed(jobs[i].seed, keys[i].repeat)});
       const std::vector<RunRow> rows = runScenePlans(jobs[todo[k].front()], runs);
       std::lock_guard<std::mutex> lock(mutex);
       for (std::size_t r = 0; r < rows.size(); ++r) {

@@ -151,6 +151,19 @@ std::string ratioCell(const RatioInterval& r, const std::string& dash) {
   return fixed(r.ratio, 2) + " [" + bound(r.low) + ", " + bound(r.high) + "]";
 }
 
+/// True when the baseline the ratios are taken against is among the methods.
+bool hasBaseline(const std::vector<std::string>& methods) {
+  return std::find(methods.begin(), methods.end(), "srivastava") != methods.end();
+}
+
+/// pairedStats for every size of the bench, in the order of in.sizes (the bootstrap is run once
+/// per size and output, not once per table).
+std::vector<PairedStats> pairedBySize(const SummaryInput& in) {
+  std::vector<PairedStats> out;
+  for (int n : in.sizes) out.push_back(pairedStats(in.rows, n, in.methods));
+  return out;
+}
+
 }  // namespace
 
 std::string summaryMarkdown(const SummaryInput& in) {
@@ -223,9 +236,10 @@ std::string summaryMarkdown(const SummaryInput& in) {
     md << "\n|---|---|";
     for (std::size_t i = 0; i < in.methods.size(); ++i) md << "---|";
     md << "\n";
-    for (int n : in.sizes) {
-      const PairedStats p = pairedStats(in.rows, n, in.methods);
-      md << "| " << n << " | " << p.units << " |";
+    const std::vector<PairedStats> paired = pairedBySize(in);
+    for (std::size_t k = 0; k < in.sizes.size(); ++k) {
+      const PairedStats& p = paired[k];
+      md << "| " << in.sizes[k] << " | " << p.units << " |";
       for (std::size_t i = 0; i < in.methods.size(); ++i) {
         if (p.units == 0) {
           md << " – |";
@@ -236,8 +250,7 @@ std::string summaryMarkdown(const SummaryInput& in) {
       }
       md << "\n";
     }
-    const auto ref = std::find(in.methods.begin(), in.methods.end(), "srivastava");
-    if (ref != in.methods.end()) {
+    if (hasBaseline(in.methods)) {
       md << "\n### Put-down ratio vs srivastava [95% CI]\n\n"
             "Put-downs counting repeats on the paired "
          << (in.repeats > 1 ? "units" : "scenes")
@@ -255,9 +268,9 @@ std::string summaryMarkdown(const SummaryInput& in) {
       md << "\n|---|---|---|";
       for (std::size_t i = 1; i < in.methods.size(); ++i) md << "---|";
       md << "\n";
-      for (int n : in.sizes) {
-        const PairedStats p = pairedStats(in.rows, n, in.methods);
-        md << "| " << n << " | " << p.units << " | " << p.scenes << " |";
+      for (std::size_t k = 0; k < in.sizes.size(); ++k) {
+        const PairedStats& p = paired[k];
+        md << "| " << in.sizes[k] << " | " << p.units << " | " << p.scenes << " |";
         for (std::size_t i = 0; i < in.methods.size(); ++i)
           if (in.methods[i] != "srivastava") md << " " << ratioCell(p.moves_ratio[i], "–") << " |";
         md << "\n";
@@ -290,7 +303,7 @@ std::string summaryMarkdown(const SummaryInput& in) {
       md << "\n";
     }
   }
-  if (std::find(in.methods.begin(), in.methods.end(), "srivastava") != in.methods.end())
+  if (hasBaseline(in.methods))
     md << "\n\\* the paper gives only the smallest (0.3) and the largest (3.0) mean over the sizes "
           "15 to 40, not the size of each.\n";
 
@@ -387,20 +400,21 @@ std::string summaryTerminal(const SummaryInput& in) {
     out << (in.repeats > 1 ? "paired ((scene, repeat) units every method solved)"
                            : "paired (scenes every method solved)")
         << ": objects, n, then moved / twice per method\n";
-    for (int n : in.sizes) {
-      const PairedStats p = pairedStats(in.rows, n, in.methods);
-      out << "  " << n << "  n=" << p.units;
+    const std::vector<PairedStats> paired = pairedBySize(in);
+    for (std::size_t k = 0; k < in.sizes.size(); ++k) {
+      const PairedStats& p = paired[k];
+      out << "  " << in.sizes[k] << "  n=" << p.units;
       for (std::size_t i = 0; i < in.methods.size(); ++i)
         out << "  " << in.methods[i] << " "
             << (p.units ? fixed(p.moved_mean[i], 2) + " / " + fixed(p.twice_mean[i], 2) : std::string("-"));
       out << "\n";
     }
-    if (std::find(in.methods.begin(), in.methods.end(), "srivastava") != in.methods.end()) {
+    if (hasBaseline(in.methods)) {
       out << "put-down ratio vs srivastava [95% CI] (paired; bootstrap over scenes): objects, n, "
              "scenes, then the ratio per method\n";
-      for (int n : in.sizes) {
-        const PairedStats p = pairedStats(in.rows, n, in.methods);
-        out << "  " << n << "  n=" << p.units << "  scenes=" << p.scenes;
+      for (std::size_t k = 0; k < in.sizes.size(); ++k) {
+        const PairedStats& p = paired[k];
+        out << "  " << in.sizes[k] << "  n=" << p.units << "  scenes=" << p.scenes;
         for (std::size_t i = 0; i < in.methods.size(); ++i)
           if (in.methods[i] != "srivastava")
             out << "  " << in.methods[i] << " " << ratioCell(p.moves_ratio[i], "-");
@@ -575,8 +589,7 @@ void drawPanel(cv::Mat& img, cv::Rect area, const std::string& title, const std:
 void writeSummaryImage(const std::filesystem::path& path, const SummaryInput& in) {
   if (in.sizes.empty()) throw Error("summary: no sizes to plot");
   // A third panel, the paired put-down ratio against the baseline, when it is in the bench.
-  const bool ratio_panel = in.methods.size() > 1 &&
-                           std::find(in.methods.begin(), in.methods.end(), "srivastava") != in.methods.end();
+  const bool ratio_panel = in.methods.size() > 1 && hasBaseline(in.methods);
   const int panel_w = 700, H = 560;
   const int W = panel_w * (ratio_panel ? 3 : 2);
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -611,15 +624,14 @@ void writeSummaryImage(const std::filesystem::path& path, const SummaryInput& in
     // (its obstacles moved, 3.0 / 3.4 at 15 objects and 6.0 / 11.2 at 40) as diamonds.
     std::vector<Series> ratios;
     std::vector<PaperMark> ratio_marks;
-    std::vector<PairedStats> paired;
-    for (int n : in.sizes) paired.push_back(pairedStats(in.rows, n, in.methods));
+    const std::vector<PairedStats> paired = pairedBySize(in);
     for (std::size_t mi = 0; mi < in.methods.size(); ++mi) {
       const auto& m = in.methods[mi];
       if (m == "srivastava") continue;
       Series r{m, methodColor(m, mi), {}, {}};
       for (std::size_t k = 0; k < in.sizes.size(); ++k) {
         const auto& p = paired[k];
-        const RatioInterval ri = mi < p.moves_ratio.size() ? p.moves_ratio[mi] : RatioInterval{};
+        const RatioInterval& ri = p.moves_ratio[mi];  // one per method: srivastava is in the bench
         r.points.push_back({in.sizes[k], {ri.ratio, NAN}});
         r.bounds.push_back({ri.low, ri.high});
         if (m == "ngr") {

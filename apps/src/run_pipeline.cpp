@@ -41,38 +41,49 @@ std::optional<int> farthestFromRobot(const wm::Scene& scene) {
   return best;
 }
 
+bool addWall(wm::Table& table, wm::TableEdge edge) {
+  if (std::find(table.walls.begin(), table.walls.end(), edge) != table.walls.end()) return false;
+  table.walls.push_back(edge);
+  return true;
+}
+
 PickableTarget farthestPickable(const wm::Scene& scene, tamp::MotionInterface& motion, tamp::GraspSet grasps,
                                 std::uint64_t seed) {
   PickableTarget out;
   // The cheap filter: a grasp fits, and the workspace holds the centre from some base pose.
-  std::vector<std::pair<double, const wm::MovableObject*>> kept;
+  struct Kept {
+    double distance;
+    const wm::MovableObject* object;
+    std::vector<tamp::GraspCandidate> grasps;
+  };
+  std::vector<Kept> kept;
   for (const auto& o : scene.objects) {
-    if (motion.grasps(o, grasps).empty()) continue;
+    auto g = motion.grasps(o, grasps);
+    if (g.empty()) continue;
     const Vec3 c = o.X_WO.translation();
     if (!motion.inWorkspace(scene.robot.base, c) &&
         tamp::basePosesFor(scene.table, scene.robot.base, c.head<2>(), motion).empty())
       continue;
-    kept.push_back({std::hypot(c.x() - scene.robot.base.x, c.y() - scene.robot.base.y), &o});
+    kept.push_back({std::hypot(c.x() - scene.robot.base.x, c.y() - scene.robot.base.y), &o, std::move(g)});
   }
   out.candidates = kept.size();
   // Farthest first (ties: the smaller id); the first the arm reaches with the others ignored.
-  std::stable_sort(kept.begin(), kept.end(), [](const auto& l, const auto& r) {
-    if (std::abs(l.first - r.first) > 1e-12) return l.first > r.first;
-    return l.second->id < r.second->id;
+  std::stable_sort(kept.begin(), kept.end(), [](const Kept& l, const Kept& r) {
+    if (std::abs(l.distance - r.distance) > 1e-12) return l.distance > r.distance;
+    return l.object->id < r.object->id;
   });
   const tamp::WorldState start = tamp::initialWorldState(scene, motion);
   unsigned query = 0;
-  for (const auto& [d, o] : kept) {
-    (void)d;
-    const auto candidates = motion.grasps(*o, grasps);
-    for (const auto& base : tamp::graspBaseCandidates(scene.table, scene.robot.base, o->X_WO.translation(), motion)) {
+  for (const Kept& k : kept) {
+    const wm::MovableObject& o = *k.object;
+    for (const auto& base : tamp::graspBaseCandidates(scene.table, scene.robot.base, o.X_WO.translation(), motion)) {
       tamp::WorldState state = start;
       state.base = base;
       tamp::MotionQuery q;
       q.seed = static_cast<unsigned>((seed * 0x9E3779B97F4A7C15ull + 7919ull * ++query) >> 32);
-      const tamp::MotionResult r = motion.reach(state, o->id, candidates, q);
+      const tamp::MotionResult r = motion.reach(state, o.id, k.grasps, q);
       if (r.status == tamp::MotionStatus::Ok || r.status == tamp::MotionStatus::Blocked) {
-        out.id = o->id;
+        out.id = o.id;
         return out;
       }
     }
@@ -176,9 +187,7 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
       }
       planned = perceived.scene;
       // The walls perception saw, and the generated room's (known even where unseen).
-      for (const auto e : truth.table.walls)
-        if (std::find(planned.table.walls.begin(), planned.table.walls.end(), e) == planned.table.walls.end())
-          planned.table.walls.push_back(e);
+      for (const auto e : truth.table.walls) addWall(planned.table, e);
       planned.target_id.reset();
       if (truth.target_id) planned.target_id = matchPerceivedObject(truth, *truth.target_id, planned);
       if (!planned.target_id) {

@@ -199,6 +199,9 @@ std::optional<int> matchPerceivedObject(const world_model::Scene& truth, int gt_
 
 /// The object farthest from the robot's base (ties: the smaller id); nullopt when no objects.
 std::optional<int> farthestFromRobot(const world_model::Scene& scene);
+/// Adds `edge` to table.walls unless it is there; true when it was added.
+bool addWall(world_model::Table& table, world_model::TableEdge edge);
+
 /// The auto target of a scene that names none (a recorded cloud).
 struct PickableTarget {
   std::optional<int> id;          ///< nullopt when no object passed

@@ -1,6 +1,5 @@
 #include "run_single.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -222,10 +221,7 @@ int runSingle(const RunOptions& o) {
                             " plane points)");
       if (truth)
         for (const auto e : truth->table.walls)
-          if (std::find(rec.scene.table.walls.begin(), rec.scene.table.walls.end(), e) == rec.scene.table.walls.end()) {
-            rec.scene.table.walls.push_back(e);
-            rec.walls.push_back(wm::tableEdgeName(e) + ": the generated room's, not seen");
-          }
+          if (addWall(rec.scene.table, e)) rec.walls.push_back(wm::tableEdgeName(e) + ": the generated room's, not seen");
     }
     if (!rec.scene.table.walls.empty() && pr.status == perception::PerceptionStatus::Ok)
       wm::validateScene(rec.scene, "the perceived scene with its walls (--walls)");

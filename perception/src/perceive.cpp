@@ -768,38 +768,32 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   // Walls: the other candidate planes that stand upright beside an edge and face the table.
   if (cfg.wall_min_coverage > 0) {
     const double cos_tilt = std::cos(cfg.wall_max_tilt_deg * M_PI / 180.0);
-    const double hx = 0.5 * tbl.length_m, hy = 0.5 * tbl.width_m;
-    struct EdgeAxis {
-      world_model::TableEdge edge;
-      Vec2 out;         // outward unit normal of the edge in W
-      Vec2 along;       // unit direction along it
-      double half, half_along;
-    };
-    const EdgeAxis axes[] = {{world_model::TableEdge::MinusX, {-1, 0}, {0, 1}, hx, hy},
-                             {world_model::TableEdge::PlusX, {1, 0}, {0, 1}, hx, hy},
-                             {world_model::TableEdge::PlusY, {0, 1}, {1, 0}, hy, hx}};
     for (std::size_t k = 0; k < cands.size(); ++k) {
       if (static_cast<int>(k) == best) continue;
       const Vec3 n_W = X_WS.linear() * cands[k].plane.n;  // towards the sensor
       if (std::abs(n_W.z()) > std::sin(cfg.wall_max_tilt_deg * M_PI / 180.0)) continue;
       const Vec2 n2 = Vec2(n_W.x(), n_W.y()).normalized();
-      for (const auto& ax : axes) {
-        if (-n2.dot(ax.out) < cos_tilt) continue;  // it must face the table across this edge
+      // Not the sensor's side (-y).
+      for (const auto edge : {world_model::TableEdge::MinusX, world_model::TableEdge::PlusX, world_model::TableEdge::PlusY}) {
+        const Vec2 out = world_model::tableEdgeOutward(edge), along_dir(-out.y(), out.x());
+        const double half = 0.5 * (out.x() != 0.0 ? tbl.length_m : tbl.width_m);
+        const double half_along = 0.5 * (out.x() != 0.0 ? tbl.width_m : tbl.length_m);
+        if (-n2.dot(out) < cos_tilt) continue;  // it must face the table across this edge
         std::vector<double> off, along, up;
         for (int i : cands[k].inliers) {
           const Vec3 p = X_WS * P[i];
-          off.push_back(Vec2(p.x(), p.y()).dot(ax.out) - ax.half);
-          along.push_back(Vec2(p.x(), p.y()).dot(ax.along));
+          off.push_back(Vec2(p.x(), p.y()).dot(out) - half);
+          along.push_back(Vec2(p.x(), p.y()).dot(along_dir));
           up.push_back(p.z());
         }
         WallReport w;
-        w.edge = ax.edge;
+        w.edge = edge;
         w.offset_m = percentile(off, 0.5);
         w.width_m = percentile(along, 0.95) - percentile(along, 0.05);
         w.height_m = percentile(up, 0.95);
         w.points = static_cast<int>(cands[k].inliers.size());
         if (w.offset_m < -0.05 || w.offset_m > cfg.wall_max_offset_m) continue;
-        if (w.width_m < cfg.wall_min_coverage * 2.0 * ax.half_along || w.height_m < cfg.wall_min_height_m) continue;
+        if (w.width_m < cfg.wall_min_coverage * 2.0 * half_along || w.height_m < cfg.wall_min_height_m) continue;
         bool known = false;
         for (const auto& o : R.walls) known |= o.edge == w.edge;
         if (!known) R.walls.push_back(w);
@@ -821,10 +815,8 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   // edge's outward normal, how far from W's origin the points stop counting.
   std::vector<std::pair<Vec2, double>> wall_faces;
   for (const auto& wr : R.walls) {
-    const bool x_edge = wr.edge == world_model::TableEdge::PlusX || wr.edge == world_model::TableEdge::MinusX;
-    const double sign = (wr.edge == world_model::TableEdge::PlusX || wr.edge == world_model::TableEdge::PlusY) ? 1.0 : -1.0;
-    const Vec2 out = x_edge ? Vec2(sign, 0.0) : Vec2(0.0, sign);
-    wall_faces.emplace_back(out, 0.5 * (x_edge ? tbl.length_m : tbl.width_m) + wr.offset_m - 0.015);
+    const Vec2 out = world_model::tableEdgeOutward(wr.edge);
+    wall_faces.emplace_back(out, 0.5 * (out.x() != 0.0 ? tbl.length_m : tbl.width_m) + wr.offset_m - 0.015);
   }
   for (int i : valid) {
     PW[i] = X_WS * P[i];

@@ -125,12 +125,11 @@ void writePerceptionImage(const std::filesystem::path& path, const world_model::
   }
   // Walls found along the table's edges: a thick dark bar just outside the edge.
   for (const auto& w : result.walls) {
-    const double hx = 0.5 * t.length_m, hy = 0.5 * t.width_m, th = 0.02;
-    const bool along_x = w.edge == world_model::TableEdge::PlusY || w.edge == world_model::TableEdge::MinusY;
-    const double s = (w.edge == world_model::TableEdge::PlusX || w.edge == world_model::TableEdge::PlusY) ? 1.0 : -1.0;
-    const cv::Point a = along_x ? px(-hx, s * hy) : px(s * hx, -hy);
-    const cv::Point b = along_x ? px(hx, s * (hy + th)) : px(s * (hx + th), hy);
-    cv::rectangle(top, a, b, cv::Scalar(70, 70, 70), cv::FILLED);
+    const Vec2 out = world_model::tableEdgeOutward(w.edge), along(-out.y(), out.x());
+    const double half = 0.5 * (out.x() != 0.0 ? t.length_m : t.width_m);
+    const double half_along = 0.5 * (out.x() != 0.0 ? t.width_m : t.length_m), th = 0.02;
+    const Vec2 a = half * out - half_along * along, b = (half + th) * out + half_along * along;
+    cv::rectangle(top, px(a.x(), a.y()), px(b.x(), b.y()), cv::Scalar(70, 70, 70), cv::FILLED);
   }
   // Object points, then shapes.
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {

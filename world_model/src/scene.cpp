@@ -37,6 +37,16 @@ std::optional<TableEdge> tableEdgeFromName(const std::string& name) {
   return std::nullopt;
 }
 
+Vec2 tableEdgeOutward(TableEdge edge) {
+  switch (edge) {
+    case TableEdge::MinusX: return Vec2(-1.0, 0.0);
+    case TableEdge::PlusX: return Vec2(1.0, 0.0);
+    case TableEdge::MinusY: return Vec2(0.0, -1.0);
+    case TableEdge::PlusY: return Vec2(0.0, 1.0);
+  }
+  return Vec2::Zero();
+}
+
 std::vector<WallBox> wallBoxes(const Table& table) {
   const double hx = 0.5 * table.length_m, hy = 0.5 * table.width_m, t = kWallThickness_m;
   const double zc = -table.height_m + 0.5 * kWallHeightAboveFloor_m;
@@ -44,13 +54,12 @@ std::vector<WallBox> wallBoxes(const Table& table) {
   for (TableEdge e : table.walls) {
     WallBox w;
     w.edge = e;
-    const bool along_x = e == TableEdge::MinusY || e == TableEdge::PlusY;
-    const double sign = (e == TableEdge::PlusX || e == TableEdge::PlusY) ? 1.0 : -1.0;
-    if (along_x) {
-      w.center_W = Vec3(0.0, sign * (hy + 0.5 * t), zc);
+    const Vec2 n = tableEdgeOutward(e);
+    if (n.x() == 0.0) {  // along x
+      w.center_W = Vec3(0.0, n.y() * (hy + 0.5 * t), zc);
       w.size_m = Vec3(table.length_m + 2.0 * kWallOverhang_m, t, kWallHeightAboveFloor_m);
     } else {
-      w.center_W = Vec3(sign * (hx + 0.5 * t), 0.0, zc);
+      w.center_W = Vec3(n.x() * (hx + 0.5 * t), 0.0, zc);
       w.size_m = Vec3(t, table.width_m + 2.0 * kWallOverhang_m, kWallHeightAboveFloor_m);
     }
     out.push_back(w);

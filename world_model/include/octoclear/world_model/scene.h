@@ -77,6 +77,8 @@ enum class TableEdge { MinusX, PlusX, MinusY, PlusY };
 std::string tableEdgeName(TableEdge edge);
 /// Parses "-x", "+x", "-y", "+y"; nullopt for anything else.
 std::optional<TableEdge> tableEdgeFromName(const std::string& name);
+/// The edge's outward unit normal in W's xy: (-1, 0) for "-x", (0, 1) for "+y", ...
+Vec2 tableEdgeOutward(TableEdge edge);
 
 struct Table {
   double length_m = 1.6;     ///< along x

@@ -22,8 +22,11 @@ if(OCTOCLEAR_SANITIZE)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
+# A library named on the link line but never used is not loaded at start-up.
+add_link_options(LINKER:--as-needed)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(OctoclearDependencies)
 
 set(OCTOCLEAR_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -41,6 +44,7 @@ add_subdirectory(perception)
 add_subdirectory(motion)
 add_subdirectory(tamp)
 add_subdirectory(apps)
+include(OctoclearInstall)
 
 if(OCTOCLEAR_BUILD_TESTS)
   enable_testing()

@@ -4,7 +4,10 @@ add_executable(octoclear ${APPS_SOURCES})
 target_link_libraries(octoclear PRIVATE
   octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
   CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
-  opencv_core opencv_imgproc opencv_imgcodecs)
+  opencv_core opencv_imgproc)
 target_compile_definitions(octoclear PRIVATE
   OCTOCLEAR_VERSION="${PROJECT_VERSION}"
   OCTOCLEAR_DATASETS_DIR="${OCTOCLEAR_DATASETS_DIR}")
+# An installed octoclear (bin/) finds its robots in ../share/octoclear (cmake/OctoclearInstall.cmake).
+set_property(SOURCE src/motion_factory.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  OCTOCLEAR_INSTALLED_DATA_DIR_FROM_BIN="../${CMAKE_INSTALL_DATADIR}/octoclear")

@@ -7,43 +7,18 @@ find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(orocos_kdl REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# OpenCV only draws (imgproc); PNG files are written with libpng (world_model/png_writer.h).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(PNG REQUIRED)
 # Debian's VTK (pulled in by PCL's config) names MPI::MPI_C in its link interface without
 # finding MPI; octoclear uses no VTK, so an empty stand-in target satisfies it.
 if(NOT TARGET MPI::MPI_C)
   add_library(MPI::MPI_C INTERFACE IMPORTED)
 endif()
-find_package(PCL REQUIRED COMPONENTS common io search kdtree sample_consensus segmentation filters features surface)
+# perception uses PCL's k-d tree only; fewer components mean fewer libraries to load at start-up.
+find_package(PCL REQUIRED COMPONENTS common kdtree)
 find_package(Threads REQUIRED)
 
-# Imported wrappers for the packages that only export variables.
-if(NOT TARGET octoclear_dep::octomap)
-  add_library(octoclear_dep::octomap INTERFACE IMPORTED)
-  set_target_properties(octoclear_dep::octomap PROPERTIES
-    INTERFACE_INCLUDE_DIRECTORIES "${OCTOMAP_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${OCTOMAP_LIBRARIES}")
-endif()
-if(NOT TARGET octoclear_dep::ompl)
-  add_library(octoclear_dep::ompl INTERFACE IMPORTED)
-  set_target_properties(octoclear_dep::ompl PROPERTIES
-    INTERFACE_INCLUDE_DIRECTORIES "${OMPL_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES}")
-endif()
-if(NOT TARGET octoclear_dep::urdfdom)
-  add_library(octoclear_dep::urdfdom INTERFACE IMPORTED)
-  set_target_properties(octoclear_dep::urdfdom PROPERTIES
-    INTERFACE_INCLUDE_DIRECTORIES "${urdfdom_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${urdfdom_LIBRARIES}")
-endif()
-if(NOT TARGET octoclear_dep::kdl)
-  add_library(octoclear_dep::kdl INTERFACE IMPORTED)
-  set_target_properties(octoclear_dep::kdl PROPERTIES
-    INTERFACE_INCLUDE_DIRECTORIES "${orocos_kdl_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${orocos_kdl_LIBRARIES}")
-endif()
-if(NOT TARGET octoclear_dep::pcl)
-  add_library(octoclear_dep::pcl INTERFACE IMPORTED)
-  set_target_properties(octoclear_dep::pcl PROPERTIES
-    INTERFACE_INCLUDE_DIRECTORIES "${PCL_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${PCL_LIBRARIES}")
-endif()
+# Imported wrappers for the packages that only export variables (shared with the installed
+# package's config, which needs the same names).
+include(${CMAKE_CURRENT_LIST_DIR}/OctoclearImportedTargets.cmake)

@@ -7,5 +7,4 @@ target_include_directories(octoclear_motion PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(octoclear_motion
   PUBLIC octoclear::world_model
-  PRIVATE fcl octoclear_dep::ompl octoclear_dep::urdfdom octoclear_dep::kdl
-          opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+  PRIVATE fcl octoclear_dep::ompl octoclear_dep::urdfdom octoclear_dep::kdl nlohmann_json::nlohmann_json)

@@ -6,4 +6,4 @@ target_include_directories(octoclear_perception PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(octoclear_perception
   PUBLIC octoclear::world_model
-  PRIVATE octoclear_dep::pcl opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+  PRIVATE octoclear_dep::pcl opencv_core opencv_imgproc nlohmann_json::nlohmann_json)

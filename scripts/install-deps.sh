@@ -14,6 +14,7 @@ PACKAGES=(
   liburdfdom-dev
   liborocos-kdl-dev
   libopencv-dev
+  libpng-dev
   nlohmann-json3-dev
   libcli11-dev
   libgtest-dev libgmock-dev

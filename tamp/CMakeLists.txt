@@ -7,7 +7,7 @@ target_include_directories(octoclear_tamp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(octoclear_tamp
   PUBLIC octoclear::world_model octoclear::motion
-  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
 target_compile_definitions(octoclear_tamp PRIVATE
   OCTOCLEAR_TAMP_DOMAIN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/domains")
 

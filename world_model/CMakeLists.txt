@@ -7,6 +7,6 @@ target_include_directories(octoclear_world_model PUBLIC
 # Eigen and OctoMap types appear in public headers; JSON stays private.
 target_link_libraries(octoclear_world_model
   PUBLIC Eigen3::Eigen octoclear_dep::octomap
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(octoclear_world_model PRIVATE
   OCTOCLEAR_VERSION="${PROJECT_VERSION}")

@@ -7,15 +7,16 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "command.h"
+#include "motion_factory.h"
 #include "octoclear/motion/planner.h"
 #include "octoclear/motion/swept_volume.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/png_writer.h"
 #include "octoclear/world_model/scene_io.h"
 
 namespace octoclear::apps {
@@ -154,9 +155,7 @@ std::string renderTopView(const wm::Scene& scene, const CollisionWorld& world, c
   title << "reach object " << target << ": " << toString(r.status);
   if (!r.blocking_ids.empty()) title << " by " << idList(r.blocking_ids);
   cv::putText(img, title.str(), cv::Point(10, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", img, png)) throw Error("reach: could not encode the picture");
-  return std::string(png.begin(), png.end());
+  return encodePng(img.ptr(), img.cols, img.rows, img.step[0], PixelFormat::Bgr8);
 }
 
 int runReach(const ReachOptions& opt) {
@@ -176,7 +175,7 @@ int runReach(const ReachOptions& opt) {
     robot_path = opt.robot;
   } else {
     fs::path urdf = scene.robot.urdf;
-    if (!urdf.is_absolute()) urdf = fs::path(OCTOCLEAR_DATASETS_DIR) / "robots" / urdf;
+    if (!urdf.is_absolute()) urdf = robotsDir() / urdf;
     robot_path = urdf.replace_extension(".json");
   }
   auto robot = RobotModel::load(robot_path);

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "motion_factory.h"
 #include "octoclear/world_model/error.h"
 
 int main(int argc, char** argv) {
@@ -10,6 +11,14 @@ int main(int argc, char** argv) {
                "target object, from a point cloud (task-and-motion planning with a Negative "
                "Goal Region)."};
   app.set_version_flag("--version", std::string("octoclear ") + OCTOCLEAR_VERSION);
+  app.add_flag_function(
+      "--robots-dir",
+      [](std::int64_t) {
+        std::cout << robotsDir().string() << "\n";
+        throw CLI::Success();
+      },
+      "Print the folder that relative robot names in scenes resolve to (an installed prefix's "
+      "share/octoclear/robots, else the source tree's datasets/robots) and exit");
   app.require_subcommand(0, 1);
   Runner run;
   registerRunCommands(app, run);

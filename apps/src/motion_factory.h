@@ -1,6 +1,7 @@
 #pragma once
 /// The motion level by name, shared by `plan` and `run`/`bench`.
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -10,7 +11,12 @@
 
 namespace octoclear::apps {
 
-/// "robot" (the scene's URDF, relative names in datasets/robots/) or "point-arm". Each call
+/// Folder of the robots (URDF + JSON) that relative robot names in a scene refer to: the
+/// installed prefix's share/octoclear/robots when this executable runs from an installed
+/// prefix (bin/octoclear), else the source tree's datasets/robots.
+std::filesystem::path robotsDir();
+
+/// "robot" (the scene's URDF, relative names in robotsDir()) or "point-arm". Each call
 /// makes a fresh instance, so a validator never shares state with the planner.
 /// `static_map` (perceived scenes; may be null) is an obstacle for the robot motion level
 /// (RobotMotionConfig::static_map); the point arm has no collision world and ignores it.

@@ -7,11 +7,11 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/png_writer.h"
 #include "run_common.h"
 
 namespace octoclear::apps {
@@ -561,9 +561,7 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     if (steps) label(img, "it failed (see report.md)", {lx, ly + 20}, 0.45, cv::Scalar(0, 0, 170), 1, false);
   }
 
-  writeViaTemporary(path, [&](const std::filesystem::path& tmp) {
-    if (!cv::imwrite(tmp.string(), img)) throw Error("cannot write '" + path.string() + "'");
-  });
+  writeFileAtomic(path, encodePng(img.ptr(), img.cols, img.rows, img.step[0], PixelFormat::Bgr8));
 }
 
 }  // namespace octoclear::apps

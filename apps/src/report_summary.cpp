@@ -5,11 +5,11 @@
 #include <sstream>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/png_writer.h"
 #include "run_common.h"
 
 namespace octoclear::apps {
@@ -645,9 +645,7 @@ void writeSummaryImage(const std::filesystem::path& path, const SummaryInput& in
               "put-down ratio against srivastava", in.sizes, ratios, ratio_marks,
               {{1.0, "as many as srivastava"}}, {120, 120, 120});
   }
-  writeViaTemporary(path, [&](const std::filesystem::path& tmp) {
-    if (!cv::imwrite(tmp.string(), img)) throw Error("cannot write '" + path.string() + "'");
-  });
+  writeFileAtomic(path, encodePng(img.ptr(), img.cols, img.rows, img.step[0], PixelFormat::Bgr8));
 }
 
 }  // namespace octoclear::apps

@@ -3,12 +3,12 @@
 #include <cmath>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "octoclear/perception/perception.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/png_writer.h"
 
 namespace octoclear::perception {
 namespace {
@@ -173,9 +173,7 @@ void writePerceptionImage(const std::filesystem::path& path, const world_model::
 
   cv::Mat out;
   cv::hconcat(cam, top, out);
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", out, png)) throw Error("cannot encode " + path.string() + " as PNG");
-  writeFileAtomic(path, std::string(png.begin(), png.end()));
+  writeFileAtomic(path, encodePng(out.ptr(), out.cols, out.rows, out.step[0], PixelFormat::Bgr8));
 }
 
 }  // namespace octoclear::perception

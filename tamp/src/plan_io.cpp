@@ -4,13 +4,13 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <sstream>
 
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/png_writer.h"
 
 namespace octoclear::tamp {
 namespace {
@@ -528,9 +528,7 @@ void writePlanPicture(const std::filesystem::path& png, const world_model::Scene
         << p.stats.obstacles_moved << " moved, " << p.stats.moved_twice_or_more << " twice, " << p.actions.size()
         << " actions";
   cv::putText(img, title.str(), cv::Point(8, H - 14), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  std::vector<uchar> buf;
-  if (!cv::imencode(".png", img, buf)) throw Error("could not encode the plan picture " + png.string());
-  writeFileAtomic(png, std::string(buf.begin(), buf.end()));
+  writeFileAtomic(png, encodePng(img.ptr(), img.cols, img.rows, img.step[0], PixelFormat::Bgr8));
 }
 
 }  // namespace octoclear::tamp

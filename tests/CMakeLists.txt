@@ -3,6 +3,7 @@
 #   tests/<module>/integration/*.cpp  -> octoclear_<module>_integration_tests  (label: integration)
 #   tests/regression/*.cpp            -> octoclear_regression_tests            (label: regression)
 #   tests/bench/*.cpp                 -> bench_<name> (Google Benchmark; not run by ctest)
+#   tests/bench/peer/                 -> pcl_tabletop (the classic PCL pipeline, a timing peer)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -51,4 +52,33 @@ if(OCTOCLEAR_BUILD_BENCHMARKS)
       octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
       octoclear_test_support benchmark::benchmark nlohmann_json::nlohmann_json)
   endforeach()
+  add_subdirectory(bench/peer)
 endif()
+
+# The installed package: every public header compiles on its own with only its module's public
+# usage requirements (no PCL, FCL, OMPL or KDL include paths), none names those libraries, and
+# a consumer builds and runs against `cmake --install` into a temporary prefix.
+file(GLOB_RECURSE octoclear_public_headers CONFIGURE_DEPENDS
+     ${OCTOCLEAR_SOURCE_DIR}/*/include/octoclear/*.h)
+set(header_check_sources)
+foreach(h ${octoclear_public_headers})
+  string(REGEX REPLACE "^.*/include/(octoclear/([a-z_]+)/.*)$" "\\1" rel "${h}")
+  string(REGEX REPLACE "[/.]" "_" stem "${rel}")
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${stem}.cpp)
+  file(CONFIGURE OUTPUT ${src} CONTENT "#include \"${rel}\"\n#include \"${rel}\"\n")
+  list(APPEND header_check_sources ${src})
+endforeach()
+add_library(octoclear_header_check OBJECT ${header_check_sources})
+target_link_libraries(octoclear_header_check PRIVATE
+  octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp)
+add_test(NAME public_headers_hide_private_dependencies
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/header_scan.cmake)
+set_tests_properties(public_headers_hide_private_dependencies PROPERTIES LABELS unit)
+find_program(OCTOCLEAR_CCACHE ccache)
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/install_consumer
+                 -DCLOUD=${OCTOCLEAR_SHARED_DIR}/datasets/real/mosd/learn/learn36.pcd
+                 -DLAUNCHER=${OCTOCLEAR_CCACHE}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "SKIPPED:")

@@ -62,6 +62,7 @@ bool samePath(const fs::path& a, const fs::path& b) {
 struct PerceiveArgs {
   std::string cloud, sensor_origin, config, out;
   bool overwrite = false;
+  bool pictures = true;  ///< false: no perception.png (--no-pictures)
 };
 
 PerceptionConfig configFrom(const std::string& config_file, const std::string& sensor_origin) {
@@ -98,7 +99,13 @@ int runPerceive(const PerceiveArgs& a) {
   for (std::size_t i = 0; i < labelled.points.size(); ++i) labelled.points[i].label = r.labels[i];
   world_model::saveCloud(out / "labels.pcd", labelled, world_model::CloudFormat::PcdBinaryCompressed);
   r.map.save(out / "map.bt");
-  perception::writePerceptionImage(out / "perception.png", cloud, r);
+  if (a.pictures) {
+    perception::writePerceptionImage(out / "perception.png", cloud, r);
+  } else {
+    // An earlier run's picture would no longer match the other outputs.
+    std::error_code ec;
+    fs::remove(out / "perception.png", ec);
+  }
 
   const auto& t = scene.table;
   std::printf("%s: %s\n", a.cloud.c_str(), perception::toString(r.status));
@@ -125,7 +132,8 @@ int runPerceive(const PerceiveArgs& a) {
               "octomap %.1f, total %.1f; cpu: segmentation %.1f, octomap %.1f\n",
               tm.preprocess_ms, tm.normals_ms, tm.table_ms, tm.segmentation_ms, tm.shapes_ms, tm.octomap_ms,
               tm.total_ms, tm.segmentation_cpu_ms, tm.octomap_cpu_ms);
-  std::printf("wrote %s/{scene.json, labels.pcd, map.bt, map.bt.owners, perception.png}\n", out.string().c_str());
+  std::printf("wrote %s/{scene.json, labels.pcd, map.bt, map.bt.owners%s}\n", out.string().c_str(),
+              a.pictures ? ", perception.png" : "");
   return r.status == PerceptionStatus::Ok ? kExitOk : kExitNoResult;
 }
 
@@ -359,6 +367,9 @@ void registerPerceptionCommands(CLI::App& app, Runner& run) {
   p->add_option("--config", pa->config, "perception settings, JSON (default: built-in; see docs/perception.md)");
   p->add_option("--out", pa->out, "output directory (required; refused when not empty unless --overwrite)")->required();
   p->add_flag("--overwrite", pa->overwrite, "replace the files in a non-empty --out (default: off)");
+  p->add_flag("--no-pictures{false}", pa->pictures,
+              "do not draw perception.png (a removed earlier one included): for scripts and benchmarks "
+              "that read only scene.json, labels.pcd and map.bt (default: drawn)");
   p->callback([pa, &run]() { run = [pa]() { return runPerceive(*pa); }; });
 
   CLI::App* e = app.add_subcommand("eval", "Evaluates a module against ground truth.");

@@ -141,6 +141,9 @@ void registerRunCommands(CLI::App& app, Runner& run) {
                                     *out + ")");
   r->add_flag("--overwrite", ro->overwrite,
               "Replace the outputs of an earlier run in a non-empty --out; other files stay (default: off)");
+  r->add_flag("--no-pictures{false}", ro->pictures,
+              "Draw neither perception.png nor report.png (earlier ones are removed): for scripts and "
+              "benchmarks that read the JSON outputs (default: drawn)");
   r->callback([&run, ro, origin, cloud, scene, pconf, out, walls]() {
     run = [ro, origin, cloud, scene, pconf, out, walls]() {
       RunOptions o = *ro;

@@ -41,7 +41,7 @@ std::string runReportMarkdown(const RunRecord& r) {
   std::ostringstream md;
   md << "# octoclear run\n\n";
   md << "**Outcome:** " << r.outcome << "\n\n";
-  md << "![top view](report.png)\n\n";
+  if (std::find(r.files.begin(), r.files.end(), "report.png") != r.files.end()) md << "![top view](report.png)\n\n";
   md << "## Input\n\n";
   md << "- " << r.input_kind << ": " << r.input << "\n";
   if (!r.cloud_summary.empty()) md << "- cloud: " << r.cloud_summary << "\n";

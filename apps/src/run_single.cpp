@@ -154,6 +154,11 @@ int runSingle(const RunOptions& o) {
   if (o.perception_config) inputs.push_back(*o.perception_config);
   prepareOutputDir(o.out, o.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
                    outputs, inputs, "--overwrite");
+  if (!o.pictures) {
+    // Earlier runs' pictures would no longer match the other outputs.
+    std::error_code ec;
+    for (const char* name : {"perception.png", "report.png"}) fs::remove(o.out / name, ec);
+  }
 
   RunRecord rec;
   rec.method = o.method;
@@ -235,8 +240,10 @@ int runSingle(const RunOptions& o) {
       labelled.points[i].label = pr.labels[i];
     wm::saveCloud(o.out / "labels.pcd", labelled);
     rec.files.push_back("labels.pcd");
-    perception::writePerceptionImage(o.out / "perception.png", *cloud, pr);
-    rec.files.push_back("perception.png");
+    if (o.pictures) {
+      perception::writePerceptionImage(o.out / "perception.png", *cloud, pr);
+      rec.files.push_back("perception.png");
+    }
     if (pr.status == perception::PerceptionStatus::Ok || pr.status == perception::PerceptionStatus::NoObjects) {
       pr.map.save(o.out / "map.bt");
       rec.files.push_back("map.bt");
@@ -260,8 +267,10 @@ int runSingle(const RunOptions& o) {
       wm::saveScene(o.out / "scene.json", to_save);
       rec.files.insert(rec.files.begin() + (rec.input_kind == "generated" ? 2 : 0), "scene.json");
     }
-    writeRunReportImage(o.out / "report.png", rec);
-    rec.files.push_back("report.png");
+    if (o.pictures) {
+      writeRunReportImage(o.out / "report.png", rec);
+      rec.files.push_back("report.png");
+    }
     rec.files.push_back("report.md");
     rec.files.push_back("run.json");
     writeFileAtomic(o.out / "report.md", runReportMarkdown(rec));

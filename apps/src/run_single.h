@@ -38,6 +38,9 @@ struct RunOptions {
   }();
   std::filesystem::path out = "out/run";
   bool overwrite = false;
+  /// false (--no-pictures): neither perception.png nor report.png is drawn (earlier ones are
+  /// removed); report.md then shows no picture.
+  bool pictures = true;
 };
 
 /// Runs it all and writes the outputs; returns an ExitCode (0 validated plan, 1 no plan or

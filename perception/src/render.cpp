@@ -1,6 +1,8 @@
 // perception.png: the camera view with outlines and ids, and a top view of the fitted shapes.
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -91,15 +93,39 @@ void writePerceptionImage(const std::filesystem::path& path, const world_model::
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(table_mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   cv::drawContours(cam, contours, -1, cv::Scalar(0, 255, 0), 1);
+  // Each object is outlined inside its own pixel box (one pass finds every box), so the
+  // cost follows the objects' area, not the image's times the number of objects.
+  int max_label = 1;
+  for (int v = 0; v < H; ++v) {
+    const int* row = label_img.ptr<int>(v);
+    for (int u = 0; u < W; ++u) max_label = std::max(max_label, row[u]);
+  }
+  struct Box { int u0 = INT_MAX, v0 = INT_MAX, u1 = -1, v1 = -1; };
+  std::vector<Box> boxes(static_cast<std::size_t>(max_label) + 1);
+  for (int v = 0; v < H; ++v) {
+    const int* row = label_img.ptr<int>(v);
+    for (int u = 0; u < W; ++u) {
+      if (row[u] < 2) continue;
+      Box& b = boxes[row[u]];
+      b.u0 = std::min(b.u0, u), b.u1 = std::max(b.u1, u), b.v0 = std::min(b.v0, v), b.v1 = std::max(b.v1, v);
+    }
+  }
   for (const auto& o : result.scene.objects) {
-    cv::Mat mask = (label_img == 2 + o.id);
+    const int label = 2 + o.id;
+    if (label > max_label || boxes[label].u1 < 0) continue;
+    const Box& b = boxes[label];
+    // One pixel of margin (clipped at the image edge) keeps the contours those of the whole image.
+    const cv::Rect roi = cv::Rect(cv::Point(b.u0 - 1, b.v0 - 1), cv::Point(b.u1 + 2, b.v1 + 2)) & cv::Rect(0, 0, W, H);
+    cv::Mat mask = (label_img(roi) == 2 + o.id);
     contours.clear();
-    cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, roi.tl());
     if (contours.empty()) continue;
     cv::drawContours(cam, contours, -1, objectColor(o.id), 2);
     const cv::Moments m = cv::moments(mask, true);
     if (m.m00 <= 0) continue;
-    const cv::Point c(static_cast<int>(m.m10 / m.m00), static_cast<int>(m.m01 / m.m00));
+    // Moments about the image origin: exact, the sums are integers.
+    const double m10 = m.m10 + roi.x * m.m00, m01 = m.m01 + roi.y * m.m00;
+    const cv::Point c(static_cast<int>(m10 / m.m00), static_cast<int>(m01 / m.m00));
     cv::putText(cam, std::to_string(o.id), c, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3);
     cv::putText(cam, std::to_string(o.id), c, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1);
   }

@@ -417,21 +417,38 @@ std::vector<Field> outputFields(const PointCloud& cloud) {
   return f;
 }
 
-void putField(std::uint8_t* dst, const CloudPoint& p, const std::string& name) {
-  if (name == "x") std::memcpy(dst, &p.x, 4);
-  else if (name == "y") std::memcpy(dst, &p.y, 4);
-  else if (name == "z") std::memcpy(dst, &p.z, 4);
-  else if (name == "rgb") {
-    const std::uint32_t v = (std::uint32_t(p.r) << 16) | (std::uint32_t(p.g) << 8) | p.b;
-    std::memcpy(dst, &v, 4);
-  } else if (name == "label") {
-    const std::uint32_t v = static_cast<std::uint32_t>(p.label);
-    std::memcpy(dst, &v, 4);
+/// A written field, resolved from its name once per cloud rather than once per point.
+enum class OutField { X, Y, Z, Rgb, Label };
+
+std::vector<OutField> outputRoles(const std::vector<Field>& fields) {
+  std::vector<OutField> roles;
+  for (const auto& f : fields)
+    roles.push_back(f.name == "x" ? OutField::X : f.name == "y" ? OutField::Y : f.name == "z" ? OutField::Z
+                    : f.name == "rgb" ? OutField::Rgb : OutField::Label);
+  return roles;
+}
+
+inline void putField(std::uint8_t* dst, const CloudPoint& p, OutField role) {
+  switch (role) {
+    case OutField::X: std::memcpy(dst, &p.x, 4); break;
+    case OutField::Y: std::memcpy(dst, &p.y, 4); break;
+    case OutField::Z: std::memcpy(dst, &p.z, 4); break;
+    case OutField::Rgb: {
+      const std::uint32_t v = (std::uint32_t(p.r) << 16) | (std::uint32_t(p.g) << 8) | p.b;
+      std::memcpy(dst, &v, 4);
+      break;
+    }
+    case OutField::Label: {
+      const std::uint32_t v = static_cast<std::uint32_t>(p.label);
+      std::memcpy(dst, &v, 4);
+      break;
+    }
   }
 }
 
 std::string savePcd(const PointCloud& cloud, CloudFormat format) {
   const auto fields = outputFields(cloud);
+  const auto roles = outputRoles(fields);
   std::ostringstream h;
   h << "# .PCD v0.7 - Point Cloud Data file format (written by octoclear)\nVERSION 0.7\nFIELDS";
   for (const auto& f : fields) h << ' ' << f.name;
@@ -468,15 +485,16 @@ std::string savePcd(const PointCloud& cloud, CloudFormat format) {
   if (format == CloudFormat::PcdBinary) {
     h << "binary\n";
     for (std::size_t i = 0; i < n; ++i)
-      for (const auto& f : fields) putField(raw.data() + i * record + f.offset, cloud.points[i], f.name);
+      for (std::size_t k = 0; k < fields.size(); ++k)
+        putField(raw.data() + i * record + fields[k].offset, cloud.points[i], roles[k]);
     out = h.str();
     out.append(reinterpret_cast<const char*>(raw.data()), raw.size());
     return out;
   }
   h << "binary_compressed\n";
   std::size_t field_start = 0;
-  for (const auto& f : fields) {
-    for (std::size_t i = 0; i < n; ++i) putField(raw.data() + field_start + i * 4, cloud.points[i], f.name);
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    for (std::size_t i = 0; i < n; ++i) putField(raw.data() + field_start + i * 4, cloud.points[i], roles[k]);
     field_start += 4 * n;
   }
   const auto packed = detail::lzfCompress(raw.data(), raw.size());

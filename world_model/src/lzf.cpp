@@ -66,7 +66,7 @@ std::vector<std::uint8_t> lzfCompress(const std::uint8_t* in, std::size_t in_siz
     const std::int64_t cand = table[h];
     table[h] = static_cast<std::int64_t>(ip);
     if (cand >= 0 && ip - static_cast<std::size_t>(cand) <= kMaxOffset &&
-        std::memcmp(in + cand, in + ip, 3) == 0) {
+        in[cand] == in[ip] && in[cand + 1] == in[ip + 1] && in[cand + 2] == in[ip + 2]) {
       const std::size_t ref = static_cast<std::size_t>(cand);
       std::size_t len = 3;
       const std::size_t max_len = std::min(kMaxMatch, in_size - ip);

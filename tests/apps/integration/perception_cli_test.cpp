@@ -55,6 +55,22 @@ TEST(PerceptionCli, PerceiveWritesTheFourOutputsAndRefusesToOverwrite) {
   EXPECT_NE(slurp(dir / "log4").find("mean IoU"), std::string::npos);
 }
 
+TEST(PerceptionCli, NoPicturesWritesTheSameOtherOutputsAndRemovesAnOldPicture) {
+  const auto dir = test::scratchDir("perception_cli_no_pictures");
+  world_model::saveCloud(dir / "cloud.pcd", test::render(test::threeObjectScene(), true));
+  const std::string cloud = " --cloud " + (dir / "cloud.pcd").string();
+  ASSERT_EQ(run("perceive" + cloud + " --out " + (dir / "a").string(), dir / "log1"), 0) << slurp(dir / "log1");
+  ASSERT_TRUE(fs::exists(dir / "a" / "perception.png"));
+  // Into the same folder without pictures: the old picture goes, the rest is byte-identical.
+  fs::create_directories(dir / "b");
+  for (const char* f : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners"}) fs::copy_file(dir / "a" / f, dir / "b" / f);
+  ASSERT_EQ(run("perceive" + cloud + " --out " + (dir / "a").string() + " --overwrite --no-pictures", dir / "log2"), 0)
+      << slurp(dir / "log2");
+  EXPECT_FALSE(fs::exists(dir / "a" / "perception.png"));
+  for (const char* f : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners"})
+    EXPECT_EQ(slurp(dir / "a" / f), slurp(dir / "b" / f)) << f;
+}
+
 TEST(PerceptionCli, BadInputsGetExitCodeTwoWithAMessage) {
   const auto dir = test::scratchDir("perception_cli_bad");
   EXPECT_EQ(run("perceive --cloud " + (dir / "missing.pcd").string() + " --out " + (dir / "o").string(), dir / "l1"), 2);

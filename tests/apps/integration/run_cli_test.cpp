@@ -105,6 +105,19 @@ TEST_F(RunCli, SameCommandGivesTheSameFiles) {
             withoutTimes(json::parse(slurp(dir / "a" / "plan.json"))));
 }
 
+TEST_F(RunCli, NoPicturesDrawsNothingAndChangesNoOtherOutput) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path dir = scratchDir("run_cli_no_pictures");
+  // Point arm: fast, and the perception outputs do not depend on the motion level.
+  const auto r = runOctoclear({"run", "--no-pictures", "--motion", "point-arm", "--out", (dir / "out").string()}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "perception.png"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "report.png"));
+  EXPECT_EQ(slurp(dir / "out" / "report.md").find("report.png"), std::string::npos);
+  for (const char* f : {"input_cloud.pcd", "scene.json", "labels.pcd", "map.bt", "map.bt.owners"})
+    EXPECT_EQ(slurp(dir / "out" / f), slurp(out() / f)) << f;
+}
+
 TEST_F(RunCli, RefusesANonEmptyOutputUnlessOverwrite) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const fs::path dir = scratchDir("run_cli_refuse");

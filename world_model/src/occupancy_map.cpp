@@ -1,6 +1,7 @@
 #include "octoclear/world_model/occupancy_map.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -488,10 +489,18 @@ void OccupancyMap::save(const std::filesystem::path& path) const {
   std::snprintf(line, sizeof line, "octoclear.owners/1\nresolution %.9g\nvoxels %zu\n",
                 tree_->getResolution(), owners_.size());
   text += line;
+  // One line per voxel, "%.5f %.5f %.5f %d" (std::to_chars gives printf's digits, faster).
   for (const auto& [key, owner] : owners_) {
     const octomap::point3d c = tree_->keyToCoord(key);
-    std::snprintf(line, sizeof line, "%.5f %.5f %.5f %d\n", c.x(), c.y(), c.z(), owner);
-    text += line;
+    char* p = line;
+    char* const end = line + sizeof line;
+    for (const float v : {c.x(), c.y(), c.z()}) {
+      p = std::to_chars(p, end, static_cast<double>(v), std::chars_format::fixed, 5).ptr;
+      *p++ = ' ';
+    }
+    p = std::to_chars(p, end, owner).ptr;
+    *p++ = '\n';
+    text.append(line, p);
   }
   writeFileAtomic(ownersPath(path), text);
 }

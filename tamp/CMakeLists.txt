@@ -4,7 +4,8 @@ file(GLOB_RECURSE TAMP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 add_library(octoclear_tamp ${TAMP_SOURCES})
 add_library(octoclear::tamp ALIAS octoclear_tamp)
 target_include_directories(octoclear_tamp PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(octoclear_tamp
   PUBLIC octoclear::world_model octoclear::motion
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)

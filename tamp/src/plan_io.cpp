@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "octoclear/tamp/problem.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 

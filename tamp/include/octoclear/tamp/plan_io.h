@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/tamp/plan.h"
 #include "octoclear/world_model/scene.h"
 
 namespace octoclear::tamp {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/tamp/plan.h"
 #include "octoclear/tamp/motion_interface.h"
 #include "octoclear/world_model/scene.h"
 

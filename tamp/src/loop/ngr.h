@@ -1,0 +1,18 @@
+#pragma once
+// The Negative Goal Region (paper 3.3): the swept volume of the arm's path to an object plus
+// the object's volume, for the target (targetNgr) and, in the full NGR, for every known
+// obstacle still to be moved (fullNgr). Put-down spots of obstacles avoid it.
+#include "loop/loop_state.h"
+
+namespace octoclear::tamp::loop {
+
+/// The swept volume of the stored path to `id` plus its volume where the path was planned
+/// (computed once per stored path).
+const SweptRegion& sweptOf(LoopState& s, int id);
+/// NGR_target: the target's swept path and volume (only its volume while no path is known).
+SweptRegion targetNgr(LoopState& s);
+/// The full NGR: NGR_target plus, for every known obstacle on the table other than
+/// `exclude_id`, its swept path and volume (only its volume while its path is unknown).
+SweptRegion fullNgr(LoopState& s, int exclude_id);
+
+}  // namespace octoclear::tamp::loop

@@ -1,0 +1,76 @@
+#include "loop/put_down_policy.h"
+
+#include "loop/ngr.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::tamp::loop {
+namespace {
+
+/// The paper's: clearance locations outside the full NGR (the target's part and that of
+/// every known obstacle still to be moved), obstacle paths probed at once, cleared obstacles
+/// left standing.
+class NgrPolicy final : public PutDownPolicy {
+ public:
+  Method method() const override { return Method::Ngr; }
+  bool learnsObstacleFacts() const override { return true; }
+  bool probesObstaclePaths() const override { return true; }
+  bool keepsClearedObstaclesStanding() const override { return true; }
+  bool randomOrder() const override { return false; }
+  std::optional<SweptRegion> region(LoopState& s, int id, const std::string&) const override {
+    return fullNgr(s, id);
+  }
+  bool relaxesToTargetNgr() const override { return true; }
+  const char* locationKind() const override { return "clearance"; }
+};
+
+/// Srivastava et al. (ICRA 2014): a plain put-down at a random free placement location; the
+/// loop learns obstructs facts but no obstacle facts.
+class SrivastavaPolicy final : public PutDownPolicy {
+ public:
+  Method method() const override { return Method::Srivastava; }
+  bool learnsObstacleFacts() const override { return false; }
+  bool probesObstaclePaths() const override { return false; }
+  bool keepsClearedObstaclesStanding() const override { return false; }
+  bool randomOrder() const override { return true; }
+  std::optional<SweptRegion> region(LoopState&, int, const std::string&) const override { return std::nullopt; }
+  bool relaxesToTargetNgr() const override { return false; }
+  const char* locationKind() const override { return "placement"; }
+};
+
+/// Dogar and Srinivasa (2012), as this loop runs it: the target's part of the NGR, plus the
+/// path and volume of the obstacle the put-down clears for.
+class DogarPolicy final : public PutDownPolicy {
+ public:
+  Method method() const override { return Method::Dogar; }
+  bool learnsObstacleFacts() const override { return true; }
+  bool probesObstaclePaths() const override { return false; }
+  bool keepsClearedObstaclesStanding() const override { return false; }
+  bool randomOrder() const override { return false; }
+  std::optional<SweptRegion> region(LoopState& s, int id, const std::string& loc) const override {
+    SweptRegion ngr = targetNgr(s);
+    // isClearanceLocation(loc, id, tar): at loc, id no longer blocks tar. With the target's
+    // part only, an obstacle cleared for another obstacle tar could go straight back onto
+    // tar's path (and be moved again, round after round): keep tar's path out too.
+    for (const auto& [l, o, tar] : s.sym.clearance)
+      if (l == loc && o == id && tar != s.goal.target_id && s.world.X_WO.count(tar)) {
+        if (s.paths.count(tar) && samePose(s.paths.at(tar).X_WO, s.world.X_WO.at(tar))) ngr.unite(sweptOf(s, tar));
+        else ngr.addObject(s.scene.findObject(tar)->shape, s.world.X_WO.at(tar));
+      }
+    return ngr;
+  }
+  bool relaxesToTargetNgr() const override { return false; }
+  const char* locationKind() const override { return "clearance"; }
+};
+
+}  // namespace
+
+std::unique_ptr<PutDownPolicy> putDownPolicyFor(Method m) {
+  switch (m) {
+    case Method::Ngr: return std::make_unique<NgrPolicy>();
+    case Method::Srivastava: return std::make_unique<SrivastavaPolicy>();
+    case Method::Dogar: return std::make_unique<DogarPolicy>();
+  }
+  throw Error("no put-down policy for method " + std::to_string(static_cast<int>(m)));
+}
+
+}  // namespace octoclear::tamp::loop

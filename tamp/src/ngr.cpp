@@ -1,0 +1,37 @@
+#include "loop/ngr.h"
+
+namespace octoclear::tamp::loop {
+
+const SweptRegion& sweptOf(LoopState& s, int id) {
+  StoredPath& p = s.paths.at(id);
+  if (!p.swept) {
+    SweptRegion r = SweptRegion::overTable(s.scene.table, s.cfg.ngr_resolution_m);
+    r.addObject(s.scene.findObject(id)->shape, p.X_WO);
+    s.motion.sweep(p.base, p.result.trajectory, std::nullopt, r);
+    p.swept = std::move(r);
+  }
+  return *p.swept;
+}
+
+SweptRegion targetNgr(LoopState& s) {
+  const int t = s.goal.target_id;
+  if (s.paths.count(t) && samePose(s.paths.at(t).X_WO, s.world.X_WO.at(t))) return sweptOf(s, t);
+  SweptRegion r = SweptRegion::overTable(s.scene.table, s.cfg.ngr_resolution_m);
+  r.addObject(s.scene.findObject(t)->shape, s.world.X_WO.at(t));
+  return r;
+}
+
+SweptRegion fullNgr(LoopState& s, int exclude_id) {
+  SweptRegion r = targetNgr(s);
+  for (int b : s.sym.obstacles) {
+    if (b == exclude_id || !s.sym.location.count(b)) continue;
+    if (s.paths.count(b) && samePose(s.paths.at(b).X_WO, s.world.X_WO.at(b))) {
+      r.unite(sweptOf(s, b));
+    } else {
+      r.addObject(s.scene.findObject(b)->shape, s.world.X_WO.at(b));
+    }
+  }
+  return r;
+}
+
+}  // namespace octoclear::tamp::loop

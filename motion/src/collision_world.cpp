@@ -256,7 +256,11 @@ struct CollisionWorld::Impl {
           if (!a.overlaps(aabbs[k])) continue;
           if (detail::collideGeom(rp.prim.geom.get(), X_WG[i], other.prim.geom.get(), X_WG[k])) {
             hit = true;
-            if (rep) rep->self = true;
+            if (rep) {
+              rep->self = true;
+              rep->self_link_a = rp.link;
+              rep->self_link_b = other.link;
+            }
             if (first) return true;
             break;
           }
@@ -297,7 +301,11 @@ struct CollisionWorld::Impl {
           if (robot_prims[k].gripper || !a.overlaps(aabbs[k])) continue;
           if (detail::collideGeom(held_prim.geom.get(), X, robot_prims[k].prim.geom.get(), X_WG[k])) {
             held_hit();
-            if (rep) rep->self = true;
+            if (rep && !rep->self) {
+              rep->self = true;
+              rep->self_link_a = -1;
+              rep->self_link_b = robot_prims[k].link;
+            }
             if (first) return true;
             break;
           }
@@ -583,6 +591,13 @@ PathCheckReport CollisionWorld::checkPath(const std::vector<JointVector>& waypoi
       rep.fixed_obstacle = true;
       rep.first_fixed_collision_index = index;
     }
+    if (cr.self && !rep.self) {
+      rep.self = true;
+      rep.first_self_collision_index = index;
+      rep.self_link_a = cr.self_link_a;
+      rep.self_link_b = cr.self_link_b;
+    }
+    if (cr.table || cr.static_map) rep.table_or_map = true;
     for (int id : cr.object_ids)
       if (std::find(rep.object_ids.begin(), rep.object_ids.end(), id) == rep.object_ids.end()) rep.object_ids.push_back(id);
     ++index;

@@ -286,8 +286,27 @@ class RobotMotion : public MotionInterface {
     const motion::PathCheckReport rep = world_.checkPath(wp, o);
     c.colliding_ids = rep.object_ids;
     c.hits_static = rep.fixed_obstacle;
+    c.hits_self = rep.self;
+    c.hits_scene = rep.table_or_map;
+    if (rep.self) {
+      const auto& links = robot_->links();
+      auto name = [&](int l) { return l < 0 ? std::string("the held object") : links[static_cast<std::size_t>(l)].name; };
+      c.self_contact = name(rep.self_link_a) + " and " + name(rep.self_link_b);
+    }
     return c;
   }
+
+  JointLimits jointLimits() const override {
+    JointLimits l;
+    l.names = robot_->armJointNames();
+    const JointVector lo = robot_->armLower(), hi = robot_->armUpper();
+    l.lower = fromJ(lo);
+    l.upper = fromJ(hi);
+    l.continuous = robot_->armContinuous();
+    return l;
+  }
+
+  double contactTravelM() const override { return std::max(grasp_cfg_.pregrasp_backoff_m, cfg_.retreat_m); }
 
   PathCheck checkBasePath(const WorldState& state, const BaseTrajectory& t) const override {
     const_cast<RobotMotion*>(this)->sync(state);

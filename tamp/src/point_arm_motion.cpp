@@ -167,17 +167,61 @@ std::vector<int> PointArmMotion::touched(const WorldState& state, const ArmTraje
   return {hit.begin(), hit.end()};
 }
 
+std::string PointArmMotion::selfContact(const WorldState& state, const ArmTrajectory& t) const {
+  const std::size_t n = t.waypoints.size();
+  if (n == 0) return {};
+  const double r = config_.gripper_radius_m;
+  Footprint body;
+  body.type = world_model::ShapeType::Cylinder;
+  body.centre_W = Vec2(state.base.x, state.base.y);
+  body.radius_m = config_.body_radius_m;
+  std::optional<world_model::Shape> held;
+  if (state.held_id) held = shapeOf(*state.held_id);
+  std::string what;
+  auto checkAt = [&](const std::vector<double>& q) {
+    const Pose X_WG = tcpPose(state.base, q);
+    const Vec3 p = X_WG.translation();
+    if (p.z() - r < config_.body_top_z_m && footprintContains(body, p.head<2>(), r)) what = "the gripper";
+    if (held) {
+      const Pose X_WH = X_WG * state.X_GO;
+      if (X_WH.translation().z() - 0.5 * held->height_m < config_.body_top_z_m &&
+          footprintsOverlap(footprintOf(*held, X_WH), body, 0.0))
+        what = "the held object " + std::to_string(*state.held_id);
+    }
+  };
+  if (n == 1) checkAt(t.waypoints[0]);
+  for (std::size_t i = 0; i + 1 < n && what.empty(); ++i) {
+    const double L = qDistance(t.waypoints[i], t.waypoints[i + 1]);
+    const int steps = std::max(1, static_cast<int>(std::ceil(L / config_.step_m)));
+    for (int k = (i == 0 ? 0 : 1); k <= steps && what.empty(); ++k)
+      checkAt(lerp(t.waypoints[i], t.waypoints[i + 1], static_cast<double>(k) / steps));
+  }
+  return what.empty() ? what : what + " and the robot's body column";
+}
+
 PathCheck PointArmMotion::checkArmPath(const WorldState& state, const ArmTrajectory& t) const {
   PathCheck c;
   bool wall = false;
   c.colliding_ids = touched(state, t, -1, false, &wall);
-  if (wall) c.hits_static = true;
+  if (wall) c.hits_static = c.hits_scene = true;
   for (const auto& q : t.waypoints) {
     const Vec3 p = tcpPose(state.base, q).translation();
     if (p.z() - config_.gripper_radius_m < -1e-9 && pointOnSupport(table_, p.head<2>(), -config_.gripper_radius_m))
-      c.hits_static = true;
+      c.hits_static = c.hits_scene = true;
   }
+  c.self_contact = selfContact(state, t);
+  if (!c.self_contact.empty()) c.hits_static = c.hits_self = true;
   return c;
+}
+
+JointLimits PointArmMotion::jointLimits() const {
+  JointLimits l;
+  const double R = config_.reach_m;
+  l.names = {"x", "y", "z", "yaw", "pitch"};
+  l.lower = {-R, -R, config_.min_z_m, -M_PI, -0.5 * M_PI};
+  l.upper = {R, R, config_.max_z_m, M_PI, 0.5 * M_PI};
+  l.continuous = {false, false, false, true, false};
+  return l;
 }
 
 MotionResult PointArmMotion::reach(const WorldState& state, int object_id,

@@ -187,5 +187,80 @@ TEST_F(PlanValidatorTest, RejectsPickingWithAFullGripper) {
   EXPECT_TRUE(mentions(r, "while the gripper holds object 36")) << r.summary();
 }
 
+TEST_F(PlanValidatorTest, RejectsAWaypointPastAJointLimit) {
+  PlanResult p = plan_;
+  const std::size_t i = index(ActionKind::PickUp, 36);
+  auto& wp = p.actions[i].arm_trajectory.waypoints;
+  ASSERT_GE(wp.size(), 3u);
+  wp[1][4] = 1.7;  // the point arm's pitch is limited to +-pi/2
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(r.names(static_cast<int>(i) + 1, rule::kJointLimits)) << r.fullText();
+  EXPECT_TRUE(mentions(r, "joint pitch at 1.7 is outside its limits")) << r.fullText();
+}
+
+TEST_F(PlanValidatorTest, RejectsTheGripperThroughTheRobotsBody) {
+  PlanResult p = plan_;
+  const std::size_t i = index(ActionKind::PickUp, 36);
+  auto& wp = p.actions[i].arm_trajectory.waypoints;
+  std::vector<double> body = wp.front();
+  body[0] = 0.05;  // 5 cm ahead of the base centre: inside the body column
+  body[1] = 0.0;
+  wp.insert(wp.begin() + 1, {body, wp.front()});
+  p.actions[i].arm_trajectory.contact_begin += 2;
+  p.actions[i].arm_trajectory.contact_end += 2;
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(r.names(static_cast<int>(i) + 1, rule::kSelfCollision)) << r.fullText();
+  EXPECT_FALSE(r.names(static_cast<int>(i) + 1, rule::kStaticCollision)) << r.fullText();
+}
+
+// The contact allowed is the approach the point arm plans (8 cm) plus 1 cm, not 20 cm.
+TEST_F(PlanValidatorTest, ContactIsAllowedOnlyOverThePlannedApproach) {
+  EXPECT_NEAR(plan_rules::contactTravelLimitM(*geometry_), 0.09, 1e-12);
+  PlanResult p = plan_;
+  const std::size_t i = index(ActionKind::PickUp, 36);
+  ArmTrajectory& t = p.actions[i].arm_trajectory;
+  ASSERT_TRUE(t.hasContact());
+  const Pose2D& base = p.actions[i].base;
+  const Vec3 a = geometry_->tcpPose(base, t.waypoints.back()).translation() -
+                 geometry_->tcpPose(base, t.waypoints[t.contact_begin]).translation();
+  // The pre-grasp 2.5 cm further back: 10.5 cm in contact.
+  const Vec3 d_B = Eigen::AngleAxisd(-base.yaw, Vec3::UnitZ()) * (-0.025 * a.normalized());
+  auto& q = t.waypoints[t.contact_begin];
+  q[0] += d_B.x();
+  q[1] += d_B.y();
+  const auto r = check(p);
+  EXPECT_TRUE(r.names(static_cast<int>(i) + 1, rule::kContact)) << r.fullText();
+  EXPECT_TRUE(mentions(r, "at most 0.09 m")) << r.fullText();
+}
+
+TEST_F(PlanValidatorTest, RejectsAPlanThatStartsFromAnotherWorld) {
+  PlanResult p = plan_;
+  p.initial.base.x += 0.3;
+  p.initial.X_WO.erase(p.initial.X_WO.begin());
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(r.names(0, rule::kInitialState)) << r.fullText();
+}
+
+TEST_F(PlanValidatorTest, RejectsConfigurationsOfTheWrongSizeWithoutThrowing) {
+  PlanResult p = plan_;
+  p.actions[index(ActionKind::PickUp, 36)].arm_trajectory.waypoints[1].push_back(0.0);
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(mentions(r, "has 6 values, the arm has 5 joints")) << r.fullText();
+}
+
+TEST_F(PlanValidatorTest, EveryIssueNamesItsRule) {
+  PlanResult p = plan_;
+  p.actions[index(ActionKind::PickUp, 1)].arm_trajectory.waypoints.front()[0] += 0.1;
+  p.actions.back().after.base.x += 1.0;
+  const auto r = check(p);
+  ASSERT_FALSE(r.valid);
+  for (const auto& i : r.issues) EXPECT_FALSE(i.rule.empty()) << i.message;
+  EXPECT_NE(r.summary().find("[continuity]"), std::string::npos) << r.summary();
+}
+
 }  // namespace
 }  // namespace octoclear::tamp

@@ -53,6 +53,10 @@ struct CollisionReport {
   bool static_map = false;
   std::vector<int> object_ids;   ///< movable objects touched, ascending, unique
   bool held_object = false;      ///< the held object touches the table, map or an object
+  /// When `self`: the first pair found touching, link indices (RobotModel::links()); the
+  /// first is -1 when it is the held object that touches link `self_link_b`.
+  int self_link_a = -1;
+  int self_link_b = -1;
   bool any() const { return table || self || static_map || held_object || !object_ids.empty(); }
   /// True when something other than movable objects collides.
   bool fixedObstacle() const { return table || self || static_map; }
@@ -65,6 +69,11 @@ struct PathCheckReport {
   int first_fixed_collision_index = -1;  ///< interpolated sample index of that, -1 when none
   std::vector<int> object_ids;      ///< every movable object touched anywhere, ascending
   int samples_checked = 0;
+  bool self = false;                ///< the robot (or its held object) touched itself somewhere
+  bool table_or_map = false;        ///< the table, a wall or the static map was touched somewhere
+  int first_self_collision_index = -1;  ///< interpolated sample index of the first self contact
+  int self_link_a = -1;             ///< that contact's pair (CollisionReport::self_link_a/_b)
+  int self_link_b = -1;
 };
 
 /// An object held in the gripper, fixed relative to the TCP.

@@ -107,10 +107,26 @@ struct BaseMoveResult {
 
 /// What a path touches: ids of movable objects it collides with, and whether it hits the
 /// table, one of its walls or the static map.
+/// `hits_static` covers every fixed obstacle, the robot's own body included; `hits_self` and
+/// `hits_scene` say which (a motion level that cannot tell leaves both false).
 struct PathCheck {
   std::vector<int> colliding_ids;
   bool hits_static = false;
+  bool hits_self = false;    ///< a link (or the held object) touches the robot's own body
+  bool hits_scene = false;   ///< the table, a wall or the static map is touched
+  std::string self_contact;  ///< when hits_self: which parts touch, e.g. "r_forearm_link and base_link"
   bool free() const { return colliding_ids.empty() && !hits_static; }
+};
+
+/// Position limits of the arm's joints (the URDF's for a robot), in the joints' units
+/// (radians, metres). A continuous joint has none. Empty when the motion level has no joints
+/// with limits.
+struct JointLimits {
+  std::vector<std::string> names;  ///< joint names, in configuration order
+  std::vector<double> lower;
+  std::vector<double> upper;
+  std::vector<bool> continuous;    ///< true: no limit (wraps around)
+  bool empty() const { return names.empty(); }
 };
 
 /// The motion level. Implementations are constructed for one Scene (table, static map, object
@@ -165,6 +181,15 @@ class MotionInterface {
   }
   /// Number of planner calls made so far (reach, place, moveBase).
   virtual long calls() const = 0;
+
+  // What the validator checks plans against (plan_rules.h); defaults suit a motion level
+  // without joints or approach of its own.
+  /// The arm's joint position limits. Default: none (empty).
+  virtual JointLimits jointLimits() const { return {}; }
+  /// The longest straight TCP travel, metres, of the approach (pre-grasp to grasp) or the
+  /// departure (release to back-off) this motion level plans: the part of a path in which the
+  /// gripper may touch its own object. Default 0.10 m (the robot's pre-grasp distance).
+  virtual double contactTravelM() const { return 0.10; }
 };
 
 }  // namespace octoclear::tamp

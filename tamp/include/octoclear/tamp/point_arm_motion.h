@@ -28,6 +28,14 @@ struct PointArmConfig {
   double top_tcp_depth_m = 0.02;     ///< TCP below the object's top (top grasp)
   double base_radius_m = 0.33;       ///< base footprint (disc)
   double step_m = 0.005;             ///< collision-check resolution along a path
+  /// The robot's own body the gripper must keep out of: a vertical column of this radius about
+  /// the base centre, from the floor up to body_top_z_m above the table top.
+  double body_radius_m = 0.15;
+  double body_top_z_m = 1.0;
+  /// Joint limits: the TCP's height above the table top (x and y within +-reach_m, the pitch
+  /// within +-pi/2, the yaw continuous).
+  double min_z_m = -0.3;
+  double max_z_m = 0.8;
 };
 
 /// The point arm (see the file comment); MotionInterface's methods are documented there.
@@ -52,6 +60,8 @@ class PointArmMotion : public MotionInterface {
   PathCheck checkArmPath(const WorldState& state, const ArmTrajectory& trajectory) const override;
   PathCheck checkBasePath(const WorldState& state, const BaseTrajectory& trajectory) const override;
   long calls() const override { return calls_; }
+  JointLimits jointLimits() const override;
+  double contactTravelM() const override { return config_.approach_m; }
 
   const PointArmConfig& config() const { return config_; }
 
@@ -63,6 +73,9 @@ class PointArmMotion : public MotionInterface {
   /// `wall` is given, it is set when the gripper or the held object enters a wall.
   std::vector<int> touched(const WorldState& state, const ArmTrajectory& t, int skip_id,
                            bool skip_only_last_segment, bool* wall = nullptr) const;
+  /// What of the gripper or the held object enters the robot's own body along the path ("" when
+  /// nothing does).
+  std::string selfContact(const WorldState& state, const ArmTrajectory& t) const;
 
   world_model::Table table_;
   std::vector<Footprint> walls_;  ///< the table's walls (world_model::wallBoxes), seen from above

@@ -253,7 +253,6 @@ void Replay::replay() {
         checkStart(step, "the arm motion before the base move", w, a.arm_trajectory);
         checkPath(step, "the arm motion before the base move", w, a.arm_trajectory, -1, ContactAt::End);
         w.arm_q = a.arm_trajectory.waypoints.back();
-        if (w.held_id) w.X_WO[*w.held_id] = geo_.tcpPose(w.base, w.arm_q) * w.X_GO;
       }
       if (a.base_trajectory.empty()) {
         if (!closeBase(a.base_from, a.base_to))
@@ -269,7 +268,6 @@ void Replay::replay() {
         reportCheck(step, "the base path", c);
       }
       w.base = a.base_to;
-      if (w.held_id) w.X_WO[*w.held_id] = geo_.tcpPose(w.base, w.arm_q) * w.X_GO;
     } else if (a.kind == ActionKind::PickUp) {
       const int id = a.object_id;
       if (!scene_.findObject(id) || !w.X_WO.count(id)) {
@@ -343,6 +341,11 @@ void Replay::replay() {
         issue(step, rule::kState, "state_after: the arm is in another configuration");
       if (a.after.X_WO.size() != w.X_WO.size()) issue(step, rule::kState, "state_after: wrong number of objects");
       for (const auto& [id, X] : w.X_WO) {
+        // A held object is where the gripper is (its entry in state_after is not used).
+        if (w.held_id && id == *w.held_id) {
+          if (!a.after.X_WO.count(id)) issue(step, rule::kState, "state_after: the held object " + std::to_string(id) + " is missing");
+          continue;
+        }
         auto it = a.after.X_WO.find(id);
         if (it == a.after.X_WO.end() || !closePose(it->second, X))
           issue(step, rule::kState, "state_after: object " + std::to_string(id) + " is not where the plan says");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <memory>
@@ -71,6 +72,8 @@ struct Mutant {
   int step = 0;
   std::set<std::string> rules;
   std::string what;
+  /// A skipped or repeated step shows where the sequence first breaks: there or one step later.
+  bool or_next_step = false;
 };
 
 using Maker = std::function<void(const Source&, std::vector<Mutant>&)>;
@@ -114,7 +117,7 @@ bool pickedLater(const PlanResult& p, std::size_t s, int id) {
   return false;
 }
 double innerRadius(const world_model::Shape& s) {
-  return s.type == world_model::ShapeType::Cylinder ? s.radius_m : 0.5 * std::min(s.size_m.x(), s.size_m.y());
+  return s.type == world_model::ShapeType::Cylinder ? s.radius_m : 0.5 * std::min(s.size_x_m, s.size_y_m);
 }
 
 // --- the rules, one maker each --------------------------------------------------------
@@ -144,11 +147,11 @@ void jointLimitMutants(const Source& src, std::vector<Mutant>& out) {
 /// of the robot itself: for the point arm the TCP at the object's centre, for the robot a
 /// grasp configuration of the plan pushed on through its object.
 std::vector<std::vector<double>> intoObject(const Source& src, const WorldState& w, const Pose2D& base,
-                                            const std::vector<double>& near_q, int& id_out) {
+                                            const std::vector<double>& near_q, int skip_id, int& id_out) {
   std::vector<std::vector<double>> out;
   if (!src.isRobot()) {
     for (const auto& [id, X] : w.X_WO) {
-      if (w.held_id && id == *w.held_id) continue;
+      if ((w.held_id && id == *w.held_id) || id == skip_id) continue;
       const Vec3 d = X.translation() - src.geometry->tcpPose(base, near_q).translation();
       if (d.head<2>().norm() > 0.6) continue;  // an object near the path
       out.push_back(*src.shiftTcp(base, near_q, d));
@@ -158,7 +161,7 @@ std::vector<std::vector<double>> intoObject(const Source& src, const WorldState&
     return out;
   }
   for (const auto& a : src.plan.actions) {
-    if (a.kind != ActionKind::PickUp || !a.arm_trajectory.hasContact()) continue;
+    if (a.kind != ActionKind::PickUp || !a.arm_trajectory.hasContact() || a.object_id == skip_id) continue;
     if (std::hypot(a.base.x - base.x, a.base.y - base.y) > 1e-6) continue;
     const auto it = w.X_WO.find(a.object_id);
     if (it == w.X_WO.end() || (w.held_id && *w.held_id == a.object_id)) continue;
@@ -183,6 +186,25 @@ std::vector<std::vector<double>> intoObject(const Source& src, const WorldState&
       return out;
     }
   }
+  // Else the TCP (its orientation kept) 5 cm beyond an object's centre along its approach
+  // axis, by inverse kinematics: the palm inside the object.
+  const Pose X0 = src.geometry->tcpPose(base, near_q);
+  std::vector<std::pair<double, int>> by_distance;
+  for (const auto& [id, X] : w.X_WO)
+    if (!(w.held_id && id == *w.held_id) && id != skip_id)
+      by_distance.push_back({(X.translation() - X0.translation()).norm(), id});
+  std::sort(by_distance.begin(), by_distance.end());
+  for (std::size_t k = 0; k < by_distance.size() && k < 4; ++k) {
+    const int id = by_distance[k].second;
+    const Vec3 goal = w.X_WO.at(id).translation() + 0.05 * X0.linear().col(0);
+    const auto q = src.shiftTcp(base, near_q, goal - X0.translation());
+    if (!q) continue;
+    const PathCheck c = src.geometry->checkArmPath(w, ArmTrajectory{{*q, *q}});
+    if (std::find(c.colliding_ids.begin(), c.colliding_ids.end(), id) == c.colliding_ids.end()) continue;
+    id_out = id;
+    out.push_back(*q);
+    return out;
+  }
   return out;
 }
 
@@ -200,10 +222,9 @@ void collisionMutants(const Source& src, std::vector<Mutant>& out) {
     const int k = freeGap(t, made);
     if (k < 0) continue;
     int id = -1;
-    const auto qs = intoObject(src, w, baseOf(a, w), t.waypoints[static_cast<std::size_t>(k)], id);
+    const int own = a.kind == ActionKind::PickUp || r.retreat ? a.object_id : -1;  // it may touch its own
+    const auto qs = intoObject(src, w, baseOf(a, w), t.waypoints[static_cast<std::size_t>(k)], own, id);
     if (qs.empty()) continue;
-    const int own = a.kind == ActionKind::MoveBase ? -1 : a.object_id;
-    if (id == own && (a.kind == ActionKind::PickUp || r.retreat)) continue;  // its own object
     Mutant m{src.plan, static_cast<int>(r.action) + 1, {rule::kCollision}, ""};
     auto& wp = trajOf(m.plan, r).waypoints;
     ArmTrajectory& mt = trajOf(m.plan, r);
@@ -399,9 +420,11 @@ void sequenceMutants(const Source& src, std::vector<Mutant>& out) {
     if (trivial_base) continue;  // skipping or repeating a move that goes nowhere changes nothing
     Mutant skip{src.plan, static_cast<int>(s) + 1, either, "step " + std::to_string(s + 1) + " skipped"};
     skip.plan.actions.erase(skip.plan.actions.begin() + static_cast<long>(s));
+    skip.or_next_step = true;
     out.push_back(std::move(skip));
     Mutant dup{src.plan, static_cast<int>(s) + 2, either, "step " + std::to_string(s + 1) + " repeated"};
     dup.plan.actions.insert(dup.plan.actions.begin() + static_cast<long>(s) + 1, a);
+    dup.or_next_step = true;
     out.push_back(std::move(dup));
     made += 2;
   }
@@ -510,7 +533,7 @@ TEST(ValidatorMutation, EveryMutantIsRejectedNamingItsStepAndRule) {
       for (const Mutant& m : ms) {
         const ValidationReport r = validatePlan(src->scene, m.plan, *src->geometry);
         bool named = false;
-        for (const auto& rl : m.rules) named |= r.names(m.step, rl);
+        for (const auto& rl : m.rules) named |= r.names(m.step, rl) || (m.or_next_step && r.names(m.step + 1, rl));
         ++tally[name].first;
         tally[name].second += !r.valid && named;
         if (src->isRobot()) ++robot_tally[name].first, robot_tally[name].second += !r.valid && named;

@@ -32,8 +32,8 @@ Planned planned(const std::string& name, const std::string& motion) {
   Planned p;
   p.dir = scratchDir(name);
   auto c = octoclear::world_model::generatorPreset("paper");
-  c.objects = 15;
-  c.seed = 2;
+  c.objects = 25;  // obstacles in the way: a plan of several steps
+  c.seed = 3;
   p.scene = p.dir / "scene.json";
   octoclear::world_model::saveScene(p.scene, octoclear::world_model::generateScene(c));
   const int rc = runCli("plan --scene " + p.scene.string() + " --motion " + motion + " --no-timing --out " +
@@ -71,6 +71,7 @@ TEST(ValidateCli, ABrokenPlanListsEveryReasonWithStepAndRule) {
       break;
     }
   ASSERT_GE(first_arm, 0);
+  ASSERT_LT(first_arm + 1, static_cast<int>(j["actions"].size()));
   j["actions"][first_arm]["arm_trajectory"][1][4] = 2.0;  // pitch past +pi/2
   auto& last = j["actions"].back()["state_after"]["base"];
   last["x"] = last["x"].get<double>() + 0.2;

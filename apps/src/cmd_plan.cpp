@@ -109,7 +109,15 @@ int runPlan(const PlanOptions& o) {
             << s.moved_twice_or_more << " moved twice or more, " << s.replanning_rounds << " replanning rounds, "
             << s.task_planner_calls << " task-planner calls, " << s.motion_planner_calls << " motion-planner calls, "
             << s.total_s << " s" << (result.time_capped ? " (wall-clock cap hit)" : "") << "\n"
-            << "  validator: " << (report.valid ? "valid" : "REJECTED") << "\n"
+            << "  validator: " << (report.valid ? "valid" : "REJECTED") << "\n";
+  if (result.optimum) {
+    const auto& op = *result.optimum;
+    std::cout << "  optimum: " << (op.proven ? "proven " : "bounded ") << op.lower_bound;
+    if (op.upper_bound != op.lower_bound)
+      std::cout << " .. " << (op.upper_bound < 0 ? std::string("?") : std::to_string(op.upper_bound));
+    std::cout << " object(s) to move" << (op.proven ? "" : " (" + op.why_not_proven + ")") << "\n";
+  }
+  std::cout
             << "  wrote " << (out / "plan.json").string() << ", plan.txt, plan.png\n";
   if (!report.valid) {
     std::cerr << "octoclear plan: the validator rejects the plan:\n" << report.summary() << "\n";
@@ -135,8 +143,9 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
   sub->add_option("--scene", o->scene, "Scene JSON (octoclear.scene/1) to plan on")->required()->check(CLI::ExistingFile);
   sub->add_option("--target", o->target, "Id of the object to grasp (default: the scene's target_id)");
   sub->add_option("--method", o->method, "Where obstacles go: ngr (paper), srivastava (random free spot), "
-                                         "dogar (NGR of the target only) (default: ngr)")
-      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+                                         "dogar (NGR of the target only), optimal (the exact minimum with a certificate, docs/optimal.md) "
+                                         "(default: ngr)")
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar", "optimal"}));
   sub->add_option("--grasps", o->grasps, "Grasp families: side, top or all (default: side, as in the paper)")
       ->check(CLI::IsMember({"side", "top", "all"}));
   sub->add_option("--seed", o->seed, "Seed of every random choice (default: 0)");

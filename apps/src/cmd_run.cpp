@@ -171,7 +171,7 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 200));
   b->add_option("--scenes", bc->scenes, "Scenes per size (default: " + std::to_string(bc->scenes) + ")")
       ->check(CLI::PositiveNumber);
-  b->add_option("--methods", bc->methods, "Methods, comma-separated, from ngr, srivastava, dogar (default: " + joinList(bc->methods) + ")")
+  b->add_option("--methods", bc->methods, "Methods, comma-separated, from ngr, srivastava, dogar, optimal (default: " + joinList(bc->methods) + ")")
       ->delimiter(',')
       ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
   b->add_flag("--perceive", bc->perceive,

@@ -48,6 +48,7 @@ std::string methodTitle(const std::string& m) {
   if (m == "ngr") return "ngr (paper's method)";
   if (m == "srivastava") return "srivastava (baseline)";
   if (m == "dogar") return "dogar (target-only NGR)";
+  if (m == "optimal") return "optimal (exact minimum)";
   return m;
 }
 
@@ -164,6 +165,66 @@ std::vector<PairedStats> pairedBySize(const SummaryInput& in) {
   return out;
 }
 
+/// One size against the optimum (method "optimal"): over the (scene, repeat) units whose
+/// optimum is proven, per other method with a validated plan there, its obstacles moved minus
+/// the optimum. Units without a proven optimum are counted apart, never mixed in.
+struct OptimumStats {
+  int units = 0;               ///< units with an optimal row
+  int proven = 0;              ///< of them, with a proven optimum
+  int unproven = 0;            ///< units without a proven optimum (bounded only, or no plan)
+  double optimum_mean = NAN;   ///< mean proven optimum
+  std::vector<std::string> methods;   ///< the other methods, in the bench's order
+  std::vector<int> paired;            ///< proven units where the method validated
+  std::vector<double> excess_mean;    ///< mean (obstacles moved - optimum) over those
+  std::vector<int> optimal;           ///< of those, units where the method moved exactly the optimum
+  std::vector<int> below;             ///< units where it moved fewer (a path outside the model)
+};
+
+bool hasOptimal(const std::vector<std::string>& methods) {
+  return std::find(methods.begin(), methods.end(), "optimal") != methods.end();
+}
+
+OptimumStats optimumStats(const SummaryInput& in, int size) {
+  OptimumStats o;
+  std::map<std::pair<int, int>, const RunRow*> opt;
+  std::map<std::pair<int, int>, std::map<std::string, const RunRow*>> others;
+  for (const auto& r : in.rows) {
+    if (r.objects != size) continue;
+    if (r.method == "optimal") opt[{r.scene_index, r.repeat}] = &r;
+    else if (r.validated) others[{r.scene_index, r.repeat}][r.method] = &r;
+  }
+  for (const auto& m : in.methods)
+    if (m != "optimal") o.methods.push_back(m);
+  o.paired.assign(o.methods.size(), 0);
+  o.optimal.assign(o.methods.size(), 0);
+  o.below.assign(o.methods.size(), 0);
+  std::vector<double> optimum;
+  std::vector<std::vector<double>> excess(o.methods.size());
+  for (const auto& [unit, r] : opt) {
+    ++o.units;
+    if (!(r->opt_proven && r->validated)) {
+      ++o.unproven;
+      continue;
+    }
+    ++o.proven;
+    optimum.push_back(r->opt_lower);
+    const auto it = others.find(unit);
+    if (it == others.end()) continue;
+    for (std::size_t i = 0; i < o.methods.size(); ++i) {
+      const auto m = it->second.find(o.methods[i]);
+      if (m == it->second.end()) continue;
+      const int d = m->second->obstacles_moved - r->opt_lower;
+      ++o.paired[i];
+      excess[i].push_back(d);
+      if (d == 0) ++o.optimal[i];
+      if (d < 0) ++o.below[i];
+    }
+  }
+  o.optimum_mean = mean(optimum);
+  for (const auto& e : excess) o.excess_mean.push_back(mean(e));
+  return o;
+}
+
 }  // namespace
 
 std::string summaryMarkdown(const SummaryInput& in) {
@@ -275,6 +336,40 @@ std::string summaryMarkdown(const SummaryInput& in) {
           if (in.methods[i] != "srivastava") md << " " << ratioCell(p.moves_ratio[i], "–") << " |";
         md << "\n";
       }
+    }
+  }
+
+  if (hasOptimal(in.methods)) {
+    md << "\n## Against the optimum\n\n"
+          "The optimum is the minimum number of objects to move before the target can be grasped, "
+          "relative to the motion level's paths and the discretisation (docs/optimal.md). Only "
+          "(scene, repeat) units with a proven optimum (its lower bound met by a validated plan) are "
+          "compared; the others are counted apart. Per method: mean excess over the optimum "
+          "(obstacles moved minus the optimum, on the proven units where the method validated) / "
+          "share of those units solved optimally (n); `below` counts units where a method moved "
+          "fewer objects than the optimum (a path outside the optimum's model, e.g. one found "
+          "around an object by a re-check), never hidden.\n\n";
+    md << "| objects | optimum (mean) | proven / units | not proven |";
+    for (const auto& m : in.methods)
+      if (m != "optimal") md << " " << methodTitle(m) << " |";
+    md << "\n|---|---|---|---|";
+    for (std::size_t i = 1; i < in.methods.size(); ++i) md << "---|";
+    md << "\n";
+    for (int n : in.sizes) {
+      const OptimumStats o = optimumStats(in, n);
+      md << "| " << n << " | " << (std::isnan(o.optimum_mean) ? std::string("–") : fixed(o.optimum_mean, 2)) << " | "
+         << o.proven << " / " << o.units << " | " << o.unproven << " |";
+      for (std::size_t i = 0; i < o.methods.size(); ++i) {
+        if (o.paired[i] == 0) {
+          md << " – |";
+          continue;
+        }
+        md << " +" << fixed(o.excess_mean[i], 2) << " / " << fixed(100.0 * o.optimal[i] / o.paired[i], 0) << "% (n = "
+           << o.paired[i] << ")";
+        if (o.below[i] > 0) md << ", below: " << o.below[i];
+        md << " |";
+      }
+      md << "\n";
     }
   }
 
@@ -420,6 +515,26 @@ std::string summaryTerminal(const SummaryInput& in) {
             out << "  " << in.methods[i] << " " << ratioCell(p.moves_ratio[i], "-");
         out << "\n";
       }
+    }
+  }
+  if (hasOptimal(in.methods)) {
+    out << "against the optimum (proven units only): objects, optimum mean, proven/units, not proven, then "
+           "excess / share optimal (n) per method\n";
+    for (int n : in.sizes) {
+      const OptimumStats o = optimumStats(in, n);
+      out << "  " << n << "  optimum " << (std::isnan(o.optimum_mean) ? std::string("-") : fixed(o.optimum_mean, 2))
+          << "  proven " << o.proven << "/" << o.units << "  not proven " << o.unproven;
+      for (std::size_t i = 0; i < o.methods.size(); ++i) {
+        out << "  " << o.methods[i] << " ";
+        if (o.paired[i] == 0) {
+          out << "-";
+          continue;
+        }
+        out << "+" << fixed(o.excess_mean[i], 2) << " / " << fixed(100.0 * o.optimal[i] / o.paired[i], 0) << "% ("
+            << o.paired[i] << ")";
+        if (o.below[i] > 0) out << " below " << o.below[i];
+      }
+      out << "\n";
     }
   }
   return out.str();

@@ -241,6 +241,9 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
       row.time_capped = plan.time_capped;
       row.obstructions_dropped = plan.obstructions_dropped;
       row.base_moves_merged = plan.base_moves_merged;
+      row.opt_lower = plan.opt_lower;
+      row.opt_upper = plan.opt_upper;
+      row.opt_proven = plan.opt_proven;
       row.times.plan_ms = plan.plan_ms;
       row.times.task_planner_ms = plan.task_planner_ms;
       row.times.motion_planner_ms = plan.motion_planner_ms;

@@ -119,6 +119,10 @@ struct PlanOutcome {
   bool time_capped = false;        ///< the wall-clock safety cap ended the run
   int obstructions_dropped = 0;    ///< obstructs facts dropped by re-checks before moving an obstacle
   int base_moves_merged = 0;       ///< base moves folded or dropped by plan compaction
+  /// --method optimal: the bounds on the minimum number of objects to move (-1: not known) and
+  /// whether they meet with a validated certificate plan (tamp/optimal.h).
+  int opt_lower = -1, opt_upper = -1;
+  bool opt_proven = false;
   double plan_ms = 0, task_planner_ms = 0, motion_planner_ms = 0, validate_ms = 0;
   std::string plan_json;           ///< plan.json text ("" when there is no plan)
   std::string listing;             ///< the readable listing ("" when there is no plan)
@@ -165,6 +169,9 @@ struct RunRow {
   int base_moves_merged = 0;
   int repeat = 0;                 ///< `bench --repeats`: which planning of the scene (0-based)
   std::uint64_t plan_seed = 0;    ///< the seed the planner got (the scene's seed for repeat 0)
+  /// method optimal: lower and upper bound of the optimum (-1: none) and whether it is proven.
+  int opt_lower = -1, opt_upper = -1;
+  bool opt_proven = false;
 };
 
 /// Runs one job: generate the scene, optionally render and perceive it, plan, validate.

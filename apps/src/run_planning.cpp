@@ -25,7 +25,7 @@ namespace octoclear::apps {
 namespace wm = octoclear::world_model;
 
 const std::vector<std::string>& knownMethods() {
-  static const std::vector<std::string> methods{"ngr", "srivastava", "dogar"};
+  static const std::vector<std::string> methods{"ngr", "srivastava", "dogar", "optimal"};
   return methods;
 }
 
@@ -265,6 +265,11 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
   out.time_capped = r.time_capped;
   out.obstructions_dropped = r.stats.obstructions_dropped;
   out.base_moves_merged = r.stats.base_moves_merged;
+  if (r.optimum) {
+    out.opt_lower = r.optimum->lower_bound;
+    out.opt_upper = r.optimum->upper_bound;
+    out.opt_proven = r.optimum->proven;
+  }
   out.validate_ms = NAN;
   if (!out.success) return out;
 

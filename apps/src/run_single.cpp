@@ -143,7 +143,7 @@ int runSingle(const RunOptions& o) {
   if (o.cloud && o.scene) throw Error("give --cloud or --scene, not both");
   bool known = false;
   for (const auto& m : knownMethods()) known = known || m == o.method;
-  if (!known) throw Error("--method: unknown method '" + o.method + "' (known: ngr, srivastava, dogar)");
+  if (!known) throw Error("--method: unknown method '" + o.method + "' (known: ngr, srivastava, dogar, optimal)");
 
   const std::vector<std::string> outputs{
       "input_scene.json", "input_cloud.pcd", "scene.json", "labels.pcd", "perception.png",

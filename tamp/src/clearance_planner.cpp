@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "octoclear/tamp/footprint.h"
+#include "octoclear/tamp/optimal.h"
 #include "octoclear/tamp/pose_generation.h"
 #include "octoclear/tamp/validator.h"
 #include "octoclear/world_model/atomic_file.h"
@@ -22,6 +23,7 @@ const char* toString(Method m) {
     case Method::Ngr: return "ngr";
     case Method::Srivastava: return "srivastava";
     case Method::Dogar: return "dogar";
+    case Method::Optimal: return "optimal";
   }
   return "?";
 }
@@ -30,7 +32,8 @@ Method methodFromString(const std::string& s) {
   if (s == "ngr") return Method::Ngr;
   if (s == "srivastava") return Method::Srivastava;
   if (s == "dogar") return Method::Dogar;
-  throw Error("unknown method '" + s + "': expected ngr, srivastava or dogar");
+  if (s == "optimal") return Method::Optimal;
+  throw Error("unknown method '" + s + "': expected ngr, srivastava, dogar or optimal");
 }
 
 GraspSet graspSetFromString(const std::string& s) {
@@ -1513,6 +1516,7 @@ PlanResult Run::run() {
 
 PlanResult planClearance(const world_model::Scene& scene, const TampConfig& config,
                          MotionInterface& motion, TaskPlanner& task_planner) {
+  if (config.method == Method::Optimal) return planOptimal(scene, config, motion);
   Run run(scene, config, motion, task_planner);
   PlanResult result = run.run();
   std::vector<WorldState> states{result.initial};

@@ -204,6 +204,14 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
     rounds.push_back({{"round", r.round}, {"planned_actions", r.planned_actions},
                       {"verified_actions", r.verified_actions}, {"outcome", r.outcome}, {"learned", r.learned}});
   j["rounds"] = rounds;
+  if (p.optimum) {
+    const OptimumReport& o = *p.optimum;
+    j["optimum"] = {{"lower_bound", o.lower_bound},     {"upper_bound", o.upper_bound},
+                    {"proven", o.proven},               {"closure_objects", o.closure_objects},
+                    {"alternatives", o.alternatives},   {"motion_calls", o.motion_calls},
+                    {"search_nodes", o.search_nodes},   {"certificate_attempts", o.certificate_attempts},
+                    {"why_not_proven", o.why_not_proven}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -320,6 +328,20 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
         for (const auto& f : r["learned"]) rr.learned.push_back(f.get<std::string>());
       p.rounds.push_back(rr);
     }
+  if (j.contains("optimum")) {
+    const auto& x = j["optimum"];
+    OptimumReport o;
+    o.lower_bound = x.value("lower_bound", 0);
+    o.upper_bound = x.value("upper_bound", -1);
+    o.proven = x.value("proven", false);
+    o.closure_objects = x.value("closure_objects", 0);
+    o.alternatives = x.value("alternatives", 0);
+    o.motion_calls = x.value("motion_calls", 0L);
+    o.search_nodes = x.value("search_nodes", 0L);
+    o.certificate_attempts = x.value("certificate_attempts", 0);
+    o.why_not_proven = x.value("why_not_proven", std::string());
+    p.optimum = o;
+  }
   return p;
 }
 
@@ -405,6 +427,15 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p, bo
       << p.stats.motion_planner_calls << " motion-planner calls";
   if (include_timing && p.stats.total_s > 0) out << ", " << std::setprecision(3) << p.stats.total_s << " s";
   out << "\n";
+  if (p.optimum) {
+    const OptimumReport& o = *p.optimum;
+    out << "Optimum: " << (o.proven ? "proven " : "bounded ") << o.lower_bound;
+    if (o.upper_bound != o.lower_bound) out << " .. " << (o.upper_bound < 0 ? std::string("?") : std::to_string(o.upper_bound));
+    out << " object(s) to move (" << o.closure_objects << " objects in the blocking closure, " << o.alternatives
+        << " alternatives probed, " << o.search_nodes << " search nodes)";
+    if (!o.proven) out << "; not proven: " << o.why_not_proven;
+    out << "\n";
+  }
   if (!p.success()) out << "Outcome: " << toString(p.status) << ": " << p.reason << "\n";
   for (const auto& a : p.assumptions) out << "Assumption: " << a << "\n";
   (void)scene;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "octoclear/tamp/motion_interface.h"
+#include "octoclear/tamp/optimal_report.h"
 #include "octoclear/tamp/problem.h"
 #include "octoclear/tamp/swept_region.h"
 #include "octoclear/tamp/task_planner.h"
@@ -26,10 +27,11 @@ enum class Method {
   Ngr,         ///< the paper's: clearance locations outside the full NGR
   Srivastava,  ///< baseline: plain put-down at a random free placement location, no obstacle facts
   Dogar,       ///< NGR made of the target's part only
+  Optimal,     ///< the exact optimum with a certificate plan (optimal.h, planOptimal)
 };
-/// "ngr", "srivastava", "dogar".
+/// "ngr", "srivastava", "dogar", "optimal".
 const char* toString(Method m);
-/// Parses "ngr", "srivastava", "dogar". Throws octoclear::Error naming the value otherwise.
+/// Parses "ngr", "srivastava", "dogar", "optimal". Throws octoclear::Error naming the value otherwise.
 Method methodFromString(const std::string& s);
 /// Parses "side", "top", "all". Throws octoclear::Error otherwise.
 GraspSet graspSetFromString(const std::string& s);
@@ -210,6 +212,8 @@ struct PlanResult {
   /// What the plan assumes about space nobody has seen (MotionInterface::assumptions), e.g.
   /// "space hidden by OBJECT3 assumed free after it was moved: 120 voxels".
   std::vector<std::string> assumptions;
+  /// Method::Optimal only: the bounds on the optimum and their certificate.
+  std::optional<OptimumReport> optimum;
   bool success() const { return status == PlanStatus::Success; }
 };
 

@@ -1,0 +1,85 @@
+#pragma once
+/// The exact optimum of the clearance problem (`--method optimal`, docs/optimal.md): the
+/// minimum number of objects that must be moved before the target can be grasped, with a
+/// certificate. Two parts:
+/// - the exact search (pure combinatorics, `solveMinimumClearance`) over a blocking graph: per
+///   object, alternatives (a base pose, a grasp, the motion level's path with the movable
+///   objects ignored), each with the set of objects its path passes;
+/// - `planOptimal`, which builds that graph from the motion level, solves it, and executes the
+///   optimum as a normal, validated plan (upper bound); the exhausted search is the lower bound.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <vector>
+
+#include "octoclear/tamp/clearance_planner.h"
+#include "octoclear/tamp/optimal_report.h"
+
+namespace octoclear::tamp {
+
+/// The blocking graph: for every expanded object, its alternatives' blocker sets (object ids,
+/// any order). An object the search meets without an entry is treated as needing nothing moved
+/// (a relaxation: the bound stays a lower bound; such an object is marked `unknown` in the
+/// solution so the caller can reject it).
+struct BlockingGraph {
+  int target_id = -1;
+  std::map<int, std::vector<std::vector<int>>> alternatives;
+};
+
+/// One set of objects to move, in an order that works, with the alternative each one (and the
+/// target) uses: `choice[o]` indexes BlockingGraph::alternatives[o] (-1 for an unknown object).
+struct ClearanceSolution {
+  std::vector<int> order;       ///< the objects to move, first picked first (the target not included)
+  std::map<int, int> choice;    ///< object (and target) -> alternative index
+  std::vector<int> unknown;     ///< objects of `order` without alternatives in the graph
+  int size() const { return static_cast<int>(order.size()); }
+};
+
+/// Limits of the exact search.
+struct ClearanceSearchConfig {
+  long max_nodes = 2000000;     ///< search nodes over all depths; 0 = unlimited
+  int max_accept_calls = 8;     ///< solutions offered to `accept` before the search gives up
+};
+
+/// What the exact search proved.
+struct ClearanceSearchResult {
+  /// No set smaller than this works (in the relaxation: objects moved are gone, put-downs ignored).
+  int lower_bound = 0;
+  bool exhausted = false;       ///< the search finished: lower_bound is the relaxation's minimum
+  bool infeasible = false;      ///< no set at all works (the target cannot be reached)
+  std::optional<ClearanceSolution> accepted;  ///< the first solution `accept` took
+  int relaxed_minimum = -1;     ///< size of the smallest solution found (-1: none)
+  long nodes = 0;
+  int offered = 0;              ///< solutions offered to `accept`
+  bool budget_hit = false;      ///< max_nodes or max_accept_calls ended the search
+};
+
+/// The minimum |R| such that the target has an alternative with every blocker in R and the
+/// members of R can be ordered so that each has an alternative whose blockers all come before
+/// it (objects outside R never move; the target is never in R). Iterative deepening from the
+/// cheapest target alternative, branch and bound with an admissible bound (the largest number
+/// of new objects some open object needs at least), alternatives that are supersets of another
+/// pruned. Solutions are offered in order of size to `accept` (the certificate plan); a rejected
+/// one lets the search go on (same size first, then larger). Null `accept` takes the first.
+ClearanceSearchResult solveMinimumClearance(const BlockingGraph& graph, const ClearanceSearchConfig& config,
+                                            const std::function<bool(const ClearanceSolution&)>& accept = {});
+
+/// Limits of planOptimal beyond TampConfig (its max_motion_calls and time_budget_s bound the whole run).
+struct OptimalConfig {
+  ClearanceSearchConfig search;
+  /// false (the loop's bases): an object is picked from the first base pose of
+  /// graspBaseCandidates from which some grasp has a path (the loop moves on only when the
+  /// object is out of reach). true: every base pose of that list is an alternative (a lower
+  /// bound for driving around too, and more motion calls).
+  bool all_grasp_bases = false;
+  int max_put_down_attempts = 48;  ///< put-down candidates tried per obstacle
+};
+
+/// `--method optimal`: builds the blocking graph from `motion` (every grasp candidate on the
+/// object, from each grasp base pose, the movable objects ignored, the target kept fixed for the
+/// others), solves it exactly and executes the optimum as a plan held to the validator's rules.
+/// PlanResult::optimum holds the bounds. Throws octoclear::Error on bad input, as planClearance.
+PlanResult planOptimal(const world_model::Scene& scene, const TampConfig& config, MotionInterface& motion,
+                       const OptimalConfig& optimal = {});
+
+}  // namespace octoclear::tamp

@@ -1,0 +1,555 @@
+// `--method optimal` (optimal.h, docs/optimal.md): the blocking graph from the motion level,
+// the exact search over it, and the certificate plan that executes the optimum, every step
+// held to the validator's rules (the validator itself, run on the step from the world before it).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "octoclear/tamp/footprint.h"
+#include "octoclear/tamp/optimal.h"
+#include "octoclear/tamp/pose_generation.h"
+#include "octoclear/tamp/validator.h"
+#include "octoclear/world_model/error.h"
+
+namespace octoclear::tamp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// One way to pick an object: a grasp base pose, a grasp, the motion level's path there
+/// (planned with the movable objects ignored, the target fixed) and the objects it passes.
+struct Alternative {
+  int object_id = -1;
+  Pose2D base;
+  GraspCandidate grasp;
+  MotionResult reach;
+  std::vector<int> blockers;
+  std::optional<SweptRegion> swept;  ///< path + the object's volume, lazily
+};
+
+bool sameQ(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - b[i]) > 1e-6) return false;
+  return true;
+}
+
+class OptimalRun {
+ public:
+  OptimalRun(const world_model::Scene& scene, const TampConfig& cfg, MotionInterface& motion, const OptimalConfig& opt)
+      : scene_(scene), cfg_(cfg), opt_(opt), motion_(motion) {}
+
+  PlanResult run();
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  long motionCalls() const { return motion_.calls() - calls0_; }
+  bool budgetSpent() const {
+    return (cfg_.max_motion_calls > 0 && motionCalls() >= cfg_.max_motion_calls) || elapsed() > cfg_.time_budget_s;
+  }
+  std::string budgetReason() const {
+    if (cfg_.max_motion_calls > 0 && motionCalls() >= cfg_.max_motion_calls)
+      return "the motion budget of " + std::to_string(cfg_.max_motion_calls) + " calls (max_motion_calls) was spent";
+    std::ostringstream os;
+    os << "the wall-clock safety cap of " << cfg_.time_budget_s << " s (time_budget_s) was hit";
+    return os.str();
+  }
+  /// A seed from the question (run seed, object, base index, grasp index, attempt).
+  unsigned seedFor(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::int64_t v : {static_cast<std::int64_t>(cfg_.seed), a, b, c, d})
+      for (int i = 0; i < 8; ++i) {
+        h ^= static_cast<std::uint64_t>(v >> (8 * i)) & 0xffu;
+        h *= 1099511628211ull;
+      }
+    return static_cast<unsigned>((h ^ (h >> 32)) & 0xffffffffu);
+  }
+  /// The motion level's grasp candidates whose TCP lies on the object (the validator's rule;
+  /// the loop drops the others too).
+  std::vector<GraspCandidate> graspsOf(int id, const Pose& X_WO) const {
+    world_model::MovableObject o = *scene_.findObject(id);
+    o.X_WO = X_WO;
+    const ValidatorConfig rules;
+    std::vector<GraspCandidate> kept;
+    for (const auto& g : motion_.grasps(o, cfg_.grasps)) {
+      const Vec3 p = g.X_OG.translation();
+      if (std::abs(p.z()) <= 0.5 * o.shape.height_m + rules.position_tolerance_m &&
+          footprintContains(footprintOf(o.shape, Pose::Identity()), p.head<2>(), rules.position_tolerance_m))
+        kept.push_back(g);
+    }
+    return kept;
+  }
+  /// The validator's verdict on `seg` executed from `from` (nothing held, the arm ready): the
+  /// validator replays it on the scene with the objects where `from` has them (those missing
+  /// left out) and the base at from.base. Otherwise the committed plan's first `prefix`
+  /// actions and `seg` are replayed from the start.
+  bool valid(const WorldState& from, std::size_t prefix, const std::vector<PlanAction>& seg, std::string& why) const {
+    ValidatorConfig vc;
+    vc.require_goal = false;
+    PlanResult p;
+    p.target_id = target_;
+    ValidationReport rep;
+    if (!from.held_id && sameQ(from.arm_q, motion_.readyConfiguration())) {
+      world_model::Scene s = scene_;
+      s.robot.base = from.base;
+      std::vector<world_model::MovableObject> objs;
+      for (auto o : s.objects) {
+        const auto it = from.X_WO.find(o.id);
+        if (it == from.X_WO.end()) continue;
+        o.X_WO = it->second;
+        objs.push_back(o);
+      }
+      s.objects = std::move(objs);
+      p.actions = seg;
+      rep = validatePlan(s, p, motion_, vc);
+    } else {
+      p.actions.assign(res_.actions.begin(), res_.actions.begin() + static_cast<std::ptrdiff_t>(prefix));
+      p.actions.insert(p.actions.end(), seg.begin(), seg.end());
+      rep = validatePlan(scene_, p, motion_, vc);
+    }
+    if (!rep.valid) why = rep.summary();
+    return rep.valid;
+  }
+  const SweptRegion& sweptOf(Alternative& a) {
+    if (!a.swept) {
+      SweptRegion r = SweptRegion::overTable(scene_.table, cfg_.ngr_resolution_m);
+      r.addObject(scene_.findObject(a.object_id)->shape, initial_.X_WO.at(a.object_id));
+      motion_.sweep(a.base, a.reach.trajectory, std::nullopt, r);
+      a.swept = std::move(r);
+    }
+    return *a.swept;
+  }
+  std::vector<Pose2D> basesOf(int id) const {
+    auto b = graspBaseCandidates(scene_.table, scene_.robot.base, initial_.X_WO.at(id).translation(), motion_);
+    return b;
+  }
+  PlanAction pickAction(int id, const WorldState& w, const MotionResult& r) const;
+  std::optional<PlanAction> baseMove(const WorldState& w, const Pose2D& goal, const std::string& to,
+                                     const std::string& traj) const;
+  void expand(int id);
+  bool buildGraph();
+  bool execute(const ClearanceSolution& s);
+  bool pickObject(int id, int alt_index, const std::set<int>& moved);
+  bool putDownObject(int id, const std::vector<std::pair<int, int>>& remaining, std::size_t pick_prefix,
+                     const WorldState& before_pick);
+
+  const world_model::Scene& scene_;
+  const TampConfig& cfg_;
+  const OptimalConfig& opt_;
+  MotionInterface& motion_;
+  int target_ = -1;
+  PlanResult res_;
+  WorldState initial_, world_;
+  std::string robot_at_ = refs::kRobotInit;
+  std::map<int, std::vector<Alternative>> alts_;
+  std::set<int> expanded_;
+  OptimumReport rep_;
+  std::string last_failure_;
+  Clock::time_point t0_;
+  long calls0_ = 0;
+};
+
+PlanAction OptimalRun::pickAction(int id, const WorldState& w, const MotionResult& r) const {
+  PlanAction act;
+  act.kind = ActionKind::PickUp;
+  act.name = "PICKUP";
+  act.args = {refs::object(id), refs::kArm, refs::kGripper, robot_at_, refs::graspPose(id), refs::armMotionToGrasp(id),
+              refs::initialLocation(id)};
+  act.object_id = id;
+  act.base = w.base;
+  act.arm_trajectory = r.trajectory;
+  act.grasp_index = r.grasp_index;
+  act.X_OG = r.X_OG;
+  act.X_WG = w.X_WO.at(id) * r.X_OG;
+  for (const auto& q : r.trajectory.waypoints) act.tcp_path_W.push_back(motion_.tcpPose(w.base, q).translation());
+  for (const auto& g : graspsOf(id, w.X_WO.at(id)))
+    if (g.index == r.grasp_index) act.grasp_kind = g.kind;
+  WorldState after = w;
+  after.arm_q = r.trajectory.waypoints.back();
+  after.held_id = id;
+  // The object sits in the gripper where the arm really ends, as the validator derives it.
+  after.X_GO = motion_.tcpPose(w.base, after.arm_q).inverse() * w.X_WO.at(id);
+  act.after = after;
+  return act;
+}
+
+std::optional<PlanAction> OptimalRun::baseMove(const WorldState& w, const Pose2D& goal, const std::string& to,
+                                               const std::string& traj) const {
+  const BaseMoveResult mb = motion_.moveBase(w, goal);
+  if (mb.status != MotionStatus::Ok) return std::nullopt;
+  PlanAction act;
+  act.kind = ActionKind::MoveBase;
+  act.name = "MOVEBASE";
+  act.args = {robot_at_, to, traj};
+  act.base_from = w.base;
+  act.base_to = goal;
+  act.base_trajectory = mb.trajectory;
+  act.arm_trajectory = mb.arm_before;
+  WorldState after = w;
+  if (!mb.arm_before.empty()) after.arm_q = mb.arm_before.waypoints.back();
+  after.base = goal;
+  act.after = after;
+  return act;
+}
+
+void OptimalRun::expand(int id) {
+  expanded_.insert(id);
+  auto& list = alts_[id];
+  const auto bases = basesOf(id);
+  const auto grasps = graspsOf(id, initial_.X_WO.at(id));
+  for (std::size_t bi = 0; bi < bases.size(); ++bi) {
+    for (std::size_t gi = 0; gi < grasps.size(); ++gi) {
+      if (budgetSpent()) return;
+      WorldState w = initial_;
+      w.base = bases[bi];
+      MotionQuery q;
+      q.timeout_s = cfg_.motion_timeout_s;
+      q.seed = seedFor(id, static_cast<std::int64_t>(bi), static_cast<std::int64_t>(gi), 0);
+      if (id != target_) q.fixed_ids = {target_};
+      const MotionResult r = motion_.reach(w, id, {grasps[gi]}, q);
+      ++rep_.alternatives;
+      if (r.status != MotionStatus::Ok && r.status != MotionStatus::Blocked) continue;
+      // Held to the validator's rules with its blockers gone: a path that still touches
+      // something, or a grasp the validator rejects, is no alternative.
+      WorldState cleared = w;
+      for (int b : r.blockers) cleared.X_WO.erase(b);
+      std::string why;
+      const PlanAction pick = pickAction(id, cleared, r);
+      if (!valid(cleared, 0, {pick}, why)) continue;
+      Alternative a;
+      a.object_id = id;
+      a.base = bases[bi];
+      a.grasp = grasps[gi];
+      a.reach = r;
+      a.blockers = r.blockers;
+      list.push_back(std::move(a));
+    }
+    if (!opt_.all_grasp_bases && !list.empty()) return;  // the loop's base: the first that reaches
+  }
+}
+
+bool OptimalRun::buildGraph() {
+  // The closure: the target, then every object in the blocker set of some alternative that is
+  // not a superset of another alternative of the same object (such sets are never needed).
+  std::vector<int> queue{target_};
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    const int o = queue[i];
+    if (expanded_.count(o)) continue;
+    if (budgetSpent()) return false;
+    expand(o);
+    if (budgetSpent()) {
+      alts_.erase(o);  // half asked: leave it unknown (the lower bound treats it as free)
+      expanded_.erase(o);
+      return false;
+    }
+    const auto& list = alts_[o];
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      std::vector<int> bk = list[k].blockers;
+      bool dominated = false;
+      for (std::size_t j = 0; j < list.size() && !dominated; ++j)
+        if (j != k) {
+          const auto& bj = list[j].blockers;
+          const bool sub = std::includes(bk.begin(), bk.end(), bj.begin(), bj.end());
+          dominated = sub && (bj.size() < bk.size() || j < k);
+        }
+      if (dominated || std::find(bk.begin(), bk.end(), target_) != bk.end()) continue;
+      for (int b : bk)
+        if (!expanded_.count(b) && std::find(queue.begin(), queue.end(), b) == queue.end()) queue.push_back(b);
+    }
+  }
+  return true;
+}
+
+bool OptimalRun::pickObject(int id, int alt_index, const std::set<int>& moved) {
+  // The chosen alternative first, then any other whose blockers are gone already.
+  std::vector<int> order{alt_index};
+  auto& list = alts_.at(id);
+  for (std::size_t k = 0; k < list.size(); ++k)
+    if (static_cast<int>(k) != alt_index &&
+        std::all_of(list[k].blockers.begin(), list[k].blockers.end(), [&](int b) { return moved.count(b) > 0; }))
+      order.push_back(static_cast<int>(k));
+  for (int k : order) {
+    Alternative& a = list[static_cast<std::size_t>(k)];
+    for (int attempt = 0; attempt < 2 && !budgetSpent(); ++attempt) {
+      std::vector<PlanAction> seg;
+      WorldState w = world_;
+      std::string sym = robot_at_;
+      if (!(w.base == a.base)) {
+        const auto mv = baseMove(w, a.base, refs::graspBase(id), refs::baseMotionToGrasp(id));
+        if (!mv) break;
+        seg.push_back(*mv);
+        w = mv->after;
+        robot_at_ = refs::graspBase(id);
+      }
+      MotionResult r = a.reach;
+      if (attempt == 1) {
+        // The stored path is not free in this world (or the arm is elsewhere): ask again here.
+        MotionQuery q;
+        q.timeout_s = cfg_.motion_timeout_s;
+        q.seed = seedFor(id, k, static_cast<std::int64_t>(res_.actions.size()), 1);
+        if (id != target_) q.fixed_ids = {target_};
+        r = motion_.reach(w, id, {a.grasp}, q);
+        if (r.status != MotionStatus::Ok) {
+          robot_at_ = sym;
+          break;
+        }
+      }
+      seg.push_back(pickAction(id, w, r));
+      std::string why;
+      if (valid(world_, res_.actions.size(), seg, why)) {
+        for (auto& s : seg) res_.actions.push_back(std::move(s));
+        world_ = res_.actions.back().after;
+        if (attempt == 0) ++res_.stats.path_reuses;
+        return true;
+      }
+      ++res_.stats.motion_rejected;
+      last_failure_ = "the pick of " + refs::object(id) + " failed the validator's rules (" + why + ")";
+      robot_at_ = sym;
+    }
+  }
+  if (last_failure_.empty()) last_failure_ = "no path to pick " + refs::object(id);
+  return false;
+}
+
+bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& remaining, std::size_t pick_prefix,
+                               const WorldState& before_pick) {
+  const auto t_pose = Clock::now();
+  // Outside the union of the swept volumes of the paths still to be used (and their objects).
+  SweptRegion ngr = SweptRegion::overTable(scene_.table, cfg_.ngr_resolution_m);
+  int blocked_id = target_;
+  for (const auto& [o, k] : remaining) {
+    Alternative& a = alts_.at(o)[static_cast<std::size_t>(k)];
+    ngr.unite(sweptOf(a));
+    if (blocked_id == target_ && std::find(a.blockers.begin(), a.blockers.end(), id) != a.blockers.end()) blocked_id = o;
+  }
+  CandidateQuery q;
+  q.rows = cfg_.grid_rows;
+  q.cols = cfg_.grid_cols;
+  q.margin_m = cfg_.grid_margin_m;
+  q.gap_m = cfg_.placement_gap_m;
+  q.max_refinements = cfg_.grid_refinements;
+  q.ngr = &ngr;
+  q.ngr_inflate_m = cfg_.ngr_inflate_m;
+  q.max_candidates = static_cast<std::size_t>(std::max(1, opt_.max_put_down_attempts));
+  PutDownRecord rec;
+  rec.object_id = id;
+  const auto cands = putDownCandidates(scene_, world_, id, world_.base, motion_, q, &rec.considered_W);
+  for (const auto& c : cands) rec.candidates_W.push_back(c.X_WO.translation().head<2>());
+  rec.ngr = ngr;
+  res_.put_downs.push_back(std::move(rec));
+  res_.stats.pose_generation_s += std::chrono::duration<double>(Clock::now() - t_pose).count();
+  const std::string loc = refs::putDownLocation(id, 1);
+  std::vector<PlanAction> picked(res_.actions.begin() + static_cast<std::ptrdiff_t>(pick_prefix), res_.actions.end());
+  int tried = 0;
+  for (std::size_t ci = 0; ci < cands.size() && !budgetSpent(); ++ci) {
+    const auto& c = cands[ci];
+    ++tried;
+    std::vector<PlanAction> seg;
+    WorldState w = world_;
+    std::string sym = robot_at_;
+    if (!(c.base == w.base)) {
+      const auto mv = baseMove(w, c.base, refs::putDownBase(loc), refs::baseMotionToPutDown(loc));
+      if (!mv) continue;
+      seg.push_back(*mv);
+      w = mv->after;
+      sym = refs::putDownBase(loc);
+    }
+    MotionQuery mq;
+    mq.timeout_s = cfg_.motion_timeout_s;
+    mq.seed = seedFor(id, static_cast<std::int64_t>(ci), static_cast<std::int64_t>(res_.actions.size()), 2);
+    const MotionResult pl = motion_.place(w, c.X_WO, mq);
+    if (pl.status != MotionStatus::Ok || pl.trajectory.waypoints.size() < 2) continue;
+    PlanAction act;
+    act.kind = ActionKind::PutDownForClearance;
+    act.name = toString(act.kind);
+    act.args = {refs::object(id), refs::object(blocked_id), refs::kArm, refs::kGripper, sym, refs::putDownPose(loc),
+                refs::armMotionToPutDown(loc), loc};
+    act.object_id = id;
+    act.blocked_id = blocked_id;
+    act.base = w.base;
+    act.arm_trajectory = pl.trajectory;
+    act.retreat_trajectory = pl.retreat;
+    act.X_WO_put = pl.X_WO_placed;
+    act.X_WG = act.X_WO_put * w.X_GO.inverse();
+    for (const auto& qq : pl.trajectory.waypoints) act.tcp_path_W.push_back(motion_.tcpPose(w.base, qq).translation());
+    for (const auto& qq : pl.retreat.waypoints) act.tcp_path_W.push_back(motion_.tcpPose(w.base, qq).translation());
+    WorldState after = w;
+    after.X_WO[id] = act.X_WO_put;
+    after.held_id.reset();
+    after.X_GO = Pose::Identity();
+    after.arm_q = !pl.retreat.empty() ? pl.retreat.waypoints.back() : pl.trajectory.waypoints.back();
+    act.after = after;
+    seg.push_back(act);
+    std::vector<PlanAction> whole = picked;
+    whole.insert(whole.end(), seg.begin(), seg.end());
+    std::string why;
+    if (!valid(before_pick, pick_prefix, whole, why)) {
+      ++res_.stats.motion_rejected;
+      continue;
+    }
+    robot_at_ = sym;
+    for (auto& s : seg) res_.actions.push_back(std::move(s));
+    world_ = res_.actions.back().after;
+    return true;
+  }
+  last_failure_ = "none of the " + std::to_string(tried) + " put-down locations outside the paths still to be used " +
+                  "could be reached for " + refs::object(id) + " (" + std::to_string(cands.size()) + " candidates)";
+  return false;
+}
+
+bool OptimalRun::execute(const ClearanceSolution& s) {
+  ++rep_.certificate_attempts;
+  res_.actions.clear();
+  res_.put_downs.clear();
+  world_ = initial_;
+  robot_at_ = refs::kRobotInit;
+  last_failure_.clear();
+  if (!s.unknown.empty()) {
+    last_failure_ = "the optimal set uses " + refs::object(s.unknown.front()) + ", whose paths were not asked (budget)";
+    return false;
+  }
+  std::vector<std::pair<int, int>> seq;
+  for (int o : s.order) seq.emplace_back(o, s.choice.at(o));
+  seq.emplace_back(target_, s.choice.at(target_));
+  if (seq.back().second < 0) {
+    last_failure_ = "the target's paths were not asked (budget)";
+    return false;
+  }
+  std::set<int> moved;
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    const auto [o, k] = seq[i];
+    const std::size_t prefix = res_.actions.size();
+    const WorldState before = world_;
+    if (!pickObject(o, k, moved)) return false;
+    if (o == target_) return true;
+    const std::vector<std::pair<int, int>> remaining(seq.begin() + static_cast<std::ptrdiff_t>(i) + 1, seq.end());
+    if (!putDownObject(o, remaining, prefix, before)) return false;
+    moved.insert(o);
+  }
+  return false;
+}
+
+PlanResult OptimalRun::run() {
+  t0_ = Clock::now();
+  calls0_ = motion_.calls();
+  const std::optional<int> target = cfg_.target_id ? cfg_.target_id : scene_.target_id;
+  if (!target) throw Error("no target object: the scene has no target_id and none was given");
+  if (!scene_.findObject(*target)) throw Error("target object " + std::to_string(*target) + " is not in the scene");
+  if (cfg_.goal_region) throw Error("--method optimal grasps the target; a goal region is not supported with it");
+  if (cfg_.grid_rows < 1 || cfg_.grid_cols < 1) throw Error("placement grid rows and cols must be >= 1");
+  if (cfg_.max_motion_calls < 0)
+    throw Error("max_motion_calls must be >= 0 (0 = unlimited), got " + std::to_string(cfg_.max_motion_calls));
+  target_ = *target;
+  res_.method = Method::Optimal;
+  res_.target_id = target_;
+  res_.seed = cfg_.seed;
+  res_.motion_name = motion_.name();
+  initial_ = initialWorldState(scene_, motion_);
+  res_.initial = initial_;
+
+  const auto t_graph = Clock::now();
+  const bool complete = buildGraph();
+  res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t_graph).count();
+  BlockingGraph g;
+  g.target_id = target_;
+  for (const auto& [o, list] : alts_) {
+    auto& v = g.alternatives[o];
+    for (const auto& a : list) v.push_back(a.blockers);
+  }
+  rep_.closure_objects = static_cast<int>(alts_.size());
+  RoundRecord rr;
+  rr.round = 0;
+  std::vector<std::string> failures;  // why the certificate plans of rejected sets failed
+  const ClearanceSearchResult sr = solveMinimumClearance(g, opt_.search, [&](const ClearanceSolution& s) {
+    if (budgetSpent()) return false;
+    if (execute(s)) return true;
+    failures.push_back(last_failure_);
+    return false;
+  });
+  rep_.search_nodes = sr.nodes;
+  rep_.lower_bound = sr.lower_bound;
+  std::vector<std::string> why;
+  if (!complete) why.push_back("the blocking graph is incomplete (" + budgetReason() + "); objects not asked count as free");
+  if (!sr.exhausted) why.push_back("the exact search stopped at its node budget");
+  if (sr.accepted) {
+    rep_.upper_bound = sr.accepted->size();
+    ValidatorConfig vc;
+    vc.require_goal = true;
+    const ValidationReport v = validatePlan(scene_, res_, motion_, vc);
+    if (!v.valid) {
+      why.push_back("the certificate plan fails the validator: " + v.summary());
+      res_.status = PlanStatus::MotionFailed;
+      res_.reason = "the certificate plan fails the validator";
+    } else {
+      res_.status = PlanStatus::Success;
+      res_.reason = "goal reached";
+    }
+    if (rep_.upper_bound > rep_.lower_bound && !failures.empty())
+      why.push_back("the certificate plans of the " + std::to_string(rep_.lower_bound) +
+                    "-object sets failed (first: " + failures.front() + ")");
+    std::ostringstream os;
+    os << "optimum: " << rep_.upper_bound << " object(s) to move";
+    for (int o : sr.accepted->order) os << " " << refs::object(o);
+    rr.outcome = os.str();
+    for (const auto& [o, k] : sr.accepted->choice) {
+      if (k < 0) continue;
+      for (int b : alts_.at(o)[static_cast<std::size_t>(k)].blockers)
+        rr.learned.push_back("(obstructs " + refs::object(b) + " " + refs::armMotionToGrasp(o) + " " + refs::object(o) + ")");
+    }
+    auto& ta = alts_.at(target_)[static_cast<std::size_t>(sr.accepted->choice.at(target_))];
+    res_.target_path = sweptOf(ta);
+  } else {
+    res_.actions.clear();
+    res_.put_downs.clear();
+    if (sr.infeasible && complete) {
+      res_.status = PlanStatus::TargetUnreachable;
+      res_.reason = "no set of objects to move gives the target a path (every alternative passes objects that cannot be cleared)";
+      why.push_back("infeasible");
+    } else if (budgetSpent() || !complete) {
+      res_.status = PlanStatus::BudgetExhausted;
+      res_.reason = budgetReason();
+      if (complete) why.push_back(budgetReason());
+    } else {
+      res_.status = PlanStatus::MotionFailed;
+      res_.reason = "no certificate plan for the optimal sets tried: " + last_failure_;
+      why.push_back(res_.reason);
+    }
+    rr.outcome = res_.reason;
+  }
+  res_.rounds.push_back(rr);
+  std::map<int, int> downs;
+  for (const auto& a : res_.actions)
+    if (a.kind == ActionKind::PutDownForClearance || a.kind == ActionKind::PutDownGeneral) ++downs[a.object_id];
+  for (const auto& [id, n] : downs) {
+    if (id == target_) continue;
+    ++res_.stats.obstacles_moved;
+    res_.stats.obstacle_moves += n;
+    if (n >= 2) ++res_.stats.moved_twice_or_more;
+  }
+  res_.stats.motion_planner_calls = motionCalls();
+  res_.stats.actions = static_cast<int>(res_.actions.size());
+  res_.stats.total_s = elapsed();
+  res_.time_capped = elapsed() > cfg_.time_budget_s;
+  rep_.motion_calls = motionCalls();
+  rep_.proven = res_.success() && sr.exhausted && complete && rep_.upper_bound == rep_.lower_bound;
+  for (const auto& w : why) rep_.why_not_proven += (rep_.why_not_proven.empty() ? "" : "; ") + w;
+  if (rep_.proven) rep_.why_not_proven.clear();
+  res_.optimum = rep_;
+  return std::move(res_);
+}
+
+}  // namespace
+
+PlanResult planOptimal(const world_model::Scene& scene, const TampConfig& config, MotionInterface& motion,
+                       const OptimalConfig& optimal) {
+  OptimalRun run(scene, config, motion, optimal);
+  PlanResult result = run.run();
+  std::vector<WorldState> states{result.initial};
+  for (const auto& a : result.actions) states.push_back(a.after);
+  result.assumptions = motion.assumptions(states);
+  return result;
+}
+
+}  // namespace octoclear::tamp

@@ -81,12 +81,15 @@ TEST(OptimalPlan, EveryBasePoseIsALowerBoundToo) {
   const Outcome o = planOpt(test::chainScene(), oc);
   ASSERT_TRUE(o.result.optimum);
   EXPECT_LE(o.result.optimum->lower_bound, 2);
-  if (o.result.success()) EXPECT_TRUE(o.report.valid) << o.report.summary();
+  if (o.result.success()) {
+    EXPECT_TRUE(o.report.valid) << o.report.summary();
+  }
 }
 
 TEST(OptimalPlan, NoMethodOfTheLoopMovesFewerOnPaperScenes) {
   // Generated scenes (point arm: one deterministic path per grasp, so the loop asks the same
   // paths): the loop never beats a proven optimum.
+  int proven = 0;
   for (std::uint64_t seed : {5001u, 5002u, 5003u}) {
     world_model::GeneratorConfig gc = world_model::generatorPreset("paper");
     gc.objects = 15;
@@ -101,8 +104,12 @@ TEST(OptimalPlan, NoMethodOfTheLoopMovesFewerOnPaperScenes) {
     TampConfig cfg;
     cfg.method = Method::Ngr;
     const PlanResult ngr = planClearance(scene, cfg, motion, *tp);
-    if (ngr.success()) EXPECT_GE(ngr.stats.obstacles_moved, o.result.optimum->lower_bound) << "seed " << seed;
+    ++proven;
+    if (ngr.success()) {
+      EXPECT_GE(ngr.stats.obstacles_moved, o.result.optimum->lower_bound) << "seed " << seed;
+    }
   }
+  EXPECT_GE(proven, 2);
 }
 
 TEST(OptimalPlan, TheMethodDispatchesAndParses) {

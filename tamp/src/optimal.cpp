@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <tuple>
 #include <sstream>
 
 #include "octoclear/tamp/footprint.h"
@@ -129,6 +130,14 @@ class OptimalRun {
   std::optional<PlanAction> baseMove(const WorldState& w, const Pose2D& goal, const std::string& to,
                                      const std::string& traj) const;
   void expand(int id);
+  /// Adds alternatives found with only a few objects standing, the motion level planning
+  /// around them (a greedily grown set kept standing); blockers from pathBlockers.
+  void keepChain(int id, const Pose2D& base, std::size_t bi, const std::vector<GraspCandidate>& grasps,
+                 std::vector<Alternative>& list);
+  /// The movable objects a pick path from `base` passes in the initial world (the validator's
+  /// split of a pick path: its own object only in the contact part); nullopt when it hits the
+  /// table, a wall or the static map.
+  std::optional<std::vector<int>> pathBlockers(int id, const Pose2D& base, const ArmTrajectory& t) const;
   bool buildGraph();
   bool execute(const ClearanceSolution& s);
   bool pickObject(int id, int alt_index, const std::set<int>& moved);
@@ -226,7 +235,113 @@ void OptimalRun::expand(int id) {
       a.blockers = r.blockers;
       list.push_back(std::move(a));
     }
+    if (opt_.shrink_blocker_sets) keepChain(id, bases[bi], bi, grasps, list);
     if (!opt_.all_grasp_bases && !list.empty()) return;  // the loop's base: the first that reaches
+  }
+}
+
+std::optional<std::vector<int>> OptimalRun::pathBlockers(int id, const Pose2D& base, const ArmTrajectory& t) const {
+  // What the pick path touches in the initial world, split as the validator splits it (its own
+  // object may be touched only in the contact part); nullopt when it hits something fixed.
+  if (t.waypoints.size() < 2 || !t.hasContact()) return std::nullopt;
+  WorldState w = initial_;
+  w.base = base;
+  WorldState without = w;
+  without.X_WO.erase(id);
+  const auto& wp = t.waypoints;
+  std::set<int> ids;
+  bool fixed = false;
+  auto add = [&](const WorldState& ws, std::size_t a, std::size_t b) {
+    if (b <= a) return;
+    const PathCheck c = motion_.checkArmPath(ws, ArmTrajectory{{wp.begin() + static_cast<std::ptrdiff_t>(a),
+                                                                 wp.begin() + static_cast<std::ptrdiff_t>(b) + 1}});
+    ids.insert(c.colliding_ids.begin(), c.colliding_ids.end());
+    fixed |= c.hits_static;
+  };
+  const auto cb = static_cast<std::size_t>(t.contact_begin), ce = static_cast<std::size_t>(t.contact_end);
+  add(w, 0, cb);
+  add(without, cb, ce);
+  add(w, ce, wp.size() - 1);
+  if (fixed) return std::nullopt;
+  ids.erase(id);
+  return std::vector<int>(ids.begin(), ids.end());
+}
+
+void OptimalRun::keepChain(int id, const Pose2D& base, std::size_t bi, const std::vector<GraspCandidate>& grasps,
+                           std::vector<Alternative>& list) {
+  // A path planned with the movables ignored passes whatever lies on it. Ask instead with only
+  // a few objects standing (K, plus the target), the motion level planning around them, and
+  // keep, greedily, one more of the objects the path passes standing while a free, valid path
+  // exists. Every path found is an alternative; its blockers are what it passes in the
+  // initial world.
+  std::set<int> K;
+  auto ask = [&](const std::set<int>& standing) -> std::optional<Alternative> {
+    if (budgetSpent()) return std::nullopt;
+    WorldState w = initial_;
+    w.base = base;
+    for (auto it = w.X_WO.begin(); it != w.X_WO.end();)
+      it = (it->first == id || it->first == target_ || standing.count(it->first)) ? std::next(it) : w.X_WO.erase(it);
+    MotionQuery q;
+    q.timeout_s = cfg_.motion_timeout_s;
+    q.seed = seedFor(id, static_cast<std::int64_t>(bi), static_cast<std::int64_t>(standing.size()),
+                     3 + (standing.empty() ? 0 : *standing.rbegin()));
+    // The standing objects are fixed for the planner: its paths go around them.
+    for (int k : standing)
+      if (k != id) q.fixed_ids.push_back(k);
+    if (id != target_) q.fixed_ids.push_back(target_);
+    std::sort(q.fixed_ids.begin(), q.fixed_ids.end());
+    const MotionResult r = motion_.reach(w, id, grasps, q);
+    ++rep_.alternatives;
+    std::string why;
+    if (r.status != MotionStatus::Ok || !valid(w, 0, {pickAction(id, w, r)}, why)) return std::nullopt;
+    const auto blockers = pathBlockers(id, base, r.trajectory);
+    if (!blockers) return std::nullopt;
+    Alternative a;
+    a.object_id = id;
+    a.base = base;
+    for (const auto& g : grasps)
+      if (g.index == r.grasp_index) a.grasp = g;
+    a.reach = r;
+    a.blockers = *blockers;
+    return a;
+  };
+  std::set<std::set<int>> asked;
+  auto askOnce = [&](const std::set<int>& standing) -> std::optional<Alternative> {
+    if (!asked.insert(standing).second) return std::nullopt;
+    return ask(standing);
+  };
+  // Greedy from `start`: keep one more of the objects the last path passed standing while a
+  // free path exists.
+  auto chain = [&](std::set<int> K, std::optional<Alternative> cur) {
+    std::set<int> tried;
+    for (bool grew = true; grew && cur && !cur->blockers.empty();) {
+      grew = false;
+      for (int b : cur->blockers) {
+        if (b == target_ || tried.count(b)) continue;
+        tried.insert(b);
+        std::set<int> K2 = K;
+        K2.insert(b);
+        auto next = askOnce(K2);
+        if (!next) continue;
+        K = K2;
+        list.push_back(*next);
+        cur = next;
+        grew = true;
+        break;
+      }
+    }
+  };
+  auto first = askOnce(K);
+  if (!first) return;
+  list.push_back(*first);
+  chain(K, first);
+  // Then one chain started from each object the first path passes, standing.
+  for (int b : first->blockers) {
+    if (b == target_) continue;
+    auto start = askOnce({b});
+    if (!start) continue;
+    list.push_back(*start);
+    chain({b}, start);
   }
 }
 

@@ -73,6 +73,11 @@ struct OptimalConfig {
   /// bound for driving around too, and more motion calls).
   bool all_grasp_bases = false;
   int max_put_down_attempts = 48;  ///< put-down candidates tried per obstacle
+  /// Also ask, per object and base, with only a few objects standing (the target and a set
+  /// grown greedily from the objects the paths pass), the motion level planning around them:
+  /// paths that pass fewer objects than one planned with the movables ignored (what the loop's
+  /// re-checks find). A stronger model: a lower bound closer to what any plan can do.
+  bool shrink_blocker_sets = true;
 };
 
 /// `--method optimal`: builds the blocking graph from `motion` (every grasp candidate on the

@@ -173,7 +173,7 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       ->check(CLI::PositiveNumber);
   b->add_option("--methods", bc->methods, "Methods, comma-separated, from ngr, srivastava, dogar, optimal (default: " + joinList(bc->methods) + ")")
       ->delimiter(',')
-      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar", "optimal"}));
   b->add_flag("--perceive", bc->perceive,
               "Plan on what perception sees through the simulated camera (default: off, plan on the "
               "ground truth)");

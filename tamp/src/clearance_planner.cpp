@@ -13,6 +13,7 @@
 #include "loop/ngr.h"
 #include "loop/obstruction_learner.h"
 #include "loop/put_down_policy.h"
+#include "octoclear/tamp/optimal.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 
@@ -261,6 +262,7 @@ PlanResult Loop::run() {
 
 PlanResult planClearance(const world_model::Scene& scene, const TampConfig& config,
                          MotionInterface& motion, TaskPlanner& task_planner) {
+  if (config.method == Method::Optimal) return planOptimal(scene, config, motion);
   Loop run(scene, config, motion, task_planner);
   PlanResult result = run.run();
   std::vector<WorldState> states{result.initial};

@@ -9,6 +9,7 @@ const char* toString(Method m) {
     case Method::Ngr: return "ngr";
     case Method::Srivastava: return "srivastava";
     case Method::Dogar: return "dogar";
+    case Method::Optimal: return "optimal";
   }
   return "?";
 }
@@ -17,7 +18,8 @@ Method methodFromString(const std::string& s) {
   if (s == "ngr") return Method::Ngr;
   if (s == "srivastava") return Method::Srivastava;
   if (s == "dogar") return Method::Dogar;
-  throw Error("unknown method '" + s + "': expected ngr, srivastava or dogar");
+  if (s == "optimal") return Method::Optimal;
+  throw Error("unknown method '" + s + "': expected ngr, srivastava, dogar or optimal");
 }
 
 const char* toString(PlanStatus s) {

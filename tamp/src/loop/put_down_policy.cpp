@@ -69,6 +69,7 @@ std::unique_ptr<PutDownPolicy> putDownPolicyFor(Method m) {
     case Method::Ngr: return std::make_unique<NgrPolicy>();
     case Method::Srivastava: return std::make_unique<SrivastavaPolicy>();
     case Method::Dogar: return std::make_unique<DogarPolicy>();
+    case Method::Optimal: break;  // not a put-down policy: planOptimal plans it (optimal.h)
   }
   throw Error("no put-down policy for method " + std::to_string(static_cast<int>(m)));
 }

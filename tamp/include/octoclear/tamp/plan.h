@@ -4,10 +4,12 @@
 /// pictures (PutDownRecord) and the outcome (PlanResult). The planner (clearance_planner.h)
 /// writes it; the validator (validator.h) and the plan files (plan_io.h) read it.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "octoclear/tamp/motion_interface.h"
+#include "octoclear/tamp/optimal_report.h"
 #include "octoclear/tamp/swept_region.h"
 
 namespace octoclear::tamp {
@@ -17,10 +19,11 @@ enum class Method {
   Ngr,         ///< the paper's: clearance locations outside the full NGR
   Srivastava,  ///< baseline: plain put-down at a random free placement location, no obstacle facts
   Dogar,       ///< NGR made of the target's part only
+  Optimal,     ///< the exact optimum with a certificate plan (optimal.h, planOptimal)
 };
-/// "ngr", "srivastava", "dogar".
+/// "ngr", "srivastava", "dogar", "optimal".
 const char* toString(Method m);
-/// Parses "ngr", "srivastava", "dogar". Throws octoclear::Error naming the value otherwise.
+/// Parses "ngr", "srivastava", "dogar", "optimal". Throws octoclear::Error naming the value otherwise.
 Method methodFromString(const std::string& s);
 
 /// An axis-aligned goal region on the table (W, metres) where the target must be put down.
@@ -135,6 +138,8 @@ struct PlanResult {
   /// What the plan assumes about space nobody has seen (MotionInterface::assumptions), e.g.
   /// "space hidden by OBJECT3 assumed free after it was moved: 120 voxels".
   std::vector<std::string> assumptions;
+  /// Method::Optimal only: the bounds on the optimum and their certificate.
+  std::optional<OptimumReport> optimum;
   bool success() const { return status == PlanStatus::Success; }
 };
 

@@ -112,6 +112,7 @@ Json benchJson(const BenchConfig& c) {
   j["max_motion_calls"] = c.planning.max_motion_calls;
   j["max_replans"] = c.planning.max_replans;
   j["drive_around"] = c.planning.drive_around;
+  if (c.shard_count > 1) j["shard"] = std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count);
   return j;
 }
 
@@ -362,9 +363,12 @@ int runBench(const BenchConfig& c) {
     throw Error("--objects: a size is listed twice");
   if (c.jobs < 1) throw Error("--jobs: " + std::to_string(c.jobs) + " must be >= 1");
   if (c.repeats < 1) throw Error("--repeats: " + std::to_string(c.repeats) + " must be >= 1");
+  if (c.shard_count < 1 || c.shard_index < 1 || c.shard_index > c.shard_count)
+    throw Error("--shard: " + std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count) +
+                " is not a shard; expected I/N with 1 <= I <= N");
 
   const std::vector<std::string> outputs{"bench.json", "runs.journal", "runs.csv", "summary.md",
-                                         "summary.png"};
+                                         "summary.png", "shard.json"};
   prepareOutputDir(c.out, c.existing, outputs, {}, "--overwrite (start again) or --resume");
 
   const Json config_json = benchJson(c);
@@ -390,8 +394,10 @@ int runBench(const BenchConfig& c) {
   // The job list, in the order runs.csv lists them.
   std::vector<SceneJob> jobs;
   std::vector<JobKey> keys;
-  for (int n : c.objects)
-    for (int s = 0; s < c.scenes; ++s)
+  for (std::size_t ni = 0; ni < c.objects.size(); ++ni)
+    for (int s = 0; s < c.scenes; ++s) {
+      if (benchShardOf(static_cast<int>(ni), s, c.scenes, c.shard_count) != c.shard_index) continue;
+      const int n = c.objects[ni];
       for (int rep = 0; rep < c.repeats; ++rep)
         for (std::size_t m = 0; m < c.methods.size(); ++m) {
           SceneJob job;
@@ -405,6 +411,7 @@ int runBench(const BenchConfig& c) {
           jobs.push_back(job);
           keys.push_back({n, s, rep, static_cast<int>(m)});
         }
+    }
   std::map<JobKey, std::size_t> index_of;
   for (std::size_t i = 0; i < keys.size(); ++i) index_of[keys[i]] = i;
 
@@ -515,6 +522,23 @@ int runBench(const BenchConfig& c) {
   for (const auto& r : rows) csv += joinCsv(rowFields(r)) + "\n";
   writeFileAtomic(c.out / "runs.csv", csv);
 
+  if (c.shard_count > 1) {
+    Json shard;
+    shard["shard"] = std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count);
+    shard["runs"] = rows.size();
+    shard["jobs"] = c.jobs;
+    shard["host"] = hostName();
+    if (already == 0) shard["wall_s"] = wall_s;
+    else shard["wall_s"] = nullptr;
+    shard["command"] = c.command_line;
+    writeFileAtomic(c.out / "shard.json", shard.dump(2) + "\n");
+    std::cout << "bench: shard " << c.shard_index << "/" << c.shard_count << " wrote "
+              << (c.out / "runs.csv").string() << " (" << rows.size() << " runs, "
+              << readableDuration(wall_s * 1000)
+              << "); combine the shards with `octoclear bench merge DIR... --out D`\n";
+    return internal_error.load() ? kExitInternalError : kExitOk;
+  }
+
   SummaryInput in;
   in.rows = rows;
   in.sizes = c.objects;
@@ -534,6 +558,211 @@ int runBench(const BenchConfig& c) {
   std::cout << "wrote " << (c.out / "runs.csv").string() << ", summary.md, summary.png ("
             << rows.size() << " runs, " << readableDuration(wall_s * 1000) << ")\n";
   return internal_error.load() ? kExitInternalError : kExitOk;
+}
+
+int benchShardOf(int size_position, int scene, int scenes_per_size, int shard_count) {
+  const long long unit = static_cast<long long>(size_position) * scenes_per_size + scene;
+  return static_cast<int>(unit % shard_count) + 1;
+}
+
+namespace {
+
+Json readBenchJson(const fs::path& dir) {
+  const fs::path path = dir / "bench.json";
+  if (!fs::exists(path))
+    throw Error("bench merge: " + dir.string() + " has no bench.json (expected the --out of a `bench --shard I/N` run)");
+  try {
+    return Json::parse(readFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("bench merge: '" + path.string() + "' is not valid JSON: " + e.what());
+  }
+}
+
+std::pair<int, int> parseShard(const std::string& text, const std::string& what) {
+  int i = 0, n = 0;
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || i < 1 || i > n)
+    throw Error(what + ": '" + text + "' is not a shard; expected I/N with 1 <= I <= N, e.g. 2/8");
+  return {i, n};
+}
+
+}  // namespace
+
+std::pair<int, int> parseBenchShard(const std::string& text) { return parseShard(text, "--shard"); }
+
+int runBenchMerge(const BenchMergeConfig& mc) {
+  if (mc.shards.empty()) throw Error("bench merge: give the shards' directories");
+  struct Shard {
+    fs::path dir;
+    Json bench;
+    int index = 0;
+    Json info;
+  };
+  std::vector<Shard> shards;
+  int count = 0;
+  for (const auto& dir : mc.shards) {
+    Shard sh;
+    sh.dir = dir;
+    sh.bench = readBenchJson(dir);
+    if (!sh.bench.contains("shard") || !sh.bench["shard"].is_string())
+      throw Error("bench merge: " + (dir / "bench.json").string() +
+                  " is a whole bench, not a shard (expected a run with --shard I/N)");
+    const auto [i, n] = parseShard(sh.bench["shard"].get<std::string>(), (dir / "bench.json").string() + " shard");
+    sh.index = i;
+    if (count == 0) count = n;
+    if (n != count)
+      throw Error("bench merge: " + dir.string() + " is shard " + std::to_string(i) + "/" + std::to_string(n) + ", but " +
+                  shards.front().dir.string() + " is one of " + std::to_string(count) + " shards");
+    for (const auto& other : shards)
+      if (other.index == i)
+        throw Error("bench merge: " + dir.string() + " and " + other.dir.string() + " are both shard " +
+                    std::to_string(i) + "/" + std::to_string(n));
+    if (!shards.empty()) {
+      const Json& first = shards.front().bench;
+      std::set<std::string> keys;
+      for (auto it = first.begin(); it != first.end(); ++it) keys.insert(it.key());
+      for (auto it = sh.bench.begin(); it != sh.bench.end(); ++it) keys.insert(it.key());
+      for (const auto& k : keys) {
+        if (k == "shard") continue;
+        const std::string a = first.contains(k) ? first[k].dump() : "(absent)";
+        const std::string b = sh.bench.contains(k) ? sh.bench[k].dump() : "(absent)";
+        if (a != b)
+          throw Error("bench merge: " + (dir / "bench.json").string() + " has " + k + " = " + b + ", but " +
+                      (shards.front().dir / "bench.json").string() + " has " + a +
+                      "; the shards of one bench must share every setting");
+      }
+    }
+    const fs::path info = dir / "shard.json";
+    if (!fs::exists(dir / "runs.csv") || !fs::exists(info))
+      throw Error("bench merge: shard " + std::to_string(i) + "/" + std::to_string(n) + " in " + dir.string() +
+                  " has not finished (no runs.csv / shard.json); run it again with --resume");
+    try {
+      sh.info = Json::parse(readFile(info));
+    } catch (const nlohmann::json::exception& e) {
+      throw Error("bench merge: '" + info.string() + "' is not valid JSON: " + e.what());
+    }
+    shards.push_back(std::move(sh));
+  }
+  for (int i = 1; i <= count; ++i)
+    if (std::none_of(shards.begin(), shards.end(), [&](const Shard& s) { return s.index == i; }))
+      throw Error("bench merge: shard " + std::to_string(i) + "/" + std::to_string(count) +
+                  " is missing (give the directories of all " + std::to_string(count) + " shards)");
+
+  // The settings, from the shards' bench.json.
+  BenchConfig c;
+  const Json& j = shards.front().bench;
+  try {
+    c.preset = j.at("preset").get<std::string>();
+    c.objects = j.at("objects").get<std::vector<int>>();
+    c.scenes = j.at("scenes").get<int>();
+    c.methods = j.at("methods").get<std::vector<std::string>>();
+    c.perceive = j.at("perceive").get<bool>();
+    c.repeats = j.at("repeats").get<int>();
+    c.seed_base = j.at("seed_base").get<std::uint64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("bench merge: " + (shards.front().dir / "bench.json").string() + ": " + e.what());
+  }
+  std::map<JobKey, std::optional<RunRow>> rows_by_key;
+  for (std::size_t ni = 0; ni < c.objects.size(); ++ni)
+    for (int s = 0; s < c.scenes; ++s)
+      for (int rep = 0; rep < c.repeats; ++rep)
+        for (std::size_t m = 0; m < c.methods.size(); ++m)
+          rows_by_key[{c.objects[ni], s, rep, static_cast<int>(m)}] = std::nullopt;
+  std::map<int, std::size_t> position_of_size;
+  for (std::size_t ni = 0; ni < c.objects.size(); ++ni) position_of_size[c.objects[ni]] = ni;
+
+  double wall_s = 0;
+  std::set<std::string> hosts;
+  int jobs = 0;
+  for (const auto& sh : shards) {
+    const fs::path csv_path = sh.dir / "runs.csv";
+    const std::string text = readFile(csv_path);
+    std::size_t pos = 0;
+    int line_no = 0;
+    while (pos < text.size()) {
+      std::size_t nl = text.find('\n', pos);
+      if (nl == std::string::npos) nl = text.size();
+      const std::string line = text.substr(pos, nl - pos);
+      pos = nl + 1;
+      ++line_no;
+      const std::string where = csv_path.string() + ":" + std::to_string(line_no);
+      if (line_no == 1) {
+        if (line != joinCsv(runColumns()))
+          throw Error("bench merge: " + where + ": the header is not this version's runs.csv columns");
+        continue;
+      }
+      std::vector<std::string> fields;
+      if (!splitCsvLine(line, fields)) throw Error("bench merge: " + where + ": malformed CSV line");
+      const RunRow r = rowFromFields(fields, where);
+      const auto m = std::find(c.methods.begin(), c.methods.end(), r.method) - c.methods.begin();
+      const auto it = rows_by_key.find({r.objects, r.scene_index, r.repeat, static_cast<int>(m)});
+      if (it == rows_by_key.end())
+        throw Error("bench merge: " + where + ": a run (objects " + std::to_string(r.objects) + ", scene " +
+                    std::to_string(r.scene_index) + ", method " + r.method + ") that is not in the bench's settings");
+      if (benchShardOf(static_cast<int>(position_of_size[r.objects]), r.scene_index, c.scenes, count) != sh.index)
+        throw Error("bench merge: " + where + ": the run of objects " + std::to_string(r.objects) + " scene " +
+                    std::to_string(r.scene_index) + " belongs to another shard than " + std::to_string(sh.index) + "/" +
+                    std::to_string(count));
+      if (it->second)
+        throw Error("bench merge: " + where + ": the run of objects " + std::to_string(r.objects) + " scene " +
+                    std::to_string(r.scene_index) + " method " + r.method + " is listed twice");
+      it->second = r;
+    }
+    const Json& w = sh.info["wall_s"];
+    if (w.is_number() && !std::isnan(wall_s)) wall_s = std::max(wall_s, w.get<double>());
+    else wall_s = NAN;
+    if (sh.info.contains("host") && sh.info["host"].is_string()) hosts.insert(sh.info["host"].get<std::string>());
+    if (sh.info.contains("jobs") && sh.info["jobs"].is_number_integer()) jobs = std::max(jobs, sh.info["jobs"].get<int>());
+  }
+  std::vector<RunRow> rows;
+  for (const auto& [key, r] : rows_by_key) {
+    if (!r)
+      throw Error("bench merge: no run of objects " + std::to_string(key.objects) + " scene " + std::to_string(key.scene) +
+                  " repeat " + std::to_string(key.repeat) + " method " + c.methods[key.method_index] + " in shard " +
+                  std::to_string(benchShardOf(static_cast<int>(position_of_size[key.objects]), key.scene, c.scenes, count)) +
+                  "/" + std::to_string(count));
+  }
+  // In job order: objects in the order of the size list, scene, repeat, method.
+  for (int n : c.objects)
+    for (int s = 0; s < c.scenes; ++s)
+      for (int rep = 0; rep < c.repeats; ++rep)
+        for (std::size_t m = 0; m < c.methods.size(); ++m) rows.push_back(*rows_by_key[{n, s, rep, static_cast<int>(m)}]);
+
+  for (const auto& sh : shards) {
+    std::error_code ec;
+    if (fs::equivalent(sh.dir, mc.out, ec))
+      throw Error("bench merge: --out " + mc.out.string() + " is the shard directory " + sh.dir.string() +
+                  " (inputs are never overwritten)");
+  }
+  prepareOutputDir(mc.out, mc.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
+                   {"bench.json", "runs.csv", "summary.md", "summary.png"}, {}, "--overwrite");
+  Json merged = j;
+  merged.erase("shard");
+  writeFileAtomic(mc.out / "bench.json", merged.dump(2) + "\n");
+  std::string csv = joinCsv(runColumns()) + "\n";
+  for (const auto& r : rows) csv += joinCsv(rowFields(r)) + "\n";
+  writeFileAtomic(mc.out / "runs.csv", csv);
+
+  SummaryInput in;
+  in.rows = rows;
+  in.sizes = c.objects;
+  in.methods = c.methods;
+  in.perceive = c.perceive;
+  in.preset = c.preset;
+  in.scenes = c.scenes;
+  in.repeats = c.repeats;
+  in.command_line = mc.command_line;
+  in.wall_s = wall_s;
+  in.jobs = std::max(jobs, 1);
+  std::string host_list;
+  for (const auto& h : hosts) host_list += (host_list.empty() ? "" : ",") + h;
+  in.host = host_list.empty() ? hostName() : host_list;
+  writeFileAtomic(mc.out / "summary.md", summaryMarkdown(in));
+  writeSummaryImage(mc.out / "summary.png", in);
+  std::cout << summaryTerminal(in);
+  std::cout << "wrote " << (mc.out / "runs.csv").string() << ", summary.md, summary.png (" << rows.size()
+            << " runs from " << count << " shards)\n";
+  return kExitOk;
 }
 
 }  // namespace octoclear::apps

@@ -26,7 +26,35 @@ struct BenchConfig {
   std::filesystem::path out;
   ExistingOutput existing = ExistingOutput::Refuse;
   std::string command_line;  ///< recorded in summary.md
+  /// `bench --shard I/N`: this run does shard shard_index (1..shard_count) of the jobs; 1/1 is
+  /// the whole bench. A shard writes bench.json, runs.journal, runs.csv and shard.json, and
+  /// `bench merge` makes the summary of all shards.
+  int shard_index = 1;
+  int shard_count = 1;
 };
+
+/// The shard (1..shard_count) that runs the jobs of scene `scene` (0-based) of the size at
+/// position `size_position` of the size list: the scenes in job order dealt round-robin, so
+/// that a scene's methods and repeats (which share its generation and perception) stay
+/// together and every shard gets a mix of sizes.
+int benchShardOf(int size_position, int scene, int scenes_per_size, int shard_count);
+
+/// Parses `--shard I/N` (1 <= I <= N). Throws octoclear::Error.
+std::pair<int, int> parseBenchShard(const std::string& text);
+
+/// `bench merge`: combines the outputs of the shards of one bench.
+struct BenchMergeConfig {
+  std::vector<std::filesystem::path> shards;  ///< the shards' --out directories
+  std::filesystem::path out;
+  bool overwrite = false;
+  std::string command_line;  ///< recorded in summary.md
+};
+
+/// Checks that `shards` are the complete set of shards of one bench (same settings, every shard
+/// 1..N once, every job once) and writes bench.json, runs.csv, summary.md and summary.png into
+/// out, identical to a one-machine run of the same settings but for the time columns, host and
+/// command line. Returns kExitOk; throws octoclear::Error naming the shard that does not fit.
+int runBenchMerge(const BenchMergeConfig& config);
 
 /// The planning seed of repeat `repeat` (0-based) of a scene whose seed is `scene_seed`:
 /// scene_seed + 1000003 * repeat, so repeat 0 plans with the scene's own seed (a bench with one

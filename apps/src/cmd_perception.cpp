@@ -1,5 +1,6 @@
 // `octoclear perceive` and `octoclear eval perception`.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,9 +11,11 @@
 #include <sstream>
 
 #include "command.h"
+#include "run_common.h"
 #include "octoclear/perception/evaluation.h"
 #include "octoclear/perception/perception.h"
 #include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/bag_io.h"
 #include "octoclear/world_model/cloud_io.h"
 #include "octoclear/world_model/depth_camera.h"
 #include "octoclear/world_model/error.h"
@@ -62,6 +65,11 @@ bool samePath(const fs::path& a, const fs::path& b) {
 struct PerceiveArgs {
   std::string cloud, sensor_origin, config, out;
   bool overwrite = false;
+  // Bags.
+  std::string topic;
+  std::optional<std::size_t> index;
+  std::optional<double> stamp_s;
+  bool all = false;
 };
 
 PerceptionConfig configFrom(const std::string& config_file, const std::string& sensor_origin) {
@@ -71,26 +79,48 @@ PerceptionConfig configFrom(const std::string& config_file, const std::string& s
   return cfg;
 }
 
-int runPerceive(const PerceiveArgs& a) {
-  const PerceptionConfig cfg = configFrom(a.config, a.sensor_origin);
-  const fs::path out(a.out);
-  for (const char* name : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners", "perception.png"}) {
-    if (samePath(out / name, a.cloud)) {
-      throw Error("--out " + out.string() + ": would overwrite the input cloud " + a.cloud);
-    }
-  }
-  const world_model::PointCloud cloud = world_model::loadCloud(a.cloud);
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// The camera pose a bag's TF gives: the up direction of the TF root (z up, REP 103) in the
+/// cloud's frame becomes the perception's up hint, unless the config sets one.
+void applyBagPose(const world_model::BagCloud& b, PerceptionConfig& cfg) {
+  if (b.X_RF && !cfg.up_hint_S) cfg.up_hint_S = Vec3(b.X_RF->linear().transpose() * Vec3::UnitZ());
+}
+
+std::string bagCloudName(const std::string& bag, const world_model::BagCloud& b) {
+  return bag + "#" + b.topic + "[" + std::to_string(b.index) + "]";
+}
+
+struct PerceiveOutcome {
+  PerceptionStatus status = PerceptionStatus::Ok;
+  std::size_t objects = 0;
+  double perceive_ms = 0, write_ms = 0;
+  bool wrote = false;
+};
+
+/// Perceives one cloud and writes its outputs into `out`; prints the summary unless quiet.
+PerceiveOutcome perceiveOne(const world_model::PointCloud& cloud, const PerceptionConfig& cfg, const std::string& name,
+                            const fs::path& out, bool overwrite, bool quiet) {
+  PerceiveOutcome o;
+  auto t0 = std::chrono::steady_clock::now();
   const PerceptionResult r = perception::perceive(cloud, cfg);
+  o.perceive_ms = msSince(t0);
+  o.status = r.status;
   if (r.status == PerceptionStatus::NoPoints || r.status == PerceptionStatus::NoTable) {
-    std::cerr << "octoclear perceive: " << a.cloud << ": " << perception::toString(r.status);
-    for (const auto& w : r.scene.perception->warnings) std::cerr << "\n  " << w;
-    std::cerr << "\nNothing written. Check the cloud's frame and range, or give --sensor-origin / "
-                 "up_hint_S in --config.\n";
-    return kExitNoResult;
+    if (!quiet) {
+      std::cerr << "octoclear perceive: " << name << ": " << perception::toString(r.status);
+      for (const auto& w : r.scene.perception->warnings) std::cerr << "\n  " << w;
+      std::cerr << "\nNothing written. Check the cloud's frame and range, or give --sensor-origin / "
+                   "up_hint_S in --config.\n";
+    }
+    return o;
   }
-  prepareOutDir(out, a.overwrite);
+  t0 = std::chrono::steady_clock::now();
+  prepareOutDir(out, overwrite);
   world_model::Scene scene = r.scene;
-  scene.perception->cloud_file = a.cloud;
+  scene.perception->cloud_file = name;
   scene.static_map_file = "map.bt";
   world_model::saveScene(out / "scene.json", scene);
   world_model::PointCloud labelled = cloud;
@@ -99,9 +129,13 @@ int runPerceive(const PerceiveArgs& a) {
   world_model::saveCloud(out / "labels.pcd", labelled, world_model::CloudFormat::PcdBinaryCompressed);
   r.map.save(out / "map.bt");
   perception::writePerceptionImage(out / "perception.png", cloud, r);
+  o.write_ms = msSince(t0);
+  o.wrote = true;
+  o.objects = scene.objects.size();
+  if (quiet) return o;
 
   const auto& t = scene.table;
-  std::printf("%s: %s\n", a.cloud.c_str(), perception::toString(r.status));
+  std::printf("%s: %s\n", name.c_str(), perception::toString(r.status));
   std::printf("table: %.3f x %.3f m, height %.3f m, %zu points; unknown near the table %.1f %%\n",
               t.length_m, t.width_m, t.height_m, r.table_points, 100.0 * scene.perception->unknown_fraction);
   for (const auto& w : r.walls)
@@ -126,7 +160,81 @@ int runPerceive(const PerceiveArgs& a) {
               tm.preprocess_ms, tm.normals_ms, tm.table_ms, tm.segmentation_ms, tm.shapes_ms, tm.octomap_ms,
               tm.total_ms, tm.segmentation_cpu_ms, tm.octomap_cpu_ms);
   std::printf("wrote %s/{scene.json, labels.pcd, map.bt, map.bt.owners, perception.png}\n", out.string().c_str());
-  return r.status == PerceptionStatus::Ok ? kExitOk : kExitNoResult;
+  return o;
+}
+
+int exitOf(PerceptionStatus s) { return s == PerceptionStatus::Ok ? kExitOk : kExitNoResult; }
+
+/// perceive --all: every cloud of the topic, one folder per frame, summary.csv.
+int runPerceiveAll(const PerceiveArgs& a, const PerceptionConfig& base) {
+  const fs::path out(a.out);
+  prepareOutDir(out, a.overwrite);
+  const world_model::BagInfo info = world_model::readBagInfo(a.cloud);
+  const std::string topic = world_model::chooseCloudTopic(info, a.topic);
+  std::size_t total = 0;
+  for (const auto& t : info.topics)
+    if (t.name == topic) total = t.messages;
+  const bool tty = stderrIsTerminal();
+  std::string csv = "frame,stamp_s,status,objects,t_read_ms,t_perceive_ms,t_write_ms,t_total_ms\n";
+  std::size_t done = 0, ok = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto t_read = std::chrono::steady_clock::now();
+  world_model::forEachBagCloud(a.cloud, topic, [&](world_model::BagCloud&& b) {
+    const double read_ms = msSince(t_read);
+    PerceptionConfig cfg = base;
+    applyBagPose(b, cfg);
+    char dir[32];
+    std::snprintf(dir, sizeof dir, "frame_%05zu", b.index);
+    const PerceiveOutcome o = perceiveOne(b.cloud, cfg, bagCloudName(a.cloud, b), out / dir, a.overwrite, true);
+    ++done;
+    ok += o.status == PerceptionStatus::Ok ? 1 : 0;
+    char line[256];
+    std::snprintf(line, sizeof line, "%zu,%.9f,%s,%zu,%.3f,%.3f,%.3f,%.3f\n", b.index, b.stamp_s,
+                  perception::toString(o.status), o.objects, read_ms, o.perceive_ms, o.write_ms,
+                  read_ms + o.perceive_ms + o.write_ms);
+    csv += line;
+    const double elapsed_s = msSince(start) / 1000.0;
+    const double eta_s = elapsed_s / done * static_cast<double>(total > done ? total - done : 0);
+    std::fprintf(stderr, "%sperceive: frame %zu/%zu  %zu objects  %s  elapsed %.1f s  eta %.1f s%s", tty ? "\r" : "",
+                 done, total, o.objects, perception::toString(o.status), elapsed_s, eta_s, tty ? "   " : "\n");
+    t_read = std::chrono::steady_clock::now();
+  });
+  if (tty) std::fprintf(stderr, "\n");
+  writeFileAtomic(out / "summary.csv", csv);
+  std::printf("%s: topic %s, %zu frames, %zu with objects found (%s); wrote %s/frame_*/ and %s/summary.csv\n",
+              a.cloud.c_str(), topic.c_str(), done, ok, readableDuration(msSince(start)).c_str(),
+              out.string().c_str(), out.string().c_str());
+  return ok == done && done > 0 ? kExitOk : kExitNoResult;
+}
+
+int runPerceive(const PerceiveArgs& a) {
+  PerceptionConfig cfg = configFrom(a.config, a.sensor_origin);
+  const fs::path out(a.out);
+  for (const char* name : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners", "perception.png", "summary.csv"}) {
+    if (samePath(out / name, a.cloud)) {
+      throw Error("--out " + out.string() + ": would overwrite the input cloud " + a.cloud);
+    }
+  }
+  const bool bag = world_model::isBagPath(a.cloud);
+  if (!bag && (!a.topic.empty() || a.index || a.stamp_s || a.all))
+    throw Error("--topic/--index/--stamp/--all: " + a.cloud + " is not a bag (expected .bag, .db3 or a rosbag2 directory)");
+  if (bag && a.all) {
+    if (a.index || a.stamp_s) throw Error("--all runs every frame; it excludes --index and --stamp");
+    return runPerceiveAll(a, cfg);
+  }
+  world_model::PointCloud cloud;
+  std::string name = a.cloud;
+  if (bag) {
+    world_model::BagCloud b = world_model::readBagCloud(a.cloud, {a.topic, a.index, a.stamp_s});
+    applyBagPose(b, cfg);
+    name = bagCloudName(a.cloud, b);
+    if (b.X_RF) std::printf("camera pose from TF: %s -> %s\n", b.tf_root.c_str(), b.frame_id.c_str());
+    cloud = std::move(b.cloud);
+  } else {
+    cloud = world_model::loadCloud(a.cloud);
+  }
+  const PerceiveOutcome o = perceiveOne(cloud, cfg, name, out, a.overwrite, false);
+  return o.wrote ? exitOf(o.status) : kExitNoResult;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -351,7 +459,8 @@ void registerPerceptionCommands(CLI::App& app, Runner& run) {
                   "(+ map.bt.owners) and perception.png. Exit 0: objects found; 1: no table or nothing on "
                   "it (an empty scene is still written when a table was found); 2: bad input.");
   p->add_option("--cloud", pa->cloud, "input cloud (.pcd or .ply), in the sensor's frame or any frame whose "
-                                      "VIEWPOINT gives the sensor origin (required)")
+                                      "VIEWPOINT gives the sensor origin, or a bag (.bag ROS 1, .db3 or a "
+                                      "rosbag2 directory) with --topic, --index / --stamp or --all (required)")
       ->required();
   p->add_option("--sensor-origin", pa->sensor_origin,
                 "sensor origin X,Y,Z in the cloud's frame, metres (default: the cloud's VIEWPOINT); needed for a "
@@ -359,7 +468,26 @@ void registerPerceptionCommands(CLI::App& app, Runner& run) {
   p->add_option("--config", pa->config, "perception settings, JSON (default: built-in; see docs/perception.md)");
   p->add_option("--out", pa->out, "output directory (required; refused when not empty unless --overwrite)")->required();
   p->add_flag("--overwrite", pa->overwrite, "replace the files in a non-empty --out (default: off)");
-  p->callback([pa, &run]() { run = [pa]() { return runPerceive(*pa); }; });
+  auto index = std::make_shared<std::size_t>(0);
+  auto stamp = std::make_shared<double>(0.0);
+  p->add_option("--topic", pa->topic,
+                "bags: the sensor_msgs/PointCloud2 topic (default: the bag's only one; the error lists them)");
+  CLI::Option* o_index =
+      p->add_option("--index", *index, "bags: the message to read, 0-based in time order (default: 0)")
+          ->check(CLI::NonNegativeNumber);
+  CLI::Option* o_stamp =
+      p->add_option("--stamp", *stamp, "bags: the message whose header stamp is nearest, seconds (default: none)")
+          ->excludes(o_index);
+  p->add_flag("--all", pa->all,
+              "bags: perceive every message of the topic into --out/frame_NNNNN/ and write --out/summary.csv "
+              "(default: off)")
+      ->excludes(o_index)
+      ->excludes(o_stamp);
+  p->callback([pa, &run, index, stamp, o_index, o_stamp]() {
+    if (o_index->count()) pa->index = *index;
+    if (o_stamp->count()) pa->stamp_s = *stamp;
+    run = [pa]() { return runPerceive(*pa); };
+  });
 
   CLI::App* e = app.add_subcommand("eval", "Evaluates a module against ground truth.");
   e->require_subcommand(1);

@@ -1,6 +1,7 @@
 // `octoclear run` (the main job: cloud -> perception -> plan -> validation -> report) and
 // `octoclear bench` (the paper's experiment, Table 1).
 #include <sstream>
+#include <tuple>
 
 #include "bench_runner.h"
 #include "command.h"
@@ -81,8 +82,19 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       std::to_string(kDefaultRunSeed) + ") rendered by the simulated head camera and perceived.");
   r->add_option("--cloud", *cloud,
                 "Point cloud to plan on (.pcd or .ply; camera frame, or any frame with "
-                "--sensor-origin) (default: none: the embedded generated scene)")
-      ->check(CLI::ExistingFile);
+                "--sensor-origin), or a bag (.bag ROS 1, .db3 or a rosbag2 directory) "
+                "(default: none: the embedded generated scene)")
+      ->check(CLI::ExistingPath);
+  auto bag_index = std::make_shared<std::size_t>(0);
+  auto bag_stamp = std::make_shared<double>(0.0);
+  r->add_option("--topic", ro->bag_query.topic,
+                "Bags: the sensor_msgs/PointCloud2 topic (default: the bag's only one; the error lists them)");
+  CLI::Option* o_index =
+      r->add_option("--index", *bag_index, "Bags: the message to plan on, 0-based in time order (default: 0)")
+          ->check(CLI::NonNegativeNumber);
+  CLI::Option* o_stamp =
+      r->add_option("--stamp", *bag_stamp, "Bags: the message whose header stamp is nearest, seconds (default: none)")
+          ->excludes(o_index);
   r->add_option("--scene", *scene,
                 "Ground-truth scene.json to plan on directly, without perception (default: none)")
       ->check(CLI::ExistingFile)
@@ -141,7 +153,9 @@ void registerRunCommands(CLI::App& app, Runner& run) {
                                     *out + ")");
   r->add_flag("--overwrite", ro->overwrite,
               "Replace the outputs of an earlier run in a non-empty --out; other files stay (default: off)");
-  r->callback([&run, ro, origin, cloud, scene, pconf, out, walls]() {
+  r->callback([&run, ro, origin, cloud, scene, pconf, out, walls, bag_index, bag_stamp, o_index, o_stamp]() {
+    if (o_index->count()) ro->bag_query.index = *bag_index;
+    if (o_stamp->count()) ro->bag_query.stamp_s = *bag_stamp;
     run = [ro, origin, cloud, scene, pconf, out, walls]() {
       RunOptions o = *ro;
       if (!walls->empty()) {
@@ -191,17 +205,51 @@ void registerRunCommands(CLI::App& app, Runner& run) {
                     std::to_string(bc->repeats) + ")")
       ->check(positiveCount());
   addPlanningFlags(b, bc->planning);
-  b->add_option("--out", *bout, "Output directory (required); refused when not empty unless --overwrite or --resume")
-      ->required();
+  b->add_option("--out", *bout, "Output directory (required); refused when not empty unless --overwrite or --resume");
+  auto shard = std::make_shared<std::string>();
+  b->add_option("--shard", *shard,
+                "Run only shard I of N (1 <= I <= N) of the jobs, for a cluster: the scenes in job order are "
+                "dealt round-robin to the shards, every job belongs to exactly one; combine the shards' --out "
+                "directories with `bench merge` (default: 1/1, the whole bench)");
   b->add_flag("--overwrite", *overwrite, "Start again in a non-empty --out, replacing its results (default: off)");
   b->add_flag("--resume", *resume,
               "Continue an interrupted run in --out with the same settings: the jobs finished in "
               "runs.journal are kept (default: off)")
       ->excludes("--overwrite");
-  b->callback([&run, bc, bout, overwrite, resume]() {
-    run = [bc, bout, overwrite, resume]() {
+  // ---- bench merge ----
+  auto mc = std::make_shared<BenchMergeConfig>();
+  auto merge_dirs = std::make_shared<std::vector<std::string>>();
+  auto merge_out = std::make_shared<std::string>();
+  CLI::App* bm = b->add_subcommand(
+      "merge",
+      "Combines the --out directories of the shards of one bench (`bench --shard I/N`) into one runs.csv, "
+      "summary.md and summary.png, the same as one machine's run of the whole bench but for the time "
+      "columns. Refuses shards of different settings, missing or repeated shards.");
+  bm->add_option("dirs", *merge_dirs, "the shards' output directories (required)")->required();
+  bm->add_option("--out", *merge_out, "Output directory (required); refused when not empty unless --overwrite")
+      ->required();
+  bm->add_flag("--overwrite", mc->overwrite, "Replace the outputs in a non-empty --out (default: off)");
+  bm->callback([&run, mc, merge_dirs, merge_out]() {
+    run = [mc, merge_dirs, merge_out]() {
+      BenchMergeConfig m = *mc;
+      m.out = *merge_out;
+      std::string cmd = "octoclear bench merge";
+      for (const auto& d : *merge_dirs) {
+        m.shards.emplace_back(d);
+        cmd += " " + d;
+      }
+      m.command_line = cmd + " --out " + *merge_out;
+      return runBenchMerge(m);
+    };
+  });
+
+  b->callback([&run, bc, bout, overwrite, resume, shard, bm]() {
+    if (bm->parsed()) return;
+    run = [bc, bout, overwrite, resume, shard]() {
       BenchConfig c = *bc;
+      if (bout->empty()) throw Error("--out: an output directory is required");
       c.out = *bout;
+      if (!shard->empty()) std::tie(c.shard_index, c.shard_count) = parseBenchShard(*shard);
       c.existing = *resume ? ExistingOutput::Resume
                            : (*overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse);
       std::ostringstream cmd;
@@ -215,6 +263,7 @@ void registerRunCommands(CLI::App& app, Runner& run) {
           << " --time-budget " << c.planning.time_budget_s
           << " --max-replans " << c.planning.max_replans << (c.planning.drive_around ? " --drive-around" : "")
           << " --out " << c.out.string();
+      if (c.shard_count > 1) cmd << " --shard " << c.shard_index << "/" << c.shard_count;
       c.command_line = cmd.str();
       return runBench(c);
     };

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "octoclear/world_model/bag_io.h"
 #include "octoclear/world_model/cloud_io.h"
 #include "octoclear/world_model/depth_camera.h"
 #include "octoclear/world_model/error.h"
@@ -142,9 +143,23 @@ int runSceneGenerate(const SceneGenerateOptions& opt) {
 int runSceneRender(const SceneRenderOptions& opt) {
   const wm::Scene input = wm::loadScene(opt.scene);
   if (!input.camera) throw Error(opt.scene.string() + ": the scene has no camera to render from (field 'camera' is null)");
+  if (opt.out.empty() && opt.bag.empty()) throw Error("--out or --bag: give at least one output");
+  if (opt.frames < 1 || opt.frames > 100000)
+    throw Error("--frames: expected 1 to 100000, got " + std::to_string(opt.frames));
+  if (opt.frames > 1 && opt.bag.empty()) throw Error("--frames: only a bag (--bag) holds several frames");
   std::error_code ec;
-  if (fs::exists(opt.out, ec) && fs::equivalent(opt.out, opt.scene.has_parent_path() ? opt.scene.parent_path() : ".", ec))
+  if (!opt.out.empty() && fs::exists(opt.out, ec) &&
+      fs::equivalent(opt.out, opt.scene.has_parent_path() ? opt.scene.parent_path() : ".", ec))
     throw Error("--out: '" + opt.out.string() + "' holds the input scene; choose another directory (inputs are never overwritten)");
+  if (!opt.bag.empty()) {
+    if (fs::exists(opt.bag, ec) && fs::equivalent(opt.bag, opt.scene, ec))
+      throw Error("--bag: '" + opt.bag.string() + "' is the input scene (inputs are never overwritten)");
+    if (fs::exists(opt.bag, ec) && !opt.overwrite)
+      throw Error("--bag: '" + opt.bag.string() + "' exists; pass --overwrite to replace it");
+    const std::string ext = opt.bag.extension().string();
+    if (ext != ".bag" && ext != ".db3")
+      throw Error("--bag: '" + opt.bag.string() + "': expected a name ending in .bag (ROS 1) or .db3 (rosbag2)");
+  }
   wm::DepthCameraConfig camera_config;
   camera_config.noise = wm::depthNoiseModelFromName(opt.noise);
   camera_config.seed = opt.seed ? *opt.seed : (input.generator ? input.generator->seed : 1);
@@ -155,14 +170,39 @@ int runSceneRender(const SceneRenderOptions& opt) {
     scene.generator->cloud_file = cloud_out.file;
   }
   const wm::PointCloud cloud = wm::renderDepthCloud(scene, camera_config);
-  prepareOutputDirectory(opt.out, opt.overwrite);
-  wm::saveCloud(opt.out / cloud_out.file, cloud, cloud_out.format);
-  wm::saveScene(opt.out / "scene.json", scene);
-  if (!opt.quiet)
-    std::cout << "wrote " << (opt.out / cloud_out.file).string() << ": " << cloud.width << "x" << cloud.height
-              << " organized, " << cloud.finiteCount() << " finite points, noise " << opt.noise << " (seed "
-              << camera_config.seed << ")\n"
-              << "wrote " << (opt.out / "scene.json").string() << "\n";
+  if (!opt.out.empty()) {
+    prepareOutputDirectory(opt.out, opt.overwrite);
+    wm::saveCloud(opt.out / cloud_out.file, cloud, cloud_out.format);
+    wm::saveScene(opt.out / "scene.json", scene);
+  }
+  if (!opt.bag.empty()) {
+    wm::BagWriteInput in;
+    const Pose& X_WC = scene.camera->X_WC;
+    Pose X_WL = Pose::Identity();
+    X_WL.translation() = X_WC.translation();
+    Pose X_LC = Pose::Identity();
+    X_LC.linear() = X_WC.linear();
+    in.static_transforms = {{"world", "camera_link", X_WL}, {"camera_link", in.frame_id, X_LC}};
+    for (int k = 0; k < opt.frames; ++k) {
+      wm::DepthCameraConfig ck = camera_config;
+      ck.seed = camera_config.seed + static_cast<std::uint64_t>(k);
+      in.clouds.push_back(k == 0 ? cloud : wm::renderDepthCloud(scene, ck));
+      in.stamps_s.push_back(kBagStartS + k / 30.0);
+    }
+    if (!opt.bag.parent_path().empty()) fs::create_directories(opt.bag.parent_path(), ec);
+    wm::writeBag(opt.bag, in);
+  }
+  if (!opt.quiet) {
+    if (!opt.out.empty())
+      std::cout << "wrote " << (opt.out / cloud_out.file).string() << ": " << cloud.width << "x" << cloud.height
+                << " organized, " << cloud.finiteCount() << " finite points, noise " << opt.noise << " (seed "
+                << camera_config.seed << ")\n"
+                << "wrote " << (opt.out / "scene.json").string() << "\n";
+    if (!opt.bag.empty())
+      std::cout << "wrote " << opt.bag.string() << ": " << opt.frames << " frame(s) of " << cloud.width << "x"
+                << cloud.height << " on /camera/depth/points (noise seeds " << camera_config.seed << ".."
+                << camera_config.seed + opt.frames - 1 << "), camera pose on /tf_static\n";
+  }
   return kExitOk;
 }
 
@@ -221,7 +261,16 @@ void registerSceneCommands(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"kinect", "none"}));
   render->add_option("--format", ropt->format, "Cloud file format: pcd, pcd-ascii, pcd-compressed, ply, ply-ascii (default: pcd)")
       ->check(CLI::IsMember({"pcd", "pcd-ascii", "pcd-compressed", "ply", "ply-ascii"}));
-  render->add_option("--out", ropt->out, "Output directory (required); not the input's directory")->required();
+  render->add_option("--out", ropt->out,
+                     "Output directory for scene.json and the cloud file; not the input's directory (required "
+                     "unless --bag)");
+  render->add_option("--bag", ropt->bag,
+                     "Also write the cloud into a bag: .bag (ROS 1) or .db3 (rosbag2, with metadata.yaml beside "
+                     "it), topic /camera/depth/points in camera_optical_frame, the camera pose on /tf_static "
+                     "(default: none)");
+  render->add_option("--frames", ropt->frames,
+                     "Bag messages to write; frame k is rendered with noise seed + k, stamped 1/30 s apart "
+                     "(default: 1)");
   render->add_flag("--overwrite", ropt->overwrite, "Write into an existing non-empty output directory (default: off)");
   render->add_flag("--quiet", ropt->quiet, "Print no summary (default: off)");
   render->callback([&run, ropt, rseed, o_rseed]() {

@@ -24,5 +24,6 @@ void registerReachCommand(CLI::App& app, Runner& run);        // reach
 void registerPddlCommands(CLI::App& app, Runner& run);        // pddl solve, pddl validate
 void registerPlanCommand(CLI::App& app, Runner& run);         // plan
 void registerRunCommands(CLI::App& app, Runner& run);         // run, bench
+void registerBagCommand(CLI::App& app, Runner& run);          // bag info
 
 }  // namespace octoclear::apps

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   registerReachCommand(app, run);
   registerPlanCommand(app, run);
   registerPddlCommands(app, run);
+  registerBagCommand(app, run);
   app.footer(
       "Exit codes: 0 success; 1 expected failure (no plan, target unreachable, timeout);\n"
       "2 bad input (flags or files); 3 internal error.\n"

@@ -167,7 +167,17 @@ int runSingle(const RunOptions& o) {
   if (o.cloud) {
     rec.input_kind = "cloud";
     rec.input = o.cloud->string();
-    cloud = wm::loadCloud(*o.cloud);
+    if (wm::isBagPath(*o.cloud)) {
+      wm::BagCloud b = wm::readBagCloud(*o.cloud, o.bag_query);
+      // The TF root is z up (REP 103): its up direction in the cloud's frame is the up hint.
+      if (b.X_RF && !pconf.up_hint_S) pconf.up_hint_S = Vec3(b.X_RF->linear().transpose() * Vec3::UnitZ());
+      rec.input = o.cloud->string() + "#" + b.topic + "[" + std::to_string(b.index) + "]";
+      cloud = std::move(b.cloud);
+    } else {
+      if (!o.bag_query.topic.empty() || o.bag_query.index || o.bag_query.stamp_s)
+        throw Error("--topic/--index/--stamp: " + o.cloud->string() + " is not a bag (expected .bag, .db3 or a rosbag2 directory)");
+      cloud = wm::loadCloud(*o.cloud);
+    }
     rec.phases.push_back({"load cloud", msSince(t0)});
   } else if (o.scene) {
     rec.input_kind = "scene";

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "octoclear/world_model/bag_io.h"
 #include "run_pipeline.h"
 
 namespace octoclear::apps {
@@ -15,7 +16,9 @@ inline constexpr int kDefaultRunObjects = 25;
 inline constexpr std::uint64_t kDefaultRunSeed = 3;
 
 struct RunOptions {
-  std::optional<std::filesystem::path> cloud;  ///< a recorded or generated cloud
+  std::optional<std::filesystem::path> cloud;  ///< a recorded or generated cloud, or a bag
+  /// Bags: the cloud topic (empty: the only one) and the message (by index or nearest stamp).
+  world_model::BagCloudQuery bag_query;
   std::optional<std::filesystem::path> scene;  ///< a ground-truth scene.json (no perception)
   // The embedded default, used when neither cloud nor scene is given: a `paper` scene whose
   // target is blocked, so that the demo shows obstacles being cleared.

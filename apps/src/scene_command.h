@@ -40,10 +40,17 @@ struct SceneRenderOptions {
   std::optional<std::uint64_t> seed;   ///< noise seed; default: the scene's generator seed, else 1
   std::string noise = "kinect";
   std::string format = "pcd";
-  std::filesystem::path out;           ///< must not be the input's directory
+  std::filesystem::path out;           ///< must not be the input's directory; empty: only --bag
+  /// A bag to write the cloud into (.bag ROS 1 or .db3 rosbag2), with the camera pose on
+  /// /tf_static (world -> camera_link -> camera_optical_frame); empty: none.
+  std::filesystem::path bag;
+  int frames = 1;  ///< bag messages; frame k has noise seed seed + k and stamp kBagStartS + k / 30 s
   bool overwrite = false;
   bool quiet = false;
 };
+
+/// The header stamp of the first frame `scene render --bag` writes, seconds since the epoch.
+inline constexpr double kBagStartS = 1700000000.0;
 
 /// Renders an existing scene's head camera cloud into DIR (scene.json copy + cloud). Throws
 /// octoclear::Error for a bad or camera-less scene file and for an output directory that holds

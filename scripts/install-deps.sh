@@ -2,6 +2,8 @@
 # Installs exactly the Debian packages octoclear needs that are missing. Idempotent: when
 # everything is installed it changes nothing and does not touch the network.
 # Works as root; uses sudo otherwise.
+# --cluster also installs Slurm and munge (slurm-wlm, munge) for the `cluster` tests and
+# scripts/slurm-bench.sh.
 set -euo pipefail
 
 PACKAGES=(
@@ -18,7 +20,16 @@ PACKAGES=(
   libcli11-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  # Bags: ROS 1 .bag (rosbag_storage, sensor_msgs, tf2_msgs) and rosbag2 .db3 (SQLite 3).
+  librosbag-storage-dev libsensor-msgs-dev libtf2-msgs-dev
+  libsqlite3-dev
 )
+for arg in "$@"; do
+  case "$arg" in
+    --cluster) PACKAGES+=(slurm-wlm munge) ;;
+    *) echo "install-deps: unknown argument '$arg' (expected --cluster)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do

@@ -8,4 +8,8 @@ BUILD_DIR="${OCTOCLEAR_BUILD_DIR:-$ROOT/build}"
 "$ROOT/scripts/install-deps.sh"
 "$ROOT/scripts/build.sh"
 cd "$BUILD_DIR"
+if ! command -v slurmctld >/dev/null 2>&1 || ! command -v munged >/dev/null 2>&1; then
+  echo "test.sh: Slurm and munge are not installed: the cluster test (label cluster) is skipped;" \
+       "scripts/install-deps.sh --cluster installs them"
+fi
 ctest --output-on-failure -j "$(nproc)" --timeout 900 "$@"

@@ -41,6 +41,12 @@ endforeach()
 octoclear_add_test_suite(octoclear_regression_tests regression
   ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
 
+# The cluster test: a single-node Slurm started in the test's own temporary directory runs a
+# small bench as a job array and merges it (skipped, saying why, without slurm-wlm and munge).
+add_test(NAME cluster.slurm_bench
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_bench_test.sh $<TARGET_FILE:octoclear> ${OCTOCLEAR_SOURCE_DIR})
+set_tests_properties(cluster.slurm_bench PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 if(OCTOCLEAR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -15,6 +15,7 @@
 using namespace octoclear::world_model;
 using namespace octoclear::world_model::bag_detail;
 namespace fs = std::filesystem;
+using octoclear::Pose;
 
 namespace {
 

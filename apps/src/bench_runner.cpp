@@ -752,6 +752,9 @@ int runBenchMerge(const BenchMergeConfig& mc) {
   in.scenes = c.scenes;
   in.repeats = c.repeats;
   in.command_line = mc.command_line;
+  for (const auto& sh : shards)
+    if (sh.index == 1 && sh.info.contains("command") && sh.info["command"].is_string())
+      in.command_line += "` of `" + sh.info["command"].get<std::string>();
   in.wall_s = wall_s;
   in.jobs = std::max(jobs, 1);
   std::string host_list;

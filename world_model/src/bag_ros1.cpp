@@ -147,6 +147,10 @@ void ros1Write(const fs::path& path, const BagWriteInput& in) {
   try {
     {
       rosbag::Bag bag(tmp.string(), rosbag::bagmode::Write);
+      if (in.ros1_compression == "lz4") bag.setCompression(rosbag::compression::LZ4);
+      else if (in.ros1_compression == "bz2") bag.setCompression(rosbag::compression::BZ2);
+      else if (in.ros1_compression != "none")
+        throw Error("chunk compression '" + in.ros1_compression + "': expected none, lz4 or bz2");
       const double t0 = in.stamps_s.empty() ? 0.0 : in.stamps_s.front();
       if (!in.static_transforms.empty()) {
         tf2_msgs::TFMessage tf;

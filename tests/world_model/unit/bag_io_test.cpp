@@ -255,6 +255,23 @@ TEST_P(BagRoundTrip, TruncatedBagIsRefusedNamingIt) {
 INSTANTIATE_TEST_SUITE_P(Formats, BagRoundTrip, ::testing::Values(".bag", ".db3"),
                          [](const auto& info) { return info.param.substr(1); });
 
+TEST(BagRos1, CompressedChunksAreRead) {
+  const fs::path dir = octoclear::test::scratchDir("bag_ros1_compressed");
+  for (const char* compression : {"lz4", "bz2"}) {
+    BagWriteInput in = twoFrames();
+    in.ros1_compression = compression;
+    const fs::path bag = dir / (std::string(compression) + ".bag");
+    writeBag(bag, in);
+    const BagCloud b = readBagCloud(bag, {"", 1, std::nullopt});
+    expectSameCloud(in.clouds[1], b.cloud);
+    EXPECT_TRUE(b.X_RF.has_value()) << compression;
+  }
+  BagWriteInput bad = twoFrames();
+  bad.ros1_compression = "zstd";
+  EXPECT_THROW(writeBag(dir / "zstd.bag", bad), octoclear::Error);
+  EXPECT_FALSE(fs::exists(dir / "zstd.bag"));
+}
+
 TEST(BagTopics, SeveralCloudTopicsAreListed) {
   BagInfo info;
   info.path = "x.bag";

@@ -95,9 +95,12 @@ struct BagWriteInput {
   std::vector<PointCloud> clouds;
   std::vector<double> stamps_s;  ///< one per cloud
   std::vector<BagTransform> static_transforms;
+  /// ROS 1 only: the chunk compression, "none", "lz4" or "bz2" (rosbag2 bags are written
+  /// uncompressed).
+  std::string ros1_compression = "none";
 };
 
-/// Writes a bag chosen by the extension of `path`: .bag (ROS 1, uncompressed) or .db3
+/// Writes a bag chosen by the extension of `path`: .bag (ROS 1) or .db3
 /// (rosbag2; metadata.yaml is written beside it, so the .db3 should be alone in its
 /// directory). Clouds are written with x y z (float32), rgb (packed float32) when they have
 /// colour, label (int32) when they have labels. The file is replaced atomically (callers

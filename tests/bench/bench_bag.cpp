@@ -76,3 +76,4 @@ void BM_BagOneFrame(benchmark::State& state) {
 BENCHMARK(BM_BagOneFrame)->ArgName("db3")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+BENCHMARK_MAIN();

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,16 +48,19 @@ struct TfEdge {
 
 /// The ROS 1 back end (bag_ros1.cpp).
 BagInfo ros1Info(const std::filesystem::path& path);
-/// Visits the PointCloud2 messages of `topic` in time order; `visit` returns false to stop.
+/// Visits the PointCloud2 messages of `topic` in time order (only message `only` when set,
+/// without decoding the others); `visit` returns false to stop.
 void ros1ForEachCloud(const std::filesystem::path& path, const std::string& topic,
-                      const std::function<bool(std::size_t, const Pc2Message&)>& visit);
+                      const std::function<bool(std::size_t, const Pc2Message&)>& visit,
+                      std::optional<std::size_t> only = std::nullopt);
 std::vector<TfEdge> ros1Transforms(const std::filesystem::path& path);
 void ros1Write(const std::filesystem::path& path, const BagWriteInput& input);
 
 /// The rosbag2 back end (bag_ros2.cpp); `path` is the .db3 file or the bag directory.
 BagInfo ros2Info(const std::filesystem::path& path);
 void ros2ForEachCloud(const std::filesystem::path& path, const std::string& topic,
-                      const std::function<bool(std::size_t, const Pc2Message&)>& visit);
+                      const std::function<bool(std::size_t, const Pc2Message&)>& visit,
+                      std::optional<std::size_t> only = std::nullopt);
 std::vector<TfEdge> ros2Transforms(const std::filesystem::path& path);
 void ros2Write(const std::filesystem::path& path, const BagWriteInput& input);
 

@@ -312,9 +312,10 @@ BagCloud makeCloud(const Session& s, std::size_t index, const Pc2Message& m) {
   return b;
 }
 
-void visitMessages(const Session& s, const std::function<bool(std::size_t, const Pc2Message&)>& visit) {
-  if (s.ros2) ros2ForEachCloud(s.path, s.topic, visit);
-  else ros1ForEachCloud(s.path, s.topic, visit);
+void visitMessages(const Session& s, const std::function<bool(std::size_t, const Pc2Message&)>& visit,
+                   std::optional<std::size_t> only = std::nullopt) {
+  if (s.ros2) ros2ForEachCloud(s.path, s.topic, visit, only);
+  else ros1ForEachCloud(s.path, s.topic, visit, only);
 }
 
 }  // namespace
@@ -338,18 +339,24 @@ BagCloud readBagCloud(const fs::path& path, const BagCloudQuery& q) {
       }
       return true;
     });
-    visitMessages(s, [&](std::size_t i, const Pc2Message& m) {
-      if (i != best) return true;
-      found = makeCloud(s, i, m);
-      return false;
-    });
+    visitMessages(
+        s,
+        [&](std::size_t i, const Pc2Message& m) {
+          if (i != best) return true;
+          found = makeCloud(s, i, m);
+          return false;
+        },
+        best);
   } else {
     const std::size_t want = q.index.value_or(0);
-    visitMessages(s, [&](std::size_t i, const Pc2Message& m) {
-      if (i != want) return true;
-      found = makeCloud(s, i, m);
-      return false;
-    });
+    visitMessages(
+        s,
+        [&](std::size_t i, const Pc2Message& m) {
+          if (i != want) return true;
+          found = makeCloud(s, i, m);
+          return false;
+        },
+        want);
   }
   if (!found) throw Error(path.string() + ": topic " + s.topic + ": the message was not found (truncated bag?)");
   return std::move(*found);

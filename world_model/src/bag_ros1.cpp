@@ -86,12 +86,17 @@ BagInfo ros1Info(const fs::path& path) {
 }
 
 void ros1ForEachCloud(const fs::path& path, const std::string& topic,
-                      const std::function<bool(std::size_t, const Pc2Message&)>& visit) {
+                      const std::function<bool(std::size_t, const Pc2Message&)>& visit,
+                      std::optional<std::size_t> only) {
   try {
     rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
     rosbag::View view(bag, rosbag::TopicQuery(topic));
     std::size_t index = 0;
     for (const rosbag::MessageInstance& mi : view) {
+      if (only && index < *only) {
+        ++index;
+        continue;
+      }
       if (mi.getDataType() != kPointCloud2Type)
         throw Error(path.string() + ": topic " + topic + " message " + std::to_string(index) + " has type " +
                     mi.getDataType() + ", expected " + kPointCloud2Type);

@@ -283,7 +283,8 @@ BagInfo ros2Info(const fs::path& path) {
 }
 
 void ros2ForEachCloud(const fs::path& path, const std::string& topic,
-                      const std::function<bool(std::size_t, const Pc2Message&)>& visit) {
+                      const std::function<bool(std::size_t, const Pc2Message&)>& visit,
+                      std::optional<std::size_t> only) {
   const fs::path dbp = databaseOf(path);
   Database db(dbp, false);
   long long id = -1;
@@ -294,9 +295,11 @@ void ros2ForEachCloud(const fs::path& path, const std::string& topic,
       id = t.id;
     }
   if (id < 0) throw Error(dbp.string() + ": no topic " + topic);
-  Statement s{db.prepare("SELECT data FROM messages WHERE topic_id = ? ORDER BY timestamp, id")};
+  Statement s{db.prepare("SELECT data FROM messages WHERE topic_id = ? ORDER BY timestamp, id LIMIT ? OFFSET ?")};
   sqlite3_bind_int64(s.st, 1, id);
-  std::size_t index = 0;
+  sqlite3_bind_int64(s.st, 2, only ? 1 : -1);
+  sqlite3_bind_int64(s.st, 3, only ? static_cast<sqlite3_int64>(*only) : 0);
+  std::size_t index = only.value_or(0);
   while (db.step(s.st)) {
     const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(s.st, 0));
     const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(s.st, 0));

@@ -25,5 +25,6 @@ void registerPddlCommands(CLI::App& app, Runner& run);        // pddl solve, pdd
 void registerPlanCommand(CLI::App& app, Runner& run);         // plan
 void registerRunCommands(CLI::App& app, Runner& run);         // run, bench
 void registerValidateCommand(CLI::App& app, Runner& run);     // validate
+void registerBagCommand(CLI::App& app, Runner& run);          // bag info
 
 }  // namespace octoclear::apps

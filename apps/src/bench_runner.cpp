@@ -265,7 +265,9 @@ const std::vector<std::string>& runColumns() {
       // Appended later (older files end at "host"; they are still read).
       "time_capped", "obstructions_dropped", "base_moves_merged",
       // bench --repeats (older files end at "base_moves_merged": repeat 0, planned with "seed").
-      "repeat", "plan_seed"};
+      "repeat", "plan_seed",
+      // Put-downs relaxed to the target's NGR (older files end at "plan_seed": read as 0).
+      "relaxed_put_downs"};
   return cols;
 }
 
@@ -282,7 +284,7 @@ std::vector<std::string> rowFields(const RunRow& r) {
           num(t.task_planner_ms), num(t.motion_planner_ms), num(t.validate_ms),
           num(t.total_ms), versionString(), hostName(), r.time_capped ? "1" : "0",
           std::to_string(r.obstructions_dropped), std::to_string(r.base_moves_merged),
-          std::to_string(r.repeat), std::to_string(r.plan_seed)};
+          std::to_string(r.repeat), std::to_string(r.plan_seed), std::to_string(r.relaxed_put_downs)};
 }
 
 std::uint64_t benchPlanSeed(std::uint64_t scene_seed, int repeat) {
@@ -294,14 +296,18 @@ namespace {
 constexpr std::size_t kFirstColumns = 29;
 /// Columns up to "base_moves_merged": rows written before bench --repeats.
 constexpr std::size_t kBeforeRepeatColumns = 32;
+/// Columns up to "plan_seed": rows written before relaxed_put_downs.
+constexpr std::size_t kBeforeRelaxedColumns = 34;
 }  // namespace
 
 RunRow rowFromFields(const std::vector<std::string>& f, const std::string& source) {
   const auto& cols = runColumns();
-  if (f.size() != cols.size() && f.size() != kBeforeRepeatColumns && f.size() != kFirstColumns)
+  if (f.size() != cols.size() && f.size() != kBeforeRelaxedColumns && f.size() != kBeforeRepeatColumns &&
+      f.size() != kFirstColumns)
     throw Error(source + ": a row has " + std::to_string(f.size()) + " fields, expected " +
-                std::to_string(cols.size()) + " (or " + std::to_string(kBeforeRepeatColumns) + " or " +
-                std::to_string(kFirstColumns) + " from an older version)");
+                std::to_string(cols.size()) + " (or " + std::to_string(kBeforeRelaxedColumns) + ", " +
+                std::to_string(kBeforeRepeatColumns) + " or " + std::to_string(kFirstColumns) +
+                " from an older version)");
   auto I = [&](std::size_t i) { return static_cast<int>(parseInt(f[i], source + " " + cols[i])); };
   auto D = [&](std::size_t i) { return parseDouble(f[i], source + " " + cols[i]); };
   RunRow r;
@@ -344,6 +350,7 @@ RunRow rowFromFields(const std::vector<std::string>& f, const std::string& sourc
       throw Error(source + " repeat: '" + f[32] + "' is negative (expected a repeat number from 0)");
     r.plan_seed = parseUnsigned(f[33], source + " plan_seed");
   }
+  if (f.size() > kBeforeRelaxedColumns) r.relaxed_put_downs = I(34);
   return r;
 }
 
@@ -355,7 +362,7 @@ int runBench(const BenchConfig& c) {
   if (c.methods.empty()) throw Error("--methods: give at least one method");
   for (const auto& m : c.methods)
     if (std::find(knownMethods().begin(), knownMethods().end(), m) == knownMethods().end())
-      throw Error("--methods: unknown method '" + m + "' (known: ngr, srivastava, dogar)");
+      throw Error("--methods: unknown method '" + m + "' (known: ngr, srivastava, dogar, dogar-waiting)");
   if (std::set<std::string>(c.methods.begin(), c.methods.end()).size() != c.methods.size())
     throw Error("--methods: a method is listed twice");
   if (std::set<int>(c.objects.begin(), c.objects.end()).size() != c.objects.size())

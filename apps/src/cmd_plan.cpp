@@ -135,8 +135,9 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
   sub->add_option("--scene", o->scene, "Scene JSON (octoclear.scene/1) to plan on")->required()->check(CLI::ExistingFile);
   sub->add_option("--target", o->target, "Id of the object to grasp (default: the scene's target_id)");
   sub->add_option("--method", o->method, "Where obstacles go: ngr (paper), srivastava (random free spot), "
-                                         "dogar (NGR of the target only) (default: ngr)")
-      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+                                         "dogar (NGR of the target only), dogar-waiting (the target's NGR and "
+                                         "the waiting obstacle's path) (default: ngr)")
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar", "dogar-waiting"}));
   sub->add_option("--grasps", o->grasps, "Grasp families: side, top or all (default: side, as in the paper)")
       ->check(CLI::IsMember({"side", "top", "all"}));
   sub->add_option("--seed", o->seed, "Seed of every random choice (default: 0)");

@@ -112,9 +112,9 @@ void registerRunCommands(CLI::App& app, Runner& run) {
                 "id of the perceived scene, or nearest-to X,Y (metres, world frame) (default: auto)")
       ->expected(1, 2);
   r->add_option("--method", ro->method,
-                "Clearance method: ngr (the paper's), srivastava (baseline), dogar (target-only NGR) "
+                "Clearance method: ngr (the paper's), srivastava (baseline), dogar (target-only NGR), dogar-waiting (target's NGR + the waiting obstacle's path) "
                 "(default: " + ro->method + ")")
-      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar", "dogar-waiting"}));
   r->add_option("--sensor-origin", *origin,
                 "Sensor origin X,Y,Z in the cloud's frame, metres (default: the cloud's VIEWPOINT); "
                 "needed for a z-up cloud whose VIEWPOINT is not the sensor")
@@ -171,9 +171,9 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 200));
   b->add_option("--scenes", bc->scenes, "Scenes per size (default: " + std::to_string(bc->scenes) + ")")
       ->check(CLI::PositiveNumber);
-  b->add_option("--methods", bc->methods, "Methods, comma-separated, from ngr, srivastava, dogar (default: " + joinList(bc->methods) + ")")
+  b->add_option("--methods", bc->methods, "Methods, comma-separated, from ngr, srivastava, dogar, dogar-waiting (default: " + joinList(bc->methods) + ")")
       ->delimiter(',')
-      ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
+      ->check(CLI::IsMember({"ngr", "srivastava", "dogar", "dogar-waiting"}));
   b->add_flag("--perceive", bc->perceive,
               "Plan on what perception sees through the simulated camera (default: off, plan on the "
               "ground truth)");

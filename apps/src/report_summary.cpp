@@ -48,6 +48,7 @@ std::string methodTitle(const std::string& m) {
   if (m == "ngr") return "ngr (paper's method)";
   if (m == "srivastava") return "srivastava (baseline)";
   if (m == "dogar") return "dogar (target-only NGR)";
+  if (m == "dogar-waiting") return "dogar-waiting (target's NGR + waiting obstacle's path)";
   return m;
 }
 
@@ -306,6 +307,27 @@ std::string summaryMarkdown(const SummaryInput& in) {
   if (hasBaseline(in.methods))
     md << "\n\\* the paper gives only the smallest (0.3) and the largest (3.0) mean over the sizes "
           "15 to 40, not the size of each.\n";
+
+  md << "\n## Put-downs relaxed to the target's NGR\n\n"
+        "Put-downs whose spot only the target's part of the NGR admitted (no spot outside the "
+        "method's own region could be had), summed over the validated runs, with the number of "
+        "runs that had any (plan.json `put_down_region` \"relaxed_target_ngr\").\n\n";
+  header();
+  for (const auto& m : in.methods) {
+    md << "| " << methodTitle(m) << " |";
+    for (int n : in.sizes) {
+      int relaxed = 0, runs_with = 0, validated = 0;
+      for (const auto& r : in.rows)
+        if (r.objects == n && r.method == m && r.validated) {
+          ++validated;
+          relaxed += r.relaxed_put_downs;
+          runs_with += r.relaxed_put_downs > 0 ? 1 : 0;
+        }
+      md << " " << (validated > 0 ? std::to_string(relaxed) + " (" + std::to_string(runs_with) + " runs)" : "–")
+         << " |";
+    }
+    md << "\n";
+  }
 
   md << "\n## Obstacle put-downs, counting repeats (for comparison, should the paper count moves)\n\n";
   header();

@@ -241,6 +241,7 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
       row.time_capped = plan.time_capped;
       row.obstructions_dropped = plan.obstructions_dropped;
       row.base_moves_merged = plan.base_moves_merged;
+      row.relaxed_put_downs = plan.relaxed_put_downs;
       row.times.plan_ms = plan.plan_ms;
       row.times.task_planner_ms = plan.task_planner_ms;
       row.times.motion_planner_ms = plan.motion_planner_ms;

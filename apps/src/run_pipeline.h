@@ -119,6 +119,7 @@ struct PlanOutcome {
   bool time_capped = false;        ///< the wall-clock safety cap ended the run
   int obstructions_dropped = 0;    ///< obstructs facts dropped by re-checks before moving an obstacle
   int base_moves_merged = 0;       ///< base moves folded or dropped by plan compaction
+  int relaxed_put_downs = 0;       ///< put-downs only the target's part of the NGR admitted
   double plan_ms = 0, task_planner_ms = 0, motion_planner_ms = 0, validate_ms = 0;
   std::string plan_json;           ///< plan.json text ("" when there is no plan)
   std::string listing;             ///< the readable listing ("" when there is no plan)
@@ -165,6 +166,7 @@ struct RunRow {
   int base_moves_merged = 0;
   int repeat = 0;                 ///< `bench --repeats`: which planning of the scene (0-based)
   std::uint64_t plan_seed = 0;    ///< the seed the planner got (the scene's seed for repeat 0)
+  int relaxed_put_downs = 0;      ///< put-downs only the target's part of the NGR admitted
 };
 
 /// Runs one job: generate the scene, optionally render and perceive it, plan, validate.

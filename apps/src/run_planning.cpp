@@ -25,7 +25,7 @@ namespace octoclear::apps {
 namespace wm = octoclear::world_model;
 
 const std::vector<std::string>& knownMethods() {
-  static const std::vector<std::string> methods{"ngr", "srivastava", "dogar"};
+  static const std::vector<std::string> methods{"ngr", "srivastava", "dogar", "dogar-waiting"};
   return methods;
 }
 
@@ -265,6 +265,7 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
   out.time_capped = r.time_capped;
   out.obstructions_dropped = r.stats.obstructions_dropped;
   out.base_moves_merged = r.stats.base_moves_merged;
+  out.relaxed_put_downs = r.stats.ngr_relaxed;
   out.validate_ms = NAN;
   if (!out.success) return out;
 

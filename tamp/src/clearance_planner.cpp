@@ -58,6 +58,9 @@ using loop::Clock;
 using loop::Outcome;
 using loop::upper;
 
+/// The location where the task plan puts down the object plan[i] picks; nullopt when it does not.
+std::optional<std::string> putDownLocationAfter(const std::vector<GroundAction>& plan, std::size_t i);
+
 /// One run of Algorithm 1: task plan, then each action bound by its binder (or a replan with
 /// what was learned), round after round, until the goal holds or the run fails.
 class Loop {
@@ -173,6 +176,16 @@ bool Loop::playRound(int round, const std::string& domain) {
   return last != Outcome::Replan;
 }
 
+std::optional<std::string> putDownLocationAfter(const std::vector<GroundAction>& plan, std::size_t i) {
+  for (std::size_t k = i + 1; k < plan.size(); ++k) {
+    const std::string n = upper(plan[k].name);
+    if ((n == "PUTDOWNGENERAL" || n == "PUTDOWNFORCLEARANCE") && !plan[k].args.empty() && !plan[i].args.empty() &&
+        plan[k].args[0] == plan[i].args[0])
+      return plan[k].args.back();
+  }
+  return std::nullopt;
+}
+
 Outcome Loop::verify(const std::vector<GroundAction>& plan, std::size_t i, int round, RoundRecord& rr) {
   const std::string name = upper(plan[i].name);
   if (name == "MOVEBASE") {
@@ -194,7 +207,7 @@ Outcome Loop::verify(const std::vector<GroundAction>& plan, std::size_t i, int r
       const Outcome o = learner_.recheckObstructions(*c, rr);
       if (o != Outcome::Verified) return o;
     }
-    return pick_up_.bind(plan[i], round, rr);
+    return pick_up_.bind(plan[i], putDownLocationAfter(plan, i), round, rr);
   }
   if (name == "PUTDOWNGENERAL") return put_down_.bind(plan[i], false, round, rr);
   if (name == "PUTDOWNFORCLEARANCE") return put_down_.bind(plan[i], true, round, rr);
@@ -218,8 +231,12 @@ void Loop::finishStats() {
   if (s_.cfg.compact_base_moves) loop::compactBaseMoves(s_);
 
   std::map<int, int> downs;
+  s_.res.stats.ngr_relaxed = 0;
   for (const auto& a : s_.res.actions)
-    if (a.kind == ActionKind::PutDownGeneral || a.kind == ActionKind::PutDownForClearance) ++downs[a.object_id];
+    if (a.kind == ActionKind::PutDownGeneral || a.kind == ActionKind::PutDownForClearance) {
+      ++downs[a.object_id];
+      if (a.put_down_region == PutDownRegion::RelaxedToTargetNgr) ++s_.res.stats.ngr_relaxed;
+    }
   for (const auto& [id, n] : downs) {
     if (id == s_.goal.target_id) continue;
     ++s_.res.stats.obstacles_moved;

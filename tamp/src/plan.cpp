@@ -9,6 +9,7 @@ const char* toString(Method m) {
     case Method::Ngr: return "ngr";
     case Method::Srivastava: return "srivastava";
     case Method::Dogar: return "dogar";
+    case Method::DogarWaiting: return "dogar-waiting";
   }
   return "?";
 }
@@ -17,7 +18,27 @@ Method methodFromString(const std::string& s) {
   if (s == "ngr") return Method::Ngr;
   if (s == "srivastava") return Method::Srivastava;
   if (s == "dogar") return Method::Dogar;
-  throw Error("unknown method '" + s + "': expected ngr, srivastava or dogar");
+  if (s == "dogar-waiting") return Method::DogarWaiting;
+  throw Error("unknown method '" + s + "': expected ngr, srivastava, dogar or dogar-waiting");
+}
+
+const char* toString(PutDownRegion r) {
+  switch (r) {
+    case PutDownRegion::None: return "none";
+    case PutDownRegion::FullNgr: return "full_ngr";
+    case PutDownRegion::TargetNgr: return "target_ngr";
+    case PutDownRegion::TargetAndWaitingNgr: return "target_and_waiting_ngr";
+    case PutDownRegion::RelaxedToTargetNgr: return "relaxed_target_ngr";
+  }
+  return "?";
+}
+
+PutDownRegion putDownRegionFromString(const std::string& s) {
+  for (PutDownRegion r : {PutDownRegion::None, PutDownRegion::FullNgr, PutDownRegion::TargetNgr,
+                          PutDownRegion::TargetAndWaitingNgr, PutDownRegion::RelaxedToTargetNgr})
+    if (s == toString(r)) return r;
+  throw Error("unknown put-down region '" + s +
+              "': expected none, full_ngr, target_ngr, target_and_waiting_ngr or relaxed_target_ngr");
 }
 
 const char* toString(PlanStatus s) {

@@ -160,6 +160,7 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
         x["grasp"] = {{"index", a.grasp_index}, {"kind", a.grasp_kind}, {"X_OG", poseJson(a.X_OG)}};
       else
         x["put_down_pose"] = poseJson(a.X_WO_put);
+      if (a.kind != ActionKind::PickUp) x["put_down_region"] = toString(a.put_down_region);
       x["X_WG"] = poseJson(a.X_WG);
       x["arm_trajectory"] = armJson(a.arm_trajectory);
       x["arm_contact"] = {a.arm_trajectory.contact_begin, a.arm_trajectory.contact_end};
@@ -185,6 +186,7 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   st["motion_planner_calls"] = s.motion_planner_calls;
   st["path_reuses"] = s.path_reuses;
   st["ngr_relaxed"] = s.ngr_relaxed;
+  st["put_down_blockers_learned"] = s.put_down_blockers_learned;
   st["motion_rejected"] = s.motion_rejected;
   st["obstruction_rechecks"] = s.obstruction_rechecks;
   st["cycles_broken"] = s.cycles_broken;
@@ -268,6 +270,15 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
         a.X_OG = rd.pose(rd.at(g, "X_OG", where + ".grasp"), where + ".grasp.X_OG");
       } else {
         a.X_WO_put = rd.pose(rd.at(x, "put_down_pose", where), where + ".put_down_pose");
+        if (x.contains("put_down_region")) {
+          if (!x.at("put_down_region").is_string())
+            throw Error(source + ": " + where + ".put_down_region: expected a string");
+          try {
+            a.put_down_region = putDownRegionFromString(x.at("put_down_region").get<std::string>());
+          } catch (const Error& e) {
+            throw Error(source + ": " + where + ".put_down_region: " + e.what());
+          }
+        }
         a.retreat_trajectory = rd.arm(rd.at(x, "retreat_trajectory", where), where + ".retreat_trajectory");
         rd.contact(x, "retreat_contact", where, a.retreat_trajectory);
       }
@@ -290,6 +301,7 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
     p.stats.motion_planner_calls = s.value("motion_planner_calls", 0L);
     p.stats.path_reuses = s.value("path_reuses", 0);
     p.stats.ngr_relaxed = s.value("ngr_relaxed", 0);
+    p.stats.put_down_blockers_learned = s.value("put_down_blockers_learned", 0);
     p.stats.motion_rejected = s.value("motion_rejected", 0);
     p.stats.obstruction_rechecks = s.value("obstruction_rechecks", 0);
     p.stats.cycles_broken = s.value("cycles_broken", 0);
@@ -382,7 +394,7 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p, bo
       out << "    put down at (" << t.x() << ", " << t.y() << ", " << t.z() << "), arm path of "
           << a.arm_trajectory.waypoints.size() << " + " << a.retreat_trajectory.waypoints.size() << " waypoints";
       if (a.kind == ActionKind::PutDownForClearance) out << ", clearing the way to " << refs::object(a.blocked_id);
-      out << "\n";
+      out << "; spot admitted by: " << toString(a.put_down_region) << "\n";
     }
   }
   if (!p.rounds.empty()) {
@@ -400,6 +412,12 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p, bo
   if (p.stats.obstructions_dropped > 0)
     out << "Re-checked: " << p.stats.obstructions_dropped << " obstructs fact(s) dropped before moving an obstacle ("
         << p.stats.obstruction_rechecks << " re-check reaches)\n";
+  if (p.stats.ngr_relaxed > 0)
+    out << "Relaxed: " << p.stats.ngr_relaxed
+        << " put-down(s) outside the target's part of the NGR only (no spot outside the full NGR could be had)\n";
+  if (p.stats.put_down_blockers_learned > 0)
+    out << "Put-down blockers: learned " << p.stats.put_down_blockers_learned
+        << " time(s) and cleared before the object they kept from being put down was picked\n";
   if (p.time_capped) out << "Note: the wall-clock safety cap ended the run; the result depends on the machine's load\n";
   out << "Statistics: " << p.stats.obstacles_moved << " obstacles moved, " << p.stats.moved_twice_or_more
       << " moved twice or more (" << p.stats.obstacle_moves << " put-downs), " << p.stats.task_planner_calls << " task-planner calls, "

@@ -4,6 +4,7 @@
 // task plan, generates its poses, asks the motion level, holds the answer to the validator's
 // rules and, when it passes, binds the action (appends it to the plan, updates the world and
 // the symbolic state). Otherwise it says why: replan (with what was learned) or fail.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,10 @@ class PickUpBinder {
  public:
   PickUpBinder(LoopState& s, ObstructionLearner& learner, MoveBaseBinder& move_base)
       : s_(s), learner_(learner), move_base_(move_base) {}
-  /// Binds a PICKUP (moving to the object's grasp base first when it changed).
-  Outcome bind(const GroundAction& a, int round, RoundRecord& rr);
+  /// Binds a PICKUP (moving to the object's grasp base first when it changed). When the task
+  /// plan puts the object down at `put_down_loc` afterwards, that put-down is planned first
+  /// (probePutDown).
+  Outcome bind(const GroundAction& a, const std::optional<std::string>& put_down_loc, int round, RoundRecord& rr);
 
  private:
   /// The pick path of `id` from the current base: a stored path that is free now, else a
@@ -44,6 +47,12 @@ class PickUpBinder {
   void markUnmovable(const GroundAction& a, int id, const MotionResult& r, RoundRecord& rr);
   /// Ends the run: the target or an obstacle cannot be grasped, or the motion planner timed out.
   void failPick(const GroundAction& a, int id, const MotionResult& r);
+  /// Plans the put-down of `id` at `loc` in the world the pick `r` will leave (kept in
+  /// LoopState::pending for the put-down). nullopt when there is one; Replan when the spots
+  /// are blocked by movable objects (learned as obstructs facts of `id`); Failed when there is
+  /// none to be had (`id` is then not picked).
+  std::optional<Outcome> probePutDown(const GroundAction& a, int id, const MotionResult& r, const std::string& loc,
+                                      RoundRecord& rr);
   /// Appends the verified pick and applies it to the world and the symbolic state.
   Outcome apply(const GroundAction& a, int round, int id, const MotionResult& r);
 

@@ -42,6 +42,7 @@ struct PendingPutDown {
   BaseMoveResult base_move;
   MotionResult place;
   long world_version = 0;
+  PutDownRegion region = PutDownRegion::None;  ///< the region that admitted the spot
 };
 
 /// What verifying one action of the task plan led to.
@@ -86,6 +87,10 @@ struct LoopState {
   /// to them passes it, or something waiting for it). A cycle broken, not an unmovable object.
   std::map<int, std::set<int>> avoid;
   std::set<int> unmovable;  ///< obstacles that turned out ungraspable: paths must avoid them
+  /// Facts obstructs(b, ., x), as (b, x), learned because b blocks every put-down of x (not
+  /// x's pick path): the re-check of x's pick path does not drop them.
+  std::set<std::pair<int, int>> put_down_obstructs;
+  std::map<int, int> put_down_learnings;  ///< how often put-down blockers were learned, per object
   Clock::time_point t0;
   long calls0 = 0;
   std::map<std::uint64_t, std::uint64_t> questions;  ///< motion questions asked so far (query())

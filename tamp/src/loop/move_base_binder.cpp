@@ -28,7 +28,12 @@ Outcome MoveBaseBinder::bind(const std::vector<GroundAction>& plan, std::size_t 
       return Outcome::Failed;
     }
     std::string why;
-    auto p = choosePutDown(s_, obj, loc, /*allow_base_move=*/true, why);
+    std::optional<PendingPutDown> p;
+    const auto ahead = s_.pending.find(loc);
+    if (ahead != s_.pending.end() && ahead->second.object_id == obj && ahead->second.world_version == s_.world_version)
+      p = ahead->second;  // chosen before the pick, in this very world
+    else
+      p = choosePutDown(s_, obj, loc, /*allow_base_move=*/true, why);
     if (!p && s_.budgetSpent()) {
       s_.failBudget();
       rr.outcome = s_.res.reason;

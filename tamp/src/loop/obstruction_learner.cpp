@@ -161,6 +161,7 @@ bool ObstructionLearner::recheckFacts(int c, std::vector<std::string>& freed, st
 
 bool ObstructionLearner::recheckOne(int c, int x, std::vector<std::string>& freed, RoundRecord& rr) {
   if (!s_.sym.location.count(x) || !s_.world.X_WO.count(x)) return true;  // x is held: nothing to ask
+  if (s_.put_down_obstructs.count({c, x})) return true;  // c blocks x's put-down, not its pick path
   auto& asked = s_.asked[{c, x}];
   if (asked.first && asked.second == s_.objects_version) return true;  // same world, same answer
   if (s_.drops[{c, x}] >= s_.cfg.max_obstruction_drops) return true;
@@ -289,7 +290,7 @@ void ObstructionLearner::acceptPath(int c, int x, const RecheckAnswer& a, std::v
   const std::set<int> now(pc.colliding_ids.begin(), pc.colliding_ids.end());
   std::set<int> before;
   for (const auto& [b, tr, o] : s_.sym.obstructs)
-    if (o == x) before.insert(b);
+    if (o == x && !s_.put_down_obstructs.count({b, x})) before.insert(b);
   const std::string why = keep_c     ? refs::object(x) + "'s path with " + refs::object(c) +
                                            " moved needs fewer objects moved than one around it"
                           : now.empty() ? refs::object(x) + "'s path is free now without moving it"

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <sstream>
 
+#include "loop/put_down_search.h"
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::tamp::loop {
 
-Outcome PickUpBinder::bind(const GroundAction& a, int round, RoundRecord& rr) {
+Outcome PickUpBinder::bind(const GroundAction& a, const std::optional<std::string>& put_down_loc, int round,
+                           RoundRecord& rr) {
   if (a.args.size() != 7) throw Error("task plan: PICKUP needs 7 arguments");
   const auto id = refs::objectId(a.args[0]);
   if (!id || !s_.scene.findObject(*id)) throw Error("task plan: PICKUP of unknown object " + a.args[0]);
@@ -50,7 +52,51 @@ Outcome PickUpBinder::bind(const GroundAction& a, int round, RoundRecord& rr) {
     rr.outcome = s_.res.reason;
     return Outcome::Failed;
   }
+  if (put_down_loc && s_.cfg.clear_put_down_blockers && *id != s_.goal.target_id)
+    if (const auto o = probePutDown(a, *id, r, *put_down_loc, rr)) return *o;
   return apply(a, round, *id, r);
+}
+
+std::optional<Outcome> PickUpBinder::probePutDown(const GroundAction& a, int id, const MotionResult& r,
+                                                  const std::string& loc, RoundRecord& rr) {
+  // The world as the pick will leave it (apply): id held where the arm ends.
+  const WorldState now = s_.world;
+  const long version = s_.world_version;
+  s_.world.arm_q = r.trajectory.waypoints.back();
+  s_.world.held_id = id;
+  s_.world.X_GO = s_.motion.tcpPose(s_.world.base, s_.world.arm_q).inverse() * s_.world.X_WO.at(id);
+  ++s_.world_version;
+  std::string why;
+  PutDownBlockers blockers;
+  const std::optional<PendingPutDown> p = choosePutDown(s_, id, loc, /*allow_base_move=*/true, why, &blockers);
+  s_.world = now;
+  s_.world_version = version;
+  if (p) {
+    s_.pending[loc] = *p;  // the base move and the put-down after the pick take it
+    return std::nullopt;
+  }
+  if (s_.budgetSpent()) {
+    s_.failBudget();
+    rr.outcome = s_.res.reason;
+    return Outcome::Failed;
+  }
+  if (!blockers.cheapest.empty() && s_.put_down_learnings[id] < s_.cfg.max_put_down_blocker_learnings) {
+    ++s_.put_down_learnings[id];
+    ++s_.res.stats.put_down_blockers_learned;
+    std::ostringstream os;
+    os << "PICKUP " << a.args[0] << ": no put-down spot can be reached (" << why << "); the spot with the fewest blockers is blocked by";
+    for (int b : blockers.cheapest) {
+      os << " " << refs::object(b);
+      s_.put_down_obstructs.insert({b, id});
+    }
+    rr.outcome = os.str() + ", which are cleared first";
+    learner_.addObstructs(id, blockers.cheapest, rr);
+    return Outcome::Replan;
+  }
+  // Nowhere to put it down: it is not picked, so the robot never holds what it cannot put down.
+  s_.fail(PlanStatus::NoClearanceLocation, why + " (" + a.args[0] + " was not picked up)");
+  rr.outcome = s_.res.reason;
+  return Outcome::Failed;
 }
 
 MotionResult PickUpBinder::pickPath(int id, bool& moved_base) {

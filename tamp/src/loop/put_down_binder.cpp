@@ -45,6 +45,7 @@ Outcome PutDownBinder::bind(const GroundAction& a, bool clearance, int round, Ro
   act.arm_trajectory = p->place.trajectory;
   act.retreat_trajectory = p->place.retreat;
   act.X_WO_put = p->place.X_WO_placed;
+  act.put_down_region = p->region;
   act.X_WG = act.X_WO_put * s_.world.X_GO.inverse();
   act.tcp_path_W = s_.tcpPath(s_.world.base, p->place.trajectory);
   for (const auto& v : s_.tcpPath(s_.world.base, p->place.retreat)) act.tcp_path_W.push_back(v);

@@ -21,6 +21,7 @@ class NgrPolicy final : public PutDownPolicy {
   }
   bool relaxesToTargetNgr() const override { return true; }
   const char* locationKind() const override { return "clearance"; }
+  PutDownRegion regionKind() const override { return PutDownRegion::FullNgr; }
 };
 
 /// Srivastava et al. (ICRA 2014): a plain put-down at a random free placement location; the
@@ -35,13 +36,30 @@ class SrivastavaPolicy final : public PutDownPolicy {
   std::optional<SweptRegion> region(LoopState&, int, const std::string&) const override { return std::nullopt; }
   bool relaxesToTargetNgr() const override { return false; }
   const char* locationKind() const override { return "placement"; }
+  PutDownRegion regionKind() const override { return PutDownRegion::None; }
 };
 
-/// Dogar and Srinivasa (2012), as this loop runs it: the target's part of the NGR, plus the
-/// path and volume of the obstacle the put-down clears for.
+/// Dogar and Srinivasa (2012): the NGR is the target's part only (its swept path and its
+/// volume); nothing is known about the paths to the other obstacles.
 class DogarPolicy final : public PutDownPolicy {
  public:
   Method method() const override { return Method::Dogar; }
+  bool learnsObstacleFacts() const override { return true; }
+  bool probesObstaclePaths() const override { return false; }
+  bool keepsClearedObstaclesStanding() const override { return false; }
+  bool randomOrder() const override { return false; }
+  std::optional<SweptRegion> region(LoopState& s, int, const std::string&) const override { return targetNgr(s); }
+  bool relaxesToTargetNgr() const override { return false; }
+  const char* locationKind() const override { return "clearance"; }
+  PutDownRegion regionKind() const override { return PutDownRegion::TargetNgr; }
+};
+
+/// Dogar's NGR plus the path and volume of the obstacle the put-down clears for (the one
+/// waiting for it), so that an obstacle cleared for another is not put straight back onto
+/// that one's path.
+class DogarWaitingPolicy final : public PutDownPolicy {
+ public:
+  Method method() const override { return Method::DogarWaiting; }
   bool learnsObstacleFacts() const override { return true; }
   bool probesObstaclePaths() const override { return false; }
   bool keepsClearedObstaclesStanding() const override { return false; }
@@ -60,6 +78,7 @@ class DogarPolicy final : public PutDownPolicy {
   }
   bool relaxesToTargetNgr() const override { return false; }
   const char* locationKind() const override { return "clearance"; }
+  PutDownRegion regionKind() const override { return PutDownRegion::TargetAndWaitingNgr; }
 };
 
 }  // namespace
@@ -69,6 +88,7 @@ std::unique_ptr<PutDownPolicy> putDownPolicyFor(Method m) {
     case Method::Ngr: return std::make_unique<NgrPolicy>();
     case Method::Srivastava: return std::make_unique<SrivastavaPolicy>();
     case Method::Dogar: return std::make_unique<DogarPolicy>();
+    case Method::DogarWaiting: return std::make_unique<DogarWaitingPolicy>();
   }
   throw Error("no put-down policy for method " + std::to_string(static_cast<int>(m)));
 }

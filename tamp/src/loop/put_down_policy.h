@@ -36,6 +36,8 @@ class PutDownPolicy {
   virtual bool relaxesToTargetNgr() const = 0;
   /// What the put-down spots are called in reasons: "clearance" or "placement".
   virtual const char* locationKind() const = 0;
+  /// The region region() builds, as a put-down records it.
+  virtual PutDownRegion regionKind() const = 0;
 };
 
 /// The put-down policy of a method (the registry of the methods: one entry per Method).

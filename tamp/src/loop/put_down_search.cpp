@@ -57,7 +57,7 @@ std::vector<PutDownCandidate> goalCandidates(LoopState& s, int id, PutDownRecord
 /// Spots outside the policy's region (or, when none is free and the policy allows it, outside
 /// the target's part of the NGR), in the policy's order.
 std::vector<PutDownCandidate> clearanceCandidates(LoopState& s, int id, const std::string& loc, CandidateQuery& q,
-                                                  PutDownRecord& rec) {
+                                                  PutDownRecord& rec, bool& relaxed) {
   std::vector<PutDownCandidate> cands;
   SweptRegion ngr;
   if (s.policy.randomOrder()) {
@@ -73,7 +73,7 @@ std::vector<PutDownCandidate> clearanceCandidates(LoopState& s, int id, const st
     ngr = targetNgr(s);
     rec.considered_W.clear();
     cands = putDownCandidates(s.scene, s.world, id, s.world.base, s.motion, q, &rec.considered_W);
-    if (!cands.empty()) ++s.res.stats.ngr_relaxed;
+    relaxed = !cands.empty();
   }
   rec.ngr = ngr;
   q.ngr = nullptr;  // ngr ends here; the fallback's query names its own region
@@ -83,7 +83,9 @@ std::vector<PutDownCandidate> clearanceCandidates(LoopState& s, int id, const st
 /// Asks the motion level for the candidates in turn (each group: workspace, with a base move,
 /// the fallback, at most max_put_down_attempts); the first that passes the validator's rules.
 std::optional<PendingPutDown> tryCandidates(LoopState& s, int id, const std::vector<PutDownCandidate>& cands,
-                                            std::size_t n_primary, bool allow_base_move, std::string& why) {
+                                            std::size_t n_primary, PutDownRegion primary, bool allow_base_move,
+                                            std::string& why, PutDownBlockers* blockers) {
+  const std::vector<int> fixed = s.fixedFor(id);
   int attempts = 0, blocked = 0;
   const auto t_motion = Clock::now();
   std::optional<PendingPutDown> found;
@@ -121,11 +123,19 @@ std::optional<PendingPutDown> tryCandidates(LoopState& s, int id, const std::vec
     }
     if (p.place.status == MotionStatus::Ok) {
       p.world_version = s.world_version;
+      p.region = ci >= n_primary ? PutDownRegion::RelaxedToTargetNgr : primary;
       found = p;
-      if (ci >= n_primary) ++s.res.stats.ngr_relaxed;
       break;
     }
     if (p.place.status == MotionStatus::Blocked) ++blocked;
+    if (blockers && p.place.status == MotionStatus::Blocked && !p.place.blockers.empty() &&
+        (blockers->cheapest.empty() || p.place.blockers.size() < blockers->cheapest.size())) {
+      // Learnable when every blocker may be moved before `id`: not `id`, nothing waiting for it.
+      bool movable = true;
+      for (int b : p.place.blockers)
+        movable &= b != id && std::find(fixed.begin(), fixed.end(), b) == fixed.end();
+      if (movable) blockers->cheapest = p.place.blockers;
+    }
   }
   s.res.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t_motion).count();
   if (!found)
@@ -137,16 +147,20 @@ std::optional<PendingPutDown> tryCandidates(LoopState& s, int id, const std::vec
 }  // namespace
 
 std::optional<PendingPutDown> choosePutDown(LoopState& s, int id, const std::string& loc, bool allow_base_move,
-                                            std::string& why) {
+                                            std::string& why, PutDownBlockers* blockers) {
   const auto t_pose = Clock::now();
   CandidateQuery q = candidateQuery(s);
   const bool to_goal = s.goal.place_in_goal_region && loc == refs::goalLocation(s.goal.target_id);
   PutDownRecord rec;
   rec.object_id = id;
+  bool relaxed = false;
   std::vector<PutDownCandidate> cands =
-      to_goal ? goalCandidates(s, id, rec) : clearanceCandidates(s, id, loc, q, rec);
+      to_goal ? goalCandidates(s, id, rec) : clearanceCandidates(s, id, loc, q, rec, relaxed);
+  const PutDownRegion primary = to_goal   ? PutDownRegion::None
+                                : relaxed ? PutDownRegion::RelaxedToTargetNgr
+                                          : s.policy.regionKind();
   // When every clearance location of the full NGR is taken or unreachable, the target's
-  // part of the NGR still keeps the target's path free (counted in stats.ngr_relaxed).
+  // part of the NGR still keeps the target's path free (recorded as relaxed_target_ngr).
   std::vector<PutDownCandidate> fallback;
   if (!to_goal && s.policy.relaxesToTargetNgr() && s.cfg.relax_ngr_when_full) {
     SweptRegion t_ngr = targetNgr(s);
@@ -161,6 +175,7 @@ std::optional<PendingPutDown> choosePutDown(LoopState& s, int id, const std::str
   for (const auto& c : cands) rec.candidates_W.push_back(c.X_WO.translation().head<2>());
   s.res.stats.pose_generation_s += std::chrono::duration<double>(Clock::now() - t_pose).count();
   s.res.put_downs.push_back(std::move(rec));
+  if (blockers) blockers->free_spot = !cands.empty();
   if (cands.empty()) {
     why = "no free " + std::string(s.policy.locationKind()) +
           " location on the table for " + refs::object(id);
@@ -168,7 +183,7 @@ std::optional<PendingPutDown> choosePutDown(LoopState& s, int id, const std::str
   }
   const std::size_t n_primary = cands.size();
   cands.insert(cands.end(), fallback.begin(), fallback.end());
-  return tryCandidates(s, id, cands, n_primary, allow_base_move, why);
+  return tryCandidates(s, id, cands, n_primary, primary, allow_base_move, why, blockers);
 }
 
 }  // namespace octoclear::tamp::loop

@@ -126,7 +126,11 @@ TEST(ClearanceStatus, NoClearanceLocation) {
   m.places_blocked = true;
   const PlanResult r = run(s, m);
   EXPECT_EQ(r.status, PlanStatus::NoClearanceLocation);
-  EXPECT_NE(r.reason.find("OBJECT36"), std::string::npos) << r.reason;
+  // Every put-down is blocked: the blockers of 36's put-downs are learned and cleared first,
+  // until an object's put-downs cannot be had at all; that object is not picked up, so the
+  // robot is never left holding it.
+  EXPECT_NE(r.reason.find("was not picked up"), std::string::npos) << r.reason;
+  for (const auto& a : r.actions) EXPECT_NE(a.kind, ActionKind::PickUp) << "picked " << a.object_id;
 }
 
 TEST(ClearanceStatus, BudgetExhausted) {

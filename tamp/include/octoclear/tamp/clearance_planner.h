@@ -78,6 +78,16 @@ struct TampConfig {
   /// How often one fact obstructs(b, traj, x) may be dropped by a re-check (it can be learned
   /// again when a later pick of x finds b in the way): bounds the loop.
   int max_obstruction_drops = 2;
+  /// Before an obstacle C is picked, its put-down is planned in the world the pick will leave
+  /// (C held); the answer is kept for the put-down, so no motion call is spent twice. When
+  /// every spot tried is blocked by movable objects, the blockers of the spot with the fewest
+  /// are learned as obstructs(b, LARM_MP_C, C) (with obstacle(b) and its clearance fact for
+  /// methods that learn obstacles), so that the task planner clears them before picking C.
+  /// When no spot can be had, C is not picked (the robot is never left holding an object it
+  /// cannot put down) and the run ends no_clearance_location.
+  bool clear_put_down_blockers = true;
+  /// How often put-down blockers may be learned for one object: bounds the loop.
+  int max_put_down_blocker_learnings = 2;
   /// After planning, fold consecutive MOVEBASE actions of the plan into one and drop base
   /// moves that end where they start ("no move needed"); counted in stats.base_moves_merged.
   bool compact_base_moves = true;

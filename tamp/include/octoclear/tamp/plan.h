@@ -16,12 +16,31 @@ namespace octoclear::tamp {
 enum class Method {
   Ngr,         ///< the paper's: clearance locations outside the full NGR
   Srivastava,  ///< baseline: plain put-down at a random free placement location, no obstacle facts
-  Dogar,       ///< NGR made of the target's part only
+  Dogar,       ///< baseline (Dogar and Srinivasa 2012): the NGR is the target's part only
+  /// The target's part of the NGR plus the path and volume of the obstacle the put-down
+  /// clears for (the obstacle waiting for it).
+  DogarWaiting,
 };
-/// "ngr", "srivastava", "dogar".
+/// "ngr", "srivastava", "dogar", "dogar-waiting".
 const char* toString(Method m);
-/// Parses "ngr", "srivastava", "dogar". Throws octoclear::Error naming the value otherwise.
+/// Parses "ngr", "srivastava", "dogar", "dogar-waiting". Throws octoclear::Error naming the
+/// value otherwise.
 Method methodFromString(const std::string& s);
+
+/// Which region admitted a put-down spot (the spot lies outside it).
+enum class PutDownRegion {
+  None,                 ///< no region: a method without an NGR (srivastava), or the goal region
+  FullNgr,              ///< the full NGR: the target's part and every known obstacle's (ngr)
+  TargetNgr,            ///< the target's part of the NGR only (dogar)
+  TargetAndWaitingNgr,  ///< the target's part and the waiting obstacle's (dogar-waiting)
+  /// Relaxed: no spot outside the method's region was free or reachable, so the target's
+  /// part alone admitted it (TampConfig::relax_ngr_when_full).
+  RelaxedToTargetNgr,
+};
+/// "none", "full_ngr", "target_ngr", "target_and_waiting_ngr", "relaxed_target_ngr".
+const char* toString(PutDownRegion r);
+/// Parses the names toString(PutDownRegion) writes. Throws octoclear::Error otherwise.
+PutDownRegion putDownRegionFromString(const std::string& s);
 
 /// An axis-aligned goal region on the table (W, metres) where the target must be put down.
 struct GoalRegion {
@@ -64,6 +83,7 @@ struct PlanAction {
   ArmTrajectory arm_trajectory;      ///< PickUp: ready -> grasp; PutDown: grasp -> put-down;
                                      ///< MoveBase: arm motion before driving (may be empty)
   ArmTrajectory retreat_trajectory;  ///< PutDown: put-down -> ready, gripper empty
+  PutDownRegion put_down_region = PutDownRegion::None;  ///< PutDown: the region that admitted the spot
   int grasp_index = -1;
   std::string grasp_kind;
   Pose X_OG = Pose::Identity();      ///< PickUp: the grasp (TCP in object frame)
@@ -82,7 +102,12 @@ struct PlanStats {
   int task_planner_calls = 0;
   long motion_planner_calls = 0;
   int path_reuses = 0;              ///< picks that reused a stored collision-free path
-  int ngr_relaxed = 0;              ///< put-downs that had to fall back to the target's NGR
+  /// Put-down actions of the plan whose spot only the target's part of the NGR admitted
+  /// (put_down_region relaxed_target_ngr): the full NGR had no free or reachable spot.
+  int ngr_relaxed = 0;
+  /// Put-down paths found blocked by movable objects before a pick: their blockers learned as
+  /// obstructs facts of the object to be picked (TampConfig::clear_put_down_blockers).
+  int put_down_blockers_learned = 0;
   int motion_rejected = 0;          ///< motion answers that failed the validator's checks (retried)
   int paths_around_cleared = 0;     ///< ngr: paths planned again around obstacles already cleared (so none is moved twice)
   int cycles_broken = 0;            ///< obstacles left in place because every path to them passed an object waiting for them

@@ -267,8 +267,9 @@ const std::vector<std::string>& runColumns() {
       "time_capped", "obstructions_dropped", "base_moves_merged",
       // bench --repeats (older files end at "base_moves_merged": repeat 0, planned with "seed").
       "repeat", "plan_seed",
-      // method optimal (older files end at "plan_seed"; empty for the other methods).
-      "opt_lower", "opt_upper", "opt_proven"};
+      // method optimal (empty for the other methods), then put-downs relaxed to the target's NGR
+      // (older files end at "plan_seed": read as empty / 0).
+      "opt_lower", "opt_upper", "opt_proven", "relaxed_put_downs"};
   return cols;
 }
 
@@ -288,7 +289,8 @@ std::vector<std::string> rowFields(const RunRow& r) {
           std::to_string(r.repeat), std::to_string(r.plan_seed),
           r.method == "optimal" ? std::to_string(r.opt_lower) : std::string(),
           r.method == "optimal" ? std::to_string(r.opt_upper) : std::string(),
-          r.method == "optimal" ? (r.opt_proven ? "1" : "0") : std::string()};
+          r.method == "optimal" ? (r.opt_proven ? "1" : "0") : std::string(),
+          std::to_string(r.relaxed_put_downs)};
 }
 
 std::uint64_t benchPlanSeed(std::uint64_t scene_seed, int repeat) {
@@ -300,7 +302,7 @@ namespace {
 constexpr std::size_t kFirstColumns = 29;
 /// Columns up to "base_moves_merged": rows written before bench --repeats.
 constexpr std::size_t kBeforeRepeatColumns = 32;
-/// Columns up to "plan_seed": rows written before the optimum's columns.
+/// Columns up to "plan_seed": rows written before the optimum's columns and relaxed_put_downs.
 constexpr std::size_t kBeforeOptimumColumns = 34;
 }  // namespace
 
@@ -358,6 +360,7 @@ RunRow rowFromFields(const std::vector<std::string>& f, const std::string& sourc
     if (!f[34].empty()) r.opt_lower = I(34);
     if (!f[35].empty()) r.opt_upper = I(35);
     r.opt_proven = f[36] == "1";
+    r.relaxed_put_downs = I(37);
   }
   return r;
 }
@@ -370,7 +373,7 @@ int runBench(const BenchConfig& c) {
   if (c.methods.empty()) throw Error("--methods: give at least one method");
   for (const auto& m : c.methods)
     if (std::find(knownMethods().begin(), knownMethods().end(), m) == knownMethods().end())
-      throw Error("--methods: unknown method '" + m + "' (known: ngr, srivastava, dogar, optimal)");
+      throw Error("--methods: unknown method '" + m + "' (known: ngr, srivastava, dogar, dogar-waiting, optimal)");
   if (std::set<std::string>(c.methods.begin(), c.methods.end()).size() != c.methods.size())
     throw Error("--methods: a method is listed twice");
   if (std::set<int>(c.objects.begin(), c.objects.end()).size() != c.objects.size())

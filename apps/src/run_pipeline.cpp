@@ -244,6 +244,7 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
       row.opt_lower = plan.opt_lower;
       row.opt_upper = plan.opt_upper;
       row.opt_proven = plan.opt_proven;
+      row.relaxed_put_downs = plan.relaxed_put_downs;
       row.times.plan_ms = plan.plan_ms;
       row.times.task_planner_ms = plan.task_planner_ms;
       row.times.motion_planner_ms = plan.motion_planner_ms;

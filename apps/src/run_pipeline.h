@@ -123,6 +123,7 @@ struct PlanOutcome {
   /// whether they meet with a validated certificate plan (tamp/optimal.h).
   int opt_lower = -1, opt_upper = -1;
   bool opt_proven = false;
+  int relaxed_put_downs = 0;       ///< put-downs only the target's part of the NGR admitted
   double plan_ms = 0, task_planner_ms = 0, motion_planner_ms = 0, validate_ms = 0;
   std::string plan_json;           ///< plan.json text ("" when there is no plan)
   std::string listing;             ///< the readable listing ("" when there is no plan)
@@ -172,6 +173,7 @@ struct RunRow {
   /// method optimal: lower and upper bound of the optimum (-1: none) and whether it is proven.
   int opt_lower = -1, opt_upper = -1;
   bool opt_proven = false;
+  int relaxed_put_downs = 0;      ///< put-downs only the target's part of the NGR admitted
 };
 
 /// Runs one job: generate the scene, optionally render and perceive it, plan, validate.

@@ -25,7 +25,7 @@ namespace octoclear::apps {
 namespace wm = octoclear::world_model;
 
 const std::vector<std::string>& knownMethods() {
-  static const std::vector<std::string> methods{"ngr", "srivastava", "dogar", "optimal"};
+  static const std::vector<std::string> methods{"ngr", "srivastava", "dogar", "dogar-waiting", "optimal"};
   return methods;
 }
 
@@ -270,6 +270,7 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
     out.opt_upper = r.optimum->upper_bound;
     out.opt_proven = r.optimum->proven;
   }
+  out.relaxed_put_downs = r.stats.ngr_relaxed;
   out.validate_ms = NAN;
   if (!out.success) return out;
 

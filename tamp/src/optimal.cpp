@@ -486,6 +486,7 @@ bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& r
     act.base = w.base;
     act.arm_trajectory = pl.trajectory;
     act.retreat_trajectory = pl.retreat;
+    act.put_down_region = PutDownRegion::FullNgr;  // outside every path still to be used
     act.X_WO_put = pl.X_WO_placed;
     act.X_WG = act.X_WO_put * w.X_GO.inverse();
     for (const auto& qq : pl.trajectory.waypoints) act.tcp_path_W.push_back(motion_.tcpPose(w.base, qq).translation());

@@ -71,7 +71,9 @@ PathCheck LoopState::pickPathCheck(int id, const ArmTrajectory& t, const Pose2D&
 std::string LoopState::pickGraspIssue(int id, const MotionResult& r, const Pose2D& base) const {
   const ArmTrajectory& t = r.trajectory;
   if (t.waypoints.size() < 2) return "the pick has no arm trajectory";
-  if (!contactAllowed(motion, base, t)) return "the contact segment is misplaced or longer than the validator allows";
+  if (!contactAllowed(motion, base, t, ContactAt::End))
+    return "the contact segment is misplaced or longer than the validator allows";
+  if (std::string issue = jointLimitIssue(motion, t); !issue.empty()) return "the pick leaves the joint limits: " + issue;
   const Pose X_WG = motion.tcpPose(base, t.waypoints.back());
   const Pose& X_WO = world.X_WO.at(id);
   if (!closePose(X_WO.inverse() * X_WG, r.X_OG)) return "the arm ends away from the declared grasp (IK residual)";
@@ -89,7 +91,8 @@ bool LoopState::placeConsistent(const WorldState& w, int id, const MotionResult&
   const Pose X_put = motion.tcpPose(w.base, pl.trajectory.waypoints.back()) * w.X_GO;
   if ((X_put.translation() - pl.X_WO_placed.translation()).norm() > 1e-3) return false;
   if (!closePose(X_put, pl.X_WO_placed)) return false;
-  if (pl.X_WO_placed.linear().col(2).z() < std::cos(rules().angle_tolerance_rad)) return false;
+  if (!upright(pl.X_WO_placed)) return false;
+  if (!jointLimitIssue(motion, pl.trajectory).empty() || !jointLimitIssue(motion, pl.retreat).empty()) return false;
   if (std::abs(X_put.translation().z() - 0.5 * shape.height_m) > 4.9e-3) return false;
   if (std::abs(pl.X_WO_placed.translation().z() - 0.5 * shape.height_m) > 4.9e-3) return false;
   if (!placementFree(scene, w, id, pl.X_WO_placed, 0.0, 0.0)) return false;
@@ -100,7 +103,7 @@ bool LoopState::placeConsistent(const WorldState& w, int id, const MotionResult&
   const auto& r = pl.retreat.waypoints;
   if (r.front() != pl.trajectory.waypoints.back()) return false;
   if (!pl.retreat.hasContact()) return motion.checkArmPath(placed, pl.retreat).free();
-  if (!contactAllowed(motion, w.base, pl.retreat)) return false;
+  if (!contactAllowed(motion, w.base, pl.retreat, ContactAt::Start)) return false;
   WorldState without = placed;
   without.X_WO.erase(id);
   ArmTrajectory before{{r.begin(), r.begin() + pl.retreat.contact_begin + 1}};

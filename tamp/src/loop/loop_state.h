@@ -210,7 +210,9 @@ struct LoopState {
   bool baseConsistent(const WorldState& w, const BaseMoveResult& mb, const Pose2D& to) const {
     WorldState driven = w;
     if (!mb.arm_before.empty()) {
-      if (mb.arm_before.waypoints.front() != w.arm_q || !motion.checkArmPath(w, mb.arm_before).free()) return false;
+      if (mb.arm_before.waypoints.front() != w.arm_q || !motion.checkArmPath(w, mb.arm_before).free() ||
+          !jointLimitIssue(motion, mb.arm_before).empty())
+        return false;
       driven.arm_q = mb.arm_before.waypoints.back();
     }
     if (mb.trajectory.empty()) return closeBase(w.base, to);

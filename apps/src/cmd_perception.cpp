@@ -134,7 +134,7 @@ int runPerceive(const PerceiveArgs& a) {
 
 struct EvalArgs {
   std::vector<std::string> clouds;
-  std::string dir, gt_scene, csv, config, scheme = "auto", synthetic;
+  std::string dir, gt_scene, csv, files_csv, save_labels, config, scheme = "auto", synthetic;
   int min_points = 1;
 };
 
@@ -165,6 +165,8 @@ struct FileSummary {
   int gt = 0, found = 0, over = 0, under = 0, segments = 0;
   double mean_iou = 0;
   int gt200 = 0, found200 = 0;
+  double overlap_p = 0, overlap_r = 0, overlap_f = 0;  ///< OSD protocol, 0..1
+  int osd_objects = 0, osd_f75 = 0;
 };
 
 struct Totals {
@@ -191,6 +193,11 @@ void scoreOne(const std::string& name, const world_model::PointCloud& cloud, con
     fsum.under = sc.under_segmented;
     fsum.segments = sc.predicted_segments;
     fsum.mean_iou = sc.mean_iou;
+    fsum.overlap_p = sc.overlap_precision;
+    fsum.overlap_r = sc.overlap_recall;
+    fsum.overlap_f = sc.overlap_f;
+    fsum.osd_objects = sc.osd_objects;
+    fsum.osd_f75 = sc.osd_objects_f75;
     for (const auto& m : sc.objects) {
       Row row;
       row.file = name;
@@ -220,8 +227,32 @@ void scoreOne(const std::string& name, const world_model::PointCloud& cloud, con
   }
 }
 
+/// Writes DIR/STEM.labels.pcd (the objects, as labels.pcd of perceive) and DIR/STEM.parts.pcd
+/// (the parts the per-part scores use), so an independent scorer can score the same labels.
+void saveLabelClouds(const fs::path& dir, const fs::path& input, const world_model::PointCloud& cloud,
+                     const PerceptionResult& r) {
+  const std::string stem = input.stem().string();
+  world_model::PointCloud out = cloud;
+  out.has_label = true;
+  for (const auto& [suffix, labels] : {std::pair<const char*, const std::vector<std::int32_t>*>{".labels.pcd", &r.labels},
+                                       {".parts.pcd", &r.part_labels}}) {
+    const fs::path path = dir / (stem + suffix);
+    if (samePath(path, input)) throw Error("--save-labels " + dir.string() + ": would overwrite the input " + input.string());
+    for (std::size_t i = 0; i < out.points.size(); ++i) out.points[i].label = (*labels)[i];
+    world_model::saveCloud(path, out, world_model::CloudFormat::PcdBinaryCompressed);
+  }
+}
+
 int runEval(const EvalArgs& a) {
   const PerceptionConfig cfg = configFrom(a.config, "");
+  if (!a.save_labels.empty()) {
+    std::error_code ec;
+    fs::create_directories(a.save_labels, ec);
+    if (ec || !fs::is_directory(a.save_labels)) {
+      throw Error("--save-labels " + a.save_labels + ": cannot create the directory" + (ec ? ": " + ec.message() : ""));
+    }
+    if (!a.synthetic.empty()) throw Error("--save-labels: only for --cloud and --dir inputs (not --synthetic)");
+  }
   Totals T;
   auto schemeFor = [&](const world_model::PointCloud& c) {
     if (a.scheme == "objects") return GtScheme::Objects;
@@ -281,6 +312,7 @@ int runEval(const EvalArgs& a) {
     }
     const PerceptionResult r = perception::perceive(cloud, cfg);
     scoreOne(f, cloud, r, schemeFor(cloud), gt, a.min_points, T);
+    if (!a.save_labels.empty()) saveLabelClouds(a.save_labels, f, cloud, r);
     ++n_inputs;
   }
 
@@ -296,11 +328,25 @@ int runEval(const EvalArgs& a) {
     }
     writeFileAtomic(a.csv, csv);
   }
-  std::printf("%-60s %-13s %5s %6s %8s %5s %6s\n", "file", "scheme", "gt", "found", "meanIoU", "over", "under");
+  if (!a.files_csv.empty()) {
+    std::string csv = "file,scheme,gt,found,mean_iou,over_segmented,under_segmented,segments,overlap_p,overlap_r,"
+                      "overlap_f,osd_objects,obj75\n";
+    char line[768];
+    for (const auto& f : T.files) {
+      std::snprintf(line, sizeof line, "%s,%s,%d,%d,%.4f,%d,%d,%d,%.4f,%.4f,%.4f,%d,%d\n", f.file.c_str(),
+                    f.scheme.c_str(), f.gt, f.found, f.mean_iou, f.over, f.under, f.segments, f.overlap_p, f.overlap_r,
+                    f.overlap_f, f.osd_objects, f.osd_f75);
+      csv += line;
+    }
+    writeFileAtomic(a.files_csv, csv);
+  }
+  std::printf("%-50s %-13s %5s %6s %8s %5s %6s %6s %6s %6s %6s\n", "file", "scheme", "gt", "found", "meanIoU", "over",
+              "under", "P", "R", "F", "obj75");
   for (const auto& f : T.files) {
-    std::string name = f.file.size() > 60 ? "..." + f.file.substr(f.file.size() - 57) : f.file;
-    std::printf("%-60s %-13s %5d %6d %8.3f %5d %6d\n", name.c_str(), f.scheme.c_str(), f.gt, f.found, f.mean_iou,
-                f.over, f.under);
+    std::string name = f.file.size() > 50 ? "..." + f.file.substr(f.file.size() - 47) : f.file;
+    std::printf("%-50s %-13s %5d %6d %8.3f %5d %6d %6.1f %6.1f %6.1f %3d/%-3d\n", name.c_str(), f.scheme.c_str(), f.gt,
+                f.found, f.mean_iou, f.over, f.under, 100 * f.overlap_p, 100 * f.overlap_r, 100 * f.overlap_f, f.osd_f75,
+                f.osd_objects);
   }
   std::map<std::string, std::vector<const FileSummary*>> by_scheme;
   for (const auto& f : T.files) by_scheme[f.scheme].push_back(&f);
@@ -320,17 +366,30 @@ int runEval(const EvalArgs& a) {
         herr.push_back(r.height_err_m);
       }
     }
+    double op = 0, orr = 0, of = 0;
+    int osd = 0, f75 = 0;
     for (const auto* f : list) {
       file_iou += f->mean_iou;
       over += f->over;
       under += f->under;
       gt200 += f->gt200;
       found200 += f->found200;
+      op += f->overlap_p;
+      orr += f->overlap_r;
+      of += f->overlap_f;
+      osd += f->osd_objects;
+      f75 += f->osd_f75;
     }
     std::printf("  %-13s objects %d, found %d (%.1f %%), mean IoU %.3f (mean of per-file means %.3f), "
                 "over-segmented %d, under-segmented %d; with >= 200 points: %d of %d found\n",
                 scheme.c_str(), n, found, n ? 100.0 * found / n : 0.0, n ? iou_sum / n : 0.0,
                 list.empty() ? 0.0 : file_iou / list.size(), over, under, found200, gt200);
+    if (!list.empty()) {
+      const double k = 100.0 / static_cast<double>(list.size());
+      std::printf("  %-13s OSD overlap (mean of per-cloud figures, all objects, Hungarian on F): P %.1f, R %.1f, "
+                  "F %.1f; objects with F >= 0.75 (obj75): %d of %d (%.1f %%)\n",
+                  "", k * op, k * orr, k * of, f75, osd, osd ? 100.0 * f75 / osd : 0.0);
+    }
     if (!cerr.empty()) {
       std::printf("  %-13s centroid error median %.4f m (mean %.4f); footprint radius error median %.4f m; "
                   "height error median %.4f m (%zu matched objects)\n",
@@ -367,7 +426,8 @@ void registerPerceptionCommands(CLI::App& app, Runner& run) {
   CLI::App* ep = e->add_subcommand(
       "perception", "Scores perceive() against ground-truth labels (synthetic clouds, mOSD) and a ground-truth "
                     "scene.json: per object the best segment's point IoU, found (IoU >= 0.5), over/under-"
-                    "segmentation, centroid and dimension errors. Prints a table; --csv writes one row per object.");
+                    "segmentation, centroid and dimension errors, and the OSD overlap precision/recall/F-measure "
+                    "(Hungarian matching) with obj75. Prints a table; --csv writes one row per object.");
   ep->add_option("--cloud", ea->clouds, "labelled clouds to score (.pcd/.ply)");
   ep->add_option("--dir", ea->dir, "score every .pcd/.ply under this directory (labels.pcd outputs skipped)");
   ep->add_option("--gt-scene", ea->gt_scene,
@@ -377,6 +437,12 @@ void registerPerceptionCommands(CLI::App& app, Runner& run) {
                  "also generate and score scenes PRESET:N1-N2:S1-S2 (objects from N1 to N2 spread over seeds S1..S2, "
                  "default noise), e.g. paper:15-40:1-20 (default: none)");
   ep->add_option("--csv", ea->csv, "write per-object rows to this CSV file (default: none)");
+  ep->add_option("--files-csv", ea->files_csv,
+                 "write one row per input and scheme (found, IoU, OSD overlap P/R/F, obj75) to this CSV file "
+                 "(default: none)");
+  ep->add_option("--save-labels", ea->save_labels,
+                 "write each scored cloud's predicted labels as DIR/STEM.labels.pcd (objects) and DIR/STEM.parts.pcd "
+                 "(the parts the per-part scores use), for an independent scorer (default: none)");
   ep->add_option("--config", ea->config, "perception settings, JSON (default: built-in)");
   ep->add_option("--scheme", ea->scheme,
                  "ground-truth label scheme: auto, objects (0 none, 1 table, 2+k), mosd (1-9 table, 10*(k+2)+part); "

@@ -96,6 +96,11 @@ const std::map<std::string, Setter>& fields() {
       {"wall_min_height_m", num(&PerceptionConfig::wall_min_height_m)},
       {"inside_wall_max_residual_m", num(&PerceptionConfig::inside_wall_max_residual_m)},
       {"inside_wall_top_tolerance_m", num(&PerceptionConfig::inside_wall_top_tolerance_m)},
+      {"rim_max_residual_m", num(&PerceptionConfig::rim_max_residual_m)},
+      {"rim_band_m", num(&PerceptionConfig::rim_band_m)},
+      {"stack_min_lift_m", num(&PerceptionConfig::stack_min_lift_m)},
+      {"stack_top_tolerance_m", num(&PerceptionConfig::stack_top_tolerance_m)},
+      {"stack_contact_m", num(&PerceptionConfig::stack_contact_m)},
       {"min_object_points", integer(&PerceptionConfig::min_object_points)},
       {"normal_window_px", integer(&PerceptionConfig::normal_window_px)},
       {"normal_knn", integer(&PerceptionConfig::normal_knn)},
@@ -167,6 +172,11 @@ void validateConfig(const PerceptionConfig& c) {
   require(c.inside_wall_max_residual_m >= 0, "inside_wall_max_residual_m", c.inside_wall_max_residual_m,
           ">= 0 m (0: off)");
   require(c.inside_wall_top_tolerance_m >= 0, "inside_wall_top_tolerance_m", c.inside_wall_top_tolerance_m, ">= 0 m");
+  require(c.rim_max_residual_m >= 0, "rim_max_residual_m", c.rim_max_residual_m, ">= 0 m");
+  require(c.rim_band_m > 0, "rim_band_m", c.rim_band_m, "> 0 m");
+  require(c.stack_min_lift_m >= 0, "stack_min_lift_m", c.stack_min_lift_m, ">= 0 m");
+  require(c.stack_top_tolerance_m > 0, "stack_top_tolerance_m", c.stack_top_tolerance_m, "> 0 m");
+  require(c.stack_contact_m > 0, "stack_contact_m", c.stack_contact_m, "> 0 m");
   require(c.min_object_points >= 1, "min_object_points", c.min_object_points, ">= 1");
   require(c.normal_window_px >= 1 && c.normal_window_px <= 10, "normal_window_px", c.normal_window_px, "in [1, 10]");
   require(c.normal_knn >= 4 && c.normal_knn <= 100, "normal_knn", c.normal_knn, "in [4, 100]");

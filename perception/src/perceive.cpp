@@ -1338,22 +1338,51 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
         Vec2 centre;
         double radius, rms;
       };
-      auto insideOf = [&](const std::vector<int>& am, const std::vector<int>& om) -> std::optional<Wall> {
-        std::vector<Vec2> wall;
+      auto circleOf = [&](const std::vector<Vec2>& q) -> std::optional<Wall> {
+        Vec2 wc;
+        double wr = 0;
+        if (!fitCircle(q, wc, wr) || wr > cfg.max_cylinder_radius_m) return std::nullopt;
+        double sum = 0;
+        for (const auto& p : q) sum += ((p - wc).norm() - wr) * ((p - wc).norm() - wr);
+        return Wall{wc, wr, std::sqrt(sum / static_cast<double>(q.size()))};
+      };
+      auto insideOf = [&](const std::vector<int>& am, const std::vector<int>& om, double top_a,
+                          double top_o) -> std::optional<Wall> {
+        std::vector<Vec2> wall, rim;
         for (const auto* mem : {&am, &om}) {
+          const double t = mem == &am ? top_a : top_o;
           const std::size_t st = std::max<std::size_t>(1, mem->size() / 400);
           for (std::size_t m = 0; m < mem->size(); m += st)
             wall.emplace_back(PW[cand[(*mem)[m]]].x(), PW[cand[(*mem)[m]]].y());
+          // The rim: the points within rim band of the segment's top (every point, a thin band).
+          if (cfg.rim_max_residual_m > 0) {
+            const std::size_t rs = std::max<std::size_t>(1, mem->size() / 4000);
+            for (std::size_t m = 0; m < mem->size(); m += rs) {
+              const Vec3& p = PW[cand[(*mem)[m]]];
+              if (p.z() >= t - cfg.rim_band_m) rim.emplace_back(p.x(), p.y());
+            }
+          }
         }
-        Vec2 wc;
-        double wr = 0;
-        if (!fitCircle(wall, wc, wr) || wr > cfg.max_cylinder_radius_m) return std::nullopt;
-        double sum = 0;
-        for (const auto& q : wall) sum += ((q - wc).norm() - wr) * ((q - wc).norm() - wr);
-        const double rms = std::sqrt(sum / static_cast<double>(wall.size()));
-        if (rms > cfg.inside_wall_max_residual_m) return std::nullopt;
-        if (inwardFraction(am, wc) < 0.8 || inwardFraction(om, wc) > 0.2) return std::nullopt;
-        return Wall{wc, wr, rms};
+        std::optional<Wall> w = circleOf(wall);
+        if (!w || w->rms > cfg.inside_wall_max_residual_m) {
+          // A bowl: the inside spans the footprint and slopes, so no one wall fits both; but the
+          // front rim (the outer segment's top) and the far rim (the inside's top) lie on one
+          // circle at the same height, and the whole inside lies within it.
+          w.reset();
+          if (cfg.rim_max_residual_m <= 0 || std::abs(top_a - top_o) > cfg.inside_wall_top_tolerance_m ||
+              rim.size() < 20)
+            return std::nullopt;
+          const auto r = circleOf(rim);
+          if (!r || r->rms > cfg.rim_max_residual_m) return std::nullopt;
+          const std::size_t st = std::max<std::size_t>(1, am.size() / 400);
+          int in = 0, total = 0;
+          for (std::size_t m = 0; m < am.size(); m += st, ++total)
+            in += (Vec2(PW[cand[am[m]]].x(), PW[cand[am[m]]].y()) - r->centre).norm() <= r->radius + 0.01 ? 1 : 0;
+          if (in < 0.9 * total) return std::nullopt;
+          w = r;
+        }
+        if (inwardFraction(am, w->centre) < 0.8 || inwardFraction(om, w->centre) > 0.2) return std::nullopt;
+        return w;
       };
       // Footprint bounding boxes (W, xy), grown by part_touch_distance_m: only segments whose
       // boxes overlap can be one wall (a wide one touches the other only at its two ends).
@@ -1390,7 +1419,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
           if (other == self || !wbox[other].intersects(self_box)) continue;
           if (top[root] > top[other] + cfg.inside_wall_top_tolerance_m) continue;
           if (!behind(wcentre[root], wcentre[other], wbox[other])) continue;
-          const auto wall = insideOf(members, om);
+          const auto wall = insideOf(members, om, top[root], top[other]);
           if (!wall || (best_seg >= 0 && wall->rms >= best.rms)) continue;
           best = *wall;
           best_seg = other;
@@ -1517,6 +1546,79 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     }
     R.scene.objects.push_back(o);
   }
+  // Stacks: an object lifted off the table whose bottom lies on another's top, over its
+  // footprint and touching it, rests on it (lowest first, so a support's own shape is final).
+  if (cfg.stack_min_lift_m > 0 && objects.size() > 1) {
+    const std::size_t n_obj = objects.size();
+    std::vector<double> z_low(n_obj), z_top(n_obj);
+    for (std::size_t id = 0; id < n_obj; ++id) {
+      std::vector<double> z;
+      z.reserve(objects[id].size());
+      for (int k : objects[id]) z.push_back(PW[cand[k]].z());
+      z_low[id] = percentile(z, 0.05);
+      z_top[id] = R.scene.objects[id].shape.height_m;
+    }
+    std::vector<std::size_t> order(n_obj);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return z_low[a] < z_low[b]; });
+    auto overFootprint = [&](const Vec3& p, const world_model::MovableObject& b) {
+      const Vec3 q = b.X_WO.inverse() * Vec3(p.x(), p.y(), b.X_WO.translation().z());
+      const double grow = 0.02;
+      if (b.shape.type == world_model::ShapeType::Cylinder) return Vec2(q.x(), q.y()).norm() <= b.shape.radius_m + grow;
+      return std::abs(q.x()) <= 0.5 * b.shape.size_x_m + grow && std::abs(q.y()) <= 0.5 * b.shape.size_y_m + grow;
+    };
+    for (std::size_t a : order) {
+      if (z_low[a] < cfg.stack_min_lift_m) continue;
+      auto& oa = R.scene.objects[a];
+      const auto& ma = objects[a];
+      const std::size_t stride = std::max<std::size_t>(1, ma.size() / 300);
+      int best = -1;
+      double best_gap = 1e9;
+      for (std::size_t b = 0; b < n_obj; ++b) {
+        if (b == a) continue;
+        const auto& ob = R.scene.objects[b];
+        const double top_b = ob.X_WO.translation().z() + 0.5 * ob.shape.height_m;
+        const double gap = z_low[a] - top_b;
+        if (gap < -cfg.stack_top_tolerance_m || gap > 2 * cfg.stack_top_tolerance_m) continue;
+        int over = 0, total = 0;
+        for (std::size_t m = 0; m < ma.size(); m += stride) {
+          over += overFootprint(PW[cand[ma[m]]], ob) ? 1 : 0;
+          ++total;
+        }
+        if (over < 0.6 * total) continue;
+        // Contact: some of its lowest points lie within stack_contact_m of the other's points.
+        const auto& mb = objects[b];
+        const std::size_t bstride = std::max<std::size_t>(1, mb.size() / 1500);
+        int touching = 0;
+        const double c2 = cfg.stack_contact_m * cfg.stack_contact_m;
+        for (std::size_t m = 0; m < ma.size() && touching < 5; m += std::max<std::size_t>(1, stride / 3)) {
+          const Vec3& p = PW[cand[ma[m]]];
+          if (p.z() > z_low[a] + 0.01) continue;
+          for (std::size_t q = 0; q < mb.size(); q += bstride)
+            if ((PW[cand[mb[q]]] - p).squaredNorm() <= c2) {
+              ++touching;
+              break;
+            }
+        }
+        if (touching < 5 || std::abs(gap) >= best_gap) continue;
+        best_gap = std::abs(gap);
+        best = static_cast<int>(b);
+      }
+      if (best < 0) continue;
+      const auto& ob = R.scene.objects[static_cast<std::size_t>(best)];
+      const double base = ob.X_WO.translation().z() + 0.5 * ob.shape.height_m;
+      const double top = z_top[a];
+      if (top - base < 0.01) continue;  // nothing of it above the support's top
+      oa.support_id = ob.id;
+      oa.shape.height_m = top - base;
+      Vec3 t = oa.X_WO.translation();
+      t.z() = base + 0.5 * oa.shape.height_m;
+      oa.X_WO.translation() = t;
+    }
+  }
+  auto stacked = [](const world_model::MovableObject& a, const world_model::MovableObject& b) {
+    return a.support_id == b.id || b.support_id == a.id;
+  };
   // Make the fitted scene a valid scene: fitted footprints that interpenetrate (noise,
   // extrapolated depths) are shrunk, footprints sticking out of the support region are moved
   // in (and shrunk when that is not enough).
@@ -1534,7 +1636,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       bool changed = false;
       for (std::size_t a = 0; a < objs.size(); ++a)
         for (std::size_t b = a + 1; b < objs.size(); ++b)
-          if (world_model::footprintClearance(objs[a], objs[b]) < 0.0005) {
+          if (!stacked(objs[a], objs[b]) && world_model::footprintClearance(objs[a], objs[b]) < 0.0005) {
             shrink(objs[a], 0.95);
             shrink(objs[b], 0.95);
             changed = true;

@@ -11,6 +11,7 @@
 #include "octoclear/motion/planner.h"
 #include "octoclear/motion/robot_model.h"
 #include "octoclear/motion/swept_volume.h"
+#include "octoclear/tamp/stacking.h"
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::tamp {
@@ -128,6 +129,9 @@ class RobotMotion : public MotionInterface {
         }
       }
     }
+    std::map<int, world_model::Shape> shapes;
+    for (const auto& [k, obj] : objects_) shapes[k] = obj.shape;
+    addRestingBlockers(r, id, objectsRestingOn(id, shapes, state.X_WO, state.held_id.value_or(-1)), query.fixed_ids);
     return r;
   }
 

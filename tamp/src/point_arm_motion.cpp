@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "octoclear/tamp/stacking.h"
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::tamp {
@@ -241,6 +242,8 @@ MotionResult PointArmMotion::reach(const WorldState& state, int object_id,
     best.message = "every path to object " + std::to_string(object_id) + " within reach passes objects that must stay";
     best.fixed_in_way.assign(in_way.begin(), in_way.end());
   }
+  addRestingBlockers(best, object_id, objectsRestingOn(object_id, shapes_, state.X_WO, state.held_id.value_or(-1)),
+                     query.fixed_ids);
   return best;
 }
 

@@ -267,6 +267,8 @@ MovableObject readObject(const Json& j, const std::string& path, const Context& 
   o.point_count = static_cast<int>(r.integer("point_count", 0, std::numeric_limits<int>::max()));
   o.confidence = r.number("confidence");
   o.fit_residual_m = r.number("fit_residual_m");
+  // Optional: the id of the object it rests on (absent: the table).
+  if (r.has("support")) o.support_id = static_cast<int>(r.integer("support", 0, std::numeric_limits<int>::max()));
   r.finish();
   return o;
 }
@@ -281,6 +283,7 @@ Json writeObject(const MovableObject& o) {
   j["point_count"] = o.point_count;
   j["confidence"] = o.confidence;
   j["fit_residual_m"] = o.fit_residual_m;
+  if (o.support_id) j["support"] = *o.support_id;
   return j;
 }
 
@@ -580,7 +583,36 @@ void validateObjects(Validator& v, const Scene& s) {
       fail(v.context(), at + ".confidence", "must be in [0, 1], got " + num(o.confidence));
     v.nonNegative(at + ".fit_residual_m", o.fit_residual_m);
     const double bottom = o.X_WO.translation().z() - 0.5 * o.shape.height_m;
-    if (std::abs(bottom) > opt.resting_tolerance_m)
+    if (o.support_id) {
+      const MovableObject* below = nullptr;
+      for (const auto& other : s.objects)
+        if (other.id == *o.support_id) below = &other;
+      if (*o.support_id == o.id || !below)
+        fail(v.context(), at + ".support",
+             *o.support_id == o.id ? "an object cannot rest on itself (support " + std::to_string(o.id) + ")"
+                                   : "names object " + std::to_string(*o.support_id) + ", which is not in the scene");
+      // A chain of supports ends on the table: no cycle.
+      const MovableObject* walk = below;
+      for (std::size_t steps = 0; walk && walk->support_id; ++steps) {
+        if (steps >= s.objects.size())
+          fail(v.context(), at + ".support", "the supports form a cycle (object " + std::to_string(o.id) +
+                                                 " rests, through others, on itself); a stack ends on the table");
+        const int next = *walk->support_id;
+        walk = nullptr;
+        for (const auto& other : s.objects)
+          if (other.id == next) walk = &other;
+      }
+      const double support_top = below->X_WO.translation().z() + 0.5 * below->shape.height_m;
+      if (std::abs(bottom - support_top) > opt.resting_tolerance_m)
+        fail(v.context(), at + ".X_WO.translation_m",
+             "z = " + num(o.X_WO.translation().z()) + " puts the object's bottom at z = " + num(bottom) +
+                 ", not on the top of its support, object " + std::to_string(below->id) + " (z = " + num(support_top) +
+                 ")");
+      if (footprintClearance(o, *below) >= 0.0)
+        fail(v.context(), at + ".support",
+             "object " + std::to_string(below->id) + " is no support: their footprints do not overlap (clearance " +
+                 num(footprintClearance(o, *below)) + " m)");
+    } else if (std::abs(bottom) > opt.resting_tolerance_m)
       fail(v.context(), at + ".X_WO.translation_m",
            "z = " + num(o.X_WO.translation().z()) + " puts the object's bottom at z = " + num(bottom) +
                ", not on the table top (z = 0); an object on the table has z = height_m / 2 = " +
@@ -593,6 +625,8 @@ void validateObjects(Validator& v, const Scene& s) {
   }
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     for (std::size_t k = 0; k < i; ++k) {
+      // An object and the one it rests on share a footprint by design: one is above the other.
+      if (s.objects[i].support_id == s.objects[k].id || s.objects[k].support_id == s.objects[i].id) continue;
       const double c = footprintClearance(s.objects[i], s.objects[k]);
       if (c < -opt.overlap_tolerance_m) {
         v.setObject("object " + std::to_string(s.objects[i].id));

@@ -336,3 +336,56 @@ TEST(SceneIo, WallBoxesStandAgainstTheirEdges) {
   EXPECT_FALSE(wm::tableEdgeFromName("back").has_value());
 }
 
+
+namespace {
+// makeScene() with the cylinder (object 0, 12 cm tall) resting on a 5 cm high box (object 2).
+wm::Scene stackedScene() {
+  wm::Scene s = makeScene();
+  wm::MovableObject base;
+  base.id = 2;
+  base.name = "object2";
+  base.shape = wm::Shape::box(0.12, 0.12, 0.05);
+  base.X_WO = octoclear::poseFromXYZYaw(0.1, 0.2, 0.025, 0.0);
+  s.objects.push_back(base);
+  s.objects[0].X_WO = octoclear::poseFromXYZYaw(0.1, 0.2, 0.05 + 0.06, 0.0);
+  s.objects[0].support_id = 2;
+  return s;
+}
+}  // namespace
+
+TEST(SceneIo, StackedObjectRoundTripsAndValidates) {
+  const wm::Scene s = stackedScene();
+  const std::string text = wm::sceneToJson(s);
+  const wm::Scene t = wm::sceneFromJson(text, "stack.json");
+  ASSERT_TRUE(t.objects[0].support_id.has_value());
+  EXPECT_EQ(*t.objects[0].support_id, 2);
+  EXPECT_FALSE(t.objects[1].support_id.has_value());
+  EXPECT_EQ(wm::sceneToJson(t), text);
+  // Without the support the same object floats 5 cm above the table.
+  json j = json::parse(text);
+  j["objects"][0].erase("support");
+  expectMentions(loadMessage(j), {"object 0", "table top"});
+}
+
+TEST(SceneIo, RejectsBadSupport) {
+  json j = json::parse(wm::sceneToJson(stackedScene()));
+  j["objects"][0]["support"] = 7;
+  expectMentions(loadMessage(j), {"bad.json", "object 0", "objects[0].support", "not in the scene"});
+  j["objects"][0]["support"] = 0;
+  expectMentions(loadMessage(j), {"objects[0].support", "itself"});
+  j["objects"][0]["support"] = "two";
+  expectMentions(loadMessage(j), {"bad.json", "support"});
+  // Resting on the box but 2 cm too high.
+  j = json::parse(wm::sceneToJson(stackedScene()));
+  j["objects"][0]["X_WO"]["translation_m"] = {0.1, 0.2, 0.13};
+  expectMentions(loadMessage(j), {"objects[0].X_WO.translation_m", "top of its support", "object 2"});
+  // A support beside it, not below it.
+  j = json::parse(wm::sceneToJson(stackedScene()));
+  j["objects"][2]["X_WO"]["translation_m"] = {0.4, 0.2, 0.025};
+  expectMentions(loadMessage(j), {"objects[0].support", "no support"});
+  // Two objects resting on each other.
+  wm::Scene s = stackedScene();
+  s.objects[2].support_id = 0;
+  s.objects[2].X_WO = octoclear::poseFromXYZYaw(0.1, 0.2, 0.17 + 0.025, 0.0);
+  expectMentions(messageOf([&] { wm::validateScene(s, "cycle.json"); }), {"cycle"});
+}

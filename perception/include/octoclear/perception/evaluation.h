@@ -33,7 +33,23 @@ struct SegmentationScore {
   int under_segmented = 0;  ///< segments holding >= 20 % of each of >= 2 gt objects
   double mean_iou = 0.0;    ///< over `objects`; 0 when none
   double found_fraction = 0.0;
+  /// The Object Segmentation Database protocol (as in UOIS-Net and its successors): every
+  /// ground-truth object (no size floor) is matched one-to-one to a predicted segment by the
+  /// Hungarian method maximising the summed F-measure of the pairs; then overlap precision =
+  /// sum of matched intersections / all predicted object points, recall = the same over all
+  /// ground-truth object points, F their harmonic mean. Fractions 0..1. With no ground-truth
+  /// object and no segment all three are 1.
+  double overlap_precision = 0.0;
+  double overlap_recall = 0.0;
+  double overlap_f = 0.0;
+  int osd_objects = 0;      ///< ground-truth objects in the OSD figures (all, no size floor)
+  int osd_objects_f75 = 0;  ///< of those, matched with a pair F-measure >= 0.75
 };
+
+/// Assigns rows to columns minimising the summed cost of a rectangular matrix (the Hungarian
+/// method, O(n^3)); `cost[i][j]` row i, column j, all rows the same length. Returns for each
+/// row its column, or -1 when there are more rows than columns and the row is left out.
+std::vector<int> minCostAssignment(const std::vector<std::vector<double>>& cost);
 
 /// Scores `predicted` against `ground_truth` (same size, one per point). Ground-truth objects
 /// with fewer than `min_gt_points` points are left out. Throws octoclear::Error on a size

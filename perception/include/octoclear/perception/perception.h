@@ -89,6 +89,21 @@ struct PerceptionConfig {
   /// 0: off.
   double inside_wall_max_residual_m = 0.004;
   double inside_wall_top_tolerance_m = 0.01;
+  /// Bowls: when no one wall fits both footprints, the inside still joins when the rims (the
+  /// points within rim_band_m of each segment's top; their tops within
+  /// inside_wall_top_tolerance_m) lie on one circle (RMS at most rim_max_residual_m), 90 % of the
+  /// inside lies within it (+ 1 cm), and the normals face as above. 0: off.
+  double rim_max_residual_m = 0.005;
+  double rim_band_m = 0.01;
+  /// Stacks: an object whose lowest points (5th percentile) lie at least stack_min_lift_m above
+  /// the table rests on another object when that bottom is within stack_top_tolerance_m of the
+  /// other's top (below it, or up to twice that above it), most of its points (60 %) lie over
+  /// the other's fitted footprint (grown by 2 cm), and its lowest points touch the other's
+  /// points (within stack_contact_m). It then gets that object as its support and its shape
+  /// starts at the support's top. 0: off (every object stands on the table).
+  double stack_min_lift_m = 0.03;
+  double stack_top_tolerance_m = 0.02;
+  double stack_contact_m = 0.02;
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels

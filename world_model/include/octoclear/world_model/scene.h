@@ -62,6 +62,8 @@ struct MovableObject {
   int point_count = 0;          ///< points of the cluster it was fitted to (0: ground truth)
   double confidence = 1.0;      ///< 0..1
   double fit_residual_m = 0.0;  ///< RMS distance of the cluster's points to the fitted surface
+  /// The object it rests on (its bottom on that object's top), by id; unset: the table.
+  std::optional<int> support_id;
 };
 
 /// The table. Its top is the plane z = 0 of W; the floor is at z = -height_m.

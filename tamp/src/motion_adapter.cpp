@@ -89,6 +89,16 @@ class RobotMotion : public MotionInterface {
     sync(state);
     world_model::MovableObject o = objects_.at(id);
     o.X_WO = state.X_WO.at(id);
+    // What rests on it must go first; when that must stay, no path is worth searching for.
+    std::map<int, world_model::Shape> shapes;
+    for (const auto& [k, obj] : objects_) shapes[k] = obj.shape;
+    const std::vector<int> resting = objectsRestingOn(id, shapes, state.X_WO, state.held_id.value_or(-1));
+    {
+      MotionResult carries;
+      carries.status = MotionStatus::Ok;
+      addRestingBlockers(carries, id, resting, query.fixed_ids);
+      if (carries.status == MotionStatus::Unreachable) return carries;
+    }
     // The same candidates at the object's current pose (X_OG is kept).
     std::vector<motion::Grasp> all = motion::generateGrasps(o, motion::GraspFamilies::All, grasp_cfg_);
     std::vector<motion::Grasp> cands;
@@ -129,9 +139,7 @@ class RobotMotion : public MotionInterface {
         }
       }
     }
-    std::map<int, world_model::Shape> shapes;
-    for (const auto& [k, obj] : objects_) shapes[k] = obj.shape;
-    addRestingBlockers(r, id, objectsRestingOn(id, shapes, state.X_WO, state.held_id.value_or(-1)), query.fixed_ids);
+    addRestingBlockers(r, id, resting, query.fixed_ids);
     return r;
   }
 

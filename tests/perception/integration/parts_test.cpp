@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "../synthetic_scenes.h"
+#include "octoclear/perception/evaluation.h"
 #include "octoclear/perception/perception.h"
+#include "octoclear/world_model/scene_io.h"
 
 #include <cmath>
 #include <set>
@@ -173,6 +175,52 @@ TEST(PerceiveParts, AMugIsFittedByItsBodyNotItsHandle) {
     ASSERT_EQ(o.shape.type, world_model::ShapeType::Cylinder);
     EXPECT_NEAR(o.shape.radius_m, 0.04, 0.006);
     EXPECT_LT(std::hypot(c.x(), c.y() + 0.15), 0.01) << c.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace octoclear::perception
+
+namespace octoclear::perception {
+namespace {
+
+// A cylinder (object 1) standing on a box (object 0), and a cylinder on the table beside them.
+world_model::Scene stackScene() {
+  auto s = test::tableScene({test::boxAt(0, 0.0, 0.05, 0.16, 0.12, 0.08, 0.3), test::cylinderAt(1, 0.0, 0.05, 0.03, 0.10),
+                             test::cylinderAt(2, 0.25, 0.0, 0.035, 0.14)});
+  s.objects[1].X_WO = poseFromXYZYaw(0.0, 0.05, 0.08 + 0.05, 0.0);
+  s.objects[1].support_id = 0;
+  return s;
+}
+
+TEST(PerceiveStacks, AnObjectOnAnotherRestsOnItAndStartsAtItsTop) {
+  const auto gt = stackScene();
+  world_model::validateScene(gt, "stack scene");
+  for (bool noise : {false, true}) {
+    const world_model::PointCloud cloud = test::render(gt, noise);
+    const PerceptionResult r = perceive(cloud, PerceptionConfig{});
+    ASSERT_EQ(r.status, PerceptionStatus::Ok);
+    std::vector<std::int32_t> labels;
+    for (const auto& p : cloud.points) labels.push_back(p.label);
+    const auto score = scoreSegmentation(labels, r.labels, GtScheme::Objects, 200);
+    int lower = -1, upper = -1, beside = -1;
+    for (const auto& m : score.objects) {
+      ASSERT_TRUE(m.found) << "object " << m.gt_label - 2 << " noise " << noise;
+      (m.gt_label == 2 ? lower : m.gt_label == 3 ? upper : beside) = m.best_segment - 2;
+    }
+    const auto* up = r.scene.findObject(upper);
+    ASSERT_NE(up, nullptr);
+    ASSERT_TRUE(up->support_id.has_value()) << "noise " << noise;
+    EXPECT_EQ(*up->support_id, lower);
+    EXPECT_NEAR(up->X_WO.translation().z() - 0.5 * up->shape.height_m, 0.08, 0.01) << "noise " << noise;
+    EXPECT_NEAR(up->shape.height_m, 0.10, 0.015) << "noise " << noise;
+    EXPECT_FALSE(r.scene.findObject(lower)->support_id.has_value());
+    EXPECT_FALSE(r.scene.findObject(beside)->support_id.has_value());
+    EXPECT_NO_THROW(world_model::validateScene(r.scene, "perceived"));
+    // Turned off, the upper object stands on the table as before.
+    PerceptionConfig off;
+    off.stack_min_lift_m = 0.0;
+    for (const auto& o : perceive(cloud, off).scene.objects) EXPECT_FALSE(o.support_id.has_value());
   }
 }
 

@@ -229,8 +229,12 @@ TEST(PerceiveRecorded, MosdSampleSegmentsLabelledParts) {
     const PointCloud cloud = world_model::loadCloud(dir / name);
     const auto r = perceive(cloud, PerceptionConfig{});
     ASSERT_EQ(r.status, PerceptionStatus::Ok) << name;
-    const auto s = scoreSegmentation(gtLabels(cloud), r.labels, GtScheme::MosdParts);
+    // Parts against the segments before containers joined (as eval perception scores them),
+    // objects against the objects.
+    const auto s = scoreSegmentation(gtLabels(cloud), r.part_labels, GtScheme::MosdParts);
     EXPECT_GT(s.mean_iou, 0.8) << name;
+    const auto o = scoreSegmentation(gtLabels(cloud), r.labels, GtScheme::MosdObjects);
+    EXPECT_GT(o.mean_iou, 0.8) << name;
     // The table: most ground-truth table points (labels 1-9) are labelled table.
     std::size_t t = 0, tt = 0;
     for (std::size_t i = 0; i < cloud.points.size(); ++i) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <ctime>
 #include <map>
+#include <cstdio>
 #include <numeric>
 #include <random>
 #include <set>
@@ -1614,6 +1615,89 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       Vec3 t = oa.X_WO.translation();
       t.z() = base + 0.5 * oa.shape.height_m;
       oa.X_WO.translation() = t;
+    }
+    // Rim slivers: a lifted object resting on nothing, smaller than an object it touches, whose
+    // points lie over that object's footprint and whose top is at that object's top (a piece of
+    // a container's rim) cannot stand by itself: it joins that object (a warning says so). An
+    // occluded object's visible top lies behind the front object's footprint and stays.
+    std::vector<int> joins(n_obj, -1);
+    for (std::size_t a : order) {
+      const auto& oa = R.scene.objects[a];
+      if (z_low[a] < cfg.stack_min_lift_m || oa.support_id) continue;
+      bool carries = false;
+      for (const auto& o : R.scene.objects) carries = carries || o.support_id == oa.id;
+      if (carries) continue;
+      const auto& ma = objects[a];
+      const std::size_t stride = std::max<std::size_t>(1, ma.size() / 300);
+      int best = -1;
+      int best_touch = 0;
+      for (std::size_t b = 0; b < n_obj; ++b) {
+        if (b == a || joins[b] >= 0 || objects[b].size() <= ma.size()) continue;
+        const auto& ob = R.scene.objects[b];
+        const double top_b = ob.X_WO.translation().z() + 0.5 * ob.shape.height_m;
+        if (std::abs(z_top[a] - top_b) > cfg.stack_top_tolerance_m) continue;
+        int over = 0, total = 0;
+        for (std::size_t m = 0; m < ma.size(); m += stride, ++total) over += overFootprint(PW[cand[ma[m]]], ob) ? 1 : 0;
+        if (over < 0.8 * total) continue;
+        const auto& mb = objects[b];
+        const std::size_t bstride = std::max<std::size_t>(1, mb.size() / 1500);
+        const double c2 = cfg.stack_contact_m * cfg.stack_contact_m;
+        int touching = 0;
+        for (std::size_t m = 0; m < ma.size(); m += stride) {
+          const Vec3& p = PW[cand[ma[m]]];
+          for (std::size_t q = 0; q < mb.size(); q += bstride)
+            if ((PW[cand[mb[q]]] - p).squaredNorm() <= c2) {
+              ++touching;
+              break;
+            }
+        }
+        if (touching < 5 || touching <= best_touch) continue;
+        best_touch = touching;
+        best = static_cast<int>(b);
+      }
+      if (best >= 0) joins[a] = best;
+    }
+    if (std::any_of(joins.begin(), joins.end(), [](int j) { return j >= 0; })) {
+      // Renumber: the joined ones leave, the others keep their order.
+      std::vector<int> new_id(n_obj, -1);
+      int next = 0;
+      for (std::size_t id = 0; id < n_obj; ++id)
+        if (joins[id] < 0) new_id[id] = next++;
+      std::vector<std::vector<int>> kept;
+      std::vector<world_model::MovableObject> kept_objects;
+      for (std::size_t id = 0; id < n_obj; ++id) {
+        if (joins[id] >= 0) continue;
+        kept.push_back(std::move(objects[id]));
+        world_model::MovableObject o = R.scene.objects[id];
+        o.id = new_id[id];
+        o.name = "object" + std::to_string(o.id);
+        if (o.support_id) o.support_id = new_id[static_cast<std::size_t>(*o.support_id)];
+        kept_objects.push_back(o);
+      }
+      for (std::size_t id = 0; id < n_obj; ++id) {
+        if (joins[id] < 0) continue;
+        const int into = new_id[static_cast<std::size_t>(joins[id])];
+        auto& host = kept[static_cast<std::size_t>(into)];
+        host.insert(host.end(), objects[id].begin(), objects[id].end());
+        kept_objects[static_cast<std::size_t>(into)].point_count += static_cast<int>(objects[id].size());
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "a segment of %zu points %.1f cm above the table, resting on nothing, at object %d's top and "
+                      "over its footprint (a rim sliver), joined object %d",
+                      objects[id].size(), 100.0 * z_low[id], into, into);
+        info.warnings.push_back(line);
+      }
+      std::vector<MergeReport> kept_reports;
+      for (auto m : R.suspected_merges)
+        if (joins[static_cast<std::size_t>(m.object_id)] < 0) {
+          m.object_id = new_id[static_cast<std::size_t>(m.object_id)];
+          kept_reports.push_back(m);
+        }
+      R.suspected_merges = kept_reports;
+      objects = std::move(kept);
+      R.scene.objects = std::move(kept_objects);
+      for (std::size_t id = 0; id < objects.size(); ++id)
+        for (int k : objects[id]) R.labels[cand[k]] = 2 + static_cast<int>(id);
     }
   }
   auto stacked = [](const world_model::MovableObject& a, const world_model::MovableObject& b) {

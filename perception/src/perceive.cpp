@@ -1349,20 +1349,11 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       };
       auto insideOf = [&](const std::vector<int>& am, const std::vector<int>& om, double top_a,
                           double top_o) -> std::optional<Wall> {
-        std::vector<Vec2> wall, rim;
+        std::vector<Vec2> wall;
         for (const auto* mem : {&am, &om}) {
-          const double t = mem == &am ? top_a : top_o;
           const std::size_t st = std::max<std::size_t>(1, mem->size() / 400);
           for (std::size_t m = 0; m < mem->size(); m += st)
             wall.emplace_back(PW[cand[(*mem)[m]]].x(), PW[cand[(*mem)[m]]].y());
-          // The rim: the points within rim band of the segment's top (every point, a thin band).
-          if (cfg.rim_max_residual_m > 0) {
-            const std::size_t rs = std::max<std::size_t>(1, mem->size() / 4000);
-            for (std::size_t m = 0; m < mem->size(); m += rs) {
-              const Vec3& p = PW[cand[(*mem)[m]]];
-              if (p.z() >= t - cfg.rim_band_m) rim.emplace_back(p.x(), p.y());
-            }
-          }
         }
         std::optional<Wall> w = circleOf(wall);
         if (!w || w->rms > cfg.inside_wall_max_residual_m) {
@@ -1370,9 +1361,20 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
           // front rim (the outer segment's top) and the far rim (the inside's top) lie on one
           // circle at the same height, and the whole inside lies within it.
           w.reset();
-          if (cfg.rim_max_residual_m <= 0 || std::abs(top_a - top_o) > cfg.inside_wall_top_tolerance_m ||
-              rim.size() < 20)
+          if (cfg.rim_max_residual_m <= 0 || std::abs(top_a - top_o) > cfg.inside_wall_top_tolerance_m)
             return std::nullopt;
+          // The rim: the points within rim_band_m of each segment's top (a thin band: up to
+          // 4000 points of each looked at).
+          std::vector<Vec2> rim;
+          for (const auto* mem : {&am, &om}) {
+            const double t = mem == &am ? top_a : top_o;
+            const std::size_t rs = std::max<std::size_t>(1, mem->size() / 4000);
+            for (std::size_t m = 0; m < mem->size(); m += rs) {
+              const Vec3& p = PW[cand[(*mem)[m]]];
+              if (p.z() >= t - cfg.rim_band_m) rim.emplace_back(p.x(), p.y());
+            }
+          }
+          if (rim.size() < 20) return std::nullopt;
           const auto r = circleOf(rim);
           if (!r || r->rms > cfg.rim_max_residual_m) return std::nullopt;
           const std::size_t st = std::max<std::size_t>(1, am.size() / 400);

@@ -53,6 +53,21 @@ TEST(PerceptionCli, PerceiveWritesTheFourOutputsAndRefusesToOverwrite) {
       << slurp(dir / "log4");
   EXPECT_NE(slurp(dir / "e.csv").find("file,scheme,gt_label"), std::string::npos);
   EXPECT_NE(slurp(dir / "log4").find("mean IoU"), std::string::npos);
+  // The OSD figures, the per-file CSV and the saved labels (the objects, as perceive writes them).
+  EXPECT_EQ(run("eval perception --cloud " + (dir / "cloud.pcd").string() + " --files-csv " + (dir / "f.csv").string() +
+                    " --save-labels " + (dir / "lab").string(),
+                dir / "log5"),
+            0)
+      << slurp(dir / "log5");
+  EXPECT_NE(slurp(dir / "log5").find("OSD overlap"), std::string::npos) << slurp(dir / "log5");
+  EXPECT_NE(slurp(dir / "f.csv").find("overlap_f,osd_objects,obj75"), std::string::npos);
+  const auto saved = world_model::loadCloud(dir / "lab" / "cloud.labels.pcd");
+  const auto perceived = world_model::loadCloud(out / "labels.pcd");
+  ASSERT_EQ(saved.points.size(), perceived.points.size());
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < saved.points.size(); ++i) same += saved.points[i].label == perceived.points[i].label ? 1 : 0;
+  EXPECT_EQ(same, saved.points.size());
+  EXPECT_TRUE(fs::exists(dir / "lab" / "cloud.parts.pcd"));
 }
 
 TEST(PerceptionCli, BadInputsGetExitCodeTwoWithAMessage) {

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "octoclear/tamp/footprint.h"
+#include "octoclear/tamp/stacking.h"
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::tamp {
@@ -284,6 +286,13 @@ void Replay::replay() {
       if (a.arm_trajectory.waypoints.size() < 2) {
         issue(step, rule::kSequence, "the pick has no arm trajectory");
         break;
+      }
+      {
+        std::map<int, world_model::Shape> shapes;
+        for (const auto& o : scene_.objects) shapes[o.id] = o.shape;
+        for (int up : objectsRestingOn(id, shapes, w.X_WO))
+          issue(step, rule::kSupport, "pick of object " + std::to_string(id) + " while object " + std::to_string(up) +
+                                          " rests on it");
       }
       checkStart(step, "the pick's arm trajectory", w, a.arm_trajectory);
       checkPath(step, "the pick's arm path", w, a.arm_trajectory, id, ContactAt::End);

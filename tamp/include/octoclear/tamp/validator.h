@@ -16,6 +16,7 @@
 ///   TCP's pose, and every base move starts where the base is;
 /// - sequence: picks with an empty gripper, put-downs of the held object, no missing motion;
 /// - grasp: the TCP at the end of a pick is the declared grasp and lies on the object;
+/// - support: no object is picked while another rests on it (stacks are cleared top down);
 /// - held-object: the held object moves with the gripper and ends where the plan puts it;
 /// - put-down: on the table's support region, upright, at the table top, overlapping nothing;
 /// - state: the world after each step is the one the plan claims;
@@ -42,6 +43,7 @@ inline constexpr const char* kContact = "contact";
 inline constexpr const char* kContinuity = "continuity";
 inline constexpr const char* kSequence = "sequence";
 inline constexpr const char* kGrasp = "grasp";
+inline constexpr const char* kSupport = "support";
 inline constexpr const char* kHeldObject = "held-object";
 inline constexpr const char* kPutDown = "put-down";
 inline constexpr const char* kState = "state";

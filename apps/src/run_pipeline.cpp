@@ -188,6 +188,7 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
       planned = perceived.scene;
       // The walls perception saw, and the generated room's (known even where unseen).
       for (const auto e : truth.table.walls) addWall(planned.table, e);
+      planned.table.base_edges = truth.table.base_edges;  // the experiment's, not seen
       planned.target_id.reset();
       if (truth.target_id) planned.target_id = matchPerceivedObject(truth, *truth.target_id, planned);
       if (!planned.target_id) {

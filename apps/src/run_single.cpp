@@ -223,7 +223,10 @@ int runSingle(const RunOptions& o) {
         for (const auto e : truth->table.walls)
           if (addWall(rec.scene.table, e)) rec.walls.push_back(wm::tableEdgeName(e) + ": the generated room's, not seen");
     }
-    if (!rec.scene.table.walls.empty() && pr.status == perception::PerceptionStatus::Ok)
+    // The edges the robot may work from are the experiment's, not something a camera sees.
+    if (truth && rec.scene.table.base_edges.empty()) rec.scene.table.base_edges = truth->table.base_edges;
+    if ((!rec.scene.table.walls.empty() || !rec.scene.table.base_edges.empty()) &&
+        pr.status == perception::PerceptionStatus::Ok)
       wm::validateScene(rec.scene, "the perceived scene with its walls (--walls)");
     if (pr.scene.perception) rec.perception_warnings = pr.scene.perception->warnings;
     for (const auto& m : pr.suspected_merges)

@@ -51,19 +51,22 @@ std::vector<Pose2D> basePosesFor(const world_model::Table& table, const Pose2D& 
     Pose2D base;
   };
   std::vector<Side> sides;
-  auto open = [&](world_model::TableEdge e) {  // no standing at a walled edge
+  auto open = [&](world_model::TableEdge e) {  // no wall at the edge
     return std::find(table.walls.begin(), table.walls.end(), e) == table.walls.end();
   };
+  // Where the base may stand: an open edge that the scene lets the robot work from
+  // (Table::base_edges; every open edge when it lists none).
+  auto standable = [&](world_model::TableEdge e) { return world_model::baseMayStandAt(table, e); };
   using world_model::TableEdge;
   // Along an edge the base keeps the standoff from a wall at the edge's end too (a base at the
   // end of the counter, next to the wall behind it, would stand in the wall).
   auto along = [](double v, double lo, double hi) { return lo <= hi ? std::clamp(v, lo, hi) : 0.5 * (lo + hi); };
   const double cx = along(p.x(), open(TableEdge::MinusX) ? -hx : -hx + standoff, open(TableEdge::PlusX) ? hx : hx - standoff);
   const double cy = along(p.y(), open(TableEdge::MinusY) ? -hy : -hy + standoff, open(TableEdge::PlusY) ? hy : hy - standoff);
-  if (open(TableEdge::MinusY)) sides.push_back({p.y() + hy, {cx, -hy - standoff, M_PI / 2}});
-  if (open(TableEdge::PlusY)) sides.push_back({hy - p.y(), {cx, hy + standoff, -M_PI / 2}});
-  if (open(TableEdge::MinusX)) sides.push_back({p.x() + hx, {-hx - standoff, cy, 0.0}});
-  if (open(TableEdge::PlusX)) sides.push_back({hx - p.x(), {hx + standoff, cy, M_PI}});
+  if (standable(TableEdge::MinusY)) sides.push_back({p.y() + hy, {cx, -hy - standoff, M_PI / 2}});
+  if (standable(TableEdge::PlusY)) sides.push_back({hy - p.y(), {cx, hy + standoff, -M_PI / 2}});
+  if (standable(TableEdge::MinusX)) sides.push_back({p.x() + hx, {-hx - standoff, cy, 0.0}});
+  if (standable(TableEdge::PlusX)) sides.push_back({hx - p.x(), {hx + standoff, cy, M_PI}});
   std::stable_sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) { return a.dist < b.dist; });
   std::vector<Pose2D> out;
   for (const auto& s : sides)

@@ -1,5 +1,6 @@
 #include "octoclear/world_model/scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace octoclear::world_model {
@@ -45,6 +46,12 @@ Vec2 tableEdgeOutward(TableEdge edge) {
     case TableEdge::PlusY: return Vec2(0.0, 1.0);
   }
   return Vec2::Zero();
+}
+
+bool baseMayStandAt(const Table& table, TableEdge edge) {
+  if (std::find(table.walls.begin(), table.walls.end(), edge) != table.walls.end()) return false;
+  return table.base_edges.empty() ||
+         std::find(table.base_edges.begin(), table.base_edges.end(), edge) != table.base_edges.end();
 }
 
 std::vector<WallBox> wallBoxes(const Table& table) {

@@ -66,6 +66,9 @@ void checkConfig(const GeneratorConfig& c) {
     throw Error("generator config: target id " + std::to_string(*c.target_id) + " is not an object of this scene (ids 0.." +
                 std::to_string(c.objects - 1) + ")");
   if (!(c.robot_standoff_m > 0.0)) throw Error("generator config: robot_standoff_m must be > 0 metres");
+  if (c.auto_target_min_corridor_objects < 0)
+    throw Error("generator config: auto_target_min_corridor_objects must be >= 0, got " +
+                std::to_string(c.auto_target_min_corridor_objects));
   if (!(c.auto_target_min_y_fraction <= c.auto_target_max_y_fraction))
     throw Error("generator config: auto_target_min_y_fraction (" + num(c.auto_target_min_y_fraction) +
                 ") must not exceed auto_target_max_y_fraction (" + num(c.auto_target_max_y_fraction) + ")");
@@ -86,7 +89,7 @@ Shape drawShape(const GeneratorConfig& c, detail::Rng& rng) {
 
 }  // namespace
 
-std::vector<std::string> generatorPresetNames() { return {"default", "paper", "paper-counter"}; }
+std::vector<std::string> generatorPresetNames() { return {"default", "paper", "paper-counter", "table1"}; }
 
 GeneratorConfig generatorPreset(const std::string& name) {
   GeneratorConfig c;
@@ -135,6 +138,22 @@ GeneratorConfig generatorPreset(const std::string& name) {
     c.table.walls = {TableEdge::PlusY};
     c.auto_target_min_y_fraction = -0.2;  // 0.20 m behind the front edge
     c.auto_target_max_y_fraction = 0.4;   // 0.35 m behind the front edge
+    return c;
+  }
+  if (name == "table1") {
+    // The paper's Table 1 setup (its Fig. 12): the PR2-like robot works from one long side of
+    // a free-standing table and moves its base along that side only (Table::base_edges), so
+    // every path to the target crosses the clutter in front of it. The table is as deep as
+    // that side's reach plus a strip behind; the target is drawn among the objects at the
+    // back of the reachable band (see docs/scenes.md for the numbers and the calibration).
+    c = generatorPreset("paper");
+    c.preset = name;
+    c.table.base_edges = {TableEdge::MinusY};
+    c.table.length_m = 1.2;
+    c.table.width_m = 0.6;
+    c.auto_target_min_y_fraction = -0.05 / 0.3;  // 0.25 m behind the front edge
+    c.auto_target_max_y_fraction = 0.08 / 0.3;   // 0.38 m behind the front edge
+    c.auto_target_min_corridor_objects = 3;
     return c;
   }
   std::string known;
@@ -206,6 +225,30 @@ Scene generateScene(const GeneratorConfig& c) {
         far.push_back(o.id);
     if (far.empty())
       for (const auto& o : scene.objects) far.push_back(o.id);
+    if (c.auto_target_min_corridor_objects > 0) {
+      // Objects in the straight corridor from the robot's side to each candidate.
+      auto corridor = [&](int id) {
+        const MovableObject& t = scene.objects[static_cast<std::size_t>(id)];
+        const double half_band = t.shape.footprintRadius() + 0.04;
+        int n = 0;
+        for (const auto& o : scene.objects) {
+          if (o.id == id) continue;
+          const Vec3 p = o.X_WO.translation();
+          if (p.y() < t.X_WO.translation().y() &&
+              std::abs(p.x() - t.X_WO.translation().x()) < half_band + o.shape.footprintRadius())
+            ++n;
+        }
+        return n;
+      };
+      std::vector<int> counts;
+      for (int id : far) counts.push_back(corridor(id));
+      const int best = *std::max_element(counts.begin(), counts.end());
+      const int need = std::min(best, c.auto_target_min_corridor_objects);
+      std::vector<int> kept;
+      for (std::size_t i = 0; i < far.size(); ++i)
+        if (counts[i] >= need) kept.push_back(far[i]);
+      far = kept;
+    }
     scene.target_id = far[target_rng.below(far.size())];
   }
 

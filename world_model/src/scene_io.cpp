@@ -228,6 +228,17 @@ Table readTable(Reader r) {
       t.walls.push_back(*e);
     }
   }
+  if (r.has("base_edges")) {  // optional: left out, the base may stand off every open edge
+    const Json& edges = r.array("base_edges");
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const std::string f = r.field("base_edges") + "[" + std::to_string(i) + "]";
+      const auto e = edges[i].is_string() ? tableEdgeFromName(edges[i].get<std::string>()) : std::nullopt;
+      if (!e) fail(r.context(), f, "expected one of \"-x\", \"+x\", \"-y\", \"+y\" (a table edge), got " + shortDump(edges[i]));
+      t.base_edges.push_back(*e);
+    }
+    if (t.base_edges.empty())
+      fail(r.context(), r.field("base_edges"), "must list at least one table edge (leave the field out to allow every edge)");
+  }
   r.finish();
   return t;
 }
@@ -245,6 +256,11 @@ Json writeTable(const Table& t) {
     Json walls = Json::array();
     for (TableEdge e : t.walls) walls.push_back(tableEdgeName(e));
     j["walls"] = walls;
+  }
+  if (!t.base_edges.empty()) {  // left out when empty, so older scene files stay as they were
+    Json edges = Json::array();
+    for (TableEdge e : t.base_edges) edges.push_back(tableEdgeName(e));
+    j["base_edges"] = edges;
   }
   return j;
 }
@@ -507,6 +523,15 @@ void validateTable(Validator& v, const Table& t) {
       if (t.walls[k] == t.walls[i])
         fail(v.context(), "table.walls[" + std::to_string(i) + "]",
              "the edge " + tableEdgeName(t.walls[i]) + " is listed twice");
+  for (std::size_t i = 0; i < t.base_edges.size(); ++i) {
+    const std::string f = "table.base_edges[" + std::to_string(i) + "]";
+    for (std::size_t k = 0; k < i; ++k)
+      if (t.base_edges[k] == t.base_edges[i])
+        fail(v.context(), f, "the edge " + tableEdgeName(t.base_edges[i]) + " is listed twice");
+    if (std::find(t.walls.begin(), t.walls.end(), t.base_edges[i]) != t.walls.end())
+      fail(v.context(), f,
+           "the edge " + tableEdgeName(t.base_edges[i]) + " stands against a wall (table.walls); the base cannot stand there");
+  }
   const auto& poly = t.support_polygon_W;
   if (poly.empty()) return;
   const std::string f = "table.support_polygon_W";
@@ -625,6 +650,22 @@ void validateScene(const Scene& s, const std::string& source, const SceneValidat
       fail(v.context(), "table.walls[" + std::to_string(i) + "]",
            "a wall at the " + tableEdgeName(e) + " edge stands between the table and the robot (base at (" + num(bx) +
                ", " + num(by) + ")); the robot must be on the open side of every wall");
+  }
+  if (!s.table.base_edges.empty()) {
+    // The home base stands off one of the edges the base may use (beyond it, seen from the table).
+    const double hx = 0.5 * s.table.length_m, hy = 0.5 * s.table.width_m;
+    const double bx = s.robot.base.x, by = s.robot.base.y;
+    bool off_one = false;
+    std::string names;
+    for (TableEdge e : s.table.base_edges) {
+      off_one |= (e == TableEdge::MinusX && bx < -hx) || (e == TableEdge::PlusX && bx > hx) ||
+                 (e == TableEdge::MinusY && by < -hy) || (e == TableEdge::PlusY && by > hy);
+      names += (names.empty() ? "" : ", ") + tableEdgeName(e);
+    }
+    if (!off_one)
+      fail(v.context(), "table.base_edges",
+           "the robot's base at (" + num(bx) + ", " + num(by) + ") stands off none of the edges it may use (" + names +
+               "); put robot.base beyond one of them or list its edge");
   }
   if (s.camera) validateCamera(v, *s.camera);
   validateObjects(v, s);

@@ -81,6 +81,45 @@ TEST(BasePoses, NeverAtAWalledEdge) {
   }
 }
 
+// Table::base_edges confines the base to the listed edges (the paper's robot works along one
+// long side): a point near the far edge or an end gets base poses on the front only, and the
+// grasp candidates keep the home side; without the list every open edge is used as before.
+TEST(BasePoses, OnlyOffTheListedBaseEdges) {
+  auto s = test::emptyScene();
+  PointArmMotion motion(s);
+  const Vec2 far(0.0, 0.30), end(0.55, 0.0);
+  const auto all_far = basePosesFor(s.table, s.robot.base, far, motion);
+  ASSERT_FALSE(all_far.empty());
+  EXPECT_GT(all_far.front().y, 0.35) << "without base_edges the far edge is used";
+  bool end_used = false;
+  for (const auto& b : basePosesFor(s.table, s.robot.base, end, motion)) end_used |= std::abs(b.yaw - M_PI) < 1e-9;
+  EXPECT_TRUE(end_used) << "without base_edges the +x end is used";
+
+  s.table.base_edges = {world_model::TableEdge::MinusY};
+  for (const Vec2& p : {far, end, Vec2(-0.5, 0.2), Vec2(0.3, -0.2)}) {
+    const auto bases = basePosesFor(s.table, s.robot.base, p, motion);
+    for (const auto& b : bases) {
+      EXPECT_NEAR(b.y, s.robot.base.y, 1e-12) << "a base off another edge, for (" << p.x() << ", " << p.y() << ")";
+      EXPECT_NEAR(b.yaw, M_PI / 2, 1e-12);
+    }
+    for (const auto& b : graspBaseCandidates(s.table, s.robot.base, Vec3(p.x(), p.y(), 0.05), motion)) {
+      EXPECT_NEAR(b.y, s.robot.base.y, 1e-12);
+      EXPECT_NEAR(b.yaw, M_PI / 2, 1e-12);
+    }
+  }
+  // The front along its whole length: a point at the +x end is reached from a base moved along it.
+  const auto along = basePosesFor(s.table, s.robot.base, end, motion);
+  ASSERT_EQ(along.size(), 1u);
+  EXPECT_NEAR(along.front().x, end.x(), 1e-12);
+
+  // Two long sides listed: the far edge is back, the ends stay shut.
+  s.table.base_edges = {world_model::TableEdge::MinusY, world_model::TableEdge::PlusY};
+  const auto two = basePosesFor(s.table, s.robot.base, far, motion);
+  ASSERT_FALSE(two.empty());
+  EXPECT_GT(two.front().y, 0.35);
+  for (const auto& b : basePosesFor(s.table, s.robot.base, end, motion)) EXPECT_GT(std::abs(b.y), 0.35);
+}
+
 // The point arm treats walls as fixed: no base route behind a walled table, no grasp whose path
 // runs into the wall, and its path checks report the wall.
 TEST(PointArmWalls, NoRouteBehindTheWallNoGraspThroughIt) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 
@@ -33,6 +34,21 @@ bool targetBlockedFromRobotSide(const wm::Scene& s) {
       return true;
   }
   return false;
+}
+
+// Objects in the straight corridor from the -y edge to object `id` (its footprint plus 4 cm
+// per side), the generator's auto_target_min_corridor_objects measure.
+int corridorObjects(const wm::Scene& s, int id) {
+  const wm::MovableObject& t = *s.findObject(id);
+  const double half_band = t.shape.footprintRadius() + 0.04;
+  int n = 0;
+  for (const auto& o : s.objects) {
+    if (o.id == id) continue;
+    const auto p = o.X_WO.translation();
+    if (p.y() < t.X_WO.translation().y() && std::abs(p.x() - t.X_WO.translation().x()) < half_band + o.shape.footprintRadius())
+      ++n;
+  }
+  return n;
 }
 
 }  // namespace
@@ -74,8 +90,52 @@ TEST(SceneGenerator, CounterTargetIsWithinReachBehindTheFrontRow) {
   EXPECT_THROW(wm::generateScene(c), octoclear::Error);
 }
 
+// table1: the robot works from the -y long side only (recorded in the scene), every object
+// stands wholly on the table, the target is drawn from the back of the reachable band, and the
+// same seed gives the same scene.
+TEST(SceneGenerator, Table1WorksFromOneSideWithTheTargetAtTheBack) {
+  const wm::GeneratorConfig c = wm::generatorPreset("table1");
+  EXPECT_EQ(c.objects, 40);
+  ASSERT_EQ(c.shapes.size(), 1u);
+  EXPECT_EQ(c.shapes[0], wm::ShapeType::Cylinder);
+  EXPECT_LE(2.0 * c.cylinder_radius_m.max_m, 0.09) << "within the gripper's opening";
+  const double hy = 0.5 * c.table.width_m;
+  for (int objects : {15, 40}) {
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      const wm::Scene s = wm::generateScene(preset("table1", objects, seed));
+      ASSERT_EQ(static_cast<int>(s.objects.size()), objects);
+      EXPECT_EQ(s.table.base_edges, (std::vector<wm::TableEdge>{wm::TableEdge::MinusY}));
+      EXPECT_TRUE(s.table.walls.empty());
+      EXPECT_LT(s.robot.base.y, -hy) << "the home base stands off the -y side";
+      for (const auto& o : s.objects) EXPECT_GE(wm::supportMargin(s.table, o), c.edge_margin_m - 1e-9);
+      ASSERT_TRUE(s.target_id.has_value());
+      const double y = s.findObject(*s.target_id)->X_WO.translation().y();
+      EXPECT_GE(y, c.auto_target_min_y_fraction * hy - 1e-9) << objects << " objects, seed " << seed;
+      EXPECT_LE(y, c.auto_target_max_y_fraction * hy + 1e-9) << objects << " objects, seed " << seed;
+      // At least 3 in front of it, or the most any object of the band has.
+      int best = 0;
+      for (const auto& o : s.objects) {
+        const double oy = o.X_WO.translation().y();
+        if (oy >= c.auto_target_min_y_fraction * hy && oy <= c.auto_target_max_y_fraction * hy)
+          best = std::max(best, corridorObjects(s, o.id));
+      }
+      EXPECT_GE(corridorObjects(s, *s.target_id), std::min(best, 3)) << objects << " objects, seed " << seed;
+      if (objects == 40) {
+        EXPECT_GE(corridorObjects(s, *s.target_id), 3);
+      }
+      EXPECT_NO_THROW(wm::validateScene(s));
+      const std::string text = wm::sceneToJson(s);
+      EXPECT_EQ(wm::sceneFromJson(text, "table1").table.base_edges, s.table.base_edges);
+      EXPECT_EQ(text, wm::sceneToJson(wm::generateScene(preset("table1", objects, seed))));
+    }
+  }
+  // The `paper` scenes are untouched: no base edges there.
+  EXPECT_TRUE(wm::generateScene(preset("paper", 40, 7)).table.base_edges.empty());
+  EXPECT_EQ(wm::sceneToJson(wm::generateScene(preset("paper", 40, 7))).find("base_edges"), std::string::npos);
+}
+
 TEST(SceneGenerator, NoOverlapMinGapOnTable) {
-  for (const char* name : {"default", "paper"}) {
+  for (const char* name : {"default", "paper", "table1"}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       const wm::GeneratorConfig c = wm::generatorPreset(name);
       wm::GeneratorConfig cs = c;
@@ -89,7 +149,7 @@ TEST(SceneGenerator, NoOverlapMinGapOnTable) {
         EXPECT_DOUBLE_EQ(o.X_WO.translation().z(), 0.5 * o.shape.height_m);
         EXPECT_GE(wm::supportMargin(s.table, o), c.edge_margin_m - 1e-9) << name << " seed " << seed << " object " << i;
         EXPECT_TRUE(wm::isUpright(o));
-        if (std::string(name) == "paper") {
+        if (std::string(name) != "default") {
           EXPECT_EQ(o.shape.type, wm::ShapeType::Cylinder);
         }
         for (std::size_t k = 0; k < i; ++k)

@@ -319,6 +319,56 @@ TEST(SceneIo, RejectsBadWalls) {
   EXPECT_NE(m.find("between the table and the robot"), std::string::npos) << m;
 }
 
+TEST(SceneIo, BaseEdgesRoundTripAndAreLeftOutWhenNone) {
+  wm::Scene s = makeScene();
+  EXPECT_EQ(wm::sceneToJson(s).find("base_edges"), std::string::npos);  // older files stay as they were
+  for (auto e : {wm::TableEdge::MinusX, wm::TableEdge::PlusX, wm::TableEdge::MinusY, wm::TableEdge::PlusY})
+    EXPECT_TRUE(wm::baseMayStandAt(s.table, e)) << "no list: every open edge";
+  s.table.base_edges = {wm::TableEdge::MinusY};
+  const std::string text = wm::sceneToJson(s);
+  EXPECT_NE(text.find("\"base_edges\": [\"-y\"]"), std::string::npos) << text;
+  const wm::Scene back = wm::sceneFromJson(text, "edges.json");
+  EXPECT_EQ(back.table.base_edges, s.table.base_edges);
+  EXPECT_EQ(wm::sceneToJson(back), text);
+  EXPECT_TRUE(wm::baseMayStandAt(back.table, wm::TableEdge::MinusY));
+  EXPECT_FALSE(wm::baseMayStandAt(back.table, wm::TableEdge::PlusY));
+  EXPECT_FALSE(wm::baseMayStandAt(back.table, wm::TableEdge::MinusX));
+  s.table.base_edges.clear();
+  s.table.walls = {wm::TableEdge::PlusX};
+  EXPECT_FALSE(wm::baseMayStandAt(s.table, wm::TableEdge::PlusX)) << "never at a wall";
+}
+
+TEST(SceneIo, RejectsBadBaseEdges) {
+  json j = json::parse(wm::sceneToJson(makeScene()));
+  j["table"]["base_edges"] = {"-y", "front"};
+  std::string m = loadMessage(j);
+  EXPECT_NE(m.find("bad.json"), std::string::npos) << m;
+  EXPECT_NE(m.find("table.base_edges[1]"), std::string::npos) << m;
+  EXPECT_NE(m.find("\"front\""), std::string::npos) << m;
+  j["table"]["base_edges"] = {"-y", "-y"};
+  m = loadMessage(j);
+  EXPECT_NE(m.find("table.base_edges[1]"), std::string::npos) << m;
+  EXPECT_NE(m.find("twice"), std::string::npos) << m;
+  j["table"]["base_edges"] = json::array();
+  m = loadMessage(j);
+  EXPECT_NE(m.find("table.base_edges"), std::string::npos) << m;
+  EXPECT_NE(m.find("at least one"), std::string::npos) << m;
+  j["table"]["base_edges"] = "-y";
+  EXPECT_NE(loadMessage(j).find("expected an array"), std::string::npos);
+  // Not at a wall.
+  j["table"]["base_edges"] = {"-y", "+y"};
+  j["table"]["walls"] = {"+y"};
+  m = loadMessage(j);
+  EXPECT_NE(m.find("table.base_edges[1]"), std::string::npos) << m;
+  EXPECT_NE(m.find("wall"), std::string::npos) << m;
+  // The home base stands on the -y side: a list without -y leaves it nowhere to work from.
+  j["table"].erase("walls");
+  j["table"]["base_edges"] = {"+x"};
+  m = loadMessage(j);
+  EXPECT_NE(m.find("table.base_edges"), std::string::npos) << m;
+  EXPECT_NE(m.find("none of the edges"), std::string::npos) << m;
+}
+
 TEST(SceneIo, WallBoxesStandAgainstTheirEdges) {
   wm::Table t;  // 1.6 x 0.9, 0.74 high
   t.walls = {wm::TableEdge::PlusY, wm::TableEdge::MinusX};

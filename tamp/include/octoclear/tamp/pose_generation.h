@@ -63,7 +63,8 @@ std::vector<PutDownCandidate> putDownCandidates(const world_model::Scene& scene,
                                                 std::vector<Vec2>* considered = nullptr);
 
 /// Base poses from which a point on the table can be reached: standing off the nearest table
-/// edge at the home base's distance, facing the table; never at a walled edge (Table::walls).
+/// edge at the home base's distance, facing the table; never at a walled edge (Table::walls)
+/// and only off the edges the robot may work from (Table::base_edges, when it lists any).
 /// Empty when none is in reach.
 std::vector<Pose2D> basePosesFor(const world_model::Table& table, const Pose2D& home_base,
                                  const Vec2& p_W, const MotionInterface& motion);

@@ -89,7 +89,15 @@ struct Table {
   /// Edges the table stands against: a wall (or a cabinet side) along each, so the robot
   /// can neither stand nor reach there (see wallBoxes). Empty: a free-standing table.
   std::vector<TableEdge> walls;
+  /// Edges the robot's base may stand off to work (MoveBase along those sides only, as the
+  /// paper's PR2 along one long side, its Fig. 12). Empty: every edge without a wall. Never a
+  /// walled edge; the home base (RobotPlacement::base) stands off one of them.
+  std::vector<TableEdge> base_edges;
 };
+
+/// True when the robot's base may stand off `edge` to work: the edge has no wall and is one of
+/// table.base_edges (any edge when that list is empty).
+bool baseMayStandAt(const Table& table, TableEdge edge);
 
 /// The wall along a walled edge: a wall of the room, 10 cm thick, its inner face on the
 /// table's edge, from the floor to 2 m above it, running on 1.5 m past both corners of the

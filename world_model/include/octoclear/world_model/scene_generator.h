@@ -43,11 +43,15 @@ struct GeneratorConfig {
   /// table's half width (0 to 1: the far half from the robot), or among all when none does.
   double auto_target_min_y_fraction = 0.0;
   double auto_target_max_y_fraction = 1.0;
+  /// Auto target: drawn among those candidates with at least this many other objects in the
+  /// straight corridor from the -y edge to them (as wide as the candidate plus 4 cm per side
+  /// for the fingers); when none has that many, among those with the most. 0: off.
+  int auto_target_min_corridor_objects = 0;
   double robot_standoff_m = kBaseStandoffFromTableEdge_m;  ///< base centre to the near table edge
   Camera camera;                    ///< intrinsics and ranges; X_WC is set to the head camera
 };
 
-/// The preset names, in a stable order: "default", "paper", "paper-counter".
+/// The preset names, in a stable order: "default", "paper", "paper-counter", "table1".
 std::vector<std::string> generatorPresetNames();
 
 /// The config of a named preset (see docs/scenes.md for the numbers and why):
@@ -56,6 +60,8 @@ std::vector<std::string> generatorPresetNames();
 ///   table, gap 2 cm), 40 objects by default.
 /// - "paper-counter": the same cylinders on a 1.6 x 0.5 m counter against the wall behind it
 ///   (reached from the front and the ends), the target 0.20-0.35 m behind the front edge.
+/// - "table1": the paper's Table 1 setup: the paper's cylinders, the robot working from the
+///   -y long side only (Table::base_edges), the target at the back of the band it reaches.
 /// Throws octoclear::Error for an unknown name, listing the known ones.
 GeneratorConfig generatorPreset(const std::string& name);
 

@@ -2,6 +2,8 @@
 # Installs exactly the Debian packages octoclear needs that are missing. Idempotent: when
 # everything is installed it changes nothing and does not touch the network.
 # Works as root; uses sudo otherwise.
+# Options: --fuzz also installs what scripts/fuzz.sh needs (clang 14 and its sanitizer and
+# libFuzzer runtimes); not part of the default set.
 set -euo pipefail
 
 PACKAGES=(
@@ -18,7 +20,14 @@ PACKAGES=(
   libcli11-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  ccache
 )
+for arg in "$@"; do
+  case "$arg" in
+    --fuzz) PACKAGES+=(clang-14 libclang-rt-14-dev) ;;
+    *) echo "install-deps: unknown option '$arg' (expected --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do

@@ -1,11 +1,31 @@
 #!/usr/bin/env bash
 # Quick start, command 2: installs what is missing, builds, runs the whole test suite with
-# ctest and prints its summary. Exits non-zero on any failure.
-# Extra arguments go to ctest, e.g. `scripts/test.sh -L unit`.
+# ctest and prints its summary; then builds an AddressSanitizer + UndefinedBehaviorSanitizer
+# build in build-asan/ (or $OCTOCLEAR_ASAN_BUILD_DIR) and runs the unit label there
+# (docs/reliability.md). Exits non-zero on any failure.
+# Extra arguments go to the first ctest, e.g. `scripts/test.sh -L unit`.
+# OCTOCLEAR_SKIP_SANITIZE=1 skips the sanitizer stage (for developers; CI runs it).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${OCTOCLEAR_BUILD_DIR:-$ROOT/build}"
+ASAN_DIR="${OCTOCLEAR_ASAN_BUILD_DIR:-$ROOT/build-asan}"
 "$ROOT/scripts/install-deps.sh"
+if [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v ccache >/dev/null 2>&1; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache
+fi
 "$ROOT/scripts/build.sh"
-cd "$BUILD_DIR"
-ctest --output-on-failure -j "$(nproc)" --timeout 900 "$@"
+(cd "$BUILD_DIR" && ctest --output-on-failure -j "$(nproc)" --timeout 900 "$@")
+
+if [ "${OCTOCLEAR_SKIP_SANITIZE:-0}" = "1" ]; then
+  echo "test.sh: sanitizer stage skipped (OCTOCLEAR_SKIP_SANITIZE=1)"
+  exit 0
+fi
+start=$(date +%s)
+# No benchmarks: they are not run by ctest and would only lengthen the build.
+OCTOCLEAR_BUILD_DIR="$ASAN_DIR" "$ROOT/scripts/build.sh" -DOCTOCLEAR_SANITIZE=ON -DOCTOCLEAR_BUILD_BENCHMARKS=OFF
+built=$(date +%s)
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+(cd "$ASAN_DIR" && ctest --output-on-failure -j "$(nproc)" --timeout 900 -L unit)
+end=$(date +%s)
+echo "test.sh: sanitizer stage: build $((built - start)) s, unit tests $((end - built)) s"

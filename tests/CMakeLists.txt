@@ -41,6 +41,13 @@ endforeach()
 octoclear_add_test_suite(octoclear_regression_tests regression
   ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
 
+# The bad-input catalogue (docs/reliability.md): every case of catalogue/cases.tsv run against
+# the octoclear binary, checking exit code, message, untouched inputs and no output left.
+add_test(NAME bad_input_catalogue
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/catalogue/run_catalogue.sh $<TARGET_FILE:octoclear>
+          ${OCTOCLEAR_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/catalogue)
+set_tests_properties(bad_input_catalogue PROPERTIES LABELS integration TIMEOUT 600)
+
 if(OCTOCLEAR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

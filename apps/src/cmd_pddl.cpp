@@ -1,6 +1,7 @@
 // `octoclear pddl solve | validate | bench`: the embedded task planner on PDDL files.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -12,6 +13,8 @@
 #include "octoclear/tamp/pddl/pddl.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/file_guard.h"
+#include "run_common.h"
 
 namespace octoclear::apps {
 namespace {
@@ -33,6 +36,9 @@ struct BenchOptions {
   bool overwrite = false;
 };
 
+/// Largest --memory, MiB (1 TiB).
+constexpr std::size_t kMaxMemoryMb = 1048576;
+
 // Solved -> 0; no plan, timeout, out of memory, external planner failure -> 1.
 int exitFor(pddl::SolveStatus s) { return s == pddl::SolveStatus::Solved ? kExitOk : kExitNoResult; }
 
@@ -50,12 +56,16 @@ void printStats(const pddl::SolveResult& r) {
 }
 
 int runSolve(const SolveOptions& o) {
+  if (o.memory_mb < 1 || o.memory_mb > kMaxMemoryMb)
+    throw Error("--memory: must be in [1, " + std::to_string(kMaxMemoryMb) + "] MiB, got " + std::to_string(o.memory_mb));
   pddl::Domain d = pddl::loadDomain(o.domain);
   pddl::Problem p = pddl::loadProblem(o.problem, d);
-  if (!o.plan_file.empty() && fs::exists(o.plan_file) && !o.overwrite)
-    throw Error("plan file " + o.plan_file + " exists; pass --overwrite to replace it");
-  if (!o.plan_file.empty() && (fs::equivalent(o.plan_file, o.domain) || fs::equivalent(o.plan_file, o.problem)))
-    throw Error("--plan " + o.plan_file + " would overwrite an input file");
+  if (!o.plan_file.empty()) {
+    refuseOverwritingInputs({o.plan_file}, {o.domain, o.problem}, "--plan");
+    std::error_code ec;
+    if (fs::exists(o.plan_file, ec) && !o.overwrite)
+      throw Error("plan file " + o.plan_file + " exists; pass --overwrite to replace it");
+  }
   pddl::SearchConfig c;
   c.planner = o.planner;
   c.timeout_s = o.timeout_s;
@@ -113,22 +123,48 @@ std::vector<std::string> splitTabs(const std::string& line) {
 int runBench(const BenchOptions& o) {
   const fs::path root(o.ipc_dir);
   if (!fs::is_directory(root)) throw Error("--ipc " + o.ipc_dir + " is not a directory");
-  if (!o.out.empty() && fs::exists(o.out) && !o.overwrite)
-    throw Error("output " + o.out + " exists; pass --overwrite to replace it");
+  if (!o.out.empty()) {
+    // Every file under --ipc is an input (reference.tsv, domains, problems).
+    std::vector<fs::path> inputs;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
+      if (it->is_regular_file(ec)) inputs.push_back(it->path());
+    refuseOverwritingInputs({o.out, o.out + ".md"}, inputs, "--out");
+    if (fs::exists(o.out, ec) && !o.overwrite) throw Error("output " + o.out + " exists; pass --overwrite to replace it");
+  }
   // (domain dir, problem file) -> reference
   std::map<std::pair<std::string, std::string>, RefRow> ref;
   std::map<std::pair<std::string, std::string>, std::string> domain_file;
   if (fs::exists(root / "reference.tsv")) {
-    std::ifstream f(root / "reference.tsv");
+    const fs::path ref_path = root / "reference.tsv";
+    std::ifstream f(ref_path);
     std::string line;
     std::getline(f, line);
+    int line_no = 1;
     while (std::getline(f, line)) {
+      ++line_no;
       auto c = splitTabs(line);
       if (c.size() < 6) continue;
       RefRow r;
       r.status = c[3];
-      r.length = c[4].empty() ? -1 : std::stoi(c[4]);
-      r.time_s = c[5].empty() ? 0 : std::stod(c[5]);
+      const std::string where = ref_path.string() + ":" + std::to_string(line_no) + ": ";
+      std::size_t used = 0;
+      try {
+        if (!c[4].empty()) r.length = std::stoi(c[4], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (!c[4].empty() && (used != c[4].size() || r.length < 0))
+        throw Error(where + "column 5 (length): expected a plan length >= 0 or nothing, got '" + c[4] + "'");
+      used = 0;
+      try {
+        if (!c[5].empty()) r.time_s = std::stod(c[5], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (!c[5].empty() && (used != c[5].size() || !(r.time_s >= 0) || !std::isfinite(r.time_s)))
+        throw Error(where + "column 6 (time_s): expected seconds >= 0 or nothing, got '" + c[5] + "'");
       ref[{c[0], c[1]}] = r;
       domain_file[{c[0], c[1]}] = c[2];
     }
@@ -230,7 +266,10 @@ void registerPddlCommands(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"ff", "gbfs", "astar", "external"}));
   solve->add_option("--timeout", so->timeout_s, "Time budget for grounding and search, seconds (default: 60)")
       ->check(CLI::PositiveNumber);
-  solve->add_option("--memory", so->memory_mb, "Memory budget for the search's states, MiB (default: 2048)");
+  solve->add_option("--memory", so->memory_mb,
+                    "Memory budget for grounding and the search's states, MiB, 1 to " + std::to_string(kMaxMemoryMb) +
+                        " (default: 2048)")
+      ->check(unsignedInteger(kMaxMemoryMb));
   solve->add_option("--heuristic", so->heuristic, "Heuristic of --planner astar: hmax or blind (default: hmax)")
       ->check(CLI::IsMember({"hmax", "blind"}));
   solve->add_option("--ehc-plateau-limit", so->plateau,

@@ -16,6 +16,7 @@
 #include "octoclear/world_model/cloud_io.h"
 #include "octoclear/world_model/depth_camera.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/scene_generator.h"
 #include "octoclear/world_model/scene_io.h"
 
@@ -54,11 +55,6 @@ void prepareOutDir(const fs::path& out, bool overwrite) {
   }
 }
 
-bool samePath(const fs::path& a, const fs::path& b) {
-  std::error_code ec;
-  return fs::exists(a) && fs::exists(b) && fs::equivalent(a, b, ec);
-}
-
 struct PerceiveArgs {
   std::string cloud, sensor_origin, config, out;
   bool overwrite = false;
@@ -74,11 +70,14 @@ PerceptionConfig configFrom(const std::string& config_file, const std::string& s
 int runPerceive(const PerceiveArgs& a) {
   const PerceptionConfig cfg = configFrom(a.config, a.sensor_origin);
   const fs::path out(a.out);
-  for (const char* name : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners", "perception.png"}) {
-    if (samePath(out / name, a.cloud)) {
-      throw Error("--out " + out.string() + ": would overwrite the input cloud " + a.cloud);
-    }
-  }
+  if (out.empty()) throw Error("--out: an output directory is required, got ''");
+  std::vector<fs::path> outputs;
+  for (const char* name : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners", "perception.png"})
+    outputs.push_back(out / name);
+  refuseOverwritingInputs(outputs, {a.cloud, a.config}, "--out");
+  // The cloud's directory may hold its ground truth (scene generate writes scene.json there).
+  refuseInputDirectory(out, {a.cloud}, "--out");
+  requireRegularFile(a.cloud, "--cloud");
   const world_model::PointCloud cloud = world_model::loadCloud(a.cloud);
   const PerceptionResult r = perception::perceive(cloud, cfg);
   if (r.status == PerceptionStatus::NoPoints || r.status == PerceptionStatus::NoTable) {
@@ -136,6 +135,7 @@ struct EvalArgs {
   std::vector<std::string> clouds;
   std::string dir, gt_scene, csv, config, scheme = "auto", synthetic;
   int min_points = 1;
+  bool overwrite = false;
 };
 
 GtScheme detectScheme(const world_model::PointCloud& c) {
@@ -268,6 +268,19 @@ int runEval(const EvalArgs& a) {
     files.insert(files.end(), found.begin(), found.end());
   }
   if (files.empty() && a.synthetic.empty()) throw Error("eval perception: give --cloud FILE..., --dir DIR or --synthetic");
+  if (!a.csv.empty()) {
+    // Every file this run reads: the clouds, their ground-truth scenes, the config.
+    std::vector<fs::path> inputs{a.config, a.gt_scene};
+    for (const auto& f : files) {
+      inputs.emplace_back(f);
+      inputs.push_back(fs::path(f).parent_path() / "scene.json");
+    }
+    refuseOverwritingInputs({a.csv}, inputs, "--csv");
+    std::error_code ec;
+    if (fs::exists(a.csv, ec) && !a.overwrite)
+      throw Error("--csv " + a.csv + ": the file exists; pass --overwrite to replace it");
+  }
+  for (const auto& f : files) requireRegularFile(f, "--cloud");
   for (const auto& f : files) {
     const world_model::PointCloud cloud = world_model::loadCloud(f);
     if (!cloud.has_label) throw Error(f + ": the cloud has no 'label' field, so there is no ground truth to score");
@@ -376,7 +389,8 @@ void registerPerceptionCommands(CLI::App& app, Runner& run) {
   ep->add_option("--synthetic", ea->synthetic,
                  "also generate and score scenes PRESET:N1-N2:S1-S2 (objects from N1 to N2 spread over seeds S1..S2, "
                  "default noise), e.g. paper:15-40:1-20 (default: none)");
-  ep->add_option("--csv", ea->csv, "write per-object rows to this CSV file (default: none)");
+  ep->add_option("--csv", ea->csv, "write per-object rows to this CSV file; never an input (default: none)");
+  ep->add_flag("--overwrite", ea->overwrite, "replace an existing --csv file (default: refuse)");
   ep->add_option("--config", ea->config, "perception settings, JSON (default: built-in)");
   ep->add_option("--scheme", ea->scheme,
                  "ground-truth label scheme: auto, objects (0 none, 1 table, 2+k), mosd (1-9 table, 10*(k+2)+part); "

@@ -7,6 +7,8 @@
 
 #include "command.h"
 #include "motion_factory.h"
+#include "octoclear/world_model/file_guard.h"
+#include "run_common.h"
 #include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/motion_adapter.h"
 #include "octoclear/tamp/plan_io.h"
@@ -63,14 +65,15 @@ int runPlan(const PlanOptions& o) {
   namespace fs = std::filesystem;
   const world_model::Scene scene = world_model::loadScene(o.scene);
   const fs::path out(o.out);
-  if (fs::exists(out) && !fs::is_directory(out)) throw Error("--out: " + o.out + " exists and is not a directory");
-  if (fs::exists(out) && !fs::is_empty(out) && !o.overwrite)
+  if (out.empty()) throw Error("--out: an output directory is required, got ''");
+  refuseOverwritingInputs({out / "plan.json", out / "plan.txt", out / "plan.png"}, {o.scene}, "--out");
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw Error("--out: " + o.out + " exists and is not a directory");
+  if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !o.overwrite)
     throw Error("--out: " + o.out + " exists and is not empty (pass --overwrite to replace its plan files)");
-  const fs::path scene_abs = fs::weakly_canonical(o.scene);
-  for (const char* f : {"plan.json", "plan.txt", "plan.png"})
-    if (fs::exists(out / f) && fs::weakly_canonical(out / f) == scene_abs)
-      throw Error("--out: writing " + std::string(f) + " would overwrite the input scene");
-  fs::create_directories(out);
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out, ec))
+    throw Error("--out: cannot create the directory '" + o.out + "': " + (ec ? ec.message() : "not a directory"));
 
   tamp::TampConfig cfg;
   cfg.method = tamp::methodFromString(o.method);
@@ -81,7 +84,17 @@ int runPlan(const PlanOptions& o) {
   cfg.max_replans = o.max_replans;
   cfg.drive_around = o.drive_around;
   if (o.target >= 0) cfg.target_id = o.target;
-  if (!o.goal_region.empty()) cfg.goal_region = parseRegion(o.goal_region);
+  if (!o.goal_region.empty()) {
+    cfg.goal_region = parseRegion(o.goal_region);
+    const tamp::GoalRegion& g = *cfg.goal_region;
+    const double hx = 0.5 * scene.table.length_m, hy = 0.5 * scene.table.width_m;
+    if (!(g.min_W.x() < g.max_W.x() && g.min_W.y() < g.max_W.y()))
+      throw Error("--goal-region '" + o.goal_region + "': expected xmin < xmax and ymin < ymax");
+    if (g.max_W.x() <= -hx || g.min_W.x() >= hx || g.max_W.y() <= -hy || g.min_W.y() >= hy)
+      throw Error("--goal-region '" + o.goal_region + "': the region lies wholly off the table of " + o.scene +
+                  " (x in [" + std::to_string(-hx) + ", " + std::to_string(hx) + "], y in [" + std::to_string(-hy) +
+                  ", " + std::to_string(hy) + "] m)");
+  }
   cfg.export_pddl_dir = o.export_pddl;
   if (!cfg.target_id && !scene.target_id)
     throw Error(o.scene + ": the scene names no target_id; choose one with --target ID");
@@ -139,7 +152,8 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"ngr", "srivastava", "dogar"}));
   sub->add_option("--grasps", o->grasps, "Grasp families: side, top or all (default: side, as in the paper)")
       ->check(CLI::IsMember({"side", "top", "all"}));
-  sub->add_option("--seed", o->seed, "Seed of every random choice (default: 0)");
+  sub->add_option("--seed", o->seed, "Seed of every random choice, unsigned 64-bit (default: 0)")
+      ->check(unsignedInteger());
   sub->add_option("--max-motion-calls", o->max_motion_calls,
                   "Deterministic work budget: motion-planner calls (reach, place, base move) the whole run may "
                   "make, 0 = unlimited (default: " + std::to_string(o->max_motion_calls) + ")")

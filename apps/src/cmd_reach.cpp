@@ -16,7 +16,9 @@
 #include "octoclear/motion/swept_volume.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/scene_io.h"
+#include "run_common.h"
 
 namespace octoclear::apps {
 namespace fs = std::filesystem;
@@ -65,6 +67,9 @@ nlohmann::json pathJson(const ArmPath& p) {
   }
   return a;
 }
+
+/// Grasp rotations per family at most this (each is one IK and planning problem).
+constexpr int kMaxRotations = 360;
 
 void prepareOutputDirectory(const fs::path& out, bool overwrite) {
   std::error_code ec;
@@ -171,6 +176,8 @@ int runReach(const ReachOptions& opt) {
                 " (ids: " + ids + ")");
   }
   const GraspFamilies families = graspFamiliesFromString(opt.grasps);
+  if (opt.rotations < 1 || opt.rotations > kMaxRotations)
+    throw Error("--rotations: must be in [1, " + std::to_string(kMaxRotations) + "], got " + std::to_string(opt.rotations));
   fs::path robot_path;
   if (!opt.robot.empty()) {
     robot_path = opt.robot;
@@ -179,6 +186,9 @@ int runReach(const ReachOptions& opt) {
     if (!urdf.is_absolute()) urdf = fs::path(OCTOCLEAR_DATASETS_DIR) / "robots" / urdf;
     robot_path = urdf.replace_extension(".json");
   }
+  if (!opt.out.empty())
+    refuseOverwritingInputs({fs::path(opt.out) / "reach.json", fs::path(opt.out) / "reach.png"}, {scene_path, robot_path},
+                            "--out");
   auto robot = RobotModel::load(robot_path);
   std::shared_ptr<octomap::OcTree> map;
   if (!scene.static_map_file.empty()) {
@@ -262,8 +272,10 @@ void registerReachCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--scene", opt->scene, "Scene JSON (required)")->required();
   cmd->add_option("--object", opt->object, "Object id to grasp (default: the scene's target_id)");
   cmd->add_option("--grasps", opt->grasps, "Grasp families: side, top or all (default: side)");
-  cmd->add_option("--rotations", opt->rotations, "Grasp rotations about the object's axis per family (default: 6)");
-  cmd->add_option("--seed", opt->seed, "Seed for IK restarts and the planner, unsigned 64-bit (default: 1)");
+  cmd->add_option("--rotations", opt->rotations,
+                  "Grasp rotations about the object's axis per family, 1 to " + std::to_string(kMaxRotations) + " (default: 6)");
+  cmd->add_option("--seed", opt->seed, "Seed for IK restarts and the planner, unsigned 64-bit (default: 1)")
+      ->check(unsignedInteger());
   cmd->add_option("--planner", opt->planner, "OMPL planner: RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL (default: RRTConnect)");
   cmd->add_option("--time-limit", opt->time_limit_s,
                   "Nominal budget per planner call, seconds (default: 1.0); turned into a work limit of "

@@ -9,6 +9,9 @@
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/scene_generator.h"
 #include "octoclear/world_model/scene_io.h"
+#include "octoclear/world_model/file_guard.h"
+#include "motion_factory.h"
+#include "run_common.h"
 #include "scene_command.h"
 
 namespace octoclear::apps {
@@ -28,18 +31,6 @@ std::vector<wm::ShapeType> parseShapes(const std::string& list) {
   }
   if (shapes.empty()) throw Error("--shapes: expected a comma-separated list of cylinder, box; got '" + list + "'");
   return shapes;
-}
-
-// CLI11 would wrap "-1" into 2^64 - 1 for an unsigned option; seeds must be written as they are.
-CLI::Validator unsignedInteger() {
-  return CLI::Validator(
-      [](std::string& s) {
-        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 20 ||
-            (s.size() == 20 && s > "18446744073709551615"))
-          return "expected an unsigned integer (0 to 18446744073709551615), got '" + s + "'";
-        return std::string();
-      },
-      "UINT64");
 }
 
 struct CloudOutput {
@@ -74,7 +65,9 @@ void prepareOutputDirectory(const fs::path& out, bool overwrite) {
 int runSceneGenerate(const SceneGenerateOptions& opt) {
   wm::GeneratorConfig config = wm::generatorPreset(opt.preset);
   if (opt.objects) {
-    if (*opt.objects < 0) throw Error("--objects: must be >= 0, got " + std::to_string(*opt.objects));
+    if (*opt.objects < 0 || *opt.objects > static_cast<int>(wm::kMaxSceneObjects))
+      throw Error("--objects: must be in [0, " + std::to_string(wm::kMaxSceneObjects) + "], got " +
+                  std::to_string(*opt.objects));
     config.objects = *opt.objects;
   }
   config.seed = opt.seed;
@@ -99,9 +92,10 @@ int runSceneGenerate(const SceneGenerateOptions& opt) {
     if (!(*opt.min_gap_m >= 0.0)) throw Error("--min-gap: must be >= 0 metres, got " + std::to_string(*opt.min_gap_m));
     config.min_gap_m = *opt.min_gap_m;
   }
-  if (opt.width_px <= 0 || opt.height_px <= 0 || opt.width_px > 16384 || opt.height_px > 16384)
-    throw Error("--camera-width/--camera-height: must be in [1, 16384] pixels, got " + std::to_string(opt.width_px) +
-                " x " + std::to_string(opt.height_px));
+  if (opt.width_px <= 0 || opt.height_px <= 0 || opt.width_px > wm::kMaxCameraSidePx ||
+      opt.height_px > wm::kMaxCameraSidePx)
+    throw Error("--camera-width/--camera-height: must be in [1, " + std::to_string(wm::kMaxCameraSidePx) +
+                "] pixels, got " + std::to_string(opt.width_px) + " x " + std::to_string(opt.height_px));
   if (!(opt.fx > 0.0) || !(opt.fy > 0.0)) throw Error("--fx/--fy: focal lengths must be > 0 pixels");
   config.camera.width_px = opt.width_px;
   config.camera.height_px = opt.height_px;
@@ -142,9 +136,9 @@ int runSceneGenerate(const SceneGenerateOptions& opt) {
 int runSceneRender(const SceneRenderOptions& opt) {
   const wm::Scene input = wm::loadScene(opt.scene);
   if (!input.camera) throw Error(opt.scene.string() + ": the scene has no camera to render from (field 'camera' is null)");
-  std::error_code ec;
-  if (fs::exists(opt.out, ec) && fs::equivalent(opt.out, opt.scene.has_parent_path() ? opt.scene.parent_path() : ".", ec))
-    throw Error("--out: '" + opt.out.string() + "' holds the input scene; choose another directory (inputs are never overwritten)");
+  if (opt.out.empty()) throw Error("--out: an output directory is required");
+  refuseInputDirectory(opt.out, {opt.scene}, "--out");
+  refuseOverwritingInputs({opt.out / "scene.json", opt.out / "cloud.pcd", opt.out / "cloud.ply"}, {opt.scene}, "--out");
   wm::DepthCameraConfig camera_config;
   camera_config.noise = wm::depthNoiseModelFromName(opt.noise);
   camera_config.seed = opt.seed ? *opt.seed : (input.generator ? input.generator->seed : 1);
@@ -197,8 +191,10 @@ void registerSceneCommands(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"pcd", "pcd-ascii", "pcd-compressed", "ply", "ply-ascii"}));
   CLI::Option* o_gap = gen->add_option(
       "--min-gap", *min_gap, "Smallest gap between two objects, metres (default: the preset's, 0.02)");
-  gen->add_option("--camera-width", opt->width_px, "Image width, pixels (default: 640)");
-  gen->add_option("--camera-height", opt->height_px, "Image height, pixels (default: 480)");
+  gen->add_option("--camera-width", opt->width_px,
+                  "Image width, pixels, at most " + std::to_string(wm::kMaxCameraSidePx) + " (default: 640)");
+  gen->add_option("--camera-height", opt->height_px,
+                  "Image height, pixels, at most " + std::to_string(wm::kMaxCameraSidePx) + " (default: 480)");
   gen->add_option("--fx", opt->fx, "Focal length x, pixels (default: 525)");
   gen->add_option("--fy", opt->fy, "Focal length y, pixels (default: 525)");
   CLI::Option* o_cx = gen->add_option("--cx", *cx, "Principal point x, pixels (default: (width - 1) / 2 = 319.5)");
@@ -237,6 +233,13 @@ void registerSceneCommands(CLI::App& app, Runner& run) {
     run = [files]() {
       for (const auto& f : *files) {
         const wm::Scene s = wm::loadScene(f);
+        // As strict as `plan`: the robot named by the scene loads and stands where it says.
+        try {
+          (void)makeMotion("robot", s, 0);
+        } catch (const Error& e) {
+          throw Error(f.string() + ": field 'robot' (urdf '" + s.robot.urdf + "', torso_lift_m " +
+                      std::to_string(s.robot.torso_lift_m) + "): " + e.what());
+        }
         std::cout << f.string() << ": valid (" << s.objects.size() << " objects"
                   << (s.target_id ? ", target object" + std::to_string(*s.target_id) : std::string()) << ")\n";
       }

@@ -1,5 +1,6 @@
 #include <exception>
 #include <iostream>
+#include <regex>
 
 #include "command.h"
 #include "octoclear/world_model/error.h"
@@ -24,6 +25,12 @@ int main(int argc, char** argv) {
       "Run 'octoclear SUBCOMMAND --help' for the flags of one subcommand.");
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ValidationError& e) {
+    // CLI11 prints an open range's bound as all 309 digits of DBL_MAX; say "infinity".
+    static const std::regex huge("[0-9]{25,}(\\.[0-9]*)?");
+    std::cerr << std::regex_replace(std::string(e.what()), huge, "infinity") << "\n"
+              << "Run with --help for more information.\n";
+    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/file_guard.h"
 
 namespace octoclear::apps {
 namespace fs = std::filesystem;
@@ -18,10 +19,8 @@ void prepareOutputDir(const fs::path& dir, ExistingOutput mode,
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw Error("output '" + dir.string() + "' exists and is not a directory");
   auto isInput = [&](const fs::path& p) {
-    for (const auto& in : inputs) {
-      std::error_code e2;
-      if (fs::exists(in, e2) && fs::exists(p, e2) && fs::equivalent(in, p, e2)) return true;
-    }
+    for (const auto& in : inputs)
+      if (samePath(in, p)) return true;
     return false;
   };
   for (const auto& name : owned_outputs) {
@@ -47,6 +46,18 @@ void prepareOutputDir(const fs::path& dir, ExistingOutput mode,
       if (ec) throw Error("cannot remove old output '" + p.string() + "': " + ec.message());
     }
   }
+}
+
+CLI::Validator unsignedInteger(std::uint64_t max) {
+  return CLI::Validator(
+      [max](std::string& s) {
+        const std::string range = "0 to " + std::to_string(max);
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 20 ||
+            (s.size() == 20 && s > "18446744073709551615") || std::stoull(s) > max)
+          return "expected an unsigned integer (" + range + "), got '" + s + "'";
+        return std::string();
+      },
+      "UINT");
 }
 
 std::string hostName() {

@@ -1,6 +1,7 @@
 #pragma once
 /// Small helpers shared by the `run` and `bench` subcommands (apps only): output directories,
 /// CSV fields, checksums, the terminal.
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -21,6 +22,10 @@ void prepareOutputDir(const std::filesystem::path& dir, ExistingOutput mode,
                       const std::vector<std::string>& owned_outputs,
                       const std::vector<std::filesystem::path>& inputs,
                       const std::string& flag_hint);
+
+/// A CLI11 check for seeds and other unsigned options: digits only, at most `max`. (CLI11 alone
+/// would wrap "-1" into 2^64 - 1 for an unsigned option.)
+CLI::Validator unsignedInteger(std::uint64_t max = UINT64_MAX);
 
 /// This machine's host name ("unknown" when it cannot be read).
 std::string hostName();

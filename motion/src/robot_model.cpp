@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
 #include "self_collision.h"
 
@@ -101,9 +102,10 @@ RobotConfig loadRobotConfig(const std::filesystem::path& config_path) {
   const std::string source = config_path.string();
   const std::string text = readFile(config_path);
   json j;
+  checkJsonText(text, "robot config " + source);
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw Error("robot config " + source + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw Error("robot config " + source + ": expected a JSON object");

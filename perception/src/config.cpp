@@ -5,6 +5,7 @@
 
 #include "octoclear/perception/perception.h"
 #include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::perception {
@@ -182,9 +183,10 @@ void validateConfig(const PerceptionConfig& c) {
 
 PerceptionConfig perceptionConfigFromJson(const std::string& text, const std::string& source) {
   json j;
+  checkJsonText(text, source);
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw Error(source + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw Error(source + ": expected a JSON object of perception settings");

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::tamp {
@@ -210,9 +211,10 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
 PlanResult planFromJson(const std::string& text, const std::string& source) {
   Reader rd{source};
   nlohmann::json j;
+  checkJsonText(text, source);
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw Error(source + ": not valid JSON: " + e.what());
   }
   const auto& fmt = rd.at(j, "format", "top level");
@@ -436,6 +438,11 @@ void writePlanPicture(const std::filesystem::path& png, const world_model::Scene
       vhi = vhi.cwiseMax(q + Vec2(0.05, 0.05));
     }
   }
+  // A picture at most about 8000 pixels on a side, however far the base stands from the table.
+  const double extent_m = std::max(vhi.x() - vlo.x(), vhi.y() - vlo.y());
+  while (ppm > 1 && extent_m * ppm > 8000.0) ppm /= 2;
+  if (!(extent_m * ppm <= 8000.0))
+    throw Error(png.string() + ": the view is " + std::to_string(extent_m) + " m wide; too large to draw");
   const int W = static_cast<int>(std::ceil((vhi.x() - vlo.x()) * ppm));
   const int H = static_cast<int>(std::ceil((vhi.y() - vlo.y()) * ppm)) + 40;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));

@@ -56,6 +56,13 @@ void writeFileAtomic(const fs::path& path, const std::string& bytes) {
 }
 
 std::string readFile(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!ec && fs::exists(st)) {
+    if (fs::is_directory(st)) throw Error("'" + path.string() + "' is a directory, expected a file");
+    if (!fs::is_regular_file(st))
+      throw Error("'" + path.string() + "' is not a regular file (a FIFO, socket or device); expected a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     if (!fs::exists(path)) throw Error("file not found: '" + path.string() + "'");

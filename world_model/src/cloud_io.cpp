@@ -11,6 +11,7 @@
 
 #include "lzf.h"
 #include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::world_model {
@@ -61,12 +62,35 @@ long long parseInteger(const fs::path& path, int line, const std::string& word,
   return v;
 }
 
+/// A point count of the header: an integer in [0, kMaxCloudPoints].
+constexpr long long kMaxCloudPoints = 200'000'000;
+long long parseCount(const fs::path& path, int line, const std::string& word, const std::string& what) {
+  const long long v = parseInteger(path, line, word, what);
+  if (v < 0 || v > kMaxCloudPoints)
+    failLine(path, line, what + " must be in [0, " + std::to_string(kMaxCloudPoints) + "], found " + word);
+  return v;
+}
+
 double parseReal(const fs::path& path, int line, const std::string& word, const std::string& what) {
   char* end = nullptr;
   const double v = std::strtod(word.c_str(), &end);
   if (end == word.c_str() || *end != '\0')
     failLine(path, line, "expected a number for " + what + ", found '" + word + "'");
   return v;
+}
+
+enum class DataKind { Ascii, Binary, Compressed };
+
+/// Refuses, before any memory is reserved, a point count the data after the header cannot
+/// hold: binary needs `record` bytes a point, text at least 2 ("0\n"), and LZF expands at most
+/// about 100-fold (1000 allowed).
+void checkDataSize(const fs::path& path, DataKind kind, std::size_t n, std::size_t record, std::size_t body_size,
+                   const char* what) {
+  const std::size_t per = kind == DataKind::Binary ? std::max<std::size_t>(record, 1) : 2;
+  const bool fits = kind == DataKind::Compressed ? n * record <= 1000 * body_size + 4096 : n <= body_size / per;
+  if (!fits)
+    fail(path, "truncated: the header announces " + std::to_string(n) + " " + what + ", the " +
+                   std::to_string(body_size) + " bytes of data after it cannot hold them");
 }
 
 /// One field (PCD) or property (PLY) of a point record.
@@ -282,21 +306,25 @@ PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
     } else if (key == "count") {
       for (std::size_t i = 1; i < words.size(); ++i) {
         const long long c = parseInteger(path, line_no, words[i], "COUNT");
-        if (c < 1 || c > 1 << 20) failLine(path, line_no, "COUNT must be >= 1, found " + words[i]);
+        if (c < 1 || c > 1 << 20) failLine(path, line_no, "COUNT must be in [1, 1048576], found " + words[i]);
         counts.push_back(static_cast<int>(c));
       }
     } else if (key == "width") {
       if (words.size() != 2) failLine(path, line_no, "expected 'WIDTH <n>'");
-      width = parseInteger(path, line_no, words[1], "WIDTH");
+      width = parseCount(path, line_no, words[1], "WIDTH");
     } else if (key == "height") {
       if (words.size() != 2) failLine(path, line_no, "expected 'HEIGHT <n>'");
-      height = parseInteger(path, line_no, words[1], "HEIGHT");
+      height = parseCount(path, line_no, words[1], "HEIGHT");
     } else if (key == "viewpoint") {
       if (words.size() != 8) failLine(path, line_no, "expected 'VIEWPOINT tx ty tz qw qx qy qz'");
-      for (int i = 0; i < 7; ++i) viewpoint[i] = parseReal(path, line_no, words[i + 1], "VIEWPOINT");
+      for (int i = 0; i < 7; ++i) {
+        viewpoint[i] = parseReal(path, line_no, words[i + 1], "VIEWPOINT");
+        if (!std::isfinite(viewpoint[i]))
+          failLine(path, line_no, "VIEWPOINT: expected 7 finite numbers (tx ty tz qw qx qy qz), found '" + words[i + 1] + "'");
+      }
     } else if (key == "points") {
       if (words.size() != 2) failLine(path, line_no, "expected 'POINTS <n>'");
-      points = parseInteger(path, line_no, words[1], "POINTS");
+      points = parseCount(path, line_no, words[1], "POINTS");
     } else if (key == "data") {
       if (words.size() != 2) failLine(path, line_no, "expected 'DATA ascii|binary|binary_compressed'");
       data = lower(words[1]);
@@ -338,6 +366,10 @@ PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
   if (points == 0) { cloud.width = 0; cloud.height = 1; }
   cloud.sensor_pose = poseFromViewpoint(viewpoint);
   const std::size_t n = static_cast<std::size_t>(points);
+  checkDataSize(path, data == "binary_compressed" ? DataKind::Compressed
+                      : data == "ascii"           ? DataKind::Ascii
+                                                  : DataKind::Binary,
+                n, record, bytes.size() - pos, "points");
   cloud.points.assign(n, CloudPoint{});
   std::vector<Role> roles;
   for (const auto& f : fields) roles.push_back(roleOf(f.name));
@@ -534,16 +566,20 @@ PointCloud loadPly(const fs::path& path, const std::string& bytes) {
     } else if (key == "comment" || key == "obj_info") {
       // PCL records the organization as obj_info num_cols / num_rows; octoclear writes the
       // same, plus its viewpoint.
-      if (words.size() >= 3 && lower(words[1]) == "num_cols") cols = parseInteger(path, line_no, words[2], "num_cols");
-      if (words.size() >= 3 && lower(words[1]) == "num_rows") rows = parseInteger(path, line_no, words[2], "num_rows");
+      if (words.size() >= 3 && lower(words[1]) == "num_cols") cols = parseCount(path, line_no, words[2], "num_cols");
+      if (words.size() >= 3 && lower(words[1]) == "num_rows") rows = parseCount(path, line_no, words[2], "num_rows");
       if (words.size() == 9 && lower(words[1]) == "octoclear_viewpoint")
-        for (int i = 0; i < 7; ++i) viewpoint[i] = parseReal(path, line_no, words[i + 2], "viewpoint");
+        for (int i = 0; i < 7; ++i) {
+          viewpoint[i] = parseReal(path, line_no, words[i + 2], "viewpoint");
+          if (!std::isfinite(viewpoint[i]))
+            failLine(path, line_no, "octoclear_viewpoint: expected 7 finite numbers, found '" + words[i + 2] + "'");
+        }
     } else if (key == "element") {
       if (words.size() != 3) failLine(path, line_no, "expected 'element <name> <count>'");
       in_vertex = lower(words[1]) == "vertex";
       if (in_vertex) {
         vertex_seen = true;
-        vertices = parseInteger(path, line_no, words[2], "the vertex count");
+        vertices = parseCount(path, line_no, words[2], "the vertex count");
       } else if (!vertex_seen) {
         vertex_first = false;
       }
@@ -566,6 +602,8 @@ PointCloud loadPly(const fs::path& path, const std::string& bytes) {
   for (auto& f : fields) { f.offset = record; record += f.size; }
   checkFields(path, fields, cloud);
   const std::size_t n = static_cast<std::size_t>(vertices);
+  checkDataSize(path, format == "ascii" ? DataKind::Ascii : DataKind::Binary, n, record, bytes.size() - pos,
+                "vertices");
   cloud.points.assign(n, CloudPoint{});
   if (cols > 0 && rows > 0 && static_cast<std::size_t>(cols * rows) == n) {
     cloud.width = static_cast<std::uint32_t>(cols);
@@ -659,7 +697,7 @@ PointCloud loadCloud(const fs::path& path) {
   const std::string ext = lower(path.extension().string());
   if (ext != ".pcd" && ext != ".ply")
     fail(path, "unknown point-cloud file type '" + path.extension().string() + "' (expected .pcd or .ply)");
-  if (fs::is_directory(path)) fail(path, "is a directory, expected a .pcd or .ply file");
+  requireRegularFile(path, "point cloud");
   const std::string bytes = readFile(path);
   if (bytes.empty()) fail(path, "the file is empty");
   return ext == ".pcd" ? loadPcd(path, bytes) : loadPly(path, bytes);

@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 #include <utility>
 
 #include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/footprint.h"
 
@@ -477,6 +479,9 @@ class Validator {
     finite(field, v);
     if (v < 0.0) fail(ctx_, field, "must be >= 0, got " + num(v));
   }
+  void bounded(const std::string& field, double v, double limit) {
+    if (std::abs(v) > limit) fail(ctx_, field, "must be within +-" + num(limit) + " m, got " + num(v));
+  }
   void pose(const std::string& field, const Pose& X) {
     for (int i = 0; i < 3; ++i) finite(field + ".translation_m[" + std::to_string(i) + "]", X.translation()[i]);
     const Eigen::Matrix3d R = X.linear();
@@ -500,6 +505,8 @@ class Validator {
 void validateTable(Validator& v, const Table& t) {
   v.positive("table.length_m", t.length_m);
   v.positive("table.width_m", t.width_m);
+  v.bounded("table.length_m", t.length_m, kMaxSceneExtentM);
+  v.bounded("table.width_m", t.width_m, kMaxSceneExtentM);
   v.positive("table.height_m", t.height_m);
   v.positive("table.thickness_m", t.thickness_m);
   for (std::size_t i = 0; i < t.walls.size(); ++i)
@@ -534,8 +541,12 @@ void validateTable(Validator& v, const Table& t) {
 }
 
 void validateCamera(Validator& v, const Camera& c) {
-  if (c.width_px <= 0) fail(v.context(), "camera.width_px", "must be > 0, got " + std::to_string(c.width_px));
-  if (c.height_px <= 0) fail(v.context(), "camera.height_px", "must be > 0, got " + std::to_string(c.height_px));
+  if (c.width_px <= 0 || c.width_px > kMaxCameraSidePx)
+    fail(v.context(), "camera.width_px",
+         "must be in [1, " + std::to_string(kMaxCameraSidePx) + "] pixels, got " + std::to_string(c.width_px));
+  if (c.height_px <= 0 || c.height_px > kMaxCameraSidePx)
+    fail(v.context(), "camera.height_px",
+         "must be in [1, " + std::to_string(kMaxCameraSidePx) + "] pixels, got " + std::to_string(c.height_px));
   v.positive("camera.fx", c.fx);
   v.positive("camera.fy", c.fy);
   v.finite("camera.cx", c.cx);
@@ -550,17 +561,19 @@ void validateCamera(Validator& v, const Camera& c) {
 
 void validateObjects(Validator& v, const Scene& s) {
   const SceneValidationOptions& opt = v.options();
-  std::vector<std::pair<int, std::size_t>> seen;  // (id, index)
+  if (s.objects.size() > kMaxSceneObjects)
+    fail(v.context(), "objects", "has " + std::to_string(s.objects.size()) + " entries; a scene holds at most " +
+                                     std::to_string(kMaxSceneObjects));
+  std::map<int, std::size_t> seen;  // id -> index
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const MovableObject& o = s.objects[i];
     const std::string at = "objects[" + std::to_string(i) + "]";
     v.setObject("object " + std::to_string(o.id));
     if (o.id < 0) fail(v.context(), at + ".id", "must be >= 0, got " + std::to_string(o.id));
-    for (const auto& [id, index] : seen)
-      if (id == o.id)
-        fail(v.context(), at + ".id",
-             "duplicate id " + std::to_string(o.id) + " (also objects[" + std::to_string(index) + "]); ids must be unique");
-    seen.emplace_back(o.id, i);
+    const auto [dup, fresh] = seen.emplace(o.id, i);
+    if (!fresh)
+      fail(v.context(), at + ".id",
+           "duplicate id " + std::to_string(o.id) + " (also objects[" + std::to_string(dup->second) + "]); ids must be unique");
     if (o.name.empty()) fail(v.context(), at + ".name", "must not be empty");
     if (o.shape.type == ShapeType::Cylinder) {
       v.positive(at + ".shape.radius_m", o.shape.radius_m);
@@ -591,16 +604,42 @@ void validateObjects(Validator& v, const Scene& s) {
            "the object at (" + num(o.X_WO.translation().x()) + ", " + num(o.X_WO.translation().y()) +
                ") stands off the table: its footprint sticks out of the support region by " + num(-margin) + " m");
   }
+  // Overlaps: a uniform grid of cells as wide as the largest footprint diameter, so each
+  // object is compared only with the objects in its own and the 8 neighbouring cells. The
+  // report names the first object (in file order) that overlaps an earlier one, and the
+  // earliest such one, as a plain double loop would.
+  double r_max = 0.0;
+  for (const auto& o : s.objects) r_max = std::max(r_max, o.shape.footprintRadius());
+  const double cell = std::max(2.0 * r_max + std::max(opt.overlap_tolerance_m, 0.0), 1e-6);
+  std::map<std::pair<long long, long long>, std::vector<std::size_t>> grid;
+  auto cellOf = [&](const MovableObject& o) {
+    return std::make_pair(static_cast<long long>(std::floor(o.X_WO.translation().x() / cell)),
+                          static_cast<long long>(std::floor(o.X_WO.translation().y() / cell)));
+  };
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
-    for (std::size_t k = 0; k < i; ++k) {
-      const double c = footprintClearance(s.objects[i], s.objects[k]);
-      if (c < -opt.overlap_tolerance_m) {
-        v.setObject("object " + std::to_string(s.objects[i].id));
-        fail(v.context(), "objects[" + std::to_string(i) + "].X_WO.translation_m",
-             "overlaps object " + std::to_string(s.objects[k].id) + " (objects[" + std::to_string(k) + "]) by " +
-                 num(-c) + " m; objects must not intersect");
+    const auto [cx, cy] = cellOf(s.objects[i]);
+    std::size_t first = i;
+    double first_c = 0.0;
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy) {
+        const auto it = grid.find({cx + dx, cy + dy});
+        if (it == grid.end()) continue;
+        for (std::size_t k : it->second) {
+          if (k >= first) continue;
+          const double c = footprintClearance(s.objects[i], s.objects[k]);
+          if (c < -opt.overlap_tolerance_m) {
+            first = k;
+            first_c = c;
+          }
+        }
       }
+    if (first != i) {
+      v.setObject("object " + std::to_string(s.objects[i].id));
+      fail(v.context(), "objects[" + std::to_string(i) + "].X_WO.translation_m",
+           "overlaps object " + std::to_string(s.objects[first].id) + " (objects[" + std::to_string(first) + "]) by " +
+               num(-first_c) + " m; objects must not intersect");
     }
+    grid[{cx, cy}].push_back(i);
   }
   v.setObject("");
 }
@@ -612,8 +651,14 @@ void validateScene(const Scene& s, const std::string& source, const SceneValidat
   validateTable(v, s.table);
   v.finite("robot.base.x_m", s.robot.base.x);
   v.finite("robot.base.y_m", s.robot.base.y);
+  v.bounded("robot.base.x_m", s.robot.base.x, kMaxSceneExtentM);
+  v.bounded("robot.base.y_m", s.robot.base.y, kMaxSceneExtentM);
   v.finite("robot.base.yaw_rad", s.robot.base.yaw);
   v.nonNegative("robot.torso_lift_m", s.robot.torso_lift_m);
+  if (std::abs(s.robot.base.x) < 0.5 * s.table.length_m && std::abs(s.robot.base.y) < 0.5 * s.table.width_m)
+    fail(v.context(), "robot.base",
+         "the base at (" + num(s.robot.base.x) + ", " + num(s.robot.base.y) + ") stands inside the table (" +
+             num(s.table.length_m) + " x " + num(s.table.width_m) + " m, centred at the origin); the robot stands beside it");
   for (std::size_t i = 0; i < s.table.walls.size(); ++i) {
     // The robot stands on the room's side of every wall (a wall behind it would shut it out).
     const TableEdge e = s.table.walls[i];
@@ -668,10 +713,11 @@ Scene sceneFromJson(const std::string& text, const std::string& source, const Sc
     }
     return true;
   };
+  checkJsonText(text, source);
   Json root;
   try {
     root = Json::parse(text, cb);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
     std::string what = e.what();
     const auto pos = what.find("] ");
     if (pos != std::string::npos) what = what.substr(pos + 2);

@@ -21,13 +21,15 @@ struct GroundTaskData {
   GroundCondition goal;                         // goal as one condition (maybe artificial)
   bool goal_impossible = false;                 // the goal is false in every reachable state
   bool timed_out = false;                       // grounding ran out of time
+  bool out_of_memory = false;                   // grounding ran out of its memory budget
   double grounding_time_s = 0.0;
 };
 
-// Grounds; stops early with timed_out when `deadline` passes.
+// Grounds; stops early with timed_out when `deadline` passes, or with out_of_memory when the
+// bindings, atoms and ground actions would need more than `memory_limit_mb` MiB (0 = no limit).
 GroundTaskData groundTask(const Domain& domain, const Problem& problem,
                           const GroundingOptions& options,
-                          std::chrono::steady_clock::time_point deadline);
+                          std::chrono::steady_clock::time_point deadline, std::size_t memory_limit_mb = 0);
 
 // Searches a grounded task from `init` (sorted fluent fact ids).
 SolveResult searchGrounded(const GroundTaskData& task, const std::vector<int>& init,

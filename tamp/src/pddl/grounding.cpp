@@ -63,8 +63,9 @@ struct Schema {
 
 class Grounder {
  public:
-  Grounder(const Domain& d, const Problem& p, const GroundingOptions& o, Clock::time_point deadline)
-      : d_(d), p_(p), objs_(d, p), deadline_(deadline) {
+  Grounder(const Domain& d, const Problem& p, const GroundingOptions& o, Clock::time_point deadline,
+           std::size_t memory_limit_bytes)
+      : d_(d), p_(p), objs_(d, p), deadline_(deadline), memory_limit_bytes_(memory_limit_bytes) {
     for (const auto& pr : d.predicates) {
       pred_index_[pr.name] = static_cast<int>(pred_names_.size());
       pred_names_.push_back(pr.name);
@@ -88,7 +89,38 @@ class Grounder {
       index_[i].assign(pred_decl_[i]->parameters.size(), std::vector<std::vector<int>>(objs_.objects().size()));
   }
 
+  /// Grounds; a budget that runs out mid-way gives a result with timed_out or out_of_memory.
   GroundTaskData run() {
+    try {
+      return runUnbounded();
+    } catch (const BudgetHit& hit) {
+      GroundTaskData out;
+      (hit.memory ? out.out_of_memory : out.timed_out) = true;
+      return out;
+    }
+  }
+
+ private:
+  struct BudgetHit {
+    bool memory = false;
+  };
+  // Called once per candidate binding: every 4096 calls compares the clock with the deadline
+  // and the bytes held by bindings, atoms and ground actions with the memory budget.
+  void checkBudget() {
+    if ((++budget_ticks_ & 4095u) != 0) return;
+    if (Clock::now() > deadline_) throw BudgetHit{false};
+    if (memory_limit_bytes_ == 0) return;
+    std::size_t bytes = atoms_.size() * 160;
+    for (std::size_t s = 0; s < schemas_.size(); ++s) {
+      const std::size_t per = 96 + 8 * static_cast<std::size_t>(schemas_[s].nparams);
+      if (s < seen_bindings_.size()) bytes += seen_bindings_[s].size() * per;
+      if (s < accepted_.size()) bytes += accepted_[s].size() * per;
+    }
+    bytes += ground_actions_ * 256;
+    if (bytes > memory_limit_bytes_) throw BudgetHit{true};
+  }
+
+  GroundTaskData runUnbounded() {
     GroundTaskData out;
     for (const auto& a : d_.actions) schemas_.push_back(normalise(a));
     // Seed: initial atoms and all groundings of varying predicates.
@@ -152,6 +184,8 @@ class Grounder {
       for (const auto& bind : accepted_[s]) {
         if (Clock::now() > deadline_) { out.timed_out = true; return out; }
         instantiateAction(schemas_[s], bind, out.actions);
+        ground_actions_ = out.actions.size();
+        checkBudget();
       }
     }
     // Initial state.
@@ -188,11 +222,13 @@ class Grounder {
     return out;
   }
 
- private:
   const Domain& d_;
   const Problem& p_;
   ObjectTable objs_;
   Clock::time_point deadline_;
+  std::size_t memory_limit_bytes_ = 0;
+  std::size_t budget_ticks_ = 0;
+  std::size_t ground_actions_ = 0;
   std::map<std::string, int> pred_index_;
   std::vector<std::string> pred_names_;
   std::vector<const PredicateDecl*> pred_decl_;
@@ -419,6 +455,7 @@ class Grounder {
       for (std::size_t c = 0; c < n; ++c) {
         const int aid = cands[c];
         if (aid > limit_) break;  // ids increase along every list
+        checkBudget();
         fresh.clear();
         for (std::size_t i = 0; i < pattern.size(); ++i)
           if (pattern[i] < 0 && bind[-pattern[i] - 1] < 0) fresh.push_back(-pattern[i] - 1);
@@ -429,6 +466,7 @@ class Grounder {
     done[best] = false;
   }
   void enumerateFree(std::size_t s, std::vector<int>& bind) {
+    checkBudget();
     const Schema& sc = schemas_[s];
     for (int i = 0; i < sc.nparams; ++i) {
       if (bind[i] >= 0) continue;
@@ -692,9 +730,9 @@ class Grounder {
 }  // namespace
 
 GroundTaskData groundTask(const Domain& domain, const Problem& problem, const GroundingOptions& options,
-                          std::chrono::steady_clock::time_point deadline) {
+                          std::chrono::steady_clock::time_point deadline, std::size_t memory_limit_mb) {
   const auto t0 = Clock::now();
-  Grounder g(domain, problem, options, deadline);
+  Grounder g(domain, problem, options, deadline, memory_limit_mb * 1024ull * 1024ull);
   GroundTaskData d = g.run();
   d.grounding_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return d;

@@ -26,6 +26,9 @@ std::string lower(std::string s) {
   return s;
 }
 
+/// Deepest parenthesis nesting accepted; the reader and the checker recurse once per level.
+constexpr int kMaxNesting = 500;
+
 class Reader {
  public:
   Reader(const std::string& text, const std::string& filename) : t_(text), file_(filename) {}
@@ -33,7 +36,7 @@ class Reader {
   Node readTop() {
     skipSpace();
     if (pos_ >= t_.size()) fail(line_, col_, "expected '(define ...)', found the end of the file");
-    Node n = readNode();
+    Node n = readNode(0);
     skipSpace();
     if (pos_ < t_.size())
       fail(line_, col_, "expected the end of the file after the closing ')' of 'define', found '" +
@@ -73,12 +76,15 @@ class Reader {
       }
     }
   }
-  Node readNode() {
+  Node readNode(int depth) {
     Node n;
     n.line = line_;
     n.col = col_;
     const char c = t_[pos_];
     if (c == '(') {
+      if (depth >= kMaxNesting)
+        fail(line_, col_, "parentheses nested more than " + std::to_string(kMaxNesting) +
+                              " deep; no PDDL domain or problem needs that many");
       n.is_list = true;
       advance();
       while (true) {
@@ -91,17 +97,24 @@ class Reader {
           advance();
           break;
         }
-        n.kids.push_back(readNode());
+        n.kids.push_back(readNode(depth + 1));
       }
       return n;
     }
     if (c == ')') fail(line_, col_, "unexpected ')' (more closing than opening parentheses)");
+    // PDDL's lexical grammar (as FF and Fast Downward read it): a name is a letter followed by
+    // letters, digits, '-' and '_'; a variable is '?' followed by a name; '-' alone is the typing
+    // separator. So '?' ends a name ("aircraft?a" is "aircraft" then "?a"), and a '-' that starts
+    // a word and is followed by a letter is the separator before a type name ("-aircraft").
     std::string word;
     while (pos_ < t_.size()) {
       const char d = t_[pos_];
       if (d == '(' || d == ')' || d == ';' || std::isspace(static_cast<unsigned char>(d))) break;
+      if (d == '?' && !word.empty()) break;
       word.push_back(d);
       advance();
+      if (word.size() == 1 && d == '-' && pos_ < t_.size() && std::isalpha(static_cast<unsigned char>(t_[pos_])))
+        break;
     }
     n.text = lower(word);
     return n;

@@ -30,10 +30,15 @@ void checkPlanner(const SearchConfig& c) {
     throw Error("unknown planner '" + c.planner + "' (expected ff, gbfs, astar or external)");
   if (!(c.timeout_s > 0)) throw Error("timeout_s must be positive, got " + std::to_string(c.timeout_s));
 }
-SolveResult timedOutGrounding(const GroundTaskData& d, double timeout_s) {
+SolveResult timedOutGrounding(const GroundTaskData& d, const SearchConfig& c) {
   SolveResult r;
-  r.status = SolveStatus::Timeout;
-  r.message = "grounding did not finish within the time budget of " + std::to_string(timeout_s) + " s";
+  if (d.out_of_memory) {
+    r.status = SolveStatus::OutOfMemory;
+    r.message = "grounding exceeded the memory budget of " + std::to_string(c.memory_limit_mb) + " MiB";
+  } else {
+    r.status = SolveStatus::Timeout;
+    r.message = "grounding did not finish within the time budget of " + std::to_string(c.timeout_s) + " s";
+  }
   r.stats.grounding_time_s = d.grounding_time_s;
   return r;
 }
@@ -43,8 +48,8 @@ SolveResult solve(const Domain& domain, const Problem& problem, const SearchConf
   checkPlanner(config);
   if (config.planner == "external") return solveExternal(domain, problem, config);
   const auto start = Clock::now();
-  GroundTaskData d = groundTask(domain, problem, {}, deadlineOf(start, config.timeout_s));
-  if (d.timed_out) return timedOutGrounding(d, config.timeout_s);
+  GroundTaskData d = groundTask(domain, problem, {}, deadlineOf(start, config.timeout_s), config.memory_limit_mb);
+  if (d.timed_out || d.out_of_memory) return timedOutGrounding(d, config);
   SolveResult r = searchGrounded(d, d.init, config, start);
   r.stats.grounding_time_s = d.grounding_time_s;
   r.stats.total_time_s = std::chrono::duration<double>(Clock::now() - start).count();
@@ -110,8 +115,9 @@ SolveResult GroundedTask::solve(const std::vector<Atom>& init, const SearchConfi
     p->init = init;
     problem_ = p;
     if (config.planner == "external") return solveExternal(*domain_, *problem_, config);
-    auto d = std::make_shared<GroundTaskData>(groundTask(*domain_, *problem_, options_, deadlineOf(start, config.timeout_s)));
-    if (d->timed_out) return timedOutGrounding(*d, config.timeout_s);
+    auto d = std::make_shared<GroundTaskData>(
+        groundTask(*domain_, *problem_, options_, deadlineOf(start, config.timeout_s), config.memory_limit_mb));
+    if (d->timed_out || d->out_of_memory) return timedOutGrounding(*d, config);
     data_ = d;
     regrounded = true;
   }

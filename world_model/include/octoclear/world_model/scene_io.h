@@ -9,6 +9,11 @@
 
 namespace octoclear::world_model {
 
+/// Sizes a scene may have: they drive memory (rendered clouds, pictures), so they are bounded.
+inline constexpr int kMaxCameraSidePx = 4096;         ///< camera width_px and height_px at most this
+inline constexpr double kMaxSceneExtentM = 50.0;      ///< table sides, |robot base x, y| at most this, metres
+inline constexpr std::size_t kMaxSceneObjects = 100000;  ///< objects in one scene at most this
+
 /// Tolerances of validateScene. The defaults suit ground truth; perception's fitted scenes
 /// may loosen them.
 struct SceneValidationOptions {

@@ -1,0 +1,48 @@
+# libFuzzer targets for every reader (docs/reliability.md). A project of its own, built by
+# scripts/fuzz.sh with clang and -fsanitize=fuzzer,address,undefined. Each target compiles only
+# the sources its reader needs, so the fuzz build stays small.
+cmake_minimum_required(VERSION 3.22)
+project(octoclear_fuzz LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.2 REQUIRED)
+find_package(octomap REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Threads REQUIRED)
+
+set(SAN -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1)
+add_compile_options(${SAN})
+add_compile_definitions(OCTOCLEAR_VERSION="fuzz" OCTOCLEAR_DATASETS_DIR="${ROOT}/datasets"
+                        OCTOCLEAR_TAMP_DOMAIN_DIR="${ROOT}/tamp/domains")
+include_directories(${ROOT}/world_model/include ${ROOT}/perception/include ${ROOT}/motion/include
+                    ${ROOT}/tamp/include ${OCTOMAP_INCLUDE_DIRS})
+
+file(GLOB WM_SOURCES ${ROOT}/world_model/src/*.cpp)
+add_library(fuzz_world_model STATIC ${WM_SOURCES})
+target_link_libraries(fuzz_world_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES})
+
+file(GLOB PDDL_SOURCES ${ROOT}/tamp/src/pddl/*.cpp)
+add_library(fuzz_pddl STATIC ${PDDL_SOURCES})
+target_link_libraries(fuzz_pddl PUBLIC fuzz_world_model)
+
+function(octoclear_fuzz_target name)
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp ${ARGN})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${name} PRIVATE fuzz_world_model Threads::Threads)
+endfunction()
+
+octoclear_fuzz_target(fuzz_pcd)
+octoclear_fuzz_target(fuzz_ply)
+octoclear_fuzz_target(fuzz_scene)
+octoclear_fuzz_target(fuzz_perception_config ${ROOT}/perception/src/config.cpp)
+octoclear_fuzz_target(fuzz_robot_config ${ROOT}/motion/src/robot_model.cpp ${ROOT}/motion/src/self_collision.cpp)
+target_include_directories(fuzz_robot_config PRIVATE ${ROOT}/motion/src ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(fuzz_robot_config PRIVATE ${urdfdom_LIBRARIES})
+octoclear_fuzz_target(fuzz_pddl)
+target_link_libraries(fuzz_pddl PRIVATE fuzz_pddl)
+octoclear_fuzz_target(fuzz_plan_json ${ROOT}/tamp/src/plan_io.cpp)
+target_link_libraries(fuzz_plan_json PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)

@@ -1,0 +1,20 @@
+// libFuzzer target: the perception config reader and its validation. Bad input must end in octoclear::Error (a clear message), never
+// a crash, a leak, a hang or a memory blow-up; anything else the sanitizers report.
+#include "octoclear/perception/perception.h"
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "octoclear/world_model/atomic_file.h"
+#include "octoclear/world_model/error.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  try {
+    const auto c = octoclear::perception::perceptionConfigFromJson(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
+    octoclear::perception::validateConfig(c);
+  } catch (const octoclear::Error&) {
+  }
+  return 0;
+}

@@ -64,6 +64,7 @@ tamp::GoalRegion parseRegion(const std::string& s) {
 int runPlan(const PlanOptions& o) {
   namespace fs = std::filesystem;
   const world_model::Scene scene = world_model::loadScene(o.scene);
+  world_model::validateRobotPlacement(scene, o.scene);
   const fs::path out(o.out);
   if (out.empty()) throw Error("--out: an output directory is required, got ''");
   refuseOverwritingInputs({out / "plan.json", out / "plan.txt", out / "plan.png"}, {o.scene}, "--out");

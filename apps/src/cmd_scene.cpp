@@ -234,6 +234,7 @@ void registerSceneCommands(CLI::App& app, Runner& run) {
       for (const auto& f : *files) {
         const wm::Scene s = wm::loadScene(f);
         // As strict as `plan`: the robot named by the scene loads and stands where it says.
+        wm::validateRobotPlacement(s, f.string());
         try {
           (void)makeMotion("robot", s, 0);
         } catch (const Error& e) {

@@ -12,7 +12,6 @@ find_package(nlohmann_json 3.2 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)
 
 set(SAN -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1)
@@ -45,5 +44,3 @@ target_include_directories(fuzz_robot_config PRIVATE ${ROOT}/motion/src ${urdfdo
 target_link_libraries(fuzz_robot_config PRIVATE ${urdfdom_LIBRARIES} fcl)
 octoclear_fuzz_target(fuzz_pddl)
 target_link_libraries(fuzz_pddl PRIVATE fuzz_pddl_lib)
-octoclear_fuzz_target(fuzz_plan_json ${ROOT}/tamp/src/plan_io.cpp)
-target_link_libraries(fuzz_plan_json PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
@@ -77,6 +78,23 @@ double parseReal(const fs::path& path, int line, const std::string& word, const 
   if (end == word.c_str() || *end != '\0')
     failLine(path, line, "expected a number for " + what + ", found '" + word + "'");
   return v;
+}
+
+/// `v` as an integer of type T, clamped to T's range (NaN gives 0): a value that does not fit
+/// is corrupt data, and converting it unclamped would be undefined behaviour.
+template <class T>
+T saturate(double v) {
+  if (std::isnan(v)) return T(0);
+  if (v <= static_cast<double>(std::numeric_limits<T>::lowest())) return std::numeric_limits<T>::lowest();
+  if (v >= static_cast<double>(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
+  return static_cast<T>(v);
+}
+
+/// `v` as a float; beyond float's range it becomes +-infinity (NaN stays NaN).
+float toFloat(double v) {
+  if (std::abs(v) > static_cast<double>(std::numeric_limits<float>::max()))
+    return std::copysign(std::numeric_limits<float>::infinity(), static_cast<float>(v > 0 ? 1 : -1));
+  return static_cast<float>(v);
 }
 
 enum class DataKind { Ascii, Binary, Compressed };
@@ -157,9 +175,9 @@ std::uint32_t elementBits32(const std::uint8_t* p, const Field& f, bool big_endi
 /// Applies one field's first element (given as raw bytes) to a point.
 void applyBinary(CloudPoint& pt, Role role, const Field& f, const std::uint8_t* p, bool big_endian) {
   switch (role) {
-    case Role::X: pt.x = static_cast<float>(elementAsDouble(p, f, big_endian)); break;
-    case Role::Y: pt.y = static_cast<float>(elementAsDouble(p, f, big_endian)); break;
-    case Role::Z: pt.z = static_cast<float>(elementAsDouble(p, f, big_endian)); break;
+    case Role::X: pt.x = toFloat(elementAsDouble(p, f, big_endian)); break;
+    case Role::Y: pt.y = toFloat(elementAsDouble(p, f, big_endian)); break;
+    case Role::Z: pt.z = toFloat(elementAsDouble(p, f, big_endian)); break;
     case Role::Rgb:
     case Role::Rgba: {
       const std::uint32_t v = elementBits32(p, f, big_endian);
@@ -169,11 +187,11 @@ void applyBinary(CloudPoint& pt, Role role, const Field& f, const std::uint8_t* 
       pt.a = role == Role::Rgba ? static_cast<std::uint8_t>((v >> 24) & 0xff) : 255;
       break;
     }
-    case Role::Red: pt.r = static_cast<std::uint8_t>(elementAsDouble(p, f, big_endian)); break;
-    case Role::Green: pt.g = static_cast<std::uint8_t>(elementAsDouble(p, f, big_endian)); break;
-    case Role::Blue: pt.b = static_cast<std::uint8_t>(elementAsDouble(p, f, big_endian)); break;
-    case Role::Alpha: pt.a = static_cast<std::uint8_t>(elementAsDouble(p, f, big_endian)); break;
-    case Role::Label: pt.label = static_cast<std::int32_t>(elementAsDouble(p, f, big_endian)); break;
+    case Role::Red: pt.r = saturate<std::uint8_t>(elementAsDouble(p, f, big_endian)); break;
+    case Role::Green: pt.g = saturate<std::uint8_t>(elementAsDouble(p, f, big_endian)); break;
+    case Role::Blue: pt.b = saturate<std::uint8_t>(elementAsDouble(p, f, big_endian)); break;
+    case Role::Alpha: pt.a = saturate<std::uint8_t>(elementAsDouble(p, f, big_endian)); break;
+    case Role::Label: pt.label = saturate<std::int32_t>(elementAsDouble(p, f, big_endian)); break;
     case Role::Ignore: break;
   }
 }
@@ -200,14 +218,14 @@ bool applyAscii(CloudPoint& pt, Role role, const Field& f, const std::string& wo
   const double v = std::strtod(word.c_str(), &end);
   if (end == word.c_str()) return false;
   switch (role) {
-    case Role::X: pt.x = static_cast<float>(v); break;
-    case Role::Y: pt.y = static_cast<float>(v); break;
-    case Role::Z: pt.z = static_cast<float>(v); break;
-    case Role::Red: pt.r = static_cast<std::uint8_t>(v); break;
-    case Role::Green: pt.g = static_cast<std::uint8_t>(v); break;
-    case Role::Blue: pt.b = static_cast<std::uint8_t>(v); break;
-    case Role::Alpha: pt.a = static_cast<std::uint8_t>(v); break;
-    case Role::Label: pt.label = static_cast<std::int32_t>(v); break;
+    case Role::X: pt.x = toFloat(v); break;
+    case Role::Y: pt.y = toFloat(v); break;
+    case Role::Z: pt.z = toFloat(v); break;
+    case Role::Red: pt.r = saturate<std::uint8_t>(v); break;
+    case Role::Green: pt.g = saturate<std::uint8_t>(v); break;
+    case Role::Blue: pt.b = saturate<std::uint8_t>(v); break;
+    case Role::Alpha: pt.a = saturate<std::uint8_t>(v); break;
+    case Role::Label: pt.label = saturate<std::int32_t>(v); break;
     default: break;
   }
   return true;

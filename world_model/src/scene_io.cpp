@@ -646,6 +646,13 @@ void validateObjects(Validator& v, const Scene& s) {
 
 }  // namespace
 
+void validateRobotPlacement(const Scene& s, const std::string& source) {
+  if (std::abs(s.robot.base.x) < 0.5 * s.table.length_m && std::abs(s.robot.base.y) < 0.5 * s.table.width_m)
+    fail(Context{source, ""}, "robot.base",
+         "the base at (" + num(s.robot.base.x) + ", " + num(s.robot.base.y) + ") stands inside the table (" +
+             num(s.table.length_m) + " x " + num(s.table.width_m) + " m, centred at the origin); the robot stands beside it");
+}
+
 void validateScene(const Scene& s, const std::string& source, const SceneValidationOptions& options) {
   Validator v(source, options);
   validateTable(v, s.table);
@@ -655,10 +662,6 @@ void validateScene(const Scene& s, const std::string& source, const SceneValidat
   v.bounded("robot.base.y_m", s.robot.base.y, kMaxSceneExtentM);
   v.finite("robot.base.yaw_rad", s.robot.base.yaw);
   v.nonNegative("robot.torso_lift_m", s.robot.torso_lift_m);
-  if (std::abs(s.robot.base.x) < 0.5 * s.table.length_m && std::abs(s.robot.base.y) < 0.5 * s.table.width_m)
-    fail(v.context(), "robot.base",
-         "the base at (" + num(s.robot.base.x) + ", " + num(s.robot.base.y) + ") stands inside the table (" +
-             num(s.table.length_m) + " x " + num(s.table.width_m) + " m, centred at the origin); the robot stands beside it");
   for (std::size_t i = 0; i < s.table.walls.size(); ++i) {
     // The robot stands on the room's side of every wall (a wall behind it would shut it out).
     const TableEdge e = s.table.walls[i];

@@ -32,6 +32,10 @@ struct SceneValidationOptions {
 void validateScene(const Scene& scene, const std::string& source = "scene",
                    const SceneValidationOptions& options = {});
 
+/// Checks what planning on the scene needs beyond validateScene: the robot's base stands
+/// outside the table's rectangle. Throws octoclear::Error naming `source` and "robot.base".
+void validateRobotPlacement(const Scene& scene, const std::string& source = "scene");
+
 /// Parses and validates the JSON text of a scene. Unknown or missing fields, wrong types and a
 /// wrong "format" are errors. Throws octoclear::Error.
 Scene sceneFromJson(const std::string& text, const std::string& source = "scene",

@@ -4,6 +4,8 @@
 # Works as root; uses sudo otherwise.
 # --cluster also installs Slurm and munge (slurm-wlm, munge) for the `cluster` tests and
 # scripts/slurm-bench.sh.
+# Options: --fuzz also installs what scripts/fuzz.sh needs (clang 14 and its sanitizer and
+# libFuzzer runtimes); not part of the default set.
 set -euo pipefail
 
 PACKAGES=(
@@ -24,11 +26,13 @@ PACKAGES=(
   # Bags: ROS 1 .bag (rosbag_storage, sensor_msgs, tf2_msgs) and rosbag2 .db3 (SQLite 3).
   librosbag-storage-dev libsensor-msgs-dev libtf2-msgs-dev
   libsqlite3-dev
+  ccache
 )
 for arg in "$@"; do
   case "$arg" in
     --cluster) PACKAGES+=(slurm-wlm munge) ;;
-    *) echo "install-deps: unknown argument '$arg' (expected --cluster)" >&2; exit 2 ;;
+    --fuzz) PACKAGES+=(clang-14 libclang-rt-14-dev) ;;
+    *) echo "install-deps: unknown option '$arg' (expected --cluster or --fuzz)" >&2; exit 2 ;;
   esac
 done
 

@@ -19,6 +19,7 @@
 #include "octoclear/world_model/cloud_io.h"
 #include "octoclear/world_model/depth_camera.h"
 #include "octoclear/world_model/error.h"
+#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/scene_generator.h"
 #include "octoclear/world_model/scene_io.h"
 
@@ -55,11 +56,6 @@ void prepareOutDir(const fs::path& out, bool overwrite) {
     fs::create_directories(out, ec);
     if (ec) throw Error("--out " + out.string() + ": cannot create the directory: " + ec.message());
   }
-}
-
-bool samePath(const fs::path& a, const fs::path& b) {
-  std::error_code ec;
-  return fs::exists(a) && fs::exists(b) && fs::equivalent(a, b, ec);
 }
 
 struct PerceiveArgs {
@@ -218,12 +214,15 @@ int runPerceiveAll(const PerceiveArgs& a, const PerceptionConfig& base) {
 int runPerceive(const PerceiveArgs& a) {
   PerceptionConfig cfg = configFrom(a.config, a.sensor_origin);
   const fs::path out(a.out);
-  for (const char* name : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners", "perception.png", "summary.csv"}) {
-    if (samePath(out / name, a.cloud)) {
-      throw Error("--out " + out.string() + ": would overwrite the input cloud " + a.cloud);
-    }
-  }
+  if (out.empty()) throw Error("--out: an output directory is required, got ''");
+  std::vector<fs::path> outputs;
+  for (const char* name : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners", "perception.png", "summary.csv"})
+    outputs.push_back(out / name);
+  refuseOverwritingInputs(outputs, {a.cloud, a.config}, "--out");
+  // The cloud's directory may hold its ground truth (scene generate writes scene.json there).
+  refuseInputDirectory(out, {a.cloud}, "--out");
   const bool bag = world_model::isBagPath(a.cloud);
+  if (!bag) requireRegularFile(a.cloud, "--cloud");
   if (!bag && (!a.topic.empty() || a.index || a.stamp_s || a.all))
     throw Error("--topic/--index/--stamp/--all: " + a.cloud + " is not a bag (expected .bag, .db3 or a rosbag2 directory)");
   if (bag && a.all) {
@@ -252,6 +251,7 @@ struct EvalArgs {
   std::vector<std::string> clouds;
   std::string dir, gt_scene, csv, files_csv, save_labels, config, scheme = "auto", synthetic;
   int min_points = 1;
+  bool overwrite = false;
 };
 
 GtScheme detectScheme(const world_model::PointCloud& c) {
@@ -415,6 +415,19 @@ int runEval(const EvalArgs& a) {
     files.insert(files.end(), found.begin(), found.end());
   }
   if (files.empty() && a.synthetic.empty()) throw Error("eval perception: give --cloud FILE..., --dir DIR or --synthetic");
+  if (!a.csv.empty()) {
+    // Every file this run reads: the clouds, their ground-truth scenes, the config.
+    std::vector<fs::path> inputs{a.config, a.gt_scene};
+    for (const auto& f : files) {
+      inputs.emplace_back(f);
+      inputs.push_back(fs::path(f).parent_path() / "scene.json");
+    }
+    refuseOverwritingInputs({a.csv}, inputs, "--csv");
+    std::error_code ec;
+    if (fs::exists(a.csv, ec) && !a.overwrite)
+      throw Error("--csv " + a.csv + ": the file exists; pass --overwrite to replace it");
+  }
+  for (const auto& f : files) requireRegularFile(f, "--cloud");
   for (const auto& f : files) {
     const world_model::PointCloud cloud = world_model::loadCloud(f);
     if (!cloud.has_label) throw Error(f + ": the cloud has no 'label' field, so there is no ground truth to score");
@@ -575,7 +588,8 @@ void registerPerceptionCommands(CLI::App& app, Runner& run) {
   ep->add_option("--synthetic", ea->synthetic,
                  "also generate and score scenes PRESET:N1-N2:S1-S2 (objects from N1 to N2 spread over seeds S1..S2, "
                  "default noise), e.g. paper:15-40:1-20 (default: none)");
-  ep->add_option("--csv", ea->csv, "write per-object rows to this CSV file (default: none)");
+  ep->add_option("--csv", ea->csv, "write per-object rows to this CSV file; never an input (default: none)");
+  ep->add_flag("--overwrite", ea->overwrite, "replace an existing --csv file (default: refuse)");
   ep->add_option("--files-csv", ea->files_csv,
                  "write one row per input and scheme (found, IoU, OSD overlap P/R/F, obj75) to this CSV file "
                  "(default: none)");

@@ -9,6 +9,11 @@
 
 namespace octoclear::world_model {
 
+/// Sizes a scene may have: they drive memory (rendered clouds, pictures), so they are bounded.
+inline constexpr int kMaxCameraSidePx = 4096;         ///< camera width_px and height_px at most this
+inline constexpr double kMaxSceneExtentM = 50.0;      ///< table sides, |robot base x, y| at most this, metres
+inline constexpr std::size_t kMaxSceneObjects = 100000;  ///< objects in one scene at most this
+
 /// Tolerances of validateScene. The defaults suit ground truth; perception's fitted scenes
 /// may loosen them.
 struct SceneValidationOptions {
@@ -26,6 +31,10 @@ struct SceneValidationOptions {
 /// first violation.
 void validateScene(const Scene& scene, const std::string& source = "scene",
                    const SceneValidationOptions& options = {});
+
+/// Checks what planning on the scene needs beyond validateScene: the robot's base stands
+/// outside the table's rectangle. Throws octoclear::Error naming `source` and "robot.base".
+void validateRobotPlacement(const Scene& scene, const std::string& source = "scene");
 
 /// Parses and validates the JSON text of a scene. Unknown or missing fields, wrong types and a
 /// wrong "format" are errors. Throws octoclear::Error.

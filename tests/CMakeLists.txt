@@ -91,7 +91,7 @@ find_program(OCTOCLEAR_CCACHE ccache)
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/install_consumer
-                 -DCLOUD=${OCTOCLEAR_SHARED_DIR}/datasets/real/mosd/learn/learn36.pcd
+                 -DCLOUD=${OCTOCLEAR_SHARED_DIR}/datasets/real/mosd/learn/learn0.pcd
                  -DLAUNCHER=${OCTOCLEAR_CCACHE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "SKIPPED:")

@@ -142,9 +142,6 @@ int runSceneRender(const SceneRenderOptions& opt) {
     throw Error("--frames: expected 1 to 100000, got " + std::to_string(opt.frames));
   if (opt.frames > 1 && opt.bag.empty()) throw Error("--frames: only a bag (--bag) holds several frames");
   std::error_code ec;
-  if (!opt.out.empty() && fs::exists(opt.out, ec) &&
-      fs::equivalent(opt.out, opt.scene.has_parent_path() ? opt.scene.parent_path() : ".", ec))
-    throw Error("--out: '" + opt.out.string() + "' holds the input scene; choose another directory (inputs are never overwritten)");
   if (!opt.bag.empty()) {
     if (fs::exists(opt.bag, ec) && fs::equivalent(opt.bag, opt.scene, ec))
       throw Error("--bag: '" + opt.bag.string() + "' is the input scene (inputs are never overwritten)");

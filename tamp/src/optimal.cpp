@@ -104,8 +104,10 @@ class OptimalRun {
       }
       s.objects = std::move(objs);
       p.actions = seg;
+      p.initial = from;  // the validator checks that a plan starts from its scene
       rep = validatePlan(s, p, motion_, vc);
     } else {
+      p.initial = res_.initial;
       p.actions.assign(res_.actions.begin(), res_.actions.begin() + static_cast<std::ptrdiff_t>(prefix));
       p.actions.insert(p.actions.end(), seg.begin(), seg.end());
       rep = validatePlan(scene_, p, motion_, vc);

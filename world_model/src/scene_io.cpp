@@ -683,6 +683,8 @@ void validateObjects(Validator& v, const Scene& s) {
         if (it == grid.end()) continue;
         for (std::size_t k : it->second) {
           if (k >= first) continue;
+          // An object and the one it rests on share a footprint by design: one is above the other.
+          if (s.objects[i].support_id == s.objects[k].id || s.objects[k].support_id == s.objects[i].id) continue;
           const double c = footprintClearance(s.objects[i], s.objects[k]);
           if (c < -opt.overlap_tolerance_m) {
             first = k;

@@ -1,6 +1,9 @@
 // `plan --method optimal` and `bench --methods ...,optimal` end to end (point arm: fast).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -61,11 +64,23 @@ TEST(OptimalCli, ATinyBenchHasTheOptimumColumns) {
   std::string header;
   std::getline(in, header);
   EXPECT_NE(header.find("opt_lower,opt_upper,opt_proven"), std::string::npos) << header;
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::string f;
+    std::istringstream ls(line);
+    while (std::getline(ls, f, ',')) out.push_back(f);
+    return out;
+  };
+  const std::vector<std::string> cols = fields(header);
+  const auto proven_col = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "opt_proven") - cols.begin());
+  ASSERT_LT(proven_col, cols.size()) << header;
   int optimal_rows = 0;
   for (std::string line; std::getline(in, line);)
     if (line.find(",optimal,") != std::string::npos) {
       ++optimal_rows;
-      EXPECT_EQ(line.substr(line.size() - 2), ",1") << line;  // proven
+      const std::vector<std::string> f = fields(line);
+      ASSERT_LT(proven_col, f.size()) << line;
+      EXPECT_EQ(f[proven_col], "1") << line;  // proven
     }
   EXPECT_EQ(optimal_rows, 2);
   const std::string md = octoclear::readFile(dir / "b" / "summary.md");

@@ -34,4 +34,16 @@ SweptRegion fullNgr(LoopState& s, int exclude_id) {
   return r;
 }
 
+SweptRegion targetAndWaitingNgr(LoopState& s, int id, const std::string& loc) {
+  SweptRegion ngr = targetNgr(s);
+  // isClearanceLocation(loc, id, tar): at loc, id no longer blocks tar, so tar's path (and
+  // volume) is kept out too: an obstacle cleared for tar never goes back onto tar's path.
+  for (const auto& [l, o, tar] : s.sym.clearance)
+    if (l == loc && o == id && tar != s.goal.target_id && s.world.X_WO.count(tar)) {
+      if (s.paths.count(tar) && samePose(s.paths.at(tar).X_WO, s.world.X_WO.at(tar))) ngr.unite(sweptOf(s, tar));
+      else ngr.addObject(s.scene.findObject(tar)->shape, s.world.X_WO.at(tar));
+    }
+  return ngr;
+}
+
 }  // namespace octoclear::tamp::loop

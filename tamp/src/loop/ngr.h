@@ -2,6 +2,8 @@
 // The Negative Goal Region (paper 3.3): the swept volume of the arm's path to an object plus
 // the object's volume, for the target (targetNgr) and, in the full NGR, for every known
 // obstacle still to be moved (fullNgr). Put-down spots of obstacles avoid it.
+#include <string>
+
 #include "loop/loop_state.h"
 
 namespace octoclear::tamp::loop {
@@ -14,5 +16,9 @@ SweptRegion targetNgr(LoopState& s);
 /// The full NGR: NGR_target plus, for every known obstacle on the table other than
 /// `exclude_id`, its swept path and volume (only its volume while its path is unknown).
 SweptRegion fullNgr(LoopState& s, int exclude_id);
+/// NGR_target plus the swept path and volume of every object `id` is put down at `loc` to
+/// clear the way for (its isClearanceLocation facts): the region of dogar-waiting, and the
+/// relaxed region of ngr when no spot outside the full NGR is free or reachable.
+SweptRegion targetAndWaitingNgr(LoopState& s, int id, const std::string& loc);
 
 }  // namespace octoclear::tamp::loop

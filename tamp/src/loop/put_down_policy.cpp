@@ -65,16 +65,7 @@ class DogarWaitingPolicy final : public PutDownPolicy {
   bool keepsClearedObstaclesStanding() const override { return false; }
   bool randomOrder() const override { return false; }
   std::optional<SweptRegion> region(LoopState& s, int id, const std::string& loc) const override {
-    SweptRegion ngr = targetNgr(s);
-    // isClearanceLocation(loc, id, tar): at loc, id no longer blocks tar. With the target's
-    // part only, an obstacle cleared for another obstacle tar could go straight back onto
-    // tar's path (and be moved again, round after round): keep tar's path out too.
-    for (const auto& [l, o, tar] : s.sym.clearance)
-      if (l == loc && o == id && tar != s.goal.target_id && s.world.X_WO.count(tar)) {
-        if (s.paths.count(tar) && samePose(s.paths.at(tar).X_WO, s.world.X_WO.at(tar))) ngr.unite(sweptOf(s, tar));
-        else ngr.addObject(s.scene.findObject(tar)->shape, s.world.X_WO.at(tar));
-      }
-    return ngr;
+    return targetAndWaitingNgr(s, id, loc);
   }
   bool relaxesToTargetNgr() const override { return false; }
   const char* locationKind() const override { return "clearance"; }

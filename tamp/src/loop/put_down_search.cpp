@@ -70,7 +70,7 @@ std::vector<PutDownCandidate> clearanceCandidates(LoopState& s, int id, const st
   }
   cands = putDownCandidates(s.scene, s.world, id, s.world.base, s.motion, q, &rec.considered_W);
   if (cands.empty() && s.policy.relaxesToTargetNgr() && s.cfg.relax_ngr_when_full) {
-    ngr = targetNgr(s);
+    ngr = targetAndWaitingNgr(s, id, loc);
     rec.considered_W.clear();
     cands = putDownCandidates(s.scene, s.world, id, s.world.base, s.motion, q, &rec.considered_W);
     relaxed = !cands.empty();
@@ -159,11 +159,12 @@ std::optional<PendingPutDown> choosePutDown(LoopState& s, int id, const std::str
   const PutDownRegion primary = to_goal   ? PutDownRegion::None
                                 : relaxed ? PutDownRegion::RelaxedToTargetNgr
                                           : s.policy.regionKind();
-  // When every clearance location of the full NGR is taken or unreachable, the target's
-  // part of the NGR still keeps the target's path free (recorded as relaxed_target_ngr).
+  // When every clearance location of the full NGR is taken or unreachable, the target's part
+  // of the NGR and the path of the object this put-down clears for still keep those two paths
+  // free (recorded as relaxed_target_ngr).
   std::vector<PutDownCandidate> fallback;
   if (!to_goal && s.policy.relaxesToTargetNgr() && s.cfg.relax_ngr_when_full) {
-    SweptRegion t_ngr = targetNgr(s);
+    SweptRegion t_ngr = targetAndWaitingNgr(s, id, loc);
     CandidateQuery q2 = q;
     q2.ngr = &t_ngr;
     for (const auto& c : putDownCandidates(s.scene, s.world, id, s.world.base, s.motion, q2, nullptr)) {

@@ -60,7 +60,8 @@ struct TampConfig {
   /// learning their own blockers at once; these paths make up NGR_obstacles.
   bool probe_obstacle_paths = true;
   /// When no clearance location avoids the whole NGR, fall back to one that avoids the
-  /// target's part (counted in stats.ngr_relaxed) instead of failing.
+  /// target's part and the path of the object the put-down clears for (recorded per put-down
+  /// as relaxed_target_ngr, counted in stats.ngr_relaxed) instead of failing.
   bool relax_ngr_when_full = true;
   /// Before an obstacle C is picked, ask the motion level (a reach from the current world,
   /// C kept in place) whether each object C was learned to obstruct still needs C moved; drop

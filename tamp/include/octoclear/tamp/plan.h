@@ -36,8 +36,8 @@ enum class PutDownRegion {
   FullNgr,              ///< the full NGR: the target's part and every known obstacle's (ngr)
   TargetNgr,            ///< the target's part of the NGR only (dogar)
   TargetAndWaitingNgr,  ///< the target's part and the waiting obstacle's (dogar-waiting)
-  /// Relaxed: no spot outside the method's region was free or reachable, so the target's
-  /// part alone admitted it (TampConfig::relax_ngr_when_full).
+  /// Relaxed: no spot outside the method's region was free or reachable, so the target's part
+  /// and the path of the object the put-down clears for admitted it (TampConfig::relax_ngr_when_full).
   RelaxedToTargetNgr,
 };
 /// "none", "full_ngr", "target_ngr", "target_and_waiting_ngr", "relaxed_target_ngr".

@@ -69,6 +69,14 @@ void checkConfig(const GeneratorConfig& c) {
   if (c.auto_target_min_corridor_objects < 0)
     throw Error("generator config: auto_target_min_corridor_objects must be >= 0, got " +
                 std::to_string(c.auto_target_min_corridor_objects));
+  if (c.auto_target_min_corridor_objects > 0 && c.auto_target_approach_yaws_rad.empty())
+    throw Error("generator config: auto_target_approach_yaws_rad must name at least one direction when "
+                "auto_target_min_corridor_objects > 0");
+  for (double yaw : c.auto_target_approach_yaws_rad)
+    if (!std::isfinite(yaw)) throw Error("generator config: auto_target_approach_yaws_rad must be finite");
+  if (!(c.auto_target_corridor_margin_m >= 0.0) || !std::isfinite(c.auto_target_corridor_margin_m))
+    throw Error("generator config: auto_target_corridor_margin_m must be >= 0 metres, got " +
+                num(c.auto_target_corridor_margin_m));
   if (!(c.auto_target_min_y_fraction <= c.auto_target_max_y_fraction))
     throw Error("generator config: auto_target_min_y_fraction (" + num(c.auto_target_min_y_fraction) +
                 ") must not exceed auto_target_max_y_fraction (" + num(c.auto_target_max_y_fraction) + ")");
@@ -151,9 +159,11 @@ GeneratorConfig generatorPreset(const std::string& name) {
     c.table.base_edges = {TableEdge::MinusY};
     c.table.length_m = 1.2;
     c.table.width_m = 0.6;
-    c.auto_target_min_y_fraction = -0.05 / 0.3;  // 0.25 m behind the front edge
+    c.auto_target_min_y_fraction = -0.10 / 0.3;  // 0.20 m behind the front edge
     c.auto_target_max_y_fraction = 0.08 / 0.3;   // 0.38 m behind the front edge
     c.auto_target_min_corridor_objects = 3;
+    c.auto_target_approach_yaws_rad = {-2.0 * M_PI / 3.0, -M_PI / 3.0};
+    c.auto_target_corridor_margin_m = 0.06;
     return c;
   }
   std::string known;
@@ -226,19 +236,25 @@ Scene generateScene(const GeneratorConfig& c) {
     if (far.empty())
       for (const auto& o : scene.objects) far.push_back(o.id);
     if (c.auto_target_min_corridor_objects > 0) {
-      // Objects in the straight corridor from the robot's side to each candidate.
+      // Objects in the straight corridor of each approach direction to a candidate (as wide as
+      // the candidate plus the margin per side); a candidate counts by its least blocked one.
       auto corridor = [&](int id) {
         const MovableObject& t = scene.objects[static_cast<std::size_t>(id)];
-        const double half_band = t.shape.footprintRadius() + 0.04;
-        int n = 0;
-        for (const auto& o : scene.objects) {
-          if (o.id == id) continue;
-          const Vec3 p = o.X_WO.translation();
-          if (p.y() < t.X_WO.translation().y() &&
-              std::abs(p.x() - t.X_WO.translation().x()) < half_band + o.shape.footprintRadius())
-            ++n;
+        const double half_band = t.shape.footprintRadius() + c.auto_target_corridor_margin_m;
+        int least = -1;
+        for (double yaw : c.auto_target_approach_yaws_rad) {
+          const double dx = std::cos(yaw), dy = std::sin(yaw);  // from the candidate towards the hand
+          int n = 0;
+          for (const auto& o : scene.objects) {
+            if (o.id == id) continue;
+            const Vec3 r = o.X_WO.translation() - t.X_WO.translation();
+            const double along = r.x() * dx + r.y() * dy;
+            const double across = std::abs(r.x() * dy - r.y() * dx);
+            if (along > 0.0 && across < half_band + o.shape.footprintRadius()) ++n;
+          }
+          least = least < 0 ? n : std::min(least, n);
         }
-        return n;
+        return std::max(least, 0);
       };
       std::vector<int> counts;
       for (int id : far) counts.push_back(corridor(id));

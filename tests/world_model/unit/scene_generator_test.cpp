@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 #include <regex>
 
 #include "octoclear/world_model/error.h"
@@ -36,19 +38,24 @@ bool targetBlockedFromRobotSide(const wm::Scene& s) {
   return false;
 }
 
-// Objects in the straight corridor from the -y edge to object `id` (its footprint plus 4 cm
-// per side), the generator's auto_target_min_corridor_objects measure.
-int corridorObjects(const wm::Scene& s, int id) {
+// The generator's auto_target_min_corridor_objects measure: for each approach direction (the
+// yaw from object `id` towards the hand), the objects whose footprint reaches into the corridor
+// from `id` that way (as wide as `id` plus `margin_m` per side); the least of them.
+int leastBlockedCorridor(const wm::Scene& s, int id, const std::vector<double>& yaws_rad, double margin_m) {
   const wm::MovableObject& t = *s.findObject(id);
-  const double half_band = t.shape.footprintRadius() + 0.04;
-  int n = 0;
-  for (const auto& o : s.objects) {
-    if (o.id == id) continue;
-    const auto p = o.X_WO.translation();
-    if (p.y() < t.X_WO.translation().y() && std::abs(p.x() - t.X_WO.translation().x()) < half_band + o.shape.footprintRadius())
-      ++n;
+  const double half_band = t.shape.footprintRadius() + margin_m;
+  int least = std::numeric_limits<int>::max();
+  for (double yaw : yaws_rad) {
+    const double dx = std::cos(yaw), dy = std::sin(yaw);
+    int n = 0;
+    for (const auto& o : s.objects) {
+      if (o.id == id) continue;
+      const auto r = o.X_WO.translation() - t.X_WO.translation();
+      if (r.x() * dx + r.y() * dy > 0.0 && std::abs(r.x() * dy - r.y() * dx) < half_band + o.shape.footprintRadius()) ++n;
+    }
+    least = std::min(least, n);
   }
-  return n;
+  return least;
 }
 
 }  // namespace
@@ -99,6 +106,11 @@ TEST(SceneGenerator, Table1WorksFromOneSideWithTheTargetAtTheBack) {
   ASSERT_EQ(c.shapes.size(), 1u);
   EXPECT_EQ(c.shapes[0], wm::ShapeType::Cylinder);
   EXPECT_LE(2.0 * c.cylinder_radius_m.max_m, 0.09) << "within the gripper's opening";
+  EXPECT_EQ(c.auto_target_min_corridor_objects, 3);
+  ASSERT_EQ(c.auto_target_approach_yaws_rad.size(), 2u);
+  EXPECT_NEAR(c.auto_target_approach_yaws_rad[0], -2.0 * M_PI / 3.0, 1e-12);
+  EXPECT_NEAR(c.auto_target_approach_yaws_rad[1], -M_PI / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.auto_target_corridor_margin_m, 0.06);
   const double hy = 0.5 * c.table.width_m;
   for (int objects : {15, 40}) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
@@ -112,16 +124,18 @@ TEST(SceneGenerator, Table1WorksFromOneSideWithTheTargetAtTheBack) {
       const double y = s.findObject(*s.target_id)->X_WO.translation().y();
       EXPECT_GE(y, c.auto_target_min_y_fraction * hy - 1e-9) << objects << " objects, seed " << seed;
       EXPECT_LE(y, c.auto_target_max_y_fraction * hy + 1e-9) << objects << " objects, seed " << seed;
-      // At least 3 in front of it, or the most any object of the band has.
+      // At least 3 in the corridor of each side-grasp approach from the -y half-plane, or the
+      // most any object of the band has.
+      auto blocked = [&](int id) { return leastBlockedCorridor(s, id, {-2.0 * M_PI / 3.0, -M_PI / 3.0}, 0.06); };
       int best = 0;
       for (const auto& o : s.objects) {
         const double oy = o.X_WO.translation().y();
         if (oy >= c.auto_target_min_y_fraction * hy && oy <= c.auto_target_max_y_fraction * hy)
-          best = std::max(best, corridorObjects(s, o.id));
+          best = std::max(best, blocked(o.id));
       }
-      EXPECT_GE(corridorObjects(s, *s.target_id), std::min(best, 3)) << objects << " objects, seed " << seed;
+      EXPECT_GE(blocked(*s.target_id), std::min(best, 3)) << objects << " objects, seed " << seed;
       if (objects == 40) {
-        EXPECT_GE(corridorObjects(s, *s.target_id), 3);
+        EXPECT_GE(blocked(*s.target_id), 3) << "seed " << seed;
       }
       EXPECT_NO_THROW(wm::validateScene(s));
       const std::string text = wm::sceneToJson(s);
@@ -268,4 +282,20 @@ TEST(SceneGenerator, EmptySceneHasNoTarget) {
   const wm::Scene s = wm::generateScene(preset("paper", 0, 1));
   EXPECT_TRUE(s.objects.empty());
   EXPECT_FALSE(s.target_id.has_value());
+}
+
+// The corridor rule needs at least one approach direction and a finite, non-negative margin.
+TEST(SceneGenerator, CorridorRuleConfigIsChecked) {
+  wm::GeneratorConfig c = preset("table1", 15, 1);
+  c.auto_target_approach_yaws_rad.clear();
+  EXPECT_THROW(wm::generateScene(c), octoclear::Error);
+  c = preset("table1", 15, 1);
+  c.auto_target_corridor_margin_m = -0.01;
+  EXPECT_THROW(wm::generateScene(c), octoclear::Error);
+  c = preset("table1", 15, 1);
+  c.auto_target_approach_yaws_rad = {std::nan("")};
+  EXPECT_THROW(wm::generateScene(c), octoclear::Error);
+  c.auto_target_min_corridor_objects = 0;  // the rule is off: the directions are not used
+  c.auto_target_approach_yaws_rad.clear();
+  EXPECT_NO_THROW(wm::generateScene(c));
 }

@@ -5,6 +5,7 @@
 /// the same Scene on every run (own uniform/normal conversions over std::mt19937_64).
 /// Placement is sequential, so a scene with N objects begins with the N' < N objects of the
 /// same seed's smaller scene.
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -43,10 +44,16 @@ struct GeneratorConfig {
   /// table's half width (0 to 1: the far half from the robot), or among all when none does.
   double auto_target_min_y_fraction = 0.0;
   double auto_target_max_y_fraction = 1.0;
-  /// Auto target: drawn among those candidates with at least this many other objects in the
-  /// straight corridor from the -y edge to them (as wide as the candidate plus 4 cm per side
-  /// for the fingers); when none has that many, among those with the most. 0: off.
+  /// Auto target: drawn among those candidates that have at least this many other objects in
+  /// the corridor of every approach direction of auto_target_approach_yaws_rad (the least
+  /// blocked direction counts); when none has that many, among those with the most. 0: off.
   int auto_target_min_corridor_objects = 0;
+  /// The approach directions counted by auto_target_min_corridor_objects: the yaw in W, radians,
+  /// of the direction from the candidate's centre towards the hand (-pi/2: straight from the
+  /// -y edge). A corridor runs from the candidate that way, as wide as the candidate plus
+  /// auto_target_corridor_margin_m per side; an object whose footprint reaches into it counts.
+  std::vector<double> auto_target_approach_yaws_rad = {-M_PI / 2.0};
+  double auto_target_corridor_margin_m = 0.04;  ///< per side, for the fingers and the forearm
   double robot_standoff_m = kBaseStandoffFromTableEdge_m;  ///< base centre to the near table edge
   Camera camera;                    ///< intrinsics and ranges; X_WC is set to the head camera
 };

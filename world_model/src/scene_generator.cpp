@@ -152,8 +152,10 @@ GeneratorConfig generatorPreset(const std::string& name) {
     // The paper's Table 1 setup (its Fig. 12): the PR2-like robot works from one long side of
     // a free-standing table and moves its base along that side only (Table::base_edges), so
     // every path to the target crosses the clutter in front of it. The table is as deep as
-    // that side's reach plus a strip behind; the target is drawn among the objects at the
-    // back of the reachable band (see docs/scenes.md for the numbers and the calibration).
+    // that side's reach plus a strip behind; the target is drawn among the objects 0.20-0.38 m
+    // behind the front edge whose least blocked side-grasp approach from the -y half-plane
+    // (-120 and -60 degrees, the grasps at 6 rotations) has at least 3 objects in its corridor
+    // (see docs/scenes.md for the numbers and the calibration).
     c = generatorPreset("paper");
     c.preset = name;
     c.table.base_edges = {TableEdge::MinusY};

@@ -68,7 +68,8 @@ std::vector<std::string> generatorPresetNames();
 /// - "paper-counter": the same cylinders on a 1.6 x 0.5 m counter against the wall behind it
 ///   (reached from the front and the ends), the target 0.20-0.35 m behind the front edge.
 /// - "table1": the paper's Table 1 setup: the paper's cylinders, the robot working from the
-///   -y long side only (Table::base_edges), the target at the back of the band it reaches.
+///   -y long side only (Table::base_edges), the target at the back of the band it reaches and
+///   blocked from every side-grasp approach from that side (auto_target_approach_yaws_rad).
 /// Throws octoclear::Error for an unknown name, listing the known ones.
 GeneratorConfig generatorPreset(const std::string& name);
 

@@ -46,21 +46,6 @@ std::string fmtSeconds(double s) {
   return os.str();
 }
 
-tamp::GoalRegion parseRegion(const std::string& s) {
-  std::stringstream ss(s);
-  double v[4];
-  char comma;
-  for (int i = 0; i < 4; ++i) {
-    if (!(ss >> v[i])) throw Error("--goal-region: expected xmin,ymin,xmax,ymax in metres, got '" + s + "'");
-    if (i < 3 && !(ss >> comma && comma == ','))
-      throw Error("--goal-region: expected xmin,ymin,xmax,ymax in metres, got '" + s + "'");
-  }
-  tamp::GoalRegion g;
-  g.min_W = Vec2(v[0], v[1]);
-  g.max_W = Vec2(v[2], v[3]);
-  return g;
-}
-
 int runPlan(const PlanOptions& o) {
   namespace fs = std::filesystem;
   const world_model::Scene scene = world_model::loadScene(o.scene);
@@ -86,7 +71,7 @@ int runPlan(const PlanOptions& o) {
   cfg.drive_around = o.drive_around;
   if (o.target >= 0) cfg.target_id = o.target;
   if (!o.goal_region.empty()) {
-    cfg.goal_region = parseRegion(o.goal_region);
+    cfg.goal_region = parseGoalRegion(o.goal_region);
     const tamp::GoalRegion& g = *cfg.goal_region;
     const double hx = 0.5 * scene.table.length_m, hy = 0.5 * scene.table.width_m;
     if (!(g.min_W.x() < g.max_W.x() && g.min_W.y() < g.max_W.y()))

@@ -13,6 +13,7 @@
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/scene_io.h"
+#include "run_common.h"
 
 namespace octoclear::apps {
 namespace {
@@ -25,21 +26,6 @@ struct ValidateOptions {
   std::string goal_region;
   std::string goal = "auto";
 };
-
-tamp::GoalRegion parseGoalRegion(const std::string& s) {
-  std::stringstream ss(s);
-  double v[4];
-  char comma;
-  for (int i = 0; i < 4; ++i) {
-    if (!(ss >> v[i])) throw Error("--goal-region: expected xmin,ymin,xmax,ymax in metres, got '" + s + "'");
-    if (i < 3 && !(ss >> comma && comma == ','))
-      throw Error("--goal-region: expected xmin,ymin,xmax,ymax in metres, got '" + s + "'");
-  }
-  tamp::GoalRegion g;
-  g.min_W = Vec2(v[0], v[1]);
-  g.max_W = Vec2(v[2], v[3]);
-  return g;
-}
 
 int runValidate(const ValidateOptions& o) {
   namespace fs = std::filesystem;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/file_guard.h"
@@ -145,6 +146,21 @@ std::string readableDuration(double ms) {
     std::snprintf(buf, sizeof buf, "%ld h %02ld min", total / 3600, (total % 3600) / 60);
   }
   return buf;
+}
+
+tamp::GoalRegion parseGoalRegion(const std::string& s) {
+  std::stringstream ss(s);
+  double v[4];
+  char comma;
+  for (int i = 0; i < 4; ++i) {
+    if (!(ss >> v[i])) throw Error("--goal-region: expected xmin,ymin,xmax,ymax in metres, got '" + s + "'");
+    if (i < 3 && !(ss >> comma && comma == ','))
+      throw Error("--goal-region: expected xmin,ymin,xmax,ymax in metres, got '" + s + "'");
+  }
+  tamp::GoalRegion g;
+  g.min_W = Vec2(v[0], v[1]);
+  g.max_W = Vec2(v[2], v[3]);
+  return g;
 }
 
 }  // namespace octoclear::apps

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "octoclear/tamp/plan.h"
+
 namespace octoclear::apps {
 
 /// How an existing output directory is treated.
@@ -51,5 +53,8 @@ std::string fixed(double value, int digits);
 
 /// Milliseconds as a readable duration: "850 ms", "12.3 s", "4 min 05 s".
 std::string readableDuration(double ms);
+
+/// Parses `--goal-region` "xmin,ymin,xmax,ymax" (metres, W). Throws octoclear::Error naming the flag.
+tamp::GoalRegion parseGoalRegion(const std::string& s);
 
 }  // namespace octoclear::apps

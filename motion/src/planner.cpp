@@ -615,8 +615,8 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
     }
     if (request.lift_m > 0.0) {
       // The lift that every put-down starts with, checked now: the arm must rise clear of the
-      // table, its walls and the static map (else the grasp is no use: every put-down fails
-      // "StartInCollision", counter seed 25100), and what it touches on the way up is in the
+      // table, its walls and the static map (else the grasp is no use: every put-down would fail
+      // with StartInCollision), and what it touches on the way up is in the
       // way of this pick as much as what the approach touches (else it blocks every put-down).
       Pose X_up = world_.tcpInWorld(approach.waypoints.back());
       X_up.translation().z() += request.lift_m;

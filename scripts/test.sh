@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Quick start, command 2: installs what is missing, builds, runs the whole test suite with
-# ctest and prints its summary; then builds an AddressSanitizer + UndefinedBehaviorSanitizer
-# build in build-asan/ (or $OCTOCLEAR_ASAN_BUILD_DIR) and runs the unit label there
+# ctest and prints its summary; then builds the unit tests with AddressSanitizer +
+# UndefinedBehaviorSanitizer in build-asan/ (or $OCTOCLEAR_ASAN_BUILD_DIR) and runs them
 # (docs/reliability.md). Exits non-zero on any failure.
 # Extra arguments go to the first ctest, e.g. `scripts/test.sh -L unit`.
 # OCTOCLEAR_SKIP_SANITIZE=1 skips the sanitizer stage (for developers; CI runs it).
@@ -25,8 +25,16 @@ if [ "${OCTOCLEAR_SKIP_SANITIZE:-0}" = "1" ]; then
   exit 0
 fi
 start=$(date +%s)
-# No benchmarks: they are not run by ctest and would only lengthen the build.
-OCTOCLEAR_BUILD_DIR="$ASAN_DIR" "$ROOT/scripts/build.sh" -DOCTOCLEAR_SANITIZE=ON -DOCTOCLEAR_BUILD_BENCHMARKS=OFF
+# Only what the unit label runs (the libraries, the octoclear binary and the unit-test
+# executables): no benchmarks, no integration or regression suites, no header checks; at -O1,
+# the level AddressSanitizer's documentation suggests, which compiles much faster than -O3.
+cmake -S "$ROOT" -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+  -DOCTOCLEAR_SANITIZE=ON -DOCTOCLEAR_BUILD_BENCHMARKS=OFF >/dev/null
+unit_targets=()
+for module in world_model perception motion tamp apps; do
+  unit_targets+=(--target "octoclear_${module}_unit_tests")
+done
+cmake --build "$ASAN_DIR" -j "${OCTOCLEAR_JOBS:-$(nproc)}" "${unit_targets[@]}"
 built=$(date +%s)
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

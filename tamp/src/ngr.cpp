@@ -21,6 +21,18 @@ SweptRegion targetNgr(LoopState& s) {
   return r;
 }
 
+namespace {
+
+/// Adds the spots whose objects blocked every put-down of `id` (LoopState::put_down_blocked_spots)
+/// while `id` stands where it stood then.
+void addPutDownBlockedSpots(LoopState& s, int id, SweptRegion& r) {
+  const auto it = s.put_down_blocked_spots.find(id);
+  if (it != s.put_down_blocked_spots.end() && s.world.X_WO.count(id) && samePose(it->second.first, s.world.X_WO.at(id)))
+    r.unite(it->second.second);
+}
+
+}  // namespace
+
 SweptRegion fullNgr(LoopState& s, int exclude_id) {
   SweptRegion r = targetNgr(s);
   for (int b : s.sym.obstacles) {
@@ -31,6 +43,8 @@ SweptRegion fullNgr(LoopState& s, int exclude_id) {
       r.addObject(s.scene.findObject(b)->shape, s.world.X_WO.at(b));
     }
   }
+  for (const auto& entry : s.put_down_blocked_spots)
+    if (entry.first != exclude_id) addPutDownBlockedSpots(s, entry.first, r);
   return r;
 }
 
@@ -42,6 +56,7 @@ SweptRegion targetAndWaitingNgr(LoopState& s, int id, const std::string& loc) {
     if (l == loc && o == id && tar != s.goal.target_id && s.world.X_WO.count(tar)) {
       if (s.paths.count(tar) && samePose(s.paths.at(tar).X_WO, s.world.X_WO.at(tar))) ngr.unite(sweptOf(s, tar));
       else ngr.addObject(s.scene.findObject(tar)->shape, s.world.X_WO.at(tar));
+      addPutDownBlockedSpots(s, tar, ngr);
     }
   return ngr;
 }

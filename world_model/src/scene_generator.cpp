@@ -69,9 +69,9 @@ void checkConfig(const GeneratorConfig& c) {
   if (c.auto_target_min_corridor_objects < 0)
     throw Error("generator config: auto_target_min_corridor_objects must be >= 0, got " +
                 std::to_string(c.auto_target_min_corridor_objects));
-  if (c.auto_target_min_corridor_objects > 0 && c.auto_target_approach_yaws_rad.empty())
+  if ((c.auto_target_min_corridor_objects > 0 || c.auto_target_most_blocked) && c.auto_target_approach_yaws_rad.empty())
     throw Error("generator config: auto_target_approach_yaws_rad must name at least one direction when "
-                "auto_target_min_corridor_objects > 0");
+                "auto_target_min_corridor_objects > 0 or auto_target_most_blocked is set");
   for (double yaw : c.auto_target_approach_yaws_rad)
     if (!std::isfinite(yaw)) throw Error("generator config: auto_target_approach_yaws_rad must be finite");
   if (!(c.auto_target_corridor_margin_m >= 0.0) || !std::isfinite(c.auto_target_corridor_margin_m))
@@ -152,10 +152,10 @@ GeneratorConfig generatorPreset(const std::string& name) {
     // The paper's Table 1 setup (its Fig. 12): the PR2-like robot works from one long side of
     // a free-standing table and moves its base along that side only (Table::base_edges), so
     // every path to the target crosses the clutter in front of it. The table is as deep as
-    // that side's reach plus a strip behind; the target is drawn among the objects 0.20-0.38 m
-    // behind the front edge whose least blocked side-grasp approach from the -y half-plane
-    // (-120 and -60 degrees, the grasps at 6 rotations) has at least 3 objects in its corridor
-    // (see docs/scenes.md for the numbers and the calibration).
+    // that side's reach plus a strip behind; the target is the most blocked object 0.20-0.38 m
+    // behind the front edge: drawn among those whose least blocked side-grasp approach from the
+    // -y half-plane (-120 and -60 degrees, the grasps at 6 rotations) has the most objects in
+    // its corridor (see docs/scenes.md for the numbers and the calibration).
     c = generatorPreset("paper");
     c.preset = name;
     c.table.base_edges = {TableEdge::MinusY};
@@ -163,7 +163,7 @@ GeneratorConfig generatorPreset(const std::string& name) {
     c.table.width_m = 0.6;
     c.auto_target_min_y_fraction = -0.10 / 0.3;  // 0.20 m behind the front edge
     c.auto_target_max_y_fraction = 0.08 / 0.3;   // 0.38 m behind the front edge
-    c.auto_target_min_corridor_objects = 3;
+    c.auto_target_most_blocked = true;
     c.auto_target_approach_yaws_rad = {-2.0 * M_PI / 3.0, -M_PI / 3.0};
     c.auto_target_corridor_margin_m = 0.06;
     return c;
@@ -237,7 +237,7 @@ Scene generateScene(const GeneratorConfig& c) {
         far.push_back(o.id);
     if (far.empty())
       for (const auto& o : scene.objects) far.push_back(o.id);
-    if (c.auto_target_min_corridor_objects > 0) {
+    if (c.auto_target_min_corridor_objects > 0 || c.auto_target_most_blocked) {
       // Objects in the straight corridor of each approach direction to a candidate (as wide as
       // the candidate plus the margin per side); a candidate counts by its least blocked one.
       auto corridor = [&](int id) {
@@ -261,7 +261,7 @@ Scene generateScene(const GeneratorConfig& c) {
       std::vector<int> counts;
       for (int id : far) counts.push_back(corridor(id));
       const int best = *std::max_element(counts.begin(), counts.end());
-      const int need = std::min(best, c.auto_target_min_corridor_objects);
+      const int need = c.auto_target_most_blocked ? best : std::min(best, c.auto_target_min_corridor_objects);
       std::vector<int> kept;
       for (std::size_t i = 0; i < far.size(); ++i)
         if (counts[i] >= need) kept.push_back(far[i]);

@@ -90,7 +90,12 @@ struct LoopState {
   /// Facts obstructs(b, ., x), as (b, x), learned because b blocks every put-down of x (not
   /// x's pick path): the re-check of x's pick path does not drop them.
   std::set<std::pair<int, int>> put_down_obstructs;
-  std::map<int, int> put_down_learnings;  ///< how often put-down blockers were learned, per object
+  std::map<int, int> put_down_learnings;
+  /// Per object x whose every put-down was blocked by movable objects: where x stood, and the
+  /// volumes of those blockers where they stood (accumulated while x stays). While x stands
+  /// there, the NGR keeps those spots free: an object put back onto one would block x's way
+  /// off the table again (isClearanceLocation learned false from the motion level).
+  std::map<int, std::pair<Pose, SweptRegion>> put_down_blocked_spots;  ///< how often put-down blockers were learned, per object
   Clock::time_point t0;
   long calls0 = 0;
   std::map<std::uint64_t, std::uint64_t> questions;  ///< motion questions asked so far (query())

@@ -90,6 +90,13 @@ std::optional<Outcome> PickUpBinder::probePutDown(const GroundAction& a, int id,
       s_.put_down_obstructs.insert({b, id});
     }
     rr.outcome = os.str() + ", which are cleared first";
+    // Where the blockers stand is no clearance location while `id` stands where it is: an
+    // object put back there would block its way off the table again.
+    auto& [X_WO_id, spots] = s_.put_down_blocked_spots[id];
+    if (!samePose(X_WO_id, s_.world.X_WO.at(id)) || spots.empty())
+      spots = SweptRegion::overTable(s_.scene.table, s_.cfg.ngr_resolution_m);
+    X_WO_id = s_.world.X_WO.at(id);
+    for (int b : blockers.cheapest) spots.addObject(s_.scene.findObject(b)->shape, s_.world.X_WO.at(b));
     learner_.addObstructs(id, blockers.cheapest, rr);
     return Outcome::Replan;
   }

@@ -78,6 +78,65 @@ TEST(PutDownBlockers, BlockersOfEveryPutDownAreLearnedAndClearedFirst) {
   }
 }
 
+/// The point arm, except that every put-down of object `held_id` is reported Blocked by the
+/// objects standing within `radius_m` of `spot_W` (whichever they are): a spot on the only way
+/// off the table for `held_id`. Only answers are made worse, never better.
+class BlockedSpotArm : public PointArmMotion {
+ public:
+  BlockedSpotArm(const world_model::Scene& s, int held_id, Vec2 spot_W, double radius_m)
+      : PointArmMotion(s), held_id_(held_id), spot_W_(spot_W), radius_m_(radius_m) {}
+  MotionResult place(const WorldState& st, const Pose& X_WO_goal, const MotionQuery& q) override {
+    MotionResult r = PointArmMotion::place(st, X_WO_goal, q);
+    if (!st.held_id || *st.held_id != held_id_ || r.status != MotionStatus::Ok) return r;
+    std::vector<int> in_spot;
+    for (const auto& [id, X_WO] : st.X_WO)
+      if (id != held_id_ && (X_WO.translation().head<2>() - spot_W_).norm() < radius_m_) in_spot.push_back(id);
+    if (!in_spot.empty()) {
+      r.status = MotionStatus::Blocked;
+      r.blockers = in_spot;
+    }
+    return r;
+  }
+
+ private:
+  int held_id_;
+  Vec2 spot_W_;
+  double radius_m_;
+};
+
+/// 36 (in front of the target 1) cannot be put down while anything stands at (-0.275, 0.30),
+/// where 7 stands; the mirror spot is taken by 8. 7 is learned as the
+/// blocker and cleared first. Its own spot, free once it is held, is the farthest free spot of
+/// the workspace, the first a put-down tries: the corner must stay free while 36 waits (it is
+/// no clearance location any more), or 7 goes back onto it and blocks 36 again.
+TEST(PutDownBlockers, ASpotThatBlockedEveryPutDownIsNotUsedAgain) {
+  auto s = test::emptyScene();
+  test::addCylinder(s, 1, 0.0, 0.10);
+  test::addCylinder(s, 36, 0.0, -0.15);
+  test::addCylinder(s, 7, -0.275, 0.30);
+  test::addCylinder(s, 8, 0.275, 0.30);
+  s.target_id = 1;
+  const Vec2 corner(-0.275, 0.30);
+  for (Method m : {Method::Ngr, Method::DogarWaiting}) {
+    SCOPED_TRACE(toString(m));
+    TampConfig cfg;
+    cfg.method = m;
+    BlockedSpotArm arm(s, 36, corner, 0.06);
+    const PlanRun r = planWith(s, arm, cfg);
+    ASSERT_EQ(r.result.status, PlanStatus::Success) << r.result.reason;
+    EXPECT_TRUE(r.report.valid) << r.report.summary();
+    std::vector<int> picked;
+    for (const auto& a : r.result.actions) {
+      if (a.kind == ActionKind::PickUp) picked.push_back(a.object_id);
+      if (a.kind == ActionKind::PutDownForClearance && a.object_id == 7)
+        EXPECT_GE((a.X_WO_put.translation().head<2>() - corner).norm(), 0.06);
+    }
+    EXPECT_EQ(picked, (std::vector<int>{7, 36, 1}));
+    EXPECT_EQ(r.result.stats.put_down_blockers_learned, 1);
+    EXPECT_EQ(r.result.stats.moved_twice_or_more, 0);
+  }
+}
+
 /// The same scene without the learning ends as it did before: no_clearance_location. With
 /// the learning capped at zero it also ends so, but 36 is never picked: the robot is not left
 /// holding an object it cannot put down.

@@ -98,15 +98,15 @@ TEST(SceneGenerator, CounterTargetIsWithinReachBehindTheFrontRow) {
 }
 
 // table1: the robot works from the -y long side only (recorded in the scene), every object
-// stands wholly on the table, the target is drawn from the back of the reachable band, and the
-// same seed gives the same scene.
+// stands wholly on the table, the target is the most blocked object of the reachable band, and
+// the same seed gives the same scene.
 TEST(SceneGenerator, Table1WorksFromOneSideWithTheTargetAtTheBack) {
   const wm::GeneratorConfig c = wm::generatorPreset("table1");
   EXPECT_EQ(c.objects, 40);
   ASSERT_EQ(c.shapes.size(), 1u);
   EXPECT_EQ(c.shapes[0], wm::ShapeType::Cylinder);
   EXPECT_LE(2.0 * c.cylinder_radius_m.max_m, 0.09) << "within the gripper's opening";
-  EXPECT_EQ(c.auto_target_min_corridor_objects, 3);
+  EXPECT_TRUE(c.auto_target_most_blocked);
   ASSERT_EQ(c.auto_target_approach_yaws_rad.size(), 2u);
   EXPECT_NEAR(c.auto_target_approach_yaws_rad[0], -2.0 * M_PI / 3.0, 1e-12);
   EXPECT_NEAR(c.auto_target_approach_yaws_rad[1], -M_PI / 3.0, 1e-12);
@@ -124,8 +124,8 @@ TEST(SceneGenerator, Table1WorksFromOneSideWithTheTargetAtTheBack) {
       const double y = s.findObject(*s.target_id)->X_WO.translation().y();
       EXPECT_GE(y, c.auto_target_min_y_fraction * hy - 1e-9) << objects << " objects, seed " << seed;
       EXPECT_LE(y, c.auto_target_max_y_fraction * hy + 1e-9) << objects << " objects, seed " << seed;
-      // At least 3 in the corridor of each side-grasp approach from the -y half-plane, or the
-      // most any object of the band has.
+      // The most blocked object of the band: its least blocked side-grasp approach from the -y
+      // half-plane has as many objects in its corridor as any object of the band has.
       auto blocked = [&](int id) { return leastBlockedCorridor(s, id, {-2.0 * M_PI / 3.0, -M_PI / 3.0}, 0.06); };
       int best = 0;
       for (const auto& o : s.objects) {
@@ -133,7 +133,7 @@ TEST(SceneGenerator, Table1WorksFromOneSideWithTheTargetAtTheBack) {
         if (oy >= c.auto_target_min_y_fraction * hy && oy <= c.auto_target_max_y_fraction * hy)
           best = std::max(best, blocked(o.id));
       }
-      EXPECT_GE(blocked(*s.target_id), std::min(best, 3)) << objects << " objects, seed " << seed;
+      EXPECT_EQ(blocked(*s.target_id), best) << objects << " objects, seed " << seed;
       if (objects == 40) {
         EXPECT_GE(blocked(*s.target_id), 3) << "seed " << seed;
       }
@@ -295,7 +295,7 @@ TEST(SceneGenerator, CorridorRuleConfigIsChecked) {
   c = preset("table1", 15, 1);
   c.auto_target_approach_yaws_rad = {std::nan("")};
   EXPECT_THROW(wm::generateScene(c), octoclear::Error);
-  c.auto_target_min_corridor_objects = 0;  // the rule is off: the directions are not used
+  c.auto_target_most_blocked = false;  // the rule is off: the directions are not used
   c.auto_target_approach_yaws_rad.clear();
   EXPECT_NO_THROW(wm::generateScene(c));
 }

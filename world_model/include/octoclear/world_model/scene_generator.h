@@ -48,6 +48,10 @@ struct GeneratorConfig {
   /// the corridor of every approach direction of auto_target_approach_yaws_rad (the least
   /// blocked direction counts); when none has that many, among those with the most. 0: off.
   int auto_target_min_corridor_objects = 0;
+  /// Auto target: drawn among the candidates with the most objects in the corridor of their
+  /// least blocked approach direction (the most blocked objects within the band); overrides
+  /// auto_target_min_corridor_objects.
+  bool auto_target_most_blocked = false;
   /// The approach directions counted by auto_target_min_corridor_objects: the yaw in W, radians,
   /// of the direction from the candidate's centre towards the hand (-pi/2: straight from the
   /// -y edge). A corridor runs from the candidate that way, as wide as the candidate plus
@@ -68,8 +72,9 @@ std::vector<std::string> generatorPresetNames();
 /// - "paper-counter": the same cylinders on a 1.6 x 0.5 m counter against the wall behind it
 ///   (reached from the front and the ends), the target 0.20-0.35 m behind the front edge.
 /// - "table1": the paper's Table 1 setup: the paper's cylinders, the robot working from the
-///   -y long side only (Table::base_edges), the target at the back of the band it reaches and
-///   blocked from every side-grasp approach from that side (auto_target_approach_yaws_rad).
+///   -y long side only (Table::base_edges), the target the most blocked object of the band it
+///   reaches, counted over the side-grasp approaches from that side
+///   (auto_target_approach_yaws_rad).
 /// Throws octoclear::Error for an unknown name, listing the known ones.
 GeneratorConfig generatorPreset(const std::string& name);
 

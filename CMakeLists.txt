@@ -38,6 +38,7 @@ set(OCTOCLEAR_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
 # Dependency order (one-directional):
 #   world_model <- perception
 #   world_model <- motion <- tamp
+#   world_model <- pddl   <- tamp   (pddl is built from tamp/pddl/)
 #   apps depends on all of them.
 add_subdirectory(world_model)
 add_subdirectory(perception)

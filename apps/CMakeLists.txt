@@ -2,7 +2,7 @@
 file(GLOB_RECURSE APPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_executable(octoclear ${APPS_SOURCES})
 target_link_libraries(octoclear PRIVATE
-  octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
+  octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp
   CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   opencv_core opencv_imgproc)
 target_compile_definitions(octoclear PRIVATE

@@ -1,4 +1,4 @@
-# The installed package: `cmake --install build --prefix P` puts the four libraries, their
+# The installed package: `cmake --install build --prefix P` puts the five libraries, their
 # public headers, the octoclear executable, the robots and the clearance domain under P, with
 # P/lib/cmake/octoclear/octoclearConfig.cmake so that others can find_package(octoclear).
 #   P/include/octoclear/<module>/   public headers
@@ -13,13 +13,17 @@ set(OCTOCLEAR_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/octoclear)
 # Relative to the executable's folder: apps find the robots of an installed prefix this way.
 set(OCTOCLEAR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/octoclear)
 
-foreach(module world_model perception motion tamp)
+# module:folder of the module's sources (pddl lives inside tamp/).
+foreach(entry world_model:world_model perception:perception motion:motion pddl:tamp/pddl tamp:tamp)
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 module)
+  list(GET entry 1 dir)
   set_target_properties(octoclear_${module} PROPERTIES EXPORT_NAME ${module})
   target_include_directories(octoclear_${module} PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${module}/include/octoclear
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/octoclear
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 endforeach()
-install(TARGETS octoclear_world_model octoclear_perception octoclear_motion octoclear_tamp
+install(TARGETS octoclear_world_model octoclear_perception octoclear_motion octoclear_pddl octoclear_tamp
         EXPORT octoclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

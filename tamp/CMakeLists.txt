@@ -1,5 +1,8 @@
-# tamp: the embedded PDDL task planner, the clearance domain, pose generation, Algorithm 1,
-# baselines and the plan validator.
+# tamp: the clearance domain, pose generation, Algorithm 1, baselines and the plan validator.
+# The PDDL planner it calls is the library octoclear::pddl (tamp/pddl/), which tamp links
+# privately: no public tamp header names a pddl type.
+add_subdirectory(pddl)
+
 file(GLOB_RECURSE TAMP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(octoclear_tamp ${TAMP_SOURCES})
 add_library(octoclear::tamp ALIAS octoclear_tamp)
@@ -8,7 +11,7 @@ target_include_directories(octoclear_tamp PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(octoclear_tamp
   PUBLIC octoclear::world_model octoclear::motion
-  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+  PRIVATE octoclear::pddl nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
 target_compile_definitions(octoclear_tamp PRIVATE
   OCTOCLEAR_TAMP_DOMAIN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/domains")
 

@@ -24,7 +24,7 @@ function(octoclear_add_test_suite name label)
   endif()
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE
-    octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
+    octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp
     octoclear_test_support GTest::gtest GTest::gtest_main GTest::gmock
     nlohmann_json::nlohmann_json Threads::Threads)
   add_dependencies(${name} octoclear)
@@ -33,7 +33,7 @@ function(octoclear_add_test_suite name label)
     PROPERTIES LABELS ${label} ENVIRONMENT "OCTOCLEAR_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-foreach(module world_model perception motion tamp apps)
+foreach(module world_model perception motion pddl tamp apps)
   octoclear_add_test_suite(octoclear_${module}_unit_tests unit
     ${CMAKE_CURRENT_SOURCE_DIR}/${module}/unit/*.cpp)
   octoclear_add_test_suite(octoclear_${module}_integration_tests integration
@@ -62,7 +62,7 @@ if(OCTOCLEAR_BUILD_BENCHMARKS)
     get_filename_component(stem ${src} NAME_WE)
     add_executable(${stem} ${src})
     target_link_libraries(${stem} PRIVATE
-      octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
+      octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp
       octoclear_test_support benchmark::benchmark nlohmann_json::nlohmann_json)
   endforeach()
   add_subdirectory(bench/peer)
@@ -83,7 +83,7 @@ foreach(h ${octoclear_public_headers})
 endforeach()
 add_library(octoclear_header_check OBJECT ${header_check_sources})
 target_link_libraries(octoclear_header_check PRIVATE
-  octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp)
+  octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp)
 add_test(NAME public_headers_hide_private_dependencies
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/header_scan.cmake)
 set_tests_properties(public_headers_hide_private_dependencies PROPERTIES LABELS unit)

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "command.h"
-#include "octoclear/tamp/pddl/pddl.h"
+#include "octoclear/pddl/pddl.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/file_guard.h"
@@ -20,7 +20,7 @@ namespace octoclear::apps {
 namespace {
 
 namespace fs = std::filesystem;
-namespace pddl = octoclear::tamp::pddl;
+namespace pddl = octoclear::pddl;
 
 struct SolveOptions {
   std::string domain, problem, planner = "ff", plan_file, external, heuristic = "hmax";

@@ -1,10 +1,10 @@
-// The TaskPlanner of the TAMP loop on top of the embedded PDDL planner (tamp/pddl).
+// The TaskPlanner of the TAMP loop on top of the embedded PDDL planner (octoclear::pddl, tamp/pddl).
 #include <algorithm>
 #include <optional>
 
-#include "octoclear/tamp/pddl/parser.h"
-#include "octoclear/tamp/pddl/planner.h"
-#include "octoclear/tamp/pddl/validator.h"
+#include "octoclear/pddl/parser.h"
+#include "octoclear/pddl/planner.h"
+#include "octoclear/pddl/validator.h"
 #include "octoclear/tamp/task_planner.h"
 
 namespace octoclear::tamp {

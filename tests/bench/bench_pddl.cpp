@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "octoclear/tamp/pddl/pddl.h"
+#include "octoclear/pddl/pddl.h"
 
-using namespace octoclear::tamp::pddl;
+using namespace octoclear::pddl;
 
 namespace {
 

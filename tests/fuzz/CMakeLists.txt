@@ -19,13 +19,13 @@ add_compile_options(${SAN})
 add_compile_definitions(OCTOCLEAR_VERSION="fuzz" OCTOCLEAR_DATASETS_DIR="${ROOT}/datasets"
                         OCTOCLEAR_TAMP_DOMAIN_DIR="${ROOT}/tamp/domains")
 include_directories(${ROOT}/world_model/include ${ROOT}/perception/include ${ROOT}/motion/include
-                    ${ROOT}/tamp/include ${OCTOMAP_INCLUDE_DIRS})
+                    ${ROOT}/tamp/include ${ROOT}/tamp/pddl/include ${OCTOMAP_INCLUDE_DIRS})
 
 file(GLOB WM_SOURCES ${ROOT}/world_model/src/*.cpp)
 add_library(fuzz_world_model STATIC ${WM_SOURCES})
 target_link_libraries(fuzz_world_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES})
 
-file(GLOB PDDL_SOURCES ${ROOT}/tamp/src/pddl/*.cpp)
+file(GLOB PDDL_SOURCES ${ROOT}/tamp/pddl/src/*.cpp)
 add_library(fuzz_pddl_lib STATIC ${PDDL_SOURCES})
 target_link_libraries(fuzz_pddl_lib PUBLIC fuzz_world_model)
 

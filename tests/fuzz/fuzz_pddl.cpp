@@ -1,6 +1,6 @@
 // libFuzzer target: the PDDL domain and problem reader, then grounding and search under a small budget (0.5 s, 64 MiB). The input is a domain, a NUL byte, a problem. Bad input must end in octoclear::Error (a clear message), never
 // a crash, a leak, a hang or a memory blow-up; anything else the sanitizers report.
-#include "octoclear/tamp/pddl/pddl.h"
+#include "octoclear/pddl/pddl.h"
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto nul = all.find('\0');
   const std::string domain = all.substr(0, nul);
   const std::string problem = nul == std::string::npos ? std::string() : all.substr(nul + 1);
-  namespace pddl = octoclear::tamp::pddl;
+  namespace pddl = octoclear::pddl;
   try {
     const pddl::Domain d = pddl::parseDomain(domain, "domain.pddl");
     const pddl::Problem p = pddl::parseProblem(problem, "problem.pddl", d);

@@ -25,7 +25,8 @@ file(REMOVE_RECURSE "${WORK_DIR}")
 set(prefix "${WORK_DIR}/prefix")
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 foreach(f bin/octoclear lib/cmake/octoclear/octoclearConfig.cmake lib/cmake/octoclear/octoclearConfigVersion.cmake
-          include/octoclear/tamp/clearance_planner.h share/octoclear/robots/pr2_like.urdf
+          include/octoclear/tamp/clearance_planner.h include/octoclear/pddl/pddl.h
+          lib/liboctoclear_pddl.a share/octoclear/robots/pr2_like.urdf
           share/octoclear/domains/clearance.pddl)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "the installed prefix has no ${f}")

@@ -5,9 +5,9 @@
 #include <filesystem>
 
 #include "octoclear/tamp/clearance_planner.h"
-#include "octoclear/tamp/pddl/parser.h"
-#include "octoclear/tamp/pddl/planner.h"
-#include "octoclear/tamp/pddl/validator.h"
+#include "octoclear/pddl/parser.h"
+#include "octoclear/pddl/planner.h"
+#include "octoclear/pddl/validator.h"
 #include "octoclear/tamp/point_arm_motion.h"
 #include "octoclear/tamp/problem.h"
 #include "octoclear/tamp/validator.h"

@@ -34,7 +34,7 @@ class TaskPlanner {
                          double timeout_s) = 0;
 };
 
-/// The embedded planner of tamp/pddl (FF heuristic, enforced hill-climbing, then greedy
+/// The embedded planner of octoclear::pddl (FF heuristic, enforced hill-climbing, then greedy
 /// best-first search). Each returned plan is checked by the pddl validator before it is used.
 std::unique_ptr<TaskPlanner> makeEmbeddedTaskPlanner();
 

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "octoclear/tamp/pddl/planner.h"
-#include "octoclear/tamp/pddl/task.h"
+#include "octoclear/pddl/planner.h"
+#include "octoclear/pddl/task.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 /// Facts that must be true (`pos`) and false (`neg`); fluent fact ids.
 struct GroundCondition {
@@ -91,4 +91,4 @@ class GroundedTask {
   std::shared_ptr<const GroundTaskData> data_;
 };
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

@@ -1,6 +1,6 @@
 // External planner adapter: writes the task, runs the command template through /bin/sh in its
 // own process group with a time limit, reads the plan back and validates it.
-#include "octoclear/tamp/pddl/external_planner.h"
+#include "octoclear/pddl/external_planner.h"
 
 #include <signal.h>
 #include <sys/stat.h>
@@ -14,12 +14,12 @@
 #include <sstream>
 #include <thread>
 
-#include "octoclear/tamp/pddl/validator.h"
-#include "octoclear/tamp/pddl/writer.h"
+#include "octoclear/pddl/validator.h"
+#include "octoclear/pddl/writer.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 namespace {
 
 namespace fs = std::filesystem;
@@ -193,4 +193,4 @@ SolveResult solveExternal(const Domain& domain, const Problem& problem, const Se
   return r;
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

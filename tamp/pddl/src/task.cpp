@@ -2,10 +2,10 @@
 #include <algorithm>
 #include <functional>
 
-#include "octoclear/tamp/pddl/task.h"
+#include "octoclear/pddl/task.h"
 #include "octoclear/world_model/error.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 const ActionSchema* Domain::findAction(const std::string& n) const {
   for (const auto& a : actions)
@@ -117,4 +117,4 @@ bool ObjectTable::hasType(int index, const std::vector<std::string>& types) cons
   return false;
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <string>
 
-#include "octoclear/tamp/pddl/task.h"
+#include "octoclear/pddl/task.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 /// Parses a domain from `text`; `filename` is only used in messages. Throws octoclear::Error.
 Domain parseDomain(const std::string& text, const std::string& filename);
@@ -26,4 +26,4 @@ Domain loadDomain(const std::filesystem::path& path);
 /// Reads and parses a problem file for `domain`. Throws octoclear::Error.
 Problem loadProblem(const std::filesystem::path& path, const Domain& domain);
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

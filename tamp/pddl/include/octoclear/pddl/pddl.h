@@ -1,5 +1,5 @@
 #pragma once
-/// octoclear's embedded task planner (namespace octoclear::tamp::pddl):
+/// octoclear's embedded task planner (namespace octoclear::pddl):
 ///   parser.h          parseDomain / parseProblem / loadDomain / loadProblem
 ///   writer.h          writeDomain / writeProblem
 ///   plan.h            PlanStep, Plan, formatPlan / parsePlan (IPC format)
@@ -7,11 +7,11 @@
 ///   grounded_task.h   GroundedTask: ground once, solve many times from changed initial states
 ///   validator.h       validatePlan()
 ///   external_planner.h solveExternal(): FF / Fast Downward / any PDDL planner
-#include "octoclear/tamp/pddl/external_planner.h"
-#include "octoclear/tamp/pddl/grounded_task.h"
-#include "octoclear/tamp/pddl/parser.h"
-#include "octoclear/tamp/pddl/plan.h"
-#include "octoclear/tamp/pddl/planner.h"
-#include "octoclear/tamp/pddl/task.h"
-#include "octoclear/tamp/pddl/validator.h"
-#include "octoclear/tamp/pddl/writer.h"
+#include "octoclear/pddl/external_planner.h"
+#include "octoclear/pddl/grounded_task.h"
+#include "octoclear/pddl/parser.h"
+#include "octoclear/pddl/plan.h"
+#include "octoclear/pddl/planner.h"
+#include "octoclear/pddl/task.h"
+#include "octoclear/pddl/validator.h"
+#include "octoclear/pddl/writer.h"

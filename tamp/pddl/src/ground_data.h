@@ -7,9 +7,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "octoclear/tamp/pddl/grounded_task.h"
+#include "octoclear/pddl/grounded_task.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 struct GroundTaskData {
   std::vector<std::string> fact_names;          // "(pred a b)" per fluent fact id
@@ -39,4 +39,4 @@ SolveResult searchGrounded(const GroundTaskData& task, const std::vector<int>& i
 // "(pred a b)".
 std::string atomKey(const std::string& pred, const std::vector<std::string>& args);
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

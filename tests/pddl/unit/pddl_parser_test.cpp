@@ -1,11 +1,11 @@
 // Parser, writer and plan I/O on hand-written PDDL with known contents and precise errors.
 #include <gtest/gtest.h>
 
-#include "octoclear/tamp/pddl/pddl.h"
+#include "octoclear/pddl/pddl.h"
 #include "octoclear/world_model/error.h"
 #include "pddl_test_domains.h"
 
-using namespace octoclear::tamp::pddl;
+using namespace octoclear::pddl;
 namespace tasks = octoclear::test::pddl_tasks;
 
 namespace {

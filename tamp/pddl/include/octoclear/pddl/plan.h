@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 /// One ground action of a plan; names lower case.
 struct PlanStep {
@@ -31,4 +31,4 @@ Plan parsePlan(const std::string& text, const std::string& filename);
 /// after "found legal plan as follows". Returns an empty plan when there is none.
 Plan parseFfOutput(const std::string& text);
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "octoclear/tamp/pddl/pddl.h"
+#include "octoclear/pddl/pddl.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear_test_paths.h"
 
-using namespace octoclear::tamp::pddl;
+using namespace octoclear::pddl;
 namespace fs = std::filesystem;
 
 namespace {

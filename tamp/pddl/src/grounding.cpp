@@ -11,7 +11,7 @@
 #include "ground_data.h"
 #include "octoclear/world_model/error.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 std::string atomKey(const std::string& pred, const std::vector<std::string>& args) {
   std::string s = "(" + pred;
@@ -738,4 +738,4 @@ GroundTaskData groundTask(const Domain& domain, const Problem& problem, const Gr
   return d;
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

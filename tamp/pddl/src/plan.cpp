@@ -1,12 +1,12 @@
 // IPC plan format reading and writing, and FF's output format.
-#include "octoclear/tamp/pddl/plan.h"
+#include "octoclear/pddl/plan.h"
 
 #include <cctype>
 #include <sstream>
 
 #include "octoclear/world_model/error.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 namespace {
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -108,4 +108,4 @@ Plan parseFfOutput(const std::string& text) {
   return plan;
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

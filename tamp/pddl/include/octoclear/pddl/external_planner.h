@@ -7,9 +7,9 @@
 /// before it is returned.
 #include <string>
 
-#include "octoclear/tamp/pddl/planner.h"
+#include "octoclear/pddl/planner.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 /// Runs `config.external_command` on the task. Placeholders: {domain}, {problem} (paths of
 /// the PDDL files written), {plan} (where the planner should write its plan). A planner that
@@ -17,4 +17,4 @@ namespace octoclear::tamp::pddl {
 /// out or returns an invalid plan gives status Error / Timeout with the reason in `message`.
 SolveResult solveExternal(const Domain& domain, const Problem& problem, const SearchConfig& config);
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

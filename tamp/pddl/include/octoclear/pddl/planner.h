@@ -9,10 +9,10 @@
 #include <cstdint>
 #include <string>
 
-#include "octoclear/tamp/pddl/plan.h"
-#include "octoclear/tamp/pddl/task.h"
+#include "octoclear/pddl/plan.h"
+#include "octoclear/pddl/task.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 /// How to search. Every field has a default.
 struct SearchConfig {
@@ -79,4 +79,4 @@ struct SolveResult {
 /// missing external planner).
 SolveResult solve(const Domain& domain, const Problem& problem, const SearchConfig& config);
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

@@ -1,14 +1,14 @@
 // Plan validation by direct evaluation of the lifted formulas on explicit states; shares no
 // code with grounding or search (only the object/type table).
-#include "octoclear/tamp/pddl/validator.h"
+#include "octoclear/pddl/validator.h"
 
 #include <functional>
 #include <map>
 #include <set>
 
-#include "octoclear/tamp/pddl/writer.h"
+#include "octoclear/pddl/writer.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 namespace {
 
 using State = std::set<Atom>;
@@ -179,4 +179,4 @@ ValidationResult validatePlan(const Domain& domain, const Problem& problem, cons
   return r;
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

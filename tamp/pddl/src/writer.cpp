@@ -1,10 +1,10 @@
 // PDDL writer: prints the structs back in a canonical layout that the parser reads into an
 // equal task.
-#include "octoclear/tamp/pddl/writer.h"
+#include "octoclear/pddl/writer.h"
 
 #include <sstream>
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 namespace {
 
 std::string typeText(const std::vector<std::string>& types) {
@@ -130,4 +130,4 @@ std::string writeProblem(const Problem& p) {
   return os.str();
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

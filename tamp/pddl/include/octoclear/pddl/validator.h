@@ -5,10 +5,10 @@
 /// in order, and the goal holds at the end.
 #include <string>
 
-#include "octoclear/tamp/pddl/plan.h"
-#include "octoclear/tamp/pddl/task.h"
+#include "octoclear/pddl/plan.h"
+#include "octoclear/pddl/task.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 /// Result of validating a plan.
 struct ValidationResult {
@@ -21,4 +21,4 @@ struct ValidationResult {
 /// octoclear::Error only for an inconsistent domain/problem pair.
 ValidationResult validatePlan(const Domain& domain, const Problem& problem, const Plan& plan);
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

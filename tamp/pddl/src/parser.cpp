@@ -1,6 +1,6 @@
 // PDDL reader: a tokenizer that keeps line and column, an s-expression tree, and a checker
 // that turns the tree into the Domain / Problem structs with precise messages.
-#include "octoclear/tamp/pddl/parser.h"
+#include "octoclear/pddl/parser.h"
 
 #include <algorithm>
 #include <cctype>
@@ -10,7 +10,7 @@
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 namespace {
 
 struct Node {
@@ -551,4 +551,4 @@ Problem loadProblem(const std::filesystem::path& path, const Domain& domain) {
   return parseProblem(readFile(path), path.string(), domain);
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

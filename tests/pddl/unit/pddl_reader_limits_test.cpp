@@ -4,10 +4,10 @@
 
 #include <string>
 
-#include "octoclear/tamp/pddl/pddl.h"
+#include "octoclear/pddl/pddl.h"
 #include "octoclear/world_model/error.h"
 
-namespace pddl = octoclear::tamp::pddl;
+namespace pddl = octoclear::pddl;
 
 namespace {
 const char* kDomain = R"(

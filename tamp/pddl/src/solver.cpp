@@ -2,10 +2,10 @@
 #include <algorithm>
 
 #include "ground_data.h"
-#include "octoclear/tamp/pddl/external_planner.h"
+#include "octoclear/pddl/external_planner.h"
 #include "octoclear/world_model/error.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 using Clock = std::chrono::steady_clock;
 
@@ -135,4 +135,4 @@ SolveResult GroundedTask::solve(const std::vector<Atom>& init, const SearchConfi
   return r;
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 /// A name with its declared type(s): `?x - block`, `a b - (either t1 t2)`. An empty `types`
 /// means the root type `object`.
@@ -146,4 +146,4 @@ class ObjectTable {
   int typeIndex(const std::string& t) const;
 };
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

@@ -3,9 +3,9 @@
 /// read back into an equal task (parse -> write -> parse is the identity on the task).
 #include <string>
 
-#include "octoclear/tamp/pddl/task.h"
+#include "octoclear/pddl/task.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 
 /// The domain as PDDL text (lower case, two-space indentation, deterministic).
 std::string writeDomain(const Domain& domain);
@@ -16,4 +16,4 @@ std::string writeProblem(const Problem& problem);
 /// One formula as PDDL text, e.g. "(and (on a b) (not (clear c)))".
 std::string writeFormula(const Formula& formula);
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

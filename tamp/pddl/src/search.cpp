@@ -13,7 +13,7 @@
 #include "ground_data.h"
 #include "octoclear/world_model/error.h"
 
-namespace octoclear::tamp::pddl {
+namespace octoclear::pddl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -1037,4 +1037,4 @@ SolveResult searchGrounded(const GroundTaskData& task, const std::vector<int>& i
   return r;
 }
 
-}  // namespace octoclear::tamp::pddl
+}  // namespace octoclear::pddl

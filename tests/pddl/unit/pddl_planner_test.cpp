@@ -1,11 +1,11 @@
 // Grounding, search and validation on hand-written tasks with known plan lengths.
 #include <gtest/gtest.h>
 
-#include "octoclear/tamp/pddl/pddl.h"
+#include "octoclear/pddl/pddl.h"
 #include "octoclear/world_model/error.h"
 #include "pddl_test_domains.h"
 
-using namespace octoclear::tamp::pddl;
+using namespace octoclear::pddl;
 namespace tasks = octoclear::test::pddl_tasks;
 
 namespace {

@@ -71,8 +71,9 @@ endif()
 # The installed package: every public header compiles on its own with only its module's public
 # usage requirements (no PCL, FCL, OMPL or KDL include paths), none names those libraries, and
 # a consumer builds and runs against `cmake --install` into a temporary prefix.
+# <module>/include/ and, for a library inside another module's folder, <module>/<lib>/include/.
 file(GLOB_RECURSE octoclear_public_headers CONFIGURE_DEPENDS
-     ${OCTOCLEAR_SOURCE_DIR}/*/include/octoclear/*.h)
+     ${OCTOCLEAR_SOURCE_DIR}/*/include/octoclear/*.h ${OCTOCLEAR_SOURCE_DIR}/*/*/include/octoclear/*.h)
 set(header_check_sources)
 foreach(h ${octoclear_public_headers})
   string(REGEX REPLACE "^.*/include/(octoclear/([a-z_]+)/.*)$" "\\1" rel "${h}")

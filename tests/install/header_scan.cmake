@@ -1,9 +1,10 @@
 # Fails when a public header exposes PCL, FCL, OMPL or KDL (their includes or their types):
 # those stay private to the module that uses them.
 #   cmake -DSOURCE_DIR=... -P header_scan.cmake
-file(GLOB_RECURSE headers "${SOURCE_DIR}/*/include/octoclear/*.h")
+# <module>/include/ and, for a library inside another module's folder (tamp/pddl), <module>/<lib>/include/.
+file(GLOB_RECURSE headers "${SOURCE_DIR}/*/include/octoclear/*.h" "${SOURCE_DIR}/*/*/include/octoclear/*.h")
 if(NOT headers)
-  message(FATAL_ERROR "no public headers under ${SOURCE_DIR}/*/include")
+  message(FATAL_ERROR "no public headers under ${SOURCE_DIR}/*/include or ${SOURCE_DIR}/*/*/include")
 endif()
 set(bad)
 foreach(h ${headers})

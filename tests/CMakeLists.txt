@@ -92,13 +92,16 @@ find_program(OCTOCLEAR_CCACHE ccache)
 # Each library target configures, compiles and links on its own with only its declared
 # dependencies, and the dependency closure of each matches the layering (tests/build/). Its
 # build tree sits beside this one (e.g. build-targets-alone/, ignored by git) so that ccache
-# hits the compiles of this build; it is removed at the end.
-add_test(NAME library_targets_build_alone
-         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR}
-                 -DWORK_DIR=${CMAKE_BINARY_DIR}-targets-alone
-                 -DLAUNCHER=${OCTOCLEAR_CCACHE} -DJOBS=2
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/build/targets_alone.cmake)
-set_tests_properties(library_targets_build_alone PROPERTIES LABELS unit TIMEOUT 1200)
+# hits the compiles of this build; it is removed at the end. Not in a sanitizer build: the
+# check configures without the sanitizer, so it would repeat the same test.
+if(NOT OCTOCLEAR_SANITIZE)
+  add_test(NAME library_targets_build_alone
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}-targets-alone
+                   -DLAUNCHER=${OCTOCLEAR_CCACHE} -DJOBS=2
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/build/targets_alone.cmake)
+  set_tests_properties(library_targets_build_alone PROPERTIES LABELS unit TIMEOUT 1200)
+endif()
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/install_consumer

@@ -24,7 +24,7 @@ function(octoclear_add_test_suite name label)
   endif()
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE
-    octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
+    octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp
     octoclear_test_support GTest::gtest GTest::gtest_main GTest::gmock
     nlohmann_json::nlohmann_json Threads::Threads)
   add_dependencies(${name} octoclear)
@@ -33,7 +33,7 @@ function(octoclear_add_test_suite name label)
     PROPERTIES LABELS ${label} ENVIRONMENT "OCTOCLEAR_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-foreach(module world_model perception motion tamp apps)
+foreach(module world_model perception motion pddl tamp apps)
   octoclear_add_test_suite(octoclear_${module}_unit_tests unit
     ${CMAKE_CURRENT_SOURCE_DIR}/${module}/unit/*.cpp)
   octoclear_add_test_suite(octoclear_${module}_integration_tests integration
@@ -62,7 +62,7 @@ if(OCTOCLEAR_BUILD_BENCHMARKS)
     get_filename_component(stem ${src} NAME_WE)
     add_executable(${stem} ${src})
     target_link_libraries(${stem} PRIVATE
-      octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp
+      octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp
       octoclear_test_support benchmark::benchmark nlohmann_json::nlohmann_json)
   endforeach()
   add_subdirectory(bench/peer)
@@ -71,8 +71,9 @@ endif()
 # The installed package: every public header compiles on its own with only its module's public
 # usage requirements (no PCL, FCL, OMPL or KDL include paths), none names those libraries, and
 # a consumer builds and runs against `cmake --install` into a temporary prefix.
+# <module>/include/ and, for a library inside another module's folder, <module>/<lib>/include/.
 file(GLOB_RECURSE octoclear_public_headers CONFIGURE_DEPENDS
-     ${OCTOCLEAR_SOURCE_DIR}/*/include/octoclear/*.h)
+     ${OCTOCLEAR_SOURCE_DIR}/*/include/octoclear/*.h ${OCTOCLEAR_SOURCE_DIR}/*/*/include/octoclear/*.h)
 set(header_check_sources)
 foreach(h ${octoclear_public_headers})
   string(REGEX REPLACE "^.*/include/(octoclear/([a-z_]+)/.*)$" "\\1" rel "${h}")
@@ -83,11 +84,24 @@ foreach(h ${octoclear_public_headers})
 endforeach()
 add_library(octoclear_header_check OBJECT ${header_check_sources})
 target_link_libraries(octoclear_header_check PRIVATE
-  octoclear::world_model octoclear::perception octoclear::motion octoclear::tamp)
+  octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp)
 add_test(NAME public_headers_hide_private_dependencies
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/header_scan.cmake)
 set_tests_properties(public_headers_hide_private_dependencies PROPERTIES LABELS unit)
 find_program(OCTOCLEAR_CCACHE ccache)
+# Each library target configures, compiles and links on its own with only its declared
+# dependencies, and the dependency closure of each matches the layering (tests/build/). Its
+# build tree sits beside this one (e.g. build-targets-alone/, ignored by git) so that ccache
+# hits the compiles of this build; it is removed at the end. Not in a sanitizer build: the
+# check configures without the sanitizer, so it would repeat the same test.
+if(NOT OCTOCLEAR_SANITIZE)
+  add_test(NAME library_targets_build_alone
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}-targets-alone
+                   -DLAUNCHER=${OCTOCLEAR_CCACHE} -DJOBS=2
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/build/targets_alone.cmake)
+  set_tests_properties(library_targets_build_alone PROPERTIES LABELS unit TIMEOUT 1200)
+endif()
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${OCTOCLEAR_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/install_consumer

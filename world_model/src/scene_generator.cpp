@@ -97,7 +97,7 @@ Shape drawShape(const GeneratorConfig& c, detail::Rng& rng) {
 
 }  // namespace
 
-std::vector<std::string> generatorPresetNames() { return {"default", "paper", "paper-counter", "table1"}; }
+std::vector<std::string> generatorPresetNames() { return {"default", "paper", "paper-counter", "table1", "clutter"}; }
 
 GeneratorConfig generatorPreset(const std::string& name) {
   GeneratorConfig c;
@@ -168,6 +168,7 @@ GeneratorConfig generatorPreset(const std::string& name) {
     c.auto_target_corridor_margin_m = 0.06;
     return c;
   }
+  if (name == "clutter") return clutterPreset();
   std::string known;
   for (const auto& n : generatorPresetNames()) known += (known.empty() ? "" : ", ") + n;
   throw Error("unknown scene preset '" + name + "' (known presets: " + known + ")");
@@ -182,6 +183,7 @@ ShapeType shapeTypeFromName(const std::string& name) {
 std::string shapeTypeName(ShapeType type) { return type == ShapeType::Cylinder ? "cylinder" : "box"; }
 
 Scene generateScene(const GeneratorConfig& c) {
+  if (c.touching_fraction > 0.0 || c.stacked_fraction > 0.0) return generateClutterScene(c);
   checkConfig(c);
   Scene scene;
   scene.table = c.table;

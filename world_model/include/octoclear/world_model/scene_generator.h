@@ -56,9 +56,13 @@ struct GeneratorConfig {
   double auto_target_corridor_margin_m = 0.04;  ///< per side, for the fingers and the forearm
   double robot_standoff_m = kBaseStandoffFromTableEdge_m;  ///< base centre to the near table edge
   Camera camera;                    ///< intrinsics and ranges; X_WC is set to the head camera
+  /// Dense clutter (generateClutterScene): the share of objects placed touching an earlier one
+  /// and the share stacked on an earlier one; both 0 (the default): random placement only.
+  double touching_fraction = 0.0;
+  double stacked_fraction = 0.0;
 };
 
-/// The preset names, in a stable order: "default", "paper", "paper-counter", "table1".
+/// The preset names, in a stable order: "default", "paper", "paper-counter", "table1", "clutter".
 std::vector<std::string> generatorPresetNames();
 
 /// The config of a named preset (see docs/scenes.md for the numbers and why):
@@ -72,6 +76,16 @@ std::vector<std::string> generatorPresetNames();
 ///   blocked from every side-grasp approach from that side (auto_target_approach_yaws_rad).
 /// Throws octoclear::Error for an unknown name, listing the known ones.
 GeneratorConfig generatorPreset(const std::string& name);
+
+/// The "clutter" preset: generateClutterScene's dense, touching and stacked household objects
+/// (docs/scenes.md, "Why `clutter`").
+GeneratorConfig clutterPreset();
+
+/// Dense clutter, for perception: each object in turn is stacked on an earlier object
+/// (stacked_fraction; its `support_id` set), placed touching an earlier one (touching_fraction;
+/// footprints 0.5-2 mm apart) or placed at random min_gap_m away from the rest. Same rules,
+/// errors and determinism as generateScene, which calls it when either fraction is > 0.
+Scene generateClutterScene(const GeneratorConfig& config);
 
 /// Parses "cylinder" / "box" (case-sensitive). Throws octoclear::Error otherwise.
 ShapeType shapeTypeFromName(const std::string& name);

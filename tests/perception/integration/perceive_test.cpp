@@ -247,6 +247,52 @@ TEST(PerceiveRecorded, MosdSampleSegmentsLabelledParts) {
   }
 }
 
+// Stacks: learn22's three boxes form a chain (box 2 on the table, box 1 on box 2, box 0 on
+// box 1), learn41's upper bowl rests on the lower one; each upper object's shape starts at its
+// support's top. Containers: learn34's bowl and learn39's two cups are each one object (their
+// insides joined to their walls), so every labelled object is found.
+TEST(PerceiveRecorded, StacksGetTheirSupportAndContainersStayWhole) {
+  const auto dir = test::realDatasetsDir() / "mosd" / "learn";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no recorded clouds at " << dir;
+  auto supportOf = [](const world_model::Scene& s, int id) {
+    const auto* o = s.findObject(id);
+    return o && o->support_id ? *o->support_id : -1;
+  };
+  auto restsOnItsSupport = [](const world_model::Scene& s, int id) {
+    const auto* o = s.findObject(id);
+    const auto* below = s.findObject(*o->support_id);
+    const double bottom = o->X_WO.translation().z() - 0.5 * o->shape.height_m;
+    return std::abs(bottom - (below->X_WO.translation().z() + 0.5 * below->shape.height_m)) < 0.005;
+  };
+  {
+    const auto r = perceive(world_model::loadCloud(dir / "learn22.pcd"), PerceptionConfig{});
+    ASSERT_EQ(r.status, PerceptionStatus::Ok);
+    ASSERT_EQ(r.scene.objects.size(), 3u);
+    EXPECT_EQ(supportOf(r.scene, 2), -1);
+    EXPECT_EQ(supportOf(r.scene, 1), 2);
+    EXPECT_EQ(supportOf(r.scene, 0), 1);
+    EXPECT_TRUE(restsOnItsSupport(r.scene, 0));
+    EXPECT_TRUE(restsOnItsSupport(r.scene, 1));
+  }
+  {
+    const auto r = perceive(world_model::loadCloud(dir / "learn41.pcd"), PerceptionConfig{});
+    ASSERT_EQ(r.status, PerceptionStatus::Ok);
+    ASSERT_EQ(r.scene.objects.size(), 2u);
+    EXPECT_EQ(supportOf(r.scene, 0), 1);
+    EXPECT_EQ(supportOf(r.scene, 1), -1);
+    EXPECT_TRUE(restsOnItsSupport(r.scene, 0));
+  }
+  for (const char* name : {"learn34.pcd", "learn39.pcd"}) {
+    const PointCloud cloud = world_model::loadCloud(dir / name);
+    const auto r = perceive(cloud, PerceptionConfig{});
+    ASSERT_EQ(r.status, PerceptionStatus::Ok) << name;
+    const auto o = scoreSegmentation(gtLabels(cloud), r.labels, GtScheme::MosdObjects, 50);
+    ASSERT_FALSE(o.objects.empty()) << name;
+    for (const auto& m : o.objects) EXPECT_TRUE(m.found) << name << ": object " << m.gt_label << " IoU " << m.iou;
+    EXPECT_EQ(o.over_segmented, 0) << name;
+  }
+}
+
 TEST(PerceiveRecorded, FloorSupportedObjectsAreFoundOnTheFloor) {
   const auto f = test::realDatasetsDir() / "pcl-data" / "milk_cartoon_all_small_clorox.pcd";
   if (!std::filesystem::exists(f)) GTEST_SKIP() << "no recorded cloud " << f;

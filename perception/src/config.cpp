@@ -112,6 +112,8 @@ const std::map<std::string, Setter>& fields() {
       {"map_resolution_m", num(&PerceptionConfig::map_resolution_m)},
       {"map_margin_m", num(&PerceptionConfig::map_margin_m)},
       {"fill_object_volumes", boolean(&PerceptionConfig::fill_object_volumes)},
+      {"strict_convexity", boolean(&PerceptionConfig::strict_convexity)},
+      {"handle_lift_evidence", boolean(&PerceptionConfig::handle_lift_evidence)},
       {"robot_standoff_m", num(&PerceptionConfig::robot_standoff_m)},
   };
   return f;

@@ -550,6 +550,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   // camera frame, and which way is "image up" (a camera looks down on its table).
   bool camera_frame = false;
   world_model::Camera camera;
+  double fx_signed = 0.0, fy_signed = 0.0;  // u = fx_signed x / z + cx (camera_frame only)
   Vec3 image_up_S = Vec3::Zero();
   if (organized) {
     double sxx = 0, sx = 0, su = 0, sxu = 0, n = 0, syy = 0, sy = 0, sv = 0, syv = 0;
@@ -581,6 +582,8 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
     err /= std::max(1, m);
     if (std::isfinite(err) && err < 2.0 && std::isfinite(fx) && std::isfinite(fy)) {
       camera_frame = true;
+      fx_signed = fx;
+      fy_signed = fy;
       camera.width_px = static_cast<int>(cloud.width);
       camera.height_px = static_cast<int>(cloud.height);
       camera.fx = std::abs(fx);
@@ -1051,12 +1054,19 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       if (patch_of[a] != pa) std::swap(a, b);
       Vec3 ca, na, cb, nb;
       if (localStats(a, pa, ca, na) < 4 || localStats(b, pb, cb, nb) < 4) continue;
+      const Vec3 d = (ca - cb).normalized();
+      const double bend = (na - nb).dot(d);  // > 0 convex, < 0 concave
       if (na.dot(nb) > cos_tol) {
-        ++convex;  // smooth continuation
+        // Nearly parallel: a smooth continuation, unless it bends the concave way (a can
+        // touching a box's face meets it at a shallow valley).
+        if (cfg.strict_convexity && bend < 0.0) ++concave; else ++convex;
         continue;
       }
-      const Vec3 d = (ca - cb).normalized();
-      if ((na - nb).dot(d) > 0.0) ++convex; else ++concave;
+      // Convex: each side's centre lies behind the other side's tangent plane. An occluding
+      // edge in front of the surface behind it, or a face stepping out over another, passes
+      // the summed test with one side in front of the other's plane.
+      const bool behind = !cfg.strict_convexity || (d.dot(nb) <= 0.0 && d.dot(na) >= 0.0);
+      if (bend > 0.0 && behind) ++convex; else ++concave;
     }
     if (convex > 0 && convex >= 2 * concave) suf.unite(pa, pb);
   }
@@ -1211,6 +1221,40 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       }
       std::sort(parts.begin(), parts.end());
       UnionFind puf(nc);
+      // Whether segment `self` is lifted because something hides or carries its bottom rather
+      // than hanging from `by` (roots): for at least half of its points within 1 cm of its
+      // 5th-percentile height, the pixel where the point 3 cm lower (never below
+      // object_min_height_m) would be seen shows another segment: `by` at least 2 cm nearer
+      // the sensor (`self` stands behind `by`, which hides its lower part), or a third one
+      // (`self` rests on it or stands behind it). Below a handle the sensor sees the table or
+      // its body. Needs the camera's pixels (an organized cloud in an optical frame); false
+      // otherwise.
+      auto hiddenBelowBy = [&](const std::vector<int>& members, int self, int by) {
+        if (!camera_frame || members.empty()) return false;
+        std::vector<double> z;
+        z.reserve(members.size());
+        for (int k : members) z.push_back(PW[cand[k]].z());
+        const double z_low = percentile(z, 0.05);
+        const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+        int low = 0, hidden = 0;
+        const std::size_t stride = std::max<std::size_t>(1, members.size() / 400);
+        for (std::size_t m = 0; m < members.size(); m += stride) {
+          const Vec3& p_W = PW[cand[members[m]]];
+          if (p_W.z() > z_low + 0.01) continue;
+          ++low;
+          const Vec3 q_S = X_SW * Vec3(p_W.x(), p_W.y(), std::max(cfg.object_min_height_m, p_W.z() - 0.03));
+          if (!(q_S.z() > 1e-3)) continue;
+          const int u = static_cast<int>(std::lround(fx_signed * q_S.x() / q_S.z() + camera.cx));
+          const int v = static_cast<int>(std::lround(fy_signed * q_S.y() / q_S.z() + camera.cy));
+          if (u < 0 || v < 0 || u >= w || v >= h) continue;
+          const int j = cand_of[v * w + u];
+          if (j < 0) continue;
+          const int seen = puf.find(seg_of[j]);
+          if (seen == self) continue;
+          if (seen != by || (P[cand[j]] - origin_S).norm() < (q_S - origin_S).norm() - 0.02) ++hidden;
+        }
+        return low > 0 && 2 * hidden >= low;
+      };
       std::map<int, int> psize;
       for (const auto& [root, st] : stats) psize[root] = st.n;
       std::map<int, std::vector<int>> pmembers = segs;  // members per current root
@@ -1239,6 +1283,16 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
           // another rests on its top and stays apart.
           if (!a.part_like) {
             if (a.z_low > o.z_high - 0.03) continue;
+            // Lifted beyond the noise: the lowest points of an object standing on the table
+            // come out up to about 2 sigma higher than attach_min_lift_m at long range.
+            if (cfg.handle_lift_evidence) {
+              std::vector<double> range;
+              for (std::size_t m = 0; m < members.size(); m += stride) range.push_back((P[cand[members[m]]] - origin_S).norm());
+              if (a.z_low < cfg.attach_min_lift_m + 2.0 * kinectSigma(percentile(range, 0.5))) continue;
+            }
+            // Lifted because hidden: an object standing behind the other, whose lower part the
+            // other hides, is no handle of it.
+            if (cfg.handle_lift_evidence && hiddenBelowBy(members, self, other)) continue;
             // Beside, not inside: most of its points outside the circle fitted to the other's
             // footprint (a handle sticks out of the body; a cup's inside lies within its wall).
             std::vector<Vec2> body;

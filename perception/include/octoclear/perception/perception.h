@@ -63,6 +63,9 @@ struct PerceptionConfig {
   double neighbour_distance_per_m2 = 0.006; ///< + this * range^2 (noise grows with range)
   double smooth_angle_deg = 8.0;          ///< neighbours connect when normals differ less
   double convex_tolerance_deg = 12.0;     ///< patches merge when convex or this near parallel
+  /// Convex only when each side lies behind the other's tangent plane and near-parallel sides
+  /// do not bend concavely (touching objects, occluding edges); false: the summed LCCP test.
+  bool strict_convexity = true;
   int min_patch_points = 30;              ///< smaller patches join their best neighbour
   double max_curvature = 0.04;            ///< points more curved (PCA, 0..1/3) are creases
   int junction_depth = 4;                 ///< graph steps around a junction judged for convexity
@@ -81,6 +84,11 @@ struct PerceptionConfig {
   double part_max_extent_m = 0.06;        ///< "small": its largest extent (4 sigma, 3D) is below this (a 4-5 cm cap)
   double part_touch_distance_m = 0.03;    ///< "touch" for parts (bridges stereo gaps at a handle)
   double part_footprint_margin_m = 0.04;  ///< beside the footprint: within this of its radius
+  /// A lifted segment that is neither small nor thin joins as a handle only when its bottom
+  /// is lifted by more than attach_min_lift_m + 2 sigma of the Kinect noise at its range and
+  /// the sensor's view below it is not blocked by the body (it stands behind it) or by a third
+  /// segment (it rests on one). false: the lift and side tests alone.
+  bool handle_lift_evidence = true;
   /// The inside of an open container (a cup's inner wall seen over its rim): a segment that
   /// floats (attach_min_lift_m), whose top is at most inside_wall_top_tolerance_m above the
   /// top of a segment standing on the table that it touches, and whose points lie on one

@@ -183,7 +183,7 @@ ShapeType shapeTypeFromName(const std::string& name) {
 std::string shapeTypeName(ShapeType type) { return type == ShapeType::Cylinder ? "cylinder" : "box"; }
 
 Scene generateScene(const GeneratorConfig& c) {
-  if (c.touching_fraction > 0.0 || c.stacked_fraction > 0.0) return generateClutterScene(c);
+  if (!(c.touching_fraction == 0.0 && c.stacked_fraction == 0.0)) return generateClutterScene(c);
   checkConfig(c);
   Scene scene;
   scene.table = c.table;

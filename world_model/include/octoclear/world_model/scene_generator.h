@@ -84,7 +84,7 @@ GeneratorConfig clutterPreset();
 /// Dense clutter, for perception: each object in turn is stacked on an earlier object
 /// (stacked_fraction; its `support_id` set), placed touching an earlier one (touching_fraction;
 /// footprints 0.5-2 mm apart) or placed at random min_gap_m away from the rest. Same rules,
-/// errors and determinism as generateScene, which calls it when either fraction is > 0.
+/// errors and determinism as generateScene, which calls it when either fraction is not 0.
 Scene generateClutterScene(const GeneratorConfig& config);
 
 /// Parses "cylinder" / "box" (case-sensitive). Throws octoclear::Error otherwise.

@@ -1062,10 +1062,11 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
         if (cfg.strict_convexity && bend < 0.0) ++concave; else ++convex;
         continue;
       }
-      // Convex: each side's centre lies behind the other side's tangent plane. An occluding
-      // edge in front of the surface behind it, or a face stepping out over another, passes
-      // the summed test with one side in front of the other's plane.
-      const bool behind = !cfg.strict_convexity || (d.dot(nb) <= 0.0 && d.dot(na) >= 0.0);
+      // Convex: each side's centre lies behind the other side's tangent plane, to within the
+      // sensor's noise at that range. An occluding edge in front of the surface behind it, or
+      // a face stepping out over another, passes the summed test with one side in front.
+      const double in_front_m = std::max((ca - cb).dot(nb), (cb - ca).dot(na));
+      const bool behind = !cfg.strict_convexity || in_front_m <= kinectSigma((ca - origin_S).norm());
       if (bend > 0.0 && behind) ++convex; else ++concave;
     }
     if (convex > 0 && convex >= 2 * concave) suf.unite(pa, pb);

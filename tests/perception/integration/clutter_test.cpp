@@ -1,0 +1,52 @@
+// Perception in dense clutter: the generator's `clutter` scenes (touching, stacked and partly
+// hidden cylinders and boxes) rendered with the Kinect noise model.
+#include <gtest/gtest.h>
+
+#include "octoclear/perception/evaluation.h"
+#include "octoclear/perception/perception.h"
+#include "octoclear/world_model/depth_camera.h"
+#include "octoclear/world_model/scene_generator.h"
+
+namespace octoclear::perception {
+namespace {
+
+// Objects with at least 200 visible points, and those of them found (IoU >= 0.5), over the
+// 30-object clutter scenes of seeds 1-3 (the seeds the rules were tuned on).
+std::pair<int, int> foundInClutter(const PerceptionConfig& cfg) {
+  int objects = 0, found = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    world_model::GeneratorConfig g = world_model::generatorPreset("clutter");
+    g.objects = 30;
+    g.seed = seed;
+    const world_model::Scene gt = world_model::generateScene(g);
+    world_model::DepthCameraConfig camera;
+    camera.seed = seed;
+    const world_model::PointCloud cloud = world_model::renderDepthCloud(gt, camera);
+    const PerceptionResult r = perceive(cloud, cfg);
+    EXPECT_EQ(r.status, PerceptionStatus::Ok);
+    std::vector<std::int32_t> labels;
+    for (const auto& p : cloud.points) labels.push_back(p.label);
+    const SegmentationScore s = scoreSegmentation(labels, r.labels, GtScheme::Objects, 200);
+    for (const auto& m : s.objects) {
+      ++objects;
+      found += m.found ? 1 : 0;
+    }
+  }
+  return {objects, found};
+}
+
+TEST(PerceiveClutter, TouchingAndHiddenObjectsStayApart) {
+  const auto [objects, found] = foundInClutter(PerceptionConfig{});
+  ASSERT_GT(objects, 60);
+  EXPECT_GE(found, 0.8 * objects) << found << " of " << objects;
+  // The strict convexity test and the evidence for handles are what keeps them apart.
+  PerceptionConfig loose;
+  loose.strict_convexity = false;
+  loose.handle_lift_evidence = false;
+  const auto [objects_loose, found_loose] = foundInClutter(loose);
+  EXPECT_EQ(objects_loose, objects);
+  EXPECT_LT(found_loose, found);
+}
+
+}  // namespace
+}  // namespace octoclear::perception

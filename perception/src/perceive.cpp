@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <ctime>
 #include <map>
 #include <cstdio>
@@ -1625,6 +1626,16 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       if (b.shape.type == world_model::ShapeType::Cylinder) return Vec2(q.x(), q.y()).norm() <= b.shape.radius_m + grow;
       return std::abs(q.x()) <= 0.5 * b.shape.size_x_m + grow && std::abs(q.y()) <= 0.5 * b.shape.size_y_m + grow;
     };
+    // Whether object `b` already rests, directly or through others, on object `a` (ids are
+    // the indices here): `a` resting on `b` would close a cycle.
+    auto restsOn = [&](std::size_t b, std::size_t a) {
+      std::optional<int> s = R.scene.objects[b].support_id;
+      for (std::size_t steps = 0; s && steps <= n_obj; ++steps) {
+        if (static_cast<std::size_t>(*s) == a) return true;
+        s = R.scene.objects[static_cast<std::size_t>(*s)].support_id;
+      }
+      return false;
+    };
     for (std::size_t a : order) {
       if (z_low[a] < cfg.stack_min_lift_m) continue;
       auto& oa = R.scene.objects[a];
@@ -1633,7 +1644,7 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       int best = -1;
       double best_gap = 1e9;
       for (std::size_t b = 0; b < n_obj; ++b) {
-        if (b == a) continue;
+        if (b == a || restsOn(b, a)) continue;
         const auto& ob = R.scene.objects[b];
         const double top_b = ob.X_WO.translation().z() + 0.5 * ob.shape.height_m;
         const double gap = z_low[a] - top_b;
@@ -1714,6 +1725,11 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       }
       if (best >= 0) joins[a] = best;
     }
+    // A sliver may join an object that later joins a larger one: each joins the end of its
+    // chain (sizes grow strictly along a chain, so it ends).
+    for (std::size_t id = 0; id < n_obj; ++id)
+      while (joins[id] >= 0 && joins[static_cast<std::size_t>(joins[id])] >= 0)
+        joins[id] = joins[static_cast<std::size_t>(joins[id])];
     if (std::any_of(joins.begin(), joins.end(), [](int j) { return j >= 0; })) {
       // Renumber: the joined ones leave, the others keep their order.
       std::vector<int> new_id(n_obj, -1);

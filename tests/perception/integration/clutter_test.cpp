@@ -50,3 +50,29 @@ TEST(PerceiveClutter, TouchingAndHiddenObjectsStayApart) {
 
 }  // namespace
 }  // namespace octoclear::perception
+
+namespace octoclear::perception {
+namespace {
+
+// With junction merges off every patch is its own segment, and many lifted scraps lie over
+// larger ones: a rim sliver may join a segment that itself joins a larger one. Each then joins
+// the end of the chain (this used to index a removed object and crash).
+TEST(PerceiveClutter, ChainsOfRimSliversJoinTheirLastHost) {
+  world_model::GeneratorConfig g = world_model::generatorPreset("clutter");
+  g.objects = 15;
+  g.seed = 3;
+  const world_model::Scene gt = world_model::generateScene(g);
+  world_model::DepthCameraConfig camera;
+  camera.seed = 3;
+  PerceptionConfig cfg;
+  cfg.min_junction_edges = 1000;
+  const PerceptionResult r = perceive(world_model::renderDepthCloud(gt, camera), cfg);
+  ASSERT_EQ(r.status, PerceptionStatus::Ok);
+  for (const auto& o : r.scene.objects) {
+    EXPECT_GE(o.id, 0);
+    if (o.support_id) EXPECT_NE(r.scene.findObject(*o.support_id), nullptr);
+  }
+}
+
+}  // namespace
+}  // namespace octoclear::perception

@@ -12,7 +12,7 @@ SECONDS_PER_TARGET="${1:-60}"
 shift || true
 BUILD="${OCTOCLEAR_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
 CXX_FUZZ="${OCTOCLEAR_FUZZ_CXX:-clang++-14}"
-ALL=(fuzz_pcd fuzz_ply fuzz_scene fuzz_perception_config fuzz_robot_config fuzz_pddl)
+ALL=(fuzz_pcd fuzz_ply fuzz_scene fuzz_perception_config fuzz_robot_config fuzz_pddl fuzz_plan)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
 command -v "$CXX_FUZZ" >/dev/null || { echo "fuzz.sh: $CXX_FUZZ not found; run scripts/install-deps.sh --fuzz" >&2; exit 2; }

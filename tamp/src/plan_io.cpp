@@ -1,18 +1,17 @@
 #include "octoclear/tamp/plan_io.h"
 
 #include <cmath>
+#include <cstdint>
 #include <iomanip>
+#include <limits>
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 #include <set>
 #include <sstream>
 
 #include "octoclear/tamp/problem.h"
-#include "octoclear/world_model/atomic_file.h"
-#include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
-#include "octoclear/world_model/png_writer.h"
+#include "octoclear/world_model/file_guard.h"
+#include "octoclear/world_model/scene_io.h"
 
 namespace octoclear::tamp {
 namespace {
@@ -51,7 +50,9 @@ ordered_json stateJson(const WorldState& w) {
   return j;
 }
 
-// Reading, with errors that name the field.
+// Reading, with errors that name the field. Every value is checked for its type and range
+// before it is converted, so that no JSON library exception and no out-of-range conversion
+// escapes: a malformed plan.json is an octoclear::Error naming the file and the field.
 struct Reader {
   std::string source;
   [[noreturn]] void bad(const std::string& where, const std::string& what) const {
@@ -61,9 +62,73 @@ struct Reader {
     if (!j.is_object() || !j.contains(key)) bad(where, std::string("missing field \"") + key + "\"");
     return j.at(key);
   }
+  /// The field `key` of object `j`, or nullptr when it is absent (`j` must be an object).
+  const nlohmann::json* opt(const nlohmann::json& j, const char* key, const std::string& where) const {
+    if (!j.is_object()) bad(where, "expected an object");
+    const auto it = j.find(key);
+    return it == j.end() ? nullptr : &*it;
+  }
+  const nlohmann::json& array(const nlohmann::json& j, const std::string& where, const char* what) const {
+    if (!j.is_array()) bad(where, std::string("expected an array of ") + what);
+    return j;
+  }
   double num(const nlohmann::json& j, const std::string& where) const {
     if (!j.is_number()) bad(where, "expected a number");
     return j.get<double>();
+  }
+  /// A coordinate in W (or a distance), metres: within the scenes' own bound.
+  double coordinate(const nlohmann::json& j, const std::string& where) const {
+    const double v = num(j, where);
+    if (!(std::abs(v) <= world_model::kMaxSceneExtentM))
+      bad(where, "the coordinate " + fmt(v) + " m is beyond +-" + fmt(world_model::kMaxSceneExtentM) + " m");
+    return v;
+  }
+  /// A joint value or an angle (radians or metres): within +-kMaxPlanJointValue.
+  double joint(const nlohmann::json& j, const std::string& where) const {
+    const double v = num(j, where);
+    if (!(std::abs(v) <= kMaxPlanJointValue))
+      bad(where, "the value " + fmt(v) + " is beyond +-" + fmt(kMaxPlanJointValue) + " (a joint value or an angle)");
+    return v;
+  }
+  /// A unit-free part of a quaternion: any finite number (the quaternion is normalised).
+  double component(const nlohmann::json& j, const std::string& where) const {
+    const double v = num(j, where);
+    if (!(std::abs(v) <= 1e6)) bad(where, "the quaternion component " + fmt(v) + " is beyond +-1e6");
+    return v;
+  }
+  /// An integer within [lo, hi] (Int is a signed type of at most 64 bits).
+  template <class Int>
+  Int integer(const nlohmann::json& j, const std::string& where, Int lo = std::numeric_limits<Int>::min(),
+              Int hi = std::numeric_limits<Int>::max()) const {
+    if (!j.is_number_integer()) bad(where, "expected an integer");
+    bool in_range = false;
+    if (j.is_number_unsigned()) {
+      in_range = hi >= 0 && j.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi);
+    } else {
+      const std::int64_t v = j.get<std::int64_t>();
+      in_range = v >= static_cast<std::int64_t>(lo) && v <= static_cast<std::int64_t>(hi);
+    }
+    if (!in_range) bad(where, j.dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return static_cast<Int>(j.get<std::int64_t>());
+  }
+  /// An optional counter of the statistics (0 when absent).
+  template <class Int>
+  Int count(const nlohmann::json& j, const char* key, const std::string& where, Int absent = 0) const {
+    const auto* v = opt(j, key, where);
+    return v ? integer<Int>(*v, where + "." + key) : absent;
+  }
+  std::string str(const nlohmann::json& j, const std::string& where) const {
+    if (!j.is_string()) bad(where, "expected a string");
+    return j.get<std::string>();
+  }
+  bool boolean(const nlohmann::json& j, const std::string& where) const {
+    if (!j.is_boolean()) bad(where, "expected true or false");
+    return j.get<bool>();
+  }
+  std::vector<std::string> strings(const nlohmann::json& j, const std::string& where) const {
+    std::vector<std::string> out;
+    for (const auto& s : array(j, where, "strings")) out.push_back(str(s, where));
+    return out;
   }
   Pose pose(const nlohmann::json& j, const std::string& where) const {
     const auto& p = at(j, "position", where);
@@ -71,60 +136,65 @@ struct Reader {
     if (!p.is_array() || p.size() != 3) bad(where + ".position", "expected [x, y, z]");
     if (!q.is_array() || q.size() != 4) bad(where + ".quaternion_wxyz", "expected [w, x, y, z]");
     Pose X = Pose::Identity();
-    X.translation() = Vec3(num(p[0], where), num(p[1], where), num(p[2], where));
-    Eigen::Quaterniond quat(num(q[0], where), num(q[1], where), num(q[2], where), num(q[3], where));
-    if (quat.norm() < 1e-9) bad(where + ".quaternion_wxyz", "zero quaternion");
+    const std::string wp = where + ".position", wq = where + ".quaternion_wxyz";
+    X.translation() = Vec3(coordinate(p[0], wp), coordinate(p[1], wp), coordinate(p[2], wp));
+    Eigen::Quaterniond quat(component(q[0], wq), component(q[1], wq), component(q[2], wq), component(q[3], wq));
+    if (quat.norm() < 1e-9) bad(wq, "zero quaternion");
     X.linear() = quat.normalized().toRotationMatrix();
     return X;
   }
   Pose2D pose2(const nlohmann::json& j, const std::string& where) const {
-    return Pose2D{num(at(j, "x", where), where + ".x"), num(at(j, "y", where), where + ".y"),
-                  num(at(j, "yaw", where), where + ".yaw")};
+    return Pose2D{coordinate(at(j, "x", where), where + ".x"), coordinate(at(j, "y", where), where + ".y"),
+                  joint(at(j, "yaw", where), where + ".yaw")};
+  }
+  std::vector<double> configuration(const nlohmann::json& j, const std::string& where) const {
+    std::vector<double> v;
+    for (const auto& x : array(j, where, "joint values")) v.push_back(joint(x, where));
+    return v;
   }
   ArmTrajectory arm(const nlohmann::json& j, const std::string& where) const {
     ArmTrajectory t;
-    if (!j.is_array()) bad(where, "expected an array of configurations");
-    for (const auto& q : j) {
-      if (!q.is_array()) bad(where, "expected each configuration as an array of numbers");
-      std::vector<double> v;
-      for (const auto& x : q) v.push_back(num(x, where));
-      t.waypoints.push_back(v);
-    }
+    for (const auto& q : array(j, where, "configurations")) t.waypoints.push_back(configuration(q, where));
     return t;
   }
   BaseTrajectory base(const nlohmann::json& j, const std::string& where) const {
     BaseTrajectory t;
-    if (!j.is_array()) bad(where, "expected an array of [x, y, yaw]");
-    for (const auto& p : j) {
+    for (const auto& p : array(j, where, "[x, y, yaw]")) {
       if (!p.is_array() || p.size() != 3) bad(where, "expected [x, y, yaw]");
-      t.waypoints.push_back({num(p[0], where), num(p[1], where), num(p[2], where)});
+      t.waypoints.push_back({coordinate(p[0], where), coordinate(p[1], where), joint(p[2], where)});
     }
     return t;
   }
   void contact(const nlohmann::json& x, const char* key, const std::string& where, ArmTrajectory& t) const {
-    if (!x.contains(key)) return;
-    const auto& c = x.at(key);
-    if (!c.is_array() || c.size() != 2 || !c[0].is_number_integer() || !c[1].is_number_integer())
+    const auto* c = opt(x, key, where);
+    if (!c) return;
+    if (!c->is_array() || c->size() != 2 || !(*c)[0].is_number_integer() || !(*c)[1].is_number_integer())
       bad(where + "." + key, "expected [begin, end] waypoint indices");
-    t.contact_begin = c[0].get<int>();
-    t.contact_end = c[1].get<int>();
+    t.contact_begin = integer<int>((*c)[0], where + "." + key);
+    t.contact_end = integer<int>((*c)[1], where + "." + key);
+  }
+  int objectId(const nlohmann::json& j, const std::string& where) const {
+    return integer<int>(j, where, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
   }
   WorldState state(const nlohmann::json& j, const std::string& where) const {
     WorldState w;
     w.base = pose2(at(j, "base", where), where + ".base");
-    for (const auto& x : at(j, "arm_q", where)) w.arm_q.push_back(num(x, where + ".arm_q"));
+    w.arm_q = configuration(at(j, "arm_q", where), where + ".arm_q");
     const auto& h = at(j, "held", where);
     if (!h.is_null()) {
-      if (!h.is_number_integer()) bad(where + ".held", "expected an object id or null");
-      w.held_id = h.get<int>();
+      w.held_id = objectId(h, where + ".held");
       w.X_GO = pose(at(j, "X_GO", where), where + ".X_GO");
     }
-    for (const auto& o : at(j, "objects", where)) {
-      const auto& id = at(o, "id", where + ".objects");
-      if (!id.is_number_integer()) bad(where + ".objects.id", "expected an integer");
-      w.X_WO[id.get<int>()] = pose(at(o, "pose", where + ".objects"), where + ".objects[" + std::to_string(id.get<int>()) + "]");
+    for (const auto& o : array(at(j, "objects", where), where + ".objects", "objects")) {
+      const int id = objectId(at(o, "id", where + ".objects"), where + ".objects.id");
+      w.X_WO[id] = pose(at(o, "pose", where + ".objects"), where + ".objects[" + std::to_string(id) + "]");
     }
     return w;
+  }
+  static std::string fmt(double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
   }
 };
 
@@ -219,42 +289,40 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   return j.dump(2) + "\n";
 }
 
-PlanResult planFromJson(const std::string& text, const std::string& source) {
-  Reader rd{source};
-  nlohmann::json j;
-  checkJsonText(text, source);
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(source + ": not valid JSON: " + e.what());
-  }
+namespace {
+
+PlanResult readPlan(const nlohmann::json& j, const Reader& rd) {
   const auto& fmt = rd.at(j, "format", "top level");
   if (!fmt.is_string() || fmt.get<std::string>() != kPlanFormat)
     rd.bad("format", std::string("expected \"") + kPlanFormat + "\"");
   PlanResult p;
-  const std::string status = rd.at(j, "status", "top level").get<std::string>();
+  const std::string status = rd.str(rd.at(j, "status", "top level"), "status");
   bool known = false;
-  for (PlanStatus s : {PlanStatus::Success, PlanStatus::TargetUnreachable, PlanStatus::ObstacleUnreachable,
-                       PlanStatus::NoClearanceLocation, PlanStatus::TaskPlannerFailed, PlanStatus::BudgetExhausted,
-                       PlanStatus::ReplanLimit, PlanStatus::MotionFailed})
+  for (PlanStatus s : kAllPlanStatuses)
     if (status == toString(s)) {
       p.status = s;
       known = true;
     }
   if (!known) rd.bad("status", "unknown status \"" + status + "\"");
-  if (j.contains("reason")) p.reason = j["reason"].get<std::string>();
-  p.method = methodFromString(rd.at(j, "method", "top level").get<std::string>());
-  if (j.contains("motion")) p.motion_name = j["motion"].get<std::string>();
-  p.target_id = rd.at(j, "target", "top level").get<int>();
-  if (j.contains("seed")) p.seed = j["seed"].get<std::uint64_t>();
+  if (const auto* r = rd.opt(j, "reason", "top level")) p.reason = rd.str(*r, "reason");
+  try {
+    p.method = methodFromString(rd.str(rd.at(j, "method", "top level"), "method"));
+  } catch (const Error& e) {
+    rd.bad("method", e.what());
+  }
+  if (const auto* m = rd.opt(j, "motion", "top level")) p.motion_name = rd.str(*m, "motion");
+  p.target_id = rd.objectId(rd.at(j, "target", "top level"), "target");
+  if (const auto* s = rd.opt(j, "seed", "top level")) {
+    if (!s->is_number_unsigned()) rd.bad("seed", "expected an unsigned 64-bit integer");
+    p.seed = s->get<std::uint64_t>();
+  }
   p.initial = rd.state(rd.at(j, "initial_state", "top level"), "initial_state");
-  const auto& acts = rd.at(j, "actions", "top level");
-  if (!acts.is_array()) rd.bad("actions", "expected an array");
+  const auto& acts = rd.array(rd.at(j, "actions", "top level"), "actions", "actions");
   for (std::size_t i = 0; i < acts.size(); ++i) {
     const auto& x = acts[i];
     const std::string where = "actions[" + std::to_string(i) + "]";
     PlanAction a;
-    a.name = rd.at(x, "name", where).get<std::string>();
+    a.name = rd.str(rd.at(x, "name", where), where + ".name");
     bool kind_ok = false;
     for (ActionKind k : {ActionKind::MoveBase, ActionKind::PickUp, ActionKind::PutDownGeneral, ActionKind::PutDownForClearance})
       if (a.name == toString(k)) {
@@ -262,31 +330,31 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
         kind_ok = true;
       }
     if (!kind_ok) rd.bad(where + ".name", "unknown action \"" + a.name + "\"");
-    for (const auto& s : rd.at(x, "args", where)) a.args.push_back(s.get<std::string>());
-    a.round = x.value("round", 0);
+    a.args = rd.strings(rd.at(x, "args", where), where + ".args");
+    a.round = rd.count<int>(x, "round", where);
     if (a.kind == ActionKind::MoveBase) {
       a.base_from = rd.pose2(rd.at(x, "base_from", where), where + ".base_from");
       a.base_to = rd.pose2(rd.at(x, "base_to", where), where + ".base_to");
       a.base_trajectory = rd.base(rd.at(x, "base_trajectory", where), where + ".base_trajectory");
-      if (x.contains("arm_trajectory")) a.arm_trajectory = rd.arm(x.at("arm_trajectory"), where + ".arm_trajectory");
+      if (const auto* t = rd.opt(x, "arm_trajectory", where)) a.arm_trajectory = rd.arm(*t, where + ".arm_trajectory");
     } else {
-      a.object_id = rd.at(x, "object", where).get<int>();
-      if (a.kind == ActionKind::PutDownForClearance) a.blocked_id = rd.at(x, "blocked_object", where).get<int>();
+      a.object_id = rd.objectId(rd.at(x, "object", where), where + ".object");
+      if (a.kind == ActionKind::PutDownForClearance)
+        a.blocked_id = rd.objectId(rd.at(x, "blocked_object", where), where + ".blocked_object");
       a.base = rd.pose2(rd.at(x, "base", where), where + ".base");
       if (a.kind == ActionKind::PickUp) {
         const auto& g = rd.at(x, "grasp", where);
-        a.grasp_index = rd.at(g, "index", where + ".grasp").get<int>();
-        a.grasp_kind = rd.at(g, "kind", where + ".grasp").get<std::string>();
+        a.grasp_index = rd.integer<int>(rd.at(g, "index", where + ".grasp"), where + ".grasp.index");
+        a.grasp_kind = rd.str(rd.at(g, "kind", where + ".grasp"), where + ".grasp.kind");
         a.X_OG = rd.pose(rd.at(g, "X_OG", where + ".grasp"), where + ".grasp.X_OG");
       } else {
         a.X_WO_put = rd.pose(rd.at(x, "put_down_pose", where), where + ".put_down_pose");
-        if (x.contains("put_down_region")) {
-          if (!x.at("put_down_region").is_string())
-            throw Error(source + ": " + where + ".put_down_region: expected a string");
+        if (const auto* r = rd.opt(x, "put_down_region", where)) {
           try {
-            a.put_down_region = putDownRegionFromString(x.at("put_down_region").get<std::string>());
+            a.put_down_region = putDownRegionFromString(rd.str(*r, where + ".put_down_region"));
           } catch (const Error& e) {
-            throw Error(source + ": " + where + ".put_down_region: " + e.what());
+            if (!r->is_string()) throw;
+            rd.bad(where + ".put_down_region", e.what());
           }
         }
         a.retreat_trajectory = rd.arm(rd.at(x, "retreat_trajectory", where), where + ".retreat_trajectory");
@@ -295,69 +363,99 @@ PlanResult planFromJson(const std::string& text, const std::string& source) {
       a.X_WG = rd.pose(rd.at(x, "X_WG", where), where + ".X_WG");
       a.arm_trajectory = rd.arm(rd.at(x, "arm_trajectory", where), where + ".arm_trajectory");
       rd.contact(x, "arm_contact", where, a.arm_trajectory);
-      if (x.contains("tcp_path_W"))
-        for (const auto& v : x["tcp_path_W"]) a.tcp_path_W.emplace_back(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+      if (const auto* tcp = rd.opt(x, "tcp_path_W", where)) {
+        const std::string wt = where + ".tcp_path_W";
+        for (const auto& v : rd.array(*tcp, wt, "[x, y, z]")) {
+          if (!v.is_array() || v.size() != 3) rd.bad(wt, "expected [x, y, z]");
+          a.tcp_path_W.emplace_back(rd.coordinate(v[0], wt), rd.coordinate(v[1], wt), rd.coordinate(v[2], wt));
+        }
+      }
     }
     a.after = rd.state(rd.at(x, "state_after", where), where + ".state_after");
     p.actions.push_back(std::move(a));
   }
-  if (j.contains("stats")) {
-    const auto& s = j["stats"];
-    p.stats.obstacles_moved = s.value("obstacles_moved", 0);
-    p.stats.moved_twice_or_more = s.value("moved_twice_or_more", 0);
-    p.stats.obstacle_moves = s.value("obstacle_moves", 0);
-    p.stats.replanning_rounds = s.value("replanning_rounds", 0);
-    p.stats.task_planner_calls = s.value("task_planner_calls", 0);
-    p.stats.motion_planner_calls = s.value("motion_planner_calls", 0L);
-    p.stats.path_reuses = s.value("path_reuses", 0);
-    p.stats.ngr_relaxed = s.value("ngr_relaxed", 0);
-    p.stats.put_down_blockers_learned = s.value("put_down_blockers_learned", 0);
-    p.stats.motion_rejected = s.value("motion_rejected", 0);
-    p.stats.obstruction_rechecks = s.value("obstruction_rechecks", 0);
-    p.stats.cycles_broken = s.value("cycles_broken", 0);
-    p.stats.paths_around_cleared = s.value("paths_around_cleared", 0);
-    p.stats.obstructions_dropped = s.value("obstructions_dropped", 0);
-    p.stats.base_moves_merged = s.value("base_moves_merged", 0);
-    p.stats.grasp_base_queries = s.value("grasp_base_queries", 0);
-    p.stats.grasp_bases_chosen = s.value("grasp_bases_chosen", 0);
-    p.stats.actions = s.value("actions", 0);
-    if (s.contains("time_s")) {
-      const auto& t = s["time_s"];
-      p.stats.task_planning_s = t.value("task_planning", 0.0);
-      p.stats.motion_planning_s = t.value("motion_planning", 0.0);
-      p.stats.pose_generation_s = t.value("pose_generation", 0.0);
-      p.stats.total_s = t.value("total", 0.0);
+  if (const auto* sj = rd.opt(j, "stats", "top level")) {
+    const auto& s = *sj;
+    const std::string w = "stats";
+    PlanStats& t = p.stats;
+    t.obstacles_moved = rd.count<int>(s, "obstacles_moved", w);
+    t.moved_twice_or_more = rd.count<int>(s, "moved_twice_or_more", w);
+    t.obstacle_moves = rd.count<int>(s, "obstacle_moves", w);
+    t.replanning_rounds = rd.count<int>(s, "replanning_rounds", w);
+    t.task_planner_calls = rd.count<int>(s, "task_planner_calls", w);
+    t.motion_planner_calls = rd.count<long>(s, "motion_planner_calls", w);
+    t.path_reuses = rd.count<int>(s, "path_reuses", w);
+    t.ngr_relaxed = rd.count<int>(s, "ngr_relaxed", w);
+    t.put_down_blockers_learned = rd.count<int>(s, "put_down_blockers_learned", w);
+    t.motion_rejected = rd.count<int>(s, "motion_rejected", w);
+    t.obstruction_rechecks = rd.count<int>(s, "obstruction_rechecks", w);
+    t.cycles_broken = rd.count<int>(s, "cycles_broken", w);
+    t.paths_around_cleared = rd.count<int>(s, "paths_around_cleared", w);
+    t.obstructions_dropped = rd.count<int>(s, "obstructions_dropped", w);
+    t.base_moves_merged = rd.count<int>(s, "base_moves_merged", w);
+    t.grasp_base_queries = rd.count<int>(s, "grasp_base_queries", w);
+    t.grasp_bases_chosen = rd.count<int>(s, "grasp_bases_chosen", w);
+    t.actions = rd.count<int>(s, "actions", w);
+    if (const auto* tj = rd.opt(s, "time_s", w)) {
+      const std::string wt = "stats.time_s";
+      auto seconds = [&](const char* key) {
+        const auto* v = rd.opt(*tj, key, wt);
+        return v ? rd.num(*v, wt + "." + key) : 0.0;
+      };
+      t.task_planning_s = seconds("task_planning");
+      t.motion_planning_s = seconds("motion_planning");
+      t.pose_generation_s = seconds("pose_generation");
+      t.total_s = seconds("total");
     }
   }
-  p.time_capped = j.value("time_capped", false);
-  if (j.contains("assumptions"))
-    for (const auto& a : j["assumptions"]) p.assumptions.push_back(a.get<std::string>());
-  if (j.contains("rounds"))
-    for (const auto& r : j["rounds"]) {
+  if (const auto* c = rd.opt(j, "time_capped", "top level")) p.time_capped = rd.boolean(*c, "time_capped");
+  if (const auto* a = rd.opt(j, "assumptions", "top level")) p.assumptions = rd.strings(*a, "assumptions");
+  if (const auto* rs = rd.opt(j, "rounds", "top level"))
+    for (const auto& r : rd.array(*rs, "rounds", "rounds")) {
+      const std::string w = "rounds[" + std::to_string(p.rounds.size()) + "]";
       RoundRecord rr;
-      rr.round = r.value("round", 0);
-      rr.planned_actions = r.value("planned_actions", 0);
-      rr.verified_actions = r.value("verified_actions", 0);
-      rr.outcome = r.value("outcome", std::string());
-      if (r.contains("learned"))
-        for (const auto& f : r["learned"]) rr.learned.push_back(f.get<std::string>());
+      rr.round = rd.count<int>(r, "round", w);
+      rr.planned_actions = rd.count<int>(r, "planned_actions", w);
+      rr.verified_actions = rd.count<int>(r, "verified_actions", w);
+      if (const auto* o = rd.opt(r, "outcome", w)) rr.outcome = rd.str(*o, w + ".outcome");
+      if (const auto* l = rd.opt(r, "learned", w)) rr.learned = rd.strings(*l, w + ".learned");
       p.rounds.push_back(rr);
     }
-  if (j.contains("optimum")) {
-    const auto& x = j["optimum"];
+  if (const auto* oj = rd.opt(j, "optimum", "top level")) {
+    const auto& x = *oj;
+    const std::string w = "optimum";
     OptimumReport o;
-    o.lower_bound = x.value("lower_bound", 0);
-    o.upper_bound = x.value("upper_bound", -1);
-    o.proven = x.value("proven", false);
-    o.closure_objects = x.value("closure_objects", 0);
-    o.alternatives = x.value("alternatives", 0);
-    o.motion_calls = x.value("motion_calls", 0L);
-    o.search_nodes = x.value("search_nodes", 0L);
-    o.certificate_attempts = x.value("certificate_attempts", 0);
-    o.why_not_proven = x.value("why_not_proven", std::string());
+    o.lower_bound = rd.count<int>(x, "lower_bound", w);
+    o.upper_bound = rd.count<int>(x, "upper_bound", w, -1);
+    if (const auto* v = rd.opt(x, "proven", w)) o.proven = rd.boolean(*v, w + ".proven");
+    o.closure_objects = rd.count<int>(x, "closure_objects", w);
+    o.alternatives = rd.count<int>(x, "alternatives", w);
+    o.motion_calls = rd.count<long>(x, "motion_calls", w);
+    o.search_nodes = rd.count<long>(x, "search_nodes", w);
+    o.certificate_attempts = rd.count<int>(x, "certificate_attempts", w);
+    if (const auto* v = rd.opt(x, "why_not_proven", w)) o.why_not_proven = rd.str(*v, w + ".why_not_proven");
     p.optimum = o;
   }
   return p;
+}
+
+}  // namespace
+
+PlanResult planFromJson(const std::string& text, const std::string& source) {
+  const Reader rd{source};
+  checkJsonText(text, source);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(source + ": not valid JSON: " + e.what());
+  }
+  try {
+    return readPlan(j, rd);
+  } catch (const nlohmann::json::exception& e) {
+    // Every field is checked before it is converted; this is a safety net.
+    throw Error(source + ": a field has the wrong type or value: " + e.what());
+  }
 }
 
 std::string planListing(const world_model::Scene& scene, const PlanResult& p, bool include_timing) {
@@ -461,131 +559,6 @@ std::string planListing(const world_model::Scene& scene, const PlanResult& p, bo
   for (const auto& a : p.assumptions) out << "Assumption: " << a << "\n";
   (void)scene;
   return out.str();
-}
-
-void writePlanPicture(const std::filesystem::path& png, const world_model::Scene& scene,
-                      const PlanResult& p, int ppm) {
-  Vec2 lo, hi;
-  supportBounds(scene.table, lo, hi);
-  // Include the robot's base poses.
-  Vec2 vlo = lo - Vec2(0.15, 0.15), vhi = hi + Vec2(0.15, 0.15);
-  const std::vector<world_model::WallBox> walls = world_model::wallBoxes(scene.table);
-  for (const auto& w : walls) {  // the wall's band beside the table (the view clips the rest)
-    const Vec2 c = w.center_W.head<2>(), h = 0.5 * w.size_m.head<2>();
-    vlo = vlo.cwiseMin((c - h).cwiseMax(lo - Vec2(0.15, 0.15)) - Vec2(0.02, 0.02));
-    vhi = vhi.cwiseMax((c + h).cwiseMin(hi + Vec2(0.15, 0.15)) + Vec2(0.02, 0.02));
-  }
-  auto includeBase = [&](const Pose2D& b) {
-    vlo = vlo.cwiseMin(Vec2(b.x - 0.4, b.y - 0.4));
-    vhi = vhi.cwiseMax(Vec2(b.x + 0.4, b.y + 0.4));
-  };
-  includeBase(p.initial.base);
-  for (const auto& a : p.actions) {
-    if (a.kind == ActionKind::MoveBase) includeBase(a.base_to);
-    for (const auto& v : a.tcp_path_W) {  // arm paths, within 1.5 m of the table
-      const Vec2 q = v.head<2>().cwiseMax(lo - Vec2(1.5, 1.5)).cwiseMin(hi + Vec2(1.5, 1.5));
-      vlo = vlo.cwiseMin(q - Vec2(0.05, 0.05));
-      vhi = vhi.cwiseMax(q + Vec2(0.05, 0.05));
-    }
-  }
-  // A picture at most about 8000 pixels on a side, however far the base stands from the table.
-  const double extent_m = std::max(vhi.x() - vlo.x(), vhi.y() - vlo.y());
-  while (ppm > 1 && extent_m * ppm > 8000.0) ppm /= 2;
-  if (!(extent_m * ppm <= 8000.0))
-    throw Error(png.string() + ": the view is " + std::to_string(extent_m) + " m wide; too large to draw");
-  const int W = static_cast<int>(std::ceil((vhi.x() - vlo.x()) * ppm));
-  const int H = static_cast<int>(std::ceil((vhi.y() - vlo.y()) * ppm)) + 40;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  auto px = [&](const Vec2& w) {
-    return cv::Point(static_cast<int>(std::lround((w.x() - vlo.x()) * ppm)),
-                     static_cast<int>(std::lround((vhi.y() - w.y()) * ppm)));
-  };
-  // Table.
-  cv::rectangle(img, px(Vec2(lo.x(), hi.y())), px(Vec2(hi.x(), lo.y())), cv::Scalar(200, 225, 235), cv::FILLED);
-  cv::rectangle(img, px(Vec2(lo.x(), hi.y())), px(Vec2(hi.x(), lo.y())), cv::Scalar(120, 140, 150), 2);
-  // Walls, dark grey.
-  for (const auto& w : walls) {
-    const Vec2 c = w.center_W.head<2>(), h = 0.5 * w.size_m.head<2>();
-    cv::rectangle(img, px(Vec2(c.x() - h.x(), c.y() + h.y())), px(Vec2(c.x() + h.x(), c.y() - h.y())),
-                  cv::Scalar(90, 90, 90), cv::FILLED);
-  }
-  // NGR of the last clearance put-down (or the target's path), shaded blue.
-  const SweptRegion* ngr = nullptr;
-  for (const auto& r : p.put_downs)
-    if (!r.ngr.empty()) ngr = &r.ngr;
-  if (!ngr && !p.target_path.empty()) ngr = &p.target_path;
-  if (ngr) {
-    cv::Mat overlay = img.clone();
-    const double res = ngr->resolutionM();
-    for (int iy = 0; iy < ngr->rows(); ++iy)
-      for (int ix = 0; ix < ngr->cols(); ++ix)
-        if (std::isfinite(ngr->lowestZ(ix, iy))) {
-          const Vec2 c = ngr->cellCentre(ix, iy);
-          cv::rectangle(overlay, px(c + Vec2(-0.5 * res, 0.5 * res)), px(c + Vec2(0.5 * res, -0.5 * res)),
-                        cv::Scalar(230, 160, 110), cv::FILLED);
-        }
-    cv::addWeighted(overlay, 0.45, img, 0.55, 0.0, img);
-  }
-  // Candidates of the last put-down.
-  if (!p.put_downs.empty())
-    for (const auto& c : p.put_downs.back().candidates_W) cv::circle(img, px(c), 3, cv::Scalar(60, 160, 60), cv::FILLED);
-  // Objects.
-  std::set<int> moved;
-  for (const auto& a : p.actions)
-    if (a.kind != ActionKind::MoveBase && a.kind != ActionKind::PickUp) moved.insert(a.object_id);
-  auto drawObject = [&](const world_model::MovableObject& o, const Pose& X, cv::Scalar fill, bool outline_only) {
-    const Footprint f = footprintOf(o.shape, X);
-    const int thick = outline_only ? 2 : cv::FILLED;
-    if (f.type == world_model::ShapeType::Cylinder) {
-      cv::circle(img, px(f.centre_W), static_cast<int>(std::lround(f.radius_m * ppm)), fill, thick, cv::LINE_AA);
-    } else {
-      const double c = std::cos(f.yaw_rad), s = std::sin(f.yaw_rad);
-      std::vector<cv::Point> pts;
-      for (auto [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}})
-        pts.push_back(px(f.centre_W + Vec2(c * sx * f.half_x_m - s * sy * f.half_y_m, s * sx * f.half_x_m + c * sy * f.half_y_m)));
-      if (outline_only) cv::polylines(img, pts, true, fill, 2, cv::LINE_AA);
-      else cv::fillConvexPoly(img, pts, fill, cv::LINE_AA);
-    }
-  };
-  for (const auto& o : scene.objects) {
-    const bool is_target = o.id == p.target_id;
-    const cv::Scalar col = is_target ? cv::Scalar(40, 40, 220) : moved.count(o.id) ? cv::Scalar(0, 150, 255) : cv::Scalar(150, 150, 150);
-    drawObject(o, o.X_WO, col, false);
-    cv::putText(img, std::to_string(o.id), px(o.X_WO.translation().head<2>()) + cv::Point(-6, 4),
-                cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  // Put-down spots.
-  for (const auto& a : p.actions)
-    if (a.kind == ActionKind::PutDownGeneral || a.kind == ActionKind::PutDownForClearance) {
-      const auto* o = scene.findObject(a.object_id);
-      if (o) drawObject(*o, a.X_WO_put, cv::Scalar(0, 110, 200), true);
-    }
-  // Paths numbered by step.
-  int step = 0;
-  for (const auto& a : p.actions) {
-    ++step;
-    if (a.tcp_path_W.size() < 2) continue;
-    const cv::Scalar col = a.kind == ActionKind::PickUp ? cv::Scalar(160, 40, 40) : cv::Scalar(40, 120, 40);
-    std::vector<cv::Point> pts;
-    for (const auto& v : a.tcp_path_W) pts.push_back(px(v.head<2>()));
-    cv::polylines(img, pts, false, col, 1, cv::LINE_AA);
-    const cv::Point label = a.kind == ActionKind::PickUp ? pts.back() : px(a.X_WO_put.translation().head<2>());
-    cv::putText(img, std::to_string(step), label + cv::Point(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1, cv::LINE_AA);
-  }
-  // Base poses.
-  auto drawBase = [&](const Pose2D& b, cv::Scalar col) {
-    cv::circle(img, px(Vec2(b.x, b.y)), static_cast<int>(0.3 * ppm), col, 1, cv::LINE_AA);
-    cv::arrowedLine(img, px(Vec2(b.x, b.y)), px(Vec2(b.x + 0.25 * std::cos(b.yaw), b.y + 0.25 * std::sin(b.yaw))), col, 1, cv::LINE_AA);
-  };
-  drawBase(p.initial.base, cv::Scalar(80, 80, 80));
-  for (const auto& a : p.actions)
-    if (a.kind == ActionKind::MoveBase && !a.base_trajectory.empty()) drawBase(a.base_to, cv::Scalar(0, 110, 200));
-  std::ostringstream title;
-  title << toString(p.method) << ": " << toString(p.status) << ", target " << p.target_id << ", "
-        << p.stats.obstacles_moved << " moved, " << p.stats.moved_twice_or_more << " twice, " << p.actions.size()
-        << " actions";
-  cv::putText(img, title.str(), cv::Point(8, H - 14), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  writeFileAtomic(png, encodePng(img.ptr(), img.cols, img.rows, img.step[0], PixelFormat::Bgr8));
 }
 
 }  // namespace octoclear::tamp

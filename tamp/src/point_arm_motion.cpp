@@ -35,6 +35,16 @@ double qDistance(const std::vector<double>& a, const std::vector<double>& b) {
                    (a[2] - b[2]) * (a[2] - b[2]));
 }
 
+/// Steps of at most step_m along a segment of length_m. Throws octoclear::Error when the
+/// segment is not finite or would take more than 10 million steps.
+int stepsAlong(double length_m, double step_m) {
+  const double n = std::ceil(length_m / step_m);
+  if (!(n <= 1e7))
+    throw Error("point arm: a path segment of " + std::to_string(length_m) + " m is too long to check in steps of " +
+                std::to_string(step_m) + " m");
+  return std::max(1, static_cast<int>(n));
+}
+
 double pathLength(const ArmTrajectory& t) {
   double L = 0.0;
   for (std::size_t i = 1; i < t.waypoints.size(); ++i) L += qDistance(t.waypoints[i - 1], t.waypoints[i]);
@@ -161,7 +171,7 @@ std::vector<int> PointArmMotion::touched(const WorldState& state, const ArmTraje
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const bool last = (i + 2 == n);
     const double L = qDistance(t.waypoints[i], t.waypoints[i + 1]);
-    const int steps = std::max(1, static_cast<int>(std::ceil(L / config_.step_m)));
+    const int steps = stepsAlong(L, config_.step_m);
     for (int k = (i == 0 ? 0 : 1); k <= steps; ++k)
       checkAt(lerp(t.waypoints[i], t.waypoints[i + 1], static_cast<double>(k) / steps), last);
   }
@@ -193,7 +203,7 @@ std::string PointArmMotion::selfContact(const WorldState& state, const ArmTrajec
   if (n == 1) checkAt(t.waypoints[0]);
   for (std::size_t i = 0; i + 1 < n && what.empty(); ++i) {
     const double L = qDistance(t.waypoints[i], t.waypoints[i + 1]);
-    const int steps = std::max(1, static_cast<int>(std::ceil(L / config_.step_m)));
+    const int steps = stepsAlong(L, config_.step_m);
     for (int k = (i == 0 ? 0 : 1); k <= steps && what.empty(); ++k)
       checkAt(lerp(t.waypoints[i], t.waypoints[i + 1], static_cast<double>(k) / steps));
   }
@@ -391,7 +401,7 @@ PathCheck PointArmMotion::checkBasePath(const WorldState&, const BaseTrajectory&
     const Pose2D& a = t.waypoints[i];
     const Pose2D& b = i + 1 < t.waypoints.size() ? t.waypoints[i + 1] : a;
     const double L = std::hypot(b.x - a.x, b.y - a.y);
-    const int steps = std::max(1, static_cast<int>(std::ceil(L / config_.step_m)));
+    const int steps = stepsAlong(L, config_.step_m);
     for (int k = 0; k <= steps; ++k) {
       const double s = static_cast<double>(k) / steps;
       const Vec2 p(a.x + s * (b.x - a.x), a.y + s * (b.y - a.y));
@@ -419,7 +429,7 @@ void PointArmMotion::sweep(const Pose2D& base, const ArmTrajectory& t,
   if (n == 1) addAt(t.waypoints[0]);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double L = qDistance(t.waypoints[i], t.waypoints[i + 1]);
-    const int steps = std::max(1, static_cast<int>(std::ceil(L / (0.5 * region.resolutionM()))));
+    const int steps = stepsAlong(L, (0.5 * region.resolutionM()));
     for (int k = 0; k <= steps; ++k)
       addAt(lerp(t.waypoints[i], t.waypoints[i + 1], static_cast<double>(k) / steps));
   }

@@ -106,15 +106,17 @@ class Replay {
           std::string(what) + " does not start where the arm is: joint " + jn + " differs by " + num(dq) +
               ", the TCP by " + num((a.translation() - b.translation()).norm()) + " m");
   }
-  void checkLimits(int step, const char* what, const ArmTrajectory& t) {
-    if (limits_.empty()) return;
+  /// False (with a joint-limits issue) when a waypoint lies outside the joint limits.
+  bool checkLimits(int step, const char* what, const ArmTrajectory& t) {
+    if (limits_.empty()) return true;
     for (std::size_t i = 0; i < t.waypoints.size(); ++i) {
       const std::string m = plan_rules::jointLimitIssue(limits_, t.waypoints[i], tol_);
       if (!m.empty()) {
         issue(step, rule::kJointLimits, std::string(what) + ", waypoint " + std::to_string(i) + ": " + m);
-        return;  // the first one says enough
+        return false;  // the first one says enough
       }
     }
+    return true;
   }
   void reportCheck(int step, const std::string& what, const PathCheck& c) {
     if (!c.colliding_ids.empty()) issue(step, rule::kCollision, what + " collides with " + names(c.colliding_ids));
@@ -126,8 +128,10 @@ class Replay {
   }
   /// Limits, contact and collisions of one arm trajectory in world `w`; `own_id` >= 0: the
   /// object the gripper may touch in the contact segment at `at`.
+  /// A trajectory outside the joint limits is not stepped along: no arm can follow it, and a
+  /// value far outside would make the check as long as the value is large.
   void checkPath(int step, const char* what, const WorldState& w, const ArmTrajectory& t, int own_id, ContactAt at) {
-    checkLimits(step, what, t);
+    if (!checkLimits(step, what, t)) return;
     if (t.waypoints.size() < 2) return;
     const auto& wp = t.waypoints;
     std::vector<std::pair<ArmTrajectory, bool>> parts;  // (part, own object may be touched)

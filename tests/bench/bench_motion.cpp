@@ -215,6 +215,7 @@ void BM_SweepTrajectory1cm(benchmark::State& state) {
   ReachSet& set = reachSet(w);
   std::vector<double> ms;
   std::vector<double> voxels;
+  std::uint32_t hash = 2166136261u;  // FNV-1a over every sweep's packed keys: equal sets, equal hash
   for (auto _ : state) {
     for (const auto& r : set.results) {
       if (!r.grasp) continue;
@@ -222,11 +223,14 @@ void BM_SweepTrajectory1cm(benchmark::State& state) {
       const wm::VoxelSet v = sweepArmPath(w, r.fullPath());
       ms.push_back(elapsedMs(t0));
       voxels.push_back(static_cast<double>(v.count()));
+      for (std::uint64_t k : v.packed())
+        for (int b = 0; b < 64; b += 8) hash = (hash ^ static_cast<std::uint32_t>((k >> b) & 0xff)) * 16777619u;
     }
   }
   state.counters["sweep_median_ms"] = median(ms);
   state.counters["voxels_median"] = median(voxels);
   state.counters["trajectories"] = ms.size();
+  state.counters["voxels_fnv1a"] = static_cast<double>(hash);
 }
 BENCHMARK(BM_SweepTrajectory1cm)->Iterations(1)->Unit(benchmark::kMillisecond);
 

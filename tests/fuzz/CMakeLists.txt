@@ -7,12 +7,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.2 REQUIRED)
-find_package(octomap REQUIRED)
-find_package(urdfdom REQUIRED)
-find_package(fcl REQUIRED)
-find_package(Threads REQUIRED)
+# The product's dependency list (the world model's cloud reader also reads bags: rosbag, SQLite).
+include(${ROOT}/cmake/OctoclearDependencies.cmake)
 
 set(SAN -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1)
 add_compile_options(${SAN})
@@ -23,11 +19,22 @@ include_directories(${ROOT}/world_model/include ${ROOT}/perception/include ${ROO
 
 file(GLOB WM_SOURCES ${ROOT}/world_model/src/*.cpp)
 add_library(fuzz_world_model STATIC ${WM_SOURCES})
-target_link_libraries(fuzz_world_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES})
+target_include_directories(fuzz_world_model PRIVATE ${OCTOCLEAR_ROSBAG_INCLUDE_DIRS})
+target_link_libraries(fuzz_world_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES}
+                      PNG::PNG octoclear_dep::rosbag SQLite::SQLite3)
 
 file(GLOB PDDL_SOURCES ${ROOT}/tamp/src/pddl/*.cpp)
 add_library(fuzz_pddl_lib STATIC ${PDDL_SOURCES})
 target_link_libraries(fuzz_pddl_lib PUBLIC fuzz_world_model)
+
+# The plan.json reader, the validator and the point arm it replays plans with: no OMPL, FCL or
+# OpenCV (the picture is in plan_picture.cpp, which is left out).
+set(PLAN_SOURCES plan_io plan plan_rules problem footprint swept_region stacking validator point_arm_motion
+    motion_interface)
+list(TRANSFORM PLAN_SOURCES PREPEND ${ROOT}/tamp/src/)
+list(TRANSFORM PLAN_SOURCES APPEND .cpp)
+add_library(fuzz_plan_lib STATIC ${PLAN_SOURCES})
+target_link_libraries(fuzz_plan_lib PUBLIC fuzz_world_model)
 
 function(octoclear_fuzz_target name)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp ${ARGN})
@@ -44,3 +51,6 @@ target_include_directories(fuzz_robot_config PRIVATE ${ROOT}/motion/src ${urdfdo
 target_link_libraries(fuzz_robot_config PRIVATE ${urdfdom_LIBRARIES} fcl)
 octoclear_fuzz_target(fuzz_pddl)
 target_link_libraries(fuzz_pddl PRIVATE fuzz_pddl_lib)
+octoclear_fuzz_target(fuzz_plan)
+target_link_libraries(fuzz_plan PRIVATE fuzz_plan_lib)
+target_compile_definitions(fuzz_plan PRIVATE OCTOCLEAR_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -62,6 +62,11 @@ enum class PlanStatus {
   ReplanLimit,           ///< too many replanning rounds
   MotionFailed,          ///< a base move or other motion failed for another reason
 };
+/// Every status, in declaration order (readers look names up here).
+inline constexpr PlanStatus kAllPlanStatuses[] = {
+    PlanStatus::Success,         PlanStatus::TargetUnreachable, PlanStatus::ObstacleUnreachable,
+    PlanStatus::NoClearanceLocation, PlanStatus::TaskPlannerFailed, PlanStatus::BudgetExhausted,
+    PlanStatus::ReplanLimit,     PlanStatus::MotionFailed};
 /// The status as plan.json writes it: "success", "target_unreachable", ...
 const char* toString(PlanStatus s);
 

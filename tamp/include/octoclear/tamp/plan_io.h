@@ -12,6 +12,10 @@
 namespace octoclear::tamp {
 
 inline constexpr const char* kPlanFormat = "octoclear.plan/1";
+/// planFromJson refuses a joint value or an angle beyond +-this (radians or metres): no joint
+/// of an arm turns 160 times, and the checks that step along a trajectory stay bounded.
+/// Coordinates in W are bounded like a scene's (world_model::kMaxSceneExtentM).
+inline constexpr double kMaxPlanJointValue = 1000.0;
 
 /// The JSON text of a plan. Doubles are written round-trip; keys in a fixed order. With
 /// `include_timing` false the "time_s" statistics are left out, so that the same scene, config
@@ -19,7 +23,8 @@ inline constexpr const char* kPlanFormat = "octoclear.plan/1";
 std::string planToJson(const PlanResult& plan, bool include_timing = true);
 
 /// Reads plan JSON back (everything the validator needs). Throws octoclear::Error naming
-/// `source` and the field on a malformed file.
+/// `source` and the field on a malformed file: a missing field, a value of the wrong type,
+/// an integer out of its type's range, a coordinate or joint value beyond the bounds above.
 PlanResult planFromJson(const std::string& text, const std::string& source = "plan.json");
 
 /// The listing in the style of the paper's Fig. 13: goal, then each action with its

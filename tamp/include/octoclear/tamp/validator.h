@@ -6,6 +6,7 @@
 /// - initial-state: the plan starts from the scene (base, objects, arm ready, gripper empty);
 /// - joint-limits: every waypoint of every arm trajectory is within the joints' position
 ///   limits (so is every segment: it is linear in joint space, and continuous joints have none);
+///   a trajectory that breaks them is not checked for collisions or contact;
 /// - collision / static-collision / self-collision: no arm or base path touches a movable
 ///   object (a pick's final approach and a retreat's departure may touch their own object, see
 ///   contact), the table, a wall, the static map, or the robot's own body (the URDF's

@@ -1,5 +1,6 @@
 // octoclear plan: the TAMP core on one scene (paper Algorithm 1), writing plan.json, the
 // Fig. 13-style listing and a top-view picture, then validating the written plan.
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -48,6 +49,8 @@ std::string fmtSeconds(double s) {
 
 int runPlan(const PlanOptions& o) {
   namespace fs = std::filesystem;
+  // --time-budget covers the whole command: loading, planning and drawing plan.png.
+  const auto t_start = std::chrono::steady_clock::now();
   const world_model::Scene scene = world_model::loadScene(o.scene);
   world_model::validateRobotPlacement(scene, o.scene);
   const fs::path out(o.out);
@@ -87,19 +90,46 @@ int runPlan(const PlanOptions& o) {
 
   auto motion = makeMotion(o.motion, scene, o.seed);
   auto tp = tamp::makeEmbeddedTaskPlanner();
-  const tamp::PlanResult result = tamp::planClearance(scene, cfg, *motion, *tp);
+  cfg.time_budget_used_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  tamp::PlanResult result = tamp::planClearance(scene, cfg, *motion, *tp);
 
+  // The picture first, in what is left of the budget: when it runs out before or while drawing,
+  // the run ends with timeout and no plan.png (none of an earlier run either); plan.json keeps
+  // the actions found.
+  tamp::PictureConfig picture;
+  picture.deadline = t_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(o.time_budget_s));
+  const bool drawn = result.status != tamp::PlanStatus::Timeout &&
+                     tamp::writePlanPicture(out / "plan.png", scene, result, picture);
+  if (!drawn) {
+    fs::remove(out / "plan.png", ec);
+    if (result.status == tamp::PlanStatus::Timeout) {
+      result.reason += "; plan.png is not drawn";
+    } else {
+      std::ostringstream why;
+      why << "the wall-clock budget of " << o.time_budget_s << " s (--time-budget) ran out while drawing plan.png, "
+          << "after the search ended with " << tamp::toString(result.status) << " (" << result.reason << ")";
+      result.status = tamp::PlanStatus::Timeout;
+      result.reason = why.str();
+    }
+    result.time_capped = true;
+  }
   writeFileAtomic(out / "plan.json", tamp::planToJson(result, !o.no_timing));
   writeFileAtomic(out / "plan.txt", tamp::planListing(scene, result, !o.no_timing));
-  tamp::writePlanPicture(out / "plan.png", scene, result);
 
-  // Validate what was written, with a fresh motion level (geometry only).
-  const tamp::PlanResult written = tamp::planFromJson(readFile(out / "plan.json"), (out / "plan.json").string());
-  auto geometry = makeMotion(o.motion, scene, o.seed);
-  tamp::ValidatorConfig vc;
-  vc.require_goal = result.success();
-  if (cfg.goal_region) vc.goal_region = &*cfg.goal_region;
-  const tamp::ValidationReport report = tamp::validatePlan(scene, written, *geometry, vc);
+  // Validate what was written, with a fresh motion level (geometry only); not when the budget
+  // ran out, so that the command keeps to it (`octoclear validate` checks such a plan).
+  const bool timed_out = result.status == tamp::PlanStatus::Timeout;
+  tamp::ValidationReport report;
+  report.valid = true;
+  if (!timed_out) {
+    const tamp::PlanResult written = tamp::planFromJson(readFile(out / "plan.json"), (out / "plan.json").string());
+    auto geometry = makeMotion(o.motion, scene, o.seed);
+    tamp::ValidatorConfig vc;
+    vc.require_goal = result.success();
+    if (cfg.goal_region) vc.goal_region = &*cfg.goal_region;
+    report = tamp::validatePlan(scene, written, *geometry, vc);
+  }
 
   const auto& s = result.stats;
   std::cout << "plan: " << tamp::toString(result.status) << " (" << result.reason << ")\n"
@@ -108,7 +138,10 @@ int runPlan(const PlanOptions& o) {
             << s.moved_twice_or_more << " moved twice or more, " << s.replanning_rounds << " replanning rounds, "
             << s.task_planner_calls << " task-planner calls, " << s.motion_planner_calls << " motion-planner calls, "
             << s.total_s << " s" << (result.time_capped ? " (wall-clock cap hit)" : "") << "\n"
-            << "  validator: " << (report.valid ? "valid" : "REJECTED") << "\n";
+            << "  validator: "
+            << (timed_out ? "not run (the budget ran out; check the plan with octoclear validate)"
+                          : report.valid ? "valid" : "REJECTED")
+            << "\n";
   if (result.optimum) {
     const auto& op = *result.optimum;
     std::cout << "  optimum: " << (op.proven ? "proven " : "bounded ") << op.lower_bound;
@@ -117,7 +150,9 @@ int runPlan(const PlanOptions& o) {
     std::cout << " object(s) to move" << (op.proven ? "" : " (" + op.why_not_proven + ")") << "\n";
   }
   std::cout
-            << "  wrote " << (out / "plan.json").string() << ", plan.txt, plan.png\n";
+            << "  wrote " << (out / "plan.json").string() << ", plan.txt"
+            << (drawn ? ", plan.png" : " (no plan.png: the budget ran out)")
+            << "\n";
   if (!report.valid) {
     std::cerr << "octoclear plan: the validator rejects the plan:\n" << report.summary() << "\n";
     if (result.success()) {
@@ -155,7 +190,8 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
                   "make, 0 = unlimited (default: " + std::to_string(o->max_motion_calls) + ")")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--time-budget", o->time_budget_s,
-                  "Wall-clock safety cap of the whole run, seconds; hitting it is recorded as time_capped "
+                  "Wall-clock budget of the whole command (loading, search, pose generation, drawing plan.png), "
+                  "seconds; running out ends it with the status timeout (exit 1), recorded as time_capped "
                   "(default: " + fmtSeconds(o->time_budget_s) + ")")
       ->check(CLI::PositiveNumber);
   sub->add_option("--max-replans", o->max_replans, "Replanning rounds after the first (default: 60)")

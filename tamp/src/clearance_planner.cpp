@@ -132,7 +132,8 @@ bool Loop::playRound(int round, const std::string& domain) {
   const auto t_tp = Clock::now();
   const std::string problem = generateProblem(s_.scene, s_.sym, s_.goal, "clearance-round" + std::to_string(round));
   exportRound(round, problem);
-  const double tp_timeout = std::max(0.05, std::min(s_.cfg.task_planner_timeout_s, s_.cfg.time_budget_s - s_.elapsed()));
+  const double tp_timeout = std::max(
+      0.05, std::min(s_.cfg.task_planner_timeout_s, s_.cfg.time_budget_s - s_.cfg.time_budget_used_s - s_.elapsed()));
   const TaskPlan tp = tp_.solve(domain, problem, tp_timeout);
   s_.res.stats.task_planning_s += std::chrono::duration<double>(Clock::now() - t_tp).count();
   ++s_.res.stats.task_planner_calls;
@@ -141,9 +142,9 @@ bool Loop::playRound(int round, const std::string& domain) {
   if (tp.status != TaskPlan::Status::Solved) {
     rr.outcome = std::string("task planner: ") + toString(tp.status);
     s_.res.rounds.push_back(rr);
-    if (tp.status == TaskPlan::Status::Timeout && s_.elapsed() > s_.cfg.time_budget_s) {
+    if (tp.status == TaskPlan::Status::Timeout && s_.timeUp()) {
       s_.res.time_capped = true;
-      s_.fail(PlanStatus::BudgetExhausted, "the wall-clock safety cap (time_budget_s) was hit in the task planner");
+      s_.fail(PlanStatus::Timeout, "the wall-clock safety cap (time_budget_s) was hit in the task planner");
     }
     else
       s_.fail(PlanStatus::TaskPlannerFailed, std::string("the task planner found no plan (") + toString(tp.status) +

@@ -47,9 +47,8 @@ class OptimalRun {
  private:
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
   long motionCalls() const { return motion_.calls() - calls0_; }
-  bool budgetSpent() const {
-    return (cfg_.max_motion_calls > 0 && motionCalls() >= cfg_.max_motion_calls) || elapsed() > cfg_.time_budget_s;
-  }
+  bool timeUp() const { return elapsed() + cfg_.time_budget_used_s > cfg_.time_budget_s; }
+  bool budgetSpent() const { return (cfg_.max_motion_calls > 0 && motionCalls() >= cfg_.max_motion_calls) || timeUp(); }
   std::string budgetReason() const {
     if (cfg_.max_motion_calls > 0 && motionCalls() >= cfg_.max_motion_calls)
       return "the motion budget of " + std::to_string(cfg_.max_motion_calls) + " calls (max_motion_calls) was spent";
@@ -626,7 +625,8 @@ PlanResult OptimalRun::run() {
       res_.reason = "no set of objects to move gives the target a path (every alternative passes objects that cannot be cleared)";
       why.push_back("infeasible");
     } else if (budgetSpent() || !complete) {
-      res_.status = PlanStatus::BudgetExhausted;
+      const bool calls_spent = cfg_.max_motion_calls > 0 && motionCalls() >= cfg_.max_motion_calls;
+      res_.status = !calls_spent && timeUp() ? PlanStatus::Timeout : PlanStatus::BudgetExhausted;
       res_.reason = budgetReason();
       if (complete) why.push_back(budgetReason());
     } else {
@@ -649,7 +649,7 @@ PlanResult OptimalRun::run() {
   res_.stats.motion_planner_calls = motionCalls();
   res_.stats.actions = static_cast<int>(res_.actions.size());
   res_.stats.total_s = elapsed();
-  res_.time_capped = elapsed() > cfg_.time_budget_s;
+  res_.time_capped = timeUp();
   rep_.motion_calls = motionCalls();
   rep_.proven = res_.success() && sr.exhausted && complete && rep_.upper_bound == rep_.lower_bound;
   for (const auto& w : why) rep_.why_not_proven += (rep_.why_not_proven.empty() ? "" : "; ") + w;

@@ -53,6 +53,7 @@ const char* toString(PlanStatus s) {
     case PlanStatus::BudgetExhausted: return "budget_exhausted";
     case PlanStatus::ReplanLimit: return "replan_limit";
     case PlanStatus::MotionFailed: return "motion_failed";
+    case PlanStatus::Timeout: return "timeout";
   }
   return "?";
 }

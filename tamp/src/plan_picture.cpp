@@ -12,8 +12,11 @@
 
 namespace octoclear::tamp {
 
-void writePlanPicture(const std::filesystem::path& png, const world_model::Scene& scene,
-                      const PlanResult& p, int ppm) {
+bool writePlanPicture(const std::filesystem::path& png, const world_model::Scene& scene, const PlanResult& p,
+                      const PictureConfig& config) {
+  auto late = [&config] { return config.deadline && std::chrono::steady_clock::now() > *config.deadline; };
+  if (late()) return false;
+  int ppm = config.pixels_per_m;
   Vec2 lo, hi;
   supportBounds(scene.table, lo, hi);
   // Include the robot's base poses.
@@ -64,16 +67,33 @@ void writePlanPicture(const std::filesystem::path& png, const world_model::Scene
     if (!r.ngr.empty()) ngr = &r.ngr;
   if (!ngr && !p.target_path.empty()) ngr = &p.target_path;
   if (ngr) {
-    cv::Mat overlay = img.clone();
+    // Blended over the rectangle the NGR's cells cover only: elsewhere the blend of the picture
+    // with itself leaves every pixel as it is.
+    int cx0, cy0, cx1, cy1;
+    ngr->storedCells(cx0, cy0, cx1, cy1);
     const double res = ngr->resolutionM();
-    for (int iy = 0; iy < ngr->rows(); ++iy)
-      for (int ix = 0; ix < ngr->cols(); ++ix)
-        if (std::isfinite(ngr->lowestZ(ix, iy))) {
-          const Vec2 c = ngr->cellCentre(ix, iy);
-          cv::rectangle(overlay, px(c + Vec2(-0.5 * res, 0.5 * res)), px(c + Vec2(0.5 * res, -0.5 * res)),
-                        cv::Scalar(230, 160, 110), cv::FILLED);
+    if (cx0 < cx1 && cy0 < cy1) {
+      const cv::Point a = px(ngr->cellCentre(cx0, cy1 - 1) + Vec2(-0.5 * res, 0.5 * res));
+      const cv::Point b = px(ngr->cellCentre(cx1 - 1, cy0) + Vec2(0.5 * res, -0.5 * res));
+      const cv::Rect roi = cv::Rect(cv::Point(std::min(a.x, b.x) - 2, std::min(a.y, b.y) - 2),
+                                    cv::Point(std::max(a.x, b.x) + 3, std::max(a.y, b.y) + 3)) &
+                           cv::Rect(0, 0, img.cols, img.rows);
+      if (roi.area() > 0) {
+        cv::Mat under = img(roi);
+        cv::Mat overlay = under.clone();
+        const cv::Point o = roi.tl();
+        for (int iy = cy0; iy < cy1; ++iy) {
+          if (late()) return false;
+          for (int ix = cx0; ix < cx1; ++ix)
+            if (std::isfinite(ngr->lowestZ(ix, iy))) {
+              const Vec2 c = ngr->cellCentre(ix, iy);
+              cv::rectangle(overlay, px(c + Vec2(-0.5 * res, 0.5 * res)) - o, px(c + Vec2(0.5 * res, -0.5 * res)) - o,
+                            cv::Scalar(230, 160, 110), cv::FILLED);
+            }
         }
-    cv::addWeighted(overlay, 0.45, img, 0.55, 0.0, img);
+        cv::addWeighted(overlay, 0.45, under, 0.55, 0.0, under);
+      }
+    }
   }
   // Candidates of the last put-down.
   if (!p.put_downs.empty())
@@ -97,6 +117,7 @@ void writePlanPicture(const std::filesystem::path& png, const world_model::Scene
     }
   };
   for (const auto& o : scene.objects) {
+    if (late()) return false;
     const bool is_target = o.id == p.target_id;
     const cv::Scalar col = is_target ? cv::Scalar(40, 40, 220) : moved.count(o.id) ? cv::Scalar(0, 150, 255) : cv::Scalar(150, 150, 150);
     drawObject(o, o.X_WO, col, false);
@@ -134,7 +155,11 @@ void writePlanPicture(const std::filesystem::path& png, const world_model::Scene
         << p.stats.obstacles_moved << " moved, " << p.stats.moved_twice_or_more << " twice, " << p.actions.size()
         << " actions";
   cv::putText(img, title.str(), cv::Point(8, H - 14), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  writeFileAtomic(png, encodePng(img.ptr(), img.cols, img.rows, img.step[0], PixelFormat::Bgr8));
+  if (late()) return false;
+  const std::string bytes = encodePng(img.ptr(), img.cols, img.rows, img.step[0], PixelFormat::Bgr8);
+  if (late()) return false;
+  writeFileAtomic(png, bytes);
+  return true;
 }
 
 }  // namespace octoclear::tamp

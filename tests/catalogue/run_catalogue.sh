@@ -25,6 +25,10 @@ T="$WORK/template"
 "$BIN" scene generate --objects 4 --seed 3 --camera-width 160 --camera-height 120 --fx 131 --fy 131 \
   --format ply-ascii --out "$T/genply" --quiet || exit 1
 cp "$T/gen/scene.json" "$T/scene.json"
+# A valid plan of that scene (point arm) for the plan.json reader's cases.
+"$BIN" plan --scene "$T/scene.json" --motion point-arm --no-timing --out "$T/planout" >/dev/null || exit 1
+cp "$T/planout/plan.json" "$T/good_plan.json"
+rm -rf "$T/planout"
 cp "$SRC"/tests/catalogue/fixtures/* "$T/"
 cp "$SRC"/datasets/robots/* "$T/"
 mkdir -p "$T/ipc/mini"

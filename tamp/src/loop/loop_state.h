@@ -108,11 +108,11 @@ struct LoopState {
     res.reason = std::move(reason);
   }
   long motionCalls() const { return motion.calls() - calls0; }
+  /// True when the wall-clock budget (time_budget_s, what the caller used before included) is spent.
+  bool timeUp() const { return elapsed() + cfg.time_budget_used_s > cfg.time_budget_s; }
   /// True when the deterministic budget (motion calls) is spent or the wall-clock cap is hit.
-  bool budgetSpent() const {
-    return (cfg.max_motion_calls > 0 && motionCalls() >= cfg.max_motion_calls) || elapsed() > cfg.time_budget_s;
-  }
-  /// Ends the run with budget_exhausted, naming the budget that was spent.
+  bool budgetSpent() const { return (cfg.max_motion_calls > 0 && motionCalls() >= cfg.max_motion_calls) || timeUp(); }
+  /// Ends the run with budget_exhausted (motion calls) or timeout (wall clock), naming the budget.
   void failBudget() {
     if (cfg.max_motion_calls > 0 && motionCalls() >= cfg.max_motion_calls) {
       fail(PlanStatus::BudgetExhausted, "the motion budget of " + std::to_string(cfg.max_motion_calls) +
@@ -122,7 +122,7 @@ struct LoopState {
       std::ostringstream os;
       os << "the wall-clock safety cap of " << cfg.time_budget_s << " s (time_budget_s) was hit after "
          << motionCalls() << " motion-planner calls";
-      fail(PlanStatus::BudgetExhausted, os.str());
+      fail(PlanStatus::Timeout, os.str());
     }
   }
   /// A motion query about object `object_id` (-1: a put-down at X_goal) in the world `w`.

@@ -156,6 +156,14 @@ std::optional<PendingPutDown> choosePutDown(LoopState& s, int id, const std::str
   bool relaxed = false;
   std::vector<PutDownCandidate> cands =
       to_goal ? goalCandidates(s, id, rec) : clearanceCandidates(s, id, loc, q, rec, relaxed);
+  // Pose generation stops when the wall-clock budget is spent (the callers end the run with
+  // timeout); it makes no motion calls, so the deterministic budget cannot run out here.
+  auto spent = [&] {
+    if (!s.timeUp()) return false;
+    s.res.stats.pose_generation_s += std::chrono::duration<double>(Clock::now() - t_pose).count();
+    return true;
+  };
+  if (spent()) return std::nullopt;
   const PutDownRegion primary = to_goal   ? PutDownRegion::None
                                 : relaxed ? PutDownRegion::RelaxedToTargetNgr
                                           : s.policy.regionKind();
@@ -173,6 +181,7 @@ std::optional<PendingPutDown> choosePutDown(LoopState& s, int id, const std::str
       if (!dup) fallback.push_back(c);
     }
   }
+  if (spent()) return std::nullopt;
   for (const auto& c : cands) rec.candidates_W.push_back(c.X_WO.translation().head<2>());
   s.res.stats.pose_generation_s += std::chrono::duration<double>(Clock::now() - t_pose).count();
   s.res.put_downs.push_back(std::move(rec));

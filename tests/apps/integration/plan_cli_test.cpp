@@ -135,7 +135,28 @@ TEST(PlanCli, ExpectedFailureIsExitOneWithTheReason) {
   EXPECT_EQ(rc, 1) << octoclear::readFile(dir / "log.txt");
   EXPECT_NE(octoclear::readFile(dir / "log.txt").find("budget"), std::string::npos);
   const auto j = nlohmann::json::parse(octoclear::readFile(dir / "out" / "plan.json"));
-  EXPECT_EQ(j["status"], "budget_exhausted");
+  EXPECT_EQ(j["status"], "timeout");
+  EXPECT_EQ(j["time_capped"], true);
+}
+
+// The budget covers the whole command, drawing included: with it spent, plan.png is not drawn
+// (and one of an earlier run in --out is removed), the self-check is not run, and plan.json
+// and plan.txt still say what happened.
+TEST(PlanCli, ABudgetSpentLeavesNoPictureAndATimeoutResult) {
+  const fs::path dir = scratchDir("plan_cli_timeout");
+  const fs::path scene = paperScene(dir, 15, 3);
+  const std::string base = "plan --scene " + scene.string() + " --motion point-arm --out " + (dir / "out").string();
+  ASSERT_EQ(runCli(base, dir / "log.txt"), 0) << octoclear::readFile(dir / "log.txt");
+  ASSERT_TRUE(fs::exists(dir / "out" / "plan.png"));
+  EXPECT_EQ(runCli(base + " --overwrite --time-budget 1e-9", dir / "log.txt"), 1) << octoclear::readFile(dir / "log.txt");
+  const std::string log = octoclear::readFile(dir / "log.txt");
+  EXPECT_NE(log.find("plan: timeout"), std::string::npos) << log;
+  EXPECT_NE(log.find("plan.png is not drawn"), std::string::npos) << log;
+  EXPECT_NE(log.find("validator: not run"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "out" / "plan.png")) << "a picture of the earlier run stays";
+  const auto j = nlohmann::json::parse(octoclear::readFile(dir / "out" / "plan.json"));
+  EXPECT_EQ(j["status"], "timeout");
+  EXPECT_NE(octoclear::readFile(dir / "out" / "plan.txt").find("Outcome: timeout"), std::string::npos);
 }
 
 // The deterministic budget: the same scene and --max-motion-calls end at the same point on

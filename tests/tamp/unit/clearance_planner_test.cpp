@@ -227,7 +227,7 @@ TEST(ClearancePlanner, WallClockCapIsRecordedAsTimeCapped) {
   TampConfig cfg;
   cfg.time_budget_s = 1e-9;  // spent before the first round
   const Outcome r = plan(s, Method::Ngr, 0, cfg);
-  EXPECT_EQ(r.result.status, PlanStatus::BudgetExhausted);
+  EXPECT_EQ(r.result.status, PlanStatus::Timeout);
   EXPECT_TRUE(r.result.time_capped);
   EXPECT_NE(r.result.reason.find("wall-clock"), std::string::npos) << r.result.reason;
   EXPECT_TRUE(planFromJson(planToJson(r.result)).time_capped);

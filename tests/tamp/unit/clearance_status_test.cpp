@@ -139,8 +139,8 @@ TEST(ClearanceStatus, BudgetExhausted) {
   TampConfig cfg;
   cfg.time_budget_s = 0.0;
   const PlanResult r = run(s, m, cfg);
-  EXPECT_EQ(r.status, PlanStatus::BudgetExhausted);
-  EXPECT_TRUE(r.time_capped);  // the wall-clock cap, not the motion budget
+  EXPECT_EQ(r.status, PlanStatus::Timeout);  // the wall-clock cap, not the motion budget
+  EXPECT_TRUE(r.time_capped);
   PointArmMotion m2(s);
   TampConfig calls;
   calls.max_motion_calls = 1;  // the target's reach only

@@ -37,10 +37,13 @@ struct TampConfig {
   /// MotionInterface::calls()) the whole run may make; 0 = unlimited. When spent the run ends
   /// with budget_exhausted and a reason naming this budget. Same inputs, same outcome.
   long max_motion_calls = 4000;
-  /// Wall-clock safety cap for the whole run, seconds. Only a guard against a hung machine:
-  /// hitting it ends the run with budget_exhausted and sets PlanResult::time_capped (results
-  /// then depend on machine load).
+  /// Wall-clock budget of the whole run, seconds, checked in the search, in pose generation
+  /// and between motion calls: running out ends the run with the status timeout and sets
+  /// PlanResult::time_capped (results then depend on machine load).
   double time_budget_s = 120.0;
+  /// Seconds of time_budget_s the caller spent before the run (loading the scene, building the
+  /// motion level), so that the budget covers the whole command.
+  double time_budget_used_s = 0.0;
   int max_replans = 60;                   ///< replanning rounds after the first
   double task_planner_timeout_s = 10.0;   ///< per task-planner call
   double motion_timeout_s = 0.5;          ///< per motion-planner call

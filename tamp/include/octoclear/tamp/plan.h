@@ -58,15 +58,16 @@ enum class PlanStatus {
   ObstacleUnreachable,   ///< an obstacle that must be moved cannot be grasped itself
   NoClearanceLocation,   ///< nowhere to put an obstacle down
   TaskPlannerFailed,     ///< the task planner found no plan (unsolvable or timed out)
-  BudgetExhausted,       ///< the motion-call budget was spent (or the wall-clock cap hit)
+  BudgetExhausted,       ///< the deterministic motion-call budget (max_motion_calls) was spent
   ReplanLimit,           ///< too many replanning rounds
   MotionFailed,          ///< a base move or other motion failed for another reason
+  Timeout,               ///< the wall-clock budget (time_budget_s) ran out: search, pose generation or drawing
 };
 /// Every status, in declaration order (readers look names up here).
 inline constexpr PlanStatus kAllPlanStatuses[] = {
     PlanStatus::Success,         PlanStatus::TargetUnreachable, PlanStatus::ObstacleUnreachable,
     PlanStatus::NoClearanceLocation, PlanStatus::TaskPlannerFailed, PlanStatus::BudgetExhausted,
-    PlanStatus::ReplanLimit,     PlanStatus::MotionFailed};
+    PlanStatus::ReplanLimit,     PlanStatus::MotionFailed,      PlanStatus::Timeout};
 /// The status as plan.json writes it: "success", "target_unreachable", ...
 const char* toString(PlanStatus s);
 

@@ -3,7 +3,9 @@
 /// execution order with every reference bound and the world after each, statistics, the
 /// rounds of Algorithm 1), the readable listing in the style of the paper's Fig. 13
 /// (plan.txt) and the top-view picture (plan.png).
+#include <chrono>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "octoclear/tamp/plan.h"
@@ -32,11 +34,20 @@ PlanResult planFromJson(const std::string& text, const std::string& source = "pl
 /// With `include_timing` false the run's time is left out (reruns give the same text).
 std::string planListing(const world_model::Scene& scene, const PlanResult& plan, bool include_timing = true);
 
+/// How plan.png is drawn.
+struct PictureConfig {
+  /// Scale; halved until the picture is at most about 8000 pixels on a side.
+  int pixels_per_m = 500;
+  /// Drawing stops, writing nothing, once the steady clock passes this; none: no deadline.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+};
+
 /// Draws the table from above: the objects (target red, moved obstacles orange, their
 /// put-down spots outlined), the NGR of the last clearance put-down (shaded), the clearance
 /// candidates (dots), the arm's TCP paths numbered by step. Writes a PNG atomically.
-/// Throws octoclear::Error when the file cannot be written.
-void writePlanPicture(const std::filesystem::path& png, const world_model::Scene& scene,
-                      const PlanResult& plan, int pixels_per_m = 500);
+/// Returns false, having written nothing, when config.deadline passed before the picture was
+/// done. Throws octoclear::Error when the file cannot be written or the view is too wide.
+[[nodiscard]] bool writePlanPicture(const std::filesystem::path& png, const world_model::Scene& scene,
+                                    const PlanResult& plan, const PictureConfig& config = {});
 
 }  // namespace octoclear::tamp

@@ -15,7 +15,9 @@
 
 namespace octoclear::tamp {
 
-/// A top-view grid of the lowest swept height per cell (see the file comment).
+/// A top-view grid of the lowest swept height per cell (see the file comment). Only the
+/// rectangle of cells that something was added to is stored, so memory and time follow what
+/// the motions reach, not the size of the table.
 class SweptRegion {
  public:
   SweptRegion() = default;
@@ -31,7 +33,19 @@ class SweptRegion {
   int rows() const { return ny_; }
   const Vec2& minW() const { return min_W_; }
   /// Lowest swept height of cell (ix, iy); +infinity when nothing passes over it.
-  double lowestZ(int ix, int iy) const { return cells_[static_cast<std::size_t>(iy) * nx_ + ix]; }
+  double lowestZ(int ix, int iy) const {
+    const int x = ix - bx0_, y = iy - by0_;
+    if (x < 0 || y < 0 || x >= bw_ || y >= bh_) return std::numeric_limits<double>::infinity();
+    return cells_[static_cast<std::size_t>(y) * bw_ + x];
+  }
+  /// The cells something may pass over: [x_begin, x_end) x [y_begin, y_end) (empty ranges
+  /// when nothing was added); lowestZ is +infinity everywhere else.
+  void storedCells(int& x_begin, int& y_begin, int& x_end, int& y_end) const {
+    x_begin = bx0_;
+    y_begin = by0_;
+    x_end = bx0_ + bw_;
+    y_end = by0_ + bh_;
+  }
   /// Centre of cell (ix, iy) in W.
   Vec2 cellCentre(int ix, int iy) const;
   /// Number of cells something passes over.
@@ -51,10 +65,16 @@ class SweptRegion {
   bool intersects(const world_model::Shape& shape, const Pose& X_WO, double inflate_m = 0.0) const;
 
  private:
+  /// Grows the stored rectangle to hold cells [x0, x1] x [y0, y1] (inside the grid).
+  void cover(int x0, int y0, int x1, int y1);
+  double& cell(int ix, int iy) { return cells_[static_cast<std::size_t>(iy - by0_) * bw_ + (ix - bx0_)]; }
+
   Vec2 min_W_ = Vec2::Zero();
   double resolution_m_ = 0.01;
-  int nx_ = 0, ny_ = 0;
-  std::vector<double> cells_;
+  int nx_ = 0, ny_ = 0;            // the grid: 0 for a default-constructed region
+  int bx0_ = 0, by0_ = 0;          // the stored rectangle's first cell
+  int bw_ = 0, bh_ = 0;            // and its size in cells (0: nothing stored)
+  std::vector<double> cells_;      // bw_ x bh_, row-major
 };
 
 }  // namespace octoclear::tamp

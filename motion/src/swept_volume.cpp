@@ -99,6 +99,69 @@ bool verticalHit(const Placed& p, double x, double y, double& z0, double& z1) {
   return true;
 }
 
+/// verticalHit for the n columns (x, (iy0 + k + 0.5) r), k < n, of a box or a cylinder, with the
+/// same floating-point operations in the same order (so the same z0, z1 and hits), written
+/// without early exits so that the compiler can evaluate several columns at once.
+void rowHits(const Placed& p, double x, double r, int iy0, int n, double* z0, double* z1, std::uint8_t* hit) {
+  const Vec3 c = p.X.translation();
+  const Vec3& d = p.ez;
+  const double dx = x - c.x();
+  const double ox_x = dx * p.ex.x(), ox_y = dx * p.ex.y(), ox_z = dx * p.ex.z();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    z0[k] = -inf;
+    z1[k] = inf;
+    hit[k] = 1;
+  }
+  auto slab = [&](double ox, double ey, double dd, double h) {
+    if (std::abs(dd) < 1e-12) {
+      for (int k = 0; k < n; ++k) {
+        const double y = (iy0 + k + 0.5) * r;
+        const double oo = ox + (y - c.y()) * ey;
+        hit[k] &= static_cast<std::uint8_t>(std::abs(oo) <= h);
+      }
+      return;
+    }
+    for (int k = 0; k < n; ++k) {
+      const double y = (iy0 + k + 0.5) * r;
+      const double oo = ox + (y - c.y()) * ey;
+      double a = (-h - oo) / dd, b = (h - oo) / dd;
+      const double lo = a > b ? b : a, hi = a > b ? a : b;
+      z0[k] = z0[k] < lo ? lo : z0[k];
+      z1[k] = hi < z1[k] ? hi : z1[k];
+    }
+  };
+  if (p.type == PrimitiveType::Box) {
+    slab(ox_x, p.ey.x(), d.x(), p.half.x());
+    slab(ox_y, p.ey.y(), d.y(), p.half.y());
+    slab(ox_z, p.ey.z(), d.z(), p.half.z());
+  } else {
+    slab(ox_z, p.ey.z(), d.z(), p.half_len);
+    const double A = d.x() * d.x() + d.y() * d.y();
+    for (int k = 0; k < n; ++k) {
+      const double y = (iy0 + k + 0.5) * r;
+      const double oxx = ox_x + (y - c.y()) * p.ey.x(), oyy = ox_y + (y - c.y()) * p.ey.y();
+      const double B = 2 * (oxx * d.x() + oyy * d.y());
+      const double C = oxx * oxx + oyy * oyy - p.radius * p.radius;
+      if (A < 1e-12) {
+        hit[k] &= static_cast<std::uint8_t>(!(C > 0));
+      } else {
+        const double disc = B * B - 4 * A * C;
+        hit[k] &= static_cast<std::uint8_t>(!(disc < 0));
+        const double sq = std::sqrt(disc < 0 ? 0.0 : disc);
+        const double lo = (-B - sq) / (2 * A), hi = (-B + sq) / (2 * A);
+        z0[k] = z0[k] < lo ? lo : z0[k];
+        z1[k] = hi < z1[k] ? hi : z1[k];
+      }
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    hit[k] &= static_cast<std::uint8_t>(z0[k] <= z1[k]);
+    z0[k] = c.z() + z0[k];
+    z1[k] = c.z() + z1[k];
+  }
+}
+
 }  // namespace
 
 void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_model::VoxelSet& into,
@@ -224,20 +287,33 @@ void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_mo
   const std::size_t cells = std::size_t(dim.x()) * dim.y() * dim.z();
   if (cells > 400'000'000ull) throw Error("sweep: the path spans too large a region for resolution " + std::to_string(r));
   std::vector<std::uint8_t> grid(cells, 0);
+  std::vector<double> row_z0, row_z1;
+  std::vector<std::uint8_t> row_hit;
   for (const auto& p : prims) {
     const int ix0 = static_cast<int>(std::floor(p.lo.x() / r)), ix1 = static_cast<int>(std::floor(p.hi.x() / r));
     const int iy0 = static_cast<int>(std::floor(p.lo.y() / r)), iy1 = static_cast<int>(std::floor(p.hi.y() / r));
+    const int n = iy1 - iy0 + 1;
+    if (n <= 0) continue;
+    row_z0.resize(static_cast<std::size_t>(n));
+    row_z1.resize(static_cast<std::size_t>(n));
+    row_hit.resize(static_cast<std::size_t>(n));
     for (int ix = ix0; ix <= ix1; ++ix) {
       const double x = (ix + 0.5) * r;
+      if (p.type == PrimitiveType::Sphere) {
+        for (int k = 0; k < n; ++k)
+          row_hit[k] = verticalHit(p, x, (iy0 + k + 0.5) * r, row_z0[k], row_z1[k]) ? 1 : 0;
+      } else {
+        rowHits(p, x, r, iy0, n, row_z0.data(), row_z1.data(), row_hit.data());
+      }
       bool entered = false;  // the projection of a convex primitive is convex: hits are one run
-      for (int iy = iy0; iy <= iy1; ++iy) {
-        const double y = (iy + 0.5) * r;
-        double z0, z1;
-        if (!verticalHit(p, x, y, z0, z1)) {
+      for (int k = 0; k < n; ++k) {
+        const int iy = iy0 + k;
+        if (!row_hit[k]) {
           if (entered) break;
           continue;
         }
         entered = true;
+        const double z0 = row_z0[k], z1 = row_z1[k];
         int kz0 = static_cast<int>(std::ceil(z0 / r - 0.5)), kz1 = static_cast<int>(std::floor(z1 / r - 0.5));
         kz0 = std::max(kz0, k0.z());
         kz1 = std::min(kz1, k1.z());

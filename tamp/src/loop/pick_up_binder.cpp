@@ -92,11 +92,13 @@ std::optional<Outcome> PickUpBinder::probePutDown(const GroundAction& a, int id,
     rr.outcome = os.str() + ", which are cleared first";
     // Where the blockers stand is no clearance location while `id` stands where it is: an
     // object put back there would block its way off the table again.
-    auto& [X_WO_id, spots] = s_.put_down_blocked_spots[id];
-    if (!samePose(X_WO_id, s_.world.X_WO.at(id)) || spots.empty())
-      spots = SweptRegion::overTable(s_.scene.table, s_.cfg.ngr_resolution_m);
-    X_WO_id = s_.world.X_WO.at(id);
-    for (int b : blockers.cheapest) spots.addObject(s_.scene.findObject(b)->shape, s_.world.X_WO.at(b));
+    const Pose& X_WO_id = s_.world.X_WO.at(id);
+    auto it = s_.put_down_blocked_spots.find(id);
+    if (it == s_.put_down_blocked_spots.end() || !samePose(it->second.first, X_WO_id))
+      it = s_.put_down_blocked_spots
+               .insert_or_assign(id, std::make_pair(X_WO_id, SweptRegion::overTable(s_.scene.table, s_.cfg.ngr_resolution_m)))
+               .first;
+    for (int b : blockers.cheapest) it->second.second.addObject(s_.scene.findObject(b)->shape, s_.world.X_WO.at(b));
     learner_.addObstructs(id, blockers.cheapest, rr);
     return Outcome::Replan;
   }

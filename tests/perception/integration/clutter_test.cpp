@@ -70,7 +70,9 @@ TEST(PerceiveClutter, ChainsOfRimSliversJoinTheirLastHost) {
   ASSERT_EQ(r.status, PerceptionStatus::Ok);
   for (const auto& o : r.scene.objects) {
     EXPECT_GE(o.id, 0);
-    if (o.support_id) EXPECT_NE(r.scene.findObject(*o.support_id), nullptr);
+    if (o.support_id) {
+      EXPECT_NE(r.scene.findObject(*o.support_id), nullptr);
+    }
   }
 }
 

@@ -128,8 +128,9 @@ TEST(PutDownBlockers, ASpotThatBlockedEveryPutDownIsNotUsedAgain) {
     std::vector<int> picked;
     for (const auto& a : r.result.actions) {
       if (a.kind == ActionKind::PickUp) picked.push_back(a.object_id);
-      if (a.kind == ActionKind::PutDownForClearance && a.object_id == 7)
+      if (a.kind == ActionKind::PutDownForClearance && a.object_id == 7) {
         EXPECT_GE((a.X_WO_put.translation().head<2>() - corner).norm(), 0.06);
+      }
     }
     EXPECT_EQ(picked, (std::vector<int>{7, 36, 1}));
     EXPECT_EQ(r.result.stats.put_down_blockers_learned, 1);

@@ -43,7 +43,9 @@ TEST(ClutterGenerator, ObjectsTouchStackAndObeyTheSceneRules) {
         ++total;
         (o.shape.type == wm::ShapeType::Box ? boxes : cylinders) += 1;
         // Nothing rests on the target.
-        if (o.support_id) EXPECT_NE(*o.support_id, *s.target_id);
+        if (o.support_id) {
+          EXPECT_NE(*o.support_id, *s.target_id);
+        }
         if (o.support_id) {
           ++stacked;
           const wm::MovableObject& below = *s.findObject(*o.support_id);

@@ -30,12 +30,16 @@ start=$(date +%s)
 # the level AddressSanitizer's documentation suggests, which compiles much faster than -O3.
 cmake -S "$ROOT" -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DOCTOCLEAR_SANITIZE=ON -DOCTOCLEAR_BUILD_BENCHMARKS=OFF >/dev/null
-unit_targets=()
-for module in world_model perception motion tamp apps; do
-  unit_targets+=(--target "octoclear_${module}_unit_tests")
+unit_targets=()  # one per tests/<module>/unit folder (tests/CMakeLists.txt)
+for dir in "$ROOT"/tests/*/unit; do
+  unit_targets+=(--target "octoclear_$(basename "$(dirname "$dir")")_unit_tests")
 done
 cmake --build "$ASAN_DIR" -j "${OCTOCLEAR_JOBS:-$(nproc)}" "${unit_targets[@]}"
 built=$(date +%s)
+if (cd "$ASAN_DIR" && ctest -N) | grep -q "unit_tests_NOT_BUILT"; then
+  echo "test.sh: a unit-test executable was not built in $ASAN_DIR (its tests would be skipped)" >&2
+  exit 1
+fi
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 (cd "$ASAN_DIR" && ctest --output-on-failure -j "$(nproc)" --timeout 900 -L unit)

@@ -9,33 +9,18 @@
 #include "octoclear/world_model/footprint.h"
 #include "octoclear/world_model/scene_io.h"
 #include "random.h"
+#include "scene_generator_draw.h"
 
 namespace octoclear::world_model {
 namespace {
+
+using detail::roundTo;
 
 std::string num(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
 }
-
-// Sizes are rounded to 1 mm and positions to 0.1 mm so scene.json stays readable; the
-// rounded values are the ones tested for gaps and support.
-double roundTo(double v, double step) { return std::round(v / step) * step; }
-
-// Household colours (cans, cups, bottles, cartons), drawn at random.
-constexpr std::array<Color, 12> kPalette = {{{200, 30, 30},
-                                             {30, 110, 200},
-                                             {240, 200, 40},
-                                             {40, 160, 70},
-                                             {240, 240, 235},
-                                             {250, 130, 20},
-                                             {130, 60, 170},
-                                             {90, 60, 40},
-                                             {20, 20, 25},
-                                             {170, 170, 180},
-                                             {230, 120, 160},
-                                             {60, 200, 200}}};
 
 void checkRange(const SizeRange& r, const char* name) {
   if (!(r.min_m > 0.0) || !(r.max_m >= r.min_m) || !std::isfinite(r.max_m))
@@ -82,7 +67,9 @@ void checkConfig(const GeneratorConfig& c) {
                 ") must not exceed auto_target_max_y_fraction (" + num(c.auto_target_max_y_fraction) + ")");
 }
 
-Shape drawShape(const GeneratorConfig& c, detail::Rng& rng) {
+}  // namespace
+
+Shape detail::drawShape(const GeneratorConfig& c, detail::Rng& rng) {
   const ShapeType type = c.shapes[rng.below(c.shapes.size())];
   auto draw = [&](const SizeRange& r) { return std::max(0.001, roundTo(rng.uniform(r.min_m, r.max_m), 0.001)); };
   if (type == ShapeType::Cylinder) {
@@ -94,8 +81,6 @@ Shape drawShape(const GeneratorConfig& c, detail::Rng& rng) {
   if (sy > sx) std::swap(sx, sy);
   return Shape::box(sx, sy, draw(c.box_height_m));
 }
-
-}  // namespace
 
 std::vector<std::string> generatorPresetNames() { return {"default", "paper", "paper-counter", "table1", "clutter"}; }
 
@@ -199,8 +184,8 @@ Scene generateScene(const GeneratorConfig& c) {
     MovableObject o;
     o.id = id;
     o.name = "object" + std::to_string(id);
-    o.shape = drawShape(c, rng);
-    o.color = kPalette[rng.below(kPalette.size())];
+    o.shape = detail::drawShape(c, rng);
+    o.color = detail::kHouseholdPalette[rng.below(detail::kHouseholdPalette.size())];
     bool placed = false;
     for (int attempt = 0; attempt < c.max_attempts_per_object && !placed; ++attempt) {
       double yaw = 0.0, ex = o.shape.radius_m, ey = o.shape.radius_m;

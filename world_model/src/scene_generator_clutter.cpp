@@ -11,25 +11,12 @@
 #include "octoclear/world_model/scene_generator.h"
 #include "octoclear/world_model/scene_io.h"
 #include "random.h"
+#include "scene_generator_draw.h"
 
 namespace octoclear::world_model {
 namespace {
 
-double roundTo(double v, double step) { return std::round(v / step) * step; }
-
-// Household colours, as the other presets draw them.
-constexpr std::array<Color, 12> kClutterPalette = {{{200, 30, 30},
-                                                    {30, 110, 200},
-                                                    {240, 200, 40},
-                                                    {40, 160, 70},
-                                                    {240, 240, 235},
-                                                    {250, 130, 20},
-                                                    {130, 60, 170},
-                                                    {90, 60, 40},
-                                                    {20, 20, 25},
-                                                    {170, 170, 180},
-                                                    {230, 120, 160},
-                                                    {60, 200, 200}}};
+using detail::roundTo;
 
 // Touching neighbours stand this far apart (footprint to footprint), metres: below the Kinect
 // noise at the table's range, so the sensor sees them in contact.
@@ -39,19 +26,6 @@ constexpr double kContactMaxGap_m = 0.002;
 // to what rests on it (footprint radii), so a stack stays in view and stands.
 constexpr double kSupportMaxHeight_m = 0.15;
 constexpr double kSupportMinWidthRatio = 0.8;
-
-Shape drawClutterShape(const GeneratorConfig& c, detail::Rng& rng) {
-  const ShapeType type = c.shapes[rng.below(c.shapes.size())];
-  auto draw = [&](const SizeRange& r) { return std::max(0.001, roundTo(rng.uniform(r.min_m, r.max_m), 0.001)); };
-  if (type == ShapeType::Cylinder) {
-    const double radius = draw(c.cylinder_radius_m);
-    return Shape::cylinder(radius, draw(c.cylinder_height_m));
-  }
-  double sx = draw(c.box_size_x_m);
-  double sy = draw(c.box_size_y_m);
-  if (sy > sx) std::swap(sx, sy);
-  return Shape::box(sx, sy, draw(c.box_height_m));
-}
 
 // Radius of the largest circle about the shape's axis inside its footprint.
 double inscribedRadius(const Shape& s) {
@@ -111,8 +85,8 @@ Scene generateClutterScene(const GeneratorConfig& c) {
     MovableObject o;
     o.id = id;
     o.name = "object" + std::to_string(id);
-    o.shape = drawClutterShape(c, rng);
-    o.color = kClutterPalette[rng.below(kClutterPalette.size())];
+    o.shape = detail::drawShape(c, rng);
+    o.color = detail::kHouseholdPalette[rng.below(detail::kHouseholdPalette.size())];
     const double u = rng.uniform();
     const Placement wanted =
         u < c.stacked_fraction ? Placement::Stacked : (u < kinds ? Placement::Touching : Placement::Free);

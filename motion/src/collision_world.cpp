@@ -126,6 +126,9 @@ struct CollisionWorld::Impl {
   Pose X_WB = Pose::Identity();
   std::vector<Pose> X_WL_fixed;  // link poses with the arm at home (non-arm links valid)
   std::vector<RobotPrim> robot_prims;
+  /// Per arm part i: the parts k it is checked against for self-collision (another link, the
+  /// pair not disabled, arm-arm pairs once), found once when the robot is set.
+  std::vector<std::vector<int>> self_pairs;
   std::vector<int> arm_joint_order;  // joints whose child is an arm link, in topo order
   std::vector<ObjEntry> objects;     // sorted by id
   std::optional<HeldObject> held;
@@ -144,6 +147,8 @@ struct CollisionWorld::Impl {
   mutable std::vector<Pose> X_WL;
   mutable std::vector<Pose> X_WG;
   mutable std::vector<Aabb> aabbs;
+  mutable std::vector<const ObjEntry*> checked;  // scratch of run(): the objects not ignored
+  mutable std::vector<int> ignore_sorted;        // scratch of run()
 
   void rebuildTable() {
     const double L = table.length_m, Wd = table.width_m, H = table.height_m, T = table.thickness_m;
@@ -223,15 +228,27 @@ struct CollisionWorld::Impl {
     return static_map && static_map->collides(p, X, box);
   }
 
+  /// The movable objects a check looks at (those o does not ignore), in id order; found once
+  /// per check rather than per robot part (ignore lists hold most objects in a crowded scene).
+  const std::vector<const ObjEntry*>& checkedObjects(const CheckOptions& o) const {
+    checked.clear();
+    if (!o.movable_objects) return checked;
+    ignore_sorted.assign(o.ignore_object_ids.begin(), o.ignore_object_ids.end());
+    std::sort(ignore_sorted.begin(), ignore_sorted.end());
+    for (const ObjEntry& e : objects)
+      if (!std::binary_search(ignore_sorted.begin(), ignore_sorted.end(), e.object.id)) checked.push_back(&e);
+    return checked;
+  }
+
   // Core check after computePoses(q). Returns true when anything collides.
   bool run(const CheckOptions& o, CollisionReport* rep) const {
     const bool first = o.first_only || rep == nullptr;
+    const std::vector<const ObjEntry*>& objs = checkedObjects(o);
     bool hit = false;
     auto record_obj = [&](int id) {
       if (rep && std::find(rep->object_ids.begin(), rep->object_ids.end(), id) == rep->object_ids.end())
         rep->object_ids.push_back(id);
     };
-    const RobotModel& r = *robot;
     for (size_t i = 0; i < robot_prims.size(); ++i) {
       const RobotPrim& rp = robot_prims[i];
       if (!rp.arm) continue;  // base, torso and head are placed by the caller; they never move here
@@ -249,10 +266,8 @@ struct CollisionWorld::Impl {
         if (first) return true;
       }
       if (o.self && !(rep && rep->self)) {
-        for (size_t k = 0; k < robot_prims.size(); ++k) {
+        for (int k : self_pairs[i]) {
           const RobotPrim& other = robot_prims[k];
-          if (other.link == rp.link || (other.arm && k < i)) continue;  // arm-arm pairs once
-          if (r.collisionDisabled(rp.link, other.link)) continue;
           if (!a.overlaps(aabbs[k])) continue;
           if (detail::collideGeom(rp.prim.geom.get(), X_WG[i], other.prim.geom.get(), X_WG[k])) {
             hit = true;
@@ -266,16 +281,13 @@ struct CollisionWorld::Impl {
           }
         }
       }
-      if (o.movable_objects) {
-        for (const ObjEntry& e : objects) {
-          if (ignored(o, e.object.id)) continue;
-          if (rep && std::find(rep->object_ids.begin(), rep->object_ids.end(), e.object.id) != rep->object_ids.end())
-            continue;
-          if (e.touches(rp.prim, X_WG[i], a)) {
-            hit = true;
-            record_obj(e.object.id);
-            if (first) return true;
-          }
+      for (const ObjEntry* e : objs) {
+        if (rep && std::find(rep->object_ids.begin(), rep->object_ids.end(), e->object.id) != rep->object_ids.end())
+          continue;
+        if (e->touches(rp.prim, X_WG[i], a)) {
+          hit = true;
+          record_obj(e->object.id);
+          if (first) return true;
         }
       }
     }
@@ -311,14 +323,11 @@ struct CollisionWorld::Impl {
           }
         }
       }
-      if (o.movable_objects) {
-        for (const ObjEntry& e : objects) {
-          if (ignored(o, e.object.id)) continue;
-          if (e.touches(held_prim, X, a)) {
-            held_hit();
-            record_obj(e.object.id);
-            if (first) return true;
-          }
+      for (const ObjEntry* e : objs) {
+        if (e->touches(held_prim, X, a)) {
+          held_hit();
+          record_obj(e->object.id);
+          if (first) return true;
         }
       }
     }
@@ -394,6 +403,17 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> robot, const wo
       rp.gripper = gripper[l];
       m.robot_prims.push_back(rp);
     }
+  m.self_pairs.assign(m.robot_prims.size(), {});
+  for (size_t i = 0; i < m.robot_prims.size(); ++i) {
+    const RobotPrim& rp = m.robot_prims[i];
+    if (!rp.arm) continue;
+    for (size_t k = 0; k < m.robot_prims.size(); ++k) {
+      const RobotPrim& other = m.robot_prims[k];
+      if (other.link == rp.link || (other.arm && k < i)) continue;  // arm-arm pairs once
+      if (m.robot->collisionDisabled(rp.link, other.link)) continue;
+      m.self_pairs[i].push_back(static_cast<int>(k));
+    }
+  }
   for (size_t ji = 0; ji < m.robot->joints().size(); ++ji)
     if (links[m.robot->joints()[ji].child_link].in_arm) m.arm_joint_order.push_back(static_cast<int>(ji));
   m.updateFixedPoses();

@@ -19,8 +19,8 @@ endif()
 find_package(PCL REQUIRED COMPONENTS common kdtree)
 find_package(Threads REQUIRED)
 
-# Bags (world_model only, PRIVATE): ROS 1 bags through Debian's rosbag_storage, sensor_msgs and
-# tf2_msgs; rosbag2 bags through SQLite 3. The catkin configs these packages install pull in
+# Bags: ROS 1 bags through Debian's rosbag_storage, sensor_msgs and tf2_msgs (in the ROS 1 bag
+# plugin only, which world_model loads on the first .bag); rosbag2 bags through SQLite 3. The catkin configs these packages install pull in
 # ament_cmake, which needs Python's ament_package at configure time, so the headers and
 # libraries are found directly instead.
 find_package(SQLite3 REQUIRED)
@@ -46,3 +46,20 @@ set(OCTOCLEAR_ROSBAG_INCLUDE_DIRS
 # Imported wrappers for the packages that only export variables (shared with the installed
 # package's config, which needs the same names).
 include(${CMAKE_CURRENT_LIST_DIR}/OctoclearImportedTargets.cmake)
+# The ROS 1 bag libraries: only the ROS 1 bag plugin (world_model/bag_ros1_plugin/) links them,
+# so the installed package's config does not look for them.
+if(NOT TARGET octoclear_dep::rosbag)
+  set(_octoclear_rosbag_libs)
+  foreach(_lib rosbag_storage roslz4 rostime cpp_common roscpp_serialization console_bridge boost_filesystem)
+    find_library(OCTOCLEAR_LIB_${_lib} ${_lib})
+    if(NOT OCTOCLEAR_LIB_${_lib})
+      message(FATAL_ERROR "lib${_lib} not found: run scripts/install-deps.sh (librosbag-storage-dev)")
+    endif()
+    list(APPEND _octoclear_rosbag_libs ${OCTOCLEAR_LIB_${_lib}})
+  endforeach()
+  add_library(octoclear_dep::rosbag INTERFACE IMPORTED)
+  set_target_properties(octoclear_dep::rosbag PROPERTIES INTERFACE_LINK_LIBRARIES "${_octoclear_rosbag_libs}")
+  if(OCTOCLEAR_ROSBAG_INCLUDE_DIRS)
+    set_target_properties(octoclear_dep::rosbag PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${OCTOCLEAR_ROSBAG_INCLUDE_DIRS}")
+  endif()
+endif()

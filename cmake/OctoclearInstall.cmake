@@ -4,6 +4,7 @@
 #   P/include/octoclear/<module>/   public headers
 #   P/lib/liboctoclear_<module>.a   octoclear::<module>
 #   P/bin/octoclear                 the command line
+#   P/lib/octoclear/liboctoclear_bag_ros1.so  the ROS 1 bag plugin (loaded on the first .bag)
 #   P/share/octoclear/robots/       URDF + JSON robots (found by the installed executable)
 #   P/share/octoclear/domains/      the clearance domain (PDDL)
 include(GNUInstallDirs)
@@ -28,6 +29,8 @@ install(TARGETS octoclear_world_model octoclear_perception octoclear_motion octo
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS octoclear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The ROS 1 bag plugin, found from bin/octoclear as ../lib/octoclear (world_model/CMakeLists.txt).
+install(TARGETS octoclear_bag_ros1 LIBRARY DESTINATION ${OCTOCLEAR_PLUGIN_INSTALL_SUBDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/datasets/robots DESTINATION ${OCTOCLEAR_INSTALL_DATADIR})
 install(FILES ${PROJECT_SOURCE_DIR}/tamp/domains/clearance.pddl DESTINATION ${OCTOCLEAR_INSTALL_DATADIR}/domains)
 

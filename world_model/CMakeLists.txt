@@ -4,9 +4,41 @@ add_library(octoclear_world_model ${WORLD_MODEL_SOURCES})
 add_library(octoclear::world_model ALIAS octoclear_world_model)
 target_include_directories(octoclear_world_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-# Eigen and OctoMap types appear in public headers; JSON and the bag libraries stay private.
+# Eigen and OctoMap types appear in public headers; JSON, PNG and SQLite stay private. The ROS 1
+# bag libraries are not linked at all: the ROS 1 bag plugin below holds them, loaded with
+# dlopen on the first .bag (src/bag_ros1.cpp).
 target_link_libraries(octoclear_world_model
   PUBLIC Eigen3::Eigen octoclear_dep::octomap
-  PRIVATE nlohmann_json::nlohmann_json PNG::PNG octoclear_dep::rosbag SQLite::SQLite3)
+  PRIVATE nlohmann_json::nlohmann_json PNG::PNG SQLite::SQLite3 ${CMAKE_DL_LIBS})
 target_compile_definitions(octoclear_world_model PRIVATE
   OCTOCLEAR_VERSION="${PROJECT_VERSION}")
+
+# The ROS 1 bag plugin, liboctoclear_bag_ros1.so: rosbag_storage pulls in some 20 libraries
+# (libpython among them) that a process reading no .bag should not load. It links no octoclear
+# library (world_model encodes and decodes the clouds) and exports one symbol.
+add_library(octoclear_bag_ros1 MODULE ${CMAKE_CURRENT_SOURCE_DIR}/bag_ros1_plugin/bag_ros1_plugin.cpp)
+target_include_directories(octoclear_bag_ros1 PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(octoclear_bag_ros1 PRIVATE Eigen3::Eigen octoclear_dep::rosbag)
+target_compile_definitions(octoclear_bag_ros1 PRIVATE OCTOCLEAR_VERSION="${PROJECT_VERSION}")
+set_target_properties(octoclear_bag_ros1 PROPERTIES
+  PREFIX "lib" OUTPUT_NAME octoclear_bag_ros1
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(octoclear_bag_ros1 PRIVATE
+  LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/bag_ros1_plugin/exports.map)
+set_property(TARGET octoclear_bag_ros1 APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bag_ros1_plugin/exports.map)
+if(NOT OCTOCLEAR_SANITIZE)
+  target_link_options(octoclear_bag_ros1 PRIVATE LINKER:--no-undefined)
+endif()
+# Where it lives: <prefix>/lib/octoclear when installed; in the build tree at the same place
+# relative to the octoclear executable (apps/), so one rule finds it in both.
+file(RELATIVE_PATH OCTOCLEAR_PLUGIN_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/octoclear)
+get_filename_component(OCTOCLEAR_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/apps/${OCTOCLEAR_PLUGIN_RELATIVE_DIR} ABSOLUTE)
+set(OCTOCLEAR_PLUGIN_INSTALL_SUBDIR ${CMAKE_INSTALL_LIBDIR}/octoclear PARENT_SCOPE)
+set_target_properties(octoclear_bag_ros1 PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OCTOCLEAR_PLUGIN_BUILD_DIR})
+target_compile_definitions(octoclear_world_model PRIVATE
+  OCTOCLEAR_PLUGIN_RELATIVE_DIR="${OCTOCLEAR_PLUGIN_RELATIVE_DIR}"
+  OCTOCLEAR_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/octoclear"
+  OCTOCLEAR_PLUGIN_BUILD_DIR="${OCTOCLEAR_PLUGIN_BUILD_DIR}")
+# Whatever is built with world_model can read bags.
+add_dependencies(octoclear_world_model octoclear_bag_ros1)

@@ -7,7 +7,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
-# The product's dependency list (the world model's cloud reader also reads bags: rosbag, SQLite).
+# The product's dependency list (the world model's cloud reader also reads bags: SQLite, and the
+# ROS 1 bag plugin, which the fuzz targets do not build, through dlopen).
 include(${ROOT}/cmake/OctoclearDependencies.cmake)
 
 set(SAN -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1)
@@ -19,9 +20,8 @@ include_directories(${ROOT}/world_model/include ${ROOT}/perception/include ${ROO
 
 file(GLOB WM_SOURCES ${ROOT}/world_model/src/*.cpp)
 add_library(fuzz_world_model STATIC ${WM_SOURCES})
-target_include_directories(fuzz_world_model PRIVATE ${OCTOCLEAR_ROSBAG_INCLUDE_DIRS})
 target_link_libraries(fuzz_world_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES}
-                      PNG::PNG octoclear_dep::rosbag SQLite::SQLite3)
+                      PNG::PNG SQLite::SQLite3 ${CMAKE_DL_LIBS})
 
 file(GLOB PDDL_SOURCES ${ROOT}/tamp/pddl/src/*.cpp)
 add_library(fuzz_pddl_lib STATIC ${PDDL_SOURCES})

@@ -1,205 +1,171 @@
-// The ROS 1 bag back end, through Debian's rosbag_storage, sensor_msgs and tf2_msgs. The only
-// file of octoclear that includes ROS headers.
+// The ROS 1 back end as world_model sees it: loads the ROS 1 bag plugin on first use and
+// forwards to it, so that a process that reads no .bag never loads the ROS libraries.
+#include <dlfcn.h>
 #include <unistd.h>
 
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-#include <sensor_msgs/PointCloud2.h>
-#include <tf2_msgs/TFMessage.h>
-
-#include <set>
+#include <cstdlib>
+#include <exception>
+#include <mutex>
 
 #include "bag_internal.h"
+#include "bag_ros1_plugin_abi.h"
+#include "octoclear/world_model/bag_io.h"
 #include "octoclear/world_model/error.h"
 
-namespace octoclear::world_model::bag_detail {
-namespace fs = std::filesystem;
+// Where the plugin is looked for (world_model/CMakeLists.txt sets them): relative to the
+// running executable's folder (an installed prefix, and the build tree's apps/), the
+// configured install folder, and the build tree.
+#ifndef OCTOCLEAR_PLUGIN_RELATIVE_DIR
+#define OCTOCLEAR_PLUGIN_RELATIVE_DIR ""
+#endif
+#ifndef OCTOCLEAR_PLUGIN_INSTALL_DIR
+#define OCTOCLEAR_PLUGIN_INSTALL_DIR ""
+#endif
+#ifndef OCTOCLEAR_PLUGIN_BUILD_DIR
+#define OCTOCLEAR_PLUGIN_BUILD_DIR ""
+#endif
+
+namespace octoclear::world_model {
 
 namespace {
+namespace fs = std::filesystem;
+using bag_detail::Ros1BagPlugin;
 
-[[noreturn]] void rethrow(const fs::path& path, const std::exception& e) {
-  throw Error(path.string() + ": " + e.what() + " (expected a readable ROS 1 bag, format 2.0)");
+void addUnique(std::vector<fs::path>& dirs, const fs::path& dir) {
+  if (dir.empty()) return;
+  const fs::path d = dir.lexically_normal();
+  for (const auto& e : dirs)
+    if (e == d) return;
+  dirs.push_back(d);
 }
 
-Pose poseOf(const geometry_msgs::Transform& t) {
-  Pose X = Pose::Identity();
-  X.translation() = Vec3(t.translation.x, t.translation.y, t.translation.z);
-  Eigen::Quaterniond q(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z);
-  if (q.norm() < 1e-9) q = Eigen::Quaterniond::Identity();
-  X.linear() = q.normalized().toRotationMatrix();
-  return X;
+/// The plugin once loaded, or why it could not be.
+struct LoadedPlugin {
+  const Ros1BagPlugin* plugin = nullptr;
+  std::string why_not;
+};
+
+LoadedPlugin loadPlugin() {
+  LoadedPlugin out;
+  std::string tried;
+  for (const fs::path& dir : ros1BagPluginDirs()) {
+    const fs::path file = dir / bag_detail::kRos1BagPluginFile;
+    std::error_code ec;
+    if (!fs::exists(file, ec)) {
+      tried += (tried.empty() ? "" : ", ") + dir.string();
+      continue;
+    }
+    void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* e = ::dlerror();
+      out.why_not = "cannot load the ROS 1 bag plugin " + file.string() + ": " + (e ? e : "unknown error") +
+                    " (its ROS libraries come with scripts/install-deps.sh: librosbag-storage-dev)";
+      return out;
+    }
+    using Entry = const Ros1BagPlugin* (*)();
+    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, bag_detail::kRos1BagPluginSymbol));
+    const Ros1BagPlugin* p = entry ? entry() : nullptr;
+    if (!p || p->abi != bag_detail::kRos1BagPluginAbi || std::string(p->octoclear_version) != OCTOCLEAR_VERSION) {
+      out.why_not = file.string() + " is not the ROS 1 bag plugin of octoclear " + OCTOCLEAR_VERSION +
+                    " (interface " + std::to_string(bag_detail::kRos1BagPluginAbi) + "): install the plugin of the same build";
+      ::dlclose(handle);
+      return out;
+    }
+    out.plugin = p;  // stays loaded for the life of the process
+    return out;
+  }
+  out.why_not = "reading or writing ROS 1 bags needs octoclear's bag plugin " + std::string(bag_detail::kRos1BagPluginFile) +
+                ", not found in " + (tried.empty() ? "no folder" : tried) +
+                " (build or install it with octoclear, or set OCTOCLEAR_PLUGIN_DIR to its folder; rosbag2 bags, .db3, "
+                "need no plugin)";
+  return out;
 }
 
-geometry_msgs::Transform transformOf(const Pose& X) {
-  geometry_msgs::Transform t;
-  t.translation.x = X.translation().x();
-  t.translation.y = X.translation().y();
-  t.translation.z = X.translation().z();
-  const Eigen::Quaterniond q(X.linear());
-  t.rotation.x = q.x();
-  t.rotation.y = q.y();
-  t.rotation.z = q.z();
-  t.rotation.w = q.w();
-  return t;
+/// The plugin, loaded on the first call (thread-safe); throws Error naming `bag` when it is missing.
+const Ros1BagPlugin& plugin(const fs::path& bag) {
+  static const LoadedPlugin loaded = loadPlugin();
+  if (!loaded.plugin) throw Error(bag.string() + ": " + loaded.why_not);
+  return *loaded.plugin;
 }
 
-ros::Time rosTime(double s) {
-  ros::Time t;
-  t.fromNSec(static_cast<std::uint64_t>(std::llround(s * 1e9)));
-  return t;
+void check(const std::string& error) {
+  if (!error.empty()) throw Error(error);
 }
 
 }  // namespace
 
+std::vector<fs::path> ros1BagPluginDirs() {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("OCTOCLEAR_PLUGIN_DIR"); env && *env) {
+    dirs.emplace_back(env);
+    return dirs;
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && std::string(OCTOCLEAR_PLUGIN_RELATIVE_DIR).size())
+    addUnique(dirs, exe.parent_path() / OCTOCLEAR_PLUGIN_RELATIVE_DIR);
+  addUnique(dirs, OCTOCLEAR_PLUGIN_INSTALL_DIR);
+  addUnique(dirs, OCTOCLEAR_PLUGIN_BUILD_DIR);
+  return dirs;
+}
+
+namespace bag_detail {
+
 BagInfo ros1Info(const fs::path& path) {
   BagInfo info;
-  info.path = path;
-  info.format = "rosbag 2.0";
-  try {
-    rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
-    rosbag::View all(bag);
-    std::set<std::string> topics;
-    for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic);
-    info.messages = all.size();
-    if (info.messages) {
-      info.start_s = all.getBeginTime().toSec();
-      info.end_s = all.getEndTime().toSec();
-    }
-    for (const std::string& name : topics) {
-      rosbag::View v(bag, rosbag::TopicQuery(name));
-      BagTopic t;
-      t.name = name;
-      for (const rosbag::ConnectionInfo* c : v.getConnections()) t.type = c->datatype;
-      t.messages = v.size();
-      if (t.messages) {
-        t.first_stamp_s = v.getBeginTime().toSec();
-        t.last_stamp_s = v.getEndTime().toSec();
-      }
-      info.topics.push_back(t);
-    }
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    rethrow(path, e);
-  }
+  check(plugin(path).info(path, info));
   return info;
 }
 
 void ros1ForEachCloud(const fs::path& path, const std::string& topic,
                       const std::function<bool(std::size_t, const Pc2Message&)>& visit,
                       std::optional<std::size_t> only) {
-  try {
-    rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
-    rosbag::View view(bag, rosbag::TopicQuery(topic));
-    std::size_t index = 0;
-    for (const rosbag::MessageInstance& mi : view) {
-      if (only && index < *only) {
-        ++index;
-        continue;
-      }
-      if (mi.getDataType() != kPointCloud2Type)
-        throw Error(path.string() + ": topic " + topic + " message " + std::to_string(index) + " has type " +
-                    mi.getDataType() + ", expected " + kPointCloud2Type);
-      const sensor_msgs::PointCloud2::ConstPtr p = mi.instantiate<sensor_msgs::PointCloud2>();
-      if (!p)
-        throw Error(path.string() + ": topic " + topic + " message " + std::to_string(index) +
-                    ": its definition (md5 " + mi.getMD5Sum() + ") is not " + kPointCloud2Type + "'s");
-      Pc2Message m;
-      m.stamp_s = p->header.stamp.toSec();
-      m.frame_id = p->header.frame_id;
-      m.height = p->height;
-      m.width = p->width;
-      for (const auto& f : p->fields) m.fields.push_back({f.name, f.offset, f.datatype, f.count});
-      m.is_bigendian = p->is_bigendian;
-      m.point_step = p->point_step;
-      m.row_step = p->row_step;
-      m.data = p->data.data();
-      m.data_size = p->data.size();
-      if (!visit(index, m)) return;
-      ++index;
+  // The visitor's exception (a malformed cloud) is carried past the plugin and thrown here.
+  std::exception_ptr failure;
+  const Pc2Visitor guarded = [&](std::size_t i, const Pc2Message& m) {
+    try {
+      return visit(i, m);
+    } catch (...) {
+      failure = std::current_exception();
+      return false;
     }
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    rethrow(path, e);
-  }
+  };
+  const std::string error = plugin(path).for_each_cloud(path, topic, guarded, only);
+  if (failure) std::rethrow_exception(failure);
+  check(error);
 }
 
 std::vector<TfEdge> ros1Transforms(const fs::path& path) {
   std::vector<TfEdge> edges;
-  try {
-    rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
-    rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
-    for (const rosbag::MessageInstance& mi : view) {
-      const tf2_msgs::TFMessage::ConstPtr p = mi.instantiate<tf2_msgs::TFMessage>();
-      if (!p)
-        throw Error(path.string() + ": topic " + mi.getTopic() + " has type " + mi.getDataType() +
-                    ", expected tf2_msgs/TFMessage");
-      for (const auto& t : p->transforms)
-        edges.push_back({t.header.frame_id, t.child_frame_id, poseOf(t.transform), t.header.stamp.toSec(),
-                         mi.getTopic() == "/tf_static"});
-    }
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    rethrow(path, e);
-  }
+  check(plugin(path).transforms(path, edges));
   return edges;
 }
 
 void ros1Write(const fs::path& path, const BagWriteInput& in) {
-  const fs::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
-  try {
-    {
-      rosbag::Bag bag(tmp.string(), rosbag::bagmode::Write);
-      if (in.ros1_compression == "lz4") bag.setCompression(rosbag::compression::LZ4);
-      else if (in.ros1_compression == "bz2") bag.setCompression(rosbag::compression::BZ2);
-      else if (in.ros1_compression != "none")
-        throw Error("chunk compression '" + in.ros1_compression + "': expected none, lz4 or bz2");
-      const double t0 = in.stamps_s.empty() ? 0.0 : in.stamps_s.front();
-      if (!in.static_transforms.empty()) {
-        tf2_msgs::TFMessage tf;
-        for (const auto& s : in.static_transforms) {
-          geometry_msgs::TransformStamped t;
-          t.header.stamp = rosTime(t0);
-          t.header.frame_id = s.parent;
-          t.child_frame_id = s.child;
-          t.transform = transformOf(s.X_PC);
-          tf.transforms.push_back(t);
-        }
-        bag.write("/tf_static", rosTime(t0), tf);
-      }
-      for (std::size_t k = 0; k < in.clouds.size(); ++k) {
-        const PointCloud& c = in.clouds[k];
-        sensor_msgs::PointCloud2 m;
-        m.header.seq = static_cast<std::uint32_t>(k);
-        m.header.stamp = rosTime(in.stamps_s[k]);
-        m.header.frame_id = in.frame_id;
-        m.height = c.height;
-        m.width = c.width;
-        std::vector<Pc2Field> fields;
-        m.point_step = encodePointCloud2(c, fields, m.data);
-        for (const auto& f : fields) {
-          sensor_msgs::PointField pf;
-          pf.name = f.name;
-          pf.offset = f.offset;
-          pf.datatype = f.datatype;
-          pf.count = f.count;
-          m.fields.push_back(pf);
-        }
-        m.is_bigendian = false;
-        m.row_step = m.point_step * c.width;
-        m.is_dense = c.finiteCount() == c.size();
-        bag.write(in.topic, rosTime(in.stamps_s[k]), m);
-      }
-      bag.close();
+  Ros1WriteRequest request;
+  request.topic = in.topic;
+  request.frame_id = in.frame_id;
+  request.compression = in.ros1_compression;
+  request.static_transforms = in.static_transforms;
+  request.stamps_s = in.stamps_s;
+  std::exception_ptr failure;
+  request.frame = [&](std::size_t k, Ros1CloudFrame& f) {
+    try {
+      const PointCloud& c = in.clouds[k];
+      f.height = c.height;
+      f.width = c.width;
+      f.point_step = encodePointCloud2(c, f.fields, f.data);
+      f.is_dense = c.finiteCount() == c.size();
+      return true;
+    } catch (...) {
+      failure = std::current_exception();
+      return false;
     }
-    fs::rename(tmp, path);
-  } catch (const std::exception& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw Error(path.string() + ": cannot write the bag: " + e.what());
-  }
+  };
+  const std::string error = plugin(path).write(path, request);
+  if (failure) std::rethrow_exception(failure);
+  check(error);
 }
 
-}  // namespace octoclear::world_model::bag_detail
+}  // namespace bag_detail
+}  // namespace octoclear::world_model

@@ -1,6 +1,7 @@
 // Bags from the command line: `scene render --bag` writes them, `bag info` lists them,
 // `perceive --cloud X.bag` gives the same labels.pcd as the same cloud in PCD, `--all` runs
-// every frame, and bad bags get exit 2 with a message naming the bag and the topic.
+// every frame, and bad bags get exit 2 with a message naming the bag and the topic. The ROS
+// libraries are loaded (through the ROS 1 bag plugin) only by a process that touches a .bag.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -112,6 +113,65 @@ TEST(BagCli, RunPlansOnABagCloud) {
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
   EXPECT_TRUE(fs::exists(dir / "run" / "run.json")) << r.out << r.err;
   EXPECT_NE(slurp(dir / "run" / "run.json").find("scene.bag#/camera/depth/points[0]"), std::string::npos);
+}
+
+/// What `octoclear ARGS` printed to stderr with the dynamic loader tracing every library it loads
+/// (LD_DEBUG=files: a "file=NAME" line per library, dlopen included).
+CommandResult tracedRun(const std::vector<std::string>& args, const fs::path& dir) {
+  ::setenv("LD_DEBUG", "files", 1);
+  CommandResult r = runOctoclear(args, dir);
+  ::unsetenv("LD_DEBUG");
+  return r;
+}
+
+TEST(BagPlugin, OnlyAProcessReadingARos1BagLoadsTheRosLibraries) {
+  const fs::path dir = scratchDir("bag_plugin_loads");
+  const fs::path bag = renderScene(dir, "scene.bag");
+  fs::create_directories(dir / "ros2");
+  ASSERT_EQ(runOctoclear({"scene", "render", "--scene", (dir / "gen" / "scene.json").string(), "--bag",
+                          (dir / "ros2" / "scene.db3").string()},
+                         dir)
+                .exit_code,
+            0);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--version"}, {"bag", "info", (dir / "ros2" / "scene.db3").string()},
+        {"perceive", "--cloud", (dir / "pcd" / "cloud.pcd").string(), "--out", (dir / "p").string(), "--no-pictures"}}) {
+    const auto r = tracedRun(args, dir);
+    EXPECT_EQ(r.exit_code, 0) << args[0];
+    EXPECT_NE(r.err.find("file=libstdc++"), std::string::npos) << "no loader trace: " << r.err.substr(0, 500);
+    for (const char* lib : {"liboctoclear_bag_ros1", "librosbag_storage", "libpython"})
+      EXPECT_EQ(r.err.find(lib), std::string::npos) << args[0] << " loaded " << lib;
+  }
+  const auto r = tracedRun({"bag", "info", bag.string()}, dir);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.err.find("liboctoclear_bag_ros1.so"), std::string::npos);
+  EXPECT_NE(r.err.find("librosbag_storage"), std::string::npos);
+}
+
+TEST(BagPlugin, WithoutItARos1BagIsExitTwoNamingThePluginAndItsFolder) {
+  const fs::path dir = scratchDir("bag_plugin_missing");
+  const fs::path bag = renderScene(dir, "scene.bag");
+  fs::create_directories(dir / "empty");
+  ::setenv("OCTOCLEAR_PLUGIN_DIR", (dir / "empty").c_str(), 1);
+  const auto read = runOctoclear({"perceive", "--cloud", bag.string(), "--out", (dir / "p").string()}, dir);
+  const auto info = runOctoclear({"bag", "info", bag.string()}, dir);
+  const auto write = runOctoclear({"scene", "render", "--scene", (dir / "gen" / "scene.json").string(), "--bag",
+                                   (dir / "new.bag").string()},
+                                  dir);
+  const auto pcd = runOctoclear({"perceive", "--cloud", (dir / "pcd" / "cloud.pcd").string(), "--out",
+                                 (dir / "q").string(), "--no-pictures"},
+                                dir);
+  ::unsetenv("OCTOCLEAR_PLUGIN_DIR");
+  for (const CommandResult* r : {&read, &info, &write}) {
+    EXPECT_EQ(r->exit_code, 2) << r->out << r->err;
+    for (const std::string& needle : {std::string("liboctoclear_bag_ros1.so"), (dir / "empty").string(),
+                                      std::string("OCTOCLEAR_PLUGIN_DIR"), std::string(".bag")})
+      EXPECT_NE(r->err.find(needle), std::string::npos) << "missing '" << needle << "' in: " << r->err;
+  }
+  EXPECT_NE(read.err.find(bag.string()), std::string::npos) << read.err;
+  EXPECT_FALSE(fs::exists(dir / "p"));
+  EXPECT_FALSE(fs::exists(dir / "new.bag"));
+  EXPECT_EQ(pcd.exit_code, 0) << "a PCD needs no plugin: " << pcd.err;
 }
 
 }  // namespace

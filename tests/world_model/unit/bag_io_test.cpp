@@ -1,5 +1,5 @@
 // Bags: PointCloud2 decoding (layouts, endianness, padding, refusals), ROS 1 and rosbag2
-// round trips with TF, bag info, and bad bags.
+// round trips with TF, bag info, bad bags, and the ROS 1 plugin loaded on the first .bag only.
 #include "octoclear/world_model/bag_io.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "../../../world_model/src/bag_internal.h"
+#include "../../../world_model/src/bag_ros1_plugin_abi.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear_test_paths.h"
 
@@ -319,6 +320,41 @@ TEST(BagFiles, NotABagIsRefused) {
   EXPECT_THROW(readBagInfo(dir / "x.bag"), octoclear::Error);
   EXPECT_THROW(readBagInfo(dir / "y.db3"), octoclear::Error);
   EXPECT_THROW(readBagInfo(dir / "missing.bag"), octoclear::Error);
+}
+
+/// Whether this process has mapped a file whose name contains `name` (/proc/self/maps).
+bool mapped(const std::string& name) {
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  while (std::getline(maps, line))
+    if (line.find(name) != std::string::npos) return true;
+  return false;
+}
+
+TEST(BagPlugin, TheRosLibrariesAreLoadedByTheFirstRos1BagOnly) {
+  if (mapped(kRos1BagPluginFile)) GTEST_SKIP() << "an earlier test of this process read a ROS 1 bag (ctest runs each alone)";
+  EXPECT_FALSE(mapped("librosbag_storage"));
+  EXPECT_FALSE(mapped("libpython"));
+  const fs::path dir = octoclear::test::scratchDir("bag_plugin_lazy");
+  fs::create_directories(dir / "ros2");
+  writeBag(dir / "ros2" / "x.db3", twoFrames());
+  EXPECT_EQ(readBagCloud(dir / "ros2" / "x.db3", {}).cloud.size(), twoFrames().clouds[0].size());
+  EXPECT_FALSE(mapped("librosbag_storage")) << "a rosbag2 bag needs no ROS library";
+  writeBag(dir / "x.bag", twoFrames());
+  EXPECT_TRUE(mapped(kRos1BagPluginFile));
+  EXPECT_TRUE(mapped("librosbag_storage"));
+  EXPECT_EQ(readBagInfo(dir / "x.bag").topics.size(), 2u);
+}
+
+TEST(BagPlugin, ItsFolderIsOctoclearPluginDirAloneWhenSetElseTheBuildTreeHoldsIt) {
+  ::setenv("OCTOCLEAR_PLUGIN_DIR", "/some/where", 1);
+  const std::vector<fs::path> chosen = ros1BagPluginDirs();
+  ::unsetenv("OCTOCLEAR_PLUGIN_DIR");
+  ASSERT_EQ(chosen.size(), 1u);
+  EXPECT_EQ(chosen[0], fs::path("/some/where"));
+  bool found = false;
+  for (const fs::path& d : ros1BagPluginDirs()) found = found || fs::exists(d / kRos1BagPluginFile);
+  EXPECT_TRUE(found) << "no folder of ros1BagPluginDirs() holds " << kRos1BagPluginFile;
 }
 
 }  // namespace

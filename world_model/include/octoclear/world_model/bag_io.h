@@ -107,4 +107,12 @@ struct BagWriteInput {
 /// decide whether an existing one may be). Throws Error.
 void writeBag(const std::filesystem::path& path, const BagWriteInput& input);
 
+/// The folders searched, in order, for the plugin that reads and writes ROS 1 bags
+/// (liboctoclear_bag_ros1.so, loaded on the first .bag so that other processes never load the
+/// ROS libraries): $OCTOCLEAR_PLUGIN_DIR alone when set; otherwise the installed layout beside
+/// the running executable (<prefix>/bin -> <prefix>/lib/octoclear), the configured install
+/// folder and the build tree's. Without the plugin, .bag input is an Error naming these
+/// folders; rosbag2 bags need no plugin.
+std::vector<std::filesystem::path> ros1BagPluginDirs();
+
 }  // namespace octoclear::world_model

@@ -29,6 +29,13 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(OctoclearDependencies)
 
+# Modules loaded with dlopen (the command line's liboctoclear_cli.so, the ROS 1 bag plugin) live in
+# <prefix>/lib/octoclear when installed, and in the build tree at the same place relative to the
+# octoclear executable (apps/), so one rule relative to the executable finds them in both.
+file(RELATIVE_PATH OCTOCLEAR_PLUGIN_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/octoclear)
+get_filename_component(OCTOCLEAR_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/apps/${OCTOCLEAR_PLUGIN_RELATIVE_DIR} ABSOLUTE)
+set(OCTOCLEAR_PLUGIN_INSTALL_SUBDIR ${CMAKE_INSTALL_LIBDIR}/octoclear)
+
 set(OCTOCLEAR_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(OCTOCLEAR_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/datasets)
 # Recorded clouds live outside the repository (never committed); tests skip when absent.

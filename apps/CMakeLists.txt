@@ -1,13 +1,34 @@
 # apps: the octoclear command line; the only place that knows files, flags and exit codes.
+# Two parts, so that a process loads the heavy libraries (OMPL, FCL, OpenCV, PCL, ...) only when
+# it runs a command: the executable `octoclear` (launcher/) answers `--version` itself and
+# otherwise loads liboctoclear_cli.so, every command (src/), with dlopen and runs it.
 file(GLOB_RECURSE APPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_executable(octoclear ${APPS_SOURCES})
-target_link_libraries(octoclear PRIVATE
+add_library(octoclear_cli MODULE ${APPS_SOURCES})
+target_link_libraries(octoclear_cli PRIVATE
   octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp
   CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   opencv_core opencv_imgproc)
-target_compile_definitions(octoclear PRIVATE
+target_compile_definitions(octoclear_cli PRIVATE
   OCTOCLEAR_VERSION="${PROJECT_VERSION}"
   OCTOCLEAR_DATASETS_DIR="${OCTOCLEAR_DATASETS_DIR}")
+# One exported symbol (octoclear_main): every other reference binds inside the module, as in an
+# executable, so loading it costs no symbol lookups for octoclear's own code.
+target_link_options(octoclear_cli PRIVATE
+  LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/launcher/cli_exports.map)
+set_property(TARGET octoclear_cli APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/launcher/cli_exports.map)
+if(NOT OCTOCLEAR_SANITIZE)
+  target_link_options(octoclear_cli PRIVATE LINKER:--no-undefined)
+endif()
+set_target_properties(octoclear_cli PROPERTIES
+  PREFIX "lib" OUTPUT_NAME octoclear_cli LIBRARY_OUTPUT_DIRECTORY ${OCTOCLEAR_PLUGIN_BUILD_DIR})
 # An installed octoclear (bin/) finds its robots in ../share/octoclear (cmake/OctoclearInstall.cmake).
 set_property(SOURCE src/motion_factory.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   OCTOCLEAR_INSTALLED_DATA_DIR_FROM_BIN="../${CMAKE_INSTALL_DATADIR}/octoclear")
+
+add_executable(octoclear ${CMAKE_CURRENT_SOURCE_DIR}/launcher/octoclear_launcher.cpp)
+target_link_libraries(octoclear PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(octoclear PRIVATE
+  OCTOCLEAR_VERSION="${PROJECT_VERSION}"
+  OCTOCLEAR_PLUGIN_RELATIVE_DIR="${OCTOCLEAR_PLUGIN_RELATIVE_DIR}")
+# Building octoclear builds what it loads.
+add_dependencies(octoclear octoclear_cli octoclear_bag_ros1)

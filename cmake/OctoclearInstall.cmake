@@ -3,7 +3,8 @@
 # P/lib/cmake/octoclear/octoclearConfig.cmake so that others can find_package(octoclear).
 #   P/include/octoclear/<module>/   public headers
 #   P/lib/liboctoclear_<module>.a   octoclear::<module>
-#   P/bin/octoclear                 the command line
+#   P/bin/octoclear                 the command line (answers --version, loads the commands)
+#   P/lib/octoclear/liboctoclear_cli.so       the commands (loaded by bin/octoclear)
 #   P/lib/octoclear/liboctoclear_bag_ros1.so  the ROS 1 bag plugin (loaded on the first .bag)
 #   P/share/octoclear/robots/       URDF + JSON robots (found by the installed executable)
 #   P/share/octoclear/domains/      the clearance domain (PDDL)
@@ -29,8 +30,9 @@ install(TARGETS octoclear_world_model octoclear_perception octoclear_motion octo
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS octoclear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The ROS 1 bag plugin, found from bin/octoclear as ../lib/octoclear (world_model/CMakeLists.txt).
-install(TARGETS octoclear_bag_ros1 LIBRARY DESTINATION ${OCTOCLEAR_PLUGIN_INSTALL_SUBDIR})
+# The commands the executable loads and the ROS 1 bag plugin, found from bin/octoclear as
+# ../lib/octoclear (OCTOCLEAR_PLUGIN_RELATIVE_DIR).
+install(TARGETS octoclear_cli octoclear_bag_ros1 LIBRARY DESTINATION ${OCTOCLEAR_PLUGIN_INSTALL_SUBDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/datasets/robots DESTINATION ${OCTOCLEAR_INSTALL_DATADIR})
 install(FILES ${PROJECT_SOURCE_DIR}/tamp/domains/clearance.pddl DESTINATION ${OCTOCLEAR_INSTALL_DATADIR}/domains)
 

@@ -30,11 +30,7 @@ set_property(TARGET octoclear_bag_ros1 APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURR
 if(NOT OCTOCLEAR_SANITIZE)
   target_link_options(octoclear_bag_ros1 PRIVATE LINKER:--no-undefined)
 endif()
-# Where it lives: <prefix>/lib/octoclear when installed; in the build tree at the same place
-# relative to the octoclear executable (apps/), so one rule finds it in both.
-file(RELATIVE_PATH OCTOCLEAR_PLUGIN_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/octoclear)
-get_filename_component(OCTOCLEAR_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/apps/${OCTOCLEAR_PLUGIN_RELATIVE_DIR} ABSOLUTE)
-set(OCTOCLEAR_PLUGIN_INSTALL_SUBDIR ${CMAKE_INSTALL_LIBDIR}/octoclear PARENT_SCOPE)
+# Where it lives (OCTOCLEAR_PLUGIN_* in the top-level CMakeLists.txt).
 set_target_properties(octoclear_bag_ros1 PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OCTOCLEAR_PLUGIN_BUILD_DIR})
 target_compile_definitions(octoclear_world_model PRIVATE
   OCTOCLEAR_PLUGIN_RELATIVE_DIR="${OCTOCLEAR_PLUGIN_RELATIVE_DIR}"

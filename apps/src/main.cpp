@@ -6,7 +6,9 @@
 #include "motion_factory.h"
 #include "octoclear/world_model/error.h"
 
-int main(int argc, char** argv) {
+/// The whole command line: what the octoclear executable (apps/launcher/) runs after loading
+/// this module. Returns the exit code (command.h).
+extern "C" __attribute__((visibility("default"))) int octoclear_main(int argc, char** argv) {
   using namespace octoclear::apps;
   CLI::App app{"octoclear: plans how a mobile manipulator clears a cluttered table to grasp a "
                "target object, from a point cloud (task-and-motion planning with a Negative "

@@ -115,15 +115,6 @@ TEST(BagCli, RunPlansOnABagCloud) {
   EXPECT_NE(slurp(dir / "run" / "run.json").find("scene.bag#/camera/depth/points[0]"), std::string::npos);
 }
 
-/// What `octoclear ARGS` printed to stderr with the dynamic loader tracing every library it loads
-/// (LD_DEBUG=files: a "file=NAME" line per library, dlopen included).
-CommandResult tracedRun(const std::vector<std::string>& args, const fs::path& dir) {
-  ::setenv("LD_DEBUG", "files", 1);
-  CommandResult r = runOctoclear(args, dir);
-  ::unsetenv("LD_DEBUG");
-  return r;
-}
-
 TEST(BagPlugin, OnlyAProcessReadingARos1BagLoadsTheRosLibraries) {
   const fs::path dir = scratchDir("bag_plugin_loads");
   const fs::path bag = renderScene(dir, "scene.bag");
@@ -136,13 +127,13 @@ TEST(BagPlugin, OnlyAProcessReadingARos1BagLoadsTheRosLibraries) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"--version"}, {"bag", "info", (dir / "ros2" / "scene.db3").string()},
         {"perceive", "--cloud", (dir / "pcd" / "cloud.pcd").string(), "--out", (dir / "p").string(), "--no-pictures"}}) {
-    const auto r = tracedRun(args, dir);
+    const auto r = runOctoclearTraced(args, dir);
     EXPECT_EQ(r.exit_code, 0) << args[0];
     EXPECT_NE(r.err.find("file=libstdc++"), std::string::npos) << "no loader trace: " << r.err.substr(0, 500);
     for (const char* lib : {"liboctoclear_bag_ros1", "librosbag_storage", "libpython"})
       EXPECT_EQ(r.err.find(lib), std::string::npos) << args[0] << " loaded " << lib;
   }
-  const auto r = tracedRun({"bag", "info", bag.string()}, dir);
+  const auto r = runOctoclearTraced({"bag", "info", bag.string()}, dir);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.err.find("liboctoclear_bag_ros1.so"), std::string::npos);
   EXPECT_NE(r.err.find("librosbag_storage"), std::string::npos);

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -47,6 +48,15 @@ inline CommandResult runOctoclear(const std::vector<std::string>& args,
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
+  return r;
+}
+
+/// `octoclear ARGS` with the dynamic loader tracing every library it loads to stderr
+/// (LD_DEBUG=files: a "file=NAME" line per library, dlopen included).
+inline CommandResult runOctoclearTraced(const std::vector<std::string>& args, const std::filesystem::path& scratch) {
+  ::setenv("LD_DEBUG", "files", 1);
+  CommandResult r = runOctoclear(args, scratch);
+  ::unsetenv("LD_DEBUG");
   return r;
 }
 

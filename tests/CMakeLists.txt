@@ -11,8 +11,7 @@ set(OCTOCLEAR_TEST_DEFINITIONS
   OCTOCLEAR_SOURCE_DIR="${OCTOCLEAR_SOURCE_DIR}"
   OCTOCLEAR_DATASETS_DIR="${OCTOCLEAR_DATASETS_DIR}"
   OCTOCLEAR_SHARED_DIR="${OCTOCLEAR_SHARED_DIR}"
-  OCTOCLEAR_BINARY="$<TARGET_FILE:octoclear>"
-  OCTOCLEAR_VERSION_FOR_TESTS="${PROJECT_VERSION}")
+  OCTOCLEAR_BINARY="$<TARGET_FILE:octoclear>")
 
 add_library(octoclear_test_support INTERFACE)
 target_include_directories(octoclear_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -40,6 +39,9 @@ foreach(module world_model perception motion pddl tamp apps)
   octoclear_add_test_suite(octoclear_${module}_integration_tests integration
     ${CMAKE_CURRENT_SOURCE_DIR}/${module}/integration/*.cpp)
 endforeach()
+# The launcher's test compares `--version` with the project's version.
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/apps/integration/launcher_cli_test.cpp APPEND PROPERTY
+             COMPILE_DEFINITIONS OCTOCLEAR_VERSION_FOR_TESTS="${PROJECT_VERSION}")
 octoclear_add_test_suite(octoclear_regression_tests regression
   ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
 

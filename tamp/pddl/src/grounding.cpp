@@ -4,6 +4,7 @@
 // finally every binding's precondition and effect conditions are instantiated, simplified
 // with the static facts and the reachable set, and put into DNF.
 #include <algorithm>
+#include <cstring>
 #include <deque>
 #include <functional>
 #include <map>
@@ -241,27 +242,40 @@ class Grounder {
   std::vector<std::vector<int>> by_pred_;
   std::vector<std::vector<std::vector<std::vector<int>>>> index_;  // [pred][pos][obj] -> atoms
   std::vector<std::unordered_map<std::string, bool>> seen_bindings_;
+  std::string binding_buf_;  // finalBinding's key into seen_bindings_, reused
   std::vector<std::vector<std::vector<int>>> accepted_;
   std::vector<int> fact_of_atom_;
   int limit_ = 0;
 
-  static std::string key(int pred, const std::vector<int>& args) {
-    std::string k;
-    k.reserve(4 * (args.size() + 1));
-    auto put = [&](int v) { k.append(reinterpret_cast<const char*>(&v), sizeof v); };
-    put(pred);
-    for (int a : args) put(a);
-    return k;
+  // The key of atom (pred, args) in atom_ids_: the raw bytes of pred and the object ids. Built
+  // in one reused buffer (no allocation per lookup); valid until the next key() call.
+  mutable std::string key_buf_;
+  const std::string& key(int pred, const std::vector<int>& args) const {
+    key_buf_.resize(sizeof(int) * (args.size() + 1));
+    std::memcpy(key_buf_.data(), &pred, sizeof pred);
+    if (!args.empty()) std::memcpy(key_buf_.data() + sizeof pred, args.data(), sizeof(int) * args.size());
+    return key_buf_;
+  }
+  // The same for an atom whose arguments are objects (>= 0) or slots of `bind` (< 0).
+  const std::string& key(int pred, const std::vector<int>& args, const std::vector<int>& bind) const {
+    key_buf_.resize(sizeof(int) * (args.size() + 1));
+    char* out = key_buf_.data();
+    std::memcpy(out, &pred, sizeof pred);
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const int o = args[i] >= 0 ? args[i] : bind[-args[i] - 1];
+      std::memcpy(out + sizeof(int) * (i + 1), &o, sizeof o);
+    }
+    return key_buf_;
   }
   int findAtom(const std::pair<int, std::vector<int>>& a) const {
     auto it = atom_ids_.find(key(a.first, a.second));
     return it == atom_ids_.end() ? -1 : it->second;
   }
   void addAtom(const std::pair<int, std::vector<int>>& a) {
-    std::string k = key(a.first, a.second);
+    const std::string& k = key(a.first, a.second);
     if (atom_ids_.count(k)) return;
     const int id = static_cast<int>(atoms_.size());
-    atom_ids_.emplace(std::move(k), id);
+    atom_ids_.emplace(k, id);
     atoms_.push_back(a);
     by_pred_[a.first].push_back(id);
     for (std::size_t i = 0; i < a.second.size(); ++i) index_[a.first][i][a.second[i]].push_back(id);
@@ -481,9 +495,10 @@ class Grounder {
   }
   void finalBinding(std::size_t s, std::vector<int>& bind) {
     const Schema& sc = schemas_[s];
-    std::string k(reinterpret_cast<const char*>(bind.data()), sizeof(int) * sc.nparams);
-    auto [it, inserted] = seen_bindings_[s].emplace(std::move(k), false);
-    if (!inserted) return;
+    binding_buf_.assign(reinterpret_cast<const char*>(bind.data()), sizeof(int) * sc.nparams);
+    auto& seen = seen_bindings_[s];
+    if (seen.count(binding_buf_)) return;
+    auto it = seen.emplace(binding_buf_, false).first;
     GF pre = inst(sc.pre, bind, true);
     if (pre.kind == GF::False) return;
     it->second = true;
@@ -522,15 +537,13 @@ class Grounder {
         return r;
       }
       case LF::Lit: {
-        std::vector<int> a(f.args.size());
-        for (std::size_t i = 0; i < a.size(); ++i) a[i] = f.args[i] >= 0 ? f.args[i] : bind[-f.args[i] - 1];
         if (!fluent_[f.pred]) {
-          const bool holds = atom_ids_.count(key(f.pred, a)) > 0;
+          const bool holds = atom_ids_.count(key(f.pred, f.args, bind)) > 0;
           r.kind = (holds != f.neg) ? GF::True : GF::False;
           return r;
         }
         if (relaxed) { r.kind = GF::True; return r; }
-        auto it = atom_ids_.find(key(f.pred, a));
+        auto it = atom_ids_.find(key(f.pred, f.args, bind));
         if (it == atom_ids_.end()) { r.kind = f.neg ? GF::True : GF::False; return r; }
         r.kind = GF::Lit;
         r.lit = fact_of_atom_[it->second] * 2 + (f.neg ? 1 : 0);

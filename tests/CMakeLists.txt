@@ -39,6 +39,9 @@ foreach(module world_model perception motion pddl tamp apps)
   octoclear_add_test_suite(octoclear_${module}_integration_tests integration
     ${CMAKE_CURRENT_SOURCE_DIR}/${module}/integration/*.cpp)
 endforeach()
+# The launcher's test compares `--version` with the project's version.
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/apps/integration/launcher_cli_test.cpp APPEND PROPERTY
+             COMPILE_DEFINITIONS OCTOCLEAR_VERSION_FOR_TESTS="${PROJECT_VERSION}")
 octoclear_add_test_suite(octoclear_regression_tests regression
   ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
 

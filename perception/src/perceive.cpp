@@ -18,6 +18,7 @@
 #include <pcl/point_types.h>
 
 #include "geometry2d.h"
+#include "stack_split.h"
 #include "octoclear/perception/perception.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/footprint.h"
@@ -1077,6 +1078,63 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   for (std::size_t k = 0; k < nc; ++k) {
     seg_of[k] = suf.find(patch_of[k]);
     segs[seg_of[k]].push_back(static_cast<int>(k));
+  }
+  // Stacks seen as one segment: the sides of an object resting on another continue the
+  // support's sides, so no junction parts them; the outline of the sides, which an upright
+  // object keeps along its height, steps at the support's top (detail::splitStackAtSupportTop).
+  // The upper piece becomes its own segment, rooted at an id no segment has.
+  if (cfg.stack_split_min_step_m > 0) {
+    detail::StackSplitConfig sc;
+    sc.min_step_m = cfg.stack_split_min_step_m;
+    sc.min_support_height_m = cfg.stack_min_lift_m > 0 ? cfg.stack_min_lift_m : sc.min_support_height_m;
+    const Eigen::Matrix3d R_WS = X_WS.linear();
+    const Vec2 sensor_xy_W = (X_WS * origin_S).head<2>();
+    std::vector<detail::StackPoint> sp;
+    std::map<int, std::vector<int>> split;
+    // A nearer surface (by 2 cm) of another segment within 4 pixels to either side or below:
+    // an occluder.
+    int split_root = -1;  // the segment being split
+    detail::OccludedBeside occluded_beside;
+    if (organized) {
+      occluded_beside = [&](int pixel) {
+        const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+        const int u = pixel % w, v = pixel / w;
+        const double range = (P[pixel] - origin_S).norm();
+        for (int vv = v; vv <= std::min(h - 1, v + 4); ++vv)
+          for (int uu = std::max(0, u - 4); uu <= std::min(w - 1, u + 4); ++uu) {
+            const int j = vv * w + uu;
+            if (cand_of[j] < 0 || seg_of[cand_of[j]] == split_root) continue;
+            if ((P[j] - origin_S).norm() < range - 0.02) return true;
+          }
+        return false;
+      };
+    }
+    int next_root = 0;  // the next id below nc that roots no segment
+    auto freeRoot = [&]() {
+      while (next_root < static_cast<int>(nc) && segs.count(next_root)) ++next_root;
+      return next_root < static_cast<int>(nc) ? next_root++ : -1;
+    };
+    for (auto& [root, members] : segs) {
+      if (static_cast<int>(members.size()) < 2 * sc.min_piece_points) continue;
+      sp.resize(members.size());
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        const int k = members[m];
+        sp[m].p_W = PW[cand[k]];
+        sp[m].nz_W = R_WS.row(2).dot(normals[k]);
+        sp[m].pixel = organized ? cand[k] : -1;
+      }
+      split_root = root;
+      const std::vector<bool> up = detail::splitStackAtSupportTop(sp, sensor_xy_W, occluded_beside, sc);
+      std::vector<int> lower, upper;
+      for (std::size_t m = 0; m < members.size(); ++m) (up[m] ? upper : lower).push_back(members[m]);
+      if (upper.empty()) continue;
+      const int r = freeRoot();
+      if (r < 0) break;
+      members.swap(lower);
+      for (int k : upper) seg_of[k] = r;
+      split.emplace(r, std::move(upper));
+    }
+    for (auto& [root, members] : split) segs.emplace(root, std::move(members));
   }
   std::map<int, std::vector<int>> part_segs;  // the segments before containers joined; empty: none did
   // Small segments (a cap, a handle, a fragment of a noisy surface) join the larger segment

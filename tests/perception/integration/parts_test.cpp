@@ -8,6 +8,7 @@
 #include "octoclear/world_model/scene_io.h"
 
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace octoclear::perception {
@@ -222,6 +223,60 @@ TEST(PerceiveStacks, AnObjectOnAnotherRestsOnItAndStartsAtItsTop) {
     off.stack_min_lift_m = 0.0;
     for (const auto& o : perceive(cloud, off).scene.objects) EXPECT_FALSE(o.support_id.has_value());
   }
+}
+
+}  // namespace
+}  // namespace octoclear::perception
+
+namespace octoclear::perception {
+namespace {
+
+// A cylinder resting on a narrower one (their sides continue each other: no junction parts
+// them), a box resting on a larger box turned against it, and a cylinder on the table beside
+// them.
+world_model::Scene flushStackScene() {
+  auto s = test::tableScene({test::cylinderAt(0, -0.15, 0.05, 0.030, 0.10), test::cylinderAt(1, -0.145, 0.05, 0.036, 0.12),
+                             test::boxAt(2, 0.15, 0.05, 0.12, 0.08, 0.09, 0.2), test::boxAt(3, 0.15, 0.05, 0.08, 0.06, 0.12, 0.6),
+                             test::cylinderAt(4, 0.40, 0.0, 0.035, 0.14)});
+  s.objects[1].X_WO = poseFromXYZYaw(-0.145, 0.05, 0.10 + 0.06, 0.0);
+  s.objects[1].support_id = 0;
+  s.objects[3].X_WO = poseFromXYZYaw(0.15, 0.05, 0.09 + 0.06, 0.6);
+  s.objects[3].support_id = 2;
+  return s;
+}
+
+TEST(PerceiveStacks, AStackSeenAsOneSegmentIsSplitAtTheSupportsTop) {
+  const auto gt = flushStackScene();
+  world_model::validateScene(gt, "flush stack scene");
+  const world_model::PointCloud cloud = test::render(gt, true);
+  std::vector<std::int32_t> labels;
+  for (const auto& p : cloud.points) labels.push_back(p.label);
+  auto found = [&](const PerceptionConfig& cfg, PerceptionResult& r) {
+    r = perceive(cloud, cfg);
+    EXPECT_EQ(r.status, PerceptionStatus::Ok);
+    std::map<int, int> seg_of;  // ground-truth object -> its best segment's object id, when found
+    for (const auto& m : scoreSegmentation(labels, r.labels, GtScheme::Objects, 200).objects)
+      if (m.found) seg_of[m.gt_label - 2] = m.best_segment - 2;
+    return seg_of;
+  };
+  PerceptionResult r;
+  const auto seg_of = found(PerceptionConfig{}, r);
+  ASSERT_EQ(seg_of.size(), 5u);
+  for (const auto& [upper, lower] : {std::pair{1, 0}, std::pair{3, 2}}) {
+    const auto* up = r.scene.findObject(seg_of.at(upper));
+    ASSERT_NE(up, nullptr);
+    ASSERT_TRUE(up->support_id.has_value()) << "object " << upper;
+    EXPECT_EQ(*up->support_id, seg_of.at(lower));
+  }
+  EXPECT_NO_THROW(world_model::validateScene(r.scene, "perceived"));
+  // Without the split the cylinders are one segment and the lower one is not found (the
+  // boxes stay apart either way: the support's top shows, and meets the upper box concavely).
+  PerceptionConfig off;
+  off.stack_split_min_step_m = 0.0;
+  PerceptionResult r_off;
+  const auto seg_off = found(off, r_off);
+  EXPECT_EQ(seg_off.count(0), 0u);
+  EXPECT_EQ(seg_off.size(), 4u);
 }
 
 }  // namespace

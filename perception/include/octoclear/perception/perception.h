@@ -112,6 +112,12 @@ struct PerceptionConfig {
   double stack_min_lift_m = 0.03;
   double stack_top_tolerance_m = 0.02;
   double stack_contact_m = 0.02;
+  /// Stacks seen as one segment (the upper object's sides continue the support's): where the
+  /// outline of a segment's sides as the sensor sees them (left, right, front) steps by at
+  /// least this between the 3 cm bands below and above a height (at least stack_min_lift_m
+  /// above the table, 3 cm below the segment's top) and stays put within each band, the
+  /// segment is split there. 0: off.
+  double stack_split_min_step_m = 0.01;
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels

@@ -1,0 +1,136 @@
+#include "stack_split.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace octoclear::perception::detail {
+namespace {
+
+double quantile(std::vector<double>& v, double q) {
+  const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+struct Side {
+  double u = 0.0;  // across the viewing direction (m)
+  double d = 0.0;  // along it, away from the sensor (m)
+  double z = 0.0;
+  int pixel = -1;
+};
+
+// The outline of the side points with z in [z0, z1): left edge, right edge, front; nullopt-like
+// (ok = false) with fewer than n_min points.
+struct Outline {
+  bool ok = false;
+  std::array<double, 3> e{};  // left, right, front
+};
+
+Outline outline(const std::vector<Side>& sides, double z0, double z1, int n_min) {
+  // sides are sorted by z
+  auto lo = std::lower_bound(sides.begin(), sides.end(), z0, [](const Side& s, double z) { return s.z < z; });
+  auto hi = std::lower_bound(lo, sides.end(), z1, [](const Side& s, double z) { return s.z < z; });
+  Outline o;
+  if (hi - lo < n_min) return o;
+  std::vector<double> u, d;
+  for (auto it = lo; it != hi; ++it) {
+    u.push_back(it->u);
+    d.push_back(it->d);
+  }
+  o.e[0] = quantile(u, 0.03);
+  o.e[1] = quantile(u, 0.97);
+  o.e[2] = quantile(d, 0.05);
+  o.ok = true;
+  return o;
+}
+
+double maxDiff(const Outline& a, const Outline& b) {
+  double m = 0.0;
+  for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(a.e[k] - b.e[k]));
+  return m;
+}
+
+}  // namespace
+
+std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                         const OccludedBeside& occluded_beside, const StackSplitConfig& cfg) {
+  std::vector<bool> upper(pts.size(), false);
+  if (cfg.min_step_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return upper;
+  std::vector<double> z;
+  z.reserve(pts.size());
+  Vec2 c = Vec2::Zero();
+  for (const auto& s : pts) {
+    z.push_back(s.p_W.z());
+    c += s.p_W.head<2>();
+  }
+  c /= static_cast<double>(pts.size());
+  std::vector<double> zs = z;
+  const double top = quantile(zs, 0.98);
+  Vec2 v = c - sensor_xy_W;
+  if (v.norm() < 1e-6) return upper;
+  v.normalize();
+  const Vec2 l(-v.y(), v.x());
+  std::vector<Side> sides;
+  for (const auto& s : pts) {
+    if (std::abs(s.nz_W) > 0.5) continue;  // tops and other faces seen from above
+    const Vec2 q = s.p_W.head<2>() - c;
+    sides.push_back({q.dot(l), q.dot(v), s.p_W.z(), s.pixel});
+  }
+  std::sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) { return a.z < b.z; });
+  const double W = cfg.window_m, g = cfg.gap_m;
+  // Whether the lower band's points at edge k (0 left, 1 right, 2 front) within 3 mm of its
+  // outline `e` mostly have an occluder beside them.
+  auto occluded = [&](double z0, double z1, int k, double e) {
+    if (!occluded_beside) return false;
+    int n = 0, hidden = 0;
+    auto lo = std::lower_bound(sides.begin(), sides.end(), z0, [](const Side& s, double z) { return s.z < z; });
+    for (auto it = lo; it != sides.end() && it->z < z1; ++it) {
+      const Side& s = *it;
+      if (s.pixel < 0) continue;
+      const double x = k == 0 ? s.u - e : (k == 1 ? e - s.u : s.d - e);
+      if (x > 0.003) continue;
+      ++n;
+      hidden += occluded_beside(s.pixel) ? 1 : 0;
+    }
+    return n > 0 && hidden > cfg.max_occluded_fraction * n;
+  };
+  double best_cut = 0.0, best_step = 0.0;
+  for (double cut = cfg.min_support_height_m; cut <= top - cfg.min_upper_height_m + 1e-9; cut += 0.005) {
+    const Outline below = outline(sides, cut - W, cut - g, cfg.min_band_points);
+    const Outline above = outline(sides, cut + g, cut + W, cfg.min_band_points);
+    if (!below.ok || !above.ok) continue;
+    // Steps of the left edge, the right edge and the front, positive where the lower band is
+    // the smaller one (its edge or front retreats).
+    std::array<double, 3> st{below.e[0] - above.e[0], above.e[1] - below.e[1], below.e[2] - above.e[2]};
+    auto score = [&](const std::array<double, 3>& x) {
+      // Two of the three step (the upper one narrower, wider or shifted), or the front does
+      // by itself: where one edge alone steps, a neighbour joins at that side.
+      std::array<double, 3> a{std::abs(x[0]), std::abs(x[1]), std::abs(x[2])};
+      std::sort(a.begin(), a.end());
+      return std::max(a[1] * cfg.min_step_m / cfg.min_edge_step_m, std::abs(x[2]));
+    };
+    if (score(st) <= std::max(best_step, cfg.min_step_m - 1e-12)) continue;
+    // Each piece a prism: the band beyond each band has the same outline.
+    const Outline below2 = outline(sides, cut - 2 * W, cut - W, cfg.min_band_points);
+    const Outline above2 = outline(sides, cut + W, cut + 2 * W, cfg.min_band_points);
+    const double drift = std::max(cfg.max_drift_m, cfg.max_drift_fraction * score(st));
+    if (!below2.ok || maxDiff(below, below2) > drift) continue;
+    if (!above2.ok || maxDiff(above, above2) > drift) continue;
+    // A retreat below the cut that something in front explains is no step.
+    for (int k = 0; k < 3; ++k)
+      if (st[k] > 0 && occluded(cut - W, cut - g, k, below.e[k])) st[k] = 0.0;
+    const double step = score(st);
+    if (step <= best_step || step < cfg.min_step_m) continue;
+    best_step = step;
+    best_cut = cut;
+  }
+  if (best_step < cfg.min_step_m) return upper;
+  int n_upper = 0;
+  for (double zi : z) n_upper += zi > best_cut ? 1 : 0;
+  if (n_upper < cfg.min_piece_points || static_cast<int>(pts.size()) - n_upper < cfg.min_piece_points) return upper;
+  for (std::size_t i = 0; i < pts.size(); ++i) upper[i] = z[i] > best_cut;
+  return upper;
+}
+
+}  // namespace octoclear::perception::detail

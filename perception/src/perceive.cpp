@@ -1082,15 +1082,18 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
   // Stacks seen as one segment: the sides of an object resting on another continue the
   // support's sides, so no junction parts them; the outline of the sides, which an upright
   // object keeps along its height, steps at the support's top (detail::splitStackAtSupportTop).
-  // The upper piece becomes its own segment, rooted at an id no segment has.
-  if (cfg.stack_split_min_step_m > 0) {
+  // Touching neighbours of different heights: below the shorter one's top the outline reaches
+  // out at one side (detail::splitShorterNeighbour). The piece split off becomes its own
+  // segment, rooted at an id no segment has.
+  if (cfg.stack_split_min_step_m > 0 || cfg.neighbour_split_min_extent_m > 0) {
     detail::StackSplitConfig sc;
     sc.min_step_m = cfg.stack_split_min_step_m;
     sc.min_support_height_m = cfg.stack_min_lift_m > 0 ? cfg.stack_min_lift_m : sc.min_support_height_m;
+    detail::NeighbourSplitConfig nc_cfg;
+    nc_cfg.min_extent_m = cfg.neighbour_split_min_extent_m;
     const Eigen::Matrix3d R_WS = X_WS.linear();
     const Vec2 sensor_xy_W = (X_WS * origin_S).head<2>();
     std::vector<detail::StackPoint> sp;
-    std::map<int, std::vector<int>> split;
     // A nearer surface (by 2 cm) of another segment within 4 pixels to either side or below:
     // an occluder.
     int split_root = -1;  // the segment being split
@@ -1114,27 +1117,38 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionConfig& cfg) 
       while (next_root < static_cast<int>(nc) && segs.count(next_root)) ++next_root;
       return next_root < static_cast<int>(nc) ? next_root++ : -1;
     };
-    for (auto& [root, members] : segs) {
-      if (static_cast<int>(members.size()) < 2 * sc.min_piece_points) continue;
-      sp.resize(members.size());
-      for (std::size_t m = 0; m < members.size(); ++m) {
-        const int k = members[m];
-        sp[m].p_W = PW[cand[k]];
-        sp[m].nz_W = R_WS.row(2).dot(normals[k]);
-        sp[m].pixel = organized ? cand[k] : -1;
+    // Two passes: the pieces of a split may hold another stack or neighbour.
+    std::vector<int> work;
+    for (const auto& [root, members] : segs) work.push_back(root);
+    for (int pass = 0; pass < 2 && !work.empty(); ++pass) {
+      std::vector<int> next_work;
+      for (int root : work) {
+        std::vector<int>& members = segs[root];
+        if (static_cast<int>(members.size()) < 2 * sc.min_piece_points) continue;
+        sp.resize(members.size());
+        for (std::size_t m = 0; m < members.size(); ++m) {
+          const int k = members[m];
+          sp[m].p_W = PW[cand[k]];
+          sp[m].nz_W = R_WS.row(2).dot(normals[k]);
+          sp[m].pixel = organized ? cand[k] : -1;
+        }
+        split_root = root;
+        std::vector<bool> off = detail::splitStackAtSupportTop(sp, sensor_xy_W, occluded_beside, sc);
+        if (std::find(off.begin(), off.end(), true) == off.end())
+          off = detail::splitShorterNeighbour(sp, sensor_xy_W, nc_cfg);
+        std::vector<int> kept, piece;
+        for (std::size_t m = 0; m < members.size(); ++m) (off[m] ? piece : kept).push_back(members[m]);
+        if (piece.empty()) continue;
+        const int r = freeRoot();
+        if (r < 0) break;
+        members.swap(kept);
+        for (int k : piece) seg_of[k] = r;
+        segs.emplace(r, std::move(piece));
+        next_work.push_back(root);
+        next_work.push_back(r);
       }
-      split_root = root;
-      const std::vector<bool> up = detail::splitStackAtSupportTop(sp, sensor_xy_W, occluded_beside, sc);
-      std::vector<int> lower, upper;
-      for (std::size_t m = 0; m < members.size(); ++m) (up[m] ? upper : lower).push_back(members[m]);
-      if (upper.empty()) continue;
-      const int r = freeRoot();
-      if (r < 0) break;
-      members.swap(lower);
-      for (int k : upper) seg_of[k] = r;
-      split.emplace(r, std::move(upper));
+      work.swap(next_work);
     }
-    for (auto& [root, members] : split) segs.emplace(root, std::move(members));
   }
   std::map<int, std::vector<int>> part_segs;  // the segments before containers joined; empty: none did
   // Small segments (a cap, a handle, a fragment of a noisy surface) join the larger segment

@@ -133,4 +133,70 @@ std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, con
   return upper;
 }
 
+std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                        const NeighbourSplitConfig& cfg) {
+  std::vector<bool> shorter(pts.size(), false);
+  if (cfg.min_extent_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return shorter;
+  std::vector<double> z;
+  z.reserve(pts.size());
+  Vec2 c = Vec2::Zero();
+  for (const auto& s : pts) {
+    z.push_back(s.p_W.z());
+    c += s.p_W.head<2>();
+  }
+  c /= static_cast<double>(pts.size());
+  std::vector<double> zs = z;
+  const double top = quantile(zs, 0.98);
+  Vec2 v = c - sensor_xy_W;
+  if (v.norm() < 1e-6) return shorter;
+  v.normalize();
+  const Vec2 l(-v.y(), v.x());
+  std::vector<Side> sides;
+  std::vector<double> u_all(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec2 q = pts[i].p_W.head<2>() - c;
+    u_all[i] = q.dot(l);
+    if (std::abs(pts[i].nz_W) > 0.5) continue;
+    sides.push_back({u_all[i], q.dot(v), z[i], pts[i].pixel});
+  }
+  std::sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) { return a.z < b.z; });
+  const double W = cfg.window_m, g = cfg.gap_m;
+  const double cos_face = std::cos(cfg.face_max_tilt_deg * M_PI / 180.0);
+  double best_extent = 0.0, best_cut = 0.0, best_edge_u = 0.0;
+  int best_k = -1;
+  for (double cut = cfg.min_height_m; cut <= top - cfg.min_height_m + 1e-9; cut += 0.005) {
+    const Outline below = outline(sides, cut - W, cut - g, cfg.min_band_points);
+    const Outline above = outline(sides, cut + g, cut + W, cfg.min_band_points);
+    const Outline above2 = outline(sides, cut + W, cut + 2 * W, cfg.min_band_points);
+    if (!below.ok || !above.ok || !above2.ok || maxDiff(above, above2) > cfg.max_drift_m) continue;
+    for (int k = 0; k < 2; ++k) {
+      const double extent = k == 0 ? above.e[0] - below.e[0] : below.e[1] - above.e[1];
+      const double other = std::abs(k == 0 ? below.e[1] - above.e[1] : below.e[0] - above.e[0]);
+      if (extent < cfg.min_extent_m || other > cfg.max_other_edge_m || extent <= best_extent) continue;
+      // The shorter one's top face beyond that edge, just below the cut.
+      const double edge_u = above.e[k];
+      int face = 0;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (pts[i].nz_W < cos_face || z[i] < cut - 0.015 || z[i] > cut + 0.01) continue;
+        const double beyond = k == 0 ? edge_u - u_all[i] : u_all[i] - edge_u;
+        face += beyond > cfg.edge_margin_m ? 1 : 0;
+      }
+      if (face < cfg.min_face_points) continue;
+      best_extent = extent;
+      best_cut = cut;
+      best_edge_u = edge_u;
+      best_k = k;
+    }
+  }
+  if (best_k < 0) return shorter;
+  int n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double beyond = best_k == 0 ? best_edge_u - u_all[i] : u_all[i] - best_edge_u;
+    shorter[i] = beyond > cfg.edge_margin_m && z[i] <= best_cut + cfg.gap_m;
+    n += shorter[i] ? 1 : 0;
+  }
+  if (n < cfg.min_piece_points || static_cast<int>(pts.size()) - n < cfg.min_piece_points) shorter.assign(pts.size(), false);
+  return shorter;
+}
+
 }  // namespace octoclear::perception::detail

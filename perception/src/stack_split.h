@@ -51,4 +51,28 @@ struct StackSplitConfig {
 std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
                                          const OccludedBeside& occluded_beside, const StackSplitConfig& cfg);
 
+/// Limits of splitShorterNeighbour.
+struct NeighbourSplitConfig {
+  double min_extent_m = 0.02;       ///< the lower band reaches at least this beyond one edge; 0: off
+  double max_other_edge_m = 0.005;  ///< while the other edge moves by at most this
+  double max_drift_m = 0.004;       ///< and the taller one's outline stays put above the cut
+  double min_height_m = 0.03;       ///< the cut at least this above the table and below the top
+  double window_m = 0.025;          ///< height of the side bands compared on each side
+  double gap_m = 0.005;             ///< band left out on each side of the cut
+  int min_band_points = 40;         ///< side points each band needs
+  int min_face_points = 30;         ///< points of the shorter one's top face beyond that edge
+  double face_max_tilt_deg = 25.0;  ///< a face point's normal is this near up
+  int min_piece_points = 150;       ///< each piece keeps at least this many points
+  double edge_margin_m = 0.004;     ///< points this far beyond the taller one's edge go to the shorter
+};
+
+/// A segment that holds two touching objects side by side (as the sensor sees them), one
+/// shorter: above the shorter one's top the outline is the taller one's and stays put; below
+/// it, one edge reaches out by at least min_extent_m (the shorter one beside it) while the
+/// other stays, and the shorter one's top face shows just below the cut beyond that edge.
+/// Returns, per point, whether it belongs to the shorter one (beyond the taller one's edge,
+/// up to the shorter one's top); all false when the segment is no such pair.
+std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                        const NeighbourSplitConfig& cfg);
+
 }  // namespace octoclear::perception::detail

@@ -281,3 +281,32 @@ TEST(PerceiveStacks, AStackSeenAsOneSegmentIsSplitAtTheSupportsTop) {
 
 }  // namespace
 }  // namespace octoclear::perception
+
+namespace octoclear::perception {
+namespace {
+
+// A tall cylinder with a shorter box touching it at its side (1 mm apart, below the noise:
+// the sensor sees them in contact), and a tall box with a shorter cylinder touching it.
+TEST(PerceiveNeighbours, AShorterObjectTouchingATallerOneIsSplitOff) {
+  const auto gt = test::tableScene({test::cylinderAt(0, -0.2, 0.1, 0.035, 0.22), test::boxAt(1, -0.129, 0.1, 0.07, 0.07, 0.10, 0.0),
+                                    test::boxAt(2, 0.15, 0.1, 0.08, 0.06, 0.20, 0.0), test::cylinderAt(3, 0.226, 0.1, 0.035, 0.09)});
+  world_model::validateScene(gt, "touching scene");
+  const world_model::PointCloud cloud = test::render(gt, true);
+  std::vector<std::int32_t> labels;
+  for (const auto& p : cloud.points) labels.push_back(p.label);
+  auto found = [&](const PerceptionConfig& cfg) {
+    const PerceptionResult r = perceive(cloud, cfg);
+    EXPECT_EQ(r.status, PerceptionStatus::Ok);
+    std::set<int> ids;
+    for (const auto& m : scoreSegmentation(labels, r.labels, GtScheme::Objects, 200).objects)
+      if (m.found) ids.insert(m.gt_label - 2);
+    return ids;
+  };
+  EXPECT_EQ(found(PerceptionConfig{}).size(), 4u);
+  PerceptionConfig off;
+  off.neighbour_split_min_extent_m = 0.0;
+  EXPECT_LT(found(off).size(), 4u);
+}
+
+}  // namespace
+}  // namespace octoclear::perception

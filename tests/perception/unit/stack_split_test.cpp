@@ -100,3 +100,49 @@ TEST(StackSplit, OneEdgeSteppingAloneOrAnOccludedRetreatIsNoStack) {
 
 }  // namespace
 }  // namespace octoclear::perception::detail
+
+namespace octoclear::perception::detail {
+namespace {
+
+TEST(NeighbourSplit, AShorterNeighbourBesideATallerOneIsSplitOffUpToItsTop) {
+  std::vector<StackPoint> pts;
+  addCylinder(pts, {0.0, 0.1}, 0.035, 0.0, 0.22, true);     // the taller one
+  addCylinder(pts, {0.069, 0.1}, 0.034, 0.0, 0.10, true);   // touching it at its right, 10 cm tall
+  numberPixels(pts);
+  const auto shorter = splitShorterNeighbour(pts, kSensorXY, NeighbourSplitConfig{});
+  int right_low = 0, right_low_split = 0, wrong = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec3& p = pts[i].p_W;
+    if (p.x() > 0.045 && p.z() < 0.095) {
+      ++right_low;
+      right_low_split += shorter[i] ? 1 : 0;
+    }
+    if (shorter[i] && (p.x() < 0.03 || p.z() > 0.11)) ++wrong;  // the taller one's points
+  }
+  ASSERT_GT(right_low, 0);
+  EXPECT_GT(right_low_split, 0.9 * right_low);
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(NeighbourSplit, AHandleOrALoneObjectIsNoNeighbour) {
+  std::vector<StackPoint> lone;
+  addCylinder(lone, {0.0, 0.1}, 0.035, 0.0, 0.22, true);
+  numberPixels(lone);
+  EXPECT_EQ(countUpper(splitShorterNeighbour(lone, kSensorXY, NeighbourSplitConfig{})), 0);
+  // A handle at the side from 3 to 9 cm: it reaches out below 9 cm, but shows no top face.
+  std::vector<StackPoint> mug = lone;
+  addCylinder(mug, {0.045, 0.1}, 0.012, 0.03, 0.09, false);
+  numberPixels(mug);
+  EXPECT_EQ(countUpper(splitShorterNeighbour(mug, kSensorXY, NeighbourSplitConfig{})), 0);
+  // The neighbour's top face is what tells: with it, the same shape is split.
+  std::vector<StackPoint> pair = lone;
+  addCylinder(pair, {0.069, 0.1}, 0.034, 0.0, 0.10, true);
+  numberPixels(pair);
+  EXPECT_GT(countUpper(splitShorterNeighbour(pair, kSensorXY, NeighbourSplitConfig{})), 0);
+  NeighbourSplitConfig off;
+  off.min_extent_m = 0.0;
+  EXPECT_EQ(countUpper(splitShorterNeighbour(pair, kSensorXY, off)), 0);
+}
+
+}  // namespace
+}  // namespace octoclear::perception::detail

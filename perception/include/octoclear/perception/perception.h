@@ -118,6 +118,11 @@ struct PerceptionConfig {
   /// above the table, 3 cm below the segment's top) and stays put within each band, the
   /// segment is split there. 0: off.
   double stack_split_min_step_m = 0.01;
+  /// Touching neighbours seen as one segment, one shorter: where, below a height, one edge of
+  /// the outline reaches out by at least this while the other stays, the outline above stays
+  /// put and the shorter one's top face shows just below that height beyond the edge, the
+  /// points beyond the taller one's edge up to that height are split off. 0: off.
+  double neighbour_split_min_extent_m = 0.02;
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels

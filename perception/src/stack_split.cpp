@@ -18,7 +18,25 @@ struct Side {
   double d = 0.0;  // along it, away from the sensor (m)
   double z = 0.0;
   int pixel = -1;
+  int bin = 0;     // floor(z / kBin), clamped
 };
+
+// Cuts and bands lie on a 5 mm grid of heights: the side points are ordered by their bin
+// (a counting sort, linear), which is all the bands need.
+constexpr double kBin = 0.005;
+constexpr int kBins = 200;  // 0 to 1 m
+int binOf(double z) { return std::clamp(static_cast<int>(std::floor(z / kBin)), 0, kBins - 1); }
+void sortByBin(std::vector<Side>& sides) {
+  std::array<int, kBins + 1> start{};
+  for (Side& s : sides) {
+    s.bin = binOf(s.z);
+    ++start[s.bin + 1];
+  }
+  for (int b = 0; b < kBins; ++b) start[b + 1] += start[b];
+  std::vector<Side> out(sides.size());
+  for (const Side& s : sides) out[start[s.bin]++] = s;
+  sides.swap(out);
+}
 
 // The outline of the side points with z in [z0, z1): left edge, right edge, front; nullopt-like
 // (ok = false) with fewer than n_min points.
@@ -28,9 +46,10 @@ struct Outline {
 };
 
 Outline outline(const std::vector<Side>& sides, double z0, double z1, int n_min) {
-  // sides are sorted by z
-  auto lo = std::lower_bound(sides.begin(), sides.end(), z0, [](const Side& s, double z) { return s.z < z; });
-  auto hi = std::lower_bound(lo, sides.end(), z1, [](const Side& s, double z) { return s.z < z; });
+  // sides are in bin order; band limits lie on bin boundaries
+  const int b0 = binOf(z0 + 0.5 * kBin), b1 = binOf(z1 + 0.5 * kBin);
+  auto lo = std::lower_bound(sides.begin(), sides.end(), b0, [](const Side& s, int b) { return s.bin < b; });
+  auto hi = std::lower_bound(lo, sides.end(), b1, [](const Side& s, int b) { return s.bin < b; });
   Outline o;
   if (hi - lo < n_min) return o;
   std::vector<double> u, d;
@@ -43,6 +62,18 @@ Outline outline(const std::vector<Side>& sides, double z0, double z1, int n_min)
   o.e[2] = quantile(d, 0.05);
   o.ok = true;
   return o;
+}
+
+// Every k-th of the (bin-ordered) side points, at most kPreviewSides: a cheap preview of the
+// outlines that only decides which cuts are worth the exact outlines; `n_min` scaled with k.
+constexpr std::size_t kPreviewSides = 500;
+std::vector<Side> preview(const std::vector<Side>& sides, int n_min, int& preview_min) {
+  const std::size_t k = std::max<std::size_t>(1, (sides.size() + kPreviewSides - 1) / kPreviewSides);
+  std::vector<Side> out;
+  out.reserve(sides.size() / k + 1);
+  for (std::size_t i = 0; i < sides.size(); i += k) out.push_back(sides[i]);
+  preview_min = std::max(5, static_cast<int>(n_min / k));
+  return out;
 }
 
 double maxDiff(const Outline& a, const Outline& b) {
@@ -77,15 +108,16 @@ std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, con
     const Vec2 q = s.p_W.head<2>() - c;
     sides.push_back({q.dot(l), q.dot(v), s.p_W.z(), s.pixel});
   }
-  std::sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) { return a.z < b.z; });
+  sortByBin(sides);
   const double W = cfg.window_m, g = cfg.gap_m;
   // Whether the lower band's points at edge k (0 left, 1 right, 2 front) within 3 mm of its
   // outline `e` mostly have an occluder beside them.
   auto occluded = [&](double z0, double z1, int k, double e) {
     if (!occluded_beside) return false;
     int n = 0, hidden = 0;
-    auto lo = std::lower_bound(sides.begin(), sides.end(), z0, [](const Side& s, double z) { return s.z < z; });
-    for (auto it = lo; it != sides.end() && it->z < z1; ++it) {
+    const int b0 = binOf(z0 + 0.5 * kBin), b1 = binOf(z1 + 0.5 * kBin);
+    auto lo = std::lower_bound(sides.begin(), sides.end(), b0, [](const Side& s, int b) { return s.bin < b; });
+    for (auto it = lo; it != sides.end() && it->bin < b1; ++it) {
       const Side& s = *it;
       if (s.pixel < 0) continue;
       const double x = k == 0 ? s.u - e : (k == 1 ? e - s.u : s.d - e);
@@ -96,7 +128,17 @@ std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, con
     return n > 0 && hidden > cfg.max_occluded_fraction * n;
   };
   double best_cut = 0.0, best_step = 0.0;
+  int preview_min = 0;
+  const std::vector<Side> few = preview(sides, cfg.min_band_points, preview_min);
   for (double cut = cfg.min_support_height_m; cut <= top - cfg.min_upper_height_m + 1e-9; cut += 0.005) {
+    if (few.size() < sides.size()) {  // a preview far from a step skips the exact outlines
+      const Outline b = outline(few, cut - W, cut - g, preview_min), a = outline(few, cut + g, cut + W, preview_min);
+      if (!b.ok || !a.ok) continue;
+      std::array<double, 3> m{std::abs(a.e[0] - b.e[0]), std::abs(a.e[1] - b.e[1]), std::abs(a.e[2] - b.e[2])};
+      const double front = m[2];
+      std::sort(m.begin(), m.end());
+      if (std::max(m[1] * cfg.min_step_m / cfg.min_edge_step_m, front) < 0.5 * cfg.min_step_m) continue;
+    }
     const Outline below = outline(sides, cut - W, cut - g, cfg.min_band_points);
     const Outline above = outline(sides, cut + g, cut + W, cfg.min_band_points);
     if (!below.ok || !above.ok) continue;
@@ -159,12 +201,18 @@ std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, cons
     if (std::abs(pts[i].nz_W) > 0.5) continue;
     sides.push_back({u_all[i], q.dot(v), z[i], pts[i].pixel});
   }
-  std::sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) { return a.z < b.z; });
+  sortByBin(sides);
   const double W = cfg.window_m, g = cfg.gap_m;
   const double cos_face = std::cos(cfg.face_max_tilt_deg * M_PI / 180.0);
   double best_extent = 0.0, best_cut = 0.0, best_edge_u = 0.0;
   int best_k = -1;
+  int preview_min = 0;
+  const std::vector<Side> few = preview(sides, cfg.min_band_points, preview_min);
   for (double cut = cfg.min_height_m; cut <= top - cfg.min_height_m + 1e-9; cut += 0.005) {
+    if (few.size() < sides.size()) {  // a preview far from a reach skips the exact outlines
+      const Outline b = outline(few, cut - W, cut - g, preview_min), a = outline(few, cut + g, cut + W, preview_min);
+      if (!b.ok || !a.ok || std::max(a.e[0] - b.e[0], b.e[1] - a.e[1]) < 0.5 * cfg.min_extent_m) continue;
+    }
     const Outline below = outline(sides, cut - W, cut - g, cfg.min_band_points);
     const Outline above = outline(sides, cut + g, cut + W, cfg.min_band_points);
     const Outline above2 = outline(sides, cut + W, cut + 2 * W, cfg.min_band_points);

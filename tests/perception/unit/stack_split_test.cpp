@@ -56,8 +56,12 @@ TEST(StackSplit, ACylinderOnANarrowerOneIsCutAtTheSupportsTop) {
   ASSERT_GT(countUpper(up), 0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const double z = pts[i].p_W.z();
-    if (z > 0.115) EXPECT_TRUE(up[i]) << z;
-    if (z < 0.095) EXPECT_FALSE(up[i]) << z;
+    if (z > 0.115) {
+      EXPECT_TRUE(up[i]) << z;
+    }
+    if (z < 0.095) {
+      EXPECT_FALSE(up[i]) << z;
+    }
   }
 }
 

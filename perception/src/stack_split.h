@@ -40,10 +40,11 @@ struct StackSplitConfig {
 /// A segment that is a stack seen as one: upright objects are prisms, so the outline of the
 /// segment's sides as the sensor sees them (left and right edge across the viewing direction,
 /// the front along it; W, from `sensor_xy_W`) stays put along the height of one object and
-/// steps where one object rests on another. The cut is the height between the support's
-/// height (min_support_height_m) and 3 cm below the segment's top where the outline of the
-/// side bands just below and just above steps most, at least min_step_m, while each piece's
-/// outline drifts less than max_drift_m over the band beyond. Returns, per point, whether it
+/// steps where one object rests on another. The cut is the height (on a 5 mm grid, bands
+/// rounded to it) between min_support_height_m and min_upper_height_m below the segment's top
+/// where the side bands just below and just above differ most: two of left, right and front
+/// by at least min_edge_step_m, or the front by min_step_m, while the band beyond each (both
+/// must be seen) keeps its outline (max_drift_m or max_drift_fraction of the step). Returns, per point, whether it
 /// lies above that cut; all false when there is none. Where the lower band is the smaller one
 /// (an edge or the front retreats below the cut), the step counts only when most of the lower
 /// band's points at that edge have nothing in front of them beside them (`occluded_beside`,

@@ -1,0 +1,250 @@
+#include "stack_split.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace octoclear::perception::detail {
+namespace {
+
+double quantile(std::vector<double>& v, double q) {
+  const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+struct Side {
+  double u = 0.0;  // across the viewing direction (m)
+  double d = 0.0;  // along it, away from the sensor (m)
+  double z = 0.0;
+  int pixel = -1;
+  int bin = 0;     // floor(z / kBin), clamped
+};
+
+// Cuts and bands lie on a 5 mm grid of heights: the side points are ordered by their bin
+// (a counting sort, linear), which is all the bands need.
+constexpr double kBin = 0.005;
+constexpr int kBins = 200;  // 0 to 1 m
+int binOf(double z) { return std::clamp(static_cast<int>(std::floor(z / kBin)), 0, kBins - 1); }
+void sortByBin(std::vector<Side>& sides) {
+  std::array<int, kBins + 1> start{};
+  for (Side& s : sides) {
+    s.bin = binOf(s.z);
+    ++start[s.bin + 1];
+  }
+  for (int b = 0; b < kBins; ++b) start[b + 1] += start[b];
+  std::vector<Side> out(sides.size());
+  for (const Side& s : sides) out[start[s.bin]++] = s;
+  sides.swap(out);
+}
+
+// The outline of the side points with z in [z0, z1): left edge, right edge, front; nullopt-like
+// (ok = false) with fewer than n_min points.
+struct Outline {
+  bool ok = false;
+  std::array<double, 3> e{};  // left, right, front
+};
+
+Outline outline(const std::vector<Side>& sides, double z0, double z1, int n_min) {
+  // sides are in bin order; band limits lie on bin boundaries
+  const int b0 = binOf(z0 + 0.5 * kBin), b1 = binOf(z1 + 0.5 * kBin);
+  auto lo = std::lower_bound(sides.begin(), sides.end(), b0, [](const Side& s, int b) { return s.bin < b; });
+  auto hi = std::lower_bound(lo, sides.end(), b1, [](const Side& s, int b) { return s.bin < b; });
+  Outline o;
+  if (hi - lo < n_min) return o;
+  std::vector<double> u, d;
+  for (auto it = lo; it != hi; ++it) {
+    u.push_back(it->u);
+    d.push_back(it->d);
+  }
+  o.e[0] = quantile(u, 0.03);
+  o.e[1] = quantile(u, 0.97);
+  o.e[2] = quantile(d, 0.05);
+  o.ok = true;
+  return o;
+}
+
+// Every k-th of the (bin-ordered) side points, at most kPreviewSides: a cheap preview of the
+// outlines that only decides which cuts are worth the exact outlines; `n_min` scaled with k.
+constexpr std::size_t kPreviewSides = 500;
+std::vector<Side> preview(const std::vector<Side>& sides, int n_min, int& preview_min) {
+  const std::size_t k = std::max<std::size_t>(1, (sides.size() + kPreviewSides - 1) / kPreviewSides);
+  std::vector<Side> out;
+  out.reserve(sides.size() / k + 1);
+  for (std::size_t i = 0; i < sides.size(); i += k) out.push_back(sides[i]);
+  preview_min = std::max(5, static_cast<int>(n_min / k));
+  return out;
+}
+
+double maxDiff(const Outline& a, const Outline& b) {
+  double m = 0.0;
+  for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(a.e[k] - b.e[k]));
+  return m;
+}
+
+}  // namespace
+
+std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                         const OccludedBeside& occluded_beside, const StackSplitConfig& cfg) {
+  std::vector<bool> upper(pts.size(), false);
+  if (cfg.min_step_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return upper;
+  std::vector<double> z;
+  z.reserve(pts.size());
+  Vec2 c = Vec2::Zero();
+  for (const auto& s : pts) {
+    z.push_back(s.p_W.z());
+    c += s.p_W.head<2>();
+  }
+  c /= static_cast<double>(pts.size());
+  std::vector<double> zs = z;
+  const double top = quantile(zs, 0.98);
+  Vec2 v = c - sensor_xy_W;
+  if (v.norm() < 1e-6) return upper;
+  v.normalize();
+  const Vec2 l(-v.y(), v.x());
+  std::vector<Side> sides;
+  for (const auto& s : pts) {
+    if (std::abs(s.nz_W) > 0.5) continue;  // tops and other faces seen from above
+    const Vec2 q = s.p_W.head<2>() - c;
+    sides.push_back({q.dot(l), q.dot(v), s.p_W.z(), s.pixel});
+  }
+  sortByBin(sides);
+  const double W = cfg.window_m, g = cfg.gap_m;
+  // Whether the lower band's points at edge k (0 left, 1 right, 2 front) within 3 mm of its
+  // outline `e` mostly have an occluder beside them.
+  auto occluded = [&](double z0, double z1, int k, double e) {
+    if (!occluded_beside) return false;
+    int n = 0, hidden = 0;
+    const int b0 = binOf(z0 + 0.5 * kBin), b1 = binOf(z1 + 0.5 * kBin);
+    auto lo = std::lower_bound(sides.begin(), sides.end(), b0, [](const Side& s, int b) { return s.bin < b; });
+    for (auto it = lo; it != sides.end() && it->bin < b1; ++it) {
+      const Side& s = *it;
+      if (s.pixel < 0) continue;
+      const double x = k == 0 ? s.u - e : (k == 1 ? e - s.u : s.d - e);
+      if (x > 0.003) continue;
+      ++n;
+      hidden += occluded_beside(s.pixel) ? 1 : 0;
+    }
+    return n > 0 && hidden > cfg.max_occluded_fraction * n;
+  };
+  double best_cut = 0.0, best_step = 0.0;
+  int preview_min = 0;
+  const std::vector<Side> few = preview(sides, cfg.min_band_points, preview_min);
+  for (double cut = cfg.min_support_height_m; cut <= top - cfg.min_upper_height_m + 1e-9; cut += 0.005) {
+    if (few.size() < sides.size()) {  // a preview far from a step skips the exact outlines
+      const Outline b = outline(few, cut - W, cut - g, preview_min), a = outline(few, cut + g, cut + W, preview_min);
+      if (!b.ok || !a.ok) continue;
+      std::array<double, 3> m{std::abs(a.e[0] - b.e[0]), std::abs(a.e[1] - b.e[1]), std::abs(a.e[2] - b.e[2])};
+      const double front = m[2];
+      std::sort(m.begin(), m.end());
+      if (std::max(m[1] * cfg.min_step_m / cfg.min_edge_step_m, front) < 0.5 * cfg.min_step_m) continue;
+    }
+    const Outline below = outline(sides, cut - W, cut - g, cfg.min_band_points);
+    const Outline above = outline(sides, cut + g, cut + W, cfg.min_band_points);
+    if (!below.ok || !above.ok) continue;
+    // Steps of the left edge, the right edge and the front, positive where the lower band is
+    // the smaller one (its edge or front retreats).
+    std::array<double, 3> st{below.e[0] - above.e[0], above.e[1] - below.e[1], below.e[2] - above.e[2]};
+    auto score = [&](const std::array<double, 3>& x) {
+      // Two of the three step (the upper one narrower, wider or shifted), or the front does
+      // by itself: where one edge alone steps, a neighbour joins at that side.
+      std::array<double, 3> a{std::abs(x[0]), std::abs(x[1]), std::abs(x[2])};
+      std::sort(a.begin(), a.end());
+      return std::max(a[1] * cfg.min_step_m / cfg.min_edge_step_m, std::abs(x[2]));
+    };
+    if (score(st) <= std::max(best_step, cfg.min_step_m - 1e-12)) continue;
+    // Each piece a prism: the band beyond each band has the same outline.
+    const Outline below2 = outline(sides, cut - 2 * W, cut - W, cfg.min_band_points);
+    const Outline above2 = outline(sides, cut + W, cut + 2 * W, cfg.min_band_points);
+    const double drift = std::max(cfg.max_drift_m, cfg.max_drift_fraction * score(st));
+    if (!below2.ok || maxDiff(below, below2) > drift) continue;
+    if (!above2.ok || maxDiff(above, above2) > drift) continue;
+    // A retreat below the cut that something in front explains is no step.
+    for (int k = 0; k < 3; ++k)
+      if (st[k] > 0 && occluded(cut - W, cut - g, k, below.e[k])) st[k] = 0.0;
+    const double step = score(st);
+    if (step <= best_step || step < cfg.min_step_m) continue;
+    best_step = step;
+    best_cut = cut;
+  }
+  if (best_step < cfg.min_step_m) return upper;
+  int n_upper = 0;
+  for (double zi : z) n_upper += zi > best_cut ? 1 : 0;
+  if (n_upper < cfg.min_piece_points || static_cast<int>(pts.size()) - n_upper < cfg.min_piece_points) return upper;
+  for (std::size_t i = 0; i < pts.size(); ++i) upper[i] = z[i] > best_cut;
+  return upper;
+}
+
+std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                        const NeighbourSplitConfig& cfg) {
+  std::vector<bool> shorter(pts.size(), false);
+  if (cfg.min_extent_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return shorter;
+  std::vector<double> z;
+  z.reserve(pts.size());
+  Vec2 c = Vec2::Zero();
+  for (const auto& s : pts) {
+    z.push_back(s.p_W.z());
+    c += s.p_W.head<2>();
+  }
+  c /= static_cast<double>(pts.size());
+  std::vector<double> zs = z;
+  const double top = quantile(zs, 0.98);
+  Vec2 v = c - sensor_xy_W;
+  if (v.norm() < 1e-6) return shorter;
+  v.normalize();
+  const Vec2 l(-v.y(), v.x());
+  std::vector<Side> sides;
+  std::vector<double> u_all(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec2 q = pts[i].p_W.head<2>() - c;
+    u_all[i] = q.dot(l);
+    if (std::abs(pts[i].nz_W) > 0.5) continue;
+    sides.push_back({u_all[i], q.dot(v), z[i], pts[i].pixel});
+  }
+  sortByBin(sides);
+  const double W = cfg.window_m, g = cfg.gap_m;
+  const double cos_face = std::cos(cfg.face_max_tilt_deg * M_PI / 180.0);
+  double best_extent = 0.0, best_cut = 0.0, best_edge_u = 0.0;
+  int best_k = -1;
+  int preview_min = 0;
+  const std::vector<Side> few = preview(sides, cfg.min_band_points, preview_min);
+  for (double cut = cfg.min_height_m; cut <= top - cfg.min_height_m + 1e-9; cut += 0.005) {
+    if (few.size() < sides.size()) {  // a preview far from a reach skips the exact outlines
+      const Outline b = outline(few, cut - W, cut - g, preview_min), a = outline(few, cut + g, cut + W, preview_min);
+      if (!b.ok || !a.ok || std::max(a.e[0] - b.e[0], b.e[1] - a.e[1]) < 0.5 * cfg.min_extent_m) continue;
+    }
+    const Outline below = outline(sides, cut - W, cut - g, cfg.min_band_points);
+    const Outline above = outline(sides, cut + g, cut + W, cfg.min_band_points);
+    const Outline above2 = outline(sides, cut + W, cut + 2 * W, cfg.min_band_points);
+    if (!below.ok || !above.ok || !above2.ok || maxDiff(above, above2) > cfg.max_drift_m) continue;
+    for (int k = 0; k < 2; ++k) {
+      const double extent = k == 0 ? above.e[0] - below.e[0] : below.e[1] - above.e[1];
+      const double other = std::abs(k == 0 ? below.e[1] - above.e[1] : below.e[0] - above.e[0]);
+      if (extent < cfg.min_extent_m || other > cfg.max_other_edge_m || extent <= best_extent) continue;
+      // The shorter one's top face beyond that edge, just below the cut.
+      const double edge_u = above.e[k];
+      int face = 0;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (pts[i].nz_W < cos_face || z[i] < cut - 0.015 || z[i] > cut + 0.01) continue;
+        const double beyond = k == 0 ? edge_u - u_all[i] : u_all[i] - edge_u;
+        face += beyond > cfg.edge_margin_m ? 1 : 0;
+      }
+      if (face < cfg.min_face_points) continue;
+      best_extent = extent;
+      best_cut = cut;
+      best_edge_u = edge_u;
+      best_k = k;
+    }
+  }
+  if (best_k < 0) return shorter;
+  int n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double beyond = best_k == 0 ? best_edge_u - u_all[i] : u_all[i] - best_edge_u;
+    shorter[i] = beyond > cfg.edge_margin_m && z[i] <= best_cut + cfg.gap_m;
+    n += shorter[i] ? 1 : 0;
+  }
+  if (n < cfg.min_piece_points || static_cast<int>(pts.size()) - n < cfg.min_piece_points) shorter.assign(pts.size(), false);
+  return shorter;
+}
+
+}  // namespace octoclear::perception::detail

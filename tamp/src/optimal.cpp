@@ -114,6 +114,30 @@ class OptimalRun {
     if (!rep.valid) why = rep.summary();
     return rep.valid;
   }
+  /// motion_.place, remembered: the certificate attempts of several sets (and their retries)
+  /// share prefixes, and the same question (the whole world state, the goal, the query) gets
+  /// the same answer from the motion level, so it is asked once.
+  MotionResult placeOnce(const WorldState& w, const Pose& X_WO_goal, const MotionQuery& q) {
+    std::string key;
+    auto put = [&key](const void* p, std::size_t n) { key.append(static_cast<const char*>(p), n); };
+    auto putPose = [&](const Pose& X) { put(X.matrix().data(), sizeof(double) * 16); };
+    put(&w.base, sizeof(w.base));
+    put(w.arm_q.data(), sizeof(double) * w.arm_q.size());
+    const int held = w.held_id.value_or(-1);
+    put(&held, sizeof(held));
+    putPose(w.X_GO);
+    for (const auto& [id, X] : w.X_WO) {
+      put(&id, sizeof(id));
+      putPose(X);
+    }
+    putPose(X_WO_goal);
+    put(&q.seed, sizeof(q.seed));
+    put(&q.timeout_s, sizeof(q.timeout_s));
+    for (int f : q.fixed_ids) put(&f, sizeof(f));
+    const auto it = place_memo_.find(key);
+    if (it != place_memo_.end()) return it->second;
+    return place_memo_.emplace(std::move(key), motion_.place(w, X_WO_goal, q)).first->second;
+  }
   const SweptRegion& sweptOf(Alternative& a) {
     if (!a.swept) {
       SweptRegion r = SweptRegion::overTable(scene_.table, cfg_.ngr_resolution_m);
@@ -139,11 +163,27 @@ class OptimalRun {
   /// split of a pick path: its own object only in the contact part); nullopt when it hits the
   /// table, a wall or the static map.
   std::optional<std::vector<int>> pathBlockers(int id, const Pose2D& base, const ArmTrajectory& t) const;
-  bool buildGraph();
+  /// The blocking graph of the objects asked so far (the others are unknown to the search).
+  BlockingGraph graph() const;
+  /// Asks the alternatives of `ids` (those not asked yet); false when the budget ran out first.
+  bool expandAll(const std::vector<int>& ids);
   bool execute(const ClearanceSolution& s);
+  /// An order of the set R in which each object has an alternative whose blockers are moved
+  /// before it (the target keeps `target_choice`); nullopt when R has none (or an object of R
+  /// was not asked).
+  std::optional<ClearanceSolution> orderOf(const std::set<int>& R, int target_choice) const;
+  /// One attempt of execute; `avoid` gets the put-down spots that blocked a later object.
+  /// `waits_for` (object -> objects of the set its put-down needs gone) carries over attempts.
+  bool executeOnce(const ClearanceSolution& s, std::map<int, std::set<int>>& waits_for,
+                   std::vector<std::pair<int, Pose>>& avoid);
   bool pickObject(int id, int alt_index, const std::set<int>& moved);
+  /// Puts the held object `id` down outside the paths of `remaining` and the spots in
+  /// `avoid_`; on failure, `need` gets the blockers of the blocked spot with the fewest when
+  /// all of them are in `mine` (objects of the set: still standing, which a different order
+  /// can move first, or put down by this plan, whose spots another attempt can avoid), else
+  /// stays empty.
   bool putDownObject(int id, const std::vector<std::pair<int, int>>& remaining, std::size_t pick_prefix,
-                     const WorldState& before_pick);
+                     const WorldState& before_pick, const std::set<int>& mine, std::vector<int>& need);
 
   const world_model::Scene& scene_;
   const TampConfig& cfg_;
@@ -155,6 +195,19 @@ class OptimalRun {
   std::string robot_at_ = refs::kRobotInit;
   std::map<int, std::vector<Alternative>> alts_;
   std::set<int> expanded_;
+  /// Spots (object, pose) where a put-down of this certificate blocked every put-down of a
+  /// later object: the next attempt of the same set keeps them free.
+  std::vector<std::pair<int, Pose>> avoid_;
+  std::map<std::string, MotionResult> place_memo_;
+  int failed_put_downs_ = 0;  ///< of the set being executed, over its attempts
+  /// The blockers of the blocked spot with the fewest in the last put-down that failed (the
+  /// target and the held object never among them).
+  std::vector<int> put_down_blockers_;
+  /// Of the set executed last: the objects outside it that blocked the cheapest spot of the
+  /// put-down that ended it (empty when something else ended it).
+  std::vector<int> outside_blockers_;
+  std::vector<int> first_rejected_, first_outside_;  ///< the first set rejected, and its outside_blockers_
+  int first_target_choice_ = -1;
   OptimumReport rep_;
   std::string last_failure_;
   Clock::time_point t0_;
@@ -346,33 +399,25 @@ void OptimalRun::keepChain(int id, const Pose2D& base, std::size_t bi, const std
   }
 }
 
-bool OptimalRun::buildGraph() {
-  // The closure: the target, then every object in the blocker set of some alternative that is
-  // not a superset of another alternative of the same object (such sets are never needed).
-  std::vector<int> queue{target_};
-  for (std::size_t i = 0; i < queue.size(); ++i) {
-    const int o = queue[i];
+BlockingGraph OptimalRun::graph() const {
+  BlockingGraph g;
+  g.target_id = target_;
+  for (const auto& [o, list] : alts_) {
+    auto& v = g.alternatives[o];
+    for (const auto& a : list) v.push_back(a.blockers);
+  }
+  return g;
+}
+
+bool OptimalRun::expandAll(const std::vector<int>& ids) {
+  for (int o : ids) {
     if (expanded_.count(o)) continue;
     if (budgetSpent()) return false;
     expand(o);
     if (budgetSpent()) {
-      alts_.erase(o);  // half asked: leave it unknown (the lower bound treats it as free)
+      alts_.erase(o);  // half asked: leave it unknown (the search treats it as free)
       expanded_.erase(o);
       return false;
-    }
-    const auto& list = alts_[o];
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      std::vector<int> bk = list[k].blockers;
-      bool dominated = false;
-      for (std::size_t j = 0; j < list.size() && !dominated; ++j)
-        if (j != k) {
-          const auto& bj = list[j].blockers;
-          const bool sub = std::includes(bk.begin(), bk.end(), bj.begin(), bj.end());
-          dominated = sub && (bj.size() < bk.size() || j < k);
-        }
-      if (dominated || std::find(bk.begin(), bk.end(), target_) != bk.end()) continue;
-      for (int b : bk)
-        if (!expanded_.count(b) && std::find(queue.begin(), queue.end(), b) == queue.end()) queue.push_back(b);
     }
   }
   return true;
@@ -430,7 +475,9 @@ bool OptimalRun::pickObject(int id, int alt_index, const std::set<int>& moved) {
 }
 
 bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& remaining, std::size_t pick_prefix,
-                               const WorldState& before_pick) {
+                               const WorldState& before_pick, const std::set<int>& mine, std::vector<int>& need) {
+  need.clear();
+  put_down_blockers_.clear();
   const auto t_pose = Clock::now();
   // Outside the union of the swept volumes of the paths still to be used (and their objects).
   SweptRegion ngr = SweptRegion::overTable(scene_.table, cfg_.ngr_resolution_m);
@@ -440,6 +487,7 @@ bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& r
     ngr.unite(sweptOf(a));
     if (blocked_id == target_ && std::find(a.blockers.begin(), a.blockers.end(), id) != a.blockers.end()) blocked_id = o;
   }
+  for (const auto& [o, X_WO] : avoid_) ngr.addObject(scene_.findObject(o)->shape, X_WO);
   CandidateQuery q;
   q.rows = cfg_.grid_rows;
   q.cols = cfg_.grid_cols;
@@ -474,8 +522,16 @@ bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& r
     }
     MotionQuery mq;
     mq.timeout_s = cfg_.motion_timeout_s;
-    mq.seed = seedFor(id, static_cast<std::int64_t>(ci), static_cast<std::int64_t>(res_.actions.size()), 2);
-    const MotionResult pl = motion_.place(w, c.X_WO, mq);
+    // The seed names the question (object, spot), not its rank among the candidates.
+    mq.seed = seedFor(id, std::llround(c.X_WO.translation().x() * 1e4), std::llround(c.X_WO.translation().y() * 1e4), 2);
+    const MotionResult pl = placeOnce(w, c.X_WO, mq);
+    if (pl.status == MotionStatus::Blocked && !pl.blockers.empty() && (need.empty() || pl.blockers.size() < need.size()) &&
+        std::all_of(pl.blockers.begin(), pl.blockers.end(), [&](int b) { return mine.count(b) > 0; }))
+      need = pl.blockers;
+    if (pl.status == MotionStatus::Blocked && !pl.blockers.empty() &&
+        (put_down_blockers_.empty() || pl.blockers.size() < put_down_blockers_.size()) &&
+        std::none_of(pl.blockers.begin(), pl.blockers.end(), [&](int b) { return b == target_ || b == id; }))
+      put_down_blockers_ = pl.blockers;
     if (pl.status != MotionStatus::Ok || pl.trajectory.waypoints.size() < 2) continue;
     PlanAction act;
     act.kind = ActionKind::PutDownForClearance;
@@ -516,8 +572,51 @@ bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& r
   return false;
 }
 
+std::optional<ClearanceSolution> OptimalRun::orderOf(const std::set<int>& R, int target_choice) const {
+  ClearanceSolution s;
+  std::set<int> gone;
+  for (bool progress = true; progress && gone.size() < R.size();) {
+    progress = false;
+    for (int o : R) {
+      if (gone.count(o) || !alts_.count(o)) continue;
+      const auto& list = alts_.at(o);
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const auto& b = list[k].blockers;
+        if (std::find(b.begin(), b.end(), target_) != b.end() ||
+            !std::all_of(b.begin(), b.end(), [&](int x) { return gone.count(x) > 0; }))
+          continue;
+        gone.insert(o);
+        s.order.push_back(o);
+        s.choice[o] = static_cast<int>(k);
+        progress = true;
+        break;
+      }
+    }
+  }
+  if (gone.size() < R.size()) return std::nullopt;
+  s.choice[target_] = target_choice;
+  return s;
+}
+
 bool OptimalRun::execute(const ClearanceSolution& s) {
   ++rep_.certificate_attempts;
+  outside_blockers_.clear();
+  avoid_.clear();
+  failed_put_downs_ = 0;
+  std::map<int, std::set<int>> waits_for;
+  // Each retry keeps the spots free that blocked a later put-down; every retry adds at least
+  // one spot; at most max_certificate_retries are made and max_failed_put_downs put-downs
+  // may fail in all.
+  for (int attempt = 0;; ++attempt) {
+    std::vector<std::pair<int, Pose>> avoid;
+    if (executeOnce(s, waits_for, avoid)) return true;
+    if (avoid.empty() || attempt >= opt_.max_certificate_retries || budgetSpent()) return false;
+    avoid_.insert(avoid_.end(), avoid.begin(), avoid.end());
+  }
+}
+
+bool OptimalRun::executeOnce(const ClearanceSolution& s, std::map<int, std::set<int>>& waits_for,
+                             std::vector<std::pair<int, Pose>>& avoid) {
   res_.actions.clear();
   res_.put_downs.clear();
   world_ = initial_;
@@ -527,25 +626,81 @@ bool OptimalRun::execute(const ClearanceSolution& s) {
     last_failure_ = "the optimal set uses " + refs::object(s.unknown.front()) + ", whose paths were not asked (budget)";
     return false;
   }
-  std::vector<std::pair<int, int>> seq;
-  for (int o : s.order) seq.emplace_back(o, s.choice.at(o));
-  seq.emplace_back(target_, s.choice.at(target_));
-  if (seq.back().second < 0) {
+  if (s.choice.at(target_) < 0) {
     last_failure_ = "the target's paths were not asked (budget)";
     return false;
   }
+  // The objects in an order that works for the put-downs too: the next one is the first of
+  // the set's order whose pick has an alternative with its blockers gone and whose put-down
+  // is not known to need others of the set gone first. When every put-down spot of an object
+  // is blocked, and the spot with the fewest blockers is blocked only by objects of the set
+  // still standing, its pick is undone and it waits for those (each wait names an object not
+  // yet waited for, so this ends).
   std::set<int> moved;
-  for (std::size_t i = 0; i < seq.size(); ++i) {
-    const auto [o, k] = seq[i];
-    const std::size_t prefix = res_.actions.size();
+  std::vector<int> pending = s.order;
+  auto pickable = [&](int o) -> int {
+    const auto& list = alts_.at(o);
+    auto gone = [&](int k) {
+      const auto& b = list[static_cast<std::size_t>(k)].blockers;
+      return std::all_of(b.begin(), b.end(), [&](int x) { return moved.count(x) > 0; });
+    };
+    const int chosen = s.choice.at(o);
+    if (chosen >= 0 && gone(chosen)) return chosen;
+    for (std::size_t k = 0; k < list.size(); ++k)
+      if (gone(static_cast<int>(k))) return static_cast<int>(k);
+    return -1;
+  };
+  while (!pending.empty()) {
+    std::size_t pi = 0;
+    int k = -1;
+    for (; pi < pending.size(); ++pi) {
+      const auto& w = waits_for[pending[pi]];
+      if (!std::all_of(w.begin(), w.end(), [&](int x) { return moved.count(x) > 0; })) continue;
+      if ((k = pickable(pending[pi])) >= 0) break;
+    }
+    if (pi == pending.size()) {
+      if (last_failure_.empty()) last_failure_ = "no order of the set lets every object be picked and put down";
+      return false;
+    }
+    const int o = pending[pi];
+    const std::size_t prefix = res_.actions.size(), downs = res_.put_downs.size();
     const WorldState before = world_;
+    const std::string at = robot_at_;
     if (!pickObject(o, k, moved)) return false;
-    if (o == target_) return true;
-    const std::vector<std::pair<int, int>> remaining(seq.begin() + static_cast<std::ptrdiff_t>(i) + 1, seq.end());
-    if (!putDownObject(o, remaining, prefix, before)) return false;
-    moved.insert(o);
+    std::vector<std::pair<int, int>> remaining;
+    std::set<int> mine = moved;
+    for (int x : pending)
+      if (x != o) {
+        remaining.emplace_back(x, s.choice.at(x));
+        mine.insert(x);
+      }
+    remaining.emplace_back(target_, s.choice.at(target_));
+    std::vector<int> need;
+    if (putDownObject(o, remaining, prefix, before, mine, need)) {
+      moved.insert(o);
+      pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(pi));
+      continue;
+    }
+    outside_blockers_.clear();
+    for (int b : put_down_blockers_)
+      if (!mine.count(b)) outside_blockers_.push_back(b);
+    if (need.empty() || budgetSpent() || ++failed_put_downs_ >= opt_.max_failed_put_downs) return false;
+    bool put_in_way = false;
+    for (int b : need)
+      if (moved.count(b)) {
+        avoid.emplace_back(b, world_.X_WO.at(b));
+        put_in_way = true;
+      } else {
+        waits_for[o].insert(b);
+      }
+    if (put_in_way) return false;  // another attempt puts those down elsewhere
+    // Undo the pick; the object waits for the objects that block its put-down.
+    res_.actions.resize(prefix);
+    res_.put_downs.resize(downs);
+    world_ = before;
+    robot_at_ = at;
   }
-  return false;
+  return pickObject(target_, s.choice.at(target_), moved);
 }
 
 PlanResult OptimalRun::run() {
@@ -566,25 +721,99 @@ PlanResult OptimalRun::run() {
   initial_ = initialWorldState(scene_, motion_);
   res_.initial = initial_;
 
-  const auto t_graph = Clock::now();
-  const bool complete = buildGraph();
-  res_.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t_graph).count();
-  BlockingGraph g;
-  g.target_id = target_;
-  for (const auto& [o, list] : alts_) {
-    auto& v = g.alternatives[o];
-    for (const auto& a : list) v.push_back(a.blockers);
-  }
-  rep_.closure_objects = static_cast<int>(alts_.size());
+  // The graph is asked lazily: the search treats an object not asked yet as free to pick (a
+  // relaxation, so its minimum stays a lower bound); when its optimal set uses such objects,
+  // they are asked and the search runs again. An optimal set without unknown objects is
+  // optimal for the whole closure too, so only the objects some optimal set of a relaxation
+  // used are ever asked. Sets whose certificate plan failed are not tried again.
   RoundRecord rr;
   rr.round = 0;
   std::vector<std::string> failures;  // why the certificate plans of rejected sets failed
-  const ClearanceSearchResult sr = solveMinimumClearance(g, opt_.search, [&](const ClearanceSolution& s) {
-    if (budgetSpent()) return false;
-    if (execute(s)) return true;
-    failures.push_back(last_failure_);
-    return false;
-  });
+  std::set<std::vector<int>> rejected;
+  ClearanceSearchResult sr;
+  bool complete = true;
+  double graph_s = 0.0;
+  auto timed = [&](const std::vector<int>& ids) {
+    const auto t = Clock::now();
+    const bool ok = expandAll(ids);
+    graph_s += std::chrono::duration<double>(Clock::now() - t).count();
+    return ok;
+  };
+  complete = timed({target_});
+  for (long nodes = 0; complete;) {
+    std::vector<int> unknown;
+    ClearanceSearchConfig sc = opt_.search;
+    if (sc.max_accept_calls > 0) sc.max_accept_calls += static_cast<int>(rejected.size());
+    if (sc.max_nodes > 0) sc.max_nodes = std::max(1L, sc.max_nodes - nodes);
+    sr = solveMinimumClearance(graph(), sc, [&](const ClearanceSolution& s) {
+      if (!s.unknown.empty()) {
+        unknown = s.unknown;
+        return true;  // ask those first, then search again
+      }
+      std::vector<int> key = s.order;
+      std::sort(key.begin(), key.end());
+      if (rejected.count(key) || budgetSpent()) return false;
+      if (execute(s)) return true;
+      if (rejected.empty()) {
+        first_rejected_ = key;
+        first_outside_ = outside_blockers_;
+        first_target_choice_ = s.choice.at(target_);
+      }
+      rejected.insert(key);
+      failures.push_back(last_failure_);
+      return false;
+    });
+    nodes += sr.nodes;
+    sr.nodes = nodes;
+    if (unknown.empty()) break;
+    sr.accepted.reset();
+    complete = timed(unknown);
+  }
+  // No optimal set had a certificate plan: an upper bound from the first rejected set, grown
+  // by the objects outside it that blocked the put-down that ended its plan (each round asks
+  // those objects, orders the grown set and tries it; a few rounds at most).
+  if (!sr.accepted && complete && !first_rejected_.empty()) {
+    std::set<int> R(first_rejected_.begin(), first_rejected_.end());
+    std::vector<int> grow = first_outside_;
+    for (int round = 0; round < opt_.max_grown_sets && !grow.empty() && !budgetSpent(); ++round) {
+      R.insert(grow.begin(), grow.end());
+      if (!timed(grow)) {
+        complete = false;
+        break;
+      }
+      auto s = orderOf(R, first_target_choice_);
+      // An object of the grown set whose picks all need objects outside it: add the
+      // blockers of its alternative with the fewest, asked first.
+      for (int more = 0; !s && more < 3 && !budgetSpent(); ++more) {
+        std::vector<int> add;
+        for (int o : R) {
+          const std::vector<int>* best = nullptr;
+          for (const auto& a : alts_.at(o))
+            if (std::find(a.blockers.begin(), a.blockers.end(), target_) == a.blockers.end() &&
+                (!best || a.blockers.size() < best->size()))
+              best = &a.blockers;
+          if (best)
+            for (int b : *best)
+              if (!R.count(b)) add.push_back(b);
+        }
+        if (add.empty()) break;
+        std::sort(add.begin(), add.end());
+        add.erase(std::unique(add.begin(), add.end()), add.end());
+        R.insert(add.begin(), add.end());
+        if (!timed(add)) break;
+        s = orderOf(R, first_target_choice_);
+      }
+      if (!s) break;
+      if (execute(*s)) {
+        sr.accepted = *s;
+        break;
+      }
+      failures.push_back(last_failure_);
+      grow = outside_blockers_;
+    }
+  }
+  res_.stats.motion_planning_s += graph_s;
+  rep_.closure_objects = static_cast<int>(alts_.size());
   rep_.search_nodes = sr.nodes;
   rep_.lower_bound = sr.lower_bound;
   std::vector<std::string> why;

@@ -75,6 +75,84 @@ TEST(OptimalPlan, PutDownsAvoidThePathsStillToBeUsed) {
   expectProven(planOpt(test::naivePutDownScene()), 1);
 }
 
+/// The point arm, except that the target (object 1) has only its grasp from the robot's
+/// side (approach along +y), and every put-down of object `held_id` is Blocked by object
+/// `blocker_id` while the latter stands where it stood at first: a scripted table whose free
+/// spots all lie behind that object. Answers are only made worse, so every plan it allows is
+/// valid for the plain point arm.
+class FrontGraspArm : public PointArmMotion {
+ public:
+  FrontGraspArm(const world_model::Scene& s, int held_id, int blocker_id)
+      : PointArmMotion(s), held_id_(held_id), blocker_id_(blocker_id), X_WB0_(s.findObject(blocker_id)->X_WO) {}
+  MotionResult reach(const WorldState& st, int id, const std::vector<GraspCandidate>& grasps,
+                     const MotionQuery& q) override {
+    if (id != 1) return PointArmMotion::reach(st, id, grasps, q);
+    std::vector<GraspCandidate> front;
+    for (const auto& g : grasps)
+      if ((st.X_WO.at(id).linear() * g.X_OG.linear().col(0)).y() > 0.8) front.push_back(g);
+    return PointArmMotion::reach(st, id, front, q);
+  }
+  MotionResult place(const WorldState& st, const Pose& X_WO_goal, const MotionQuery& q) override {
+    MotionResult r = PointArmMotion::place(st, X_WO_goal, q);
+    const auto b = st.X_WO.find(blocker_id_);
+    if (st.held_id == held_id_ && b != st.X_WO.end() && b->second.isApprox(X_WB0_) && r.status == MotionStatus::Ok) {
+      r.status = MotionStatus::Blocked;
+      r.blockers = {blocker_id_};
+    }
+    return r;
+  }
+
+ private:
+  int held_id_, blocker_id_;
+  Pose X_WB0_;
+};
+
+/// The target (1) behind two objects side by side (2 and 3), each free to pick; its grasp from
+/// the front passes both.
+world_model::Scene twoBlockersScene() {
+  auto s = test::emptyScene();
+  test::addCylinder(s, 1, 0.0, 0.15);
+  test::addCylinder(s, 2, -0.04, -0.28);
+  test::addCylinder(s, 3, 0.04, -0.28);
+  test::addCylinder(s, 9, -0.40, 0.05);
+  s.target_id = 1;
+  return s;
+}
+
+TEST(OptimalPlan, AnObjectWhosePutDownsAreBlockedWaitsForTheOtherMember) {
+  // The optimal set is {2, 3}; the order of the picks has 2 first, but every spot for 2 lies
+  // behind 3, so the certificate moves 3 first and the optimum is proven.
+  const auto s = twoBlockersScene();
+  FrontGraspArm motion(s, 2, 3);
+  TampConfig cfg;
+  cfg.method = Method::Optimal;
+  const PlanResult r = planOptimal(s, cfg, motion);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  ASSERT_TRUE(r.optimum);
+  EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
+  EXPECT_EQ(r.optimum->lower_bound, 2);
+  EXPECT_EQ(r.optimum->upper_bound, 2);
+  std::vector<int> picks;
+  for (const auto& a : r.actions)
+    if (a.kind == ActionKind::PickUp) picks.push_back(a.object_id);
+  EXPECT_EQ(picks, (std::vector<int>{3, 2, 1}));
+  FrontGraspArm geometry(s, 2, 3);
+  const ValidationReport v = validatePlan(s, planFromJson(planToJson(r)), geometry);
+  EXPECT_TRUE(v.valid) << v.summary();
+  // Without the scripted put-down, 2 goes first (the same set, the order of the picks).
+  FrontGraspArm free_spots(s, 9, 3);  // 9 is never moved
+  const PlanResult plain = planOptimal(s, cfg, free_spots);
+  ASSERT_TRUE(plain.optimum);
+  EXPECT_TRUE(plain.optimum->proven) << plain.optimum->why_not_proven;
+  EXPECT_EQ(plain.optimum->upper_bound, 2);
+  ASSERT_FALSE(plain.actions.empty());
+  for (const auto& a : plain.actions)
+    if (a.kind == ActionKind::PickUp) {
+      EXPECT_EQ(a.object_id, 2);
+      break;
+    }
+}
+
 TEST(OptimalPlan, EveryBasePoseIsALowerBoundToo) {
   OptimalConfig oc;
   oc.all_grasp_bases = true;

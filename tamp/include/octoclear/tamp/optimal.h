@@ -73,6 +73,15 @@ struct OptimalConfig {
   /// bound for driving around too, and more motion calls).
   bool all_grasp_bases = false;
   int max_put_down_attempts = 48;  ///< put-down candidates tried per obstacle
+  /// Further attempts of one optimal set's certificate plan when a put-down of it blocked every
+  /// put-down of a later object (the retry keeps those spots free).
+  int max_certificate_retries = 2;
+  /// Put-downs of one set's certificate attempts that may fail (each waits for other members
+  /// of the set or keeps a spot free) before the set is given up.
+  int max_failed_put_downs = 4;
+  /// When no optimal set has a certificate plan: rounds that grow the first one by the objects
+  /// that blocked its put-downs and try again (an upper bound, reported as bounded).
+  int max_grown_sets = 3;
   /// Also ask, per object and base, with only a few objects standing (the target and a set
   /// grown greedily from the objects the paths pass), the motion level planning around them:
   /// paths that pass fewer objects than one planned with the movables ignored (what the loop's

@@ -119,6 +119,16 @@ world_model::Scene twoBlockersScene() {
   return s;
 }
 
+TEST(OptimalPlan, OnlyTheObjectsOfAnOptimalSetAreAsked) {
+  // Some grasps of the target pass only one of its neighbours 2 and 3, others pass both: the
+  // graph is asked lazily, so the object the optimal set does not use is never asked.
+  auto s = twoBlockersScene();
+  const Outcome o = planOpt(s);
+  expectProven(o, 1);
+  ASSERT_TRUE(o.result.optimum);
+  EXPECT_EQ(o.result.optimum->closure_objects, 2);  // the target and the object moved
+}
+
 TEST(OptimalPlan, AnObjectWhosePutDownsAreBlockedWaitsForTheOtherMember) {
   // The optimal set is {2, 3}; the order of the picks has 2 first, but every spot for 2 lies
   // behind 3, so the certificate moves 3 first and the optimum is proven.

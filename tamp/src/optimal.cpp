@@ -746,6 +746,9 @@ PlanResult OptimalRun::run() {
     if (sc.max_accept_calls > 0) sc.max_accept_calls += static_cast<int>(rejected.size());
     if (sc.max_nodes > 0) sc.max_nodes = std::max(1L, sc.max_nodes - nodes);
     sr = solveMinimumClearance(graph(), sc, [&](const ClearanceSolution& s) {
+      // At most max_accept_calls sets get a certificate attempt over all the searches.
+      const bool spent = opt_.search.max_accept_calls > 0 && static_cast<int>(rejected.size()) >= opt_.search.max_accept_calls;
+      if (spent) return false;
       if (!s.unknown.empty()) {
         unknown = s.unknown;
         return true;  // ask those first, then search again

@@ -78,7 +78,7 @@ struct OptimalConfig {
   int max_certificate_retries = 2;
   /// Put-downs of one set's certificate attempts that may fail (each waits for other members
   /// of the set or keeps a spot free) before the set is given up.
-  int max_failed_put_downs = 4;
+  int max_failed_put_downs = 2;
   /// When no optimal set has a certificate plan: rounds that grow the first one by the objects
   /// that blocked its put-downs and try again (an upper bound, reported as bounded).
   int max_grown_sets = 3;

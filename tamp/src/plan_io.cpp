@@ -291,6 +291,130 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
 
 namespace {
 
+/// One entry of "actions" (x), at `where` ("actions[i]").
+PlanAction readAction(const nlohmann::json& x, const std::string& where, const Reader& rd) {
+  PlanAction a;
+  a.name = rd.str(rd.at(x, "name", where), where + ".name");
+  bool kind_ok = false;
+  for (ActionKind k : {ActionKind::MoveBase, ActionKind::PickUp, ActionKind::PutDownGeneral, ActionKind::PutDownForClearance})
+    if (a.name == toString(k)) {
+      a.kind = k;
+      kind_ok = true;
+    }
+  if (!kind_ok) rd.bad(where + ".name", "unknown action \"" + a.name + "\"");
+  a.args = rd.strings(rd.at(x, "args", where), where + ".args");
+  a.round = rd.count<int>(x, "round", where);
+  if (a.kind == ActionKind::MoveBase) {
+    a.base_from = rd.pose2(rd.at(x, "base_from", where), where + ".base_from");
+    a.base_to = rd.pose2(rd.at(x, "base_to", where), where + ".base_to");
+    a.base_trajectory = rd.base(rd.at(x, "base_trajectory", where), where + ".base_trajectory");
+    if (const auto* t = rd.opt(x, "arm_trajectory", where)) a.arm_trajectory = rd.arm(*t, where + ".arm_trajectory");
+  } else {
+    a.object_id = rd.objectId(rd.at(x, "object", where), where + ".object");
+    if (a.kind == ActionKind::PutDownForClearance)
+      a.blocked_id = rd.objectId(rd.at(x, "blocked_object", where), where + ".blocked_object");
+    a.base = rd.pose2(rd.at(x, "base", where), where + ".base");
+    if (a.kind == ActionKind::PickUp) {
+      const auto& g = rd.at(x, "grasp", where);
+      a.grasp_index = rd.integer<int>(rd.at(g, "index", where + ".grasp"), where + ".grasp.index");
+      a.grasp_kind = rd.str(rd.at(g, "kind", where + ".grasp"), where + ".grasp.kind");
+      a.X_OG = rd.pose(rd.at(g, "X_OG", where + ".grasp"), where + ".grasp.X_OG");
+    } else {
+      a.X_WO_put = rd.pose(rd.at(x, "put_down_pose", where), where + ".put_down_pose");
+      if (const auto* r = rd.opt(x, "put_down_region", where)) {
+        try {
+          a.put_down_region = putDownRegionFromString(rd.str(*r, where + ".put_down_region"));
+        } catch (const Error& e) {
+          if (!r->is_string()) throw;
+          rd.bad(where + ".put_down_region", e.what());
+        }
+      }
+      a.retreat_trajectory = rd.arm(rd.at(x, "retreat_trajectory", where), where + ".retreat_trajectory");
+      rd.contact(x, "retreat_contact", where, a.retreat_trajectory);
+    }
+    a.X_WG = rd.pose(rd.at(x, "X_WG", where), where + ".X_WG");
+    a.arm_trajectory = rd.arm(rd.at(x, "arm_trajectory", where), where + ".arm_trajectory");
+    rd.contact(x, "arm_contact", where, a.arm_trajectory);
+    if (const auto* tcp = rd.opt(x, "tcp_path_W", where)) {
+      const std::string wt = where + ".tcp_path_W";
+      for (const auto& v : rd.array(*tcp, wt, "[x, y, z]")) {
+        if (!v.is_array() || v.size() != 3) rd.bad(wt, "expected [x, y, z]");
+        a.tcp_path_W.emplace_back(rd.coordinate(v[0], wt), rd.coordinate(v[1], wt), rd.coordinate(v[2], wt));
+      }
+    }
+  }
+  a.after = rd.state(rd.at(x, "state_after", where), where + ".state_after");
+  return a;
+}
+
+/// The "stats" object (s); absent counters are 0.
+PlanStats readStats(const nlohmann::json& s, const Reader& rd) {
+  const std::string w = "stats";
+  PlanStats t;
+  t.obstacles_moved = rd.count<int>(s, "obstacles_moved", w);
+  t.moved_twice_or_more = rd.count<int>(s, "moved_twice_or_more", w);
+  t.obstacle_moves = rd.count<int>(s, "obstacle_moves", w);
+  t.replanning_rounds = rd.count<int>(s, "replanning_rounds", w);
+  t.task_planner_calls = rd.count<int>(s, "task_planner_calls", w);
+  t.motion_planner_calls = rd.count<long>(s, "motion_planner_calls", w);
+  t.path_reuses = rd.count<int>(s, "path_reuses", w);
+  t.ngr_relaxed = rd.count<int>(s, "ngr_relaxed", w);
+  t.put_down_blockers_learned = rd.count<int>(s, "put_down_blockers_learned", w);
+  t.motion_rejected = rd.count<int>(s, "motion_rejected", w);
+  t.obstruction_rechecks = rd.count<int>(s, "obstruction_rechecks", w);
+  t.cycles_broken = rd.count<int>(s, "cycles_broken", w);
+  t.paths_around_cleared = rd.count<int>(s, "paths_around_cleared", w);
+  t.obstructions_dropped = rd.count<int>(s, "obstructions_dropped", w);
+  t.base_moves_merged = rd.count<int>(s, "base_moves_merged", w);
+  t.grasp_base_queries = rd.count<int>(s, "grasp_base_queries", w);
+  t.grasp_bases_chosen = rd.count<int>(s, "grasp_bases_chosen", w);
+  t.actions = rd.count<int>(s, "actions", w);
+  if (const auto* tj = rd.opt(s, "time_s", w)) {
+    const std::string wt = "stats.time_s";
+    auto seconds = [&](const char* key) {
+      const auto* v = rd.opt(*tj, key, wt);
+      return v ? rd.num(*v, wt + "." + key) : 0.0;
+    };
+    t.task_planning_s = seconds("task_planning");
+    t.motion_planning_s = seconds("motion_planning");
+    t.pose_generation_s = seconds("pose_generation");
+    t.total_s = seconds("total");
+  }
+  return t;
+}
+
+/// The "rounds" array (rs).
+std::vector<RoundRecord> readRounds(const nlohmann::json& rs, const Reader& rd) {
+  std::vector<RoundRecord> out;
+  for (const auto& r : rd.array(rs, "rounds", "rounds")) {
+    const std::string w = "rounds[" + std::to_string(out.size()) + "]";
+    RoundRecord rr;
+    rr.round = rd.count<int>(r, "round", w);
+    rr.planned_actions = rd.count<int>(r, "planned_actions", w);
+    rr.verified_actions = rd.count<int>(r, "verified_actions", w);
+    if (const auto* o = rd.opt(r, "outcome", w)) rr.outcome = rd.str(*o, w + ".outcome");
+    if (const auto* l = rd.opt(r, "learned", w)) rr.learned = rd.strings(*l, w + ".learned");
+    out.push_back(rr);
+  }
+  return out;
+}
+
+/// The "optimum" object (x) of an `optimal` run.
+OptimumReport readOptimum(const nlohmann::json& x, const Reader& rd) {
+  const std::string w = "optimum";
+  OptimumReport o;
+  o.lower_bound = rd.count<int>(x, "lower_bound", w);
+  o.upper_bound = rd.count<int>(x, "upper_bound", w, -1);
+  if (const auto* v = rd.opt(x, "proven", w)) o.proven = rd.boolean(*v, w + ".proven");
+  o.closure_objects = rd.count<int>(x, "closure_objects", w);
+  o.alternatives = rd.count<int>(x, "alternatives", w);
+  o.motion_calls = rd.count<long>(x, "motion_calls", w);
+  o.search_nodes = rd.count<long>(x, "search_nodes", w);
+  o.certificate_attempts = rd.count<int>(x, "certificate_attempts", w);
+  if (const auto* v = rd.opt(x, "why_not_proven", w)) o.why_not_proven = rd.str(*v, w + ".why_not_proven");
+  return o;
+}
+
 PlanResult readPlan(const nlohmann::json& j, const Reader& rd) {
   const auto& fmt = rd.at(j, "format", "top level");
   if (!fmt.is_string() || fmt.get<std::string>() != kPlanFormat)
@@ -318,124 +442,13 @@ PlanResult readPlan(const nlohmann::json& j, const Reader& rd) {
   }
   p.initial = rd.state(rd.at(j, "initial_state", "top level"), "initial_state");
   const auto& acts = rd.array(rd.at(j, "actions", "top level"), "actions", "actions");
-  for (std::size_t i = 0; i < acts.size(); ++i) {
-    const auto& x = acts[i];
-    const std::string where = "actions[" + std::to_string(i) + "]";
-    PlanAction a;
-    a.name = rd.str(rd.at(x, "name", where), where + ".name");
-    bool kind_ok = false;
-    for (ActionKind k : {ActionKind::MoveBase, ActionKind::PickUp, ActionKind::PutDownGeneral, ActionKind::PutDownForClearance})
-      if (a.name == toString(k)) {
-        a.kind = k;
-        kind_ok = true;
-      }
-    if (!kind_ok) rd.bad(where + ".name", "unknown action \"" + a.name + "\"");
-    a.args = rd.strings(rd.at(x, "args", where), where + ".args");
-    a.round = rd.count<int>(x, "round", where);
-    if (a.kind == ActionKind::MoveBase) {
-      a.base_from = rd.pose2(rd.at(x, "base_from", where), where + ".base_from");
-      a.base_to = rd.pose2(rd.at(x, "base_to", where), where + ".base_to");
-      a.base_trajectory = rd.base(rd.at(x, "base_trajectory", where), where + ".base_trajectory");
-      if (const auto* t = rd.opt(x, "arm_trajectory", where)) a.arm_trajectory = rd.arm(*t, where + ".arm_trajectory");
-    } else {
-      a.object_id = rd.objectId(rd.at(x, "object", where), where + ".object");
-      if (a.kind == ActionKind::PutDownForClearance)
-        a.blocked_id = rd.objectId(rd.at(x, "blocked_object", where), where + ".blocked_object");
-      a.base = rd.pose2(rd.at(x, "base", where), where + ".base");
-      if (a.kind == ActionKind::PickUp) {
-        const auto& g = rd.at(x, "grasp", where);
-        a.grasp_index = rd.integer<int>(rd.at(g, "index", where + ".grasp"), where + ".grasp.index");
-        a.grasp_kind = rd.str(rd.at(g, "kind", where + ".grasp"), where + ".grasp.kind");
-        a.X_OG = rd.pose(rd.at(g, "X_OG", where + ".grasp"), where + ".grasp.X_OG");
-      } else {
-        a.X_WO_put = rd.pose(rd.at(x, "put_down_pose", where), where + ".put_down_pose");
-        if (const auto* r = rd.opt(x, "put_down_region", where)) {
-          try {
-            a.put_down_region = putDownRegionFromString(rd.str(*r, where + ".put_down_region"));
-          } catch (const Error& e) {
-            if (!r->is_string()) throw;
-            rd.bad(where + ".put_down_region", e.what());
-          }
-        }
-        a.retreat_trajectory = rd.arm(rd.at(x, "retreat_trajectory", where), where + ".retreat_trajectory");
-        rd.contact(x, "retreat_contact", where, a.retreat_trajectory);
-      }
-      a.X_WG = rd.pose(rd.at(x, "X_WG", where), where + ".X_WG");
-      a.arm_trajectory = rd.arm(rd.at(x, "arm_trajectory", where), where + ".arm_trajectory");
-      rd.contact(x, "arm_contact", where, a.arm_trajectory);
-      if (const auto* tcp = rd.opt(x, "tcp_path_W", where)) {
-        const std::string wt = where + ".tcp_path_W";
-        for (const auto& v : rd.array(*tcp, wt, "[x, y, z]")) {
-          if (!v.is_array() || v.size() != 3) rd.bad(wt, "expected [x, y, z]");
-          a.tcp_path_W.emplace_back(rd.coordinate(v[0], wt), rd.coordinate(v[1], wt), rd.coordinate(v[2], wt));
-        }
-      }
-    }
-    a.after = rd.state(rd.at(x, "state_after", where), where + ".state_after");
-    p.actions.push_back(std::move(a));
-  }
-  if (const auto* sj = rd.opt(j, "stats", "top level")) {
-    const auto& s = *sj;
-    const std::string w = "stats";
-    PlanStats& t = p.stats;
-    t.obstacles_moved = rd.count<int>(s, "obstacles_moved", w);
-    t.moved_twice_or_more = rd.count<int>(s, "moved_twice_or_more", w);
-    t.obstacle_moves = rd.count<int>(s, "obstacle_moves", w);
-    t.replanning_rounds = rd.count<int>(s, "replanning_rounds", w);
-    t.task_planner_calls = rd.count<int>(s, "task_planner_calls", w);
-    t.motion_planner_calls = rd.count<long>(s, "motion_planner_calls", w);
-    t.path_reuses = rd.count<int>(s, "path_reuses", w);
-    t.ngr_relaxed = rd.count<int>(s, "ngr_relaxed", w);
-    t.put_down_blockers_learned = rd.count<int>(s, "put_down_blockers_learned", w);
-    t.motion_rejected = rd.count<int>(s, "motion_rejected", w);
-    t.obstruction_rechecks = rd.count<int>(s, "obstruction_rechecks", w);
-    t.cycles_broken = rd.count<int>(s, "cycles_broken", w);
-    t.paths_around_cleared = rd.count<int>(s, "paths_around_cleared", w);
-    t.obstructions_dropped = rd.count<int>(s, "obstructions_dropped", w);
-    t.base_moves_merged = rd.count<int>(s, "base_moves_merged", w);
-    t.grasp_base_queries = rd.count<int>(s, "grasp_base_queries", w);
-    t.grasp_bases_chosen = rd.count<int>(s, "grasp_bases_chosen", w);
-    t.actions = rd.count<int>(s, "actions", w);
-    if (const auto* tj = rd.opt(s, "time_s", w)) {
-      const std::string wt = "stats.time_s";
-      auto seconds = [&](const char* key) {
-        const auto* v = rd.opt(*tj, key, wt);
-        return v ? rd.num(*v, wt + "." + key) : 0.0;
-      };
-      t.task_planning_s = seconds("task_planning");
-      t.motion_planning_s = seconds("motion_planning");
-      t.pose_generation_s = seconds("pose_generation");
-      t.total_s = seconds("total");
-    }
-  }
+  for (std::size_t i = 0; i < acts.size(); ++i)
+    p.actions.push_back(readAction(acts[i], "actions[" + std::to_string(i) + "]", rd));
+  if (const auto* sj = rd.opt(j, "stats", "top level")) p.stats = readStats(*sj, rd);
   if (const auto* c = rd.opt(j, "time_capped", "top level")) p.time_capped = rd.boolean(*c, "time_capped");
   if (const auto* a = rd.opt(j, "assumptions", "top level")) p.assumptions = rd.strings(*a, "assumptions");
-  if (const auto* rs = rd.opt(j, "rounds", "top level"))
-    for (const auto& r : rd.array(*rs, "rounds", "rounds")) {
-      const std::string w = "rounds[" + std::to_string(p.rounds.size()) + "]";
-      RoundRecord rr;
-      rr.round = rd.count<int>(r, "round", w);
-      rr.planned_actions = rd.count<int>(r, "planned_actions", w);
-      rr.verified_actions = rd.count<int>(r, "verified_actions", w);
-      if (const auto* o = rd.opt(r, "outcome", w)) rr.outcome = rd.str(*o, w + ".outcome");
-      if (const auto* l = rd.opt(r, "learned", w)) rr.learned = rd.strings(*l, w + ".learned");
-      p.rounds.push_back(rr);
-    }
-  if (const auto* oj = rd.opt(j, "optimum", "top level")) {
-    const auto& x = *oj;
-    const std::string w = "optimum";
-    OptimumReport o;
-    o.lower_bound = rd.count<int>(x, "lower_bound", w);
-    o.upper_bound = rd.count<int>(x, "upper_bound", w, -1);
-    if (const auto* v = rd.opt(x, "proven", w)) o.proven = rd.boolean(*v, w + ".proven");
-    o.closure_objects = rd.count<int>(x, "closure_objects", w);
-    o.alternatives = rd.count<int>(x, "alternatives", w);
-    o.motion_calls = rd.count<long>(x, "motion_calls", w);
-    o.search_nodes = rd.count<long>(x, "search_nodes", w);
-    o.certificate_attempts = rd.count<int>(x, "certificate_attempts", w);
-    if (const auto* v = rd.opt(x, "why_not_proven", w)) o.why_not_proven = rd.str(*v, w + ".why_not_proven");
-    p.optimum = o;
-  }
+  if (const auto* rs = rd.opt(j, "rounds", "top level")) p.rounds = readRounds(*rs, rd);
+  if (const auto* oj = rd.opt(j, "optimum", "top level")) p.optimum = readOptimum(*oj, rd);
   return p;
 }
 

@@ -201,6 +201,16 @@ class Replay {
         issue(0, rule::kInitialState, "initial_state: object " + std::to_string(o.id) + " is not where the scene has it");
     }
   }
+  /// False when a configuration lacks joints or is not finite (then no geometry is asked).
+  bool wellFormedPlan();
+  /// One step of each kind, checked against the replayed world `w`, which it advances;
+  /// false when the step makes the rest of the plan meaningless (the replay stops).
+  void replayMoveBase(int step, const PlanAction& a, WorldState& w);
+  bool replayPickUp(int step, const PlanAction& a, WorldState& w);
+  bool replayPutDown(int step, const PlanAction& a, WorldState& w);
+  /// The world the plan claims after a step (state_after) against the replayed one.
+  void checkClaimedState(int step, const PlanAction& a, const WorldState& w);
+  void checkGoal(const WorldState& w);
   void replay();
 
   const world_model::Scene& scene_;
@@ -228,7 +238,7 @@ ValidationReport Replay::run() {
   return report_;
 }
 
-void Replay::replay() {
+bool Replay::wellFormedPlan() {
   // Every configuration must have the arm's joints before any geometry is asked about it.
   int step = 0;
   bool formed = true;
@@ -238,8 +248,147 @@ void Replay::replay() {
     formed &= wellFormed(step, "the retreat", a.retreat_trajectory);
     if (a.kind != ActionKind::MoveBase) formed &= wellFormed(step, "state_after.arm_q", ArmTrajectory{{a.after.arm_q}});
   }
-  if (!formed) return;
+  return formed;
+}
 
+void Replay::replayMoveBase(int step, const PlanAction& a, WorldState& w) {
+  if (!closeBase(a.base_from, w.base))
+    issue(step, rule::kContinuity, "the base move starts at " + str(a.base_from) + ", the robot is at " + str(w.base));
+  if (!a.arm_trajectory.empty()) {
+    // The arm moves first (e.g. back to ready, a held object lifted), the base standing.
+    checkStart(step, "the arm motion before the base move", w, a.arm_trajectory);
+    checkPath(step, "the arm motion before the base move", w, a.arm_trajectory, -1, ContactAt::End);
+    w.arm_q = a.arm_trajectory.waypoints.back();
+  }
+  if (a.base_trajectory.empty()) {
+    if (!closeBase(a.base_from, a.base_to))
+      issue(step, rule::kSequence, "the base moves from " + str(a.base_from) + " to " + str(a.base_to) + " without a trajectory");
+  } else {
+    if (!closeBase(a.base_trajectory.waypoints.front(), w.base))
+      issue(step, rule::kContinuity, "the base trajectory starts at " + str(a.base_trajectory.waypoints.front()) +
+                                         ", the robot is at " + str(w.base));
+    if (!closeBase(a.base_trajectory.waypoints.back(), a.base_to))
+      issue(step, rule::kContinuity, "the base trajectory ends at " + str(a.base_trajectory.waypoints.back()) +
+                                         ", not at its goal " + str(a.base_to));
+    const PathCheck c = geo_.checkBasePath(w, a.base_trajectory);
+    reportCheck(step, "the base path", c);
+  }
+  w.base = a.base_to;
+}
+
+bool Replay::replayPickUp(int step, const PlanAction& a, WorldState& w) {
+  const int id = a.object_id;
+  if (!scene_.findObject(id) || !w.X_WO.count(id)) {
+    issue(step, rule::kSequence, "pick of unknown object " + std::to_string(id));
+    return false;
+  }
+  if (w.held_id) {
+    issue(step, rule::kSequence, "pick of object " + std::to_string(id) + " while the gripper holds object " +
+                                     std::to_string(*w.held_id));
+    return false;
+  }
+  if (!closeBase(a.base, w.base))
+    issue(step, rule::kContinuity, "the pick is planned from the base at " + str(a.base) + ", the robot is at " + str(w.base));
+  if (a.arm_trajectory.waypoints.size() < 2) {
+    issue(step, rule::kSequence, "the pick has no arm trajectory");
+    return false;
+  }
+  {
+    std::map<int, world_model::Shape> shapes;
+    for (const auto& o : scene_.objects) shapes[o.id] = o.shape;
+    for (int up : objectsRestingOn(id, shapes, w.X_WO))
+      issue(step, rule::kSupport, "pick of object " + std::to_string(id) + " while object " + std::to_string(up) +
+                                      " rests on it");
+  }
+  checkStart(step, "the pick's arm trajectory", w, a.arm_trajectory);
+  checkPath(step, "the pick's arm path", w, a.arm_trajectory, id, ContactAt::End);
+  const Pose X_WG = geo_.tcpPose(w.base, a.arm_trajectory.waypoints.back());
+  const Pose& X_WO = w.X_WO.at(id);
+  if (!closePose(X_WO.inverse() * X_WG, a.X_OG))
+    issue(step, rule::kGrasp, "the arm ends " + num(((X_WO * a.X_OG).translation() - X_WG.translation()).norm()) +
+                                  " m away from the declared grasp of object " + std::to_string(id));
+  if (!closePose(X_WG, a.X_WG)) issue(step, rule::kGrasp, "the declared grasp pose X_WG is not where the arm ends");
+  // The TCP must be on the object: within its footprint and its height.
+  const auto& shape = scene_.findObject(id)->shape;
+  if (!plan_rules::tcpOnObject(shape, X_WO.inverse() * X_WG.translation(), tol_))
+    issue(step, rule::kGrasp, "the grasp of object " + std::to_string(id) + " is not on the object");
+  w.arm_q = a.arm_trajectory.waypoints.back();
+  w.held_id = id;
+  w.X_GO = X_WG.inverse() * X_WO;
+  return true;
+}
+
+bool Replay::replayPutDown(int step, const PlanAction& a, WorldState& w) {
+  const int id = a.object_id;
+  if (!w.held_id || *w.held_id != id) {
+    issue(step, rule::kSequence, "put-down of object " + std::to_string(id) + " which the gripper does not hold");
+    return false;
+  }
+  if (!closeBase(a.base, w.base))
+    issue(step, rule::kContinuity, "the put-down is planned from the base at " + str(a.base) + ", the robot is at " + str(w.base));
+  if (a.arm_trajectory.waypoints.size() < 2) {
+    issue(step, rule::kSequence, "the put-down has no arm trajectory");
+    return false;
+  }
+  checkStart(step, "the put-down's arm trajectory", w, a.arm_trajectory);
+  checkPath(step, "the put-down's arm path (object held)", w, a.arm_trajectory, -1, ContactAt::End);
+  const Pose X_WG = geo_.tcpPose(w.base, a.arm_trajectory.waypoints.back());
+  const Pose X_WO_new = X_WG * w.X_GO;
+  if (!closePose(X_WO_new, a.X_WO_put))
+    issue(step, rule::kHeldObject,
+          "object " + std::to_string(id) + " would not be where the plan puts it: the gripper leaves it " +
+              num((X_WO_new.translation() - a.X_WO_put.translation()).norm()) + " m away");
+  WorldState placed = w;
+  placed.held_id.reset();
+  placed.X_WO[id] = a.X_WO_put;
+  checkOnTable(step, id, a.X_WO_put, placed);
+  w = placed;
+  w.X_GO = Pose::Identity();
+  w.arm_q = a.arm_trajectory.waypoints.back();
+  if (!a.retreat_trajectory.empty()) {
+    checkStart(step, "the retreat", w, a.retreat_trajectory);
+    checkPath(step, "the retreat", w, a.retreat_trajectory, id, ContactAt::Start);
+    w.arm_q = a.retreat_trajectory.waypoints.back();
+  }
+  return true;
+}
+
+void Replay::checkClaimedState(int step, const PlanAction& a, const WorldState& w) {
+  if (!closeBase(a.after.base, w.base)) issue(step, rule::kState, "state_after: the base is elsewhere");
+  if (a.after.held_id != w.held_id) issue(step, rule::kState, "state_after: the gripper holds something else");
+  if (!a.after.arm_q.empty() && !plan_rules::sameConfiguration(a.after.arm_q, w.arm_q))
+    issue(step, rule::kState, "state_after: the arm is in another configuration");
+  if (a.after.X_WO.size() != w.X_WO.size()) issue(step, rule::kState, "state_after: wrong number of objects");
+  for (const auto& [id, X] : w.X_WO) {
+    // A held object is where the gripper is (its entry in state_after is not used).
+    if (w.held_id && id == *w.held_id) {
+      if (!a.after.X_WO.count(id)) issue(step, rule::kState, "state_after: the held object " + std::to_string(id) + " is missing");
+      continue;
+    }
+    auto it = a.after.X_WO.find(id);
+    if (it == a.after.X_WO.end() || !closePose(it->second, X))
+      issue(step, rule::kState, "state_after: object " + std::to_string(id) + " is not where the plan says");
+  }
+}
+
+void Replay::checkGoal(const WorldState& w) {
+  if (!cfg_.require_goal) return;
+  if (cfg_.goal_region) {
+    const auto it = w.X_WO.find(plan_.target_id);
+    const bool in = it != w.X_WO.end() && !w.held_id.has_value() &&
+                    it->second.translation().x() >= cfg_.goal_region->min_W.x() &&
+                    it->second.translation().x() <= cfg_.goal_region->max_W.x() &&
+                    it->second.translation().y() >= cfg_.goal_region->min_W.y() &&
+                    it->second.translation().y() <= cfg_.goal_region->max_W.y();
+    if (!in) issue(0, rule::kGoal, "the goal is not reached: the target is not in the goal region at the end");
+  } else if (!w.held_id || *w.held_id != plan_.target_id) {
+    issue(0, rule::kGoal, "the goal is not reached: the target " + std::to_string(plan_.target_id) +
+                              " is not held at the end");
+  }
+}
+
+void Replay::replay() {
+  if (!wellFormedPlan()) return;
   WorldState w;
   w.base = scene_.robot.base;
   w.arm_q = geo_.readyConfiguration();
@@ -247,138 +396,22 @@ void Replay::replay() {
   checkInitial();
   if (!scene_.findObject(plan_.target_id))
     issue(0, rule::kGoal, "the target " + std::to_string(plan_.target_id) + " is not in the scene");
-  step = 0;
+  int step = 0;
   for (const auto& a : plan_.actions) {
     ++step;
     const std::size_t before = report_.issues.size();
-    if (a.kind == ActionKind::MoveBase) {
-      if (!closeBase(a.base_from, w.base))
-        issue(step, rule::kContinuity, "the base move starts at " + str(a.base_from) + ", the robot is at " + str(w.base));
-      if (!a.arm_trajectory.empty()) {
-        // The arm moves first (e.g. back to ready, a held object lifted), the base standing.
-        checkStart(step, "the arm motion before the base move", w, a.arm_trajectory);
-        checkPath(step, "the arm motion before the base move", w, a.arm_trajectory, -1, ContactAt::End);
-        w.arm_q = a.arm_trajectory.waypoints.back();
-      }
-      if (a.base_trajectory.empty()) {
-        if (!closeBase(a.base_from, a.base_to))
-          issue(step, rule::kSequence, "the base moves from " + str(a.base_from) + " to " + str(a.base_to) + " without a trajectory");
-      } else {
-        if (!closeBase(a.base_trajectory.waypoints.front(), w.base))
-          issue(step, rule::kContinuity, "the base trajectory starts at " + str(a.base_trajectory.waypoints.front()) +
-                                             ", the robot is at " + str(w.base));
-        if (!closeBase(a.base_trajectory.waypoints.back(), a.base_to))
-          issue(step, rule::kContinuity, "the base trajectory ends at " + str(a.base_trajectory.waypoints.back()) +
-                                             ", not at its goal " + str(a.base_to));
-        const PathCheck c = geo_.checkBasePath(w, a.base_trajectory);
-        reportCheck(step, "the base path", c);
-      }
-      w.base = a.base_to;
-    } else if (a.kind == ActionKind::PickUp) {
-      const int id = a.object_id;
-      if (!scene_.findObject(id) || !w.X_WO.count(id)) {
-        issue(step, rule::kSequence, "pick of unknown object " + std::to_string(id));
-        break;
-      }
-      if (w.held_id) {
-        issue(step, rule::kSequence, "pick of object " + std::to_string(id) + " while the gripper holds object " +
-                                         std::to_string(*w.held_id));
-        break;
-      }
-      if (!closeBase(a.base, w.base))
-        issue(step, rule::kContinuity, "the pick is planned from the base at " + str(a.base) + ", the robot is at " + str(w.base));
-      if (a.arm_trajectory.waypoints.size() < 2) {
-        issue(step, rule::kSequence, "the pick has no arm trajectory");
-        break;
-      }
-      {
-        std::map<int, world_model::Shape> shapes;
-        for (const auto& o : scene_.objects) shapes[o.id] = o.shape;
-        for (int up : objectsRestingOn(id, shapes, w.X_WO))
-          issue(step, rule::kSupport, "pick of object " + std::to_string(id) + " while object " + std::to_string(up) +
-                                          " rests on it");
-      }
-      checkStart(step, "the pick's arm trajectory", w, a.arm_trajectory);
-      checkPath(step, "the pick's arm path", w, a.arm_trajectory, id, ContactAt::End);
-      const Pose X_WG = geo_.tcpPose(w.base, a.arm_trajectory.waypoints.back());
-      const Pose& X_WO = w.X_WO.at(id);
-      if (!closePose(X_WO.inverse() * X_WG, a.X_OG))
-        issue(step, rule::kGrasp, "the arm ends " + num(((X_WO * a.X_OG).translation() - X_WG.translation()).norm()) +
-                                      " m away from the declared grasp of object " + std::to_string(id));
-      if (!closePose(X_WG, a.X_WG)) issue(step, rule::kGrasp, "the declared grasp pose X_WG is not where the arm ends");
-      // The TCP must be on the object: within its footprint and its height.
-      const auto& shape = scene_.findObject(id)->shape;
-      if (!plan_rules::tcpOnObject(shape, X_WO.inverse() * X_WG.translation(), tol_))
-        issue(step, rule::kGrasp, "the grasp of object " + std::to_string(id) + " is not on the object");
-      w.arm_q = a.arm_trajectory.waypoints.back();
-      w.held_id = id;
-      w.X_GO = X_WG.inverse() * X_WO;
-    } else {
-      const int id = a.object_id;
-      if (!w.held_id || *w.held_id != id) {
-        issue(step, rule::kSequence, "put-down of object " + std::to_string(id) + " which the gripper does not hold");
-        break;
-      }
-      if (!closeBase(a.base, w.base))
-        issue(step, rule::kContinuity, "the put-down is planned from the base at " + str(a.base) + ", the robot is at " + str(w.base));
-      if (a.arm_trajectory.waypoints.size() < 2) {
-        issue(step, rule::kSequence, "the put-down has no arm trajectory");
-        break;
-      }
-      checkStart(step, "the put-down's arm trajectory", w, a.arm_trajectory);
-      checkPath(step, "the put-down's arm path (object held)", w, a.arm_trajectory, -1, ContactAt::End);
-      const Pose X_WG = geo_.tcpPose(w.base, a.arm_trajectory.waypoints.back());
-      const Pose X_WO_new = X_WG * w.X_GO;
-      if (!closePose(X_WO_new, a.X_WO_put))
-        issue(step, rule::kHeldObject,
-              "object " + std::to_string(id) + " would not be where the plan puts it: the gripper leaves it " +
-                  num((X_WO_new.translation() - a.X_WO_put.translation()).norm()) + " m away");
-      WorldState placed = w;
-      placed.held_id.reset();
-      placed.X_WO[id] = a.X_WO_put;
-      checkOnTable(step, id, a.X_WO_put, placed);
-      w = placed;
-      w.X_GO = Pose::Identity();
-      w.arm_q = a.arm_trajectory.waypoints.back();
-      if (!a.retreat_trajectory.empty()) {
-        checkStart(step, "the retreat", w, a.retreat_trajectory);
-        checkPath(step, "the retreat", w, a.retreat_trajectory, id, ContactAt::Start);
-        w.arm_q = a.retreat_trajectory.waypoints.back();
-      }
-    }
+    bool go_on = true;
+    if (a.kind == ActionKind::MoveBase)
+      replayMoveBase(step, a, w);
+    else if (a.kind == ActionKind::PickUp)
+      go_on = replayPickUp(step, a, w);
+    else
+      go_on = replayPutDown(step, a, w);
+    if (!go_on) break;
     // The world the plan claims after this step.
-    if (report_.issues.size() == before) {
-      if (!closeBase(a.after.base, w.base)) issue(step, rule::kState, "state_after: the base is elsewhere");
-      if (a.after.held_id != w.held_id) issue(step, rule::kState, "state_after: the gripper holds something else");
-      if (!a.after.arm_q.empty() && !plan_rules::sameConfiguration(a.after.arm_q, w.arm_q))
-        issue(step, rule::kState, "state_after: the arm is in another configuration");
-      if (a.after.X_WO.size() != w.X_WO.size()) issue(step, rule::kState, "state_after: wrong number of objects");
-      for (const auto& [id, X] : w.X_WO) {
-        // A held object is where the gripper is (its entry in state_after is not used).
-        if (w.held_id && id == *w.held_id) {
-          if (!a.after.X_WO.count(id)) issue(step, rule::kState, "state_after: the held object " + std::to_string(id) + " is missing");
-          continue;
-        }
-        auto it = a.after.X_WO.find(id);
-        if (it == a.after.X_WO.end() || !closePose(it->second, X))
-          issue(step, rule::kState, "state_after: object " + std::to_string(id) + " is not where the plan says");
-      }
-    }
+    if (report_.issues.size() == before) checkClaimedState(step, a, w);
   }
-  if (cfg_.require_goal) {
-    if (cfg_.goal_region) {
-      const auto it = w.X_WO.find(plan_.target_id);
-      const bool in = it != w.X_WO.end() && !w.held_id.has_value() &&
-                      it->second.translation().x() >= cfg_.goal_region->min_W.x() &&
-                      it->second.translation().x() <= cfg_.goal_region->max_W.x() &&
-                      it->second.translation().y() >= cfg_.goal_region->min_W.y() &&
-                      it->second.translation().y() <= cfg_.goal_region->max_W.y();
-      if (!in) issue(0, rule::kGoal, "the goal is not reached: the target is not in the goal region at the end");
-    } else if (!w.held_id || *w.held_id != plan_.target_id) {
-      issue(0, rule::kGoal, "the goal is not reached: the target " + std::to_string(plan_.target_id) +
-                                " is not held at the end");
-    }
-  }
+  checkGoal(w);
 }
 
 }  // namespace

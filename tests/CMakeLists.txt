@@ -39,6 +39,8 @@ foreach(module world_model perception motion pddl tamp apps)
   octoclear_add_test_suite(octoclear_${module}_integration_tests integration
     ${CMAKE_CURRENT_SOURCE_DIR}/${module}/integration/*.cpp)
 endforeach()
+# The apps unit tests test the apps core (apps/src/core/) on its own.
+target_link_libraries(octoclear_apps_unit_tests PRIVATE octoclear_apps_core)
 octoclear_add_test_suite(octoclear_regression_tests regression
   ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
 

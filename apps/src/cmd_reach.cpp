@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "core/output_directory.h"
 #include "command.h"
 #include "motion_factory.h"
 #include "octoclear/motion/planner.h"
@@ -71,18 +72,6 @@ nlohmann::json pathJson(const ArmPath& p) {
 
 /// Grasp rotations per family at most this (each is one IK and planning problem).
 constexpr int kMaxRotations = 360;
-
-void prepareOutputDirectory(const fs::path& out, bool overwrite) {
-  std::error_code ec;
-  if (fs::exists(out, ec)) {
-    if (!fs::is_directory(out, ec)) throw Error("--out: '" + out.string() + "' exists and is not a directory");
-    if (!fs::is_empty(out, ec) && !overwrite)
-      throw Error("--out: '" + out.string() + "' exists and is not empty; pass --overwrite to replace its files");
-    return;
-  }
-  fs::create_directories(out, ec);
-  if (ec) throw Error("--out: cannot create '" + out.string() + "': " + ec.message());
-}
 
 // Top view of the table: objects, robot base, the swept volume and the gripper's path.
 std::string renderTopView(const wm::Scene& scene, const CollisionWorld& world, const ReachResult& r, int target,
@@ -231,7 +220,7 @@ int runReach(const ReachOptions& opt) {
   }
   if (!opt.out.empty()) {
     const fs::path out = opt.out;
-    prepareOutputDirectory(out, opt.overwrite);
+    prepareOutputDirectory(out, opt.overwrite, "files");
     SweepConfig sc;
     sc.resolution_m = opt.resolution_m;
     const wm::VoxelSet swept = r.grasp ? sweepArmPath(world, r.fullPath(), sc) : wm::VoxelSet(opt.resolution_m);

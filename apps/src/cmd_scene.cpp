@@ -3,6 +3,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/output_directory.h"
 #include "command.h"
 #include "octoclear/world_model/bag_io.h"
 #include "octoclear/world_model/cloud_io.h"
@@ -48,17 +49,10 @@ CloudOutput cloudOutput(const std::string& name) {
   throw Error("--format: unknown format '" + name + "' (expected pcd, pcd-ascii, pcd-compressed, ply or ply-ascii)");
 }
 
-void prepareOutputDirectory(const fs::path& out, bool overwrite) {
+/// The --out directory of a scene command: required, then made ready as prepareOutputDirectory says.
+void prepareSceneOutput(const fs::path& out, bool overwrite) {
   if (out.empty()) throw Error("--out: an output directory is required");
-  std::error_code ec;
-  if (fs::exists(out, ec)) {
-    if (!fs::is_directory(out, ec)) throw Error("--out: '" + out.string() + "' exists and is not a directory");
-    if (!fs::is_empty(out, ec) && !overwrite)
-      throw Error("--out: '" + out.string() + "' exists and is not empty; pass --overwrite to replace its scene files");
-    return;
-  }
-  fs::create_directories(out, ec);
-  if (ec) throw Error("--out: cannot create '" + out.string() + "': " + ec.message());
+  prepareOutputDirectory(out, overwrite, "scene files");
 }
 
 }  // namespace
@@ -121,7 +115,7 @@ int runSceneGenerate(const SceneGenerateOptions& opt) {
   scene.generator->cloud_file = cloud_out.file;
   const wm::PointCloud cloud = wm::renderDepthCloud(scene, camera_config);
 
-  prepareOutputDirectory(opt.out, opt.overwrite);
+  prepareSceneOutput(opt.out, opt.overwrite);
   wm::saveCloud(opt.out / cloud_out.file, cloud, cloud_out.format);
   wm::saveScene(opt.out / "scene.json", scene);
   if (!opt.quiet) {
@@ -167,7 +161,7 @@ int runSceneRender(const SceneRenderOptions& opt) {
   }
   const wm::PointCloud cloud = wm::renderDepthCloud(scene, camera_config);
   if (!opt.out.empty()) {
-    prepareOutputDirectory(opt.out, opt.overwrite);
+    prepareSceneOutput(opt.out, opt.overwrite);
     wm::saveCloud(opt.out / cloud_out.file, cloud, cloud_out.format);
     wm::saveScene(opt.out / "scene.json", scene);
   }

@@ -1,4 +1,4 @@
-// The put-down ratio of `octoclear bench` and its bootstrap interval (report_summary.h):
+// The put-down ratio of `octoclear bench` and its bootstrap interval (apps/src/core/ratio_bootstrap.h):
 // the ratio of the means, an interval that holds it, the same numbers for the same input, and
 // the degenerate cases ("–" in summary.md) as NaN rather than inf or a made-up bound.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "../../../apps/src/report_summary.h"
+#include "core/ratio_bootstrap.h"
 
 namespace octoclear::apps {
 namespace {

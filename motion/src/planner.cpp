@@ -534,6 +534,203 @@ PlanStatus aggregate(const std::vector<PlanStatus>& s) {
 }
 }  // namespace
 
+/// The search of one MotionPlanner::reach call: per grasp, IK, approach and lift, then a path
+/// with the movable objects ignored and what it touches (phase 1); when none is free, paths
+/// around the movable objects for the grasps whose approach is free (phase 2). Its
+/// motion-planner work is counted in the result it is given.
+class ReachSearch {
+ public:
+  ReachSearch(MotionPlanner& planner, const ReachRequest& request, const std::vector<Grasp>& candidates,
+              const JointVector& start, ReachResult& result)
+      : mp_(planner),
+        world_(planner.world_),
+        request_(request),
+        candidates_(candidates),
+        start_(start),
+        result_(result),
+        saved_(planner.config_),
+        cands_(candidates.size()),
+        pre_q_(candidates.size()),
+        pre_ok_(candidates.size(), false),
+        approach_blockers_(candidates.size()) {
+    objects_.ignore_object_ids = {request.object_id};
+    // The arm's path up to the pre-grasp avoids the object it goes to (only the straight
+    // approach may touch it); the other movable objects are ignored there and reported.
+    fixed_and_target_.first_only = true;
+    for (int id : world_.objectIds())
+      if (id != request.object_id &&
+          std::find(request.keep_ids.begin(), request.keep_ids.end(), id) == request.keep_ids.end())
+        fixed_and_target_.ignore_object_ids.push_back(id);
+    result_.per_grasp.resize(candidates.size());
+  }
+
+  /// Phase 1 for every grasp (until the first free one when request.stop_at_first_free), then
+  /// phase 2 when none is free; fills the result.
+  void run();
+
+ private:
+  /// A grasp's best path: its blockers (path and approach), its length, the arm path and approach.
+  struct Cand {
+    bool ok = false;
+    std::vector<int> blockers;
+    double length = 0.0;
+    ArmPath arm, approach;
+  };
+  /// a better than b: found, then fewer blockers, then shorter.
+  static bool better(const Cand& a, const Cand& b) {
+    if (!b.ok) return a.ok;
+    if (!a.ok) return false;
+    if (a.blockers.size() != b.blockers.size()) return a.blockers.size() < b.blockers.size();
+    return a.length < b.length - 1e-12;
+  }
+  /// Phase 1 for grasp gi: IK + approach, then plan with the movable objects ignored and
+  /// report what the path touches.
+  void evaluateGrasp(size_t gi);
+  /// Phase 2: nothing free yet: plan around the movable objects for grasps whose approach is
+  /// free, within a small budget each.
+  void planAroundObjects();
+
+  MotionPlanner& mp_;
+  CollisionWorld& world_;
+  const ReachRequest& request_;
+  const std::vector<Grasp>& candidates_;
+  const JointVector& start_;
+  ReachResult& result_;
+  const PlannerConfig saved_;
+  CheckOptions objects_;
+  CheckOptions fixed_and_target_;
+  std::vector<Cand> cands_;
+  std::vector<PlanStatus> failures_;
+  std::vector<JointVector> pre_q_;
+  std::vector<bool> pre_ok_;
+  std::vector<std::vector<int>> approach_blockers_;
+  bool found_free_ = false;
+};
+
+void ReachSearch::evaluateGrasp(size_t gi) {
+  const Grasp& g = candidates_[gi];
+  GraspReport& gr = result_.per_grasp[gi];
+  gr.grasp = g;
+  IkResult pre = mp_.ik(g.X_WP, start_, fixed_and_target_);
+  if (pre.status != IkStatus::Solved) {
+    gr.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
+    failures_.push_back(gr.status);
+    return;
+  }
+  ArmPath approach;
+  if (request_.include_approach) {
+    LinearResult lin = mp_.planLinear(pre.q, g.X_WT, objects_);
+    ++result_.motion_planner_calls;
+    if (lin.status != PlanStatus::Solved) {
+      gr.status = lin.status;
+      failures_.push_back(gr.status);
+      return;
+    }
+    approach = lin.path;
+    approach_blockers_[gi] = lin.object_ids;
+  } else {
+    approach.waypoints = {pre.q};
+  }
+  if (request_.lift_m > 0.0) {
+    // The lift that every put-down starts with, checked now: the arm must rise clear of the
+    // table, its walls and the static map (else the grasp is no use: every put-down would fail
+    // with StartInCollision), and what it touches on the way up is in the
+    // way of this pick as much as what the approach touches (else it blocks every put-down).
+    Pose X_up = world_.tcpInWorld(approach.waypoints.back());
+    X_up.translation().z() += request_.lift_m;
+    const LinearResult up = mp_.planLinear(approach.waypoints.back(), X_up, objects_);
+    if (up.status != PlanStatus::Solved) {
+      gr.status = up.status == PlanStatus::NoIk ? PlanStatus::NoIk : PlanStatus::GoalInCollision;
+      failures_.push_back(gr.status);
+      return;
+    }
+    approach_blockers_[gi] = unite(approach_blockers_[gi], up.object_ids);
+  }
+  pre_q_[gi] = pre.q;
+  pre_ok_[gi] = true;
+  Cand best;
+  PlanStatus last = PlanStatus::Timeout;
+  for (int k = 0; k < std::max(1, request_.paths_per_grasp); ++k) {
+    PlannerConfig c = saved_;
+    c.seed = saved_.seed + 7919ull * gi + 104729ull * k;
+    const ArmPlanResult pr = mp_.planArmCounted(c, start_, pre.q, fixed_and_target_, result_);
+    last = pr.status;
+    if (pr.status != PlanStatus::Solved) continue;
+    PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects_, saved_.max_step_m);
+    Cand cand;
+    cand.ok = true;
+    cand.blockers = unite(rep.object_ids, approach_blockers_[gi]);
+    cand.arm = pr.path;
+    cand.approach = approach;
+    cand.length = pr.path.length() + approach.length();
+    if (better(cand, best)) best = cand;
+    if (best.ok && best.blockers.empty()) break;
+    if (pr.path.waypoints.size() == 2 && k == 0 && rep.object_ids.empty()) break;
+  }
+  if (!best.ok) {
+    gr.status = last;
+    failures_.push_back(last);
+    return;
+  }
+  gr.status = best.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
+  gr.blocking_ids = best.blockers;
+  gr.path_length = best.length;
+  cands_[gi] = best;
+  if (best.blockers.empty()) found_free_ = true;
+}
+
+void ReachSearch::planAroundObjects() {
+  std::vector<size_t> order;
+  for (size_t gi = 0; gi < candidates_.size(); ++gi)
+    if (pre_ok_[gi] && approach_blockers_[gi].empty()) order.push_back(gi);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return better(cands_[a], cands_[b]); });
+  if (static_cast<int>(order.size()) > request_.avoid_max_grasps) order.resize(std::max(0, request_.avoid_max_grasps));
+  for (size_t gi : order) {
+    CheckOptions with;  // every movable object, the target too (it is not touched before the approach)
+    with.first_only = true;
+    PlannerConfig c = avoidConfig(saved_, request_.avoid_time_s);
+    c.seed = saved_.seed + 31337ull + 7919ull * gi;
+    const ArmPlanResult pr = mp_.planArmCounted(c, start_, pre_q_[gi], with, result_);
+    if (pr.status != PlanStatus::Solved) continue;
+    Cand cand;
+    cand.ok = true;
+    cand.arm = pr.path;
+    cand.approach = cands_[gi].approach.empty() ? ArmPath{} : cands_[gi].approach;
+    if (cand.approach.empty()) {
+      LinearResult lin = mp_.planLinear(pre_q_[gi], candidates_[gi].X_WT, objects_);
+      cand.approach = lin.path;
+    }
+    cand.length = cand.arm.length() + cand.approach.length();
+    cands_[gi] = cand;
+    GraspReport& gr = result_.per_grasp[gi];
+    gr.status = PlanStatus::Solved;
+    gr.blocking_ids.clear();
+    gr.path_length = cand.length;
+    found_free_ = true;
+    if (request_.stop_at_first_free) break;
+  }
+}
+
+void ReachSearch::run() {
+  for (size_t gi = 0; gi < candidates_.size() && !(found_free_ && request_.stop_at_first_free); ++gi) evaluateGrasp(gi);
+  if (!found_free_ && request_.avoid_time_s > 0.0) planAroundObjects();
+  int best = -1;
+  for (size_t gi = 0; gi < cands_.size(); ++gi)
+    if (cands_[gi].ok && (best < 0 || better(cands_[gi], cands_[best]))) best = static_cast<int>(gi);
+  // grasps never evaluated (stopped early) keep their grasp but no status change
+  for (size_t gi = 0; gi < candidates_.size(); ++gi) result_.per_grasp[gi].grasp = candidates_[gi];
+  if (best < 0) {
+    result_.status = candidates_.empty() ? PlanStatus::NoIk : aggregate(failures_);
+  } else {
+    const Cand& c = cands_[best];
+    result_.status = c.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
+    result_.blocking_ids = c.blockers;
+    result_.grasp = candidates_[best];
+    result_.arm_path = c.arm;
+    result_.approach_path = c.approach;
+  }
+}
+
 ReachResult MotionPlanner::reach(const ReachRequest& request) {
   const auto t0 = Clock::now();
   ReachResult result;
@@ -552,162 +749,13 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
   CheckOptions fixed;
   fixed.movable_objects = false;
   fixed.first_only = true;
-  CheckOptions objects;
-  objects.ignore_object_ids = {request.object_id};
-  // The arm's path up to the pre-grasp avoids the object it goes to (only the straight
-  // approach may touch it); the other movable objects are ignored there and reported.
-  CheckOptions fixed_and_target;
-  fixed_and_target.first_only = true;
-  for (int id : world_.objectIds())
-    if (id != request.object_id &&
-        std::find(request.keep_ids.begin(), request.keep_ids.end(), id) == request.keep_ids.end())
-      fixed_and_target.ignore_object_ids.push_back(id);
   if (!world_.isFree(start, fixed)) {
     result.status = PlanStatus::StartInCollision;
     result.planning_time_s = secondsSince(t0);
     return result;
   }
-  const PlannerConfig saved = config_;
-  struct Cand {
-    bool ok = false;
-    std::vector<int> blockers;
-    double length = 0.0;
-    ArmPath arm, approach;
-  };
-  std::vector<Cand> cands(candidates.size());
-  std::vector<PlanStatus> failures;
-  result.per_grasp.resize(candidates.size());
-  auto better = [](const Cand& a, const Cand& b) {  // a better than b
-    if (!b.ok) return a.ok;
-    if (!a.ok) return false;
-    if (a.blockers.size() != b.blockers.size()) return a.blockers.size() < b.blockers.size();
-    return a.length < b.length - 1e-12;
-  };
-  std::vector<JointVector> pre_q(candidates.size());
-  std::vector<bool> pre_ok(candidates.size(), false);
-  std::vector<std::vector<int>> approach_blockers(candidates.size());
-  bool found_free = false;
-  // Phase 1: per grasp, IK + approach, then plan with the movable objects ignored and report
-  // what the path touches.
-  for (size_t gi = 0; gi < candidates.size() && !(found_free && request.stop_at_first_free); ++gi) {
-    const Grasp& g = candidates[gi];
-    GraspReport& gr = result.per_grasp[gi];
-    gr.grasp = g;
-    IkResult pre = ik(g.X_WP, start, fixed_and_target);
-    if (pre.status != IkStatus::Solved) {
-      gr.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
-      failures.push_back(gr.status);
-      continue;
-    }
-    ArmPath approach;
-    if (request.include_approach) {
-      LinearResult lin = planLinear(pre.q, g.X_WT, objects);
-      ++result.motion_planner_calls;
-      if (lin.status != PlanStatus::Solved) {
-        gr.status = lin.status;
-        failures.push_back(gr.status);
-        continue;
-      }
-      approach = lin.path;
-      approach_blockers[gi] = lin.object_ids;
-    } else {
-      approach.waypoints = {pre.q};
-    }
-    if (request.lift_m > 0.0) {
-      // The lift that every put-down starts with, checked now: the arm must rise clear of the
-      // table, its walls and the static map (else the grasp is no use: every put-down would fail
-      // with StartInCollision), and what it touches on the way up is in the
-      // way of this pick as much as what the approach touches (else it blocks every put-down).
-      Pose X_up = world_.tcpInWorld(approach.waypoints.back());
-      X_up.translation().z() += request.lift_m;
-      const LinearResult up = planLinear(approach.waypoints.back(), X_up, objects);
-      if (up.status != PlanStatus::Solved) {
-        gr.status = up.status == PlanStatus::NoIk ? PlanStatus::NoIk : PlanStatus::GoalInCollision;
-        failures.push_back(gr.status);
-        continue;
-      }
-      approach_blockers[gi] = unite(approach_blockers[gi], up.object_ids);
-    }
-    pre_q[gi] = pre.q;
-    pre_ok[gi] = true;
-    Cand best;
-    PlanStatus last = PlanStatus::Timeout;
-    for (int k = 0; k < std::max(1, request.paths_per_grasp); ++k) {
-      PlannerConfig c = saved;
-      c.seed = saved.seed + 7919ull * gi + 104729ull * k;
-      const ArmPlanResult pr = planArmCounted(c, start, pre.q, fixed_and_target, result);
-      last = pr.status;
-      if (pr.status != PlanStatus::Solved) continue;
-      PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, saved.max_step_m);
-      Cand cand;
-      cand.ok = true;
-      cand.blockers = unite(rep.object_ids, approach_blockers[gi]);
-      cand.arm = pr.path;
-      cand.approach = approach;
-      cand.length = pr.path.length() + approach.length();
-      if (better(cand, best)) best = cand;
-      if (best.ok && best.blockers.empty()) break;
-      if (pr.path.waypoints.size() == 2 && k == 0 && rep.object_ids.empty()) break;
-    }
-    if (!best.ok) {
-      gr.status = last;
-      failures.push_back(last);
-      continue;
-    }
-    gr.status = best.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
-    gr.blocking_ids = best.blockers;
-    gr.path_length = best.length;
-    cands[gi] = best;
-    if (best.blockers.empty()) found_free = true;
-  }
-  // Phase 2: nothing free yet: try to plan around the movable objects for grasps whose approach
-  // is free, within a small budget each.
-  if (!found_free && request.avoid_time_s > 0.0) {
-    std::vector<size_t> order;
-    for (size_t gi = 0; gi < candidates.size(); ++gi)
-      if (pre_ok[gi] && approach_blockers[gi].empty()) order.push_back(gi);
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return better(cands[a], cands[b]); });
-    if (static_cast<int>(order.size()) > request.avoid_max_grasps) order.resize(std::max(0, request.avoid_max_grasps));
-    for (size_t gi : order) {
-      CheckOptions with;  // every movable object, the target too (it is not touched before the approach)
-      with.first_only = true;
-      PlannerConfig c = avoidConfig(saved, request.avoid_time_s);
-      c.seed = saved.seed + 31337ull + 7919ull * gi;
-      const ArmPlanResult pr = planArmCounted(c, start, pre_q[gi], with, result);
-      if (pr.status != PlanStatus::Solved) continue;
-      Cand cand;
-      cand.ok = true;
-      cand.arm = pr.path;
-      cand.approach = cands[gi].approach.empty() ? ArmPath{} : cands[gi].approach;
-      if (cand.approach.empty()) {
-        LinearResult lin = planLinear(pre_q[gi], candidates[gi].X_WT, objects);
-        cand.approach = lin.path;
-      }
-      cand.length = cand.arm.length() + cand.approach.length();
-      cands[gi] = cand;
-      GraspReport& gr = result.per_grasp[gi];
-      gr.status = PlanStatus::Solved;
-      gr.blocking_ids.clear();
-      gr.path_length = cand.length;
-      found_free = true;
-      if (request.stop_at_first_free) break;
-    }
-  }
-  int best = -1;
-  for (size_t gi = 0; gi < cands.size(); ++gi)
-    if (cands[gi].ok && (best < 0 || better(cands[gi], cands[best]))) best = static_cast<int>(gi);
-  // grasps never evaluated (stopped early) keep their grasp but no status change
-  for (size_t gi = 0; gi < candidates.size(); ++gi) result.per_grasp[gi].grasp = candidates[gi];
-  if (best < 0) {
-    result.status = candidates.empty() ? PlanStatus::NoIk : aggregate(failures);
-  } else {
-    const Cand& c = cands[best];
-    result.status = c.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
-    result.blocking_ids = c.blockers;
-    result.grasp = candidates[best];
-    result.arm_path = c.arm;
-    result.approach_path = c.approach;
-  }
+  ReachSearch search(*this, request, candidates, start, result);
+  search.run();
   result.planning_time_s = secondsSince(t0);
   return result;
 }
@@ -745,6 +793,250 @@ std::vector<double> placeYawsFor(const PlaceRequest& request, const HeldObject& 
 }
 }  // namespace
 
+/// The search of one MotionPlanner::place call after the lift: the candidate put-downs per yaw
+/// (pass 1: free ones; pass 2: the blockers of the first reachable one), the pre-place
+/// configurations with their descent and the high carry. Its motion-planner work is counted
+/// in the result it is given.
+class PlaceSearch {
+ public:
+  /// A candidate put-down: the path from the lifted configuration, the descent, the object's pose.
+  struct Cand {
+    bool ok = false;
+    std::vector<int> blockers;
+    double length = 0.0;
+    ArmPath arm, descent;
+    Pose X_WO;
+  };
+
+  PlaceSearch(MotionPlanner& planner, const PlaceRequest& request, const HeldObject& held, const JointVector& q0,
+              const std::vector<int>& lift_blockers, PlaceResult& result)
+      : mp_(planner),
+        world_(planner.world_),
+        request_(request),
+        held_(held),
+        q0_(q0),
+        lift_blockers_(lift_blockers),
+        result_(result),
+        saved_(planner.config_) {
+    fixed_.movable_objects = false;
+    fixed_.first_only = true;
+  }
+
+  /// Pass 1: put-down configurations that touch no object, reached by paths that touch none
+  /// (a put-down's blockers are not cleared, so only free put-downs are useful). The first yaw
+  /// aims the gripper's approach from the arm's base, the way a side grasp comes in.
+  Cand freePutDown(const std::vector<double>& yaws, std::vector<PlanStatus>& failures);
+  /// Pass 2, only to say what is in the way: the first yaw with a goal that touches no fixed
+  /// obstacle, planned with the movable objects ignored; its path's objects are the blockers.
+  Cand blockedPutDown(const std::vector<double>& yaws, std::vector<PlanStatus>& failures);
+
+ private:
+  /// The pre-place configuration and the straight descent for one yaw.
+  struct PrePlace {
+    PlanStatus status = PlanStatus::NoIk;
+    JointVector q;
+    ArmPath descent;
+    std::vector<int> descent_blockers;
+  };
+
+  /// Can the gripper back off along its approach axis from the put-down configuration q_put?
+  bool canBackOff(const JointVector& q_put) const;
+  /// High carry: up until the held object clears every movable object, across, straight down.
+  /// Returns a candidate only when every part is free of movable objects.
+  std::optional<Cand> highCarry(const JointVector& q_from, const Pose& X_WO, const Pose& X_WT, const HeldObject& h,
+                                double clearance, PlaceResult& res);
+  /// The object's pose at the put-down turned by `yaw`, the TCP there, and the pre-place above it.
+  std::tuple<Pose, Pose, Pose> goalAt(double yaw) const;
+  /// An arm plan from the lifted configuration to `goal` under config `c`, counted in the result.
+  ArmPlanResult planFromLift(const PlannerConfig& c, const JointVector& goal, const CheckOptions& check) {
+    return mp_.planArmCounted(c, q0_, goal, check, result_);
+  }
+  /// IK from the lifted configuration first, then from the ready pose (another arm posture),
+  /// the first whose put-down configuration can back off along the approach (retreat_m) wins.
+  PrePlace prePlace(const Pose& X_WT, const Pose& X_WP, const CheckOptions& ik_check, bool descent_free);
+
+  MotionPlanner& mp_;
+  CollisionWorld& world_;
+  const PlaceRequest& request_;
+  const HeldObject& held_;
+  const JointVector& q0_;
+  const std::vector<int>& lift_blockers_;
+  PlaceResult& result_;
+  const PlannerConfig saved_;
+  CheckOptions fixed_;
+  CheckOptions objects_;
+};
+
+bool PlaceSearch::canBackOff(const JointVector& q_put) const {
+  if (request_.retreat_m <= 0.0) return true;
+  const Pose X_put = world_.tcpInWorld(q_put);
+  const Pose X_back = Eigen::Translation3d(-request_.retreat_m * X_put.linear().col(0)) * X_put;
+  std::vector<JointVector> line;
+  return mp_.followLine(q_put, X_back, line);
+}
+
+std::optional<PlaceSearch::Cand> PlaceSearch::highCarry(const JointVector& q_from, const Pose& X_WO, const Pose& X_WT,
+                                                        const HeldObject& h, double clearance, PlaceResult& res) {
+  double top = -std::numeric_limits<double>::infinity();
+  for (int id : world_.objectIds()) {
+    const auto& o = world_.object(id);
+    top = std::max(top, o.X_WO.translation().z() + 0.5 * o.shape.height_m);
+  }
+  if (!std::isfinite(top)) return std::nullopt;
+  const double bottom_below_tcp = X_WT.translation().z() - (X_WO.translation().z() - 0.5 * h.object.shape.height_m);
+  const double carry_z = top + clearance + bottom_below_tcp;
+  Pose X_up = world_.tcpInWorld(q_from);
+  if (carry_z <= X_up.translation().z() + 1e-3 && carry_z <= X_WT.translation().z() + 1e-3) return std::nullopt;
+  CheckOptions all;  // every movable object counts
+  ArmPath up;
+  up.waypoints = {q_from};
+  if (carry_z > X_up.translation().z() + 1e-3) {
+    X_up.translation().z() = carry_z;
+    LinearResult lin = mp_.planLinear(q_from, X_up, all);
+    ++res.motion_planner_calls;
+    if (lin.status != PlanStatus::Solved || !lin.object_ids.empty()) return std::nullopt;
+    up = lin.path;
+  }
+  Pose X_over = X_WT;
+  X_over.translation().z() = std::max(carry_z, X_WT.translation().z());
+  CheckOptions all_first = all;
+  all_first.first_only = true;
+  IkResult over = mp_.ik(X_over, up.waypoints.back(), all_first);
+  if (over.status != IkStatus::Solved) return std::nullopt;
+  LinearResult down = mp_.planLinear(over.q, X_WT, all);
+  ++res.motion_planner_calls;
+  if (down.status != PlanStatus::Solved || !down.object_ids.empty()) return std::nullopt;
+  if (!canBackOff(down.path.waypoints.back())) return std::nullopt;
+  PlannerConfig cc = avoidConfig(saved_, std::max(request_.avoid_time_s, 0.005));
+  cc.seed = saved_.seed + 4241ull;
+  const ArmPlanResult across = mp_.planArmCounted(cc, up.waypoints.back(), over.q, all, res);
+  if (across.status != PlanStatus::Solved) return std::nullopt;
+  Cand c;
+  c.ok = true;
+  c.arm = joinPaths({&up, &across.path});
+  c.descent = down.path;
+  c.X_WO = X_WO;
+  c.length = c.arm.length() + c.descent.length();
+  return c;
+}
+
+std::tuple<Pose, Pose, Pose> PlaceSearch::goalAt(double yaw) const {
+  Pose X_WO = request_.X_WO_goal;
+  X_WO.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() * X_WO.linear();
+  const Pose X_WT = X_WO * held_.X_TO.inverse();
+  Pose X_WP = X_WT;
+  if (request_.include_descent) X_WP.translation().z() += request_.descent_m;
+  return std::make_tuple(X_WO, X_WT, X_WP);
+}
+
+PlaceSearch::PrePlace PlaceSearch::prePlace(const Pose& X_WT, const Pose& X_WP, const CheckOptions& ik_check,
+                                            bool descent_free) {
+  const RobotModel& robot = world_.robot();
+  PrePlace out;
+  std::vector<JointVector> seeds = {q0_};
+  if (jointDistance(robot, q0_, robot.home()) > 1e-6) seeds.push_back(robot.home());
+  for (const JointVector& seed : seeds) {
+    IkResult pre = mp_.ik(X_WP, seed, ik_check);
+    if (pre.status != IkStatus::Solved) {
+      out.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
+      continue;
+    }
+    ArmPath descent;
+    std::vector<int> descent_blockers;
+    if (request_.include_descent) {
+      LinearResult lin = mp_.planLinear(pre.q, X_WT, objects_);
+      ++result_.motion_planner_calls;
+      if (lin.status != PlanStatus::Solved || (descent_free && !lin.object_ids.empty())) {
+        out.status = lin.status == PlanStatus::Solved ? PlanStatus::GoalInCollision : lin.status;
+        continue;
+      }
+      descent = lin.path;
+      descent_blockers = lin.object_ids;
+    }
+    if (!canBackOff(descent.waypoints.empty() ? pre.q : descent.waypoints.back())) {
+      out.status = PlanStatus::NoIk;
+      continue;
+    }
+    out.status = PlanStatus::Solved;
+    out.q = pre.q;
+    out.descent = std::move(descent);
+    out.descent_blockers = std::move(descent_blockers);
+    break;
+  }
+  return out;
+}
+
+PlaceSearch::Cand PlaceSearch::freePutDown(const std::vector<double>& yaws, std::vector<PlanStatus>& failures) {
+  Cand best;
+  int planned_yaws = 0;
+  for (size_t yi = 0; yi < yaws.size() && !best.ok; ++yi) {
+    const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
+    const PrePlace pp = prePlace(X_WT, X_WP, objects_, true);
+    if (pp.status != PlanStatus::Solved) {
+      failures.push_back(pp.status);
+      continue;
+    }
+    const ArmPath& descent = pp.descent;
+    if (!lift_blockers_.empty()) {
+      failures.push_back(PlanStatus::Blocked);
+      continue;
+    }
+    if (planned_yaws >= std::max(1, request_.max_planned_yaws)) continue;
+    ++planned_yaws;
+    // Around the objects: direct connection and the ready pose first (planArm), then sampling
+    // with the avoid budget.
+    PlannerConfig c = avoidConfig(saved_, std::max(request_.avoid_time_s, 0.005));
+    c.seed = saved_.seed + 31337ull + 7919ull * yi;
+    const ArmPlanResult pr = planFromLift(c, pp.q, objects_);
+    if (pr.status == PlanStatus::Solved) {
+      best.ok = true;
+      best.blockers.clear();
+      best.arm = pr.path;
+      best.descent = descent;
+      best.X_WO = X_WO;
+      best.length = pr.path.length() + descent.length();
+      break;
+    }
+    if (request_.high_carry) {
+      std::optional<Cand> hc = highCarry(q0_, X_WO, X_WT, held_, request_.carry_clearance_m, result_);
+      if (hc) {
+        best = *hc;
+        break;
+      }
+    }
+    failures.push_back(PlanStatus::Timeout);
+  }
+  return best;
+}
+
+PlaceSearch::Cand PlaceSearch::blockedPutDown(const std::vector<double>& yaws, std::vector<PlanStatus>& failures) {
+  Cand best;
+  for (size_t yi = 0; yi < yaws.size(); ++yi) {
+    const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
+    const PrePlace pp = prePlace(X_WT, X_WP, fixed_, false);
+    if (pp.status != PlanStatus::Solved) continue;
+    const std::vector<int>& descent_blockers = pp.descent_blockers;
+    const ArmPath& descent = pp.descent;
+    PlannerConfig c = saved_;
+    c.seed = saved_.seed + 7919ull * yi;
+    const ArmPlanResult pr = planFromLift(c, pp.q, fixed_);
+    if (pr.status != PlanStatus::Solved) {
+      failures.push_back(pr.status);
+      continue;
+    }
+    const PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects_, saved_.max_step_m);
+    best.ok = true;
+    // Empty when free after all with the goal IK chose here (pass 1's goal differed): then used as free.
+    best.blockers = unite(unite(rep.object_ids, descent_blockers), lift_blockers_);
+    best.arm = pr.path;
+    best.descent = descent;
+    best.X_WO = X_WO;
+    best.length = pr.path.length() + descent.length();
+    break;
+  }
+  return best;
+}
+
 PlaceResult MotionPlanner::place(const PlaceRequest& request) {
   const auto t0 = Clock::now();
   PlaceResult result;
@@ -780,198 +1072,11 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     lift_blockers = lin.object_ids;
     q0 = lift.waypoints.back();
   }
-  const PlannerConfig saved = config_;
-  struct Cand {
-    bool ok = false;
-    std::vector<int> blockers;
-    double length = 0.0;
-    ArmPath arm, descent;
-    Pose X_WO;
-  };
-  Cand best;
-  // Can the gripper back off along its approach axis from the put-down configuration q_put?
-  auto canBackOff = [&](const JointVector& q_put) {
-    if (request.retreat_m <= 0.0) return true;
-    const Pose X_put = world_.tcpInWorld(q_put);
-    const Pose X_back = Eigen::Translation3d(-request.retreat_m * X_put.linear().col(0)) * X_put;
-    std::vector<JointVector> line;
-    return followLine(q_put, X_back, line);
-  };
-  // High carry: up until the held object clears every movable object, across, straight down.
-  // Returns a candidate only when every part is free of movable objects.
-  auto highCarry = [&](const JointVector& q_from, const Pose& X_WO, const Pose& X_WT, const HeldObject& h,
-                       double clearance, PlaceResult& res) -> std::optional<Cand> {
-    double top = -std::numeric_limits<double>::infinity();
-    for (int id : world_.objectIds()) {
-      const auto& o = world_.object(id);
-      top = std::max(top, o.X_WO.translation().z() + 0.5 * o.shape.height_m);
-    }
-    if (!std::isfinite(top)) return std::nullopt;
-    const double bottom_below_tcp = X_WT.translation().z() - (X_WO.translation().z() - 0.5 * h.object.shape.height_m);
-    const double carry_z = top + clearance + bottom_below_tcp;
-    Pose X_up = world_.tcpInWorld(q_from);
-    if (carry_z <= X_up.translation().z() + 1e-3 && carry_z <= X_WT.translation().z() + 1e-3) return std::nullopt;
-    CheckOptions all;  // every movable object counts
-    ArmPath up;
-    up.waypoints = {q_from};
-    if (carry_z > X_up.translation().z() + 1e-3) {
-      X_up.translation().z() = carry_z;
-      LinearResult lin = planLinear(q_from, X_up, all);
-      ++res.motion_planner_calls;
-      if (lin.status != PlanStatus::Solved || !lin.object_ids.empty()) return std::nullopt;
-      up = lin.path;
-    }
-    Pose X_over = X_WT;
-    X_over.translation().z() = std::max(carry_z, X_WT.translation().z());
-    CheckOptions all_first = all;
-    all_first.first_only = true;
-    IkResult over = ik(X_over, up.waypoints.back(), all_first);
-    if (over.status != IkStatus::Solved) return std::nullopt;
-    LinearResult down = planLinear(over.q, X_WT, all);
-    ++res.motion_planner_calls;
-    if (down.status != PlanStatus::Solved || !down.object_ids.empty()) return std::nullopt;
-    if (!canBackOff(down.path.waypoints.back())) return std::nullopt;
-    PlannerConfig cc = avoidConfig(saved, std::max(request.avoid_time_s, 0.005));
-    cc.seed = saved.seed + 4241ull;
-    const ArmPlanResult across = planArmCounted(cc, up.waypoints.back(), over.q, all, res);
-    if (across.status != PlanStatus::Solved) return std::nullopt;
-    Cand c;
-    c.ok = true;
-    c.arm = joinPaths({&up, &across.path});
-    c.descent = down.path;
-    c.X_WO = X_WO;
-    c.length = c.arm.length() + c.descent.length();
-    return c;
-  };
+  PlaceSearch search(*this, request, held, q0, lift_blockers, result);
   std::vector<PlanStatus> failures;
   const std::vector<double> yaws = placeYawsFor(request, held, world_.armBaseInWorld());
-  // The object's pose at the put-down turned by `yaw`, the TCP there, and the pre-place above it.
-  auto goalAt = [&](double yaw) {
-    Pose X_WO = request.X_WO_goal;
-    X_WO.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() * X_WO.linear();
-    const Pose X_WT = X_WO * held.X_TO.inverse();
-    Pose X_WP = X_WT;
-    if (request.include_descent) X_WP.translation().z() += request.descent_m;
-    return std::make_tuple(X_WO, X_WT, X_WP);
-  };
-  // An arm plan from the lifted configuration to `goal` under config `c`, counted in the result.
-  auto planFromLift = [&](const PlannerConfig& c, const JointVector& goal, const CheckOptions& check) {
-    return planArmCounted(c, q0, goal, check, result);
-  };
-  // Pass 1: put-down configurations that touch no object, reached by paths that touch none
-  // (a put-down's blockers are not cleared, so only free put-downs are useful). The first yaw
-  // aims the gripper's approach from the arm's base, the way a side grasp comes in.
-  // The pre-place configuration and the straight descent for one yaw: IK from the lifted
-  // configuration first, then from the ready pose (another arm posture), the first whose
-  // put-down configuration can back off along the approach (request.retreat_m) wins.
-  struct PrePlace {
-    PlanStatus status = PlanStatus::NoIk;
-    JointVector q;
-    ArmPath descent;
-    std::vector<int> descent_blockers;
-  };
-  auto prePlace = [&](const Pose& X_WT, const Pose& X_WP, const CheckOptions& ik_check, bool descent_free) {
-    PrePlace out;
-    std::vector<JointVector> seeds = {q0};
-    if (jointDistance(robot, q0, robot.home()) > 1e-6) seeds.push_back(robot.home());
-    for (const JointVector& seed : seeds) {
-      IkResult pre = ik(X_WP, seed, ik_check);
-      if (pre.status != IkStatus::Solved) {
-        out.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
-        continue;
-      }
-      ArmPath descent;
-      std::vector<int> descent_blockers;
-      if (request.include_descent) {
-        LinearResult lin = planLinear(pre.q, X_WT, objects);
-        ++result.motion_planner_calls;
-        if (lin.status != PlanStatus::Solved || (descent_free && !lin.object_ids.empty())) {
-          out.status = lin.status == PlanStatus::Solved ? PlanStatus::GoalInCollision : lin.status;
-          continue;
-        }
-        descent = lin.path;
-        descent_blockers = lin.object_ids;
-      }
-      if (!canBackOff(descent.waypoints.empty() ? pre.q : descent.waypoints.back())) {
-        out.status = PlanStatus::NoIk;
-        continue;
-      }
-      out.status = PlanStatus::Solved;
-      out.q = pre.q;
-      out.descent = std::move(descent);
-      out.descent_blockers = std::move(descent_blockers);
-      break;
-    }
-    return out;
-  };
-  int planned_yaws = 0;
-  for (size_t yi = 0; yi < yaws.size() && !best.ok; ++yi) {
-    const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
-    const PrePlace pp = prePlace(X_WT, X_WP, objects, true);
-    if (pp.status != PlanStatus::Solved) {
-      failures.push_back(pp.status);
-      continue;
-    }
-    const ArmPath& descent = pp.descent;
-    if (!lift_blockers.empty()) {
-      failures.push_back(PlanStatus::Blocked);
-      continue;
-    }
-    if (planned_yaws >= std::max(1, request.max_planned_yaws)) continue;
-    ++planned_yaws;
-    // Around the objects: direct connection and the ready pose first (planArm), then sampling
-    // with the avoid budget.
-    PlannerConfig c = avoidConfig(saved, std::max(request.avoid_time_s, 0.005));
-    c.seed = saved.seed + 31337ull + 7919ull * yi;
-    const ArmPlanResult pr = planFromLift(c, pp.q, objects);
-    if (pr.status == PlanStatus::Solved) {
-      best.ok = true;
-      best.blockers.clear();
-      best.arm = pr.path;
-      best.descent = descent;
-      best.X_WO = X_WO;
-      best.length = pr.path.length() + descent.length();
-      break;
-    }
-    if (request.high_carry) {
-      std::optional<Cand> hc = highCarry(q0, X_WO, X_WT, held, request.carry_clearance_m, result);
-      if (hc) {
-        best = *hc;
-        break;
-      }
-    }
-    failures.push_back(PlanStatus::Timeout);
-  }
-  // Pass 2, only to say what is in the way: the first yaw with a goal that touches no fixed
-  // obstacle, planned with the movable objects ignored; its path's objects are the blockers.
-  if (!best.ok) {
-    for (size_t yi = 0; yi < yaws.size(); ++yi) {
-      const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
-      const PrePlace pp = prePlace(X_WT, X_WP, fixed, false);
-      if (pp.status != PlanStatus::Solved) continue;
-      const std::vector<int>& descent_blockers = pp.descent_blockers;
-      const ArmPath& descent = pp.descent;
-      PlannerConfig c = saved;
-      c.seed = saved.seed + 7919ull * yi;
-      const ArmPlanResult pr = planFromLift(c, pp.q, fixed);
-      if (pr.status != PlanStatus::Solved) {
-        failures.push_back(pr.status);
-        continue;
-      }
-      const PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects, saved.max_step_m);
-      best.ok = true;
-      best.blockers = unite(unite(rep.object_ids, descent_blockers), lift_blockers);
-      if (best.blockers.empty()) {
-        // Free after all with the goal IK chose here (pass 1's goal differed): use it.
-        best.blockers.clear();
-      }
-      best.arm = pr.path;
-      best.descent = descent;
-      best.X_WO = X_WO;
-      best.length = pr.path.length() + descent.length();
-      break;
-    }
-  }
+  PlaceSearch::Cand best = search.freePutDown(yaws, failures);
+  if (!best.ok) best = search.blockedPutDown(yaws, failures);
   if (!best.ok) {
     result.status = aggregate(failures);
   } else {

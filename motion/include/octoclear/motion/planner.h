@@ -213,6 +213,9 @@ struct BasePlanResult {
   bool time_capped = false;          ///< the wall-clock safety cap ended the call (result may vary)
 };
 
+class PlaceSearch;
+class ReachSearch;
+
 /// Plans on a CollisionWorld; keeps no state between calls except scratch buffers, so the
 /// world may be changed freely between calls. Not thread-safe (one planner per thread).
 class MotionPlanner {
@@ -251,6 +254,9 @@ class MotionPlanner {
   static std::vector<std::string> plannerNames();
 
  private:
+  friend class PlaceSearch;  // the stages of place() and reach() (planner.cpp)
+  friend class ReachSearch;
+
   /// One arm plan from `start` to `goal` under `config` (the planner's own configuration is
   /// restored after), its work added to `result`'s motion_planner_calls, validity_checks and
   /// time_capped (a ReachResult or a PlaceResult).

@@ -290,6 +290,13 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
 }
 
 void RobotModel::finalize(const std::string& source) {
+  resolveArm(source);
+  checkJointSettings(source);
+  computeArmLinksAndReach();
+  buildSelfCollisionMatrix(source);
+}
+
+void RobotModel::resolveArm(const std::string& source) {
   const RobotConfig& c = config_;
   auto linkOrThrow = [&](const std::string& name, const std::string& field) {
     int i = linkIndex(name);
@@ -338,6 +345,10 @@ void RobotModel::finalize(const std::string& source) {
     X_tip_T_ = joints_[j].X_PJ * X_tip_T_;
     l = joints_[j].parent_link;
   }
+}
+
+void RobotModel::checkJointSettings(const std::string& source) {
+  const RobotConfig& c = config_;
   if (!c.torso_joint.empty()) {
     int j = jointIndex(c.torso_joint);
     if (j < 0 || joints_[j].type == JointType::Fixed)
@@ -368,6 +379,9 @@ void RobotModel::finalize(const std::string& source) {
                     std::to_string(j.upper) + "]");
     }
   }
+}
+
+void RobotModel::computeArmLinksAndReach() {
   // Arm links: every link below the first arm joint's child.
   const int first_child = joints_[arm_joints_[0]].child_link;
   std::vector<bool> below(links_.size(), false);
@@ -421,6 +435,10 @@ void RobotModel::finalize(const std::string& source) {
   // Topological order is the joint order already (BFS).
   topo_joints_.resize(joints_.size());
   for (size_t i = 0; i < joints_.size(); ++i) topo_joints_[i] = static_cast<int>(i);
+}
+
+void RobotModel::buildSelfCollisionMatrix(const std::string& source) {
+  const RobotConfig& c = config_;
   // Self-collision matrix.
   disabled_.assign(links_.size() * links_.size(), 0);
   auto disable = [&](int a, int b) {

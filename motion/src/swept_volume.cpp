@@ -164,76 +164,90 @@ void rowHits(const Placed& p, double x, double r, int iy0, int n, double* z0, do
 
 }  // namespace
 
-void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_model::VoxelSet& into,
-                      const SweepConfig& config) {
-  if (config.padding_m < 0.0) throw Error("sweep: padding_m must be >= 0");
-  if (path.waypoints.empty()) return;
-  const double r = into.resolution();
-  const RobotModel& robot = world.robot();
-  // Samples no more than one voxel apart; inflating by half a voxel closes the gaps.
-  const int samples = 0;
-  if (config.sample_spacing_m < 0.0) throw Error("sweep: sample_spacing_m must be >= 0");
-  const double spacing = config.sample_spacing_m > 0.0 ? config.sample_spacing_m : r;
-  const double e = config.padding_m + 0.5 * spacing;
-  std::vector<int> links = robot.armLinks();
-  const auto& held = world.heldObject();
-  CollisionPrimitive held_prim;
-  if (held && config.include_held_object) {
-    const auto& s = held->object.shape;
-    if (s.type == world_model::ShapeType::Cylinder) {
-      held_prim.type = PrimitiveType::Cylinder;
-      held_prim.radius_m = s.radius_m;
-      held_prim.length_m = s.height_m;
-    } else {
-      held_prim.type = PrimitiveType::Box;
-      held_prim.size_m = Vec3(s.size_x_m, s.size_y_m, s.height_m);
+namespace {
+
+/// One primitive of the swept geometry at one configuration, in W.
+struct Geo {
+  const CollisionPrimitive* prim;
+  Pose X;
+  double radius;  // bounding radius about the primitive's centre
+};
+
+/// The geometry that sweeps: the arm's links' primitives and, when asked, the held object.
+class SweepGeometry {
+ public:
+  SweepGeometry(const CollisionWorld& world, bool include_held_object)
+      : world_(world), robot_(world.robot()), links_(robot_.armLinks()), held_(world.heldObject()) {
+    with_held_ = held_ && include_held_object;
+    if (with_held_) {
+      const auto& s = held_->object.shape;
+      if (s.type == world_model::ShapeType::Cylinder) {
+        held_prim_.type = PrimitiveType::Cylinder;
+        held_prim_.radius_m = s.radius_m;
+        held_prim_.length_m = s.height_m;
+      } else {
+        held_prim_.type = PrimitiveType::Box;
+        held_prim_.size_m = Vec3(s.size_x_m, s.size_y_m, s.height_m);
+      }
     }
   }
-  std::vector<Placed> prims;
-  prims.reserve(512);
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  // Geometry of one configuration (arm primitives and the held object), world poses.
-  struct Geo {
-    const CollisionPrimitive* prim;
-    Pose X;
-    double radius;  // bounding radius about the primitive's centre
-  };
-  auto geometryAt = [&](const JointVector& q) {
+
+  /// The primitives at configuration q, in W (the same order for every q).
+  std::vector<Geo> at(const JointVector& q) const {
     std::vector<Geo> g;
-    const std::vector<Pose> X = world.linkPosesWorld(q);
-    for (int l : links)
-      for (const auto& c : robot.links()[l].collision) {
+    const std::vector<Pose> X = world_.linkPosesWorld(q);
+    for (int l : links_)
+      for (const auto& c : robot_.links()[l].collision) {
         const double rad = c.type == PrimitiveType::Box ? 0.5 * c.size_m.norm()
                            : c.type == PrimitiveType::Sphere ? c.radius_m
                                                              : std::hypot(c.radius_m, 0.5 * c.length_m);
         g.push_back({&c, X[l] * c.X_LG, rad});
       }
-    if (held && config.include_held_object) {
-      const Pose X_WT = X[robot.armTipLink()] * robot.tcpInTip();
-      const double rad = held_prim.type == PrimitiveType::Box ? 0.5 * held_prim.size_m.norm()
-                                                              : std::hypot(held_prim.radius_m, 0.5 * held_prim.length_m);
-      g.push_back({&held_prim, X_WT * held->X_TO, rad});
+    if (with_held_) {
+      const Pose X_WT = X[robot_.armTipLink()] * robot_.tcpInTip();
+      const double rad = held_prim_.type == PrimitiveType::Box ? 0.5 * held_prim_.size_m.norm()
+                                                               : std::hypot(held_prim_.radius_m, 0.5 * held_prim_.length_m);
+      g.push_back({&held_prim_, X_WT * held_->X_TO, rad});
     }
     return g;
-  };
-  // Largest displacement of any point of the geometry between two configurations (exact up to
-  // the rotation term, which bounds the chord by angle * radius).
-  auto displacement = [](const std::vector<Geo>& a, const std::vector<Geo>& b) {
-    double d = 0.0;
-    for (size_t i = 0; i < a.size(); ++i) {
-      const double ang = Eigen::AngleAxisd(a[i].X.linear().transpose() * b[i].X.linear()).angle();
-      d = std::max(d, (a[i].X.translation() - b[i].X.translation()).norm() + ang * a[i].radius);
-    }
-    return d;
-  };
-  // Global samples: no point moves more than `spacing` between consecutive ones.
-  const std::vector<JointVector>& wps = path.waypoints;
+  }
+
+ private:
+  const CollisionWorld& world_;
+  const RobotModel& robot_;
+  std::vector<int> links_;
+  const std::optional<HeldObject>& held_;
+  bool with_held_ = false;
+  CollisionPrimitive held_prim_;
+};
+
+/// How far one primitive moves between two poses: the translation plus the chord bound angle * radius.
+double moved(const Geo& a, const Geo& b) {
+  const double ang = Eigen::AngleAxisd(a.X.linear().transpose() * b.X.linear()).angle();
+  return (a.X.translation() - b.X.translation()).norm() + ang * a.radius;
+}
+
+/// Largest displacement of any point of the geometry between two configurations (exact up to
+/// the rotation term, which bounds the chord by angle * radius).
+double displacement(const std::vector<Geo>& a, const std::vector<Geo>& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const double ang = Eigen::AngleAxisd(a[i].X.linear().transpose() * b[i].X.linear()).angle();
+    d = std::max(d, (a[i].X.translation() - b[i].X.translation()).norm() + ang * a[i].radius);
+  }
+  return d;
+}
+
+/// Global samples of the path's geometry: no point moves more than `spacing` between
+/// consecutive ones (each segment subdivided, doubling up to five times).
+std::vector<std::vector<Geo>> globalSamples(const SweepGeometry& geometry, const RobotModel& robot,
+                                            const std::vector<JointVector>& wps, double spacing) {
   std::vector<std::vector<Geo>> global;
-  global.push_back(geometryAt(wps[0]));
+  global.push_back(geometry.at(wps[0]));
   for (size_t i = 1; i < wps.size(); ++i) {
     const JointVector& qa = wps[i - 1];
     const JointVector& qb = wps[i];
-    std::vector<Geo> g_end = geometryAt(qb);
+    std::vector<Geo> g_end = geometry.at(qb);
     int n = std::max(1, static_cast<int>(std::ceil(displacement(global.back(), g_end) / spacing)));
     for (int attempt = 0; attempt < 6; ++attempt) {
       std::vector<std::vector<Geo>> gs;
@@ -246,7 +260,7 @@ void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_mo
           const double dq = robot.armContinuous()[j] ? wrapAngle(qb[j] - qa[j]) : qb[j] - qa[j];
           q[j] = qa[j] + dq * double(k) / n;
         }
-        gs.push_back(k == n ? g_end : geometryAt(q));
+        gs.push_back(k == n ? g_end : geometry.at(q));
         if (displacement(*last, gs.back()) > spacing * 1.0000001) ok = false;
         last = &gs.back();
       }
@@ -257,13 +271,16 @@ void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_mo
       n *= 2;
     }
   }
-  // Per primitive, emit only the samples it needs: a pose is skipped while the primitive's next
-  // pose is still within `spacing` of the last emitted one (so emitted poses stay <= spacing
-  // apart). Slow links (shoulder, upper arm) are rasterised far less often than the gripper.
-  auto moved = [](const Geo& a, const Geo& b) {
-    const double ang = Eigen::AngleAxisd(a.X.linear().transpose() * b.X.linear()).angle();
-    return (a.X.translation() - b.X.translation()).norm() + ang * a.radius;
-  };
+  return global;
+}
+
+/// Per primitive, only the samples it needs, inflated by e: a pose is skipped while the
+/// primitive's next pose is still within `spacing` of the last emitted one (so emitted poses
+/// stay <= spacing apart). Slow links (shoulder, upper arm) are rasterised far less often than
+/// the gripper.
+std::vector<Placed> emittedPrimitives(const std::vector<std::vector<Geo>>& global, double spacing, double e) {
+  std::vector<Placed> prims;
+  prims.reserve(512);
   const size_t np = global.front().size();
   for (size_t p = 0; p < np; ++p) {
     const Geo* last = &global[0][p];
@@ -276,7 +293,12 @@ void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_mo
       }
     }
   }
-  (void)samples;
+  return prims;
+}
+
+/// The voxels (resolution r) whose centres lie inside a primitive, united into `into`.
+void rasterise(const std::vector<Placed>& prims, double r, world_model::VoxelSet& into) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const auto& p : prims) {
     lo = lo.cwiseMin(p.lo);
     hi = hi.cwiseMax(p.hi);
@@ -337,6 +359,22 @@ void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_mo
     add.assignSortedPacked(std::move(keys));
     into.unite(add);
   }
+}
+
+}  // namespace
+
+void sweepArmPathInto(const CollisionWorld& world, const ArmPath& path, world_model::VoxelSet& into,
+                      const SweepConfig& config) {
+  if (config.padding_m < 0.0) throw Error("sweep: padding_m must be >= 0");
+  if (path.waypoints.empty()) return;
+  const double r = into.resolution();
+  // Samples no more than one voxel apart; inflating by half a voxel closes the gaps.
+  if (config.sample_spacing_m < 0.0) throw Error("sweep: sample_spacing_m must be >= 0");
+  const double spacing = config.sample_spacing_m > 0.0 ? config.sample_spacing_m : r;
+  const double e = config.padding_m + 0.5 * spacing;
+  const SweepGeometry geometry(world, config.include_held_object);
+  const std::vector<std::vector<Geo>> global = globalSamples(geometry, world.robot(), path.waypoints, spacing);
+  rasterise(emittedPrimitives(global, spacing, e), r, into);
 }
 
 world_model::VoxelSet sweepArmPath(const CollisionWorld& world, const ArmPath& path, const SweepConfig& config) {

@@ -170,7 +170,15 @@ class RobotModel {
 
  private:
   RobotModel() = default;
+  /// Resolves the configuration against the URDF (`source` names it in messages): throws
+  /// octoclear::Error naming the field of the robot config that does not fit.
   void finalize(const std::string& source);
+  /// The stages of finalize: the arm chain and the TCP; the torso, gripper, home and ready
+  /// settings; the arm's links and reach bounds; the self-collision matrix.
+  void resolveArm(const std::string& source);
+  void checkJointSettings(const std::string& source);
+  void computeArmLinksAndReach();
+  void buildSelfCollisionMatrix(const std::string& source);
   std::string name_;
   RobotConfig config_;
   std::vector<LinkInfo> links_;

@@ -318,6 +318,102 @@ IkResult MotionPlanner::ik(const Pose& X_WT, const JointVector& q_seed, const Ch
                  [&](const JointVector& q) { return world_.isFree(q, o); });
 }
 
+namespace {
+
+/// The sampling-based part of planArm: `config.planner` from `start` to any of `goals` (all
+/// free) under the work limit and the wall-clock cap, then shortcut when config.simplify.
+/// `checks` counts the validity checks (also those of `motionValid`, the shortcut's test).
+template <class Valid>
+ArmPlanResult sampleArmPath(const CollisionWorld& world, const PlannerConfig& config, const JointVector& start,
+                            const std::vector<JointVector>& goals, const CheckOptions& opts, std::int64_t& checks,
+                            Valid&& motionValid, Clock::time_point t0) {
+  ArmPlanResult result;
+  const RobotModel& robot = world.robot();
+  const int n = robot.armDof();
+  QuietOmpl quiet;
+  seedOmpl(config.seed);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+  ob::RealVectorBounds bounds(n);
+  const JointVector lo = robot.armLower(), hi = robot.armUpper();
+  for (int i = 0; i < n; ++i) {
+    bounds.setLow(i, lo[i]);
+    bounds.setHigh(i, hi[i]);
+  }
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([&](const ob::State* s) {
+    ++checks;
+    return world.isFree(fromState(s, n), opts);
+  });
+  si->setMotionValidator(std::make_shared<ArmMotionValidator>(si, world, opts, config.max_step_m, &checks));
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  {
+    ob::ScopedState<> s(space);
+    toState(start, s.get());
+    pdef->addStartState(s);
+  }
+  auto goal = std::make_shared<ob::GoalStates>(si);
+  for (const auto& g : goals) {
+    ob::ScopedState<> s(space);
+    toState(g, s.get());
+    // A goal outside the joint bounds would never be sampled, and RRTConnect would then wait
+    // for goal samples until the wall-clock cap: leave such goals out.
+    if (si->satisfiesBounds(s.get())) goal->addState(s);
+  }
+  if (goal->getStateCount() == 0) {
+    result.status = PlanStatus::GoalInCollision;
+    result.planning_time_s = secondsSince(t0);
+    result.validity_checks = checks;
+    return result;
+  }
+  pdef->setGoal(goal);
+  ob::PlannerPtr planner = makePlanner(config.planner, si, config.range);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  bool capped = false;
+  ob::PlannerStatus st = planner->solve(workTermination(checks, workLimit(config), wallDeadline(t0, config), capped));
+  if (st != ob::PlannerStatus::EXACT_SOLUTION) {
+    result.status = PlanStatus::Timeout;
+    result.planning_time_s = secondsSince(t0);
+    result.validity_checks = checks;
+    result.time_capped = capped;
+    return result;
+  }
+  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::vector<JointVector> wps;
+  for (std::size_t i = 0; i < path->getStateCount(); ++i) wps.push_back(fromState(path->getState(i), n));
+  if (config.simplify) wps = shortcut(wps, motionValid);
+  result.status = PlanStatus::Solved;
+  result.path.waypoints = std::move(wps);
+  result.planning_time_s = secondsSince(t0);
+  result.validity_checks = checks;
+  result.time_capped = capped;
+  return result;
+}
+
+}  // namespace
+
+std::optional<PlanStatus> MotionPlanner::armGoals(const ArmPlanRequest& request, const CheckOptions& opts,
+                                                  std::vector<JointVector>& goals) const {
+  const int n = world_.robot().armDof();
+  bool any_goal = false;
+  for (const auto& g : request.goals) {
+    if (g.size() != n) throw Error("planArm: a goal has " + std::to_string(g.size()) + " values, the arm " + std::to_string(n));
+    any_goal = true;
+    if (world_.isFree(g, opts)) goals.push_back(g);
+  }
+  if (request.goal_pose_W) {
+    any_goal = true;
+    IkResult ikr = ik(*request.goal_pose_W, request.start, opts);
+    if (ikr.status == IkStatus::Solved) goals.push_back(ikr.q);
+    else if (ikr.rejected_by_filter == 0 && goals.empty()) return PlanStatus::NoIk;
+  }
+  if (!any_goal) throw Error("planArm: no goal (give goals or goal_pose_W)");
+  if (goals.empty()) return PlanStatus::GoalInCollision;
+  return std::nullopt;
+}
+
 ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   const auto t0 = Clock::now();
   ArmPlanResult result;
@@ -333,25 +429,8 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
     return result;
   }
   std::vector<JointVector> goals;
-  bool any_goal = false;
-  for (const auto& g : request.goals) {
-    if (g.size() != n) throw Error("planArm: a goal has " + std::to_string(g.size()) + " values, the arm " + std::to_string(n));
-    any_goal = true;
-    if (world_.isFree(g, opts)) goals.push_back(g);
-  }
-  if (request.goal_pose_W) {
-    any_goal = true;
-    IkResult ikr = ik(*request.goal_pose_W, request.start, opts);
-    if (ikr.status == IkStatus::Solved) goals.push_back(ikr.q);
-    else if (ikr.rejected_by_filter == 0 && goals.empty()) {
-      result.status = PlanStatus::NoIk;
-      result.planning_time_s = secondsSince(t0);
-      return result;
-    }
-  }
-  if (!any_goal) throw Error("planArm: no goal (give goals or goal_pose_W)");
-  if (goals.empty()) {
-    result.status = PlanStatus::GoalInCollision;
+  if (const auto failed = armGoals(request, opts, goals)) {
+    result.status = *failed;
     result.planning_time_s = secondsSince(t0);
     return result;
   }
@@ -387,66 +466,7 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
           return result;
         }
   }
-  QuietOmpl quiet;
-  seedOmpl(config_.seed);
-  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
-  ob::RealVectorBounds bounds(n);
-  const JointVector lo = robot.armLower(), hi = robot.armUpper();
-  for (int i = 0; i < n; ++i) {
-    bounds.setLow(i, lo[i]);
-    bounds.setHigh(i, hi[i]);
-  }
-  space->setBounds(bounds);
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&](const ob::State* s) {
-    ++checks;
-    return world_.isFree(fromState(s, n), opts);
-  });
-  si->setMotionValidator(std::make_shared<ArmMotionValidator>(si, world_, opts, config_.max_step_m, &checks));
-  si->setup();
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  {
-    ob::ScopedState<> s(space);
-    toState(request.start, s.get());
-    pdef->addStartState(s);
-  }
-  auto goal = std::make_shared<ob::GoalStates>(si);
-  for (const auto& g : goals) {
-    ob::ScopedState<> s(space);
-    toState(g, s.get());
-    // A goal outside the joint bounds would never be sampled, and RRTConnect would then wait
-    // for goal samples until the wall-clock cap: leave such goals out.
-    if (si->satisfiesBounds(s.get())) goal->addState(s);
-  }
-  if (goal->getStateCount() == 0) {
-    result.status = PlanStatus::GoalInCollision;
-    result.planning_time_s = secondsSince(t0);
-    result.validity_checks = checks;
-    return result;
-  }
-  pdef->setGoal(goal);
-  ob::PlannerPtr planner = makePlanner(config_.planner, si, config_.range);
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-  bool capped = false;
-  ob::PlannerStatus st = planner->solve(workTermination(checks, workLimit(config_), wallDeadline(t0, config_), capped));
-  if (st != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.status = PlanStatus::Timeout;
-    result.planning_time_s = secondsSince(t0);
-    result.validity_checks = checks;
-    result.time_capped = capped;
-    return result;
-  }
-  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-  std::vector<JointVector> wps;
-  for (std::size_t i = 0; i < path->getStateCount(); ++i) wps.push_back(fromState(path->getState(i), n));
-  if (config_.simplify) wps = shortcut(wps, motionValid);
-  result.status = PlanStatus::Solved;
-  result.path.waypoints = std::move(wps);
-  result.planning_time_s = secondsSince(t0);
-  result.validity_checks = checks;
-  result.time_capped = capped;
-  return result;
+  return sampleArmPath(world_, config_, request.start, goals, opts, checks, motionValid, t0);
 }
 
 template <class Result>

@@ -266,6 +266,10 @@ class MotionPlanner {
   /// The joint waypoints of planLinear's straight TCP line (arm kinematics only: IK from each
   /// waypoint to the next, no jumps); false when the line leaves the arm's reach or limits.
   bool followLine(const JointVector& q_start, const Pose& X_WT_end, std::vector<JointVector>& waypoints) const;
+  /// planArm's free goals (the given ones and the IK solution of goal_pose_W) into `goals`; the
+  /// status when there is none to plan to (NoIk, GoalInCollision). Throws for a wrong size.
+  std::optional<PlanStatus> armGoals(const ArmPlanRequest& request, const CheckOptions& opts,
+                                     std::vector<JointVector>& goals) const;
 
   CollisionWorld& world_;
   PlannerConfig config_;

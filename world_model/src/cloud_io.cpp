@@ -284,20 +284,27 @@ std::string formatFloat(float v) {
 // ---------------------------------------------------------------------------------------------
 // PCD
 
-PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
-  PointCloud cloud;
+/// A PCD file's header: its fields with their layout (offset, record size), the cloud's shape,
+/// the viewpoint and where the data starts.
+struct PcdHeader {
   std::vector<Field> fields;
   std::vector<int> sizes, counts;
   std::vector<char> types;
   long long width = -1, height = 1, points = -1;
   std::vector<double> viewpoint{0, 0, 0, 1, 0, 0, 0};
-  std::string data;
-  std::size_t pos = 0;
-  int line_no = 0;
+  std::string data;        ///< ascii, binary or binary_compressed
+  std::size_t pos = 0;     ///< offset of the data in the file
+  int line_no = 0;         ///< the DATA line
+  std::size_t record = 0;  ///< bytes of one point
+};
 
-  while (pos < bytes.size()) {
-    std::string line = nextLine(bytes, pos);
-    ++line_no;
+/// Reads the header up to its DATA line and checks that its entries agree (every message names
+/// the file, and the line where there is one).
+PcdHeader readPcdHeader(const fs::path& path, const std::string& bytes) {
+  PcdHeader h;
+  while (h.pos < bytes.size()) {
+    std::string line = nextLine(bytes, h.pos);
+    ++h.line_no;
     const auto hash = line.find('#');
     if (hash != std::string::npos) line = line.substr(0, hash);
     const auto words = splitWords(line);
@@ -305,121 +312,118 @@ PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
     const std::string key = lower(words[0]);
     if (key == "version") continue;
     if (key == "fields" || key == "columns") {
-      fields.clear();
-      for (std::size_t i = 1; i < words.size(); ++i) fields.push_back(Field{lower(words[i])});
+      h.fields.clear();
+      for (std::size_t i = 1; i < words.size(); ++i) h.fields.push_back(Field{lower(words[i])});
     } else if (key == "size") {
       for (std::size_t i = 1; i < words.size(); ++i) {
-        const long long s = parseInteger(path, line_no, words[i], "SIZE");
+        const long long s = parseInteger(path, h.line_no, words[i], "SIZE");
         if (s != 1 && s != 2 && s != 4 && s != 8)
-          failLine(path, line_no, "SIZE must be 1, 2, 4 or 8, found " + words[i]);
-        sizes.push_back(static_cast<int>(s));
+          failLine(path, h.line_no, "SIZE must be 1, 2, 4 or 8, found " + words[i]);
+        h.sizes.push_back(static_cast<int>(s));
       }
     } else if (key == "type") {
       for (std::size_t i = 1; i < words.size(); ++i) {
         const std::string t = words[i];
         if (t != "F" && t != "I" && t != "U")
-          failLine(path, line_no, "TYPE must be F, I or U, found '" + t + "'");
-        types.push_back(t[0]);
+          failLine(path, h.line_no, "TYPE must be F, I or U, found '" + t + "'");
+        h.types.push_back(t[0]);
       }
     } else if (key == "count") {
       for (std::size_t i = 1; i < words.size(); ++i) {
-        const long long c = parseInteger(path, line_no, words[i], "COUNT");
-        if (c < 1 || c > 1 << 20) failLine(path, line_no, "COUNT must be in [1, 1048576], found " + words[i]);
-        counts.push_back(static_cast<int>(c));
+        const long long c = parseInteger(path, h.line_no, words[i], "COUNT");
+        if (c < 1 || c > 1 << 20) failLine(path, h.line_no, "COUNT must be in [1, 1048576], found " + words[i]);
+        h.counts.push_back(static_cast<int>(c));
       }
     } else if (key == "width") {
-      if (words.size() != 2) failLine(path, line_no, "expected 'WIDTH <n>'");
-      width = parseCount(path, line_no, words[1], "WIDTH");
+      if (words.size() != 2) failLine(path, h.line_no, "expected 'WIDTH <n>'");
+      h.width = parseCount(path, h.line_no, words[1], "WIDTH");
     } else if (key == "height") {
-      if (words.size() != 2) failLine(path, line_no, "expected 'HEIGHT <n>'");
-      height = parseCount(path, line_no, words[1], "HEIGHT");
+      if (words.size() != 2) failLine(path, h.line_no, "expected 'HEIGHT <n>'");
+      h.height = parseCount(path, h.line_no, words[1], "HEIGHT");
     } else if (key == "viewpoint") {
-      if (words.size() != 8) failLine(path, line_no, "expected 'VIEWPOINT tx ty tz qw qx qy qz'");
+      if (words.size() != 8) failLine(path, h.line_no, "expected 'VIEWPOINT tx ty tz qw qx qy qz'");
       for (int i = 0; i < 7; ++i) {
-        viewpoint[i] = parseReal(path, line_no, words[i + 1], "VIEWPOINT");
-        if (!std::isfinite(viewpoint[i]))
-          failLine(path, line_no, "VIEWPOINT: expected 7 finite numbers (tx ty tz qw qx qy qz), found '" + words[i + 1] + "'");
+        h.viewpoint[i] = parseReal(path, h.line_no, words[i + 1], "VIEWPOINT");
+        if (!std::isfinite(h.viewpoint[i]))
+          failLine(path, h.line_no, "VIEWPOINT: expected 7 finite numbers (tx ty tz qw qx qy qz), found '" + words[i + 1] + "'");
       }
     } else if (key == "points") {
-      if (words.size() != 2) failLine(path, line_no, "expected 'POINTS <n>'");
-      points = parseCount(path, line_no, words[1], "POINTS");
+      if (words.size() != 2) failLine(path, h.line_no, "expected 'POINTS <n>'");
+      h.points = parseCount(path, h.line_no, words[1], "POINTS");
     } else if (key == "data") {
-      if (words.size() != 2) failLine(path, line_no, "expected 'DATA ascii|binary|binary_compressed'");
-      data = lower(words[1]);
-      if (data != "ascii" && data != "binary" && data != "binary_compressed")
-        failLine(path, line_no, "DATA must be ascii, binary or binary_compressed, found '" + words[1] + "'");
+      if (words.size() != 2) failLine(path, h.line_no, "expected 'DATA ascii|binary|binary_compressed'");
+      h.data = lower(words[1]);
+      if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
+        failLine(path, h.line_no, "DATA must be ascii, binary or binary_compressed, found '" + words[1] + "'");
       break;
     } else {
-      failLine(path, line_no, "unknown PCD header entry '" + words[0] + "'");
+      failLine(path, h.line_no, "unknown PCD header entry '" + words[0] + "'");
     }
   }
-  if (data.empty()) fail(path, "not a PCD file: no DATA line in the header");
-  if (fields.empty()) fail(path, "the PCD header has no FIELDS line");
-  if (sizes.empty()) sizes.assign(fields.size(), 4);
-  if (types.empty()) types.assign(fields.size(), 'F');
-  if (counts.empty()) counts.assign(fields.size(), 1);
-  if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
+  if (h.data.empty()) fail(path, "not a PCD file: no DATA line in the header");
+  if (h.fields.empty()) fail(path, "the PCD header has no FIELDS line");
+  if (h.sizes.empty()) h.sizes.assign(h.fields.size(), 4);
+  if (h.types.empty()) h.types.assign(h.fields.size(), 'F');
+  if (h.counts.empty()) h.counts.assign(h.fields.size(), 1);
+  if (h.sizes.size() != h.fields.size() || h.types.size() != h.fields.size() || h.counts.size() != h.fields.size())
     fail(path, "FIELDS, SIZE, TYPE and COUNT list different numbers of fields (" +
-                   std::to_string(fields.size()) + ", " + std::to_string(sizes.size()) + ", " +
-                   std::to_string(types.size()) + ", " + std::to_string(counts.size()) + ")");
-  std::size_t record = 0;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    fields[i].size = sizes[i];
-    fields[i].type = types[i];
-    fields[i].count = counts[i];
-    fields[i].offset = record;
-    record += static_cast<std::size_t>(sizes[i]) * counts[i];
+                   std::to_string(h.fields.size()) + ", " + std::to_string(h.sizes.size()) + ", " +
+                   std::to_string(h.types.size()) + ", " + std::to_string(h.counts.size()) + ")");
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
+    h.fields[i].size = h.sizes[i];
+    h.fields[i].type = h.types[i];
+    h.fields[i].count = h.counts[i];
+    h.fields[i].offset = h.record;
+    h.record += static_cast<std::size_t>(h.sizes[i]) * h.counts[i];
   }
-  if (points < 0 && width < 0) fail(path, "the PCD header gives neither POINTS nor WIDTH");
-  if (points < 0) points = width * height;
-  if (width < 0) { width = points; height = 1; }
-  if (width < 0 || height < 0 || points < 0) fail(path, "negative WIDTH, HEIGHT or POINTS");
-  if (width * height != points)
-    fail(path, "WIDTH x HEIGHT (" + std::to_string(width) + " x " + std::to_string(height) +
-                   ") does not match POINTS " + std::to_string(points));
-  if (points > 200'000'000) fail(path, "POINTS " + std::to_string(points) + " is implausibly large");
-  checkFields(path, fields, cloud);
-  cloud.width = static_cast<std::uint32_t>(width);
-  cloud.height = static_cast<std::uint32_t>(height == 0 ? 1 : height);
-  if (points == 0) { cloud.width = 0; cloud.height = 1; }
-  cloud.sensor_pose = poseFromViewpoint(viewpoint);
-  const std::size_t n = static_cast<std::size_t>(points);
-  checkDataSize(path, data == "binary_compressed" ? DataKind::Compressed
-                      : data == "ascii"           ? DataKind::Ascii
-                                                  : DataKind::Binary,
-                n, record, bytes.size() - pos, "points");
-  cloud.points.assign(n, CloudPoint{});
-  std::vector<Role> roles;
-  for (const auto& f : fields) roles.push_back(roleOf(f.name));
+  if (h.points < 0 && h.width < 0) fail(path, "the PCD header gives neither POINTS nor WIDTH");
+  if (h.points < 0) h.points = h.width * h.height;
+  if (h.width < 0) { h.width = h.points; h.height = 1; }
+  if (h.width < 0 || h.height < 0 || h.points < 0) fail(path, "negative WIDTH, HEIGHT or POINTS");
+  if (h.width * h.height != h.points)
+    fail(path, "WIDTH x HEIGHT (" + std::to_string(h.width) + " x " + std::to_string(h.height) +
+                   ") does not match POINTS " + std::to_string(h.points));
+  if (h.points > 200'000'000) fail(path, "POINTS " + std::to_string(h.points) + " is implausibly large");
+  return h;
+}
 
-  if (data == "ascii") {
-    int point_line = line_no;
-    std::size_t i = 0;
-    while (i < n) {
-      if (pos >= bytes.size())
-        fail(path, "truncated: the header announces " + std::to_string(n) + " points, the data has " +
-                       std::to_string(i));
-      const std::string line = nextLine(bytes, pos);
-      ++point_line;
-      const auto words = splitWords(line);
-      if (words.empty()) continue;
-      std::size_t w = 0;
-      for (std::size_t k = 0; k < fields.size(); ++k) {
-        if (w + fields[k].count > words.size())
-          failLine(path, point_line, "expected values for " + std::to_string(fields.size()) +
-                                         " fields, the line ends early");
-        if (!applyAscii(cloud.points[i], roles[k], fields[k], words[w]))
-          failLine(path, point_line, "cannot read '" + words[w] + "' as field " + fields[k].name);
-        w += fields[k].count;
-      }
-      ++i;
+/// The data of an ascii PCD, a point a line from the header's DATA line on.
+void readPcdAscii(const fs::path& path, const std::string& bytes, const PcdHeader& h, const std::vector<Role>& roles,
+                  PointCloud& cloud) {
+  const std::vector<Field>& fields = h.fields;
+  const std::size_t n = cloud.points.size();
+  std::size_t pos = h.pos;
+  int point_line = h.line_no;
+  std::size_t i = 0;
+  while (i < n) {
+    if (pos >= bytes.size())
+      fail(path, "truncated: the header announces " + std::to_string(n) + " points, the data has " +
+                     std::to_string(i));
+    const std::string line = nextLine(bytes, pos);
+    ++point_line;
+    const auto words = splitWords(line);
+    if (words.empty()) continue;
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      if (w + fields[k].count > words.size())
+        failLine(path, point_line, "expected values for " + std::to_string(fields.size()) +
+                                       " fields, the line ends early");
+      if (!applyAscii(cloud.points[i], roles[k], fields[k], words[w]))
+        failLine(path, point_line, "cannot read '" + words[w] + "' as field " + fields[k].name);
+      w += fields[k].count;
     }
-    return cloud;
+    ++i;
   }
+}
 
-  const std::uint8_t* body = reinterpret_cast<const std::uint8_t*>(bytes.data()) + pos;
-  const std::size_t body_size = bytes.size() - pos;
-  if (data == "binary") {
+/// The data of a binary PCD (one record a point) or a binary_compressed one (LZF).
+void readPcdBinary(const fs::path& path, const std::string& bytes, const PcdHeader& h, const std::vector<Role>& roles,
+                   PointCloud& cloud) {
+  const std::vector<Field>& fields = h.fields;
+  const std::size_t n = cloud.points.size(), record = h.record;
+  const std::uint8_t* body = reinterpret_cast<const std::uint8_t*>(bytes.data()) + h.pos;
+  const std::size_t body_size = bytes.size() - h.pos;
+  if (h.data == "binary") {
     if (body_size < n * record)
       fail(path, "truncated: binary data needs " + std::to_string(n * record) + " bytes for " +
                      std::to_string(n) + " points, the file has " + std::to_string(body_size));
@@ -428,7 +432,7 @@ PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
       for (std::size_t k = 0; k < fields.size(); ++k)
         applyBinary(cloud.points[i], roles[k], fields[k], rec + fields[k].offset, false);
     }
-    return cloud;
+    return;
   }
 
   // binary_compressed: compressed size, uncompressed size, LZF stream of the data laid out
@@ -455,6 +459,30 @@ PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
         applyBinary(cloud.points[i], roles[k], fields[k], raw.data() + field_start + i * stride, false);
     field_start += stride * n;
   }
+}
+
+PointCloud loadPcd(const fs::path& path, const std::string& bytes) {
+  PointCloud cloud;
+  const PcdHeader h = readPcdHeader(path, bytes);
+  checkFields(path, h.fields, cloud);
+  const long long points = h.points;
+  cloud.width = static_cast<std::uint32_t>(h.width);
+  cloud.height = static_cast<std::uint32_t>(h.height == 0 ? 1 : h.height);
+  if (points == 0) { cloud.width = 0; cloud.height = 1; }
+  cloud.sensor_pose = poseFromViewpoint(h.viewpoint);
+  const std::size_t n = static_cast<std::size_t>(points);
+  checkDataSize(path, h.data == "binary_compressed" ? DataKind::Compressed
+                      : h.data == "ascii"           ? DataKind::Ascii
+                                                  : DataKind::Binary,
+                n, h.record, bytes.size() - h.pos, "points");
+  cloud.points.assign(n, CloudPoint{});
+  std::vector<Role> roles;
+  for (const auto& f : h.fields) roles.push_back(roleOf(f.name));
+
+  if (h.data == "ascii")
+    readPcdAscii(path, bytes, h, roles, cloud);
+  else
+    readPcdBinary(path, bytes, h, roles, cloud);
   return cloud;
 }
 

@@ -180,21 +180,12 @@ double depthNoiseSigma(const DepthCameraConfig& config, double z_m) {
   return config.noise_a_m + config.noise_b_per_m * dz * dz;
 }
 
-PointCloud renderDepthCloud(const Scene& scene, const DepthCameraConfig& config) {
-  if (!scene.camera) throw Error("renderDepthCloud: the scene has no camera");
-  const Camera& cam = *scene.camera;
-  if (cam.width_px <= 0 || cam.height_px <= 0 || !(cam.fx > 0.0) || !(cam.fy > 0.0) || !(cam.min_range_m >= 0.0) ||
-      !(cam.max_range_m > cam.min_range_m))
-    throw Error("renderDepthCloud: invalid camera (need width/height > 0, fx, fy > 0, 0 <= min_range < max_range)");
-  if (!(config.noise_a_m >= 0.0) || !(config.noise_b_per_m >= 0.0) || !std::isfinite(config.noise_z0_m))
-    throw Error("renderDepthCloud: the noise parameters a and b must be >= 0");
-  if (!(config.shading >= 0.0 && config.shading <= 1.0)) throw Error("renderDepthCloud: shading must be in [0, 1]");
+namespace {
 
-  const Eigen::Matrix3d R_WC = cam.X_WC.linear();
-  const Vec3 o = cam.X_WC.translation();
-  const Eigen::Matrix3d R_CW = R_WC.transpose();
-  const Vec3 t_CW = -(R_CW * o);
-
+/// The scene's objects as ray-cast primitives with their rectangles in the image of `cam`
+/// (R_CW, t_CW: the world-to-camera transform).
+std::vector<Primitive> imagePrimitives(const Scene& scene, const Camera& cam, const Eigen::Matrix3d& R_CW,
+                                       const Vec3& t_CW) {
   std::vector<Primitive> prims;
   prims.reserve(scene.objects.size());
   for (const auto& obj : scene.objects) {
@@ -214,6 +205,27 @@ PointCloud renderDepthCloud(const Scene& scene, const DepthCameraConfig& config)
     imageBounds(p, cam, R_CW, t_CW);
     prims.push_back(p);
   }
+  return prims;
+}
+
+}  // namespace
+
+PointCloud renderDepthCloud(const Scene& scene, const DepthCameraConfig& config) {
+  if (!scene.camera) throw Error("renderDepthCloud: the scene has no camera");
+  const Camera& cam = *scene.camera;
+  if (cam.width_px <= 0 || cam.height_px <= 0 || !(cam.fx > 0.0) || !(cam.fy > 0.0) || !(cam.min_range_m >= 0.0) ||
+      !(cam.max_range_m > cam.min_range_m))
+    throw Error("renderDepthCloud: invalid camera (need width/height > 0, fx, fy > 0, 0 <= min_range < max_range)");
+  if (!(config.noise_a_m >= 0.0) || !(config.noise_b_per_m >= 0.0) || !std::isfinite(config.noise_z0_m))
+    throw Error("renderDepthCloud: the noise parameters a and b must be >= 0");
+  if (!(config.shading >= 0.0 && config.shading <= 1.0)) throw Error("renderDepthCloud: shading must be in [0, 1]");
+
+  const Eigen::Matrix3d R_WC = cam.X_WC.linear();
+  const Vec3 o = cam.X_WC.translation();
+  const Eigen::Matrix3d R_CW = R_WC.transpose();
+  const Vec3 t_CW = -(R_CW * o);
+
+  const std::vector<Primitive> prims = imagePrimitives(scene, cam, R_CW, t_CW);
   // Per image row, the objects whose image rectangle spans it.
   std::vector<std::vector<int>> rows(static_cast<std::size_t>(cam.height_px));
   for (int i = 0; i < static_cast<int>(prims.size()); ++i)

@@ -186,6 +186,133 @@ OccupancyMap::OccupancyMap(double resolution_m) {
   tree_ = std::make_shared<octomap::OcTree>(resolution_m);
 }
 
+namespace {
+
+/// The owners voting for one end voxel. A voxel rarely holds points of more than a few owners:
+/// up to 4 inline, the rest spill into a vector (no heap allocation per voxel in the common case).
+struct OwnerVotes {
+  std::pair<int, int> inline_counts[4];  // owner, count
+  int n_inline = 0;
+  std::vector<std::pair<int, int>> more;
+  void add(int owner) {
+    for (int i = 0; i < n_inline; ++i) {
+      if (inline_counts[i].first == owner) {
+        ++inline_counts[i].second;
+        return;
+      }
+    }
+    for (auto& c : more) {
+      if (c.first == owner) {
+        ++c.second;
+        return;
+      }
+    }
+    if (n_inline < 4) inline_counts[n_inline++] = {owner, 1};
+    else more.emplace_back(owner, 1);
+  }
+  int best() const {
+    int o = inline_counts[0].first, n = inline_counts[0].second;
+    auto consider = [&](const std::pair<int, int>& c) {
+      if (betterOwner(o, n, c.first, c.second) != o) {
+        o = c.first;
+        n = c.second;
+      }
+    };
+    for (int i = 1; i < n_inline; ++i) consider(inline_counts[i]);
+    for (const auto& c : more) consider(c);
+    return o;
+  }
+};
+using EndVoxels = std::unordered_map<octomap::OcTreeKey, OwnerVotes, octomap::OcTreeKey::KeyHash>;
+
+/// The end voxels of the finite points within max_range_m of the sensor, with their owners'
+/// votes (kOwnerUnassigned without labels).
+EndVoxels endVoxels(const octomap::OcTree& tree, const std::vector<Vec3>& points_W, const std::vector<int>& labels,
+                    const Vec3& sensor_origin_W, double max_range_m) {
+  EndVoxels ends;
+  ends.reserve(points_W.size() / 4 + 16);
+  for (std::size_t i = 0; i < points_W.size(); ++i) {
+    const Vec3& p = points_W[i];
+    if (!p.allFinite()) continue;
+    if ((p - sensor_origin_W).norm() > max_range_m) continue;
+    octomap::OcTreeKey key;
+    if (!tree.coordToKeyChecked(toOcto(p), key)) continue;
+    ends[key].add(labels.empty() ? kOwnerUnassigned : labels[i]);
+  }
+  return ends;
+}
+
+/// Each end voxel with its owner (the most votes), in the iteration order of `ends`.
+std::vector<std::pair<octomap::OcTreeKey, int>> ownersOf(const EndVoxels& ends) {
+  std::vector<std::pair<octomap::OcTreeKey, int>> occupied;
+  occupied.reserve(ends.size());
+  for (const auto& e : ends) occupied.emplace_back(e.first, e.second.best());
+  return occupied;
+}
+
+/// The box the rays carve: `ray_box_W`, or when empty the box of the sensor and the end voxels.
+AlignedBox3 rayBox(const octomap::OcTree& tree, const AlignedBox3& ray_box_W, const EndVoxels& ends,
+                   const Vec3& sensor_origin_W) {
+  AlignedBox3 box = ray_box_W;
+  if (box.empty()) {
+    box.min = box.max = sensor_origin_W;
+    for (const auto& e : ends) {
+      const octomap::point3d c = tree.keyToCoord(e.first);
+      const Vec3 v(c.x(), c.y(), c.z());
+      box.min = box.min.cwiseMin(v);
+      box.max = box.max.cwiseMax(v);
+    }
+  }
+  return box;
+}
+
+/// Free space over the keys [kmin, kmax] of `box` (a dense bit grid, x fastest, that
+/// deduplicates the keys): rays from the sensor to each end voxel's centre, clipped to the box;
+/// the end voxels themselves are occupied, not free. `end_keys`: the keys of `ends` in key
+/// order, so that the result does not depend on hashing.
+std::vector<std::uint8_t> carveFreeSpace(const octomap::OcTree& tree, const EndVoxels& ends,
+                                         const std::vector<octomap::OcTreeKey>& end_keys, const Vec3& sensor_origin_W,
+                                         const AlignedBox3& box, const octomap::OcTreeKey& kmin,
+                                         const octomap::OcTreeKey& kmax) {
+  const std::size_t nx = kmax[0] - kmin[0] + 1, ny = kmax[1] - kmin[1] + 1, nz = kmax[2] - kmin[2] + 1;
+  std::vector<std::uint8_t> free_grid(nx * ny * nz, 0);
+  octomap::KeyRay ray;
+  // Rays that end outside the box only pass through it: one per 2x2x2-voxel end cell
+  // carves the same free space (neighbouring rays are < 1 voxel apart inside the box).
+  std::unordered_set<std::uint64_t> coarse_seen;
+  for (const auto& k : end_keys) {
+    const octomap::point3d c = tree.keyToCoord(k);
+    const Vec3 end(c.x(), c.y(), c.z());
+    if (!box.contains(end)) {
+      const std::uint64_t ck = (static_cast<std::uint64_t>(k[0] >> 1) << 32) |
+                               (static_cast<std::uint64_t>(k[1] >> 1) << 16) | static_cast<std::uint64_t>(k[2] >> 1);
+      if (!coarse_seen.insert(ck).second) continue;
+    }
+    Vec3 a, b;
+    if (!clipSegment(sensor_origin_W, end, box, a, b)) continue;
+    if (!tree.computeRayKeys(toOcto(a), toOcto(b), ray)) continue;
+    for (const auto& rk : ray) {
+      if (rk[0] < kmin[0] || rk[0] > kmax[0] || rk[1] < kmin[1] || rk[1] > kmax[1] ||
+          rk[2] < kmin[2] || rk[2] > kmax[2]) {
+        continue;
+      }
+      free_grid[(static_cast<std::size_t>(rk[2] - kmin[2]) * ny + (rk[1] - kmin[1])) * nx +
+                (rk[0] - kmin[0])] = 1;
+    }
+  }
+  for (const auto& e : ends) {  // end voxels are occupied, not free
+    const auto& k = e.first;
+    if (k[0] < kmin[0] || k[0] > kmax[0] || k[1] < kmin[1] || k[1] > kmax[1] || k[2] < kmin[2] ||
+        k[2] > kmax[2]) {
+      continue;
+    }
+    free_grid[(static_cast<std::size_t>(k[2] - kmin[2]) * ny + (k[1] - kmin[1])) * nx + (k[0] - kmin[0])] = 0;
+  }
+  return free_grid;
+}
+
+}  // namespace
+
 void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vector<int>& labels,
                                const Vec3& sensor_origin_W, const OccupancyMapConfig& config) {
   if (!labels.empty() && labels.size() != points_W.size()) {
@@ -197,66 +324,8 @@ void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vec
                 " differs from the map's resolution " + std::to_string(tree_->getResolution()));
   }
   octomap::OcTree& tree = *tree_;
-  const double res = tree.getResolution();
-  // End voxels with owner votes.
-  // A voxel rarely holds points of more than a few owners: up to 4 inline, the rest spill
-  // into a vector (no heap allocation per voxel in the common case).
-  struct Votes {
-    std::pair<int, int> inline_counts[4];  // owner, count
-    int n_inline = 0;
-    std::vector<std::pair<int, int>> more;
-    void add(int owner) {
-      for (int i = 0; i < n_inline; ++i) {
-        if (inline_counts[i].first == owner) {
-          ++inline_counts[i].second;
-          return;
-        }
-      }
-      for (auto& c : more) {
-        if (c.first == owner) {
-          ++c.second;
-          return;
-        }
-      }
-      if (n_inline < 4) inline_counts[n_inline++] = {owner, 1};
-      else more.emplace_back(owner, 1);
-    }
-    int best() const {
-      int o = inline_counts[0].first, n = inline_counts[0].second;
-      auto consider = [&](const std::pair<int, int>& c) {
-        if (betterOwner(o, n, c.first, c.second) != o) {
-          o = c.first;
-          n = c.second;
-        }
-      };
-      for (int i = 1; i < n_inline; ++i) consider(inline_counts[i]);
-      for (const auto& c : more) consider(c);
-      return o;
-    }
-  };
-  std::unordered_map<octomap::OcTreeKey, Votes, octomap::OcTreeKey::KeyHash> ends;
-  ends.reserve(points_W.size() / 4 + 16);
-  for (std::size_t i = 0; i < points_W.size(); ++i) {
-    const Vec3& p = points_W[i];
-    if (!p.allFinite()) continue;
-    if ((p - sensor_origin_W).norm() > config.max_range_m) continue;
-    octomap::OcTreeKey key;
-    if (!tree.coordToKeyChecked(toOcto(p), key)) continue;
-    ends[key].add(labels.empty() ? kOwnerUnassigned : labels[i]);
-  }
-
-  // Free space: rays from the sensor to each end voxel's centre, clipped to the ray box. A
-  // dense bit grid over the box deduplicates the keys.
-  AlignedBox3 box = config.ray_box_W;
-  if (box.empty()) {
-    box.min = box.max = sensor_origin_W;
-    for (const auto& e : ends) {
-      const octomap::point3d c = tree.keyToCoord(e.first);
-      const Vec3 v(c.x(), c.y(), c.z());
-      box.min = box.min.cwiseMin(v);
-      box.max = box.max.cwiseMax(v);
-    }
-  }
+  const EndVoxels ends = endVoxels(tree, points_W, labels, sensor_origin_W, config.max_range_m);
+  const AlignedBox3 box = rayBox(tree, config.ray_box_W, ends, sensor_origin_W);
   octomap::OcTreeKey kmin, kmax;
   const bool box_ok = tree.coordToKeyChecked(toOcto(box.min), kmin) &&
                       tree.coordToKeyChecked(toOcto(box.max), kmax);
@@ -265,51 +334,16 @@ void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vec
   const std::size_t nz = box_ok ? kmax[2] - kmin[2] + 1 : 0;
   const std::size_t cells = nx * ny * nz;
   if (box_ok && cells > 0 && cells <= 400u * 1000u * 1000u) {
-    std::vector<std::uint8_t> free_grid(cells, 0);
-    octomap::KeyRay ray;
     // Iterate the end voxels in key order so the result does not depend on hashing.
     std::vector<octomap::OcTreeKey> end_keys;
     end_keys.reserve(ends.size());
     for (const auto& e : ends) end_keys.push_back(e.first);
     std::sort(end_keys.begin(), end_keys.end(), KeyLess());
-    // Rays that end outside the box only pass through it: one per 2x2x2-voxel end cell
-    // carves the same free space (neighbouring rays are < 1 voxel apart inside the box).
-    std::unordered_set<std::uint64_t> coarse_seen;
-    for (const auto& k : end_keys) {
-      const octomap::point3d c = tree.keyToCoord(k);
-      const Vec3 end(c.x(), c.y(), c.z());
-      if (!box.contains(end)) {
-        const std::uint64_t ck = (static_cast<std::uint64_t>(k[0] >> 1) << 32) |
-                                 (static_cast<std::uint64_t>(k[1] >> 1) << 16) | static_cast<std::uint64_t>(k[2] >> 1);
-        if (!coarse_seen.insert(ck).second) continue;
-      }
-      Vec3 a, b;
-      if (!clipSegment(sensor_origin_W, end, box, a, b)) continue;
-      if (!tree.computeRayKeys(toOcto(a), toOcto(b), ray)) continue;
-      for (const auto& rk : ray) {
-        if (rk[0] < kmin[0] || rk[0] > kmax[0] || rk[1] < kmin[1] || rk[1] > kmax[1] ||
-            rk[2] < kmin[2] || rk[2] > kmax[2]) {
-          continue;
-        }
-        free_grid[(static_cast<std::size_t>(rk[2] - kmin[2]) * ny + (rk[1] - kmin[1])) * nx +
-                  (rk[0] - kmin[0])] = 1;
-      }
-    }
-    for (const auto& e : ends) {  // end voxels are occupied, not free
-      const auto& k = e.first;
-      if (k[0] < kmin[0] || k[0] > kmax[0] || k[1] < kmin[1] || k[1] > kmax[1] || k[2] < kmin[2] ||
-          k[2] > kmax[2]) {
-        continue;
-      }
-      free_grid[(static_cast<std::size_t>(k[2] - kmin[2]) * ny + (k[1] - kmin[1])) * nx + (k[0] - kmin[0])] = 0;
-    }
+    const std::vector<std::uint8_t> free_grid = carveFreeSpace(tree, ends, end_keys, sensor_origin_W, box, kmin, kmax);
     if (tree.size() == 0 && cells <= kMaxDirectBuildCells) {
       // Empty map: write the whole tree at once as an OctoMap binary stream (free space pruned
       // to the coarsest uniform cubes) instead of descending the tree once per voxel.
-      std::vector<std::pair<octomap::OcTreeKey, int>> occupied;
-      occupied.reserve(ends.size());
-      for (const auto& e : ends) occupied.emplace_back(e.first, e.second.best());
-      buildDirect(occupied, free_grid, kmin, kmax);
+      buildDirect(ownersOf(ends), free_grid, kmin, kmax);
       return;
     }
     octomap::OcTreeKey k;
@@ -325,16 +359,10 @@ void OccupancyMap::insertCloud(const std::vector<Vec3>& points_W, const std::vec
       }
     }
   } else if (tree.size() == 0) {
-    std::vector<std::pair<octomap::OcTreeKey, int>> occupied;
-    occupied.reserve(ends.size());
-    for (const auto& e : ends) occupied.emplace_back(e.first, e.second.best());
-    buildDirect(occupied, {}, octomap::OcTreeKey(1, 1, 1), octomap::OcTreeKey(0, 0, 0));
+    buildDirect(ownersOf(ends), {}, octomap::OcTreeKey(1, 1, 1), octomap::OcTreeKey(0, 0, 0));
     return;
   }
-  (void)res;
-  std::vector<std::pair<octomap::OcTreeKey, int>> occupied;
-  occupied.reserve(ends.size());
-  for (const auto& e : ends) occupied.emplace_back(e.first, e.second.best());
+  std::vector<std::pair<octomap::OcTreeKey, int>> occupied = ownersOf(ends);
   std::sort(occupied.begin(), occupied.end(),
             [](const auto& a, const auto& b) { return KeyLess()(a.first, b.first); });
   for (const auto& [key, owner] : occupied) {

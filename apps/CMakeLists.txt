@@ -6,6 +6,7 @@ file(GLOB APPS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/co
 add_library(octoclear_apps_core STATIC ${APPS_CORE_SOURCES})
 target_include_directories(octoclear_apps_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(octoclear_apps_core PUBLIC octoclear::world_model)
+set_target_properties(octoclear_apps_core PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also linkable into a module
 
 file(GLOB_RECURSE APPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER APPS_SOURCES EXCLUDE REGEX "/src/core/")

@@ -39,8 +39,6 @@ foreach(module world_model perception motion pddl tamp apps)
   octoclear_add_test_suite(octoclear_${module}_integration_tests integration
     ${CMAKE_CURRENT_SOURCE_DIR}/${module}/integration/*.cpp)
 endforeach()
-# The apps unit tests test the apps core (apps/src/core/) on its own.
-target_link_libraries(octoclear_apps_unit_tests PRIVATE octoclear_apps_core)
 octoclear_add_test_suite(octoclear_regression_tests regression
   ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
 
@@ -56,6 +54,9 @@ add_test(NAME bad_input_catalogue
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/catalogue/run_catalogue.sh $<TARGET_FILE:octoclear>
           ${OCTOCLEAR_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/catalogue)
 set_tests_properties(bad_input_catalogue PROPERTIES LABELS integration TIMEOUT 600)
+
+# The apps unit tests test the apps core (apps/src/core/) on its own.
+target_link_libraries(octoclear_apps_unit_tests PRIVATE octoclear_apps_core)
 
 if(OCTOCLEAR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

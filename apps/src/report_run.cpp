@@ -296,11 +296,14 @@ void arrow(cv::Mat& img, cv::Point a, cv::Point b, cv::Scalar c) {
   cv::arrowedLine(img, a, b, c, 2, cv::LINE_AA, 0, std::min(0.3, 12.0 / std::max(1.0, std::hypot(b.x - a.x, b.y - a.y))));
 }
 
-}  // namespace
+/// The world box the picture shows, in W: the table, its walls' band, the objects, the robot
+/// base, the put-downs, the arm paths and the base moves, with a margin.
+struct MapBounds {
+  double xmin, xmax, ymin, ymax;
+};
 
-void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) {
+MapBounds mapBounds(const RunRecord& r) {
   const wm::Scene& sc = r.scene;
-  // The world box to show: the table, the objects, the robot base, the put-downs.
   double xmin = -sc.table.length_m / 2, xmax = sc.table.length_m / 2;
   double ymin = -sc.table.width_m / 2, ymax = sc.table.width_m / 2;
   auto grow = [&](double x, double y, double m) {
@@ -324,29 +327,18 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     for (const auto& q : path.xy_W) grow(q.x(), q.y(), 0.03);
   for (const auto& m : r.plan.picture.base_moves) {
     grow(m.path.back().x, m.path.back().y, 0.35);
-    // The drive itself too: one round the table used to run off the map into the legend.
+    // The drive itself too, so that a route round the table stays on the map.
     for (const auto& b : m.path) grow(b.x, b.y, 0.05);
   }
   xmin -= 0.05;
   xmax += 0.05;
   ymin -= 0.05;
   ymax += 0.05;
+  return {xmin, xmax, ymin, ymax};
+}
 
-  const int map_w = 1000;
-  View v;
-  v.scale_px_per_m = map_w / (xmax - xmin);
-  v.scale_px_per_m = std::min(v.scale_px_per_m, 900.0 / (ymax - ymin));
-  v.x0_m = xmin;
-  v.y1_m = ymax;
-  v.off_x = 20;
-  v.off_y = 60;
-  const int map_h = static_cast<int>(std::lround((ymax - ymin) * v.scale_px_per_m));
-  const int legend_w = 420;
-  const int W = v.off_x + static_cast<int>(std::lround((xmax - xmin) * v.scale_px_per_m)) + 20 + legend_w;
-  const int H = std::max(v.off_y + map_h + 20, 560);
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-
-  // Table.
+/// The table top (and its support polygon) and the walls it stands against, clipped to the map.
+void drawTable(cv::Mat& img, const View& v, const wm::Scene& sc, const MapBounds& b) {
   std::vector<cv::Point> table;
   if (!sc.table.support_polygon_W.empty()) {
     for (const auto& p : sc.table.support_polygon_W) table.push_back(v(p));
@@ -364,16 +356,19 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     cv::polylines(img, table, true, cv::Scalar(60, 90, 120), 1, cv::LINE_AA);
   for (const auto& w : wm::wallBoxes(sc.table)) {  // the walls the table stands against
     // Clipped to the map (a wall runs on well past the table).
-    const double x0 = std::max(xmin, w.center_W.x() - 0.5 * w.size_m.x());
-    const double x1 = std::min(xmax, w.center_W.x() + 0.5 * w.size_m.x());
-    const double y0 = std::max(ymin, w.center_W.y() - 0.5 * w.size_m.y());
-    const double y1 = std::min(ymax, w.center_W.y() + 0.5 * w.size_m.y());
+    const double x0 = std::max(b.xmin, w.center_W.x() - 0.5 * w.size_m.x());
+    const double x1 = std::min(b.xmax, w.center_W.x() + 0.5 * w.size_m.x());
+    const double y0 = std::max(b.ymin, w.center_W.y() - 0.5 * w.size_m.y());
+    const double y1 = std::min(b.ymax, w.center_W.y() + 0.5 * w.size_m.y());
     std::vector<cv::Point> rect{v(x0, y0), v(x1, y0), v(x1, y1), v(x0, y1)};
     cv::fillPoly(img, std::vector<std::vector<cv::Point>>{rect}, cv::Scalar(90, 90, 90), cv::LINE_AA);
   }
+}
 
-  // Static map near the table, from above: unknown obstacle columns light grey, static occupied
-  // columns dark grey, the unknown voxels a plan with unknown space free would sweep red.
+/// From above, translucent: the static map near the table (unknown obstacle columns light
+/// grey, static occupied columns dark grey, the unknown voxels a plan with unknown space free
+/// would sweep red), the NGR (red cells) and the clearance candidates.
+void drawMapOverlays(cv::Mat& img, const View& v, const RunRecord& r) {
   const auto& smap = r.plan.static_map;
   if (smap.used) {
     cv::Mat overlay = img.clone();
@@ -406,8 +401,11 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     const cv::Point p = v(c);
     cv::drawMarker(img, p, cv::Scalar(110, 110, 110), cv::MARKER_TILTED_CROSS, 9, 1, cv::LINE_AA);
   }
-  // Robot base (a 0.65 m square, PR2-like) with its heading: where it starts (solid) and
-  // where each base move takes it (dashed, with the step and the path driven).
+}
+
+/// The robot base (a 0.65 m square, PR2-like) with its heading: where it starts (solid) and
+/// where each base move takes it (dashed, with the step and the path driven).
+void drawBases(cv::Mat& img, const View& v, const wm::Scene& sc, const PlanPicture& pic) {
   auto drawBase = [&](const Pose2D& b, cv::Scalar color, bool dashed, const std::string& text) {
     const double yaw = b.yaw, h = 0.325;
     std::vector<cv::Point> base;
@@ -445,7 +443,10 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     label(img, "base " + stops[i].second, {c.x + 30, c.y - 10 + 18 * static_cast<int>(i)}, 0.45,
           stepColor(static_cast<int>(i) + 3));
   }
-  // Arm paths, numbered by step.
+}
+
+/// The gripper's paths, each numbered where it reaches farthest from the robot.
+void drawArmPaths(cv::Mat& img, const View& v, const wm::Scene& sc, const PlanPicture& pic) {
   for (const auto& path : pic.arm_paths) {
     if (path.xy_W.size() < 2) continue;
     std::vector<cv::Point> pts;
@@ -464,7 +465,12 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     }
     label(img, std::to_string(path.step), pts[far] + cv::Point(-18, -10), 0.5, stepColor(path.step), 1);
   }
-  // Objects.
+}
+
+/// The objects (the target outlined green, moved ones thicker) and where each moved obstacle went.
+void drawObjects(cv::Mat& img, const View& v, const RunRecord& r) {
+  const wm::Scene& sc = r.scene;
+  const auto& pic = r.plan.picture;
   std::set<int> moved;
   for (const auto& pd : pic.put_downs) moved.insert(pd.object_id);
   for (const auto& o : sc.objects) {
@@ -490,7 +496,11 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     const cv::Point p = v(pd.to_W);
     label(img, std::to_string(pd.step) + ": " + std::to_string(pd.object_id), {p.x + 8, p.y + 16}, 0.45, c, 1);
   }
+}
 
+/// The title and the outcome above the map; the map's overflow cut at the legend and the title.
+void drawTitle(cv::Mat& img, const View& v, const RunRecord& r, int W, int H, int legend_w) {
+  const wm::Scene& sc = r.scene;
   // What overflows the map (long base routes) stops at its border.
   cv::rectangle(img, {W - legend_w, 0}, {W, H}, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(img, {0, 0}, {W, v.off_y - 2}, cv::Scalar(255, 255, 255), cv::FILLED);
@@ -505,7 +515,13 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
     std::string line = r.outcome.size() > fit ? r.outcome.substr(0, fit - 3) + "..." : r.outcome;
     label(img, line, {20, 48}, 0.48, r.plan.validated ? cv::Scalar(0, 120, 0) : cv::Scalar(0, 0, 170), 1, false);
   }
+}
 
+/// The legend at the right, below it the scale and, without a plan, what the picture shows.
+void drawLegend(cv::Mat& img, const View& v, const RunRecord& r, int W, int legend_w) {
+  const wm::Scene& sc = r.scene;
+  const auto& smap = r.plan.static_map;
+  const auto& pic = r.plan.picture;
   // Legend.
   const int lx = W - legend_w + 10;
   int ly = 90;
@@ -560,7 +576,34 @@ void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) 
           {lx, ly}, 0.45, cv::Scalar(0, 0, 170), 1, false);
     if (steps) label(img, "it failed (see report.md)", {lx, ly + 20}, 0.45, cv::Scalar(0, 0, 170), 1, false);
   }
+}
 
+}  // namespace
+
+void writeRunReportImage(const std::filesystem::path& path, const RunRecord& r) {
+  const MapBounds b = mapBounds(r);
+  const double xmin = b.xmin, xmax = b.xmax, ymin = b.ymin, ymax = b.ymax;
+  const int map_w = 1000;
+  View v;
+  v.scale_px_per_m = map_w / (xmax - xmin);
+  v.scale_px_per_m = std::min(v.scale_px_per_m, 900.0 / (ymax - ymin));
+  v.x0_m = xmin;
+  v.y1_m = ymax;
+  v.off_x = 20;
+  v.off_y = 60;
+  const int map_h = static_cast<int>(std::lround((ymax - ymin) * v.scale_px_per_m));
+  const int legend_w = 420;
+  const int W = v.off_x + static_cast<int>(std::lround((xmax - xmin) * v.scale_px_per_m)) + 20 + legend_w;
+  const int H = std::max(v.off_y + map_h + 20, 560);
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+
+  drawTable(img, v, r.scene, b);
+  drawMapOverlays(img, v, r);
+  drawBases(img, v, r.scene, r.plan.picture);
+  drawArmPaths(img, v, r.scene, r.plan.picture);
+  drawObjects(img, v, r);
+  drawTitle(img, v, r, W, H, legend_w);
+  drawLegend(img, v, r, W, legend_w);
   writeFileAtomic(path, encodePng(img.ptr(), img.cols, img.rows, img.step[0], PixelFormat::Bgr8));
 }
 

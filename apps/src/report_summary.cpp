@@ -228,8 +228,10 @@ OptimumStats optimumStats(const SummaryInput& in, int size) {
 
 }  // namespace
 
-std::string summaryMarkdown(const SummaryInput& in) {
-  std::ostringstream md;
+namespace {
+
+/// The head of summary.md: the command, the scenes, the input, version, host and wall time.
+void writeSummaryHead(std::ostream& md, const SummaryInput& in) {
   md << "# octoclear bench: obstacles moved to grasp the target (the paper's Table 1)\n\n";
   md << "- command: `" << in.command_line << "`\n";
   md << "- scenes: preset `" << in.preset << "`, " << in.scenes
@@ -251,24 +253,42 @@ std::string summaryMarkdown(const SummaryInput& in) {
   md << "- obstacles moved and moved-twice are the mean ± sample standard deviation over the "
         "runs whose plan the independent validator accepted; paper rows are the figures of the "
         "paper (only its end points are published)\n\n";
+}
 
-  auto header = [&]() {
-    md << "| method |";
-    for (int n : in.sizes) md << " " << n << " |";
-    md << "\n|---|";
-    for (std::size_t i = 0; i < in.sizes.size(); ++i) md << "---|";
-    md << "\n";
-  };
+/// The header of a table with a column per size.
+void sizeTableHeader(std::ostream& md, const SummaryInput& in) {
+  md << "| method |";
+  for (int n : in.sizes) md << " " << n << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < in.sizes.size(); ++i) md << "---|";
+  md << "\n";
+}
 
+/// A row of a size table: the method's title, then cell(n) for each size n.
+template <class Cell>
+void methodRow(std::ostream& md, const SummaryInput& in, const std::string& m, const Cell& cell) {
+  md << "| " << methodTitle(m) << " |";
+  for (int n : in.sizes) md << " " << cell(n) << " |";
+  md << "\n";
+}
+
+/// A size table under `title`: a row per method, cell(cellStats of the size and method).
+template <class Cell>
+void cellTable(std::ostream& md, const SummaryInput& in, const char* title, const Cell& cell) {
+  md << title;
+  sizeTableHeader(md, in);
+  for (const auto& m : in.methods) methodRow(md, in, m, [&](int n) { return cell(cellStats(in.rows, n, m)); });
+}
+
+/// Obstacles moved per method and size, with the paper's figures under ngr and srivastava.
+void writeMovedTable(std::ostream& md, const SummaryInput& in) {
   md << "## Obstacles moved\n\n";
-  header();
+  sizeTableHeader(md, in);
   for (const auto& m : in.methods) {
-    md << "| " << methodTitle(m) << " |";
-    for (int n : in.sizes) {
+    methodRow(md, in, m, [&](int n) {
       const auto c = cellStats(in.rows, n, m);
-      md << " " << meanStd(c.moved_mean, c.moved_std) << " |";
-    }
-    md << "\n";
+      return meanStd(c.moved_mean, c.moved_std);
+    });
     if (m == "ngr" || m == "srivastava") {
       md << "| " << (m == "ngr" ? "paper's method, paper" : "Srivastava, paper") << " |";
       for (int n : in.sizes) {
@@ -278,113 +298,117 @@ std::string summaryMarkdown(const SummaryInput& in) {
       md << "\n";
     }
   }
+}
 
-  if (in.methods.size() > 1) {
-    md << "\n## Paired comparison: only the scenes every method solved\n\n"
-          "The means above are over each method's own validated runs, so a method that fails the "
-          "hard scenes looks better than it is. ";
-    if (in.repeats > 1)
-      md << "Here each size keeps only the (scene, repeat) units where every compared method "
-            "produced a validated plan in that repeat (n = that number of units, of "
-         << in.repeats
-         << " repeats per scene): distinct obstacles moved / moved twice or more / put-downs "
-            "counting repeats, mean per unit.\n\n";
-    else
-      md << "Here each size keeps only the scenes where every "
-            "compared method produced a validated plan (n = that number of scenes): distinct obstacles "
-            "moved / moved twice or more / put-downs counting repeats, mean per scene.\n\n";
-    md << "| objects | n |";
-    for (const auto& m : in.methods) md << " " << methodTitle(m) << " |";
-    md << "\n|---|---|";
-    for (std::size_t i = 0; i < in.methods.size(); ++i) md << "---|";
+/// The put-down ratio of each method over srivastava's on the paired units, with its interval.
+void writeRatioTable(std::ostream& md, const SummaryInput& in, const std::vector<PairedStats>& paired) {
+  md << "\n### Put-down ratio vs srivastava [95% CI]\n\n"
+        "Put-downs counting repeats on the paired "
+     << (in.repeats > 1 ? "units" : "scenes")
+     << " above: the method's mean over srivastava's (below 1: fewer put-downs than the "
+        "baseline). The interval is a percentile bootstrap over scenes: "
+     << kRatioBootstrapResamples
+     << " resamples of the paired scenes with replacement"
+     << (in.repeats > 1 ? ", each scene with all its paired repeats" : "")
+     << ", from a fixed seed (the same interval on every machine). – when fewer than 2 scenes "
+        "are paired or srivastava made no put-down; an upper bound – when more than 2.5% of the "
+        "resamples hold no srivastava put-down.\n\n";
+  md << "| objects | n | scenes |";
+  for (const auto& m : in.methods)
+    if (m != "srivastava") md << " " << methodTitle(m) << " |";
+  md << "\n|---|---|---|";
+  for (std::size_t i = 1; i < in.methods.size(); ++i) md << "---|";
+  md << "\n";
+  for (std::size_t k = 0; k < in.sizes.size(); ++k) {
+    const PairedStats& p = paired[k];
+    md << "| " << in.sizes[k] << " | " << p.units << " | " << p.scenes << " |";
+    for (std::size_t i = 0; i < in.methods.size(); ++i)
+      if (in.methods[i] != "srivastava") md << " " << ratioCell(p.moves_ratio[i], "–") << " |";
     md << "\n";
-    const std::vector<PairedStats> paired = pairedBySize(in);
-    for (std::size_t k = 0; k < in.sizes.size(); ++k) {
-      const PairedStats& p = paired[k];
-      md << "| " << in.sizes[k] << " | " << p.units << " |";
-      for (std::size_t i = 0; i < in.methods.size(); ++i) {
-        if (p.units == 0) {
-          md << " – |";
-          continue;
-        }
-        md << " " << fixed(p.moved_mean[i], 2) << " / " << fixed(p.twice_mean[i], 2) << " / "
-           << fixed(p.moves_mean[i], 2) << " |";
-      }
-      md << "\n";
-    }
-    if (hasBaseline(in.methods)) {
-      md << "\n### Put-down ratio vs srivastava [95% CI]\n\n"
-            "Put-downs counting repeats on the paired "
-         << (in.repeats > 1 ? "units" : "scenes")
-         << " above: the method's mean over srivastava's (below 1: fewer put-downs than the "
-            "baseline). The interval is a percentile bootstrap over scenes: "
-         << kRatioBootstrapResamples
-         << " resamples of the paired scenes with replacement"
-         << (in.repeats > 1 ? ", each scene with all its paired repeats" : "")
-         << ", from a fixed seed (the same interval on every machine). – when fewer than 2 scenes "
-            "are paired or srivastava made no put-down; an upper bound – when more than 2.5% of the "
-            "resamples hold no srivastava put-down.\n\n";
-      md << "| objects | n | scenes |";
-      for (const auto& m : in.methods)
-        if (m != "srivastava") md << " " << methodTitle(m) << " |";
-      md << "\n|---|---|---|";
-      for (std::size_t i = 1; i < in.methods.size(); ++i) md << "---|";
-      md << "\n";
-      for (std::size_t k = 0; k < in.sizes.size(); ++k) {
-        const PairedStats& p = paired[k];
-        md << "| " << in.sizes[k] << " | " << p.units << " | " << p.scenes << " |";
-        for (std::size_t i = 0; i < in.methods.size(); ++i)
-          if (in.methods[i] != "srivastava") md << " " << ratioCell(p.moves_ratio[i], "–") << " |";
-        md << "\n";
-      }
-    }
   }
+}
 
-  if (hasOptimal(in.methods)) {
-    md << "\n## Against the optimum\n\n"
-          "The optimum is the minimum number of objects to move before the target can be grasped, "
-          "relative to the motion level's paths and the discretisation (docs/optimal.md). Only "
-          "(scene, repeat) units with a proven optimum (its lower bound met by a validated plan) are "
-          "compared; the others are counted apart. Per method: mean excess over the optimum "
-          "(obstacles moved minus the optimum, on the proven units where the method validated) / "
-          "share of those units solved optimally (n); `below` counts units where a method moved "
-          "fewer objects than the optimum (a path outside the optimum's model, e.g. one found "
-          "around an object by a re-check), never hidden.\n\n";
-    md << "| objects | optimum (mean) | proven / units | not proven |";
-    for (const auto& m : in.methods)
-      if (m != "optimal") md << " " << methodTitle(m) << " |";
-    md << "\n|---|---|---|---|";
-    for (std::size_t i = 1; i < in.methods.size(); ++i) md << "---|";
+/// The paired comparison (only the units every method solved) and, with srivastava, the ratio.
+void writePairedSection(std::ostream& md, const SummaryInput& in) {
+  md << "\n## Paired comparison: only the scenes every method solved\n\n"
+        "The means above are over each method's own validated runs, so a method that fails the "
+        "hard scenes looks better than it is. ";
+  if (in.repeats > 1)
+    md << "Here each size keeps only the (scene, repeat) units where every compared method "
+          "produced a validated plan in that repeat (n = that number of units, of "
+       << in.repeats
+       << " repeats per scene): distinct obstacles moved / moved twice or more / put-downs "
+          "counting repeats, mean per unit.\n\n";
+  else
+    md << "Here each size keeps only the scenes where every "
+          "compared method produced a validated plan (n = that number of scenes): distinct obstacles "
+          "moved / moved twice or more / put-downs counting repeats, mean per scene.\n\n";
+  md << "| objects | n |";
+  for (const auto& m : in.methods) md << " " << methodTitle(m) << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < in.methods.size(); ++i) md << "---|";
+  md << "\n";
+  const std::vector<PairedStats> paired = pairedBySize(in);
+  for (std::size_t k = 0; k < in.sizes.size(); ++k) {
+    const PairedStats& p = paired[k];
+    md << "| " << in.sizes[k] << " | " << p.units << " |";
+    for (std::size_t i = 0; i < in.methods.size(); ++i) {
+      if (p.units == 0) {
+        md << " – |";
+        continue;
+      }
+      md << " " << fixed(p.moved_mean[i], 2) << " / " << fixed(p.twice_mean[i], 2) << " / "
+         << fixed(p.moves_mean[i], 2) << " |";
+    }
     md << "\n";
-    for (int n : in.sizes) {
-      const OptimumStats o = optimumStats(in, n);
-      md << "| " << n << " | " << (std::isnan(o.optimum_mean) ? std::string("–") : fixed(o.optimum_mean, 2)) << " | "
-         << o.proven << " / " << o.units << " | " << o.unproven << " |";
-      for (std::size_t i = 0; i < o.methods.size(); ++i) {
-        if (o.paired[i] == 0) {
-          md << " – |";
-          continue;
-        }
-        md << " +" << fixed(o.excess_mean[i], 2) << " / " << fixed(100.0 * o.optimal[i] / o.paired[i], 0) << "% (n = "
-           << o.paired[i] << ")";
-        if (o.below[i] > 0) md << ", below: " << o.below[i];
-        md << " |";
-      }
-      md << "\n";
-    }
   }
+  if (hasBaseline(in.methods)) writeRatioTable(md, in, paired);
+}
 
-  md << "\n## Obstacles moved twice or more\n\n";
-  header();
-  for (const auto& m : in.methods) {
-    md << "| " << methodTitle(m) << " |";
-    for (int n : in.sizes) {
-      const auto c = cellStats(in.rows, n, m);
-      md << " " << meanStd(c.twice_mean, c.twice_std);
-      if (c.validated > 0) md << " (max " << c.twice_max << ")";
+/// Each method against the proven optimum (with the `optimal` method).
+void writeOptimumSection(std::ostream& md, const SummaryInput& in) {
+  md << "\n## Against the optimum\n\n"
+        "The optimum is the minimum number of objects to move before the target can be grasped, "
+        "relative to the motion level's paths and the discretisation (docs/optimal.md). Only "
+        "(scene, repeat) units with a proven optimum (its lower bound met by a validated plan) are "
+        "compared; the others are counted apart. Per method: mean excess over the optimum "
+        "(obstacles moved minus the optimum, on the proven units where the method validated) / "
+        "share of those units solved optimally (n); `below` counts units where a method moved "
+        "fewer objects than the optimum (a path outside the optimum's model, e.g. one found "
+        "around an object by a re-check), never hidden.\n\n";
+  md << "| objects | optimum (mean) | proven / units | not proven |";
+  for (const auto& m : in.methods)
+    if (m != "optimal") md << " " << methodTitle(m) << " |";
+  md << "\n|---|---|---|---|";
+  for (std::size_t i = 1; i < in.methods.size(); ++i) md << "---|";
+  md << "\n";
+  for (int n : in.sizes) {
+    const OptimumStats o = optimumStats(in, n);
+    md << "| " << n << " | " << (std::isnan(o.optimum_mean) ? std::string("–") : fixed(o.optimum_mean, 2)) << " | "
+       << o.proven << " / " << o.units << " | " << o.unproven << " |";
+    for (std::size_t i = 0; i < o.methods.size(); ++i) {
+      if (o.paired[i] == 0) {
+        md << " – |";
+        continue;
+      }
+      md << " +" << fixed(o.excess_mean[i], 2) << " / " << fixed(100.0 * o.optimal[i] / o.paired[i], 0) << "% (n = "
+         << o.paired[i] << ")";
+      if (o.below[i] > 0) md << ", below: " << o.below[i];
       md << " |";
     }
     md << "\n";
+  }
+}
+
+/// Obstacles moved twice or more, with the paper's figures.
+void writeTwiceTable(std::ostream& md, const SummaryInput& in) {
+  md << "\n## Obstacles moved twice or more\n\n";
+  sizeTableHeader(md, in);
+  for (const auto& m : in.methods) {
+    methodRow(md, in, m, [&](int n) {
+      const auto c = cellStats(in.rows, n, m);
+      return meanStd(c.twice_mean, c.twice_std) + (c.validated > 0 ? " (max " + std::to_string(c.twice_max) + ")" : "");
+    });
     if (m == "ngr") {
       md << "| paper's method, paper |";
       for (int n : in.sizes) {
@@ -402,15 +426,17 @@ std::string summaryMarkdown(const SummaryInput& in) {
   if (hasBaseline(in.methods))
     md << "\n\\* the paper gives only the smallest (0.3) and the largest (3.0) mean over the sizes "
           "15 to 40, not the size of each.\n";
+}
 
+/// Put-downs relaxed to the target's NGR, summed over the validated runs.
+void writeRelaxedTable(std::ostream& md, const SummaryInput& in) {
   md << "\n## Put-downs relaxed to the target's NGR\n\n"
         "Put-downs whose spot only the target's part of the NGR admitted (no spot outside the "
         "method's own region could be had), summed over the validated runs, with the number of "
         "runs that had any (plan.json `put_down_region` \"relaxed_target_ngr\").\n\n";
-  header();
-  for (const auto& m : in.methods) {
-    md << "| " << methodTitle(m) << " |";
-    for (int n : in.sizes) {
+  sizeTableHeader(md, in);
+  for (const auto& m : in.methods)
+    methodRow(md, in, m, [&](int n) {
       int relaxed = 0, runs_with = 0, validated = 0;
       for (const auto& r : in.rows)
         if (r.objects == n && r.method == m && r.validated) {
@@ -418,47 +444,12 @@ std::string summaryMarkdown(const SummaryInput& in) {
           relaxed += r.relaxed_put_downs;
           runs_with += r.relaxed_put_downs > 0 ? 1 : 0;
         }
-      md << " " << (validated > 0 ? std::to_string(relaxed) + " (" + std::to_string(runs_with) + " runs)" : "–")
-         << " |";
-    }
-    md << "\n";
-  }
+      return validated > 0 ? std::to_string(relaxed) + " (" + std::to_string(runs_with) + " runs)" : std::string("–");
+    });
+}
 
-  md << "\n## Obstacle put-downs, counting repeats (for comparison, should the paper count moves)\n\n";
-  header();
-  for (const auto& m : in.methods) {
-    md << "| " << methodTitle(m) << " |";
-    for (int n : in.sizes) {
-      const auto c = cellStats(in.rows, n, m);
-      md << " " << meanStd(c.moves_mean, c.moves_std) << " |";
-    }
-    md << "\n";
-  }
-
-  md << "\n## Success (planned / validated / runs)\n\n";
-  header();
-  for (const auto& m : in.methods) {
-    md << "| " << methodTitle(m) << " |";
-    for (int n : in.sizes) {
-      const auto c = cellStats(in.rows, n, m);
-      md << " " << c.planned << " / " << c.validated << " / " << c.runs << " |";
-    }
-    md << "\n";
-  }
-
-  md << "\n## Time per run (median of all phases; median of planning)\n\n";
-  header();
-  for (const auto& m : in.methods) {
-    md << "| " << methodTitle(m) << " |";
-    for (int n : in.sizes) {
-      const auto c = cellStats(in.rows, n, m);
-      md << " " << (std::isnan(c.total_ms_median) ? "–" : readableDuration(c.total_ms_median))
-         << "; " << (std::isnan(c.plan_ms_median) ? "–" : readableDuration(c.plan_ms_median))
-         << " |";
-    }
-    md << "\n";
-  }
-
+/// The runs the wall-clock cap ended, and those without a validated plan with their reasons.
+void writeFailures(std::ostream& md, const SummaryInput& in) {
   // Outcomes other than a validated plan, with their reasons.
   std::map<std::string, std::map<std::string, int>> failures;  // method -> status -> count
   std::map<std::string, std::string> example;                  // method|status -> reason
@@ -485,6 +476,28 @@ std::string summaryMarkdown(const SummaryInput& in) {
         md << "| " << m << " | " << status << " | " << count << " | "
            << example[m + "|" + status] << " |\n";
   }
+}
+
+}  // namespace
+
+std::string summaryMarkdown(const SummaryInput& in) {
+  std::ostringstream md;
+  writeSummaryHead(md, in);
+  writeMovedTable(md, in);
+  if (in.methods.size() > 1) writePairedSection(md, in);
+  if (hasOptimal(in.methods)) writeOptimumSection(md, in);
+  writeTwiceTable(md, in);
+  writeRelaxedTable(md, in);
+  cellTable(md, in, "\n## Obstacle put-downs, counting repeats (for comparison, should the paper count moves)\n\n",
+            [](const CellStats& c) { return meanStd(c.moves_mean, c.moves_std); });
+  cellTable(md, in, "\n## Success (planned / validated / runs)\n\n", [](const CellStats& c) {
+    return std::to_string(c.planned) + " / " + std::to_string(c.validated) + " / " + std::to_string(c.runs);
+  });
+  cellTable(md, in, "\n## Time per run (median of all phases; median of planning)\n\n", [](const CellStats& c) {
+    return (std::isnan(c.total_ms_median) ? std::string("–") : readableDuration(c.total_ms_median)) + "; " +
+           (std::isnan(c.plan_ms_median) ? std::string("–") : readableDuration(c.plan_ms_median));
+  });
+  writeFailures(md, in);
   return md.str();
 }
 

@@ -64,10 +64,8 @@ void addPlanningFlags(CLI::App* sub, PlanningOptions& planning) {
                 "another side (default: off, the robot clears as in the paper's experiment)");
 }
 
-}  // namespace
-
-void registerRunCommands(CLI::App& app, Runner& run) {
-  // ---- run ----
+/// `octoclear run`: its options and the call of runSingle.
+void addRunCommand(CLI::App& app, Runner& run) {
   auto ro = std::make_shared<RunOptions>();
   auto origin = std::make_shared<std::vector<double>>();
   auto cloud = std::make_shared<std::string>();
@@ -173,8 +171,40 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       return runSingle(o);
     };
   });
+}
 
-  // ---- bench ----
+/// `octoclear bench merge` under `bench`; returns it so that bench's own callback can tell.
+CLI::App* addBenchMergeCommand(CLI::App* b, Runner& run) {
+  auto mc = std::make_shared<BenchMergeConfig>();
+  auto merge_dirs = std::make_shared<std::vector<std::string>>();
+  auto merge_out = std::make_shared<std::string>();
+  CLI::App* bm = b->add_subcommand(
+      "merge",
+      "Combines the --out directories of the shards of one bench (`bench --shard I/N`) into one runs.csv, "
+      "summary.md and summary.png, the same as one machine's run of the whole bench but for the time "
+      "columns. Refuses shards of different settings, missing or repeated shards.");
+  bm->add_option("dirs", *merge_dirs, "the shards' output directories (required)")->required();
+  bm->add_option("--out", *merge_out, "Output directory (required); refused when not empty unless --overwrite")
+      ->required();
+  bm->add_flag("--overwrite", mc->overwrite, "Replace the outputs in a non-empty --out (default: off)");
+  bm->callback([&run, mc, merge_dirs, merge_out]() {
+    run = [mc, merge_dirs, merge_out]() {
+      BenchMergeConfig m = *mc;
+      m.out = *merge_out;
+      std::string cmd = "octoclear bench merge";
+      for (const auto& d : *merge_dirs) {
+        m.shards.emplace_back(d);
+        cmd += " " + d;
+      }
+      m.command_line = cmd + " --out " + *merge_out;
+      return runBenchMerge(m);
+    };
+  });
+  return bm;
+}
+
+/// `octoclear bench` (and `bench merge`): the options, the command line it records, runBench.
+void addBenchCommand(CLI::App& app, Runner& run) {
   auto bc = std::make_shared<BenchConfig>();
   auto bout = std::make_shared<std::string>();
   auto overwrite = std::make_shared<bool>(false);
@@ -219,32 +249,7 @@ void registerRunCommands(CLI::App& app, Runner& run) {
               "Continue an interrupted run in --out with the same settings: the jobs finished in "
               "runs.journal are kept (default: off)")
       ->excludes("--overwrite");
-  // ---- bench merge ----
-  auto mc = std::make_shared<BenchMergeConfig>();
-  auto merge_dirs = std::make_shared<std::vector<std::string>>();
-  auto merge_out = std::make_shared<std::string>();
-  CLI::App* bm = b->add_subcommand(
-      "merge",
-      "Combines the --out directories of the shards of one bench (`bench --shard I/N`) into one runs.csv, "
-      "summary.md and summary.png, the same as one machine's run of the whole bench but for the time "
-      "columns. Refuses shards of different settings, missing or repeated shards.");
-  bm->add_option("dirs", *merge_dirs, "the shards' output directories (required)")->required();
-  bm->add_option("--out", *merge_out, "Output directory (required); refused when not empty unless --overwrite")
-      ->required();
-  bm->add_flag("--overwrite", mc->overwrite, "Replace the outputs in a non-empty --out (default: off)");
-  bm->callback([&run, mc, merge_dirs, merge_out]() {
-    run = [mc, merge_dirs, merge_out]() {
-      BenchMergeConfig m = *mc;
-      m.out = *merge_out;
-      std::string cmd = "octoclear bench merge";
-      for (const auto& d : *merge_dirs) {
-        m.shards.emplace_back(d);
-        cmd += " " + d;
-      }
-      m.command_line = cmd + " --out " + *merge_out;
-      return runBenchMerge(m);
-    };
-  });
+  CLI::App* bm = addBenchMergeCommand(b, run);
 
   b->callback([&run, bc, bout, overwrite, resume, shard, bm]() {
     if (bm->parsed()) return;
@@ -271,6 +276,13 @@ void registerRunCommands(CLI::App& app, Runner& run) {
       return runBench(c);
     };
   });
+}
+
+}  // namespace
+
+void registerRunCommands(CLI::App& app, Runner& run) {
+  addRunCommand(app, run);
+  addBenchCommand(app, run);
 }
 
 }  // namespace octoclear::apps

@@ -137,9 +137,9 @@ void chooseTarget(const std::vector<std::string>& spec, const wm::Scene& planned
   rec.target_rule = "given on the command line";
 }
 
-}  // namespace
-
-int runSingle(const RunOptions& o) {
+/// Checks the options and makes --out ready (refusing to write over an input); without
+/// pictures, removes earlier ones (they would no longer match the other outputs).
+void prepareRun(const RunOptions& o) {
   if (o.cloud && o.scene) throw Error("give --cloud or --scene, not both");
   bool known = false;
   for (const auto& m : knownMethods()) known = known || m == o.method;
@@ -155,19 +155,15 @@ int runSingle(const RunOptions& o) {
   prepareOutputDir(o.out, o.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
                    outputs, inputs, "--overwrite");
   if (!o.pictures) {
-    // Earlier runs' pictures would no longer match the other outputs.
     std::error_code ec;
     for (const char* name : {"perception.png", "report.png"}) fs::remove(o.out / name, ec);
   }
+}
 
-  RunRecord rec;
-  rec.method = o.method;
-  perception::PerceptionConfig pconf;
-  if (o.perception_config) pconf = perception::loadPerceptionConfig(*o.perception_config);
-  if (o.sensor_origin_S) pconf.sensor_origin_S = *o.sensor_origin_S;
-
-  std::optional<wm::Scene> truth;
-  std::optional<wm::PointCloud> cloud;
+/// The input: a cloud (a file or a bag's message), a scene.json, or the embedded generated
+/// scene rendered by the simulated camera (then written as input_scene.json and input_cloud.pcd).
+void loadRunInput(const RunOptions& o, perception::PerceptionConfig& pconf, RunRecord& rec,
+                  std::optional<wm::Scene>& truth, std::optional<wm::PointCloud>& cloud) {
   auto t0 = std::chrono::steady_clock::now();
   if (o.cloud) {
     rec.input_kind = "cloud";
@@ -210,97 +206,120 @@ int runSingle(const RunOptions& o) {
     rec.files.push_back("input_scene.json");
     rec.files.push_back("input_cloud.pcd");
   }
-  if (truth) rec.ground_truth_objects = static_cast<int>(truth->objects.size());
+}
 
+/// Perceives `cloud` into rec.scene (walls from --walls, perception or the generated room),
+/// writes labels.pcd, perception.png and map.bt; the map and the sensor origin when perception
+/// found the table.
+void perceiveRunCloud(const RunOptions& o, const wm::PointCloud& cloud, const perception::PerceptionConfig& pconf,
+                      const std::optional<wm::Scene>& truth, RunRecord& rec, std::optional<wm::OccupancyMap>& map,
+                      std::optional<Vec3>& sensor_origin_W) {
+  rec.cloud_summary = std::to_string(cloud.width) + " x " + std::to_string(cloud.height) +
+                      (cloud.isOrganized() ? " organized" : " unorganized") + ", " +
+                      withThousands(cloud.finiteCount()) + " finite points";
+  auto t0 = std::chrono::steady_clock::now();
+  perception::PerceptionResult pr = perception::perceive(cloud, pconf);
+  rec.phases.push_back({"perceive", msSince(t0)});
+  rec.perception_status = perception::toString(pr.status);
+  rec.scene = pr.scene;
+  // Walls: exactly those of --walls when given; else what perception saw, and the generated
+  // room's (a known fact of the room, also when the camera did not see it).
+  if (o.walls) {
+    rec.scene.table.walls = *o.walls;
+    for (const auto e : *o.walls) rec.walls.push_back(wm::tableEdgeName(e) + ": given by --walls");
+  } else {
+    for (const auto& w : pr.walls)
+      rec.walls.push_back(wm::tableEdgeName(w.edge) + ": seen, a vertical plane " + fixed(w.offset_m, 2) +
+                          " m outside the edge, " + fixed(w.width_m, 2) + " m along it, up to " +
+                          fixed(w.height_m, 2) + " m above the top (" + std::to_string(w.points) +
+                          " plane points)");
+    if (truth)
+      for (const auto e : truth->table.walls)
+        if (addWall(rec.scene.table, e)) rec.walls.push_back(wm::tableEdgeName(e) + ": the generated room's, not seen");
+  }
+  // The edges the robot may work from are the experiment's, not something a camera sees.
+  if (truth && rec.scene.table.base_edges.empty()) rec.scene.table.base_edges = truth->table.base_edges;
+  if ((!rec.scene.table.walls.empty() || !rec.scene.table.base_edges.empty()) &&
+      pr.status == perception::PerceptionStatus::Ok)
+    wm::validateScene(rec.scene, "the perceived scene with its walls (--walls)");
+  if (pr.scene.perception) rec.perception_warnings = pr.scene.perception->warnings;
+  for (const auto& m : pr.suspected_merges)
+    rec.suspected_merges.push_back("object " + std::to_string(m.object_id) + ": " + m.reason);
+  t0 = std::chrono::steady_clock::now();
+  wm::PointCloud labelled = cloud;
+  labelled.has_label = true;
+  for (std::size_t i = 0; i < labelled.points.size() && i < pr.labels.size(); ++i)
+    labelled.points[i].label = pr.labels[i];
+  wm::saveCloud(o.out / "labels.pcd", labelled);
+  rec.files.push_back("labels.pcd");
+  if (o.pictures) {
+    perception::writePerceptionImage(o.out / "perception.png", cloud, pr);
+    rec.files.push_back("perception.png");
+  }
+  if (pr.status == perception::PerceptionStatus::Ok || pr.status == perception::PerceptionStatus::NoObjects) {
+    pr.map.save(o.out / "map.bt");
+    rec.files.push_back("map.bt");
+    rec.files.push_back("map.bt.owners");
+    rec.scene.static_map_file = "map.bt";
+    map = std::move(pr.map);
+    sensor_origin_W = pr.sensor_origin_W;
+  }
+  rec.phases.push_back({"write perception outputs", msSince(t0)});
+}
+
+/// Writes scene.json, report.png, report.md and run.json, prints the summary; returns `code`.
+int finishRun(const RunOptions& o, RunRecord& rec, int code, const std::string& outcome) {
+  rec.exit_code = code;
+  rec.outcome = outcome;
+  if (!rec.scene.objects.empty() || rec.perception_status != "NoTable") {
+    wm::Scene to_save = rec.scene;
+    to_save.target_id = rec.target_id;
+    wm::saveScene(o.out / "scene.json", to_save);
+    rec.files.insert(rec.files.begin() + (rec.input_kind == "generated" ? 2 : 0), "scene.json");
+  }
+  if (o.pictures) {
+    writeRunReportImage(o.out / "report.png", rec);
+    rec.files.push_back("report.png");
+  }
+  rec.files.push_back("report.md");
+  rec.files.push_back("run.json");
+  writeFileAtomic(o.out / "report.md", runReportMarkdown(rec));
+  writeFileAtomic(o.out / "run.json", runReportJson(rec));
+  std::cout << runReportTerminal(rec, o.out);
+  if (code != kExitOk) std::cerr << "octoclear run: " << outcome << "\n";
+  return code;
+}
+
+}  // namespace
+
+int runSingle(const RunOptions& o) {
+  prepareRun(o);
+  RunRecord rec;
+  rec.method = o.method;
+  perception::PerceptionConfig pconf;
+  if (o.perception_config) pconf = perception::loadPerceptionConfig(*o.perception_config);
+  if (o.sensor_origin_S) pconf.sensor_origin_S = *o.sensor_origin_S;
+  std::optional<wm::Scene> truth;
+  std::optional<wm::PointCloud> cloud;
+  loadRunInput(o, pconf, rec, truth, cloud);
+  if (truth) rec.ground_truth_objects = static_cast<int>(truth->objects.size());
   std::optional<wm::OccupancyMap> map;
   std::optional<Vec3> sensor_origin_W;
   if (cloud) {
-    rec.cloud_summary = std::to_string(cloud->width) + " x " + std::to_string(cloud->height) +
-                        (cloud->isOrganized() ? " organized" : " unorganized") + ", " +
-                        withThousands(cloud->finiteCount()) + " finite points";
-    t0 = std::chrono::steady_clock::now();
-    perception::PerceptionResult pr = perception::perceive(*cloud, pconf);
-    rec.phases.push_back({"perceive", msSince(t0)});
-    rec.perception_status = perception::toString(pr.status);
-    rec.scene = pr.scene;
-    // Walls: exactly those of --walls when given; else what perception saw, and the generated
-    // room's (a known fact of the room, also when the camera did not see it).
-    if (o.walls) {
-      rec.scene.table.walls = *o.walls;
-      for (const auto e : *o.walls) rec.walls.push_back(wm::tableEdgeName(e) + ": given by --walls");
-    } else {
-      for (const auto& w : pr.walls)
-        rec.walls.push_back(wm::tableEdgeName(w.edge) + ": seen, a vertical plane " + fixed(w.offset_m, 2) +
-                            " m outside the edge, " + fixed(w.width_m, 2) + " m along it, up to " +
-                            fixed(w.height_m, 2) + " m above the top (" + std::to_string(w.points) +
-                            " plane points)");
-      if (truth)
-        for (const auto e : truth->table.walls)
-          if (addWall(rec.scene.table, e)) rec.walls.push_back(wm::tableEdgeName(e) + ": the generated room's, not seen");
-    }
-    // The edges the robot may work from are the experiment's, not something a camera sees.
-    if (truth && rec.scene.table.base_edges.empty()) rec.scene.table.base_edges = truth->table.base_edges;
-    if ((!rec.scene.table.walls.empty() || !rec.scene.table.base_edges.empty()) &&
-        pr.status == perception::PerceptionStatus::Ok)
-      wm::validateScene(rec.scene, "the perceived scene with its walls (--walls)");
-    if (pr.scene.perception) rec.perception_warnings = pr.scene.perception->warnings;
-    for (const auto& m : pr.suspected_merges)
-      rec.suspected_merges.push_back("object " + std::to_string(m.object_id) + ": " + m.reason);
-    t0 = std::chrono::steady_clock::now();
-    wm::PointCloud labelled = *cloud;
-    labelled.has_label = true;
-    for (std::size_t i = 0; i < labelled.points.size() && i < pr.labels.size(); ++i)
-      labelled.points[i].label = pr.labels[i];
-    wm::saveCloud(o.out / "labels.pcd", labelled);
-    rec.files.push_back("labels.pcd");
-    if (o.pictures) {
-      perception::writePerceptionImage(o.out / "perception.png", *cloud, pr);
-      rec.files.push_back("perception.png");
-    }
-    if (pr.status == perception::PerceptionStatus::Ok || pr.status == perception::PerceptionStatus::NoObjects) {
-      pr.map.save(o.out / "map.bt");
-      rec.files.push_back("map.bt");
-      rec.files.push_back("map.bt.owners");
-      rec.scene.static_map_file = "map.bt";
-      map = std::move(pr.map);
-      sensor_origin_W = pr.sensor_origin_W;
-    }
-    rec.phases.push_back({"write perception outputs", msSince(t0)});
+    perceiveRunCloud(o, *cloud, pconf, truth, rec, map, sensor_origin_W);
   } else {
     rec.scene = *truth;
     rec.perception_status = "not_run";
   }
-
-  auto finish = [&](int code, const std::string& outcome) {
-    rec.exit_code = code;
-    rec.outcome = outcome;
-    if (!rec.scene.objects.empty() || rec.perception_status != "NoTable") {
-      wm::Scene to_save = rec.scene;
-      to_save.target_id = rec.target_id;
-      wm::saveScene(o.out / "scene.json", to_save);
-      rec.files.insert(rec.files.begin() + (rec.input_kind == "generated" ? 2 : 0), "scene.json");
-    }
-    if (o.pictures) {
-      writeRunReportImage(o.out / "report.png", rec);
-      rec.files.push_back("report.png");
-    }
-    rec.files.push_back("report.md");
-    rec.files.push_back("run.json");
-    writeFileAtomic(o.out / "report.md", runReportMarkdown(rec));
-    writeFileAtomic(o.out / "run.json", runReportJson(rec));
-    std::cout << runReportTerminal(rec, o.out);
-    if (code != kExitOk) std::cerr << "octoclear run: " << outcome << "\n";
-    return code;
-  };
-
   if (cloud && rec.perception_status != "ok" && rec.perception_status != "Ok") {
-    return finish(kExitNoResult, "nothing to plan: perception says " + rec.perception_status +
-                                     (rec.perception_warnings.empty() ? "" : " (" + rec.perception_warnings.front() + ")"));
+    return finishRun(o, rec, kExitNoResult,
+                     "nothing to plan: perception says " + rec.perception_status +
+                         (rec.perception_warnings.empty() ? "" : " (" + rec.perception_warnings.front() + ")"));
   }
-  if (rec.scene.objects.empty()) return finish(kExitNoResult, "nothing to plan: no objects on the table");
+  if (rec.scene.objects.empty()) return finishRun(o, rec, kExitNoResult, "nothing to plan: no objects on the table");
 
   chooseTarget(o.target, rec.scene, truth ? &*truth : nullptr, !cloud, o.planning, o.seed, rec);
-  if (!rec.target_id) return finish(kExitNoResult, "no target: " + rec.target_rule);
+  if (!rec.target_id) return finishRun(o, rec, kExitNoResult, "no target: " + rec.target_rule);
 
   wm::Scene planned = rec.scene;
   planned.target_id = rec.target_id;
@@ -318,12 +337,14 @@ int runSingle(const RunOptions& o) {
     rec.files.push_back("plan.txt");
   }
   if (!rec.plan.success)
-    return finish(kExitNoResult, "no plan (" + rec.plan.status + "): " + rec.plan.reason);
+    return finishRun(o, rec, kExitNoResult, "no plan (" + rec.plan.status + "): " + rec.plan.reason);
   if (!rec.plan.validated)  // the planner claimed a plan its own validator refuses: a bug
-    return finish(kExitInternalError, "the plan was REJECTED by the validator (a planner bug; "
-                                      "please report it with the command line): " + rec.plan.reason);
-  return finish(kExitOk, "validated plan: " + std::to_string(rec.plan.plan_actions) + " actions, " +
-                             std::to_string(rec.plan.obstacles_moved) + " obstacles moved");
+    return finishRun(o, rec, kExitInternalError,
+                     "the plan was REJECTED by the validator (a planner bug; please report it with the command line): " +
+                         rec.plan.reason);
+  return finishRun(o, rec, kExitOk,
+                   "validated plan: " + std::to_string(rec.plan.plan_actions) + " actions, " +
+                       std::to_string(rec.plan.obstacles_moved) + " obstacles moved");
 }
 
 }  // namespace octoclear::apps

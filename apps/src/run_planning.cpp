@@ -133,12 +133,9 @@ std::vector<Vec3> sweptUnknownObstacles(const wm::Scene& scene, const tamp::Plan
   return out;
 }
 
-}  // namespace
-
-PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
-                      const std::string& method, std::uint64_t seed, const PlanningOptions& planning,
-                      std::optional<Vec3> sensor_origin_W) {
-  if (!scene.target_id) throw Error("planning needs a target (scene.target_id is not set)");
+/// The TAMP configuration of a planning run from the command line's options.
+tamp::TampConfig tampConfigOf(const wm::Scene& scene, const std::string& method, std::uint64_t seed,
+                              const PlanningOptions& planning) {
   tamp::TampConfig config;
   config.method = tamp::methodFromString(method);
   config.seed = seed;
@@ -148,107 +145,111 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
   config.max_motion_calls = planning.max_motion_calls;
   config.max_replans = planning.max_replans;
   config.drive_around = planning.drive_around;
+  return config;
+}
 
-  PlanOutcome out;
-  // The static map of a perceived scene: the same obstacles for the planner and the validator.
-  std::shared_ptr<const tamp::StaticMap> static_map;
-  std::shared_ptr<const wm::OccupancyMap> shared_map;
-  tamp::StaticMapConfig smc;
+/// The static map of a perceived scene (the same obstacles for the planner and the validator).
+struct StaticMapSetup {
+  std::shared_ptr<const tamp::StaticMap> map;  ///< null when not used
+  std::shared_ptr<const wm::OccupancyMap> occupancy;
+  tamp::StaticMapConfig config;
   Vec3 origin_W = Vec3::Zero();
-  if (map && planning.use_static_map && planning.motion == "robot") {
-    smc.unknown_space = tamp::parseUnknownSpacePolicy(planning.unknown_space);
-    if (scene.target_id) smc.shadow_free_ids = {*scene.target_id};
-    origin_W = sensor_origin_W ? *sensor_origin_W
-                               : (scene.perception ? Vec3(scene.perception->X_WS.translation()) : Vec3::Zero());
-    const auto ts = std::chrono::steady_clock::now();
-    shared_map = std::make_shared<const wm::OccupancyMap>(*map);
-    auto sm = std::make_shared<const tamp::StaticMap>(shared_map, scene, origin_W, smc);
-    auto& s = out.static_map;
-    s.used = true;
-    s.unknown_space = tamp::toString(smc.unknown_space);
-    s.counts = sm->counts();
-    s.box_W = sm->unknownBox();
-    const std::vector<Vec3> st = sm->staticOccupiedVoxels(0.10);
-    s.static_voxels = st.size();
-    s.static_cells_W = topViewCells(st, s.cell_m);
-    s.unknown_cells_W = topViewCells(sm->unknownObstacleVoxels(), s.cell_m);
-    s.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - ts).count();
-    s.assumptions = sm->assumptions({});
-    static_map = sm;
-  }
-  auto motion = makeMotion(planning.motion, scene, seed, static_map);
-  auto task_planner = tamp::makeEmbeddedTaskPlanner();
-  const auto t0 = std::chrono::steady_clock::now();
-  const tamp::PlanResult r_first = tamp::planClearance(scene, config, *motion, *task_planner);
-  tamp::PlanResult fallback;
-  out.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (static_map && !r_first.assumptions.empty()) out.static_map.assumptions = r_first.assumptions;
-  if (static_map && !r_first.success() && smc.unknown_space == tamp::UnknownSpacePolicy::Obstacle &&
-      out.static_map.counts.obstacles > 0 && planning.motion == "robot") {
-    // Would the unknown space be the reason? Plan once more with it free, and name the unknown
-    // voxels that plan's arm sweeps through.
-    tamp::StaticMapConfig free_cfg = smc;
-    free_cfg.unknown_space = tamp::UnknownSpacePolicy::Free;
-    auto free_map = std::make_shared<const tamp::StaticMap>(shared_map, scene, origin_W, free_cfg);
-    auto free_motion = makeMotion(planning.motion, scene, seed, free_map);
-    auto tp2 = tamp::makeEmbeddedTaskPlanner();
-    const tamp::PlanResult rf = tamp::planClearance(scene, config, *free_motion, *tp2);
-    auto& s = out.static_map;
-    if (!rf.success()) {
-      s.blocking = "with unknown space free the planner fails too (" + std::string(tamp::toString(rf.status)) +
-                   "): the unknown space is not what blocks";
+};
+
+/// Builds the static map from `map` (robot motion level, --unknown-space) and describes it in `report`.
+StaticMapSetup buildStaticMap(const wm::Scene& scene, const wm::OccupancyMap& map, const PlanningOptions& planning,
+                              std::optional<Vec3> sensor_origin_W, StaticMapSummary& report) {
+  StaticMapSetup setup;
+  setup.config.unknown_space = tamp::parseUnknownSpacePolicy(planning.unknown_space);
+  if (scene.target_id) setup.config.shadow_free_ids = {*scene.target_id};
+  setup.origin_W = sensor_origin_W ? *sensor_origin_W
+                                   : (scene.perception ? Vec3(scene.perception->X_WS.translation()) : Vec3::Zero());
+  const auto ts = std::chrono::steady_clock::now();
+  setup.occupancy = std::make_shared<const wm::OccupancyMap>(map);
+  auto sm = std::make_shared<const tamp::StaticMap>(setup.occupancy, scene, setup.origin_W, setup.config);
+  auto& s = report;
+  s.used = true;
+  s.unknown_space = tamp::toString(setup.config.unknown_space);
+  s.counts = sm->counts();
+  s.box_W = sm->unknownBox();
+  const std::vector<Vec3> st = sm->staticOccupiedVoxels(0.10);
+  s.static_voxels = st.size();
+  s.static_cells_W = topViewCells(st, s.cell_m);
+  s.unknown_cells_W = topViewCells(sm->unknownObstacleVoxels(), s.cell_m);
+  s.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - ts).count();
+  s.assumptions = sm->assumptions({});
+  setup.map = sm;
+  return setup;
+}
+
+/// When the plan failed with unknown space an obstacle: plans once more with it free and says in
+/// `report` whether the unknown space is what blocks (naming the unknown voxels that plan's arm
+/// sweeps through); that plan when it keeps clear of every unknown obstacle.
+std::optional<tamp::PlanResult> planWithUnknownSpaceFree(const wm::Scene& scene, const tamp::TampConfig& config,
+                                                         const PlanningOptions& planning, std::uint64_t seed,
+                                                         const StaticMapSetup& setup, StaticMapSummary& report) {
+  tamp::StaticMapConfig free_cfg = setup.config;
+  free_cfg.unknown_space = tamp::UnknownSpacePolicy::Free;
+  auto free_map = std::make_shared<const tamp::StaticMap>(setup.occupancy, scene, setup.origin_W, free_cfg);
+  auto free_motion = makeMotion(planning.motion, scene, seed, free_map);
+  auto tp2 = tamp::makeEmbeddedTaskPlanner();
+  const tamp::PlanResult rf = tamp::planClearance(scene, config, *free_motion, *tp2);
+  auto& s = report;
+  if (!rf.success()) {
+    s.blocking = "with unknown space free the planner fails too (" + std::string(tamp::toString(rf.status)) +
+                 "): the unknown space is not what blocks";
+  } else {
+    // The plan found with unknown space free, checked against the unknown obstacles.
+    const tamp::PlanResult written = tamp::planFromJson(tamp::planToJson(rf, true), "plan.json");
+    auto strict = makeMotion(planning.motion, scene, seed, setup.map);
+    tamp::ValidatorConfig vc;
+    vc.require_goal = true;
+    const tamp::ValidationReport vr = tamp::validatePlan(scene, written, *strict, vc);
+    const std::vector<Vec3> v = sweptUnknownObstacles(scene, rf, *setup.map, *free_motion);
+    std::map<int, int> by_owner;  // object id (-1: not a shadow) -> voxels
+    for (const Vec3& p : v) ++by_owner[setup.map->shadowOwnerAt(p)];
+    std::ostringstream m;
+    m << "with unknown space free a plan of " << rf.actions.size() << " actions exists";
+    if (vr.valid) {
+      m << " and it keeps clear of every unknown obstacle (validated against them): it is the plan";
+      s.replanned_free = true;
     } else {
-      // The plan found with unknown space free, checked against the unknown obstacles.
-      const tamp::PlanResult written = tamp::planFromJson(tamp::planToJson(rf, true), "plan.json");
-      auto strict = makeMotion(planning.motion, scene, seed, static_map);
-      tamp::ValidatorConfig vc;
-      vc.require_goal = true;
-      const tamp::ValidationReport vr = tamp::validatePlan(scene, written, *strict, vc);
-      const std::vector<Vec3> v = sweptUnknownObstacles(scene, rf, *static_map, *free_motion);
-      std::map<int, int> by_owner;  // object id (-1: not a shadow) -> voxels
-      for (const Vec3& p : v) ++by_owner[static_map->shadowOwnerAt(p)];
-      std::ostringstream m;
-      m << "with unknown space free a plan of " << rf.actions.size() << " actions exists";
-      if (vr.valid) {
-        m << " and it keeps clear of every unknown obstacle (validated against them): it is the plan";
-        s.replanned_free = true;
-      } else {
-        std::string first = vr.summary();
-        if (first.find('\n') != std::string::npos) first = first.substr(0, first.find('\n'));
-        m << "; against the unknown obstacles the validator says: " << first << ". Its arm sweeps (top view) through "
-          << v.size() << " unknown obstacle voxels";
-        std::string parts;
-        for (const auto& [id, n] : by_owner)
-          parts += (parts.empty() ? "" : ", ") + std::to_string(n) +
-                   (id >= 0 ? " in the shadow of OBJECT" + std::to_string(id) + " (not moved by then)" : " behind static voxels or with nothing in front");
-        if (!parts.empty()) m << ": " << parts;
-        if (!v.empty()) {
-          Vec3 lo = v.front(), hi = v.front();
-          for (const Vec3& p : v) {
-            lo = lo.cwiseMin(p);
-            hi = hi.cwiseMax(p);
-          }
-          m << " (centres x " << fixed(lo.x(), 3) << ".." << fixed(hi.x(), 3) << ", y " << fixed(lo.y(), 3) << ".."
-            << fixed(hi.y(), 3) << ", z " << fixed(lo.z(), 3) << ".." << fixed(hi.z(), 3)
-            << " m; run.json lists them, report.png draws them red)";
+      std::string first = vr.summary();
+      if (first.find('\n') != std::string::npos) first = first.substr(0, first.find('\n'));
+      m << "; against the unknown obstacles the validator says: " << first << ". Its arm sweeps (top view) through "
+        << v.size() << " unknown obstacle voxels";
+      std::string parts;
+      for (const auto& [id, n] : by_owner)
+        parts += (parts.empty() ? "" : ", ") + std::to_string(n) +
+                 (id >= 0 ? " in the shadow of OBJECT" + std::to_string(id) + " (not moved by then)" : " behind static voxels or with nothing in front");
+      if (!parts.empty()) m << ": " << parts;
+      if (!v.empty()) {
+        Vec3 lo = v.front(), hi = v.front();
+        for (const Vec3& p : v) {
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
         }
-        s.blocking_cells_W = topViewCells(v, s.cell_m);
-        s.blocking_voxels_W.assign(v.begin(), v.begin() + static_cast<long>(std::min<std::size_t>(v.size(), 200)));
+        m << " (centres x " << fixed(lo.x(), 3) << ".." << fixed(hi.x(), 3) << ", y " << fixed(lo.y(), 3) << ".."
+          << fixed(hi.y(), 3) << ", z " << fixed(lo.z(), 3) << ".." << fixed(hi.z(), 3)
+          << " m; run.json lists them, report.png draws them red)";
       }
-      s.blocking = m.str();
+      s.blocking_cells_W = topViewCells(v, s.cell_m);
+      s.blocking_voxels_W.assign(v.begin(), v.begin() + static_cast<long>(std::min<std::size_t>(v.size(), 200)));
     }
-    if (s.replanned_free) {
-      fallback = rf;
-      fallback.assumptions = static_map->assumptions({});
-      std::set<int> moved;
-      for (const auto& a : fallback.actions)
-        if (a.kind == tamp::ActionKind::PickUp && a.object_id >= 0) moved.insert(a.object_id);
-      fallback.assumptions = static_map->assumptions(moved);
-    }
+    s.blocking = m.str();
   }
-  const tamp::PlanResult& r = out.static_map.replanned_free ? fallback : r_first;
-  if (out.static_map.replanned_free) out.static_map.assumptions = r.assumptions;
-  out.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (!s.replanned_free) return std::nullopt;
+  tamp::PlanResult fallback = rf;
+  fallback.assumptions = setup.map->assumptions({});
+  std::set<int> moved;
+  for (const auto& a : fallback.actions)
+    if (a.kind == tamp::ActionKind::PickUp && a.object_id >= 0) moved.insert(a.object_id);
+  fallback.assumptions = setup.map->assumptions(moved);
+  return fallback;
+}
+
+/// The outcome's figures from the plan (everything but the written files and the validation).
+void fillOutcome(const tamp::PlanResult& r, PlanOutcome& out) {
   out.status = tamp::toString(r.status);
   out.success = r.success();
   out.reason = r.reason;
@@ -271,6 +272,34 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
     out.opt_proven = r.optimum->proven;
   }
   out.relaxed_put_downs = r.stats.ngr_relaxed;
+}
+
+}  // namespace
+
+PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
+                      const std::string& method, std::uint64_t seed, const PlanningOptions& planning,
+                      std::optional<Vec3> sensor_origin_W) {
+  if (!scene.target_id) throw Error("planning needs a target (scene.target_id is not set)");
+  const tamp::TampConfig config = tampConfigOf(scene, method, seed, planning);
+  PlanOutcome out;
+  StaticMapSetup setup;
+  if (map && planning.use_static_map && planning.motion == "robot")
+    setup = buildStaticMap(scene, *map, planning, sensor_origin_W, out.static_map);
+  const std::shared_ptr<const tamp::StaticMap>& static_map = setup.map;
+  auto motion = makeMotion(planning.motion, scene, seed, static_map);
+  auto task_planner = tamp::makeEmbeddedTaskPlanner();
+  const auto t0 = std::chrono::steady_clock::now();
+  const tamp::PlanResult r_first = tamp::planClearance(scene, config, *motion, *task_planner);
+  std::optional<tamp::PlanResult> fallback;
+  out.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (static_map && !r_first.assumptions.empty()) out.static_map.assumptions = r_first.assumptions;
+  if (static_map && !r_first.success() && setup.config.unknown_space == tamp::UnknownSpacePolicy::Obstacle &&
+      out.static_map.counts.obstacles > 0 && planning.motion == "robot")
+    fallback = planWithUnknownSpaceFree(scene, config, planning, seed, setup, out.static_map);
+  const tamp::PlanResult& r = out.static_map.replanned_free ? *fallback : r_first;
+  if (out.static_map.replanned_free) out.static_map.assumptions = r.assumptions;
+  out.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  fillOutcome(r, out);
   out.validate_ms = NAN;
   if (!out.success) return out;
 
@@ -294,5 +323,4 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
   }
   return out;
 }
-
 }  // namespace octoclear::apps

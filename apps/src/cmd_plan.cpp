@@ -10,6 +10,8 @@
 #include "motion_factory.h"
 #include "octoclear/world_model/file_guard.h"
 #include "run_common.h"
+#include "plan_core.h"
+#include "run_pipeline.h"
 #include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/motion_adapter.h"
 #include "octoclear/tamp/plan_io.h"
@@ -64,14 +66,14 @@ int runPlan(const PlanOptions& o) {
   if (ec || !fs::is_directory(out, ec))
     throw Error("--out: cannot create the directory '" + o.out + "': " + (ec ? ec.message() : "not a directory"));
 
-  tamp::TampConfig cfg;
-  cfg.method = tamp::methodFromString(o.method);
-  cfg.grasps = tamp::graspSetFromString(o.grasps);
-  cfg.seed = o.seed;
-  cfg.time_budget_s = o.time_budget_s;
-  cfg.max_motion_calls = o.max_motion_calls;
-  cfg.max_replans = o.max_replans;
-  cfg.drive_around = o.drive_around;
+  PlanningOptions planning;
+  planning.grasps = o.grasps;
+  planning.time_budget_s = o.time_budget_s;
+  planning.max_motion_calls = o.max_motion_calls;
+  planning.max_replans = o.max_replans;
+  planning.drive_around = o.drive_around;
+  tamp::TampConfig cfg = tampConfigOf(scene, o.method, o.seed, planning);
+  cfg.target_id.reset();  // --target, else the scene's (the planner's own default)
   if (o.target >= 0) cfg.target_id = o.target;
   if (!o.goal_region.empty()) {
     cfg.goal_region = parseGoalRegion(o.goal_region);
@@ -123,12 +125,11 @@ int runPlan(const PlanOptions& o) {
   tamp::ValidationReport report;
   report.valid = true;
   if (!timed_out) {
-    const tamp::PlanResult written = tamp::planFromJson(readFile(out / "plan.json"), (out / "plan.json").string());
-    auto geometry = makeMotion(o.motion, scene, o.seed);
     tamp::ValidatorConfig vc;
     vc.require_goal = result.success();
     if (cfg.goal_region) vc.goal_region = &*cfg.goal_region;
-    report = tamp::validatePlan(scene, written, *geometry, vc);
+    report = validateWrittenPlan(scene, readFile(out / "plan.json"), (out / "plan.json").string(), o.motion, o.seed,
+                                 nullptr, vc);
   }
 
   const auto& s = result.stats;

@@ -1,8 +1,8 @@
 #pragma once
 /// The pipeline behind `octoclear run` and `octoclear bench` (apps only): one scene and one
 /// method in, one row of measurements out. The benchmark driver knows only runScene(); the
-/// planning step is behind planScene() (run_planning.cpp), the one place that calls the TAMP
-/// core.
+/// planning step is behind planScene() (run_planning.cpp), which shares plan_core.h with
+/// `octoclear plan`.
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -19,6 +19,7 @@
 #include "octoclear/world_model/error.h"
 #include "motion_factory.h"
 #include "run_common.h"
+#include "plan_core.h"
 #include "run_pipeline.h"
 
 namespace octoclear::apps {
@@ -133,21 +134,6 @@ std::vector<Vec3> sweptUnknownObstacles(const wm::Scene& scene, const tamp::Plan
   return out;
 }
 
-/// The TAMP configuration of a planning run from the command line's options.
-tamp::TampConfig tampConfigOf(const wm::Scene& scene, const std::string& method, std::uint64_t seed,
-                              const PlanningOptions& planning) {
-  tamp::TampConfig config;
-  config.method = tamp::methodFromString(method);
-  config.seed = seed;
-  config.target_id = scene.target_id;
-  config.grasps = tamp::graspSetFromString(planning.grasps);
-  config.time_budget_s = planning.time_budget_s;
-  config.max_motion_calls = planning.max_motion_calls;
-  config.max_replans = planning.max_replans;
-  config.drive_around = planning.drive_around;
-  return config;
-}
-
 /// The static map of a perceived scene (the same obstacles for the planner and the validator).
 struct StaticMapSetup {
   std::shared_ptr<const tamp::StaticMap> map;  ///< null when not used
@@ -200,11 +186,10 @@ std::optional<tamp::PlanResult> planWithUnknownSpaceFree(const wm::Scene& scene,
                  "): the unknown space is not what blocks";
   } else {
     // The plan found with unknown space free, checked against the unknown obstacles.
-    const tamp::PlanResult written = tamp::planFromJson(tamp::planToJson(rf, true), "plan.json");
-    auto strict = makeMotion(planning.motion, scene, seed, setup.map);
     tamp::ValidatorConfig vc;
     vc.require_goal = true;
-    const tamp::ValidationReport vr = tamp::validatePlan(scene, written, *strict, vc);
+    const tamp::ValidationReport vr =
+        validateWrittenPlan(scene, tamp::planToJson(rf, true), "plan.json", planning.motion, seed, setup.map, vc);
     const std::vector<Vec3> v = sweptUnknownObstacles(scene, rf, *setup.map, *free_motion);
     std::map<int, int> by_owner;  // object id (-1: not a shadow) -> voxels
     for (const Vec3& p : v) ++by_owner[setup.map->shadowOwnerAt(p)];
@@ -276,6 +261,29 @@ void fillOutcome(const tamp::PlanResult& r, PlanOutcome& out) {
 
 }  // namespace
 
+tamp::TampConfig tampConfigOf(const wm::Scene& scene, const std::string& method, std::uint64_t seed,
+                              const PlanningOptions& planning) {
+  tamp::TampConfig config;
+  config.method = tamp::methodFromString(method);
+  config.seed = seed;
+  config.target_id = scene.target_id;
+  config.grasps = tamp::graspSetFromString(planning.grasps);
+  config.time_budget_s = planning.time_budget_s;
+  config.max_motion_calls = planning.max_motion_calls;
+  config.max_replans = planning.max_replans;
+  config.drive_around = planning.drive_around;
+  return config;
+}
+
+tamp::ValidationReport validateWrittenPlan(const wm::Scene& scene, const std::string& plan_json,
+                                           const std::string& source, const std::string& motion, std::uint64_t seed,
+                                           std::shared_ptr<const tamp::StaticMap> static_map,
+                                           const tamp::ValidatorConfig& config) {
+  const tamp::PlanResult written = tamp::planFromJson(plan_json, source);
+  auto geometry = makeMotion(motion, scene, seed, std::move(static_map));
+  return tamp::validatePlan(scene, written, *geometry, config);
+}
+
 PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
                       const std::string& method, std::uint64_t seed, const PlanningOptions& planning,
                       std::optional<Vec3> sensor_origin_W) {
@@ -307,11 +315,10 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
   out.listing = tamp::planListing(scene, r);
   // Validate what was written: the plan as read back from plan.json, on a fresh motion level.
   const auto t1 = std::chrono::steady_clock::now();
-  const tamp::PlanResult written = tamp::planFromJson(out.plan_json, "plan.json");
-  auto geometry = makeMotion(planning.motion, scene, seed, static_map);
   tamp::ValidatorConfig vc;
   vc.require_goal = true;
-  const tamp::ValidationReport report = tamp::validatePlan(scene, written, *geometry, vc);
+  const tamp::ValidationReport report =
+      validateWrittenPlan(scene, out.plan_json, "plan.json", planning.motion, seed, static_map, vc);
   out.validate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   out.validated = report.valid;
   if (!report.valid) {

@@ -134,6 +134,87 @@ std::vector<RunRow> runSceneMethods(const SceneJob& job, const std::vector<std::
   return runScenePlans(job, runs);
 }
 
+namespace {
+
+/// The phases a scene's runs share: generate, render and perceive (job.perceive), choose the
+/// target. Fills `base` (counts, times) and the scene and map to plan on; false, with base's
+/// status and reason, when they end the scene.
+bool prepareScene(const SceneJob& job, RunRow& base, wm::Scene& planned, std::optional<wm::OccupancyMap>& map) {
+  auto t0 = std::chrono::steady_clock::now();
+  wm::GeneratorConfig gen = wm::generatorPreset(job.preset);
+  gen.objects = job.objects;
+  gen.seed = job.seed;
+  const wm::Scene truth = wm::generateScene(gen);
+  base.times.generate_ms = msSince(t0);
+  base.objects_in_scene = static_cast<int>(truth.objects.size());
+  planned = truth;
+  if (job.perceive) {
+    t0 = std::chrono::steady_clock::now();
+    const wm::PointCloud cloud = renderSceneCloud(truth, job.seed);
+    base.times.render_ms = msSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    perception::PerceptionConfig pc;
+    perception::PerceptionResult perceived = perception::perceive(cloud, pc);
+    base.times.perceive_ms = msSince(t0);
+    base.objects_found = static_cast<int>(perceived.scene.objects.size());
+    if (perceived.status != perception::PerceptionStatus::Ok) {
+      base.status = std::string("perception_") + perception::toString(perceived.status);
+      base.reason = "perception found no usable table or objects";
+      return false;
+    }
+    planned = perceived.scene;
+    // The walls perception saw, and the generated room's (known even where unseen).
+    for (const auto e : truth.table.walls) addWall(planned.table, e);
+    planned.table.base_edges = truth.table.base_edges;  // the experiment's, not seen
+    planned.target_id.reset();
+    if (truth.target_id) planned.target_id = matchPerceivedObject(truth, *truth.target_id, planned);
+    if (!planned.target_id) {
+      base.status = "no_target";
+      base.reason = "perception did not find the ground-truth target";
+      return false;
+    }
+    map = std::move(perceived.map);
+  } else {
+    base.objects_found = base.objects_in_scene;
+    if (!planned.target_id) planned.target_id = farthestFromRobot(planned);
+  }
+  base.target_id = planned.target_id ? *planned.target_id : -1;
+  if (!planned.target_id) {
+    base.status = "no_target";
+    base.reason = "the scene has no objects";
+    return false;
+  }
+  return true;
+}
+
+/// A plan's outcome into its row of runs.csv (status, counts, times).
+void copyOutcome(const PlanOutcome& plan, RunRow& row) {
+  row.status = plan.status;
+  row.success = plan.success;
+  row.validated = plan.validated;
+  row.reason = plan.reason;
+  row.obstacles_moved = plan.obstacles_moved;
+  row.moved_twice = plan.moved_twice;
+  row.obstacle_moves = plan.obstacle_moves;
+  row.replans = plan.replans;
+  row.task_planner_calls = plan.task_planner_calls;
+  row.motion_planner_calls = plan.motion_planner_calls;
+  row.plan_actions = plan.plan_actions;
+  row.time_capped = plan.time_capped;
+  row.obstructions_dropped = plan.obstructions_dropped;
+  row.base_moves_merged = plan.base_moves_merged;
+  row.opt_lower = plan.opt_lower;
+  row.opt_upper = plan.opt_upper;
+  row.opt_proven = plan.opt_proven;
+  row.relaxed_put_downs = plan.relaxed_put_downs;
+  row.times.plan_ms = plan.plan_ms;
+  row.times.task_planner_ms = plan.task_planner_ms;
+  row.times.motion_planner_ms = plan.motion_planner_ms;
+  row.times.validate_ms = plan.validate_ms;
+}
+
+}  // namespace
+
 std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun>& runs) {
   RunRow base;
   base.objects = job.objects;
@@ -161,52 +242,8 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
   const auto t_start = std::chrono::steady_clock::now();
   wm::Scene planned;
   std::optional<wm::OccupancyMap> map;
-  // Shared phases: generate, render, perceive, choose the target.
   try {
-    auto t0 = std::chrono::steady_clock::now();
-    wm::GeneratorConfig gen = wm::generatorPreset(job.preset);
-    gen.objects = job.objects;
-    gen.seed = job.seed;
-    const wm::Scene truth = wm::generateScene(gen);
-    base.times.generate_ms = msSince(t0);
-    base.objects_in_scene = static_cast<int>(truth.objects.size());
-    planned = truth;
-    if (job.perceive) {
-      t0 = std::chrono::steady_clock::now();
-      const wm::PointCloud cloud = renderSceneCloud(truth, job.seed);
-      base.times.render_ms = msSince(t0);
-      t0 = std::chrono::steady_clock::now();
-      perception::PerceptionConfig pc;
-      perception::PerceptionResult perceived = perception::perceive(cloud, pc);
-      base.times.perceive_ms = msSince(t0);
-      base.objects_found = static_cast<int>(perceived.scene.objects.size());
-      if (perceived.status != perception::PerceptionStatus::Ok) {
-        base.status = std::string("perception_") + perception::toString(perceived.status);
-        base.reason = "perception found no usable table or objects";
-        return rowsFrom(base, msSince(t_start));
-      }
-      planned = perceived.scene;
-      // The walls perception saw, and the generated room's (known even where unseen).
-      for (const auto e : truth.table.walls) addWall(planned.table, e);
-      planned.table.base_edges = truth.table.base_edges;  // the experiment's, not seen
-      planned.target_id.reset();
-      if (truth.target_id) planned.target_id = matchPerceivedObject(truth, *truth.target_id, planned);
-      if (!planned.target_id) {
-        base.status = "no_target";
-        base.reason = "perception did not find the ground-truth target";
-        return rowsFrom(base, msSince(t_start));
-      }
-      map = std::move(perceived.map);
-    } else {
-      base.objects_found = base.objects_in_scene;
-      if (!planned.target_id) planned.target_id = farthestFromRobot(planned);
-    }
-    base.target_id = planned.target_id ? *planned.target_id : -1;
-    if (!planned.target_id) {
-      base.status = "no_target";
-      base.reason = "the scene has no objects";
-      return rowsFrom(base, msSince(t_start));
-    }
+    if (!prepareScene(job, base, planned, map)) return rowsFrom(base, msSince(t_start));
   } catch (const Error& e) {
     base.status = "error";
     base.reason = e.what();
@@ -217,7 +254,6 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
     return rowsFrom(base, msSince(t_start));
   }
   const double shared_ms = msSince(t_start);
-
   std::vector<RunRow> rows;
   for (const auto& run : runs) {
     RunRow row = base;
@@ -226,30 +262,7 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
     row.plan_seed = run.plan_seed;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      const PlanOutcome plan =
-          planScene(planned, map ? &*map : nullptr, run.method, run.plan_seed, job.planning);
-      row.status = plan.status;
-      row.success = plan.success;
-      row.validated = plan.validated;
-      row.reason = plan.reason;
-      row.obstacles_moved = plan.obstacles_moved;
-      row.moved_twice = plan.moved_twice;
-      row.obstacle_moves = plan.obstacle_moves;
-      row.replans = plan.replans;
-      row.task_planner_calls = plan.task_planner_calls;
-      row.motion_planner_calls = plan.motion_planner_calls;
-      row.plan_actions = plan.plan_actions;
-      row.time_capped = plan.time_capped;
-      row.obstructions_dropped = plan.obstructions_dropped;
-      row.base_moves_merged = plan.base_moves_merged;
-      row.opt_lower = plan.opt_lower;
-      row.opt_upper = plan.opt_upper;
-      row.opt_proven = plan.opt_proven;
-      row.relaxed_put_downs = plan.relaxed_put_downs;
-      row.times.plan_ms = plan.plan_ms;
-      row.times.task_planner_ms = plan.task_planner_ms;
-      row.times.motion_planner_ms = plan.motion_planner_ms;
-      row.times.validate_ms = plan.validate_ms;
+      copyOutcome(planScene(planned, map ? &*map : nullptr, run.method, run.plan_seed, job.planning), row);
     } catch (const Error& e) {
       row.status = "error";
       row.reason = e.what();

@@ -359,45 +359,34 @@ void saveLabelClouds(const fs::path& dir, const fs::path& input, const world_mod
   }
 }
 
-int runEval(const EvalArgs& a) {
-  const PerceptionConfig cfg = configFrom(a.config, "");
-  if (!a.save_labels.empty()) {
-    std::error_code ec;
-    fs::create_directories(a.save_labels, ec);
-    if (ec || !fs::is_directory(a.save_labels)) {
-      throw Error("--save-labels " + a.save_labels + ": cannot create the directory" + (ec ? ": " + ec.message() : ""));
-    }
-    if (!a.synthetic.empty()) throw Error("--save-labels: only for --cloud and --dir inputs (not --synthetic)");
-  }
-  Totals T;
-  auto schemeFor = [&](const world_model::PointCloud& c) {
-    if (a.scheme == "objects") return GtScheme::Objects;
-    if (a.scheme == "mosd") return GtScheme::MosdParts;
-    return detectScheme(c);
-  };
+/// --synthetic PRESET:N1-N2:S1-S2 (e.g. paper:15-40:1-20): generated scenes, objects drawn
+/// evenly from N1..N2 by seed, rendered and perceived, scored into T; returns the scenes scored.
+std::size_t scoreSynthetic(const EvalArgs& a, const PerceptionConfig& cfg, Totals& T) {
   std::size_t n_inputs = 0;
-  if (!a.synthetic.empty()) {
-    // PRESET:N1-N2:S1-S2, e.g. paper:15-40:1-20 (objects drawn evenly from N1..N2 by seed).
-    char preset[64];
-    int n1, n2, s1, s2;
-    if (std::sscanf(a.synthetic.c_str(), "%63[^:]:%d-%d:%d-%d", preset, &n1, &n2, &s1, &s2) != 5 || n1 < 0 ||
-        n2 < n1 || s2 < s1) {
-      throw Error("--synthetic '" + a.synthetic + "': expected PRESET:N1-N2:S1-S2, e.g. paper:15-40:1-20");
-    }
-    for (int s = s1; s <= s2; ++s) {
-      auto gcfg = world_model::generatorPreset(preset);
-      gcfg.seed = static_cast<std::uint64_t>(s);
-      gcfg.objects = s2 > s1 ? n1 + (n2 - n1) * (s - s1) / (s2 - s1) : n1;
-      const world_model::Scene gt = world_model::generateScene(gcfg);
-      world_model::DepthCameraConfig dc;
-      dc.seed = static_cast<std::uint64_t>(s);
-      const world_model::PointCloud cloud = world_model::renderDepthCloud(gt, dc);
-      const PerceptionResult r = perception::perceive(cloud, cfg);
-      scoreOne(std::string(preset) + "-n" + std::to_string(gcfg.objects) + "-s" + std::to_string(s), cloud, r,
-               GtScheme::Objects, gt, a.min_points, T);
-      ++n_inputs;
-    }
+  char preset[64];
+  int n1, n2, s1, s2;
+  if (std::sscanf(a.synthetic.c_str(), "%63[^:]:%d-%d:%d-%d", preset, &n1, &n2, &s1, &s2) != 5 || n1 < 0 ||
+      n2 < n1 || s2 < s1) {
+    throw Error("--synthetic '" + a.synthetic + "': expected PRESET:N1-N2:S1-S2, e.g. paper:15-40:1-20");
   }
+  for (int s = s1; s <= s2; ++s) {
+    auto gcfg = world_model::generatorPreset(preset);
+    gcfg.seed = static_cast<std::uint64_t>(s);
+    gcfg.objects = s2 > s1 ? n1 + (n2 - n1) * (s - s1) / (s2 - s1) : n1;
+    const world_model::Scene gt = world_model::generateScene(gcfg);
+    world_model::DepthCameraConfig dc;
+    dc.seed = static_cast<std::uint64_t>(s);
+    const world_model::PointCloud cloud = world_model::renderDepthCloud(gt, dc);
+    const PerceptionResult r = perception::perceive(cloud, cfg);
+    scoreOne(std::string(preset) + "-n" + std::to_string(gcfg.objects) + "-s" + std::to_string(s), cloud, r,
+             GtScheme::Objects, gt, a.min_points, T);
+    ++n_inputs;
+  }
+  return n_inputs;
+}
+
+/// The clouds to score: --cloud, then those of --dir (not labels.pcd) in natural order.
+std::vector<std::string> evalFiles(const EvalArgs& a) {
   std::vector<std::string> files = a.clouds;
   if (!a.dir.empty()) {
     if (!fs::is_directory(a.dir)) throw Error("--dir " + a.dir + ": not a directory");
@@ -414,7 +403,12 @@ int runEval(const EvalArgs& a) {
     });
     files.insert(files.end(), found.begin(), found.end());
   }
-  if (files.empty() && a.synthetic.empty()) throw Error("eval perception: give --cloud FILE..., --dir DIR or --synthetic");
+  return files;
+}
+
+/// --csv must not overwrite an input (the clouds, their scenes, the config), nor an existing
+/// file without --overwrite.
+void checkCsvOutput(const EvalArgs& a, const std::vector<std::string>& files) {
   if (!a.csv.empty()) {
     // Every file this run reads: the clouds, their ground-truth scenes, the config.
     std::vector<fs::path> inputs{a.config, a.gt_scene};
@@ -427,25 +421,10 @@ int runEval(const EvalArgs& a) {
     if (fs::exists(a.csv, ec) && !a.overwrite)
       throw Error("--csv " + a.csv + ": the file exists; pass --overwrite to replace it");
   }
-  for (const auto& f : files) requireRegularFile(f, "--cloud");
-  for (const auto& f : files) {
-    const world_model::PointCloud cloud = world_model::loadCloud(f);
-    if (!cloud.has_label) throw Error(f + ": the cloud has no 'label' field, so there is no ground truth to score");
-    std::optional<world_model::Scene> gt;
-    fs::path gt_path = a.gt_scene.empty() ? fs::path(f).parent_path() / "scene.json" : fs::path(a.gt_scene);
-    if (fs::exists(gt_path)) {
-      world_model::SceneValidationOptions loose;
-      loose.overlap_tolerance_m = loose.support_tolerance_m = 1.0;
-      loose.resting_tolerance_m = 1.0;
-      gt = world_model::loadScene(gt_path, loose);
-    }
-    const PerceptionResult r = perception::perceive(cloud, cfg);
-    scoreOne(f, cloud, r, schemeFor(cloud), gt, a.min_points, T);
-    if (!a.save_labels.empty()) saveLabelClouds(a.save_labels, f, cloud, r);
-    ++n_inputs;
-  }
+}
 
-  // Output: CSV rows per object, a summary table per file, totals per scheme.
+/// --csv (a row per object) and --files-csv (a row per file).
+void writeEvalCsvs(const EvalArgs& a, const Totals& T) {
   if (!a.csv.empty()) {
     std::string csv = "file,scheme,gt_label,gt_points,best_segment,iou,found,centroid_err_m,footprint_radius_err_m,height_err_m\n";
     char line[512];
@@ -469,6 +448,10 @@ int runEval(const EvalArgs& a) {
     }
     writeFileAtomic(a.files_csv, csv);
   }
+}
+
+/// The table per file and the totals per ground-truth scheme, on stdout.
+void printEvalSummary(const Totals& T, std::size_t n_inputs) {
   std::printf("%-50s %-13s %5s %6s %8s %5s %6s %6s %6s %6s %6s\n", "file", "scheme", "gt", "found", "meanIoU", "over",
               "under", "P", "R", "F", "obj75");
   for (const auto& f : T.files) {
@@ -526,6 +509,47 @@ int runEval(const EvalArgs& a) {
                   median(herr), cerr.size());
     }
   }
+}
+
+int runEval(const EvalArgs& a) {
+  const PerceptionConfig cfg = configFrom(a.config, "");
+  if (!a.save_labels.empty()) {
+    std::error_code ec;
+    fs::create_directories(a.save_labels, ec);
+    if (ec || !fs::is_directory(a.save_labels)) {
+      throw Error("--save-labels " + a.save_labels + ": cannot create the directory" + (ec ? ": " + ec.message() : ""));
+    }
+    if (!a.synthetic.empty()) throw Error("--save-labels: only for --cloud and --dir inputs (not --synthetic)");
+  }
+  Totals T;
+  auto schemeFor = [&](const world_model::PointCloud& c) {
+    if (a.scheme == "objects") return GtScheme::Objects;
+    if (a.scheme == "mosd") return GtScheme::MosdParts;
+    return detectScheme(c);
+  };
+  std::size_t n_inputs = a.synthetic.empty() ? 0 : scoreSynthetic(a, cfg, T);
+  const std::vector<std::string> files = evalFiles(a);
+  if (files.empty() && a.synthetic.empty()) throw Error("eval perception: give --cloud FILE..., --dir DIR or --synthetic");
+  checkCsvOutput(a, files);
+  for (const auto& f : files) requireRegularFile(f, "--cloud");
+  for (const auto& f : files) {
+    const world_model::PointCloud cloud = world_model::loadCloud(f);
+    if (!cloud.has_label) throw Error(f + ": the cloud has no 'label' field, so there is no ground truth to score");
+    std::optional<world_model::Scene> gt;
+    fs::path gt_path = a.gt_scene.empty() ? fs::path(f).parent_path() / "scene.json" : fs::path(a.gt_scene);
+    if (fs::exists(gt_path)) {
+      world_model::SceneValidationOptions loose;
+      loose.overlap_tolerance_m = loose.support_tolerance_m = 1.0;
+      loose.resting_tolerance_m = 1.0;
+      gt = world_model::loadScene(gt_path, loose);
+    }
+    const PerceptionResult r = perception::perceive(cloud, cfg);
+    scoreOne(f, cloud, r, schemeFor(cloud), gt, a.min_points, T);
+    if (!a.save_labels.empty()) saveLabelClouds(a.save_labels, f, cloud, r);
+    ++n_inputs;
+  }
+  writeEvalCsvs(a, T);
+  printEvalSummary(T, n_inputs);
   if (!a.csv.empty()) std::printf("wrote %s\n", a.csv.c_str());
   return kExitOk;
 }

@@ -120,22 +120,14 @@ std::vector<std::string> splitTabs(const std::string& line) {
   return out;
 }
 
-int runBench(const BenchOptions& o) {
-  const fs::path root(o.ipc_dir);
-  if (!fs::is_directory(root)) throw Error("--ipc " + o.ipc_dir + " is not a directory");
-  if (!o.out.empty()) {
-    // Every file under --ipc is an input (reference.tsv, domains, problems).
-    std::vector<fs::path> inputs;
-    std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
-         it.increment(ec))
-      if (it->is_regular_file(ec)) inputs.push_back(it->path());
-    refuseOverwritingInputs({o.out, o.out + ".md"}, inputs, "--out");
-    if (fs::exists(o.out, ec) && !o.overwrite) throw Error("output " + o.out + " exists; pass --overwrite to replace it");
-  }
-  // (domain dir, problem file) -> reference
+/// reference.tsv of --ipc (FF's results): (domain dir, problem file) -> its row and its domain file.
+struct Reference {
   std::map<std::pair<std::string, std::string>, RefRow> ref;
   std::map<std::pair<std::string, std::string>, std::string> domain_file;
+};
+
+Reference readReference(const fs::path& root) {
+  Reference out;
   if (fs::exists(root / "reference.tsv")) {
     const fs::path ref_path = root / "reference.tsv";
     std::ifstream f(ref_path);
@@ -165,10 +157,61 @@ int runBench(const BenchOptions& o) {
       }
       if (!c[5].empty() && (used != c[5].size() || !(r.time_s >= 0) || !std::isfinite(r.time_s)))
         throw Error(where + "column 6 (time_s): expected seconds >= 0 or nothing, got '" + c[5] + "'");
-      ref[{c[0], c[1]}] = r;
-      domain_file[{c[0], c[1]}] = c[2];
+      out.ref[{c[0], c[1]}] = r;
+      out.domain_file[{c[0], c[1]}] = c[2];
     }
   }
+  return out;
+}
+
+/// One problem solved by the embedded planner, timed, its plan validated.
+struct SolvedProblem {
+  std::string status;
+  std::size_t len = 0;
+  double t = 0;
+  std::string valid = "-";
+};
+
+SolvedProblem solveProblem(const fs::path& df, const fs::path& pf, const BenchOptions& o) {
+  SolvedProblem out;
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    pddl::Domain d = pddl::loadDomain(df);
+    pddl::Problem p = pddl::loadProblem(pf, d);
+    pddl::SearchConfig c;
+    c.planner = o.planner;
+    c.timeout_s = o.timeout_s;
+    pddl::SolveResult r = pddl::solve(d, p, c);
+    out.t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.status = pddl::toString(r.status);
+    if (r.status == pddl::SolveStatus::Solved) {
+      out.len = r.plan.size();
+      out.valid = pddl::validatePlan(d, p, r.plan).valid ? "yes" : "NO";
+    }
+  } catch (const Error& e) {
+    out.status = "error";
+    std::cerr << pf.string() << ": " << e.what() << "\n";
+  }
+  return out;
+}
+
+int runBench(const BenchOptions& o) {
+  const fs::path root(o.ipc_dir);
+  if (!fs::is_directory(root)) throw Error("--ipc " + o.ipc_dir + " is not a directory");
+  if (!o.out.empty()) {
+    // Every file under --ipc is an input (reference.tsv, domains, problems).
+    std::vector<fs::path> inputs;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
+      if (it->is_regular_file(ec)) inputs.push_back(it->path());
+    refuseOverwritingInputs({o.out, o.out + ".md"}, inputs, "--out");
+    if (fs::exists(o.out, ec) && !o.overwrite) throw Error("output " + o.out + " exists; pass --overwrite to replace it");
+  }
+  // (domain dir, problem file) -> reference
+  Reference reference = readReference(root);
+  auto& ref = reference.ref;
+  auto& domain_file = reference.domain_file;
   std::vector<fs::path> dirs;
   for (const auto& e : fs::directory_iterator(root))
     if (e.is_directory()) dirs.push_back(e.path());
@@ -191,28 +234,11 @@ int runBench(const BenchOptions& o) {
       const std::string pname = pf.filename().string();
       auto key = std::make_pair(dname, pname);
       fs::path df = dir / (domain_file.count(key) ? domain_file[key] : "domain.pddl");
-      std::string status;
-      std::size_t len = 0;
-      double t = 0;
-      std::string valid = "-";
-      try {
-        const auto t0 = std::chrono::steady_clock::now();
-        pddl::Domain d = pddl::loadDomain(df);
-        pddl::Problem p = pddl::loadProblem(pf, d);
-        pddl::SearchConfig c;
-        c.planner = o.planner;
-        c.timeout_s = o.timeout_s;
-        pddl::SolveResult r = pddl::solve(d, p, c);
-        t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        status = pddl::toString(r.status);
-        if (r.status == pddl::SolveStatus::Solved) {
-          len = r.plan.size();
-          valid = pddl::validatePlan(d, p, r.plan).valid ? "yes" : "NO";
-        }
-      } catch (const Error& e) {
-        status = "error";
-        std::cerr << pf.string() << ": " << e.what() << "\n";
-      }
+      const SolvedProblem solved = solveProblem(df, pf, o);
+      const std::string& status = solved.status;
+      const std::size_t len = solved.len;
+      const double t = solved.t;
+      const std::string& valid = solved.valid;
       RefRow rr = ref.count(key) ? ref[key] : RefRow{"-", -1, 0};
       tsv << dname << "\t" << pname << "\t" << status << "\t" << (status == "solved" ? std::to_string(len) : "")
           << "\t" << std::fixed << std::setprecision(3) << t << "\t" << valid << "\t" << rr.status << "\t"

@@ -365,7 +365,11 @@ RunRow rowFromFields(const std::vector<std::string>& f, const std::string& sourc
   return r;
 }
 
-int runBench(const BenchConfig& c) {
+namespace {
+
+/// Refuses a bench configuration the command line could not have checked (sizes, methods,
+/// repeats, jobs, shard).
+void checkBenchConfig(const BenchConfig& c) {
   if (c.objects.empty()) throw Error("--objects: give at least one size");
   for (int n : c.objects)
     if (n < 1) throw Error("--objects: " + std::to_string(n) + " is not a positive count");
@@ -383,34 +387,27 @@ int runBench(const BenchConfig& c) {
   if (c.shard_count < 1 || c.shard_index < 1 || c.shard_index > c.shard_count)
     throw Error("--shard: " + std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count) +
                 " is not a shard; expected I/N with 1 <= I <= N");
+}
 
-  const std::vector<std::string> outputs{"bench.json", "runs.journal", "runs.csv", "summary.md",
-                                         "summary.png", "shard.json"};
-  prepareOutputDir(c.out, c.existing, outputs, {}, "--overwrite (start again) or --resume");
-
-  const Json config_json = benchJson(c);
-  const std::string config_text = config_json.dump(2) + "\n";
-  const fs::path bench_path = c.out / "bench.json";
-  if (c.existing == ExistingOutput::Resume && fs::exists(bench_path)) {
-    Json old;
-    try {
-      old = Json::parse(readFile(bench_path));
-    } catch (const nlohmann::json::exception& e) {
-      throw Error("'" + bench_path.string() + "' is not valid JSON: " + e.what());
-    }
-    for (auto it = config_json.begin(); it != config_json.end(); ++it) {
-      if (!old.contains(it.key()) || old[it.key()] != it.value())
-        throw Error("--resume: '" + bench_path.string() + "' was made with " + it.key() + " = " +
-                    (old.contains(it.key()) ? old[it.key()].dump() : std::string("(absent)")) +
-                    ", this command has " + it.value().dump() +
-                    "; use the same settings, or --overwrite to start again");
-    }
+/// --resume: the bench.json of the interrupted run must hold the same settings.
+void checkResumedSettings(const fs::path& bench_path, const Json& config_json) {
+  Json old;
+  try {
+    old = Json::parse(readFile(bench_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("'" + bench_path.string() + "' is not valid JSON: " + e.what());
   }
-  writeFileAtomic(bench_path, config_text);
+  for (auto it = config_json.begin(); it != config_json.end(); ++it) {
+    if (!old.contains(it.key()) || old[it.key()] != it.value())
+      throw Error("--resume: '" + bench_path.string() + "' was made with " + it.key() + " = " +
+                  (old.contains(it.key()) ? old[it.key()].dump() : std::string("(absent)")) +
+                  ", this command has " + it.value().dump() +
+                  "; use the same settings, or --overwrite to start again");
+  }
+}
 
-  // The job list, in the order runs.csv lists them.
-  std::vector<SceneJob> jobs;
-  std::vector<JobKey> keys;
+/// The job list of this shard, in the order runs.csv lists them (size, scene, repeat, method).
+void benchJobs(const BenchConfig& c, std::vector<SceneJob>& jobs, std::vector<JobKey>& keys) {
   for (std::size_t ni = 0; ni < c.objects.size(); ++ni)
     for (int s = 0; s < c.scenes; ++s) {
       if (benchShardOf(static_cast<int>(ni), s, c.scenes, c.shard_count) != c.shard_index) continue;
@@ -429,13 +426,13 @@ int runBench(const BenchConfig& c) {
           keys.push_back({n, s, rep, static_cast<int>(m)});
         }
     }
-  std::map<JobKey, std::size_t> index_of;
-  for (std::size_t i = 0; i < keys.size(); ++i) index_of[keys[i]] = i;
+}
 
-  // Finished jobs from an interrupted run.
-  const fs::path journal_path = c.out / "runs.journal";
-  const std::string header = std::string(kJournalMagic) + " config=" + hex8(crc32(config_text));
-  std::vector<std::optional<RunRow>> results(jobs.size());
+/// With --resume, the finished jobs of the journal into `results` (returns how many); then the
+/// journal rewritten with only its good lines, so that appending starts on a clean line.
+std::size_t resumeFromJournal(const BenchConfig& c, const fs::path& journal_path, const std::string& header,
+                              const std::map<JobKey, std::size_t>& index_of,
+                              std::vector<std::optional<RunRow>>& results) {
   std::size_t already = 0;
   if (c.existing == ExistingOutput::Resume) {
     int dropped = 0;
@@ -452,7 +449,6 @@ int runBench(const BenchConfig& c) {
                 << " incomplete line(s) in the journal (an interrupted write); those jobs run "
                    "again\n";
   }
-  // Rewrite the journal with only its good lines, so appending starts on a clean line.
   {
     std::string text = header + "\n";
     for (const auto& r : results)
@@ -462,9 +458,13 @@ int runBench(const BenchConfig& c) {
       }
     writeFileAtomic(journal_path, text);
   }
+  return already;
+}
 
-  // Work units: the unfinished jobs of one scene, so that the scene is generated (and
-  // perceived) once for all its methods and repeats.
+/// Work units: the unfinished jobs of one scene, so that the scene is generated (and
+/// perceived) once for all its methods and repeats.
+std::vector<std::vector<std::size_t>> workUnits(const std::vector<SceneJob>& jobs,
+                                                const std::vector<std::optional<RunRow>>& results) {
   std::vector<std::vector<std::size_t>> todo;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (results[i]) continue;
@@ -474,6 +474,58 @@ int runBench(const BenchConfig& c) {
     else
       todo.push_back({i});
   }
+  return todo;
+}
+
+/// summary.md, summary.png and the terminal table of a whole bench's rows.
+void writeBenchSummaries(const BenchConfig& c, const std::vector<RunRow>& rows, std::size_t already, double wall_s) {
+  SummaryInput in;
+  in.rows = rows;
+  in.sizes = c.objects;
+  in.methods = c.methods;
+  in.perceive = c.perceive;
+  in.preset = c.preset;
+  in.scenes = c.scenes;
+  in.repeats = c.repeats;
+  in.command_line = c.command_line;
+  in.wall_s = already == 0 ? wall_s : NAN;
+  in.jobs = c.jobs;
+  in.host = hostName();
+  writeFileAtomic(c.out / "summary.md", summaryMarkdown(in));
+  writeSummaryImage(c.out / "summary.png", in);
+
+  std::cout << summaryTerminal(in);
+  std::cout << "wrote " << (c.out / "runs.csv").string() << ", summary.md, summary.png ("
+            << rows.size() << " runs, " << readableDuration(wall_s * 1000) << ")\n";
+}
+
+}  // namespace
+
+int runBench(const BenchConfig& c) {
+  checkBenchConfig(c);
+  const std::vector<std::string> outputs{"bench.json", "runs.journal", "runs.csv", "summary.md",
+                                         "summary.png", "shard.json"};
+  prepareOutputDir(c.out, c.existing, outputs, {}, "--overwrite (start again) or --resume");
+
+  const Json config_json = benchJson(c);
+  const std::string config_text = config_json.dump(2) + "\n";
+  const fs::path bench_path = c.out / "bench.json";
+  if (c.existing == ExistingOutput::Resume && fs::exists(bench_path)) checkResumedSettings(bench_path, config_json);
+  writeFileAtomic(bench_path, config_text);
+
+  // The job list, in the order runs.csv lists them.
+  std::vector<SceneJob> jobs;
+  std::vector<JobKey> keys;
+  benchJobs(c, jobs, keys);
+  std::map<JobKey, std::size_t> index_of;
+  for (std::size_t i = 0; i < keys.size(); ++i) index_of[keys[i]] = i;
+
+  // Finished jobs from an interrupted run.
+  const fs::path journal_path = c.out / "runs.journal";
+  const std::string header = std::string(kJournalMagic) + " config=" + hex8(crc32(config_text));
+  std::vector<std::optional<RunRow>> results(jobs.size());
+  const std::size_t already = resumeFromJournal(c, journal_path, header, index_of, results);
+  const std::vector<std::vector<std::size_t>> todo = workUnits(jobs, results);
 
   const auto wall_start = std::chrono::steady_clock::now();
   Journal journal(journal_path);
@@ -556,24 +608,7 @@ int runBench(const BenchConfig& c) {
     return internal_error.load() ? kExitInternalError : kExitOk;
   }
 
-  SummaryInput in;
-  in.rows = rows;
-  in.sizes = c.objects;
-  in.methods = c.methods;
-  in.perceive = c.perceive;
-  in.preset = c.preset;
-  in.scenes = c.scenes;
-  in.repeats = c.repeats;
-  in.command_line = c.command_line;
-  in.wall_s = already == 0 ? wall_s : NAN;
-  in.jobs = c.jobs;
-  in.host = hostName();
-  writeFileAtomic(c.out / "summary.md", summaryMarkdown(in));
-  writeSummaryImage(c.out / "summary.png", in);
-
-  std::cout << summaryTerminal(in);
-  std::cout << "wrote " << (c.out / "runs.csv").string() << ", summary.md, summary.png ("
-            << rows.size() << " runs, " << readableDuration(wall_s * 1000) << ")\n";
+  writeBenchSummaries(c, rows, already, wall_s);
   return internal_error.load() ? kExitInternalError : kExitOk;
 }
 

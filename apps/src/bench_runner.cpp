@@ -642,16 +642,21 @@ std::pair<int, int> parseShard(const std::string& text, const std::string& what)
 
 std::pair<int, int> parseBenchShard(const std::string& text) { return parseShard(text, "--shard"); }
 
-int runBenchMerge(const BenchMergeConfig& mc) {
-  if (mc.shards.empty()) throw Error("bench merge: give the shards' directories");
-  struct Shard {
-    fs::path dir;
-    Json bench;
-    int index = 0;
-    Json info;
-  };
+namespace {
+
+/// One shard's directory, its bench.json and shard.json, and its index I of I/N.
+struct Shard {
+  fs::path dir;
+  Json bench;
+  int index = 0;
+  Json info;
+};
+
+/// The shards of mc.shards, checked: each a shard of the same bench (every setting equal), none
+/// twice, none missing, each finished; `count` is their N.
+std::vector<Shard> readShards(const BenchMergeConfig& mc, int& count) {
   std::vector<Shard> shards;
-  int count = 0;
+  count = 0;
   for (const auto& dir : mc.shards) {
     Shard sh;
     sh.dir = dir;
@@ -700,9 +705,12 @@ int runBenchMerge(const BenchMergeConfig& mc) {
       throw Error("bench merge: shard " + std::to_string(i) + "/" + std::to_string(count) +
                   " is missing (give the directories of all " + std::to_string(count) + " shards)");
 
-  // The settings, from the shards' bench.json.
+  return shards;
+}
+
+/// The bench's settings from a shard's bench.json (`dir` names it in messages).
+BenchConfig mergedSettings(const Json& j, const fs::path& dir) {
   BenchConfig c;
-  const Json& j = shards.front().bench;
   try {
     c.preset = j.at("preset").get<std::string>();
     c.objects = j.at("objects").get<std::vector<int>>();
@@ -712,8 +720,21 @@ int runBenchMerge(const BenchMergeConfig& mc) {
     c.repeats = j.at("repeats").get<int>();
     c.seed_base = j.at("seed_base").get<std::uint64_t>();
   } catch (const nlohmann::json::exception& e) {
-    throw Error("bench merge: " + (shards.front().dir / "bench.json").string() + ": " + e.what());
+    throw Error("bench merge: " + (dir / "bench.json").string() + ": " + e.what());
   }
+  return c;
+}
+
+}  // namespace
+
+int runBenchMerge(const BenchMergeConfig& mc) {
+  if (mc.shards.empty()) throw Error("bench merge: give the shards' directories");
+  int count = 0;
+  const std::vector<Shard> shards = readShards(mc, count);
+
+  // The settings, from the shards' bench.json.
+  const Json& j = shards.front().bench;
+  const BenchConfig c = mergedSettings(j, shards.front().dir);
   std::map<JobKey, std::optional<RunRow>> rows_by_key;
   for (std::size_t ni = 0; ni < c.objects.size(); ++ni)
     for (int s = 0; s < c.scenes; ++s)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "octoclear/world_model/error.h"
+
 namespace octoclear::world_model {
 
 double Shape::footprintRadius() const {
@@ -21,6 +23,14 @@ MovableObject* Scene::findObject(int id) {
     if (o.id == id) return &o;
   return nullptr;
 }
+
+ShapeType shapeTypeFromName(const std::string& name) {
+  if (name == "cylinder") return ShapeType::Cylinder;
+  if (name == "box") return ShapeType::Box;
+  throw Error("unknown shape '" + name + "' (expected cylinder or box)");
+}
+
+std::string shapeTypeName(ShapeType type) { return type == ShapeType::Cylinder ? "cylinder" : "box"; }
 
 std::string tableEdgeName(TableEdge edge) {
   switch (edge) {

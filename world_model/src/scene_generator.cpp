@@ -159,14 +159,6 @@ GeneratorConfig generatorPreset(const std::string& name) {
   throw Error("unknown scene preset '" + name + "' (known presets: " + known + ")");
 }
 
-ShapeType shapeTypeFromName(const std::string& name) {
-  if (name == "cylinder") return ShapeType::Cylinder;
-  if (name == "box") return ShapeType::Box;
-  throw Error("unknown shape '" + name + "' (expected cylinder or box)");
-}
-
-std::string shapeTypeName(ShapeType type) { return type == ShapeType::Cylinder ? "cylinder" : "box"; }
-
 Scene generateScene(const GeneratorConfig& c) {
   if (!(c.touching_fraction == 0.0 && c.stacked_fraction == 0.0)) return generateClutterScene(c);
   checkConfig(c);

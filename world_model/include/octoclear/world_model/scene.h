@@ -16,6 +16,10 @@ namespace octoclear::world_model {
 inline constexpr const char* kSceneFormat = "octoclear.scene/1";
 
 enum class ShapeType { Cylinder, Box };
+/// "cylinder" or "box".
+std::string shapeTypeName(ShapeType type);
+/// Parses "cylinder" / "box" (case-sensitive). Throws octoclear::Error otherwise.
+ShapeType shapeTypeFromName(const std::string& name);
 
 /// An upright primitive. Cylinder: radius_m and height_m (axis along the object's z).
 /// Box: size_x_m, size_y_m (in the object's frame) and height_m.

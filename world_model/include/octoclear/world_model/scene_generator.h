@@ -92,11 +92,6 @@ GeneratorConfig clutterPreset();
 /// errors and determinism as generateScene, which calls it when either fraction is not 0.
 Scene generateClutterScene(const GeneratorConfig& config);
 
-/// Parses "cylinder" / "box" (case-sensitive). Throws octoclear::Error otherwise.
-ShapeType shapeTypeFromName(const std::string& name);
-/// "cylinder" or "box".
-std::string shapeTypeName(ShapeType type);
-
 /// Generates a scene: ids 0..N-1, names "object<id>", z = height / 2 (standing on the table
 /// top), boxes at a random yaw, colours from a household palette; the robot from
 /// defaultRobotPlacement, the camera at the head camera looking at the table centre; the

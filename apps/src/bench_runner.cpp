@@ -477,8 +477,8 @@ std::vector<std::vector<std::size_t>> workUnits(const std::vector<SceneJob>& job
   return todo;
 }
 
-/// summary.md, summary.png and the terminal table of a whole bench's rows.
-void writeBenchSummaries(const BenchConfig& c, const std::vector<RunRow>& rows, std::size_t already, double wall_s) {
+/// The summary's input of a bench's rows: its sizes, methods, scenes and repeats as `c` says.
+SummaryInput summaryInputOf(const BenchConfig& c, const std::vector<RunRow>& rows, const std::string& command_line) {
   SummaryInput in;
   in.rows = rows;
   in.sizes = c.objects;
@@ -487,7 +487,13 @@ void writeBenchSummaries(const BenchConfig& c, const std::vector<RunRow>& rows, 
   in.preset = c.preset;
   in.scenes = c.scenes;
   in.repeats = c.repeats;
-  in.command_line = c.command_line;
+  in.command_line = command_line;
+  return in;
+}
+
+/// summary.md, summary.png and the terminal table of a whole bench's rows.
+void writeBenchSummaries(const BenchConfig& c, const std::vector<RunRow>& rows, std::size_t already, double wall_s) {
+  SummaryInput in = summaryInputOf(c, rows, c.command_line);
   in.wall_s = already == 0 ? wall_s : NAN;
   in.jobs = c.jobs;
   in.host = hostName();
@@ -816,15 +822,7 @@ int runBenchMerge(const BenchMergeConfig& mc) {
   for (const auto& r : rows) csv += joinCsv(rowFields(r)) + "\n";
   writeFileAtomic(mc.out / "runs.csv", csv);
 
-  SummaryInput in;
-  in.rows = rows;
-  in.sizes = c.objects;
-  in.methods = c.methods;
-  in.perceive = c.perceive;
-  in.preset = c.preset;
-  in.scenes = c.scenes;
-  in.repeats = c.repeats;
-  in.command_line = mc.command_line;
+  SummaryInput in = summaryInputOf(c, rows, mc.command_line);
   for (const auto& sh : shards)
     if (sh.index == 1 && sh.info.contains("command") && sh.info["command"].is_string())
       in.command_line += "` of `" + sh.info["command"].get<std::string>();

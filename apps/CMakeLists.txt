@@ -1,10 +1,20 @@
 # apps: the octoclear command line; the only place that knows files, flags and exit codes.
+# apps core (src/core/): the parts of the command line that are pure enough to unit-test on
+# their own (the bench's bootstrap statistics, the --out directory); linked into the commands'
+# module and by the apps unit tests, not installed.
+file(GLOB APPS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
+add_library(octoclear_apps_core STATIC ${APPS_CORE_SOURCES})
+target_include_directories(octoclear_apps_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(octoclear_apps_core PUBLIC octoclear::world_model)
+set_target_properties(octoclear_apps_core PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into a module
+
 # Two parts, so that a process loads the heavy libraries (OMPL, FCL, OpenCV, PCL, ...) only when
 # it runs a command: the executable `octoclear` (launcher/) answers `--version` itself and
 # otherwise loads liboctoclear_cli.so, every command (src/), with dlopen and runs it.
 file(GLOB_RECURSE APPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER APPS_SOURCES EXCLUDE REGEX "/src/core/")
 add_library(octoclear_cli MODULE ${APPS_SOURCES})
-target_link_libraries(octoclear_cli PRIVATE
+target_link_libraries(octoclear_cli PRIVATE octoclear_apps_core
   octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp
   CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   opencv_core opencv_imgproc)

@@ -58,6 +58,9 @@ add_test(NAME bad_input_catalogue
           ${OCTOCLEAR_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/catalogue)
 set_tests_properties(bad_input_catalogue PROPERTIES LABELS integration TIMEOUT 600)
 
+# The apps unit tests test the apps core (apps/src/core/) on its own.
+target_link_libraries(octoclear_apps_unit_tests PRIVATE octoclear_apps_core)
+
 if(OCTOCLEAR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -213,6 +213,9 @@ struct BasePlanResult {
   bool time_capped = false;          ///< the wall-clock safety cap ended the call (result may vary)
 };
 
+class PlaceSearch;
+class ReachSearch;
+
 /// Plans on a CollisionWorld; keeps no state between calls except scratch buffers, so the
 /// world may be changed freely between calls. Not thread-safe (one planner per thread).
 class MotionPlanner {
@@ -251,6 +254,9 @@ class MotionPlanner {
   static std::vector<std::string> plannerNames();
 
  private:
+  friend class PlaceSearch;  // the stages of place() and reach() (planner.cpp)
+  friend class ReachSearch;
+
   /// One arm plan from `start` to `goal` under `config` (the planner's own configuration is
   /// restored after), its work added to `result`'s motion_planner_calls, validity_checks and
   /// time_capped (a ReachResult or a PlaceResult).
@@ -260,6 +266,10 @@ class MotionPlanner {
   /// The joint waypoints of planLinear's straight TCP line (arm kinematics only: IK from each
   /// waypoint to the next, no jumps); false when the line leaves the arm's reach or limits.
   bool followLine(const JointVector& q_start, const Pose& X_WT_end, std::vector<JointVector>& waypoints) const;
+  /// planArm's free goals (the given ones and the IK solution of goal_pose_W) into `goals`; the
+  /// status when there is none to plan to (NoIk, GoalInCollision). Throws for a wrong size.
+  std::optional<PlanStatus> armGoals(const ArmPlanRequest& request, const CheckOptions& opts,
+                                     std::vector<JointVector>& goals) const;
 
   CollisionWorld& world_;
   PlannerConfig config_;

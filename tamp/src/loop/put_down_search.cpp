@@ -5,6 +5,7 @@
 
 #include "loop/ngr.h"
 #include "loop/put_down_policy.h"
+#include "octoclear/tamp/plan_rules.h"
 
 namespace octoclear::tamp::loop {
 namespace {
@@ -28,11 +29,24 @@ std::vector<PutDownCandidate> goalCandidates(LoopState& s, int id, PutDownRecord
   const GoalRegion& g = *s.cfg.goal_region;
   const double z = 0.5 * s.scene.findObject(id)->shape.height_m;
   const double yaw = yawOf(s.world.X_WO.at(id));
+  // The grid lies inside the region by the validator's position tolerance: the object ends
+  // where the arm really leaves it (IK's residual included), up to that far from the spot, so
+  // a spot on the region's edge could leave it just outside.
+  const double inset = plan_rules::Tolerances{}.position_tolerance_m;
+  Vec2 lo = g.min_W, hi = g.max_W;
+  for (int k = 0; k < 2; ++k) {
+    if (hi[k] - lo[k] > 2.0 * inset) {
+      lo[k] += inset;
+      hi[k] -= inset;
+    } else {
+      lo[k] = hi[k] = 0.5 * (lo[k] + hi[k]);
+    }
+  }
   for (int level = 0; level <= s.cfg.grid_refinements && cands.empty(); ++level) {
     const int n = 4 << level;
     for (int i = 0; i <= n; ++i)
       for (int j = 0; j <= n; ++j) {
-        const Vec2 p = g.min_W + Vec2((g.max_W.x() - g.min_W.x()) * j / n, (g.max_W.y() - g.min_W.y()) * i / n);
+        const Vec2 p = lo + Vec2((hi.x() - lo.x()) * j / n, (hi.y() - lo.y()) * i / n);
         const Pose X = poseFromXYZYaw(p.x(), p.y(), z, yaw);
         rec.considered_W.push_back(p);
         if (!placementFree(s.scene, s.world, id, X, 0.005, s.cfg.placement_gap_m)) continue;

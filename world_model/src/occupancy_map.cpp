@@ -505,10 +505,9 @@ void OccupancyMap::save(const std::filesystem::path& path) const {
   bt << "size " << tree_->size() << "\n";
   bt << "res " << tree_->getResolution() << "\n";
   bt << "data\n";
-  {
-    MuteStdout mute;
-    tree_->writeBinaryData(bt);
-  }
+  // The node bits as writeBinaryData writes them, without its progress line (printed with
+  // fprintf, which no stream redirection mutes, where the library's own copy of it is used).
+  if (tree_->getRoot()) tree_->writeBinaryNode(bt, tree_->getRoot());
   if (!bt) throw Error("cannot serialise the OctoMap for " + path.string());
   writeFileAtomic(path, bt.str());
   std::string text;

@@ -86,6 +86,18 @@ TEST(PerceptionCli, NoPicturesWritesTheSameOtherOutputsAndRemovesAnOldPicture) {
     EXPECT_EQ(slurp(dir / "a" / f), slurp(dir / "b" / f)) << f;
 }
 
+TEST(PerceptionCli, PerceivePrintsNothingOnStderrWhenAllGoesWell) {
+  // Library code must not print: OctoMap's writer reports its progress on stderr.
+  const auto dir = test::scratchDir("perception_cli_quiet");
+  world_model::saveCloud(dir / "cloud.pcd", test::render(test::threeObjectScene(), true));
+  const std::string cmd = test::octoclearBinary().string() + " perceive --cloud " + (dir / "cloud.pcd").string() +
+                          " --out " + (dir / "out").string() + " > " + (dir / "out.txt").string() + " 2> " +
+                          (dir / "err.txt").string();
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << slurp(dir / "err.txt");
+  EXPECT_EQ(slurp(dir / "err.txt"), "");
+}
+
 TEST(PerceptionCli, BadInputsGetExitCodeTwoWithAMessage) {
   const auto dir = test::scratchDir("perception_cli_bad");
   EXPECT_EQ(run("perceive --cloud " + (dir / "missing.pcd").string() + " --out " + (dir / "o").string(), dir / "l1"), 2);

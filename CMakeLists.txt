@@ -35,6 +35,17 @@ include(OctoclearDependencies)
 file(RELATIVE_PATH OCTOCLEAR_PLUGIN_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/octoclear)
 get_filename_component(OCTOCLEAR_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/apps/${OCTOCLEAR_PLUGIN_RELATIVE_DIR} ABSOLUTE)
 set(OCTOCLEAR_PLUGIN_INSTALL_SUBDIR ${CMAKE_INSTALL_LIBDIR}/octoclear)
+# Links such a module: only the symbols of `exports_map` exported (every other reference binds
+# inside the module), no undefined symbol left (except under the sanitizers, whose runtime
+# resolves them), written to the plugin folder.
+function(octoclear_link_loaded_module target exports_map)
+  target_link_options(${target} PRIVATE LINKER:--version-script=${exports_map})
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${exports_map})
+  if(NOT OCTOCLEAR_SANITIZE)
+    target_link_options(${target} PRIVATE LINKER:--no-undefined)
+  endif()
+  set_target_properties(${target} PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${OCTOCLEAR_PLUGIN_BUILD_DIR})
+endfunction()
 
 set(OCTOCLEAR_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(OCTOCLEAR_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/datasets)

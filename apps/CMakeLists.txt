@@ -23,14 +23,8 @@ target_compile_definitions(octoclear_cli PRIVATE
   OCTOCLEAR_DATASETS_DIR="${OCTOCLEAR_DATASETS_DIR}")
 # One exported symbol (octoclear_main): every other reference binds inside the module, as in an
 # executable, so loading it costs no symbol lookups for octoclear's own code.
-target_link_options(octoclear_cli PRIVATE
-  LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/launcher/cli_exports.map)
-set_property(TARGET octoclear_cli APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/launcher/cli_exports.map)
-if(NOT OCTOCLEAR_SANITIZE)
-  target_link_options(octoclear_cli PRIVATE LINKER:--no-undefined)
-endif()
-set_target_properties(octoclear_cli PROPERTIES
-  PREFIX "lib" OUTPUT_NAME octoclear_cli LIBRARY_OUTPUT_DIRECTORY ${OCTOCLEAR_PLUGIN_BUILD_DIR})
+octoclear_link_loaded_module(octoclear_cli ${CMAKE_CURRENT_SOURCE_DIR}/launcher/cli_exports.map)
+set_target_properties(octoclear_cli PROPERTIES OUTPUT_NAME octoclear_cli)
 # An installed octoclear (bin/) finds its robots in ../share/octoclear (cmake/OctoclearInstall.cmake).
 set_property(SOURCE src/motion_factory.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   OCTOCLEAR_INSTALLED_DATA_DIR_FROM_BIN="../${CMAKE_INSTALL_DATADIR}/octoclear")

@@ -24,14 +24,8 @@ target_compile_definitions(octoclear_bag_ros1 PRIVATE OCTOCLEAR_VERSION="${PROJE
 set_target_properties(octoclear_bag_ros1 PROPERTIES
   PREFIX "lib" OUTPUT_NAME octoclear_bag_ros1
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_options(octoclear_bag_ros1 PRIVATE
-  LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/bag_ros1_plugin/exports.map)
-set_property(TARGET octoclear_bag_ros1 APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bag_ros1_plugin/exports.map)
-if(NOT OCTOCLEAR_SANITIZE)
-  target_link_options(octoclear_bag_ros1 PRIVATE LINKER:--no-undefined)
-endif()
-# Where it lives (OCTOCLEAR_PLUGIN_* in the top-level CMakeLists.txt).
-set_target_properties(octoclear_bag_ros1 PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OCTOCLEAR_PLUGIN_BUILD_DIR})
+# Where it lives and how it links: octoclear_link_loaded_module in the top-level CMakeLists.txt.
+octoclear_link_loaded_module(octoclear_bag_ros1 ${CMAKE_CURRENT_SOURCE_DIR}/bag_ros1_plugin/exports.map)
 target_compile_definitions(octoclear_world_model PRIVATE
   OCTOCLEAR_PLUGIN_RELATIVE_DIR="${OCTOCLEAR_PLUGIN_RELATIVE_DIR}"
   OCTOCLEAR_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/octoclear"

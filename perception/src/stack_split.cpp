@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace octoclear::perception::detail {
 namespace {
@@ -82,26 +83,43 @@ double maxDiff(const Outline& a, const Outline& b) {
   return m;
 }
 
+/// A segment as the sensor sees it: its points' heights, its centroid (top view), its top (the
+/// heights' 98th percentile) and the view frame there (v from the sensor through the centroid,
+/// l to v's left); nullopt when the sensor stands above the centroid.
+struct SegmentView {
+  std::vector<double> z;
+  Vec2 c;
+  double top;
+  Vec2 v, l;
+};
+
+std::optional<SegmentView> segmentView(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W) {
+  SegmentView out;
+  out.z.reserve(pts.size());
+  out.c = Vec2::Zero();
+  for (const auto& s : pts) {
+    out.z.push_back(s.p_W.z());
+    out.c += s.p_W.head<2>();
+  }
+  out.c /= static_cast<double>(pts.size());
+  std::vector<double> zs = out.z;
+  out.top = quantile(zs, 0.98);
+  out.v = out.c - sensor_xy_W;
+  if (out.v.norm() < 1e-6) return std::nullopt;
+  out.v.normalize();
+  out.l = Vec2(-out.v.y(), out.v.x());
+  return out;
+}
+
 }  // namespace
 
 std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
                                          const OccludedBeside& occluded_beside, const StackSplitConfig& cfg) {
   std::vector<bool> upper(pts.size(), false);
   if (cfg.min_step_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return upper;
-  std::vector<double> z;
-  z.reserve(pts.size());
-  Vec2 c = Vec2::Zero();
-  for (const auto& s : pts) {
-    z.push_back(s.p_W.z());
-    c += s.p_W.head<2>();
-  }
-  c /= static_cast<double>(pts.size());
-  std::vector<double> zs = z;
-  const double top = quantile(zs, 0.98);
-  Vec2 v = c - sensor_xy_W;
-  if (v.norm() < 1e-6) return upper;
-  v.normalize();
-  const Vec2 l(-v.y(), v.x());
+  const std::optional<SegmentView> view = segmentView(pts, sensor_xy_W);
+  if (!view) return upper;
+  const auto& [z, c, top, v, l] = *view;
   std::vector<Side> sides;
   for (const auto& s : pts) {
     if (std::abs(s.nz_W) > 0.5) continue;  // tops and other faces seen from above
@@ -179,20 +197,9 @@ std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, cons
                                         const NeighbourSplitConfig& cfg) {
   std::vector<bool> shorter(pts.size(), false);
   if (cfg.min_extent_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return shorter;
-  std::vector<double> z;
-  z.reserve(pts.size());
-  Vec2 c = Vec2::Zero();
-  for (const auto& s : pts) {
-    z.push_back(s.p_W.z());
-    c += s.p_W.head<2>();
-  }
-  c /= static_cast<double>(pts.size());
-  std::vector<double> zs = z;
-  const double top = quantile(zs, 0.98);
-  Vec2 v = c - sensor_xy_W;
-  if (v.norm() < 1e-6) return shorter;
-  v.normalize();
-  const Vec2 l(-v.y(), v.x());
+  const std::optional<SegmentView> view = segmentView(pts, sensor_xy_W);
+  if (!view) return shorter;
+  const auto& [z, c, top, v, l] = *view;
   std::vector<Side> sides;
   std::vector<double> u_all(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {

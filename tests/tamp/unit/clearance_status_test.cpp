@@ -253,28 +253,19 @@ TEST(ClearanceLoop, GoalRegionPutsTheTargetThere) {
   ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
   EXPECT_EQ(r.actions.back().name, "PUTDOWNGENERAL");
   EXPECT_EQ(r.actions.back().object_id, 1);
-  PointArmMotion g(s);
-  ValidatorConfig vc;
-  vc.goal_region = &*cfg.goal_region;
-  const auto rep = validatePlan(s, planFromJson(planToJson(r)), g, vc);
-  EXPECT_TRUE(rep.valid) << rep.summary();
-}
-
-TEST(ClearanceLoop, GoalRegionSpotsLieInsideByThePositionTolerance) {
-  // Where the robot really leaves the target may be up to the validator's position tolerance
-  // from the spot (IK's residual): a spot on the region's edge could leave it just outside.
-  const auto s = test::oneBlockerScene();
-  PointArmMotion m(s);
-  TampConfig cfg;
-  cfg.goal_region = GoalRegion{Vec2(-0.5, -0.3), Vec2(-0.3, -0.1)};
-  const PlanResult r = run(s, m, cfg);
-  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  // Where the robot really lets go may be up to the validator's position tolerance from the
+  // spot (IK's residual): the spot lies inside the region by that much.
   const double tol = plan_rules::Tolerances{}.position_tolerance_m;
   const Vec3 p = r.actions.back().X_WO_put.translation();
   EXPECT_GE(p.x(), -0.5 + tol - 1e-12);
   EXPECT_LE(p.x(), -0.3 - tol + 1e-12);
   EXPECT_GE(p.y(), -0.3 + tol - 1e-12);
   EXPECT_LE(p.y(), -0.1 - tol + 1e-12);
+  PointArmMotion g(s);
+  ValidatorConfig vc;
+  vc.goal_region = &*cfg.goal_region;
+  const auto rep = validatePlan(s, planFromJson(planToJson(r)), g, vc);
+  EXPECT_TRUE(rep.valid) << rep.summary();
 }
 
 }  // namespace

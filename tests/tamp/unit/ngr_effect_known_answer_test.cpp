@@ -1,4 +1,4 @@
-// The paper's effect in one scene (issue 15, known answer 6a): target-only NGR (dogar) puts an
+// The paper's effect in one scene, as a known answer: target-only NGR (dogar) puts an
 // obstacle down on the path of another obstacle still to be moved, the full NGR (ngr) does not.
 //
 // With the plain point arm every path fans out straight from one ready point, so the path to a

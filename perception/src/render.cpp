@@ -25,64 +25,64 @@ cv::Scalar objectColor(int id) {
   return cv::Scalar(c[0], c[1], c[2]);
 }
 
-}  // namespace
-
-void writePerceptionImage(const std::filesystem::path& path, const world_model::PointCloud& cloud,
-                          const PerceptionResult& result) {
-  const int W = 640, H = 480;
-  cv::Mat cam(H, W, CV_8UC3, cv::Scalar(40, 40, 40));
-  cv::Mat label_img(H, W, CV_32S, cv::Scalar(0));
-  const auto& info = *result.scene.perception;
-  const bool organized = cloud.isOrganized() && cloud.points.size() == static_cast<std::size_t>(cloud.width) * cloud.height;
-  if (organized) {
-    const double sx = static_cast<double>(W) / cloud.width, sy = static_cast<double>(H) / cloud.height;
-    for (int v = 0; v < H; ++v) {
-      for (int u = 0; u < W; ++u) {
-        const std::uint32_t cu = std::min<std::uint32_t>(cloud.width - 1, static_cast<std::uint32_t>(u / sx));
-        const std::uint32_t cv_ = std::min<std::uint32_t>(cloud.height - 1, static_cast<std::uint32_t>(v / sy));
-        const std::size_t i = static_cast<std::size_t>(cv_) * cloud.width + cu;
-        const auto& p = cloud.points[i];
-        if (!p.isFinite()) continue;
-        if (cloud.has_color) {
-          cam.at<cv::Vec3b>(v, u) = cv::Vec3b(p.b, p.g, p.r);
-        } else {
-          cam.at<cv::Vec3b>(v, u) = cv::Vec3b(150, 150, 150);
-        }
-        label_img.at<int>(v, u) = result.labels[i];
-      }
-    }
-  } else {
-    // A virtual pinhole at the sensor, looking at the table centre.
-    const Pose X_SW = info.X_WS.inverse();
-    Vec3 eye = info.X_WS * Vec3(cloud.sensor_pose.translation());
-    Vec3 target = Vec3::Zero();
-    if ((eye - target).norm() < 1e-6) eye = Vec3(0, -1.5, 1.0);
-    const Vec3 f = (target - eye).normalized();
-    Vec3 r = f.cross(Vec3::UnitZ());
-    if (r.norm() < 1e-6) r = Vec3::UnitX();
-    r.normalize();
-    const Vec3 d = f.cross(r);
-    std::vector<double> depth(W * H, 1e30);
-    (void)X_SW;
-    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+// The camera view of an organized cloud, pixel by pixel (scaled to the image), and its labels.
+void drawOrganized(const world_model::PointCloud& cloud, const PerceptionResult& result, cv::Mat& cam,
+                   cv::Mat& label_img) {
+  const int W = cam.cols, H = cam.rows;
+  const double sx = static_cast<double>(W) / cloud.width, sy = static_cast<double>(H) / cloud.height;
+  for (int v = 0; v < H; ++v) {
+    for (int u = 0; u < W; ++u) {
+      const std::uint32_t cu = std::min<std::uint32_t>(cloud.width - 1, static_cast<std::uint32_t>(u / sx));
+      const std::uint32_t cv_ = std::min<std::uint32_t>(cloud.height - 1, static_cast<std::uint32_t>(v / sy));
+      const std::size_t i = static_cast<std::size_t>(cv_) * cloud.width + cu;
       const auto& p = cloud.points[i];
       if (!p.isFinite()) continue;
-      const Vec3 w = info.X_WS * Vec3(p.x, p.y, p.z) - eye;
-      const double z = w.dot(f);
-      if (z < 0.05) continue;
-      const int u = static_cast<int>(std::lround(525.0 * w.dot(r) / z + 319.5));
-      const int v = static_cast<int>(std::lround(525.0 * w.dot(d) / z + 239.5));
-      for (int dv = 0; dv < 3; ++dv)
-        for (int du = 0; du < 3; ++du) {
-          const int uu = u + du - 1, vv = v + dv - 1;
-          if (uu < 0 || vv < 0 || uu >= W || vv >= H || depth[vv * W + uu] <= z) continue;
-          depth[vv * W + uu] = z;
-          cam.at<cv::Vec3b>(vv, uu) = cloud.has_color ? cv::Vec3b(p.b, p.g, p.r) : cv::Vec3b(150, 150, 150);
-          label_img.at<int>(vv, uu) = result.labels[i];
-        }
+      if (cloud.has_color) {
+        cam.at<cv::Vec3b>(v, u) = cv::Vec3b(p.b, p.g, p.r);
+      } else {
+        cam.at<cv::Vec3b>(v, u) = cv::Vec3b(150, 150, 150);
+      }
+      label_img.at<int>(v, u) = result.labels[i];
     }
   }
-  // Tint the table, outline and number the objects.
+}
+
+// The camera view of any cloud: a virtual pinhole at the sensor, looking at the table centre.
+void drawProjected(const world_model::PointCloud& cloud, const PerceptionResult& result, cv::Mat& cam,
+                   cv::Mat& label_img) {
+  const int W = cam.cols, H = cam.rows;
+  const auto& info = *result.scene.perception;
+  Vec3 eye = info.X_WS * Vec3(cloud.sensor_pose.translation());
+  Vec3 target = Vec3::Zero();
+  if ((eye - target).norm() < 1e-6) eye = Vec3(0, -1.5, 1.0);
+  const Vec3 f = (target - eye).normalized();
+  Vec3 r = f.cross(Vec3::UnitZ());
+  if (r.norm() < 1e-6) r = Vec3::UnitX();
+  r.normalize();
+  const Vec3 d = f.cross(r);
+  std::vector<double> depth(W * H, 1e30);
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const auto& p = cloud.points[i];
+    if (!p.isFinite()) continue;
+    const Vec3 w = info.X_WS * Vec3(p.x, p.y, p.z) - eye;
+    const double z = w.dot(f);
+    if (z < 0.05) continue;
+    const int u = static_cast<int>(std::lround(525.0 * w.dot(r) / z + 319.5));
+    const int v = static_cast<int>(std::lround(525.0 * w.dot(d) / z + 239.5));
+    for (int dv = 0; dv < 3; ++dv)
+      for (int du = 0; du < 3; ++du) {
+        const int uu = u + du - 1, vv = v + dv - 1;
+        if (uu < 0 || vv < 0 || uu >= W || vv >= H || depth[vv * W + uu] <= z) continue;
+        depth[vv * W + uu] = z;
+        cam.at<cv::Vec3b>(vv, uu) = cloud.has_color ? cv::Vec3b(p.b, p.g, p.r) : cv::Vec3b(150, 150, 150);
+        label_img.at<int>(vv, uu) = result.labels[i];
+      }
+  }
+}
+
+// Tints the table, outlines it, and outlines and numbers the objects.
+void outlineLabels(const PerceptionResult& result, const cv::Mat& label_img, cv::Mat& cam) {
+  const int W = cam.cols, H = cam.rows;
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u)
       if (label_img.at<int>(v, u) == 1) {
@@ -129,19 +129,12 @@ void writePerceptionImage(const std::filesystem::path& path, const world_model::
     cv::putText(cam, std::to_string(o.id), c, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3);
     cv::putText(cam, std::to_string(o.id), c, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1);
   }
-  cv::putText(cam, std::string("camera view: ") + toString(result.status) + ", " +
-                       std::to_string(result.scene.objects.size()) + " objects",
-              cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1);
+}
 
-  // Top view of the table (W, x right, y up).
-  cv::Mat top(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+// The table, its support polygon and its walls on the top view.
+template <typename Px>
+void drawTable(const PerceptionResult& result, const Px& px, cv::Mat& top) {
   const auto& t = result.scene.table;
-  const double L = std::max(0.2, t.length_m), Wd = std::max(0.2, t.width_m);
-  const double scale = std::min((W - 60) / L, (H - 80) / (Wd + 2 * 0.0));
-  auto px = [&](double x, double y) {
-    return cv::Point(static_cast<int>(std::lround(W / 2 + x * scale)),
-                     static_cast<int>(std::lround(H / 2 + 10 - y * scale)));
-  };
   cv::rectangle(top, px(-t.length_m / 2, t.width_m / 2), px(t.length_m / 2, -t.width_m / 2),
                 cv::Scalar(200, 200, 200), cv::FILLED);
   if (t.support_polygon_W.size() >= 3) {
@@ -157,6 +150,14 @@ void writePerceptionImage(const std::filesystem::path& path, const world_model::
     const Vec2 a = half * out - half_along * along, b = (half + th) * out + half_along * along;
     cv::rectangle(top, px(a.x(), a.y()), px(b.x(), b.y()), cv::Scalar(70, 70, 70), cv::FILLED);
   }
+}
+
+// The object points (every third), the fitted shapes and the robot base on the top view.
+template <typename Px>
+void drawObjects(const world_model::PointCloud& cloud, const PerceptionResult& result, const Px& px, double scale,
+                 cv::Mat& top) {
+  const int W = top.cols, H = top.rows;
+  const auto& info = *result.scene.perception;
   // Object points, then shapes.
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (result.labels[i] < 2 || i % 3 != 0) continue;
@@ -191,6 +192,38 @@ void writePerceptionImage(const std::filesystem::path& path, const world_model::
   const cv::Point bp = px(b.x, b.y);
   cv::circle(top, bp, 6, cv::Scalar(200, 0, 0), 2);
   cv::line(top, bp, px(b.x + 0.15 * std::cos(b.yaw), b.y + 0.15 * std::sin(b.yaw)), cv::Scalar(200, 0, 0), 2);
+}
+
+}  // namespace
+
+void writePerceptionImage(const std::filesystem::path& path, const world_model::PointCloud& cloud,
+                          const PerceptionResult& result) {
+  const int W = 640, H = 480;
+  cv::Mat cam(H, W, CV_8UC3, cv::Scalar(40, 40, 40));
+  cv::Mat label_img(H, W, CV_32S, cv::Scalar(0));
+  const auto& info = *result.scene.perception;
+  const bool organized = cloud.isOrganized() && cloud.points.size() == static_cast<std::size_t>(cloud.width) * cloud.height;
+  if (organized) {
+    drawOrganized(cloud, result, cam, label_img);
+  } else {
+    drawProjected(cloud, result, cam, label_img);
+  }
+  outlineLabels(result, label_img, cam);
+  cv::putText(cam, std::string("camera view: ") + toString(result.status) + ", " +
+                       std::to_string(result.scene.objects.size()) + " objects",
+              cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1);
+
+  // Top view of the table (W, x right, y up).
+  cv::Mat top(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const auto& t = result.scene.table;
+  const double L = std::max(0.2, t.length_m), Wd = std::max(0.2, t.width_m);
+  const double scale = std::min((W - 60) / L, (H - 80) / (Wd + 2 * 0.0));
+  auto px = [&](double x, double y) {
+    return cv::Point(static_cast<int>(std::lround(W / 2 + x * scale)),
+                     static_cast<int>(std::lround(H / 2 + 10 - y * scale)));
+  };
+  drawTable(result, px, top);
+  drawObjects(cloud, result, px, scale, top);
   char caption[160];
   std::snprintf(caption, sizeof caption, "top view (W): table %.2f x %.2f m, height %.2f m, unknown %.0f%%%s",
                 t.length_m, t.width_m, t.height_m, 100.0 * info.unknown_fraction,

@@ -130,6 +130,12 @@ struct CollisionWorld::Impl {
   /// pair not disabled, arm-arm pairs once), found once when the robot is set.
   std::vector<std::vector<int>> self_pairs;
   std::vector<int> arm_joint_order;  // joints whose child is an arm link, in topo order
+  /// Per entry of arm_joint_order: the index of its value in the arm's joint vector, or -1
+  /// when the joint is not an arm joint (its value comes from `variables`).
+  std::vector<int> arm_joint_slot;
+  /// The robot parts on arm links (their poses follow q); the other parts' poses and boxes
+  /// depend on the base and the variables only and are set by updateFixedPoses.
+  std::vector<int> arm_prims;
   std::vector<ObjEntry> objects;     // sorted by id
   std::optional<HeldObject> held;
   Prim held_prim;
@@ -149,6 +155,7 @@ struct CollisionWorld::Impl {
   mutable std::vector<Aabb> aabbs;
   mutable std::vector<const ObjEntry*> checked;  // scratch of run(): the objects not ignored
   mutable std::vector<int> ignore_sorted;        // scratch of run()
+  mutable std::vector<const ObjEntry*> near_arm;  // scratch of run(): checked objects that may touch the arm
 
   void rebuildTable() {
     const double L = table.length_m, Wd = table.width_m, H = table.height_m, T = table.thickness_m;
@@ -180,6 +187,14 @@ struct CollisionWorld::Impl {
   void updateFixedPoses() {
     X_WB = RobotModel::baseToWorld(base, -table.height_m);
     robot->linkPoses(X_WB, variables, X_WL_fixed);
+    // computePoses rewrites only the arm links and the arm parts: everything else is set here.
+    X_WL = X_WL_fixed;
+    X_WG.resize(robot_prims.size());
+    aabbs.resize(robot_prims.size());
+    for (size_t i = 0; i < robot_prims.size(); ++i) {
+      X_WG[i] = X_WL[robot_prims[i].link] * robot_prims[i].X_LG;
+      aabbs[i] = detail::aabbOf(robot_prims[i].prim, X_WG[i]);
+    }
   }
 
   void computePoses(const JointVector& q) const {
@@ -187,16 +202,15 @@ struct CollisionWorld::Impl {
     if (q.size() != r.armDof())
       throw Error("arm joint vector: expected " + std::to_string(r.armDof()) + " values, got " +
                   std::to_string(q.size()));
-    X_WL = X_WL_fixed;
+    // X_WL holds the fixed poses of the links off the arm (updateFixedPoses); every arm link
+    // is rewritten below, parents first.
     const auto& joints = r.joints();
-    const auto& arm_joints = r.armJoints();
-    for (int ji : arm_joint_order) {
-      const JointInfo& j = joints[ji];
+    for (size_t n = 0; n < arm_joint_order.size(); ++n) {
+      const JointInfo& j = joints[arm_joint_order[n]];
       Pose X = X_WL[j.parent_link] * j.X_PJ;
       if (j.type != JointType::Fixed) {
-        double v = variables[j.variable];
-        auto it = std::find(arm_joints.begin(), arm_joints.end(), ji);
-        if (it != arm_joints.end()) v = q[it - arm_joints.begin()];
+        const int slot = arm_joint_slot[n];
+        const double v = slot >= 0 ? q[slot] : variables[j.variable];
         if (j.type == JointType::Prismatic) {
           Pose M = Pose::Identity();
           M.translation() = j.axis_J * v;
@@ -207,9 +221,7 @@ struct CollisionWorld::Impl {
       }
       X_WL[j.child_link] = X;
     }
-    X_WG.resize(robot_prims.size());
-    aabbs.resize(robot_prims.size());
-    for (size_t i = 0; i < robot_prims.size(); ++i) {
+    for (int i : arm_prims) {
       X_WG[i] = X_WL[robot_prims[i].link] * robot_prims[i].X_LG;
       aabbs[i] = detail::aabbOf(robot_prims[i].prim, X_WG[i]);
     }
@@ -244,6 +256,22 @@ struct CollisionWorld::Impl {
   bool run(const CheckOptions& o, CollisionReport* rep) const {
     const bool first = o.first_only || rep == nullptr;
     const std::vector<const ObjEntry*>& objs = checkedObjects(o);
+    // The objects whose box overlaps the box around every arm part, found once per check: an
+    // object outside it overlaps no part's box, so no part touches it (a shadow is tested anyway).
+    near_arm.clear();
+    if (!objs.empty()) {
+      Aabb arm_box;
+      bool first_part = true;
+      for (size_t i = 0; i < robot_prims.size(); ++i) {
+        if (!robot_prims[i].arm) continue;
+        arm_box.lo = first_part ? aabbs[i].lo : arm_box.lo.cwiseMin(aabbs[i].lo);
+        arm_box.hi = first_part ? aabbs[i].hi : arm_box.hi.cwiseMax(aabbs[i].hi);
+        first_part = false;
+      }
+      const bool bounded = !first_part && !arm_box.lo.hasNaN() && !arm_box.hi.hasNaN();
+      for (const ObjEntry* e : objs)
+        if (!bounded || e->shadow || arm_box.overlaps(e->aabb)) near_arm.push_back(e);
+    }
     bool hit = false;
     auto record_obj = [&](int id) {
       if (rep && std::find(rep->object_ids.begin(), rep->object_ids.end(), id) == rep->object_ids.end())
@@ -281,7 +309,7 @@ struct CollisionWorld::Impl {
           }
         }
       }
-      for (const ObjEntry* e : objs) {
+      for (const ObjEntry* e : near_arm) {
         if (rep && std::find(rep->object_ids.begin(), rep->object_ids.end(), e->object.id) != rep->object_ids.end())
           continue;
         if (e->touches(rp.prim, X_WG[i], a)) {
@@ -416,6 +444,13 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> robot, const wo
   }
   for (size_t ji = 0; ji < m.robot->joints().size(); ++ji)
     if (links[m.robot->joints()[ji].child_link].in_arm) m.arm_joint_order.push_back(static_cast<int>(ji));
+  const auto& arm_joints = m.robot->armJoints();
+  for (int ji : m.arm_joint_order) {
+    const auto it = std::find(arm_joints.begin(), arm_joints.end(), ji);
+    m.arm_joint_slot.push_back(it != arm_joints.end() ? static_cast<int>(it - arm_joints.begin()) : -1);
+  }
+  for (size_t i = 0; i < m.robot_prims.size(); ++i)
+    if (links[m.robot_prims[i].link].in_arm) m.arm_prims.push_back(static_cast<int>(i));
   m.updateFixedPoses();
 }
 

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <functional>
 #include <tuple>
+#include <unordered_map>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -310,12 +311,43 @@ void MotionPlanner::setConfig(const PlannerConfig& config) {
   config_ = config;
 }
 
+/// IkStarts per (robot, target in the arm base frame, seed configuration, IK settings), keyed
+/// by their exact bits: the same question gets the same starts, so the same answer for the
+/// same filter. Emptied when it grows large (asking again solves again: same answer).
+struct MotionPlanner::IkMemo {
+  static constexpr std::size_t kMaxEntries = 4096;
+  std::unordered_map<std::string, std::unique_ptr<IkStarts>> starts;
+
+  IkStarts& get(const RobotModel& robot, const Pose& X_AT, const JointVector& q_seed, const IkConfig& c) {
+    std::string key;
+    auto put = [&key](const void* p, std::size_t n) { key.append(static_cast<const char*>(p), n); };
+    const RobotModel* r = &robot;
+    put(&r, sizeof r);
+    put(X_AT.matrix().data(), 16 * sizeof(double));
+    const Eigen::Index n = q_seed.size();
+    put(&n, sizeof n);
+    put(q_seed.data(), static_cast<std::size_t>(n) * sizeof(double));
+    put(&c.max_restarts, sizeof c.max_restarts);
+    put(&c.max_iterations, sizeof c.max_iterations);
+    put(&c.position_tolerance_m, sizeof c.position_tolerance_m);
+    put(&c.orientation_tolerance_rad, sizeof c.orientation_tolerance_rad);
+    put(&c.damping, sizeof c.damping);
+    put(&c.seed, sizeof c.seed);
+    auto it = starts.find(key);
+    if (it != starts.end()) return *it->second;
+    if (starts.size() >= kMaxEntries) starts.clear();
+    auto made = std::make_unique<IkStarts>(robot, X_AT, q_seed, c);
+    return *starts.emplace(std::move(key), std::move(made)).first->second;
+  }
+};
+
 IkResult MotionPlanner::ik(const Pose& X_WT, const JointVector& q_seed, const CheckOptions& options) const {
   const Pose X_AT = world_.armBaseInWorld().inverse() * X_WT;
   CheckOptions o = options;
   o.first_only = true;
-  return solveIk(world_.robot(), X_AT, q_seed, config_.ik,
-                 [&](const JointVector& q) { return world_.isFree(q, o); });
+  if (!ik_memo_) ik_memo_ = std::make_unique<IkMemo>();
+  return ik_memo_->get(world_.robot(), X_AT, q_seed, config_.ik)
+      .solve([&](const JointVector& q) { return world_.isFree(q, o); });
 }
 
 namespace {

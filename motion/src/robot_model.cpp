@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -599,50 +600,26 @@ Pose RobotModel::armBaseInRoot(const Eigen::VectorXd& variables) const {
 
 bool RobotModel::collisionDisabled(int a, int b) const { return disabled_[a * links_.size() + b] != 0; }
 
-IkResult solveIk(const RobotModel& robot, const Pose& X_AT, const JointVector& q_seed, const IkConfig& config,
-                 const std::function<bool(const JointVector&)>& accept) {
-  const int n = robot.armDof();
-  if (q_seed.size() != n)
-    throw Error("solveIk: seed has " + std::to_string(q_seed.size()) + " values, the arm " + std::to_string(n));
-  IkResult result;
-  const JointVector lo = robot.armLower(), hi = robot.armUpper();
-  const auto& cont = robot.armContinuous();
-  const auto& joints = robot.joints();
-  std::mt19937_64 rng(config.seed);
-  std::vector<int> chain;
-  {
-    // chain joints from arm base to tip (incl. fixed), reconstructed from the arm joints' links
-    int l = robot.armTipLink();
-    while (l != robot.armBaseLink()) {
-      int j = robot.links()[l].parent_joint;
-      chain.push_back(j);
-      l = joints[j].parent_link;
-    }
-    std::reverse(chain.begin(), chain.end());
-  }
-  Eigen::MatrixXd J(6, n);
-  std::vector<Vec3> axes(n), origins(n);
-  std::vector<bool> prismatic(n);
-  for (int i = 0; i < n; ++i) prismatic[i] = joints[robot.armJoints()[i]].type == JointType::Prismatic;
-  const double lambda2 = config.damping * config.damping;
-  // Out of reach of the whole chain: no restart can help.
-  {
-    Pose X0 = Pose::Identity();
-    for (int ji : chain) {
-      X0 = X0 * joints[ji].X_PJ;
-      if (ji == robot.armJoints()[0]) break;
-    }
-    bool has_prismatic = false;
-    for (int i = 0; i < n; ++i) has_prismatic = has_prismatic || prismatic[i];
-    if (!has_prismatic && (X_AT.translation() - X0.translation()).norm() > robot.armJointTcpDistance()[0] + 1e-6)
-      return result;
-  }
-  for (int attempt = 0; attempt <= config.max_restarts; ++attempt) {
-    JointVector q(n);
-    if (attempt == 0) q = robot.clampToLimits(q_seed);
-    else
-      for (int i = 0; i < n; ++i) q[i] = lo[i] + (hi[i] - lo[i]) * uniform01(rng);
-    ++result.attempts;
+struct IkStarts::State {
+  const RobotModel* robot = nullptr;
+  Pose X_AT = Pose::Identity();
+  JointVector q_seed;
+  IkConfig config;
+  std::mt19937_64 rng;
+  std::vector<int> chain;  // joints from the arm base to the tip (incl. fixed)
+  int count = 0;
+  std::vector<std::optional<JointVector>> solved;  // per start asked so far
+  // scratch of one start
+  Eigen::MatrixXd J;
+  std::vector<Vec3> axes, origins;
+  std::vector<bool> prismatic;
+
+  std::optional<JointVector> converge(JointVector q) {
+    const int n = robot->armDof();
+    const JointVector lo = robot->armLower(), hi = robot->armUpper();
+    const auto& cont = robot->armContinuous();
+    const auto& joints = robot->joints();
+    const double lambda2 = config.damping * config.damping;
     for (int it = 0; it < config.max_iterations; ++it) {
       // FK with joint axes
       Pose X = Pose::Identity();
@@ -657,19 +634,11 @@ IkResult solveIk(const RobotModel& robot, const Pose& X_AT, const JointVector& q
           ++k;
         }
       }
-      X = X * robot.tcpInTip();
+      X = X * robot->tcpInTip();
       Vec3 e_p = X_AT.translation() - X.translation();
       Eigen::AngleAxisd aa(X_AT.linear() * X.linear().transpose());
       Vec3 e_r = aa.axis() * aa.angle();
-      if (e_p.norm() < config.position_tolerance_m && e_r.norm() < config.orientation_tolerance_rad) {
-        if (!accept || accept(q)) {
-          result.status = IkStatus::Solved;
-          result.q = q;
-          return result;
-        }
-        ++result.rejected_by_filter;
-        break;
-      }
+      if (e_p.norm() < config.position_tolerance_m && e_r.norm() < config.orientation_tolerance_rad) return q;
       // limit the step
       const double pn = e_p.norm(), rn = e_r.norm();
       if (it == 25 && (pn > 0.05 || rn > 0.5)) break;  // not converging from this start: restart
@@ -693,8 +662,89 @@ IkResult solveIk(const RobotModel& robot, const Pose& X_AT, const JointVector& q
       for (int i = 0; i < n; ++i) q[i] = cont[i] ? wrapAngle(q[i]) : std::clamp(q[i], lo[i], hi[i]);
       if (dq.norm() < 1e-7) break;  // stuck (at a limit or a singularity)
     }
+    return std::nullopt;
+  }
+};
+
+IkStarts::IkStarts(const RobotModel& robot, const Pose& X_AT, const JointVector& q_seed, const IkConfig& config)
+    : s_(std::make_unique<State>()) {
+  const int n = robot.armDof();
+  if (q_seed.size() != n)
+    throw Error("solveIk: seed has " + std::to_string(q_seed.size()) + " values, the arm " + std::to_string(n));
+  State& s = *s_;
+  s.robot = &robot;
+  s.X_AT = X_AT;
+  s.q_seed = q_seed;
+  s.config = config;
+  s.rng.seed(config.seed);
+  const auto& joints = robot.joints();
+  int l = robot.armTipLink();
+  while (l != robot.armBaseLink()) {
+    const int j = robot.links()[l].parent_joint;
+    s.chain.push_back(j);
+    l = joints[j].parent_link;
+  }
+  std::reverse(s.chain.begin(), s.chain.end());
+  s.J.resize(6, n);
+  s.axes.resize(n);
+  s.origins.resize(n);
+  s.prismatic.resize(n);
+  for (int i = 0; i < n; ++i) s.prismatic[i] = joints[robot.armJoints()[i]].type == JointType::Prismatic;
+  // Out of reach of the whole chain: no start can help.
+  Pose X0 = Pose::Identity();
+  for (int ji : s.chain) {
+    X0 = X0 * joints[ji].X_PJ;
+    if (ji == robot.armJoints()[0]) break;
+  }
+  bool has_prismatic = false;
+  for (int i = 0; i < n; ++i) has_prismatic = has_prismatic || s.prismatic[i];
+  const bool out_of_reach =
+      !has_prismatic && (X_AT.translation() - X0.translation()).norm() > robot.armJointTcpDistance()[0] + 1e-6;
+  s.count = out_of_reach ? 0 : std::max(0, config.max_restarts + 1);
+}
+
+IkStarts::~IkStarts() = default;
+
+int IkStarts::count() const { return s_->count; }
+
+const JointVector* IkStarts::solution(int k) {
+  State& s = *s_;
+  if (k < 0 || k >= s.count) throw Error("IkStarts: start " + std::to_string(k) + " of " + std::to_string(s.count));
+  const int n = s.robot->armDof();
+  while (static_cast<int>(s.solved.size()) <= k) {
+    const int attempt = static_cast<int>(s.solved.size());
+    JointVector q(n);
+    if (attempt == 0) {
+      q = s.robot->clampToLimits(s.q_seed);
+    } else {
+      const JointVector lo = s.robot->armLower(), hi = s.robot->armUpper();
+      for (int i = 0; i < n; ++i) q[i] = lo[i] + (hi[i] - lo[i]) * uniform01(s.rng);
+    }
+    s.solved.push_back(s.converge(std::move(q)));
+  }
+  return s.solved[k] ? &*s.solved[k] : nullptr;
+}
+
+IkResult IkStarts::solve(const std::function<bool(const JointVector&)>& accept) {
+  IkResult result;
+  for (int k = 0; k < count(); ++k) {
+    ++result.attempts;
+    const JointVector* q = solution(k);
+    if (!q) continue;
+    if (!accept || accept(*q)) {
+      result.status = IkStatus::Solved;
+      result.q = *q;
+      return result;
+    }
+    ++result.rejected_by_filter;
   }
   return result;
+}
+
+IkResult solveIk(const RobotModel& robot, const Pose& X_AT, const JointVector& q_seed, const IkConfig& config,
+                 const std::function<bool(const JointVector&)>& accept) {
+  IkStarts starts(robot, X_AT, q_seed, config);
+  return starts.solve(accept);
 }
 
 }  // namespace octoclear::motion

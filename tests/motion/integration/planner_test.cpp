@@ -37,6 +37,34 @@ TEST(Planner, SolvesAnOpenSpaceMotion) {
   EXPECT_TRUE(w.checkPath(r.path.waypoints).free);
 }
 
+TEST(Planner, IkAskedAgainAfterTheWorldChangedIsAnsweredForTheNewWorld) {
+  // The planner keeps the IK starts of a target it was asked for; asked again after an object
+  // was put where its first answer puts the gripper, it must answer as a new planner does.
+  CollisionWorld w = test::defaultWorld();
+  MotionPlanner p(w);
+  const JointVector home = w.robot().home();
+  const Pose X_WT = forward(0.19, -0.25, 0.12);
+  CheckOptions opts;
+  const IkResult first = p.ik(X_WT, home, opts);
+  ASSERT_EQ(first.status, IkStatus::Solved);
+  w.addObject(box(7, 0.19, -0.25, 0.16, 0.16, 0.24));
+  ASSERT_FALSE(w.isFree(first.q, opts));
+  const IkResult again = p.ik(X_WT, home, opts);
+  MotionPlanner fresh(w);
+  const IkResult expected = fresh.ik(X_WT, home, opts);
+  auto same = [](const JointVector& a, const JointVector& b) { return a.size() == b.size() && (a.size() == 0 || a == b); };
+  EXPECT_EQ(again.status, expected.status);
+  EXPECT_TRUE(same(again.q, expected.q));
+  EXPECT_EQ(again.attempts, expected.attempts);
+  EXPECT_EQ(again.rejected_by_filter, expected.rejected_by_filter);
+  EXPECT_FALSE(same(again.q, first.q));
+  // And back: the object gone, the first answer again.
+  w.removeObject(7);
+  const IkResult back = p.ik(X_WT, home, opts);
+  EXPECT_TRUE(same(back.q, first.q));
+  EXPECT_EQ(back.attempts, first.attempts);
+}
+
 TEST(Planner, EveryStatusCanBeProvoked) {
   CollisionWorld w = test::defaultWorld();
   MotionPlanner p(w);

@@ -119,6 +119,38 @@ TEST(RobotModel, IkIsDeterministicAndHonoursTheFilter) {
   EXPECT_EQ(solveIk(*r, far, seed, cfg).status, IkStatus::NoSolution);
 }
 
+TEST(RobotModel, IkStartsKeptForAnotherFilterGiveSolveIksAnswer) {
+  // One IkStarts asked with filters that refuse the first m kinematic solutions (m = 0..3, and
+  // all of them) answers as solveIk does with that filter: status, solution, starts tried and
+  // solutions refused, whatever was asked of it before.
+  auto r = test::pr2();
+  std::mt19937_64 rng(11);
+  const JointVector lo = r->armLower(), hi = r->armUpper();
+  int refused_then_solved = 0;
+  for (int k = 0; k < 12; ++k) {
+    JointVector q(7);
+    for (int i = 0; i < 7; ++i) q[i] = lo[i] + (hi[i] - lo[i]) * std::uniform_real_distribution<double>(0, 1)(rng);
+    Pose X = r->tcpInArmBase(q);
+    if (k % 4 == 3) X.translation().x() += 5.0;  // out of reach: no start at all
+    IkConfig cfg;
+    cfg.seed = 300 + k;
+    cfg.max_restarts = 8;
+    IkStarts kept(*r, X, r->home(), cfg);
+    for (int m : {2, 0, 3, 1, 100}) {
+      int seen_kept = 0, seen_fresh = 0;
+      const IkResult a = kept.solve([&](const JointVector&) { return seen_kept++ >= m; });
+      const IkResult b = solveIk(*r, X, r->home(), cfg, [&](const JointVector&) { return seen_fresh++ >= m; });
+      EXPECT_EQ(a.status, b.status) << "target " << k << ", refusing " << m;
+      EXPECT_EQ(a.q, b.q) << "target " << k << ", refusing " << m;
+      EXPECT_EQ(a.attempts, b.attempts) << "target " << k << ", refusing " << m;
+      EXPECT_EQ(a.rejected_by_filter, b.rejected_by_filter) << "target " << k << ", refusing " << m;
+      if (m > 0 && a.status == IkStatus::Solved) ++refused_then_solved;
+    }
+    if (k % 4 == 3) EXPECT_EQ(kept.count(), 0);
+  }
+  EXPECT_GT(refused_then_solved, 0);  // some answers came from a later start
+}
+
 TEST(RobotModel, SelfCollisionPairsKeepTheArmAgainstTheBody) {
   auto r = test::pr2();
   EXPECT_FALSE(r->collisionDisabled(r->linkIndex("r_forearm_link"), r->linkIndex("torso_lift_link")));

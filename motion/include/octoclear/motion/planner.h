@@ -9,6 +9,7 @@
 /// remove, attach or detach objects in the world; call reach() / place() many times.
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -273,6 +274,10 @@ class MotionPlanner {
 
   CollisionWorld& world_;
   PlannerConfig config_;
+  /// The IK starts of the targets asked so far (ik()): the kinematics of a target asked again
+  /// from the same seed are not solved again, only the collision filter runs again.
+  struct IkMemo;
+  mutable std::unique_ptr<IkMemo> ik_memo_;
 };
 
 }  // namespace octoclear::motion

@@ -230,4 +230,27 @@ IkResult solveIk(const RobotModel& robot, const Pose& X_AT, const JointVector& q
                  const IkConfig& config,
                  const std::function<bool(const JointVector&)>& accept = nullptr);
 
+/// The starts of solveIk one at a time, without the filter: start k (0: from q_seed, then the
+/// random restarts drawn from config.seed) and the kinematic solution it converges to, solved
+/// when first asked for (in order). solveIk's answer is the first of these solutions that its
+/// filter accepts, so a caller that keeps an IkStarts can ask the same target again with
+/// another filter (the world changed) without solving the kinematics again: same answer.
+class IkStarts {
+ public:
+  IkStarts(const RobotModel& robot, const Pose& X_AT, const JointVector& q_seed, const IkConfig& config);
+  ~IkStarts();
+  IkStarts(const IkStarts&) = delete;
+  IkStarts& operator=(const IkStarts&) = delete;
+  /// The starts there are: 0 when the target is out of the chain's reach, else max_restarts + 1.
+  int count() const;
+  /// The solution start k < count() converges to; nullptr when it does not converge.
+  const JointVector* solution(int k);
+  /// solveIk's result for `accept` (nullptr: every kinematic solution).
+  IkResult solve(const std::function<bool(const JointVector&)>& accept);
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
 }  // namespace octoclear::motion

@@ -168,6 +168,10 @@ class OptimalRun {
   /// Asks the alternatives of `ids` (those not asked yet); false when the budget ran out first.
   bool expandAll(const std::vector<int>& ids);
   bool execute(const ClearanceSolution& s);
+  /// Whether the set of `s` is infeasible in the model with put-downs: one of its objects has
+  /// no put-down spot outside a usable path of the target with a free place path in the world
+  /// where only the objects outside the set stand (docs/optimal.md). Remembered per set.
+  bool excludedByPutDowns(const ClearanceSolution& s);
   /// An order of the set R in which each object has an alternative whose blockers are moved
   /// before it (the target keeps `target_choice`); nullopt when R has none (or an object of R
   /// was not asked).
@@ -208,6 +212,17 @@ class OptimalRun {
   std::vector<int> outside_blockers_;
   std::vector<int> first_rejected_, first_outside_;  ///< the first set rejected, and its outside_blockers_
   int first_target_choice_ = -1;
+  /// A set excluded by its put-downs: the object without a put-down and the blockers of its
+  /// spot with the fewest (all outside the set; the target and the object never among them).
+  struct Exclusion {
+    bool excluded = false;
+    int object_id = -1;
+    std::vector<int> blockers;
+    int target_choice = -1;
+  };
+  std::map<std::vector<int>, Exclusion> exclusions_;
+  std::vector<std::vector<int>> excluded_order_;  ///< excluded sets, first found first
+  int exclusion_checks_ = 0;
   OptimumReport rep_;
   std::string last_failure_;
   Clock::time_point t0_;
@@ -598,6 +613,100 @@ std::optional<ClearanceSolution> OptimalRun::orderOf(const std::set<int>& R, int
   return s;
 }
 
+bool OptimalRun::excludedByPutDowns(const ClearanceSolution& s) {
+  if (!opt_.put_down_exclusion || !s.unknown.empty()) return false;
+  std::vector<int> key = s.order;
+  std::sort(key.begin(), key.end());
+  const auto known = exclusions_.find(key);
+  if (known != exclusions_.end()) return known->second.excluded;
+  if (exclusion_checks_ >= opt_.max_excluded_sets || budgetSpent()) return false;
+  ++exclusion_checks_;
+  const std::set<int> R(key.begin(), key.end());
+  const long calls_at_start = motionCalls();
+  // An alternative a plan that moves exactly R can use: its blockers all in R (the others never move).
+  auto usable = [&](const Alternative& a) {
+    return std::all_of(a.blockers.begin(), a.blockers.end(), [&](int b) { return b != target_ && R.count(b) > 0; });
+  };
+  std::vector<Alternative*> target_paths;
+  for (auto& a : alts_.at(target_))
+    if (usable(a)) target_paths.push_back(&a);
+  Exclusion ex;
+  ex.target_choice = s.choice.count(target_) ? s.choice.at(target_) : -1;
+  if (target_paths.empty()) return exclusions_.emplace(key, ex).first->second.excluded;
+  // The emptiest world of any plan that moves R: the objects of R gone, every other standing
+  // where it stands at first (they never move).
+  WorldState w_r = initial_;
+  for (int x : R) w_r.X_WO.erase(x);
+  CandidateQuery q;
+  q.rows = cfg_.grid_rows;
+  q.cols = cfg_.grid_cols;
+  q.margin_m = cfg_.grid_margin_m;
+  q.gap_m = cfg_.placement_gap_m;
+  q.max_refinements = cfg_.grid_refinements;
+  q.ngr_inflate_m = 0.0;  // touching the inflation margin still leaves the target's path free
+  q.max_candidates = static_cast<std::size_t>(std::max(1, opt_.max_exclusion_spots));
+  for (int o : s.order) {
+    bool can = false, complete = true;
+    std::vector<int> fewest;
+    std::vector<std::pair<Pose2D, std::vector<double>>> holds;  // (base, grasp configuration) asked
+    for (auto& a : alts_.at(o)) {
+      if (can || !complete) break;
+      if (!usable(a) || a.reach.trajectory.waypoints.empty()) continue;
+      const auto& q_grasp = a.reach.trajectory.waypoints.back();
+      if (std::any_of(holds.begin(), holds.end(),
+                      [&](const auto& h) { return h.first == a.base && sameQ(h.second, q_grasp); }))
+        continue;
+      holds.emplace_back(a.base, q_grasp);
+      WorldState w = w_r;
+      w.X_WO[o] = initial_.X_WO.at(o);
+      w.base = a.base;
+      const WorldState held = pickAction(o, w, a.reach).after;
+      std::vector<Vec2> asked;
+      for (Alternative* t : target_paths) {
+        if (can || !complete) break;
+        q.ngr = &sweptOf(*t);
+        const auto cands = putDownCandidates(scene_, held, o, held.base, motion_, q);
+        if (cands.size() >= q.max_candidates) complete = false;  // the grid may have more spots
+        for (const auto& c : cands) {
+          const Vec2 p = c.X_WO.translation().head<2>();
+          if (std::any_of(asked.begin(), asked.end(), [&](const Vec2& v) { return (v - p).norm() < 1e-9; })) continue;
+          asked.push_back(p);
+          if (budgetSpent() || motionCalls() - calls_at_start >= opt_.max_exclusion_calls) {
+            complete = false;
+            break;
+          }
+          WorldState wp = held;
+          if (!(c.base == wp.base)) {
+            const auto mv = baseMove(wp, c.base, refs::putDownBase(refs::putDownLocation(o, 1)),
+                                     refs::baseMotionToPutDown(refs::putDownLocation(o, 1)));
+            if (!mv) continue;
+            wp = mv->after;
+          }
+          MotionQuery mq;
+          mq.timeout_s = cfg_.motion_timeout_s;
+          mq.seed = seedFor(o, std::llround(p.x() * 1e4), std::llround(p.y() * 1e4), 2);
+          const MotionResult pl = placeOnce(wp, c.X_WO, mq);
+          if (pl.status == MotionStatus::Ok && pl.trajectory.waypoints.size() >= 2) {
+            can = true;
+            break;
+          }
+          if (pl.status == MotionStatus::Blocked && !pl.blockers.empty() && (fewest.empty() || pl.blockers.size() < fewest.size()) &&
+              std::none_of(pl.blockers.begin(), pl.blockers.end(), [&](int b) { return b == target_ || b == o; }))
+            fewest = pl.blockers;
+        }
+      }
+    }
+    if (!can && complete && !holds.empty()) {
+      ex.excluded = true;
+      ex.object_id = o;
+      ex.blockers = fewest;
+      excluded_order_.push_back(key);
+      break;
+    }
+  }
+  return exclusions_.emplace(key, ex).first->second.excluded;
+}
+
 bool OptimalRun::execute(const ClearanceSolution& s) {
   ++rep_.certificate_attempts;
   outside_blockers_.clear();
@@ -765,7 +874,7 @@ PlanResult OptimalRun::run() {
       rejected.insert(key);
       failures.push_back(last_failure_);
       return false;
-    });
+    }, [&](const ClearanceSolution& s) { return excludedByPutDowns(s); });
     nodes += sr.nodes;
     sr.nodes = nodes;
     if (unknown.empty()) break;
@@ -775,9 +884,23 @@ PlanResult OptimalRun::run() {
   // No optimal set had a certificate plan: an upper bound from the first rejected set, grown
   // by the objects outside it that blocked the put-down that ended its plan (each round asks
   // those objects, orders the grown set and tries it; a few rounds at most).
-  if (!sr.accepted && complete && !first_rejected_.empty()) {
-    std::set<int> R(first_rejected_.begin(), first_rejected_.end());
-    std::vector<int> grow = first_outside_;
+  // The sets excluded by a put-down come first, those whose put-down has the fewest blockers
+  // first: grown by them, a set of the lower bound's size can result.
+  std::vector<std::tuple<std::vector<int>, std::vector<int>, int>> seeds;
+  for (const auto& key : excluded_order_) {
+    const Exclusion& ex = exclusions_.at(key);
+    if (!ex.blockers.empty()) seeds.emplace_back(key, ex.blockers, ex.target_choice);
+  }
+  std::stable_sort(seeds.begin(), seeds.end(),
+                   [](const auto& a, const auto& b) { return std::get<1>(a).size() < std::get<1>(b).size(); });
+  if (seeds.size() > static_cast<std::size_t>(std::max(0, opt_.max_grown_excluded)))
+    seeds.resize(static_cast<std::size_t>(std::max(0, opt_.max_grown_excluded)));
+  if (!first_rejected_.empty()) seeds.emplace_back(first_rejected_, first_outside_, first_target_choice_);
+  for (const auto& [seed_set, seed_grow, seed_target] : seeds) {
+    if (sr.accepted || !complete || budgetSpent()) break;
+    first_target_choice_ = seed_target;
+    std::set<int> R(seed_set.begin(), seed_set.end());
+    std::vector<int> grow = seed_grow;
     for (int round = 0; round < opt_.max_grown_sets && !grow.empty() && !budgetSpent(); ++round) {
       R.insert(grow.begin(), grow.end());
       if (!timed(grow)) {
@@ -815,6 +938,26 @@ PlanResult OptimalRun::run() {
       grow = outside_blockers_;
     }
   }
+  // The loop's ngr plan of the same scene and seed: a validated plan too, so an upper bound
+  // when it moves fewer objects than the certificate (or there is none), and a check of the
+  // model: a plan that moves fewer objects than the lower bound uses paths outside the model,
+  // and then nothing is proven.
+  int loop_moved = -1;
+  PlanResult loop;
+  if (opt_.loop_plan && !budgetSpent()) {
+    TampConfig lc = cfg_;
+    lc.method = Method::Ngr;
+    lc.time_budget_used_s = cfg_.time_budget_used_s + elapsed();
+    if (cfg_.max_motion_calls > 0) lc.max_motion_calls = std::max(1L, cfg_.max_motion_calls - motionCalls());
+    const auto tp = makeEmbeddedTaskPlanner();
+    loop = planClearance(scene_, lc, motion_, *tp);
+    if (loop.success()) {
+      ValidatorConfig vc;
+      vc.require_goal = true;
+      if (validatePlan(scene_, loop, motion_, vc).valid) loop_moved = loop.stats.obstacles_moved;
+    }
+  }
+  const bool use_loop = loop_moved >= 0 && (!sr.accepted || loop_moved < sr.accepted->size());
   res_.stats.motion_planning_s += graph_s;
   rep_.closure_objects = static_cast<int>(alts_.size());
   rep_.search_nodes = sr.nodes;
@@ -822,7 +965,20 @@ PlanResult OptimalRun::run() {
   std::vector<std::string> why;
   if (!complete) why.push_back("the blocking graph is incomplete (" + budgetReason() + "); objects not asked count as free");
   if (!sr.exhausted) why.push_back("the exact search stopped at its node budget");
-  if (sr.accepted) {
+  if (use_loop) {
+    rep_.upper_bound = loop_moved;
+    res_.actions = loop.actions;
+    res_.put_downs = loop.put_downs;
+    res_.target_path = loop.target_path;
+    res_.stats.ngr_relaxed = loop.stats.ngr_relaxed;
+    res_.status = PlanStatus::Success;
+    res_.reason = "goal reached";
+    std::ostringstream os;
+    os << "the upper bound is the loop's ngr plan (" << loop_moved << " object(s) to move)";
+    if (!failures.empty()) os << "; the certificate plans of the optimal sets failed (first: " << failures.front() << ")";
+    why.push_back(os.str());
+    rr.outcome = "optimum: at most " + std::to_string(loop_moved) + " object(s) to move, the loop's ngr plan";
+  } else if (sr.accepted) {
     rep_.upper_bound = sr.accepted->size();
     ValidatorConfig vc;
     vc.require_goal = true;
@@ -883,7 +1039,11 @@ PlanResult OptimalRun::run() {
   res_.stats.total_s = elapsed();
   res_.time_capped = timeUp();
   rep_.motion_calls = motionCalls();
-  rep_.proven = res_.success() && sr.exhausted && complete && rep_.upper_bound == rep_.lower_bound;
+  if (loop_moved >= 0 && loop_moved < rep_.lower_bound)
+    why.push_back("the loop's ngr plan moves " + std::to_string(loop_moved) + " object(s), fewer than the lower bound of " +
+                  std::to_string(rep_.lower_bound) + ": its paths lie outside the model");
+  rep_.proven = res_.success() && sr.exhausted && complete && rep_.upper_bound == rep_.lower_bound &&
+                !(loop_moved >= 0 && loop_moved < rep_.lower_bound);
   for (const auto& w : why) rep_.why_not_proven += (rep_.why_not_proven.empty() ? "" : "; ") + w;
   if (rep_.proven) rep_.why_not_proven.clear();
   res_.optimum = rep_;

@@ -22,8 +22,9 @@ bool subsetOf(const std::vector<int>& a, const std::vector<int>& b) {  // both s
 
 class Search {
  public:
-  Search(const BlockingGraph& g, const ClearanceSearchConfig& c, const std::function<bool(const ClearanceSolution&)>& a)
-      : g_(g), cfg_(c), accept_(a) {
+  Search(const BlockingGraph& g, const ClearanceSearchConfig& c, const std::function<bool(const ClearanceSolution&)>& a,
+         const std::function<bool(const ClearanceSolution&)>& e)
+      : g_(g), cfg_(c), accept_(a), exclude_(e) {
     for (const auto& [o, alts] : g.alternatives) {
       std::vector<Alt> v;
       for (std::size_t i = 0; i < alts.size(); ++i) {
@@ -68,14 +69,18 @@ class Search {
       r_.clear();
       open_ = {g_.target_id};
       const bool found_before = res_.relaxed_minimum >= 0;
+      kept_ = 0;
       dfs(limit);
+      // The first depth with solutions: when all of them were excluded and the depth was
+      // searched to the end, no set of this size works.
+      if (!found_before && res_.relaxed_minimum >= 0 && kept_ == 0 && !stop_) res_.raised_by_exclusion = true;
       if (stop_) break;
       if (!found_before && res_.relaxed_minimum < 0) res_.lower_bound = limit + 1;  // nothing of this size
     }
     // Exhausted: the relaxation's minimum is known (found, or no set works at all).
     res_.exhausted = res_.relaxed_minimum >= 0 || !stop_;
     res_.infeasible = !stop_ && res_.relaxed_minimum < 0;
-    if (res_.relaxed_minimum >= 0) res_.lower_bound = res_.relaxed_minimum;
+    if (res_.relaxed_minimum >= 0) res_.lower_bound = res_.relaxed_minimum + (res_.raised_by_exclusion ? 1 : 0);
     return res_;
   }
 
@@ -133,12 +138,20 @@ class Search {
     const auto s = orderOf(r_);
     if (!s) return;
     if (res_.relaxed_minimum < 0 || s->size() < res_.relaxed_minimum) res_.relaxed_minimum = s->size();
+    // `exclude` is asked only when the set is not taken (it costs the caller motion calls).
+    if (!accept_ && exclude_ && exclude_(*s)) {
+      ++res_.excluded;
+      return;
+    }
     ++res_.offered;
     if (!accept_ || accept_(*s)) {
+      ++kept_;
       res_.accepted = *s;
       stop_ = true;
       return;
     }
+    if (exclude_ && exclude_(*s)) ++res_.excluded;
+    else ++kept_;
     if (cfg_.max_accept_calls > 0 && res_.offered >= cfg_.max_accept_calls) {
       res_.budget_hit = true;
       stop_ = true;
@@ -212,6 +225,8 @@ class Search {
   const BlockingGraph& g_;
   const ClearanceSearchConfig& cfg_;
   const std::function<bool(const ClearanceSolution&)>& accept_;
+  const std::function<bool(const ClearanceSolution&)>& exclude_;
+  int kept_ = 0;  ///< solutions of the current depth not excluded
   std::map<int, std::vector<Alt>> alts_;
   std::set<int> universe_;
   ClearanceSearchResult res_;
@@ -224,7 +239,13 @@ class Search {
 
 ClearanceSearchResult solveMinimumClearance(const BlockingGraph& graph, const ClearanceSearchConfig& config,
                                             const std::function<bool(const ClearanceSolution&)>& accept) {
-  Search s(graph, config, accept);
+  return solveMinimumClearance(graph, config, accept, {});
+}
+
+ClearanceSearchResult solveMinimumClearance(const BlockingGraph& graph, const ClearanceSearchConfig& config,
+                                            const std::function<bool(const ClearanceSolution&)>& accept,
+                                            const std::function<bool(const ClearanceSolution&)>& exclude) {
+  Search s(graph, config, accept, exclude);
   return s.run();
 }
 

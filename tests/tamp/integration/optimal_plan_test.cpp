@@ -163,6 +163,39 @@ TEST(OptimalPlan, AnObjectWhosePutDownsAreBlockedWaitsForTheOtherMember) {
     }
 }
 
+TEST(OptimalPlan, ASetWhoseObjectHasNoPutDownIsExcludedFromTheBound) {
+  // One blocker (36) in front of the target; every put-down of 36 is blocked by 7, off the
+  // corridor, while 7 stands: no plan that moves only 36 exists, so the bound is 2, and the
+  // set grown by 7 proves it.
+  const auto s = test::oneBlockerScene();
+  FrontGraspArm motion(s, 36, 7);
+  TampConfig cfg;
+  cfg.method = Method::Optimal;
+  cfg.grid_refinements = 0;  // the 4 x 4 grid: every spot is asked within the check's budget
+  const PlanResult r = planOptimal(s, cfg, motion);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  ASSERT_TRUE(r.optimum);
+  EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
+  EXPECT_EQ(r.optimum->lower_bound, 2);
+  EXPECT_EQ(r.optimum->upper_bound, 2);
+  std::vector<int> picks;
+  for (const auto& a : r.actions)
+    if (a.kind == ActionKind::PickUp) picks.push_back(a.object_id);
+  EXPECT_EQ(picks, (std::vector<int>{7, 36, 1}));
+  FrontGraspArm geometry(s, 36, 7);
+  const ValidationReport v = validatePlan(s, planFromJson(planToJson(r)), geometry);
+  EXPECT_TRUE(v.valid) << v.summary();
+  // Without the put-downs in the bound the same plan is found, but only bounded 1 .. 2.
+  OptimalConfig plain;
+  plain.put_down_exclusion = false;
+  FrontGraspArm again(s, 36, 7);
+  const PlanResult b = planOptimal(s, cfg, again, plain);
+  ASSERT_TRUE(b.optimum);
+  EXPECT_FALSE(b.optimum->proven);
+  EXPECT_EQ(b.optimum->lower_bound, 1);
+  EXPECT_EQ(b.optimum->upper_bound, 2);
+}
+
 TEST(OptimalPlan, EveryBasePoseIsALowerBoundToo) {
   OptimalConfig oc;
   oc.all_grasp_bases = true;

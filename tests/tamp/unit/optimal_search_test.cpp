@@ -172,5 +172,63 @@ TEST(OptimalSearch, SupersetAlternativesArePruned) {
   EXPECT_EQ(r.accepted->choice.at(1), 1);
 }
 
+std::vector<int> sorted(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+TEST(OptimalSearch, ExcludingEverySetOfTheMinimumSizeRaisesTheBound) {
+  // {2} or {3, 4}; {2} has no put-down: the bound is 2 and {3, 4} is the optimum.
+  const auto g = graph(1, {{1, {{2}, {3, 4}}}, {2, {{}}}, {3, {{}}}, {4, {{}}}});
+  const auto r = solveMinimumClearance(g, {}, {}, [](const ClearanceSolution& s) { return s.order == std::vector<int>{2}; });
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(sorted(r.accepted->order), (std::vector<int>{3, 4}));
+  EXPECT_EQ(r.lower_bound, 2);
+  EXPECT_TRUE(r.raised_by_exclusion);
+  EXPECT_EQ(r.excluded, 1);
+  EXPECT_TRUE(r.exhausted);
+  // Without the exclusion the relaxation's minimum is 1.
+  EXPECT_EQ(solveMinimumClearance(g, {}).lower_bound, 1);
+}
+
+TEST(OptimalSearch, OneSetOfTheMinimumSizeLeftKeepsTheBound) {
+  // {2} is excluded, {3} is not: the bound stays 1, whatever `accept` says of {3}.
+  const auto g = graph(1, {{1, {{2}, {3}, {4, 5}}}, {2, {{}}}, {3, {{}}}, {4, {{}}}, {5, {{}}}});
+  const auto ex = [](const ClearanceSolution& s) { return s.order == std::vector<int>{2}; };
+  const auto r = solveMinimumClearance(g, {}, [](const ClearanceSolution& s) { return s.size() == 2; }, ex);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(r.accepted->size(), 2);
+  EXPECT_EQ(r.lower_bound, 1);
+  EXPECT_FALSE(r.raised_by_exclusion);
+}
+
+TEST(OptimalSearch, ExclusionRaisesTheBoundByOneAtMost) {
+  // Every set of size 1 and 2 is excluded; the bound is 2, not 3: a set of size 2 may be the
+  // excluded one plus an object no path passes, which the search does not enumerate.
+  const auto g = graph(1, {{1, {{2}, {3, 4}, {5, 6, 7}}}, {2, {{}}}, {3, {{}}}, {4, {{}}}, {5, {{}}}, {6, {{}}}, {7, {{}}}});
+  const auto r = solveMinimumClearance(g, {}, {}, [](const ClearanceSolution& s) { return s.size() <= 2; });
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(r.accepted->size(), 3);
+  EXPECT_EQ(r.lower_bound, 2);
+  EXPECT_EQ(r.excluded, 2);
+}
+
+TEST(OptimalSearch, ADepthNotSearchedToTheEndRaisesNothing) {
+  // The node budget ends the search inside the first depth with solutions: even with every
+  // solution seen excluded, the bound stays the relaxation's.
+  const auto g = graph(1, {{1, {{2}, {3}, {4}}}, {2, {{}}}, {3, {{}}}, {4, {{}}}});
+  ClearanceSearchConfig c;
+  c.max_nodes = 3;
+  const auto r = solveMinimumClearance(g, c, {}, [](const ClearanceSolution&) { return true; });
+  EXPECT_FALSE(r.accepted);
+  EXPECT_TRUE(r.budget_hit);
+  EXPECT_FALSE(r.raised_by_exclusion);
+  EXPECT_EQ(r.lower_bound, 1);
+  // Searched to the end, all three excluded: 2.
+  const auto full = solveMinimumClearance(g, {}, {}, [](const ClearanceSolution&) { return true; });
+  EXPECT_TRUE(full.raised_by_exclusion);
+  EXPECT_EQ(full.lower_bound, 2);
+}
+
 }  // namespace
 }  // namespace octoclear::tamp

@@ -52,6 +52,10 @@ struct ClearanceSearchResult {
   long nodes = 0;
   int offered = 0;              ///< solutions offered to `accept`
   bool budget_hit = false;      ///< max_nodes or max_accept_calls ended the search
+  int excluded = 0;             ///< solutions `exclude` proved infeasible (never offered to `accept`)
+  /// Every solution of the relaxation's minimum size was excluded and that depth was searched
+  /// to the end: lower_bound is that size + 1.
+  bool raised_by_exclusion = false;
 };
 
 /// The minimum |R| such that the target has an alternative with every blocker in R and the
@@ -63,6 +67,18 @@ struct ClearanceSearchResult {
 /// one lets the search go on (same size first, then larger). Null `accept` takes the first.
 ClearanceSearchResult solveMinimumClearance(const BlockingGraph& graph, const ClearanceSearchConfig& config,
                                             const std::function<bool(const ClearanceSolution&)>& accept = {});
+
+/// The same, with `exclude`, asked for each solution `accept` rejects (without `accept`: before
+/// taking it): true when the set is proven infeasible in a stronger model than the graph's
+/// (planOptimal: one of its objects has no put-down). When every solution of the relaxation's minimum
+/// size L is excluded and that depth was searched to the end, no set of size L works (each one
+/// is such a solution: at the minimum size, a member no other member or the target needs could
+/// be left out), so the lower bound is L + 1. It is never raised further: a set of size L + 1
+/// may be a solution plus an object nobody's path passes (one whose removal frees a put-down),
+/// which the search does not enumerate.
+ClearanceSearchResult solveMinimumClearance(const BlockingGraph& graph, const ClearanceSearchConfig& config,
+                                            const std::function<bool(const ClearanceSolution&)>& accept,
+                                            const std::function<bool(const ClearanceSolution&)>& exclude);
 
 /// Limits of planOptimal beyond TampConfig (its max_motion_calls and time_budget_s bound the whole run).
 struct OptimalConfig {
@@ -87,6 +103,23 @@ struct OptimalConfig {
   /// paths that pass fewer objects than one planned with the movables ignored (what the loop's
   /// re-checks find). A stronger model: a lower bound closer to what any plan can do.
   bool shrink_blocker_sets = true;
+  /// Put-downs in the lower bound: a set is excluded when one of its objects has no put-down
+  /// spot (the placement grid at every level, outside a path of the target the set clears)
+  /// with a free place path in the world where only the objects outside the set stand
+  /// (docs/optimal.md, "Put-downs in the lower bound").
+  bool put_down_exclusion = true;
+  int max_excluded_sets = 24;       ///< sets that may be excluded per run (each check is motion calls)
+  int max_exclusion_spots = 1500;   ///< spots asked per object and hold; more left: not excluded
+  /// Motion calls one set's check may make; when spent before every spot was asked, the set
+  /// is not excluded.
+  int max_exclusion_calls = 150;
+  /// Excluded sets grown by the objects that blocked the put-down (upper bound), besides the
+  /// first set whose certificate plan failed.
+  int max_grown_excluded = 3;
+  /// Also plan the scene with the loop (ngr, the same seed and settings): its validated plan is
+  /// the upper bound when it moves fewer objects than the certificate, and when it moves fewer
+  /// than the lower bound (paths outside the model) the optimum is not proven.
+  bool loop_plan = true;
 };
 
 /// `--method optimal`: builds the blocking graph from `motion` (every grasp candidate on the

@@ -3,6 +3,7 @@
 // The data flow: preprocess -> intrinsics -> table plane -> walls -> support points -> normals
 // -> segmentation (graph, patches, convex merge, stack/neighbour splits, attach) -> shapes
 // (fit, stacks, a valid scene) -> robot base -> map.
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <random>
@@ -58,19 +59,26 @@ bool ransacPlane(const std::vector<Vec3>& pts, const std::vector<int>& idx, doub
 /// Largest connected piece of pts[idx]: voxels of size `cell` that touch (26-neighbourhood).
 std::vector<int> largestCluster(const std::vector<Vec3>& pts, const std::vector<int>& idx, double cell);
 
-/// A raster of a convex polygon's signed distance, for fast point-in-region tests.
+/// A raster of a convex polygon's signed distance, for fast point-in-region tests. A cell's
+/// distance is computed when a point first falls into it (most cells are never asked for).
 struct PolygonRaster {
   Vec2 lo = Vec2::Zero();
   double cell = 0.01;
   int nx = 0, ny = 0;
-  std::vector<float> sd;
+  std::vector<Vec2> poly;
+  mutable std::vector<float> sd;  ///< NaN: not computed yet
   PolygonRaster(const std::vector<Vec2>& poly, double margin, double cell_m);
   double at(const Vec2& q) const {
     const int i = static_cast<int>(std::floor((q.x() - lo.x()) / cell));
     const int j = static_cast<int>(std::floor((q.y() - lo.y()) / cell));
     if (i < 0 || j < 0 || i >= nx || j >= ny) return 1e9;
-    return sd[static_cast<std::size_t>(j) * nx + i];
+    float& v = sd[static_cast<std::size_t>(j) * nx + i];
+    if (std::isnan(v)) v = cellDistance(i, j);
+    return v;
   }
+
+ private:
+  float cellDistance(int i, int j) const;
 };
 
 /// An orthonormal basis (e1, e2) of the plane with normal n.

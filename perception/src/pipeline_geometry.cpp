@@ -2,6 +2,7 @@
 // circle fits, percentiles.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 #include <unordered_set>
@@ -114,11 +115,13 @@ std::vector<int> largestCluster(const std::vector<Vec3>& pts, const std::vector<
   }
   const int nc = static_cast<int>(cell_id.size());
   UnionFind uf(nc);
+  // Each touching pair once (the 13 offsets after (0, 0, 0)): the pieces, and their roots (the
+  // smallest cell index of each), do not depend on the order of the unions.
   for (int i = 0; i < nc; ++i) {
     const Eigen::Vector3i& c = cells[i];
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
+    for (int dx = 0; dx <= 1; ++dx)
+      for (int dy = dx == 0 ? 0 : -1; dy <= 1; ++dy)
+        for (int dz = (dx == 0 && dy == 0) ? 1 : -1; dz <= 1; ++dz) {
           const auto it = cell_id.find(key(c.x() + dx, c.y() + dy, c.z() + dz));
           if (it != cell_id.end()) uf.unite(i, it->second);
         }
@@ -147,11 +150,12 @@ PolygonRaster::PolygonRaster(const std::vector<Vec2>& poly, double margin, doubl
     nx = ny = 0;
     return;
   }
-  sd.resize(static_cast<std::size_t>(nx) * ny);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      sd[static_cast<std::size_t>(j) * nx + i] = static_cast<float>(
-          detail::polygonSignedDistance(poly, lo + Vec2((i + 0.5) * cell, (j + 0.5) * cell)));
+  this->poly = poly;
+  sd.assign(static_cast<std::size_t>(nx) * ny, std::numeric_limits<float>::quiet_NaN());
+}
+
+float PolygonRaster::cellDistance(int i, int j) const {
+  return static_cast<float>(detail::polygonSignedDistance(poly, lo + Vec2((i + 0.5) * cell, (j + 0.5) * cell)));
 }
 
 void planeBasis(const Vec3& n, Vec3& e1, Vec3& e2) {

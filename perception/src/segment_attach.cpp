@@ -3,7 +3,6 @@
 // bottles, so the convexity merge alone keeps them apart.
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -51,8 +50,9 @@ void CandidateNeighbours::find(int k, std::vector<int>& out, double dist_m) cons
   const double d2max = dist_m * dist_m;
   for (int vv = std::max(0, v - r); vv <= std::min(h - 1, v + r); ++vv)
     for (int uu = std::max(0, u - r); uu <= std::min(w - 1, u + r); ++uu) {
-      const int j = in_.sp.cand_of[vv * w + uu];
-      if (j >= 0 && (P[cand[j]] - p).squaredNorm() <= d2max) out.push_back(j);
+      const int pixel = vv * w + uu;  // cand[cand_of[pixel]] == pixel
+      const int j = in_.sp.cand_of[pixel];
+      if (j >= 0 && (P[pixel] - p).squaredNorm() <= d2max) out.push_back(j);
     }
 }
 
@@ -83,20 +83,27 @@ void attachSmallSegments(const SegmentationInput& in, const CandidateNeighbours&
   std::map<int, int> size_of;
   for (const auto& [root, members] : s.segs) size_of[root] = static_cast<int>(members.size());
   const std::vector<std::pair<int, int>> order = attachOrder(in, s, size_of);
-  std::vector<int> nn;
+  std::vector<int> nn, seen;
   UnionFind att(nc);
   std::map<int, int> merged_size = size_of;
   for (const auto& [n, root] : order) {
     std::map<int, int> votes;
     const auto& members = s.segs[root];
+    const int self = att.find(root);
     const std::size_t stride = std::max<std::size_t>(1, members.size() / 200);
     for (std::size_t m = 0; m < members.size(); m += stride) {
       nb.find(members[m], nn, cfg.attach_distance_m);
-      std::set<int> seen;
+      // Each other segment within reach votes once per point; neighbours come in runs of one
+      // segment, so the last one's root is kept.
+      seen.clear();
+      int last_seg = -1, other = -1;
       for (int j : nn) {
-        const int other = att.find(s.seg_of[j]);
-        if (other == att.find(root) || seen.count(other)) continue;
-        seen.insert(other);
+        if (s.seg_of[j] != last_seg) {
+          last_seg = s.seg_of[j];
+          other = att.find(last_seg);
+        }
+        if (other == self || std::find(seen.begin(), seen.end(), other) != seen.end()) continue;
+        seen.push_back(other);
         ++votes[other];
       }
     }

@@ -18,7 +18,9 @@ class LocalStats {
       : in_(in), g_(g), patch_of_(patch_of), visit_mark_(in.sp.cand.size(), -1) {}
   int operator()(int seed, int patch, Vec3& c, Vec3& n) {
     ++visit_id_;
-    std::vector<int> cur{seed}, next;
+    std::vector<int>& cur = cur_;
+    std::vector<int>& next = next_;
+    cur.assign(1, seed);
     visit_mark_[seed] = visit_id_;
     c = Vec3::Zero();
     n = Vec3::Zero();
@@ -48,6 +50,7 @@ class LocalStats {
   const PointGraph& g_;
   const std::vector<int>& patch_of_;
   std::vector<int> visit_mark_;
+  std::vector<int> cur_, next_;  // the breadth-first fronts, kept to reuse their memory
   int visit_id_ = 0;
 };
 

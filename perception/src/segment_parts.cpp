@@ -4,7 +4,6 @@
 // silhouette) joins it. Smallest first; each judged against the segments as they are.
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 #include <Eigen/Eigenvalues>
 
@@ -150,14 +149,20 @@ int partHost(const SegmentationInput& in, const CandidateNeighbours& nb, const S
   const auto& members = s.segs.at(root);
   const int self = pj.puf.find(root);
   std::map<int, int> votes;
-  std::vector<int> nn;
+  std::vector<int> nn, seen;
   const std::size_t stride = std::max<std::size_t>(1, members.size() / 150);
   for (std::size_t m = 0; m < members.size(); m += stride) {
     nb.find(members[m], nn, cfg.part_touch_distance_m);
-    std::set<int> seen;
+    // Each other segment within reach votes once per point.
+    seen.clear();
+    int last_seg = -1, other = -1;
     for (int j : nn) {
-      const int other = pj.puf.find(s.seg_of[j]);
-      if (other == self || !seen.insert(other).second) continue;
+      if (s.seg_of[j] != last_seg) {
+        last_seg = s.seg_of[j];
+        other = pj.puf.find(last_seg);
+      }
+      if (other == self || std::find(seen.begin(), seen.end(), other) != seen.end()) continue;
+      seen.push_back(other);
       ++votes[other];
     }
   }

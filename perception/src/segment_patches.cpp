@@ -2,7 +2,6 @@
 // curvature), form smooth patches; the large patches then grow into the small ones and the
 // crease points.
 #include <cmath>
-#include <map>
 
 #include "pipeline.h"
 
@@ -63,14 +62,15 @@ std::vector<int> smoothPatches(const SegmentationInput& in, const PointGraph& g,
     if (cfg.color_max_distance > 0 && cloud.has_color && colorDist(a, b) > cfg.color_max_distance) continue;
     uf.unite(a, b);
   }
+  // Patch ids in the order of their first point.
   std::vector<int> patch_of(nc);
-  std::map<int, int> root_to_patch;
+  std::vector<int> root_to_patch(nc, -1);
+  patch_count = 0;
   for (std::size_t k = 0; k < nc; ++k) {
     const int r = uf.find(static_cast<int>(k));
-    auto it = root_to_patch.emplace(r, static_cast<int>(root_to_patch.size())).first;
-    patch_of[k] = it->second;
+    if (root_to_patch[r] < 0) root_to_patch[r] = patch_count++;
+    patch_of[k] = root_to_patch[r];
   }
-  patch_count = static_cast<int>(root_to_patch.size());
   growLargePatches(g, patch_count, cfg.min_patch_points, patch_of);
   return patch_of;
 }

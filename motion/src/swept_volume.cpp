@@ -296,6 +296,10 @@ std::vector<Placed> emittedPrimitives(const std::vector<std::vector<Geo>>& globa
   return prims;
 }
 
+/// Columns of a row tested together (rowHits): enough for the vector unit, few to waste after
+/// the row's run of hits has ended.
+constexpr int kRowChunk = 16;
+
 /// The voxels (resolution r) whose centres lie inside a primitive, united into `into`.
 void rasterise(const std::vector<Placed>& prims, double r, world_model::VoxelSet& into) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -321,27 +325,37 @@ void rasterise(const std::vector<Placed>& prims, double r, world_model::VoxelSet
     row_hit.resize(static_cast<std::size_t>(n));
     for (int ix = ix0; ix <= ix1; ++ix) {
       const double x = (ix + 0.5) * r;
-      if (p.type == PrimitiveType::Sphere) {
-        for (int k = 0; k < n; ++k)
-          row_hit[k] = verticalHit(p, x, (iy0 + k + 0.5) * r, row_z0[k], row_z1[k]) ? 1 : 0;
-      } else {
-        rowHits(p, x, r, iy0, n, row_z0.data(), row_z1.data(), row_hit.data());
-      }
-      bool entered = false;  // the projection of a convex primitive is convex: hits are one run
-      for (int k = 0; k < n; ++k) {
-        const int iy = iy0 + k;
-        if (!row_hit[k]) {
-          if (entered) break;
-          continue;
+      // The row is tested a chunk of columns at a time, and no further once the run of hits
+      // has ended (the projection of a convex primitive is convex: hits are one run). Each
+      // column's test is the same whichever chunk it falls in.
+      bool entered = false, left = false;
+      for (int k_begin = 0; k_begin < n && !left; k_begin += kRowChunk) {
+        const int len = std::min(kRowChunk, n - k_begin);
+        if (p.type == PrimitiveType::Sphere) {
+          for (int k = k_begin; k < k_begin + len; ++k)
+            row_hit[k] = verticalHit(p, x, (iy0 + k + 0.5) * r, row_z0[k], row_z1[k]) ? 1 : 0;
+        } else {
+          rowHits(p, x, r, iy0 + k_begin, len, row_z0.data() + k_begin, row_z1.data() + k_begin,
+                  row_hit.data() + k_begin);
         }
-        entered = true;
-        const double z0 = row_z0[k], z1 = row_z1[k];
-        int kz0 = static_cast<int>(std::ceil(z0 / r - 0.5)), kz1 = static_cast<int>(std::floor(z1 / r - 0.5));
-        kz0 = std::max(kz0, k0.z());
-        kz1 = std::min(kz1, k1.z());
-        if (kz0 > kz1) continue;
-        std::uint8_t* col = grid.data() + (std::size_t(ix - k0.x()) * dim.y() + (iy - k0.y())) * dim.z();
-        std::memset(col + (kz0 - k0.z()), 1, std::size_t(kz1 - kz0 + 1));
+        for (int k = k_begin; k < k_begin + len; ++k) {
+          const int iy = iy0 + k;
+          if (!row_hit[k]) {
+            if (entered) {
+              left = true;
+              break;
+            }
+            continue;
+          }
+          entered = true;
+          const double z0 = row_z0[k], z1 = row_z1[k];
+          int kz0 = static_cast<int>(std::ceil(z0 / r - 0.5)), kz1 = static_cast<int>(std::floor(z1 / r - 0.5));
+          kz0 = std::max(kz0, k0.z());
+          kz1 = std::min(kz1, k1.z());
+          if (kz0 > kz1) continue;
+          std::uint8_t* col = grid.data() + (std::size_t(ix - k0.x()) * dim.y() + (iy - k0.y())) * dim.z();
+          std::memset(col + (kz0 - k0.z()), 1, std::size_t(kz1 - kz0 + 1));
+        }
       }
     }
   }

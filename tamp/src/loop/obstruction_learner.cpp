@@ -6,28 +6,24 @@
 
 namespace octoclear::tamp::loop {
 
-std::size_t chainCost(const LoopState& s, const std::vector<int>& ids, int x) {
+std::size_t ObstructionLearner::chainCost(const std::vector<int>& ids, int x) const {
   // The objects moved for x alone: the given ones and, transitively, what obstructs them, as
   // long as each waits for nothing but x and this chain. An object also needed elsewhere is
   // moved anyway and costs nothing here.
   std::set<int> chain(ids.begin(), ids.end());
   for (bool grew = true; grew;) {
     grew = false;
-    for (const auto& [b, t, o] : s.sym.obstructs)
+    for (const auto& [b, t, o] : s_.sym.obstructs)
       if (chain.count(o) && !chain.count(b) && b != x) grew |= chain.insert(b).second;
   }
   std::size_t n = 0;
   for (int b : chain) {
     bool only_here = true;
-    for (const auto& [o, t, w] : s.sym.obstructs)
+    for (const auto& [o, t, w] : s_.sym.obstructs)
       if (o == b && w != x && !chain.count(w)) only_here = false;
     if (only_here) ++n;
   }
   return n;
-}
-
-std::size_t ObstructionLearner::chainCost(const std::vector<int>& ids, int x) const {
-  return loop::chainCost(s_, ids, x);
 }
 
 void ObstructionLearner::addObstructs(int obj, const std::vector<int>& blockers, RoundRecord& rr) {

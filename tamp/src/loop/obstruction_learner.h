@@ -11,11 +11,6 @@
 
 namespace octoclear::tamp::loop {
 
-/// How many objects would be moved for x alone to clear `ids`: those of them, and of what
-/// obstructs them in turn (the known obstructs facts), that wait for nothing but x and this
-/// chain. An object also needed elsewhere is moved anyway and costs nothing.
-std::size_t chainCost(const LoopState& s, const std::vector<int>& ids, int x);
-
 /// Learns, adds and drops obstruction facts of one run (in LoopState::sym).
 class ObstructionLearner {
  public:

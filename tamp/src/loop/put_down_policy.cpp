@@ -22,7 +22,6 @@ class NgrPolicy final : public PutDownPolicy {
   bool relaxesToTargetNgr() const override { return true; }
   const char* locationKind() const override { return "clearance"; }
   PutDownRegion regionKind() const override { return PutDownRegion::FullNgr; }
-  bool weighsPutDownBlockers() const override { return true; }
 };
 
 /// Srivastava et al. (ICRA 2014): a plain put-down at a random free placement location; the

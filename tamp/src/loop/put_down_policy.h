@@ -38,11 +38,6 @@ class PutDownPolicy {
   virtual const char* locationKind() const = 0;
   /// The region region() builds, as a put-down records it.
   virtual PutDownRegion regionKind() const = 0;
-  /// True when the blockers learned for a put-down that no spot admits are those of the spot
-  /// whose clearing costs the fewest objects moved for it alone (chainCost: an object to be
-  /// moved anyway costs nothing, one whose own path is known to be blocked costs its
-  /// blockers too), fewest blockers next; false: the spot with the fewest blockers.
-  virtual bool weighsPutDownBlockers() const { return false; }
 };
 
 /// The put-down policy of a method (the registry of the methods: one entry per Method).

@@ -4,7 +4,6 @@
 #include <map>
 
 #include "loop/ngr.h"
-#include "loop/obstruction_learner.h"
 #include "loop/put_down_policy.h"
 #include "octoclear/tamp/plan_rules.h"
 
@@ -107,8 +106,6 @@ std::optional<PendingPutDown> tryCandidates(LoopState& s, int id, const std::vec
   // Each group (workspace, with a base move, the fallback) gets its own attempts, so that a
   // crowded workspace does not use up the tries before a base move is considered.
   std::map<int, int> group_attempts;
-  const bool weigh = s.policy.weighsPutDownBlockers();
-  std::size_t best_cost = 0;
   for (std::size_t ci = 0; ci < cands.size(); ++ci) {
     const auto& c = cands[ci];
     if (s.budgetSpent()) break;
@@ -145,22 +142,13 @@ std::optional<PendingPutDown> tryCandidates(LoopState& s, int id, const std::vec
       break;
     }
     if (p.place.status == MotionStatus::Blocked) ++blocked;
-    if (blockers && p.place.status == MotionStatus::Blocked && !p.place.blockers.empty()) {
+    if (blockers && p.place.status == MotionStatus::Blocked && !p.place.blockers.empty() &&
+        (blockers->cheapest.empty() || p.place.blockers.size() < blockers->cheapest.size())) {
       // Learnable when every blocker may be moved before `id`: not `id`, nothing waiting for it.
       bool movable = true;
       for (int b : p.place.blockers)
         movable &= b != id && std::find(fixed.begin(), fixed.end(), b) == fixed.end();
-      // The cheapest spot: the fewest blockers or, when the policy weighs them, the fewest
-      // objects moved for `id` alone (chainCost: objects to be moved anyway cost nothing, the
-      // known blockers of a blocker's own path count too), then the fewest blockers; ties keep
-      // the spot tried first.
-      const std::size_t cost = weigh ? chainCost(s, p.place.blockers, id) : 0;
-      const bool cheaper = blockers->cheapest.empty() || cost < best_cost ||
-                           (cost == best_cost && p.place.blockers.size() < blockers->cheapest.size());
-      if (movable && cheaper) {
-        blockers->cheapest = p.place.blockers;
-        best_cost = cost;
-      }
+      if (movable) blockers->cheapest = p.place.blockers;
     }
   }
   s.res.stats.motion_planning_s += std::chrono::duration<double>(Clock::now() - t_motion).count();

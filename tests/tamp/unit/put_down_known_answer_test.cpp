@@ -3,8 +3,6 @@
 // through the independent validator (read back from its JSON).
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "octoclear/world_model/error.h"
 
 #include "octoclear/tamp/clearance_planner.h"
@@ -138,77 +136,6 @@ TEST(PutDownBlockers, ASpotThatBlockedEveryPutDownIsNotUsedAgain) {
     EXPECT_EQ(r.result.stats.put_down_blockers_learned, 1);
     EXPECT_EQ(r.result.stats.moved_twice_or_more, 0);
   }
-}
-
-/// The point arm, except that while `other_id` stands where it stood at first, every reach of
-/// `target_id` counts it among the blockers, and every put-down of `held_id` is reported
-/// Blocked: at a spot beyond `far_y` (the farthest, tried first) by `far_id` while that stands
-/// where it stood, nearer by `other_id`. Only answers are made worse, never better.
-class TwoBlockerSetsArm : public PointArmMotion {
- public:
-  TwoBlockerSetsArm(const world_model::Scene& s, int target_id, int held_id, int other_id, int far_id, double far_y)
-      : PointArmMotion(s), target_id_(target_id), held_id_(held_id), other_id_(other_id), far_id_(far_id),
-        far_y_(far_y), X_other0_(s.findObject(other_id)->X_WO), X_far0_(s.findObject(far_id)->X_WO) {}
-  MotionResult reach(const WorldState& st, int id, const std::vector<GraspCandidate>& g,
-                     const MotionQuery& q) override {
-    MotionResult r = PointArmMotion::reach(st, id, g, q);
-    if (id != target_id_ || !home(st, other_id_, X_other0_)) return r;
-    if (r.status != MotionStatus::Ok && r.status != MotionStatus::Blocked) return r;
-    r.status = MotionStatus::Blocked;
-    if (std::find(r.blockers.begin(), r.blockers.end(), other_id_) == r.blockers.end()) r.blockers.push_back(other_id_);
-    std::sort(r.blockers.begin(), r.blockers.end());
-    return r;
-  }
-  MotionResult place(const WorldState& st, const Pose& X_WO_goal, const MotionQuery& q) override {
-    MotionResult r = PointArmMotion::place(st, X_WO_goal, q);
-    if (!st.held_id || *st.held_id != held_id_ || r.status != MotionStatus::Ok) return r;
-    if (!home(st, other_id_, X_other0_)) return r;
-    if (X_WO_goal.translation().y() > far_y_) {
-      if (!home(st, far_id_, X_far0_)) return r;
-      r.status = MotionStatus::Blocked;
-      r.blockers = {far_id_};
-    } else {
-      r.status = MotionStatus::Blocked;
-      r.blockers = {other_id_};
-    }
-    return r;
-  }
-
- private:
-  static bool home(const WorldState& st, int id, const Pose& X0) {
-    const auto it = st.X_WO.find(id);
-    return it != st.X_WO.end() && (it->second.translation() - X0.translation()).norm() < 1e-9;
-  }
-  int target_id_, held_id_, other_id_, far_id_;
-  double far_y_;
-  Pose X_other0_, X_far0_;
-};
-
-/// The target 1 is blocked by 2 (in front of it) and by 3 (scripted, off to the side). Every
-/// put-down of 2 is blocked while 3 stands: the far spots (tried first) by 9, which nothing
-/// else needs moved, the near ones by 3, which is moved for the target anyway. One blocker
-/// each; ngr learns 3 (it costs no extra move) and moves 2 and 3 only; the fewest-blockers
-/// rule takes the spot tried first and moves 9 as well.
-TEST(PutDownBlockers, TheBlockerSetThatCostsNoExtraMoveIsLearned) {
-  auto s = test::emptyScene();
-  test::addCylinder(s, 1, 0.0, 0.15);
-  test::addCylinder(s, 2, 0.0, -0.10);
-  test::addCylinder(s, 3, 0.40, -0.20);
-  test::addCylinder(s, 9, -0.50, 0.25);
-  s.target_id = 1;
-  TampConfig cfg;
-  cfg.method = Method::Ngr;
-  TwoBlockerSetsArm arm(s, 1, 2, 3, 9, 0.05);
-  const PlanRun r = planWith(s, arm, cfg);
-  ASSERT_EQ(r.result.status, PlanStatus::Success) << r.result.reason;
-  EXPECT_TRUE(r.report.valid) << r.report.summary();
-  EXPECT_EQ(r.result.stats.put_down_blockers_learned, 1);
-  std::vector<int> picked;
-  for (const auto& a : r.result.actions)
-    if (a.kind == ActionKind::PickUp) picked.push_back(a.object_id);
-  EXPECT_EQ(picked, (std::vector<int>{3, 2, 1}));
-  EXPECT_EQ(r.result.stats.obstacles_moved, 2);
-  EXPECT_EQ(r.result.stats.moved_twice_or_more, 0);
 }
 
 /// The same scene without the learning ends as it did before: no_clearance_location. With

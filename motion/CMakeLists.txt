@@ -8,3 +8,4 @@ target_include_directories(octoclear_motion PUBLIC
 target_link_libraries(octoclear_motion
   PUBLIC octoclear::world_model
   PRIVATE fcl octoclear_dep::ompl octoclear_dep::urdfdom octoclear_dep::kdl nlohmann_json::nlohmann_json)
+target_link_libraries(octoclear_motion PRIVATE $<BUILD_INTERFACE:octoclear_json_field>)

@@ -7,3 +7,4 @@ target_include_directories(octoclear_perception PUBLIC
 target_link_libraries(octoclear_perception
   PUBLIC octoclear::world_model
   PRIVATE octoclear_dep::pcl opencv_core opencv_imgproc nlohmann_json::nlohmann_json)
+target_link_libraries(octoclear_perception PRIVATE $<BUILD_INTERFACE:octoclear_json_field>)

@@ -22,3 +22,4 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/clearance_domain_text.cpp.in
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${CMAKE_CURRENT_SOURCE_DIR}/domains/clearance.pddl)
 target_sources(octoclear_tamp PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/clearance_domain_text.cpp)
+target_link_libraries(octoclear_tamp PRIVATE $<BUILD_INTERFACE:octoclear_json_field>)

@@ -115,3 +115,6 @@ add_test(NAME install_consumer
                  -DLAUNCHER=${OCTOCLEAR_CCACHE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "SKIPPED:")
+
+# The world model's unit tests include the private JSON field reader (world_model/json_field/).
+target_link_libraries(octoclear_world_model_unit_tests PRIVATE octoclear_json_field)

@@ -32,3 +32,11 @@ target_compile_definitions(octoclear_world_model PRIVATE
   OCTOCLEAR_PLUGIN_BUILD_DIR="${OCTOCLEAR_PLUGIN_BUILD_DIR}")
 # Whatever is built with world_model can read bags.
 add_dependencies(octoclear_world_model octoclear_bag_ros1)
+
+# The one JSON field reader (json_field/json_field.h): header-only and private. The modules
+# that read JSON files (world_model, perception, motion, tamp) link it PRIVATE, no public
+# header includes it, and it is never installed.
+add_library(octoclear_json_field INTERFACE)
+target_include_directories(octoclear_json_field INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/json_field)
+target_link_libraries(octoclear_json_field INTERFACE nlohmann_json::nlohmann_json)
+target_link_libraries(octoclear_world_model PRIVATE $<BUILD_INTERFACE:octoclear_json_field>)

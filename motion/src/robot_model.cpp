@@ -8,19 +8,17 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
+#include "json_field.h"
 #include "self_collision.h"
 
 namespace octoclear::motion {
 namespace {
-
-using nlohmann::json;
 
 // Captures urdfdom's console messages so they end up in our exception, not on stderr.
 class CapturingHandler : public console_bridge::OutputHandler {
@@ -53,45 +51,13 @@ Pose poseFromXyzRpy(const std::vector<double>& xyz, const std::vector<double>& r
   return X;
 }
 
-std::string fieldError(const std::string& source, const std::string& field, const std::string& what) {
-  return "robot config " + source + ": field \"" + field + "\": " + what;
-}
+using json_field::Field;
 
-const json& need(const json& j, const char* key, const std::string& source, const std::string& path) {
-  if (!j.is_object() || !j.contains(key))
-    throw Error(fieldError(source, path + key, "missing (see docs/motion.md)"));
-  return j.at(key);
-}
-
-std::string needString(const json& j, const char* key, const std::string& source, const std::string& path,
-                       bool allow_empty = false) {
-  const json& v = need(j, key, source, path);
-  if (!v.is_string()) throw Error(fieldError(source, path + key, "expected a string, got " + v.dump()));
-  std::string s = v.get<std::string>();
-  if (s.empty() && !allow_empty) throw Error(fieldError(source, path + key, "must not be empty"));
+/// A string that must not be empty unless `allow_empty`.
+std::string nonEmptyString(const Field& f, bool allow_empty = false) {
+  std::string s = f.string();
+  if (s.empty() && !allow_empty) f.fail("must not be empty");
   return s;
-}
-
-double needNumber(const json& j, const char* key, const std::string& source, const std::string& path) {
-  const json& v = need(j, key, source, path);
-  if (!v.is_number() || !std::isfinite(v.get<double>()))
-    throw Error(fieldError(source, path + key, "expected a finite number, got " + v.dump()));
-  return v.get<double>();
-}
-
-std::vector<double> needVector(const json& j, const char* key, const std::string& source,
-                               const std::string& path, int size) {
-  const json& v = need(j, key, source, path);
-  if (!v.is_array() || (size >= 0 && static_cast<int>(v.size()) != size))
-    throw Error(fieldError(source, path + key,
-                           "expected an array of " + (size >= 0 ? std::to_string(size) : std::string("")) +
-                               " numbers, got " + v.dump()));
-  std::vector<double> out;
-  for (const auto& e : v) {
-    if (!e.is_number()) throw Error(fieldError(source, path + key, "expected numbers, got " + e.dump()));
-    out.push_back(e.get<double>());
-  }
-  return out;
 }
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
@@ -100,62 +66,44 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 
 RobotConfig loadRobotConfig(const std::filesystem::path& config_path) {
   const std::string source = config_path.string();
-  const std::string text = readFile(config_path);
-  json j;
-  checkJsonText(text, "robot config " + source);
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error("robot config " + source + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw Error("robot config " + source + ": expected a JSON object");
-  static const std::vector<std::string> known = {"format", "urdf", "arm", "tcp", "gripper", "camera_link",
-                                                 "torso_joint", "home", "ready", "disable_collisions"};
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (std::find(known.begin(), known.end(), it.key()) == known.end())
-      throw Error(fieldError(source, it.key(), "unknown field"));
-  if (needString(j, "format", source, "") != "octoclear.robot/1")
-    throw Error(fieldError(source, "format", "expected \"octoclear.robot/1\", got " + j["format"].dump()));
+  const json_field::Json j = json_field::parse(readFile(config_path), source);
+  json_field::Object o{Field(j, source)};
+  o.only({"format", "urdf", "arm", "tcp", "gripper", "camera_link", "torso_joint", "home", "ready",
+          "disable_collisions"});
+  const Field format = o.required("format");
+  if (nonEmptyString(format) != "octoclear.robot/1") format.expected("\"octoclear.robot/1\"");
   RobotConfig c;
-  std::filesystem::path urdf = needString(j, "urdf", source, "");
+  std::filesystem::path urdf = nonEmptyString(o.required("urdf"));
   c.urdf_path = urdf.is_absolute() ? urdf : config_path.parent_path() / urdf;
-  const json& arm = need(j, "arm", source, "");
-  c.arm_base_link = needString(arm, "base_link", source, "arm.");
-  c.arm_tip_link = needString(arm, "tip_link", source, "arm.");
-  const json& tcp = need(j, "tcp", source, "");
-  c.tcp_parent_link = needString(tcp, "parent_link", source, "tcp.");
-  c.X_PT = poseFromXyzRpy(needVector(tcp, "xyz", source, "tcp.", 3), needVector(tcp, "rpy", source, "tcp.", 3));
-  if (j.contains("gripper")) {
-    const json& g = j["gripper"];
-    const json& joints = need(g, "joints", source, "gripper.");
-    if (!joints.is_array()) throw Error(fieldError(source, "gripper.joints", "expected an array of joint names"));
-    for (const auto& n : joints) {
-      if (!n.is_string()) throw Error(fieldError(source, "gripper.joints", "expected strings, got " + n.dump()));
-      c.gripper_joints.push_back(n.get<std::string>());
+  json_field::Object arm = o.child("arm");
+  c.arm_base_link = nonEmptyString(arm.required("base_link"));
+  c.arm_tip_link = nonEmptyString(arm.required("tip_link"));
+  json_field::Object tcp = o.child("tcp");
+  c.tcp_parent_link = nonEmptyString(tcp.required("parent_link"));
+  c.X_PT = poseFromXyzRpy(tcp.required("xyz").numbers(3), tcp.required("rpy").numbers(3));
+  if (o.has("gripper")) {
+    json_field::Object g = o.child("gripper");
+    c.gripper_joints = g.required("joints").strings();
+    c.gripper_open_position = g.number("open_position");
+    c.gripper_closed_position = g.number("closed_position");
+    const Field max_opening = g.required("max_opening_m");
+    c.gripper_max_opening_m = max_opening.number();
+    c.gripper_finger_length_m = g.number("finger_length_m");
+    if (const auto side = g.optional("side_grasp_min_height_m")) {
+      c.gripper_side_grasp_min_height_m = side->number();
+      if (c.gripper_side_grasp_min_height_m < 0.0) side->fail("must be >= 0");
     }
-    c.gripper_open_position = needNumber(g, "open_position", source, "gripper.");
-    c.gripper_closed_position = needNumber(g, "closed_position", source, "gripper.");
-    c.gripper_max_opening_m = needNumber(g, "max_opening_m", source, "gripper.");
-    c.gripper_finger_length_m = needNumber(g, "finger_length_m", source, "gripper.");
-    if (g.contains("side_grasp_min_height_m")) {
-      c.gripper_side_grasp_min_height_m = needNumber(g, "side_grasp_min_height_m", source, "gripper.");
-      if (c.gripper_side_grasp_min_height_m < 0.0)
-        throw Error(fieldError(source, "gripper.side_grasp_min_height_m", "must be >= 0"));
-    }
-    if (c.gripper_max_opening_m <= 0.0)
-      throw Error(fieldError(source, "gripper.max_opening_m", "must be > 0"));
+    if (c.gripper_max_opening_m <= 0.0) max_opening.fail("must be > 0");
   }
-  if (j.contains("camera_link")) c.camera_link = needString(j, "camera_link", source, "", true);
-  if (j.contains("torso_joint")) c.torso_joint = needString(j, "torso_joint", source, "", true);
-  if (j.contains("home")) c.home = needVector(j, "home", source, "", -1);
-  if (j.contains("ready")) c.ready = needVector(j, "ready", source, "", -1);
-  if (j.contains("disable_collisions")) {
-    const json& d = j["disable_collisions"];
-    if (!d.is_array()) throw Error(fieldError(source, "disable_collisions", "expected an array of [link, link]"));
-    for (const auto& p : d) {
-      if (!p.is_array() || p.size() != 2 || !p[0].is_string() || !p[1].is_string())
-        throw Error(fieldError(source, "disable_collisions", "expected [\"link\", \"link\"], got " + p.dump()));
-      c.disable_collisions.emplace_back(p[0].get<std::string>(), p[1].get<std::string>());
+  if (const auto f = o.optional("camera_link")) c.camera_link = nonEmptyString(*f, true);
+  if (const auto f = o.optional("torso_joint")) c.torso_joint = nonEmptyString(*f, true);
+  if (const auto f = o.optional("home")) c.home = f->anyNumbers();
+  if (const auto f = o.optional("ready")) c.ready = f->anyNumbers();
+  if (const auto d = o.optional("disable_collisions")) {
+    for (const Field& p : d->items("[link, link] pairs")) {
+      const auto& v = p.json();
+      if (!v.is_array() || v.size() != 2 || !v[0].is_string() || !v[1].is_string()) p.expected("[\"link\", \"link\"]");
+      c.disable_collisions.emplace_back(v[0].get<std::string>(), v[1].get<std::string>());
     }
   }
   return c;

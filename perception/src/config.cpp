@@ -1,49 +1,40 @@
 #include <functional>
+#include <limits>
 #include <map>
-
-#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "octoclear/perception/perception.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
+#include "json_field.h"
 
 namespace octoclear::perception {
 namespace {
 
-using nlohmann::json;
-using Setter = std::function<void(PerceptionConfig&, const json&, const std::string& where)>;
-
-std::string show(const json& v) { return v.dump(); }
+using json_field::Field;
+using Setter = std::function<void(PerceptionConfig&, const Field&)>;
 
 Setter num(double PerceptionConfig::*f) {
-  return [f](PerceptionConfig& c, const json& v, const std::string& where) {
-    if (!v.is_number()) throw Error(where + ": expected a number, got " + show(v));
-    c.*f = v.get<double>();
-  };
+  return [f](PerceptionConfig& c, const Field& v) { c.*f = v.number(); };
 }
 Setter integer(int PerceptionConfig::*f) {
-  return [f](PerceptionConfig& c, const json& v, const std::string& where) {
-    if (!v.is_number_integer()) throw Error(where + ": expected an integer, got " + show(v));
-    c.*f = v.get<int>();
-  };
+  return [f](PerceptionConfig& c, const Field& v) { c.*f = v.integer<int>(); };
 }
 Setter boolean(bool PerceptionConfig::*f) {
-  return [f](PerceptionConfig& c, const json& v, const std::string& where) {
-    if (!v.is_boolean()) throw Error(where + ": expected true or false, got " + show(v));
-    c.*f = v.get<bool>();
-  };
+  return [f](PerceptionConfig& c, const Field& v) { c.*f = v.boolean(); };
 }
 Setter vec(std::optional<Vec3> PerceptionConfig::*f) {
-  return [f](PerceptionConfig& c, const json& v, const std::string& where) {
-    if (v.is_null()) {
+  return [f](PerceptionConfig& c, const Field& v) {
+    if (v.isNull()) {
       c.*f = std::nullopt;
       return;
     }
-    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
-      throw Error(where + ": expected [x, y, z] (metres) or null, got " + show(v));
-    }
-    c.*f = Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    const auto& j = v.json();
+    if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+      v.expected("[x, y, z] (metres) or null");
+    c.*f = Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
   };
 }
 
@@ -52,18 +43,14 @@ const std::map<std::string, Setter>& fields() {
       {"min_range_m", num(&PerceptionConfig::min_range_m)},
       {"max_range_m", num(&PerceptionConfig::max_range_m)},
       {"sensor_origin_S", vec(&PerceptionConfig::sensor_origin_S)},
-      {"max_points", [](PerceptionConfig& c, const json& v, const std::string& where) {
-         if (!v.is_number_unsigned()) throw Error(where + ": expected a positive integer, got " + show(v));
-         c.max_points = v.get<std::size_t>();
-       }},
+      {"max_points", [](PerceptionConfig& c, const Field& v) { c.max_points = v.unsignedInteger(); }},
       {"plane_sample_leaf_m", num(&PerceptionConfig::plane_sample_leaf_m)},
       {"plane_distance_m", num(&PerceptionConfig::plane_distance_m)},
       {"plane_max_candidates", integer(&PerceptionConfig::plane_max_candidates)},
       {"plane_min_fraction", num(&PerceptionConfig::plane_min_fraction)},
       {"ransac_iterations", integer(&PerceptionConfig::ransac_iterations)},
-      {"ransac_seed", [](PerceptionConfig& c, const json& v, const std::string& where) {
-         if (!v.is_number_unsigned()) throw Error(where + ": expected an integer >= 0, got " + show(v));
-         c.ransac_seed = v.get<unsigned>();
+      {"ransac_seed", [](PerceptionConfig& c, const Field& v) {
+         c.ransac_seed = static_cast<unsigned>(v.integer(0, std::numeric_limits<unsigned>::max()));
        }},
       {"up_hint_S", vec(&PerceptionConfig::up_hint_S)},
       {"up_hint_max_angle_deg", num(&PerceptionConfig::up_hint_max_angle_deg)},
@@ -121,15 +108,20 @@ const std::map<std::string, Setter>& fields() {
   return f;
 }
 
-void require(bool ok, const std::string& field, double value, const std::string& expected) {
-  if (!ok) {
-    throw Error("perception config: " + field + " = " + std::to_string(value) + ": expected " + expected);
+/// The checks of validateConfig, with messages naming `source`.
+class Checks {
+ public:
+  explicit Checks(std::string source) : source_(std::move(source)) {}
+  void operator()(bool ok, const std::string& field, double value, const std::string& expected) const {
+    if (!ok) json_field::fail(source_, field, "expected " + expected + ", got " + json_field::formatNumber(value));
   }
-}
 
-}  // namespace
+ private:
+  std::string source_;
+};
 
-void validateConfig(const PerceptionConfig& c) {
+void validateConfigOf(const PerceptionConfig& c, const std::string& source) {
+  const Checks require(source);
   require(c.min_range_m >= 0, "min_range_m", c.min_range_m, ">= 0");
   require(c.max_range_m > c.min_range_m, "max_range_m", c.max_range_m, "> min_range_m");
   require(c.max_points > 0, "max_points", static_cast<double>(c.max_points), "> 0");
@@ -198,31 +190,20 @@ void validateConfig(const PerceptionConfig& c) {
   require(c.robot_standoff_m >= 0, "robot_standoff_m", c.robot_standoff_m, ">= 0 m");
 }
 
+}  // namespace
+
+void validateConfig(const PerceptionConfig& c) { validateConfigOf(c, "perception config"); }
+
 PerceptionConfig perceptionConfigFromJson(const std::string& text, const std::string& source) {
-  json j;
-  checkJsonText(text, source);
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error(source + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw Error(source + ": expected a JSON object of perception settings");
+  const json_field::Json j = json_field::parse(text, source);
+  json_field::Object o{Field(j, source)};
   PerceptionConfig c;
   const auto& f = fields();
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const auto s = f.find(it.key());
-    if (s == f.end()) {
-      std::string known;
-      for (const auto& [k, v] : f) known += (known.empty() ? "" : ", ") + k;
-      throw Error(source + ": unknown field '" + it.key() + "' (known: " + known + ")");
-    }
-    s->second(c, it.value(), source + ": field '" + it.key() + "'");
-  }
-  try {
-    validateConfig(c);
-  } catch (const Error& e) {
-    throw Error(source + ": " + e.what());
-  }
+  std::vector<std::string> known;
+  for (const auto& [k, setter] : f) known.push_back(k);
+  o.only(known);
+  for (auto it = j.begin(); it != j.end(); ++it) f.at(it.key())(c, o.required(it.key()));
+  validateConfigOf(c, source);
   return c;
 }
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <iomanip>
 #include <limits>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -12,11 +12,13 @@
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/scene_io.h"
+#include "json_field.h"
 
 namespace octoclear::tamp {
 namespace {
 
 using nlohmann::ordered_json;
+using Json = json_field::Json;
 
 ordered_json poseJson(const Pose& X) {
   const Eigen::Quaterniond q(X.linear());
@@ -50,153 +52,108 @@ ordered_json stateJson(const WorldState& w) {
   return j;
 }
 
-// Reading, with errors that name the field. Every value is checked for its type and range
-// before it is converted, so that no JSON library exception and no out-of-range conversion
-// escapes: a malformed plan.json is an octoclear::Error naming the file and the field.
-struct Reader {
-  std::string source;
-  [[noreturn]] void bad(const std::string& where, const std::string& what) const {
-    throw Error(source + ": " + where + ": " + what);
+// Reading: every value is checked for its type and range before it is converted (the JSON
+// field reader), so that no JSON library exception and no out-of-range conversion escapes: a
+// malformed plan.json is an octoclear::Error naming the file and the field.
+using json_field::Field;
+
+std::string fmt(double v) { return json_field::formatNumber(v); }
+
+/// Member `key` of the object `f`: required.
+Field at(const Field& f, const char* key) { return f.get(key); }
+
+/// Member `key` of the object `f`, or nothing when it is absent.
+std::optional<Field> opt(const Field& f, const char* key) { return f.find(key); }
+
+/// A coordinate in W (or a distance), metres: within the scenes' own bound.
+double coordinate(const Field& f) {
+  const double v = f.number();
+  if (!(std::abs(v) <= world_model::kMaxSceneExtentM))
+    f.fail("the coordinate " + fmt(v) + " m is beyond +-" + fmt(world_model::kMaxSceneExtentM) + " m");
+  return v;
+}
+
+/// A joint value or an angle (radians or metres): within +-kMaxPlanJointValue.
+double joint(const Field& f) {
+  const double v = f.number();
+  if (!(std::abs(v) <= kMaxPlanJointValue))
+    f.fail("the value " + fmt(v) + " is beyond +-" + fmt(kMaxPlanJointValue) + " (a joint value or an angle)");
+  return v;
+}
+
+/// A unit-free part of a quaternion: any finite number (the quaternion is normalised).
+double component(const Field& f) {
+  const double v = f.number();
+  if (!(std::abs(v) <= 1e6)) f.fail("the quaternion component " + fmt(v) + " is beyond +-1e6");
+  return v;
+}
+
+/// An optional counter of the statistics (`absent` when it is not there).
+template <class Int>
+Int count(const Field& f, const char* key, Int absent = 0) {
+  const auto v = opt(f, key);
+  return v ? v->integer<Int>() : absent;
+}
+
+Pose pose(const Field& f) {
+  const Field p = at(f, "position"), q = at(f, "quaternion_wxyz");
+  if (!p.json().is_array() || p.json().size() != 3) p.expected("[x, y, z]");
+  if (!q.json().is_array() || q.json().size() != 4) q.expected("[w, x, y, z]");
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(coordinate(p.at(0)), coordinate(p.at(1)), coordinate(p.at(2)));
+  Eigen::Quaterniond quat(component(q.at(0)), component(q.at(1)), component(q.at(2)), component(q.at(3)));
+  if (quat.norm() < 1e-9) q.fail("zero quaternion");
+  X.linear() = quat.normalized().toRotationMatrix();
+  return X;
+}
+
+Pose2D pose2(const Field& f) { return Pose2D{coordinate(at(f, "x")), coordinate(at(f, "y")), joint(at(f, "yaw"))}; }
+
+std::vector<double> configuration(const Field& f) {
+  std::vector<double> v;
+  for (const Field& x : f.items("joint values")) v.push_back(joint(x));
+  return v;
+}
+
+ArmTrajectory arm(const Field& f) {
+  ArmTrajectory t;
+  for (const Field& q : f.items("configurations")) t.waypoints.push_back(configuration(q));
+  return t;
+}
+
+BaseTrajectory base(const Field& f) {
+  BaseTrajectory t;
+  for (const Field& p : f.items("[x, y, yaw]")) {
+    if (!p.json().is_array() || p.json().size() != 3) p.expected("[x, y, yaw]");
+    t.waypoints.push_back({coordinate(p.at(0)), coordinate(p.at(1)), joint(p.at(2))});
   }
-  const nlohmann::json& at(const nlohmann::json& j, const char* key, const std::string& where) const {
-    if (!j.is_object() || !j.contains(key)) bad(where, std::string("missing field \"") + key + "\"");
-    return j.at(key);
+  return t;
+}
+
+void contact(const Field& x, const char* key, ArmTrajectory& t) {
+  const auto c = opt(x, key);
+  if (!c) return;
+  const Json& v = c->json();
+  if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer())
+    c->expected("[begin, end] waypoint indices");
+  t.contact_begin = c->at(0).integer<int>();
+  t.contact_end = c->at(1).integer<int>();
+}
+
+int objectId(const Field& f) { return f.integer<int>(); }
+
+WorldState state(const Field& f) {
+  WorldState w;
+  w.base = pose2(at(f, "base"));
+  w.arm_q = configuration(at(f, "arm_q"));
+  const Field h = at(f, "held");
+  if (!h.isNull()) {
+    w.held_id = objectId(h);
+    w.X_GO = pose(at(f, "X_GO"));
   }
-  /// The field `key` of object `j`, or nullptr when it is absent (`j` must be an object).
-  const nlohmann::json* opt(const nlohmann::json& j, const char* key, const std::string& where) const {
-    if (!j.is_object()) bad(where, "expected an object");
-    const auto it = j.find(key);
-    return it == j.end() ? nullptr : &*it;
-  }
-  const nlohmann::json& array(const nlohmann::json& j, const std::string& where, const char* what) const {
-    if (!j.is_array()) bad(where, std::string("expected an array of ") + what);
-    return j;
-  }
-  double num(const nlohmann::json& j, const std::string& where) const {
-    if (!j.is_number()) bad(where, "expected a number");
-    return j.get<double>();
-  }
-  /// A coordinate in W (or a distance), metres: within the scenes' own bound.
-  double coordinate(const nlohmann::json& j, const std::string& where) const {
-    const double v = num(j, where);
-    if (!(std::abs(v) <= world_model::kMaxSceneExtentM))
-      bad(where, "the coordinate " + fmt(v) + " m is beyond +-" + fmt(world_model::kMaxSceneExtentM) + " m");
-    return v;
-  }
-  /// A joint value or an angle (radians or metres): within +-kMaxPlanJointValue.
-  double joint(const nlohmann::json& j, const std::string& where) const {
-    const double v = num(j, where);
-    if (!(std::abs(v) <= kMaxPlanJointValue))
-      bad(where, "the value " + fmt(v) + " is beyond +-" + fmt(kMaxPlanJointValue) + " (a joint value or an angle)");
-    return v;
-  }
-  /// A unit-free part of a quaternion: any finite number (the quaternion is normalised).
-  double component(const nlohmann::json& j, const std::string& where) const {
-    const double v = num(j, where);
-    if (!(std::abs(v) <= 1e6)) bad(where, "the quaternion component " + fmt(v) + " is beyond +-1e6");
-    return v;
-  }
-  /// An integer within [lo, hi] (Int is a signed type of at most 64 bits).
-  template <class Int>
-  Int integer(const nlohmann::json& j, const std::string& where, Int lo = std::numeric_limits<Int>::min(),
-              Int hi = std::numeric_limits<Int>::max()) const {
-    if (!j.is_number_integer()) bad(where, "expected an integer");
-    bool in_range = false;
-    if (j.is_number_unsigned()) {
-      in_range = hi >= 0 && j.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi);
-    } else {
-      const std::int64_t v = j.get<std::int64_t>();
-      in_range = v >= static_cast<std::int64_t>(lo) && v <= static_cast<std::int64_t>(hi);
-    }
-    if (!in_range) bad(where, j.dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return static_cast<Int>(j.get<std::int64_t>());
-  }
-  /// An optional counter of the statistics (0 when absent).
-  template <class Int>
-  Int count(const nlohmann::json& j, const char* key, const std::string& where, Int absent = 0) const {
-    const auto* v = opt(j, key, where);
-    return v ? integer<Int>(*v, where + "." + key) : absent;
-  }
-  std::string str(const nlohmann::json& j, const std::string& where) const {
-    if (!j.is_string()) bad(where, "expected a string");
-    return j.get<std::string>();
-  }
-  bool boolean(const nlohmann::json& j, const std::string& where) const {
-    if (!j.is_boolean()) bad(where, "expected true or false");
-    return j.get<bool>();
-  }
-  std::vector<std::string> strings(const nlohmann::json& j, const std::string& where) const {
-    std::vector<std::string> out;
-    for (const auto& s : array(j, where, "strings")) out.push_back(str(s, where));
-    return out;
-  }
-  Pose pose(const nlohmann::json& j, const std::string& where) const {
-    const auto& p = at(j, "position", where);
-    const auto& q = at(j, "quaternion_wxyz", where);
-    if (!p.is_array() || p.size() != 3) bad(where + ".position", "expected [x, y, z]");
-    if (!q.is_array() || q.size() != 4) bad(where + ".quaternion_wxyz", "expected [w, x, y, z]");
-    Pose X = Pose::Identity();
-    const std::string wp = where + ".position", wq = where + ".quaternion_wxyz";
-    X.translation() = Vec3(coordinate(p[0], wp), coordinate(p[1], wp), coordinate(p[2], wp));
-    Eigen::Quaterniond quat(component(q[0], wq), component(q[1], wq), component(q[2], wq), component(q[3], wq));
-    if (quat.norm() < 1e-9) bad(wq, "zero quaternion");
-    X.linear() = quat.normalized().toRotationMatrix();
-    return X;
-  }
-  Pose2D pose2(const nlohmann::json& j, const std::string& where) const {
-    return Pose2D{coordinate(at(j, "x", where), where + ".x"), coordinate(at(j, "y", where), where + ".y"),
-                  joint(at(j, "yaw", where), where + ".yaw")};
-  }
-  std::vector<double> configuration(const nlohmann::json& j, const std::string& where) const {
-    std::vector<double> v;
-    for (const auto& x : array(j, where, "joint values")) v.push_back(joint(x, where));
-    return v;
-  }
-  ArmTrajectory arm(const nlohmann::json& j, const std::string& where) const {
-    ArmTrajectory t;
-    for (const auto& q : array(j, where, "configurations")) t.waypoints.push_back(configuration(q, where));
-    return t;
-  }
-  BaseTrajectory base(const nlohmann::json& j, const std::string& where) const {
-    BaseTrajectory t;
-    for (const auto& p : array(j, where, "[x, y, yaw]")) {
-      if (!p.is_array() || p.size() != 3) bad(where, "expected [x, y, yaw]");
-      t.waypoints.push_back({coordinate(p[0], where), coordinate(p[1], where), joint(p[2], where)});
-    }
-    return t;
-  }
-  void contact(const nlohmann::json& x, const char* key, const std::string& where, ArmTrajectory& t) const {
-    const auto* c = opt(x, key, where);
-    if (!c) return;
-    if (!c->is_array() || c->size() != 2 || !(*c)[0].is_number_integer() || !(*c)[1].is_number_integer())
-      bad(where + "." + key, "expected [begin, end] waypoint indices");
-    t.contact_begin = integer<int>((*c)[0], where + "." + key);
-    t.contact_end = integer<int>((*c)[1], where + "." + key);
-  }
-  int objectId(const nlohmann::json& j, const std::string& where) const {
-    return integer<int>(j, where, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
-  }
-  WorldState state(const nlohmann::json& j, const std::string& where) const {
-    WorldState w;
-    w.base = pose2(at(j, "base", where), where + ".base");
-    w.arm_q = configuration(at(j, "arm_q", where), where + ".arm_q");
-    const auto& h = at(j, "held", where);
-    if (!h.is_null()) {
-      w.held_id = objectId(h, where + ".held");
-      w.X_GO = pose(at(j, "X_GO", where), where + ".X_GO");
-    }
-    for (const auto& o : array(at(j, "objects", where), where + ".objects", "objects")) {
-      const int id = objectId(at(o, "id", where + ".objects"), where + ".objects.id");
-      w.X_WO[id] = pose(at(o, "pose", where + ".objects"), where + ".objects[" + std::to_string(id) + "]");
-    }
-    return w;
-  }
-  static std::string fmt(double v) {
-    std::ostringstream os;
-    os << v;
-    return os.str();
-  }
-};
+  for (const Field& o : at(f, "objects").items("objects")) w.X_WO[objectId(at(o, "id"))] = pose(at(o, "pose"));
+  return w;
+}
 
 }  // namespace
 
@@ -291,89 +248,86 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
 
 namespace {
 
-/// One entry of "actions" (x), at `where` ("actions[i]").
-PlanAction readAction(const nlohmann::json& x, const std::string& where, const Reader& rd) {
+/// One entry of "actions".
+PlanAction readAction(const Field& x) {
   PlanAction a;
-  a.name = rd.str(rd.at(x, "name", where), where + ".name");
+  const Field name = at(x, "name");
+  a.name = name.string();
   bool kind_ok = false;
   for (ActionKind k : {ActionKind::MoveBase, ActionKind::PickUp, ActionKind::PutDownGeneral, ActionKind::PutDownForClearance})
     if (a.name == toString(k)) {
       a.kind = k;
       kind_ok = true;
     }
-  if (!kind_ok) rd.bad(where + ".name", "unknown action \"" + a.name + "\"");
-  a.args = rd.strings(rd.at(x, "args", where), where + ".args");
-  a.round = rd.count<int>(x, "round", where);
+  if (!kind_ok) name.fail("unknown action \"" + a.name + "\"");
+  a.args = at(x, "args").strings();
+  a.round = count<int>(x, "round");
   if (a.kind == ActionKind::MoveBase) {
-    a.base_from = rd.pose2(rd.at(x, "base_from", where), where + ".base_from");
-    a.base_to = rd.pose2(rd.at(x, "base_to", where), where + ".base_to");
-    a.base_trajectory = rd.base(rd.at(x, "base_trajectory", where), where + ".base_trajectory");
-    if (const auto* t = rd.opt(x, "arm_trajectory", where)) a.arm_trajectory = rd.arm(*t, where + ".arm_trajectory");
+    a.base_from = pose2(at(x, "base_from"));
+    a.base_to = pose2(at(x, "base_to"));
+    a.base_trajectory = base(at(x, "base_trajectory"));
+    if (const auto t = opt(x, "arm_trajectory")) a.arm_trajectory = arm(*t);
   } else {
-    a.object_id = rd.objectId(rd.at(x, "object", where), where + ".object");
-    if (a.kind == ActionKind::PutDownForClearance)
-      a.blocked_id = rd.objectId(rd.at(x, "blocked_object", where), where + ".blocked_object");
-    a.base = rd.pose2(rd.at(x, "base", where), where + ".base");
+    a.object_id = objectId(at(x, "object"));
+    if (a.kind == ActionKind::PutDownForClearance) a.blocked_id = objectId(at(x, "blocked_object"));
+    a.base = pose2(at(x, "base"));
     if (a.kind == ActionKind::PickUp) {
-      const auto& g = rd.at(x, "grasp", where);
-      a.grasp_index = rd.integer<int>(rd.at(g, "index", where + ".grasp"), where + ".grasp.index");
-      a.grasp_kind = rd.str(rd.at(g, "kind", where + ".grasp"), where + ".grasp.kind");
-      a.X_OG = rd.pose(rd.at(g, "X_OG", where + ".grasp"), where + ".grasp.X_OG");
+      const Field g = at(x, "grasp");
+      a.grasp_index = at(g, "index").integer<int>();
+      a.grasp_kind = at(g, "kind").string();
+      a.X_OG = pose(at(g, "X_OG"));
     } else {
-      a.X_WO_put = rd.pose(rd.at(x, "put_down_pose", where), where + ".put_down_pose");
-      if (const auto* r = rd.opt(x, "put_down_region", where)) {
+      a.X_WO_put = pose(at(x, "put_down_pose"));
+      if (const auto r = opt(x, "put_down_region")) {
+        const std::string region = r->string();
         try {
-          a.put_down_region = putDownRegionFromString(rd.str(*r, where + ".put_down_region"));
+          a.put_down_region = putDownRegionFromString(region);
         } catch (const Error& e) {
-          if (!r->is_string()) throw;
-          rd.bad(where + ".put_down_region", e.what());
+          r->fail(e.what());
         }
       }
-      a.retreat_trajectory = rd.arm(rd.at(x, "retreat_trajectory", where), where + ".retreat_trajectory");
-      rd.contact(x, "retreat_contact", where, a.retreat_trajectory);
+      a.retreat_trajectory = arm(at(x, "retreat_trajectory"));
+      contact(x, "retreat_contact", a.retreat_trajectory);
     }
-    a.X_WG = rd.pose(rd.at(x, "X_WG", where), where + ".X_WG");
-    a.arm_trajectory = rd.arm(rd.at(x, "arm_trajectory", where), where + ".arm_trajectory");
-    rd.contact(x, "arm_contact", where, a.arm_trajectory);
-    if (const auto* tcp = rd.opt(x, "tcp_path_W", where)) {
-      const std::string wt = where + ".tcp_path_W";
-      for (const auto& v : rd.array(*tcp, wt, "[x, y, z]")) {
-        if (!v.is_array() || v.size() != 3) rd.bad(wt, "expected [x, y, z]");
-        a.tcp_path_W.emplace_back(rd.coordinate(v[0], wt), rd.coordinate(v[1], wt), rd.coordinate(v[2], wt));
+    a.X_WG = pose(at(x, "X_WG"));
+    a.arm_trajectory = arm(at(x, "arm_trajectory"));
+    contact(x, "arm_contact", a.arm_trajectory);
+    if (const auto tcp = opt(x, "tcp_path_W")) {
+      for (const Field& v : tcp->items("[x, y, z]")) {
+        if (!v.json().is_array() || v.json().size() != 3) v.expected("[x, y, z]");
+        a.tcp_path_W.emplace_back(coordinate(v.at(0)), coordinate(v.at(1)), coordinate(v.at(2)));
       }
     }
   }
-  a.after = rd.state(rd.at(x, "state_after", where), where + ".state_after");
+  a.after = state(at(x, "state_after"));
   return a;
 }
 
-/// The "stats" object (s); absent counters are 0.
-PlanStats readStats(const nlohmann::json& s, const Reader& rd) {
-  const std::string w = "stats";
+/// The "stats" object; absent counters are 0.
+PlanStats readStats(const Field& s) {
   PlanStats t;
-  t.obstacles_moved = rd.count<int>(s, "obstacles_moved", w);
-  t.moved_twice_or_more = rd.count<int>(s, "moved_twice_or_more", w);
-  t.obstacle_moves = rd.count<int>(s, "obstacle_moves", w);
-  t.replanning_rounds = rd.count<int>(s, "replanning_rounds", w);
-  t.task_planner_calls = rd.count<int>(s, "task_planner_calls", w);
-  t.motion_planner_calls = rd.count<long>(s, "motion_planner_calls", w);
-  t.path_reuses = rd.count<int>(s, "path_reuses", w);
-  t.ngr_relaxed = rd.count<int>(s, "ngr_relaxed", w);
-  t.put_down_blockers_learned = rd.count<int>(s, "put_down_blockers_learned", w);
-  t.motion_rejected = rd.count<int>(s, "motion_rejected", w);
-  t.obstruction_rechecks = rd.count<int>(s, "obstruction_rechecks", w);
-  t.cycles_broken = rd.count<int>(s, "cycles_broken", w);
-  t.paths_around_cleared = rd.count<int>(s, "paths_around_cleared", w);
-  t.obstructions_dropped = rd.count<int>(s, "obstructions_dropped", w);
-  t.base_moves_merged = rd.count<int>(s, "base_moves_merged", w);
-  t.grasp_base_queries = rd.count<int>(s, "grasp_base_queries", w);
-  t.grasp_bases_chosen = rd.count<int>(s, "grasp_bases_chosen", w);
-  t.actions = rd.count<int>(s, "actions", w);
-  if (const auto* tj = rd.opt(s, "time_s", w)) {
-    const std::string wt = "stats.time_s";
+  t.obstacles_moved = count<int>(s, "obstacles_moved");
+  t.moved_twice_or_more = count<int>(s, "moved_twice_or_more");
+  t.obstacle_moves = count<int>(s, "obstacle_moves");
+  t.replanning_rounds = count<int>(s, "replanning_rounds");
+  t.task_planner_calls = count<int>(s, "task_planner_calls");
+  t.motion_planner_calls = count<long>(s, "motion_planner_calls");
+  t.path_reuses = count<int>(s, "path_reuses");
+  t.ngr_relaxed = count<int>(s, "ngr_relaxed");
+  t.put_down_blockers_learned = count<int>(s, "put_down_blockers_learned");
+  t.motion_rejected = count<int>(s, "motion_rejected");
+  t.obstruction_rechecks = count<int>(s, "obstruction_rechecks");
+  t.cycles_broken = count<int>(s, "cycles_broken");
+  t.paths_around_cleared = count<int>(s, "paths_around_cleared");
+  t.obstructions_dropped = count<int>(s, "obstructions_dropped");
+  t.base_moves_merged = count<int>(s, "base_moves_merged");
+  t.grasp_base_queries = count<int>(s, "grasp_base_queries");
+  t.grasp_bases_chosen = count<int>(s, "grasp_bases_chosen");
+  t.actions = count<int>(s, "actions");
+  if (const auto tj = opt(s, "time_s")) {
     auto seconds = [&](const char* key) {
-      const auto* v = rd.opt(*tj, key, wt);
-      return v ? rd.num(*v, wt + "." + key) : 0.0;
+      const auto v = opt(*tj, key);
+      return v ? v->number() : 0.0;
     };
     t.task_planning_s = seconds("task_planning");
     t.motion_planning_s = seconds("motion_planning");
@@ -383,89 +337,78 @@ PlanStats readStats(const nlohmann::json& s, const Reader& rd) {
   return t;
 }
 
-/// The "rounds" array (rs).
-std::vector<RoundRecord> readRounds(const nlohmann::json& rs, const Reader& rd) {
+/// The "rounds" array.
+std::vector<RoundRecord> readRounds(const Field& rs) {
   std::vector<RoundRecord> out;
-  for (const auto& r : rd.array(rs, "rounds", "rounds")) {
-    const std::string w = "rounds[" + std::to_string(out.size()) + "]";
+  for (const Field& r : rs.items("rounds")) {
     RoundRecord rr;
-    rr.round = rd.count<int>(r, "round", w);
-    rr.planned_actions = rd.count<int>(r, "planned_actions", w);
-    rr.verified_actions = rd.count<int>(r, "verified_actions", w);
-    if (const auto* o = rd.opt(r, "outcome", w)) rr.outcome = rd.str(*o, w + ".outcome");
-    if (const auto* l = rd.opt(r, "learned", w)) rr.learned = rd.strings(*l, w + ".learned");
+    rr.round = count<int>(r, "round");
+    rr.planned_actions = count<int>(r, "planned_actions");
+    rr.verified_actions = count<int>(r, "verified_actions");
+    if (const auto o = opt(r, "outcome")) rr.outcome = o->string();
+    if (const auto l = opt(r, "learned")) rr.learned = l->strings();
     out.push_back(rr);
   }
   return out;
 }
 
-/// The "optimum" object (x) of an `optimal` run.
-OptimumReport readOptimum(const nlohmann::json& x, const Reader& rd) {
-  const std::string w = "optimum";
+/// The "optimum" object of an `optimal` run.
+OptimumReport readOptimum(const Field& x) {
   OptimumReport o;
-  o.lower_bound = rd.count<int>(x, "lower_bound", w);
-  o.upper_bound = rd.count<int>(x, "upper_bound", w, -1);
-  if (const auto* v = rd.opt(x, "proven", w)) o.proven = rd.boolean(*v, w + ".proven");
-  o.closure_objects = rd.count<int>(x, "closure_objects", w);
-  o.alternatives = rd.count<int>(x, "alternatives", w);
-  o.motion_calls = rd.count<long>(x, "motion_calls", w);
-  o.search_nodes = rd.count<long>(x, "search_nodes", w);
-  o.certificate_attempts = rd.count<int>(x, "certificate_attempts", w);
-  if (const auto* v = rd.opt(x, "why_not_proven", w)) o.why_not_proven = rd.str(*v, w + ".why_not_proven");
+  o.lower_bound = count<int>(x, "lower_bound");
+  o.upper_bound = count<int>(x, "upper_bound", -1);
+  if (const auto v = opt(x, "proven")) o.proven = v->boolean();
+  o.closure_objects = count<int>(x, "closure_objects");
+  o.alternatives = count<int>(x, "alternatives");
+  o.motion_calls = count<long>(x, "motion_calls");
+  o.search_nodes = count<long>(x, "search_nodes");
+  o.certificate_attempts = count<int>(x, "certificate_attempts");
+  if (const auto v = opt(x, "why_not_proven")) o.why_not_proven = v->string();
   return o;
 }
 
-PlanResult readPlan(const nlohmann::json& j, const Reader& rd) {
-  const auto& fmt = rd.at(j, "format", "top level");
-  if (!fmt.is_string() || fmt.get<std::string>() != kPlanFormat)
-    rd.bad("format", std::string("expected \"") + kPlanFormat + "\"");
+PlanResult readPlan(const Field& j) {
+  const Field format = at(j, "format");
+  if (!format.json().is_string() || format.json().get<std::string>() != kPlanFormat)
+    format.expected(std::string("\"") + kPlanFormat + "\"");
   PlanResult p;
-  const std::string status = rd.str(rd.at(j, "status", "top level"), "status");
+  const Field status_field = at(j, "status");
+  const std::string status = status_field.string();
   bool known = false;
   for (PlanStatus s : kAllPlanStatuses)
     if (status == toString(s)) {
       p.status = s;
       known = true;
     }
-  if (!known) rd.bad("status", "unknown status \"" + status + "\"");
-  if (const auto* r = rd.opt(j, "reason", "top level")) p.reason = rd.str(*r, "reason");
+  if (!known) status_field.fail("unknown status \"" + status + "\"");
+  if (const auto r = opt(j, "reason")) p.reason = r->string();
+  const Field method = at(j, "method");
+  const std::string method_name = method.string();
   try {
-    p.method = methodFromString(rd.str(rd.at(j, "method", "top level"), "method"));
+    p.method = methodFromString(method_name);
   } catch (const Error& e) {
-    rd.bad("method", e.what());
+    method.fail(e.what());
   }
-  if (const auto* m = rd.opt(j, "motion", "top level")) p.motion_name = rd.str(*m, "motion");
-  p.target_id = rd.objectId(rd.at(j, "target", "top level"), "target");
-  if (const auto* s = rd.opt(j, "seed", "top level")) {
-    if (!s->is_number_unsigned()) rd.bad("seed", "expected an unsigned 64-bit integer");
-    p.seed = s->get<std::uint64_t>();
-  }
-  p.initial = rd.state(rd.at(j, "initial_state", "top level"), "initial_state");
-  const auto& acts = rd.array(rd.at(j, "actions", "top level"), "actions", "actions");
-  for (std::size_t i = 0; i < acts.size(); ++i)
-    p.actions.push_back(readAction(acts[i], "actions[" + std::to_string(i) + "]", rd));
-  if (const auto* sj = rd.opt(j, "stats", "top level")) p.stats = readStats(*sj, rd);
-  if (const auto* c = rd.opt(j, "time_capped", "top level")) p.time_capped = rd.boolean(*c, "time_capped");
-  if (const auto* a = rd.opt(j, "assumptions", "top level")) p.assumptions = rd.strings(*a, "assumptions");
-  if (const auto* rs = rd.opt(j, "rounds", "top level")) p.rounds = readRounds(*rs, rd);
-  if (const auto* oj = rd.opt(j, "optimum", "top level")) p.optimum = readOptimum(*oj, rd);
+  if (const auto m = opt(j, "motion")) p.motion_name = m->string();
+  p.target_id = objectId(at(j, "target"));
+  if (const auto s = opt(j, "seed")) p.seed = s->unsignedInteger();
+  p.initial = state(at(j, "initial_state"));
+  for (const Field& a : at(j, "actions").items("actions")) p.actions.push_back(readAction(a));
+  if (const auto sj = opt(j, "stats")) p.stats = readStats(*sj);
+  if (const auto c = opt(j, "time_capped")) p.time_capped = c->boolean();
+  if (const auto a = opt(j, "assumptions")) p.assumptions = a->strings();
+  if (const auto rs = opt(j, "rounds")) p.rounds = readRounds(*rs);
+  if (const auto oj = opt(j, "optimum")) p.optimum = readOptimum(*oj);
   return p;
 }
 
 }  // namespace
 
 PlanResult planFromJson(const std::string& text, const std::string& source) {
-  const Reader rd{source};
-  checkJsonText(text, source);
-  nlohmann::json j;
+  const Json j = json_field::parse(text, source);
   try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(source + ": not valid JSON: " + e.what());
-  }
-  try {
-    return readPlan(j, rd);
-  } catch (const nlohmann::json::exception& e) {
+    return readPlan(Field(j, source));
+  } catch (const Json::exception& e) {
     // Every field is checked before it is converted; this is a safety net.
     throw Error(source + ": a field has the wrong type or value: " + e.what());
   }

@@ -16,7 +16,8 @@ add_compile_options(${SAN})
 add_compile_definitions(OCTOCLEAR_VERSION="fuzz" OCTOCLEAR_DATASETS_DIR="${ROOT}/datasets"
                         OCTOCLEAR_TAMP_DOMAIN_DIR="${ROOT}/tamp/domains")
 include_directories(${ROOT}/world_model/include ${ROOT}/perception/include ${ROOT}/motion/include
-                    ${ROOT}/tamp/include ${ROOT}/tamp/pddl/include ${OCTOMAP_INCLUDE_DIRS})
+                    ${ROOT}/tamp/include ${ROOT}/tamp/pddl/include ${OCTOMAP_INCLUDE_DIRS}
+                    ${ROOT}/world_model/json_field)
 
 file(GLOB WM_SOURCES ${ROOT}/world_model/src/*.cpp)
 add_library(fuzz_world_model STATIC ${WM_SOURCES})

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <map>
 #include <set>
 #include <utility>
@@ -13,39 +12,18 @@
 #include "octoclear/world_model/file_guard.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/footprint.h"
+#include "json_field.h"
 
 namespace octoclear::world_model {
 namespace {
 
 // ordered_json keeps the file's key order (for messages) and our own order when writing.
-using Json = nlohmann::ordered_json;
+using Json = json_field::Json;
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using json_field::Field;
+using json_field::Object;
 
-std::string shortDump(const Json& j) {
-  std::string s;
-  try {
-    s = j.dump(-1, ' ', false, Json::error_handler_t::replace);
-  } catch (...) {
-    s = "<unprintable>";
-  }
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
-
-std::string typeName(const Json& j) {
-  if (j.is_null()) return "null";
-  if (j.is_boolean()) return "a boolean";
-  if (j.is_number_integer()) return "an integer";
-  if (j.is_number()) return "a number";
-  if (j.is_string()) return "a string";
-  if (j.is_array()) return "an array";
-  return "an object";
-}
+std::string num(double v) { return json_field::formatNumber(v); }
 
 /// Where a message points: the file, and the object when inside one.
 struct Context {
@@ -54,115 +32,17 @@ struct Context {
 };
 
 [[noreturn]] void fail(const Context& ctx, const std::string& field, const std::string& what) {
-  std::string msg = ctx.source + ": ";
-  if (!ctx.object.empty()) msg += ctx.object + ", ";
-  msg += "field '" + field + "': " + what;
-  throw Error(msg);
+  json_field::fail(ctx.source, field, what, ctx.object);
 }
 
-/// Reads one JSON object: every field it asks for must be there, with the right type, and
-/// finish() rejects whatever was not asked for.
-class Reader {
- public:
-  Reader(const Json& j, std::string path, Context ctx) : j_(j), path_(std::move(path)), ctx_(std::move(ctx)) {
-    if (!j_.is_object())
-      fail(ctx_, path_.empty() ? "(top level)" : path_, "expected a JSON object, got " + typeName(j_));
-  }
-
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const Context& context() const { return ctx_; }
-  void setObject(const std::string& object) { ctx_.object = object; }
-  bool has(const std::string& key) const { return j_.contains(key); }
-
-  const Json& required(const std::string& key) {
-    used_.insert(key);
-    auto it = j_.find(key);
-    if (it == j_.end()) fail(ctx_, field(key), "missing (required)");
-    return *it;
-  }
-
-  double number(const std::string& key) {
-    const Json& v = required(key);
-    if (!v.is_number()) fail(ctx_, field(key), "expected a number, got " + typeName(v) + " " + shortDump(v));
-    return v.get<double>();
-  }
-
-  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
-    const Json& v = required(key);
-    return integerValue(v, field(key), lo, hi);
-  }
-
-  std::int64_t integerValue(const Json& v, const std::string& f, std::int64_t lo, std::int64_t hi) const {
-    if (!v.is_number_integer()) fail(ctx_, f, "expected an integer, got " + typeName(v) + " " + shortDump(v));
-    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
-      fail(ctx_, f, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shortDump(v));
-    const std::int64_t x = v.get<std::int64_t>();
-    if (x < lo || x > hi)
-      fail(ctx_, f, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shortDump(v));
-    return x;
-  }
-
-  std::uint64_t unsignedInteger(const std::string& key) {
-    const Json& v = required(key);
-    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0))
-      fail(ctx_, field(key), "expected a non-negative integer, got " + shortDump(v));
-    return v.get<std::uint64_t>();
-  }
-
-  std::string string(const std::string& key) {
-    const Json& v = required(key);
-    if (!v.is_string()) fail(ctx_, field(key), "expected a string, got " + typeName(v) + " " + shortDump(v));
-    return v.get<std::string>();
-  }
-
-  const Json& array(const std::string& key) {
-    const Json& v = required(key);
-    if (!v.is_array()) fail(ctx_, field(key), "expected an array, got " + typeName(v) + " " + shortDump(v));
-    return v;
-  }
-
-  /// A field that may be null (absent values of optional parts are written as null).
-  bool isNull(const std::string& key) { return required(key).is_null(); }
-
-  Reader child(const std::string& key) { return Reader(required(key), field(key), ctx_); }
-
-  void finish() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (used_.count(it.key())) continue;
-      std::string allowed;
-      for (const auto& k : used_) allowed += (allowed.empty() ? "" : ", ") + k;
-      fail(ctx_, field(it.key()), "unknown field (expected only: " + allowed + ")");
-    }
-  }
-
- private:
-  const Json& j_;
-  std::string path_;
-  Context ctx_;
-  std::set<std::string> used_;
-};
-
-std::vector<double> numbers(const Reader& r, const Json& arr, const std::string& f, std::size_t n) {
-  if (!arr.is_array() || arr.size() != n)
-    fail(r.context(), f, "expected an array of " + std::to_string(n) + " numbers, got " + shortDump(arr));
-  std::vector<double> out;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!arr[i].is_number())
-      fail(r.context(), f + "[" + std::to_string(i) + "]", "expected a number, got " + shortDump(arr[i]));
-    out.push_back(arr[i].get<double>());
-  }
-  return out;
-}
-
-Pose readPose(Reader r) {
+Pose readPose(Object r) {
   Pose X = Pose::Identity();
-  const std::vector<double> t = numbers(r, r.array("translation_m"), r.field("translation_m"), 3);
+  const std::vector<double> t = r.required("translation_m").numbers(3);
   X.translation() = Vec3(t[0], t[1], t[2]);
-  const Json& rot = r.array("rotation");
-  if (rot.size() != 3)
-    fail(r.context(), r.field("rotation"), "expected 3 rows of 3 numbers (row-major rotation matrix), got " + shortDump(rot));
+  const Field rot = r.required("rotation");
+  if (rot.array() != 3) rot.expected("3 rows of 3 numbers (row-major rotation matrix)");
   for (int i = 0; i < 3; ++i) {
-    const std::vector<double> row = numbers(r, rot[i], r.field("rotation") + "[" + std::to_string(i) + "]", 3);
+    const std::vector<double> row = rot.at(i).numbers(3);
     for (int k = 0; k < 3; ++k) X.matrix()(i, k) = row[k];
   }
   r.finish();
@@ -178,7 +58,7 @@ Json writePose(const Pose& X) {
   return j;
 }
 
-Shape readShape(Reader r) {
+Shape readShape(Object r) {
   const std::string type = r.string("type");
   Shape s;
   if (type == "cylinder") {
@@ -189,7 +69,7 @@ Shape readShape(Reader r) {
     s.size_x_m = r.number("size_x_m");
     s.size_y_m = r.number("size_y_m");
   } else {
-    fail(r.context(), r.field("type"), "unknown shape type '" + type + "' (expected \"cylinder\" or \"box\")");
+    r.required("type").fail("unknown shape type '" + type + "' (expected \"cylinder\" or \"box\")");
   }
   s.height_m = r.number("height_m");
   r.finish();
@@ -210,36 +90,32 @@ Json writeShape(const Shape& s) {
   return j;
 }
 
-Table readTable(Reader r) {
+/// A list of table edges ("-x", "+x", "-y", "+y").
+std::vector<TableEdge> readEdges(const Field& f) {
+  std::vector<TableEdge> out;
+  for (const Field& x : f.items("table edges")) {
+    const auto e = x.json().is_string() ? tableEdgeFromName(x.json().get<std::string>()) : std::nullopt;
+    if (!e) x.expected("one of \"-x\", \"+x\", \"-y\", \"+y\" (a table edge)");
+    out.push_back(*e);
+  }
+  return out;
+}
+
+Table readTable(Object r) {
   Table t;
   t.length_m = r.number("length_m");
   t.width_m = r.number("width_m");
   t.height_m = r.number("height_m");
   t.thickness_m = r.number("thickness_m");
-  const Json& poly = r.array("support_polygon_W");
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const std::vector<double> p = numbers(r, poly[i], r.field("support_polygon_W") + "[" + std::to_string(i) + "]", 2);
+  for (const Field& v : r.required("support_polygon_W").items("[x, y] vertices")) {
+    const std::vector<double> p = v.numbers(2);
     t.support_polygon_W.emplace_back(p[0], p[1]);
   }
-  if (r.has("walls")) {  // optional: scenes written before walls existed have none
-    const Json& walls = r.array("walls");
-    for (std::size_t i = 0; i < walls.size(); ++i) {
-      const std::string f = r.field("walls") + "[" + std::to_string(i) + "]";
-      const auto e = walls[i].is_string() ? tableEdgeFromName(walls[i].get<std::string>()) : std::nullopt;
-      if (!e) fail(r.context(), f, "expected one of \"-x\", \"+x\", \"-y\", \"+y\" (a table edge), got " + shortDump(walls[i]));
-      t.walls.push_back(*e);
-    }
-  }
-  if (r.has("base_edges")) {  // optional: left out, the base may stand off every open edge
-    const Json& edges = r.array("base_edges");
-    for (std::size_t i = 0; i < edges.size(); ++i) {
-      const std::string f = r.field("base_edges") + "[" + std::to_string(i) + "]";
-      const auto e = edges[i].is_string() ? tableEdgeFromName(edges[i].get<std::string>()) : std::nullopt;
-      if (!e) fail(r.context(), f, "expected one of \"-x\", \"+x\", \"-y\", \"+y\" (a table edge), got " + shortDump(edges[i]));
-      t.base_edges.push_back(*e);
-    }
-    if (t.base_edges.empty())
-      fail(r.context(), r.field("base_edges"), "must list at least one table edge (leave the field out to allow every edge)");
+  // optional: scenes written before walls existed have none
+  if (const auto walls = r.optional("walls")) t.walls = readEdges(*walls);
+  if (const auto edges = r.optional("base_edges")) {  // optional: left out, the base may stand off every open edge
+    t.base_edges = readEdges(*edges);
+    if (t.base_edges.empty()) edges->fail("must list at least one table edge (leave the field out to allow every edge)");
   }
   r.finish();
   return t;
@@ -267,16 +143,16 @@ Json writeTable(const Table& t) {
   return j;
 }
 
-MovableObject readObject(const Json& j, const std::string& path, const Context& ctx) {
-  Reader r(j, path, ctx);
+MovableObject readObject(const Field& f) {
+  Object r(f);
   MovableObject o;
   o.id = static_cast<int>(r.integer("id", 0, std::numeric_limits<int>::max()));
-  r.setObject("object " + std::to_string(o.id));
+  r.setNote("object " + std::to_string(o.id));
   o.name = r.string("name");
   o.shape = readShape(r.child("shape"));
   o.X_WO = readPose(r.child("X_WO"));
   {
-    Reader c = r.child("color");
+    Object c = r.child("color");
     o.color.r = static_cast<std::uint8_t>(c.integer("r", 0, 255));
     o.color.g = static_cast<std::uint8_t>(c.integer("g", 0, 255));
     o.color.b = static_cast<std::uint8_t>(c.integer("b", 0, 255));
@@ -286,7 +162,7 @@ MovableObject readObject(const Json& j, const std::string& path, const Context& 
   o.confidence = r.number("confidence");
   o.fit_residual_m = r.number("fit_residual_m");
   // Optional: the id of the object it rests on (absent: the table).
-  if (r.has("support")) o.support_id = static_cast<int>(r.integer("support", 0, std::numeric_limits<int>::max()));
+  if (const auto sup = r.optional("support")) o.support_id = static_cast<int>(sup->integer(0, std::numeric_limits<int>::max()));
   r.finish();
   return o;
 }
@@ -305,10 +181,10 @@ Json writeObject(const MovableObject& o) {
   return j;
 }
 
-RobotPlacement readRobot(Reader r) {
+RobotPlacement readRobot(Object r) {
   RobotPlacement p;
   {
-    Reader b = r.child("base");
+    Object b = r.child("base");
     p.base.x = b.number("x_m");
     p.base.y = b.number("y_m");
     p.base.yaw = b.number("yaw_rad");
@@ -328,7 +204,7 @@ Json writeRobot(const RobotPlacement& p) {
   return j;
 }
 
-Camera readCamera(Reader r) {
+Camera readCamera(Object r) {
   Camera c;
   c.width_px = static_cast<int>(r.integer("width_px", 1, 1 << 16));
   c.height_px = static_cast<int>(r.integer("height_px", 1, 1 << 16));
@@ -357,24 +233,13 @@ Json writeCamera(const Camera& c) {
   return j;
 }
 
-std::vector<std::string> readStrings(Reader& r, const std::string& key) {
-  const Json& a = r.array(key);
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_string())
-      fail(r.context(), r.field(key) + "[" + std::to_string(i) + "]", "expected a string, got " + shortDump(a[i]));
-    out.push_back(a[i].get<std::string>());
-  }
-  return out;
-}
-
-GeneratorInfo readGenerator(Reader r) {
+GeneratorInfo readGenerator(Object r) {
   GeneratorInfo g;
   g.preset = r.string("preset");
-  g.seed = r.unsignedInteger("seed");
+  g.seed = r.required("seed").unsignedInteger();
   g.requested_objects = static_cast<int>(r.integer("requested_objects", 0, std::numeric_limits<int>::max()));
   g.min_gap_m = r.number("min_gap_m");
-  g.shapes = readStrings(r, "shapes");
+  g.shapes = r.required("shapes").strings();
   g.target_choice = r.string("target_choice");
   g.noise_model = r.string("noise_model");
   g.cloud_file = r.string("cloud_file");
@@ -395,14 +260,14 @@ Json writeGenerator(const GeneratorInfo& g) {
   return j;
 }
 
-PerceptionInfo readPerception(Reader r) {
+PerceptionInfo readPerception(Object r) {
   PerceptionInfo p;
   p.cloud_file = r.string("cloud_file");
   p.X_WS = readPose(r.child("X_WS"));
-  const std::vector<double> plane = numbers(r, r.array("table_plane_S"), r.field("table_plane_S"), 4);
+  const std::vector<double> plane = r.required("table_plane_S").numbers(4);
   p.table_plane_S = Eigen::Vector4d(plane[0], plane[1], plane[2], plane[3]);
   p.unknown_fraction = r.number("unknown_fraction");
-  p.warnings = readStrings(r, "warnings");
+  p.warnings = r.required("warnings").strings();
   r.finish();
   return p;
 }
@@ -791,40 +656,24 @@ Scene sceneFromJson(const std::string& text, const std::string& source, const Sc
     }
     return true;
   };
-  checkJsonText(text, source);
-  Json root;
-  try {
-    root = Json::parse(text, cb);
-  } catch (const Json::exception& e) {
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw Error(source + ": not valid JSON: " + what);
-  }
-  Context ctx{source, ""};
-  if (!root.is_object()) fail(ctx, "(top level)", "expected a JSON object, got " + typeName(root));
+  const Json root = json_field::parse(text, source, cb);
+  Object r(Field(root, source));
   // The format comes first: a file of another kind should say so, not list missing fields.
-  {
-    auto it = root.find("format");
-    if (it == root.end())
-      fail(ctx, "format", std::string("missing; expected \"") + kSceneFormat + "\" (is this an octoclear scene file?)");
-    if (!it->is_string() || it->get<std::string>() != kSceneFormat)
-      fail(ctx, "format",
-           "unsupported format " + shortDump(*it) + "; this version of octoclear reads \"" + kSceneFormat + "\"");
-  }
-  Reader r(root, "", ctx);
-  r.required("format");
+  const auto format = r.optional("format");
+  if (!format)
+    fail(Context{source, ""}, "format", std::string("missing; expected \"") + kSceneFormat + "\" (is this an octoclear scene file?)");
+  if (!format->json().is_string() || format->json().get<std::string>() != kSceneFormat)
+    format->fail("unsupported format " + json_field::show(format->json()) + "; this version of octoclear reads \"" +
+                 kSceneFormat + "\"");
   Scene s;
   s.table = readTable(r.child("table"));
   s.robot = readRobot(r.child("robot"));
-  if (!r.isNull("camera")) s.camera = readCamera(r.child("camera"));
-  if (!r.isNull("target_id"))
-    s.target_id = static_cast<int>(r.integer("target_id", 0, std::numeric_limits<int>::max()));
-  const Json& objs = r.array("objects");
-  for (std::size_t i = 0; i < objs.size(); ++i)
-    s.objects.push_back(readObject(objs[i], "objects[" + std::to_string(i) + "]", ctx));
-  if (!r.isNull("generator")) s.generator = readGenerator(r.child("generator"));
-  if (!r.isNull("perception")) s.perception = readPerception(r.child("perception"));
+  if (!r.required("camera").isNull()) s.camera = readCamera(r.child("camera"));
+  if (const Field t = r.required("target_id"); !t.isNull())
+    s.target_id = static_cast<int>(t.integer(0, std::numeric_limits<int>::max()));
+  for (const Field& o : r.required("objects").items("objects")) s.objects.push_back(readObject(o));
+  if (!r.required("generator").isNull()) s.generator = readGenerator(r.child("generator"));
+  if (!r.required("perception").isNull()) s.perception = readPerception(r.child("perception"));
   s.static_map_file = r.string("static_map_file");
   r.finish();
   validateScene(s, source, options);

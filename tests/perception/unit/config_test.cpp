@@ -26,7 +26,7 @@ TEST(PerceptionConfig, ReadsFieldsAndKeepsDefaultsForTheRest) {
 }
 
 TEST(PerceptionConfig, ErrorsNameTheFileTheFieldAndTheValue) {
-  EXPECT_NE(errorOf(R"({"map_resolution": 0.02})").find("unknown field 'map_resolution'"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"map_resolution": 0.02})").find("field 'map_resolution': unknown field"), std::string::npos);
   EXPECT_NE(errorOf(R"({"map_resolution_m": "fine"})").find("field 'map_resolution_m': expected a number"),
             std::string::npos);
   const std::string range = errorOf(R"({"map_resolution_m": -1})");

@@ -51,7 +51,9 @@ GeneratorConfig clutterPreset() {
   return c;
 }
 
-Scene generateClutterScene(const GeneratorConfig& c) {
+namespace {
+
+void checkClutterConfig(const GeneratorConfig& c) {
   const double kinds = c.touching_fraction + c.stacked_fraction;
   if (!(c.touching_fraction >= 0.0) || !(c.stacked_fraction >= 0.0) || !(kinds <= 1.0))
     throw Error("generator config: touching_fraction and stacked_fraction must be >= 0 with a sum <= 1, got " +
@@ -59,6 +61,148 @@ Scene generateClutterScene(const GeneratorConfig& c) {
   if (c.target_id && (*c.target_id < 0 || *c.target_id >= c.objects))
     throw Error("generator config: target id " + std::to_string(*c.target_id) + " is not an object of this scene (ids 0.." +
                 std::to_string(c.objects - 1) + ")");
+}
+
+/// Places the objects of a clutter scene one after the other, each as a stacked, touching or
+/// free object, on the scene that holds the ones placed before it.
+class ClutterPlacer {
+ public:
+  ClutterPlacer(const GeneratorConfig& c, Scene& scene)
+      : c_(c), scene_(scene), rng_(c.seed), hx_(0.5 * c.table.length_m - c.edge_margin_m),
+        hy_(0.5 * c.table.width_m - c.edge_margin_m) {}
+
+  /// Draws object `id` and places it; throws when no attempt fits it.
+  void place(int id) {
+    MovableObject o;
+    o.id = id;
+    o.name = "object" + std::to_string(id);
+    o.shape = detail::drawShape(c_, rng_);
+    o.color = detail::kHouseholdPalette[rng_.below(detail::kHouseholdPalette.size())];
+    const double u = rng_.uniform();
+    const Placement wanted = u < c_.stacked_fraction ? Placement::Stacked
+                             : u < c_.touching_fraction + c_.stacked_fraction ? Placement::Touching
+                                                                              : Placement::Free;
+    std::vector<int> on_table, supports;
+    for (const auto& other : scene_.objects) {
+      if (other.support_id) continue;
+      on_table.push_back(other.id);
+      if (!carries_[static_cast<std::size_t>(other.id)] && other.shape.height_m <= kSupportMaxHeight_m &&
+          other.shape.footprintRadius() >= kSupportMinWidthRatio * o.shape.footprintRadius())
+        supports.push_back(other.id);
+    }
+    bool placed = false;
+    for (int attempt = 0; attempt < c_.max_attempts_per_object && !placed; ++attempt) {
+      // The wanted kind for the first half of the attempts, then anywhere free.
+      Placement kind = attempt < c_.max_attempts_per_object / 2 ? wanted : Placement::Free;
+      if (kind == Placement::Stacked && supports.empty()) kind = Placement::Touching;
+      if (kind == Placement::Touching && on_table.empty()) kind = Placement::Free;
+      const double yaw = o.shape.type == ShapeType::Box ? roundTo(rng_.uniform(-M_PI, M_PI), 0.001) : 0.0;
+      o.support_id.reset();
+      if (kind == Placement::Stacked)
+        placed = stack(o, supports, yaw);
+      else if (kind == Placement::Touching)
+        placed = touch(o, on_table, yaw);
+      else
+        placed = standFree(o, yaw);
+    }
+    if (!placed)
+      throw Error("cannot fit " + std::to_string(c_.objects) + " clutter objects on the " +
+                  std::to_string(c_.table.length_m) + " x " + std::to_string(c_.table.width_m) + " m table: only " +
+                  std::to_string(id) + " fitted; ask for fewer objects or another seed");
+    if (o.support_id) carries_[static_cast<std::size_t>(*o.support_id)] = true;
+    carries_.push_back(false);
+    scene_.objects.push_back(o);
+  }
+
+  /// Per object: something rests on it.
+  const std::vector<bool>& carries() const { return carries_; }
+
+ private:
+  // Clear of every object but `except` (-1: none) by at least `gap_m`, and on the table.
+  bool fits(const MovableObject& o, int except, double gap_m) const {
+    if (supportMargin(c_.table, o) < c_.edge_margin_m - 1e-9) return false;
+    return std::all_of(scene_.objects.begin(), scene_.objects.end(), [&](const MovableObject& other) {
+      return other.id == except || footprintClearance(o, other) >= gap_m;
+    });
+  }
+
+  // On top of one of `supports`.
+  bool stack(MovableObject& o, const std::vector<int>& supports, double yaw) {
+    const MovableObject& s = scene_.objects[static_cast<std::size_t>(supports[rng_.below(supports.size())])];
+    // Its axis within half the support's inscribed radius of the support's: it stands.
+    const double r = 0.5 * inscribedRadius(s.shape) * std::sqrt(rng_.uniform());
+    const double phi = rng_.uniform(-M_PI, M_PI);
+    const Vec3 c_s = s.X_WO.translation();
+    const double top = c_s.z() + 0.5 * s.shape.height_m;
+    o.X_WO = poseFromXYZYaw(roundTo(c_s.x() + r * std::cos(phi), 1e-4), roundTo(c_s.y() + r * std::sin(phi), 1e-4),
+                            top + 0.5 * o.shape.height_m, yaw);
+    o.support_id = s.id;
+    return fits(o, s.id, 0.0);
+  }
+
+  // On the table, touching one of the objects `on_table`.
+  bool touch(MovableObject& o, const std::vector<int>& on_table, double yaw) {
+    const MovableObject& n = scene_.objects[static_cast<std::size_t>(on_table[rng_.below(on_table.size())])];
+    const double phi = rng_.uniform(-M_PI, M_PI);
+    const double gap = rng_.uniform(kContactMinGap_m, kContactMaxGap_m);
+    const Vec3 c_n = n.X_WO.translation();
+    auto at = [&](double d) {
+      MovableObject t = o;
+      t.X_WO = poseFromXYZYaw(roundTo(c_n.x() + d * std::cos(phi), 1e-4), roundTo(c_n.y() + d * std::sin(phi), 1e-4),
+                              0.5 * o.shape.height_m, yaw);
+      return t;
+    };
+    // The clearance grows with the distance along the ray once the footprints part, so
+    // bisect for the first distance that leaves `gap`.
+    double lo = 0.0, hi = n.shape.footprintRadius() + o.shape.footprintRadius() + kContactMaxGap_m;
+    for (int k = 0; k < 40; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (footprintClearance(at(mid), n) >= gap ? hi : lo) = mid;
+    }
+    const MovableObject t = at(hi);
+    const double cl = footprintClearance(t, n);
+    o.X_WO = t.X_WO;
+    return cl >= 0.0 && cl <= kContactMaxGap_m + 2e-4 && fits(o, -1, 0.0);
+  }
+
+  // Anywhere on the table, at least min_gap_m from every other object.
+  bool standFree(MovableObject& o, double yaw) {
+    double ex = o.shape.radius_m, ey = o.shape.radius_m;
+    if (o.shape.type == ShapeType::Box) {
+      ex = 0.5 * (std::abs(std::cos(yaw)) * o.shape.size_x_m + std::abs(std::sin(yaw)) * o.shape.size_y_m);
+      ey = 0.5 * (std::abs(std::sin(yaw)) * o.shape.size_x_m + std::abs(std::cos(yaw)) * o.shape.size_y_m);
+    }
+    if (ex > hx_ || ey > hy_) return false;
+    o.X_WO = poseFromXYZYaw(roundTo(rng_.uniform(-(hx_ - ex), hx_ - ex), 1e-4),
+                            roundTo(rng_.uniform(-(hy_ - ey), hy_ - ey), 1e-4), 0.5 * o.shape.height_m, yaw);
+    return fits(o, -1, c_.min_gap_m);
+  }
+
+  const GeneratorConfig& c_;
+  Scene& scene_;
+  detail::Rng rng_;
+  const double hx_, hy_;
+  std::vector<bool> carries_;
+};
+
+/// The target when none is given: from its own stream, among the objects in the far half that
+/// nothing rests on.
+int autoTarget(const GeneratorConfig& c, const Scene& scene, const std::vector<bool>& carries) {
+  detail::Rng target_rng(c.seed ^ 0x7461726765742121ull);
+  std::vector<int> free_top, far;
+  for (const auto& o : scene.objects)
+    if (!carries[static_cast<std::size_t>(o.id)]) {
+      free_top.push_back(o.id);
+      if (o.X_WO.translation().y() >= 0.0) far.push_back(o.id);
+    }
+  const std::vector<int>& pool = far.empty() ? free_top : far;
+  return pool[target_rng.below(pool.size())];
+}
+
+}  // namespace
+
+Scene generateClutterScene(const GeneratorConfig& c) {
+  checkClutterConfig(c);
   // The empty scene: the table, the robot, the camera and the generator's record, with every
   // other field of the config checked.
   GeneratorConfig empty = c;
@@ -70,110 +214,12 @@ Scene generateClutterScene(const GeneratorConfig& c) {
   scene.generator->requested_objects = c.objects;
   scene.generator->target_choice = c.target_id ? "given" : "auto";
 
-  detail::Rng rng(c.seed);
-  const double hx = 0.5 * c.table.length_m - c.edge_margin_m;
-  const double hy = 0.5 * c.table.width_m - c.edge_margin_m;
-  std::vector<bool> carries;  // per object: something rests on it
-  // Clear of every object but `except` (-1: none) by at least `gap_m`, and on the table.
-  auto fits = [&](const MovableObject& o, int except, double gap_m) {
-    if (supportMargin(c.table, o) < c.edge_margin_m - 1e-9) return false;
-    return std::all_of(scene.objects.begin(), scene.objects.end(), [&](const MovableObject& other) {
-      return other.id == except || footprintClearance(o, other) >= gap_m;
-    });
-  };
-  for (int id = 0; id < c.objects; ++id) {
-    MovableObject o;
-    o.id = id;
-    o.name = "object" + std::to_string(id);
-    o.shape = detail::drawShape(c, rng);
-    o.color = detail::kHouseholdPalette[rng.below(detail::kHouseholdPalette.size())];
-    const double u = rng.uniform();
-    const Placement wanted =
-        u < c.stacked_fraction ? Placement::Stacked : (u < kinds ? Placement::Touching : Placement::Free);
-    std::vector<int> on_table, supports;
-    for (const auto& other : scene.objects) {
-      if (other.support_id) continue;
-      on_table.push_back(other.id);
-      if (!carries[static_cast<std::size_t>(other.id)] && other.shape.height_m <= kSupportMaxHeight_m &&
-          other.shape.footprintRadius() >= kSupportMinWidthRatio * o.shape.footprintRadius())
-        supports.push_back(other.id);
-    }
-    bool placed = false;
-    for (int attempt = 0; attempt < c.max_attempts_per_object && !placed; ++attempt) {
-      // The wanted kind for the first half of the attempts, then anywhere free.
-      Placement kind = attempt < c.max_attempts_per_object / 2 ? wanted : Placement::Free;
-      if (kind == Placement::Stacked && supports.empty()) kind = Placement::Touching;
-      if (kind == Placement::Touching && on_table.empty()) kind = Placement::Free;
-      const double yaw = o.shape.type == ShapeType::Box ? roundTo(rng.uniform(-M_PI, M_PI), 0.001) : 0.0;
-      o.support_id.reset();
-      if (kind == Placement::Stacked) {
-        const MovableObject& s = scene.objects[static_cast<std::size_t>(supports[rng.below(supports.size())])];
-        // Its axis within half the support's inscribed radius of the support's: it stands.
-        const double r = 0.5 * inscribedRadius(s.shape) * std::sqrt(rng.uniform());
-        const double phi = rng.uniform(-M_PI, M_PI);
-        const Vec3 c_s = s.X_WO.translation();
-        const double top = c_s.z() + 0.5 * s.shape.height_m;
-        o.X_WO = poseFromXYZYaw(roundTo(c_s.x() + r * std::cos(phi), 1e-4), roundTo(c_s.y() + r * std::sin(phi), 1e-4),
-                                top + 0.5 * o.shape.height_m, yaw);
-        o.support_id = s.id;
-        placed = fits(o, s.id, 0.0);
-      } else if (kind == Placement::Touching) {
-        const MovableObject& n = scene.objects[static_cast<std::size_t>(on_table[rng.below(on_table.size())])];
-        const double phi = rng.uniform(-M_PI, M_PI);
-        const double gap = rng.uniform(kContactMinGap_m, kContactMaxGap_m);
-        const Vec3 c_n = n.X_WO.translation();
-        auto at = [&](double d) {
-          MovableObject t = o;
-          t.X_WO = poseFromXYZYaw(roundTo(c_n.x() + d * std::cos(phi), 1e-4), roundTo(c_n.y() + d * std::sin(phi), 1e-4),
-                                  0.5 * o.shape.height_m, yaw);
-          return t;
-        };
-        // The clearance grows with the distance along the ray once the footprints part, so
-        // bisect for the first distance that leaves `gap`.
-        double lo = 0.0, hi = n.shape.footprintRadius() + o.shape.footprintRadius() + kContactMaxGap_m;
-        for (int k = 0; k < 40; ++k) {
-          const double mid = 0.5 * (lo + hi);
-          (footprintClearance(at(mid), n) >= gap ? hi : lo) = mid;
-        }
-        const MovableObject t = at(hi);
-        const double cl = footprintClearance(t, n);
-        o.X_WO = t.X_WO;
-        placed = cl >= 0.0 && cl <= kContactMaxGap_m + 2e-4 && fits(o, -1, 0.0);
-      } else {
-        double ex = o.shape.radius_m, ey = o.shape.radius_m;
-        if (o.shape.type == ShapeType::Box) {
-          ex = 0.5 * (std::abs(std::cos(yaw)) * o.shape.size_x_m + std::abs(std::sin(yaw)) * o.shape.size_y_m);
-          ey = 0.5 * (std::abs(std::sin(yaw)) * o.shape.size_x_m + std::abs(std::cos(yaw)) * o.shape.size_y_m);
-        }
-        if (ex > hx || ey > hy) continue;
-        o.X_WO = poseFromXYZYaw(roundTo(rng.uniform(-(hx - ex), hx - ex), 1e-4),
-                                roundTo(rng.uniform(-(hy - ey), hy - ey), 1e-4), 0.5 * o.shape.height_m, yaw);
-        placed = fits(o, -1, c.min_gap_m);
-      }
-    }
-    if (!placed)
-      throw Error("cannot fit " + std::to_string(c.objects) + " clutter objects on the " + std::to_string(c.table.length_m) +
-                  " x " + std::to_string(c.table.width_m) + " m table: only " + std::to_string(id) +
-                  " fitted; ask for fewer objects or another seed");
-    if (o.support_id) carries[static_cast<std::size_t>(*o.support_id)] = true;
-    carries.push_back(false);
-    scene.objects.push_back(o);
-  }
-
-  if (c.target_id) {
+  ClutterPlacer placer(c, scene);
+  for (int id = 0; id < c.objects; ++id) placer.place(id);
+  if (c.target_id)
     scene.target_id = *c.target_id;
-  } else if (!scene.objects.empty()) {
-    // From its own stream: among the objects in the far half that nothing rests on.
-    detail::Rng target_rng(c.seed ^ 0x7461726765742121ull);
-    std::vector<int> free_top, far;
-    for (const auto& o : scene.objects)
-      if (!carries[static_cast<std::size_t>(o.id)]) {
-        free_top.push_back(o.id);
-        if (o.X_WO.translation().y() >= 0.0) far.push_back(o.id);
-      }
-    const std::vector<int>& pool = far.empty() ? free_top : far;
-    scene.target_id = pool[target_rng.below(pool.size())];
-  }
+  else if (!scene.objects.empty())
+    scene.target_id = autoTarget(c, scene, placer.carries());
   validateScene(scene, "generated scene");  // a bug if it throws: the generator keeps these rules
   return scene;
 }

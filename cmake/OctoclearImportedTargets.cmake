@@ -14,10 +14,16 @@ if(NOT TARGET octoclear_dep::ompl)
     INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES}")
 endif()
 if(NOT TARGET octoclear_dep::urdfdom)
+  # With TinyXML, the XML reader urdfdom parses with (liburdfdom-dev depends on libtinyxml-dev,
+  # and urdf_parser.h includes tinyxml.h): the URDF loader checks the joint graph with it first.
+  find_library(OCTOCLEAR_LIB_tinyxml tinyxml)
+  if(NOT OCTOCLEAR_LIB_tinyxml)
+    message(FATAL_ERROR "libtinyxml not found: run scripts/install-deps.sh (liburdfdom-dev, libtinyxml-dev)")
+  endif()
   add_library(octoclear_dep::urdfdom INTERFACE IMPORTED)
   set_target_properties(octoclear_dep::urdfdom PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${urdfdom_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${urdfdom_LIBRARIES}")
+    INTERFACE_LINK_LIBRARIES "${urdfdom_LIBRARIES};${OCTOCLEAR_LIB_tinyxml}")
 endif()
 if(NOT TARGET octoclear_dep::kdl)
   add_library(octoclear_dep::kdl INTERFACE IMPORTED)

@@ -15,7 +15,7 @@ PACKAGES=(
   liboctomap-dev
   libfcl-dev
   libompl-dev
-  liburdfdom-dev
+  liburdfdom-dev libtinyxml-dev
   liborocos-kdl-dev
   libopencv-dev
   libpng-dev

@@ -17,6 +17,7 @@
 #include "octoclear/world_model/error.h"
 #include "json_field.h"
 #include "self_collision.h"
+#include "urdf_joint_graph.h"
 
 namespace octoclear::motion {
 namespace {
@@ -130,6 +131,8 @@ std::shared_ptr<const RobotModel> RobotModel::loadForUrdf(const std::filesystem:
 
 std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& urdf_xml, const RobotConfig& config,
                                                              const std::string& source) {
+  if (const std::string problem = jointGraphProblem(urdf_xml); !problem.empty())
+    throw Error("URDF " + source + ": " + problem + " (the joints must form a tree)");
   CapturingHandler handler;
   console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
   console_bridge::useOutputHandler(&handler);

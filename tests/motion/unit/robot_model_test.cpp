@@ -4,6 +4,8 @@
 #include <random>
 
 #include "motion_fixtures.h"
+#include "octoclear_test_paths.h"
+#include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/robot_conventions.h"
 
@@ -206,6 +208,56 @@ TEST(RobotModel, BadUrdfNamesTheElement) {
   const std::string l = "<limit lower=\"-0.5236\" upper=\"1.3963\"";
   lim.replace(lim.find(l), l.size(), "<limit lower=\"1.5\" upper=\"1.3963\"");
   expectErrorMentions([&] { RobotModel::fromUrdfString(lim, cfg, "bad.urdf"); }, "r_shoulder_lift_joint");
+}
+
+/// The joints must form a tree: urdfdom builds its links' pointers before checking that, and a
+/// joint that is its own child or a loop of joints would leave them unfreed (the sanitizer
+/// build fails this test then); the loader refuses such a file first, naming the joint or link.
+TEST(RobotModel, UrdfJointsThatAreNotATreeAreRefusedNamingTheJoint) {
+  RobotConfig cfg = loadRobotConfig(datasetsDir() / "robots" / "pr2_like.json");
+  const std::string urdf = readDataset("pr2_like.urdf");
+  const std::string lift = "<parent link=\"r_shoulder_pan_link\"/><child link=\"r_shoulder_lift_link\"/>";
+  ASSERT_NE(urdf.find(lift), std::string::npos);
+  auto with = [&](const std::string& joint_links) {
+    std::string u = urdf;
+    u.replace(u.find(lift), lift.size(), joint_links);
+    return u;
+  };
+  // its own child
+  expectErrorMentions([&] {
+    RobotModel::fromUrdfString(with("<parent link=\"r_shoulder_lift_link\"/><child link=\"r_shoulder_lift_link\"/>"),
+                               cfg, "self.urdf");
+  }, "joint 'r_shoulder_lift_joint': its parent and its child are the same link 'r_shoulder_lift_link'");
+  // a link below the lift joint made the lift link's parent: a loop
+  expectErrorMentions([&] {
+    RobotModel::fromUrdfString(with("<parent link=\"r_forearm_link\"/><child link=\"r_shoulder_lift_link\"/>"),
+                               cfg, "loop.urdf");
+  }, "the joints form a loop");
+  // a second parent for the pan link's child
+  expectErrorMentions([&] {
+    RobotModel::fromUrdfString(with("<parent link=\"r_shoulder_pan_link\"/><child link=\"r_forearm_link\"/>"),
+                               cfg, "two.urdf");
+  }, "is the child of two joints");
+  // the file itself still loads
+  EXPECT_NO_THROW(RobotModel::fromUrdfString(urdf, cfg, "pr2_like.urdf"));
+}
+
+/// The inputs fuzz_robot_config found (tests/fuzz/regressions/robot_config/: a robot config, a
+/// NUL byte, the URDF it names as fuzz.urdf) end in an error, without a leak under the sanitizers.
+TEST(RobotModel, FuzzRegressionsEndInAnError) {
+  const std::filesystem::path dir = octoclear::test::sourceDir() / "tests" / "fuzz" / "regressions" / "robot_config";
+  const std::filesystem::path scratch = octoclear::test::scratchDir("robot_config_fuzz_regressions");
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string all = octoclear::readFile(e.path());
+    const auto nul = all.find('\0');
+    ASSERT_NE(nul, std::string::npos) << e.path();
+    octoclear::writeFileAtomic(scratch / "robot.json", all.substr(0, nul));
+    octoclear::writeFileAtomic(scratch / "fuzz.urdf", all.substr(nul + 1));
+    EXPECT_THROW(RobotModel::load(scratch / "robot.json"), Error) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 1);
 }
 
 TEST(RobotModel, BadConfigNamesTheField) {

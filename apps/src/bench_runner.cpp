@@ -511,7 +511,7 @@ int runBench(const BenchConfig& c) {
   checkBenchConfig(c);
   const std::vector<std::string> outputs{"bench.json", "runs.journal", "runs.csv", "summary.md",
                                          "summary.png", "shard.json"};
-  prepareOutputDir(c.out, c.existing, outputs, {}, "--overwrite (start again) or --resume");
+  prepareOutputDirectory(c.out, c.existing, outputs, {}, "--overwrite (start again) or --resume");
 
   const Json config_json = benchJson(c);
   const std::string config_text = config_json.dump(2) + "\n";
@@ -813,7 +813,7 @@ int runBenchMerge(const BenchMergeConfig& mc) {
       throw Error("bench merge: --out " + mc.out.string() + " is the shard directory " + sh.dir.string() +
                   " (inputs are never overwritten)");
   }
-  prepareOutputDir(mc.out, mc.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
+  prepareOutputDirectory(mc.out, mc.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
                    {"bench.json", "runs.csv", "summary.md", "summary.png"}, {}, "--overwrite");
   Json merged = j;
   merged.erase("shard");

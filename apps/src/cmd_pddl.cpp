@@ -321,7 +321,8 @@ void registerPddlCommands(CLI::App& app, Runner& run) {
   bench->add_option("--timeout", bo->timeout_s, "Budget per problem, seconds (default: 10)")->check(CLI::PositiveNumber);
   bench->add_option("--planner", bo->planner, "Planner (default: ff)")->check(CLI::IsMember({"ff", "gbfs", "astar"}));
   bench->add_option("--domain", bo->only, "Only this domain folder (default: all)");
-  bench->add_option("--out", bo->out, "Write the per-problem rows (TSV) here and the summary to OUT.md (default: none)");
+  bench->add_option("--out", bo->out, "Write the per-problem rows (TSV) here and the summary to OUT.md (default: none)")
+      ->check(nonEmptyOutput("an output file name"));
   bench->add_flag("--overwrite", bo->overwrite, "Replace an existing --out file (default: off)");
   bench->callback([bo, &run] { run = [bo] { return runBench(*bo); }; });
 }

@@ -45,19 +45,6 @@ Vec3 parseVec3(const std::string& text, const std::string& flag) {
   return Vec3(x, y, z);
 }
 
-void prepareOutDir(const fs::path& out, bool overwrite) {
-  if (fs::exists(out)) {
-    if (!fs::is_directory(out)) throw Error("--out " + out.string() + ": exists and is not a directory");
-    if (!fs::is_empty(out) && !overwrite) {
-      throw Error("--out " + out.string() + ": directory exists and is not empty (give --overwrite to replace its files)");
-    }
-  } else {
-    std::error_code ec;
-    fs::create_directories(out, ec);
-    if (ec) throw Error("--out " + out.string() + ": cannot create the directory: " + ec.message());
-  }
-}
-
 struct PerceiveArgs {
   std::string cloud, sensor_origin, config, out;
   bool overwrite = false;
@@ -97,9 +84,16 @@ struct PerceiveOutcome {
   bool wrote = false;
 };
 
-/// Perceives one cloud and writes its outputs into `out`; prints the summary unless quiet.
+/// The files perceive writes into its --out (or into each frame's folder of a bag).
+const std::vector<std::string> kPerceiveOutputs{"scene.json", "labels.pcd", "map.bt", "map.bt.owners",
+                                                "perception.png"};
+
+/// Perceives one cloud and writes its outputs into `out` (never over one of `inputs`); prints the
+/// summary unless quiet. Without pictures, an earlier perception.png goes with the other outputs
+/// of the earlier run (--overwrite), so none is left that no longer matches them.
 PerceiveOutcome perceiveOne(const world_model::PointCloud& cloud, const PerceptionConfig& cfg, const std::string& name,
-                            const fs::path& out, bool overwrite, bool quiet, bool pictures) {
+                            const fs::path& out, const std::vector<fs::path>& inputs, bool overwrite, bool quiet,
+                            bool pictures) {
   PerceiveOutcome o;
   auto t0 = std::chrono::steady_clock::now();
   const PerceptionResult r = perception::perceive(cloud, cfg);
@@ -115,7 +109,8 @@ PerceiveOutcome perceiveOne(const world_model::PointCloud& cloud, const Percepti
     return o;
   }
   t0 = std::chrono::steady_clock::now();
-  prepareOutDir(out, overwrite);
+  prepareOutputDirectory(out, overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse, kPerceiveOutputs, inputs,
+                         "--overwrite to replace its files");
   world_model::Scene scene = r.scene;
   scene.perception->cloud_file = name;
   scene.static_map_file = "map.bt";
@@ -125,13 +120,7 @@ PerceiveOutcome perceiveOne(const world_model::PointCloud& cloud, const Percepti
   for (std::size_t i = 0; i < labelled.points.size(); ++i) labelled.points[i].label = r.labels[i];
   world_model::saveCloud(out / "labels.pcd", labelled, world_model::CloudFormat::PcdBinaryCompressed);
   r.map.save(out / "map.bt");
-  if (pictures) {
-    perception::writePerceptionImage(out / "perception.png", cloud, r);
-  } else {
-    // An earlier run's picture would no longer match the other outputs.
-    std::error_code ec;
-    fs::remove(out / "perception.png", ec);
-  }
+  if (pictures) perception::writePerceptionImage(out / "perception.png", cloud, r);
   o.write_ms = msSince(t0);
   o.wrote = true;
   o.objects = scene.objects.size();
@@ -172,7 +161,9 @@ int exitOf(PerceptionStatus s) { return s == PerceptionStatus::Ok ? kExitOk : kE
 /// perceive --all: every cloud of the topic, one folder per frame, summary.csv.
 int runPerceiveAll(const PerceiveArgs& a, const PerceptionConfig& base) {
   const fs::path out(a.out);
-  prepareOutDir(out, a.overwrite);
+  const std::vector<fs::path> inputs{a.cloud, a.config};
+  prepareOutputDirectory(out, a.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse, {"summary.csv"}, inputs,
+                         "--overwrite to replace its frames");
   const world_model::BagInfo info = world_model::readBagInfo(a.cloud);
   const std::string topic = world_model::chooseCloudTopic(info, a.topic);
   std::size_t total = 0;
@@ -189,7 +180,8 @@ int runPerceiveAll(const PerceiveArgs& a, const PerceptionConfig& base) {
     applyBagPose(b, cfg);
     char dir[32];
     std::snprintf(dir, sizeof dir, "frame_%05zu", b.index);
-    const PerceiveOutcome o = perceiveOne(b.cloud, cfg, bagCloudName(a.cloud, b), out / dir, a.overwrite, true, a.pictures);
+    const PerceiveOutcome o = perceiveOne(b.cloud, cfg, bagCloudName(a.cloud, b), out / dir, inputs, a.overwrite, true,
+                                          a.pictures);
     ++done;
     ok += o.status == PerceptionStatus::Ok ? 1 : 0;
     char line[256];
@@ -214,11 +206,6 @@ int runPerceiveAll(const PerceiveArgs& a, const PerceptionConfig& base) {
 int runPerceive(const PerceiveArgs& a) {
   PerceptionConfig cfg = configFrom(a.config, a.sensor_origin);
   const fs::path out(a.out);
-  if (out.empty()) throw Error("--out: an output directory is required, got ''");
-  std::vector<fs::path> outputs;
-  for (const char* name : {"scene.json", "labels.pcd", "map.bt", "map.bt.owners", "perception.png", "summary.csv"})
-    outputs.push_back(out / name);
-  refuseOverwritingInputs(outputs, {a.cloud, a.config}, "--out");
   // The cloud's directory may hold its ground truth (scene generate writes scene.json there).
   refuseInputDirectory(out, {a.cloud}, "--out");
   const bool bag = world_model::isBagPath(a.cloud);
@@ -240,7 +227,7 @@ int runPerceive(const PerceiveArgs& a) {
   } else {
     cloud = world_model::loadCloud(a.cloud);
   }
-  const PerceiveOutcome o = perceiveOne(cloud, cfg, name, out, a.overwrite, false, a.pictures);
+  const PerceiveOutcome o = perceiveOne(cloud, cfg, name, out, {a.cloud, a.config}, a.overwrite, false, a.pictures);
   return o.wrote ? exitOf(o.status) : kExitNoResult;
 }
 
@@ -570,7 +557,9 @@ void registerPerceptionCommands(CLI::App& app, Runner& run) {
                 "sensor origin X,Y,Z in the cloud's frame, metres (default: the cloud's VIEWPOINT); needed for a "
                 "z-up cloud whose VIEWPOINT is not the sensor");
   p->add_option("--config", pa->config, "perception settings, JSON (default: built-in; see docs/perception.md)");
-  p->add_option("--out", pa->out, "output directory (required; refused when not empty unless --overwrite)")->required();
+  p->add_option("--out", pa->out, "output directory (required; refused when not empty unless --overwrite)")
+      ->required()
+      ->check(nonEmptyOutput());
   p->add_flag("--overwrite", pa->overwrite, "replace the files in a non-empty --out (default: off)");
   p->add_flag("--no-pictures{false}", pa->pictures,
               "do not draw perception.png (a removed earlier one included): for scripts and benchmarks "

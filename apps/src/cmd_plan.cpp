@@ -8,7 +8,6 @@
 
 #include "command.h"
 #include "motion_factory.h"
-#include "octoclear/world_model/file_guard.h"
 #include "run_common.h"
 #include "plan_core.h"
 #include "run_pipeline.h"
@@ -56,15 +55,8 @@ int runPlan(const PlanOptions& o) {
   const world_model::Scene scene = world_model::loadScene(o.scene);
   world_model::validateRobotPlacement(scene, o.scene);
   const fs::path out(o.out);
-  if (out.empty()) throw Error("--out: an output directory is required, got ''");
-  refuseOverwritingInputs({out / "plan.json", out / "plan.txt", out / "plan.png"}, {o.scene}, "--out");
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw Error("--out: " + o.out + " exists and is not a directory");
-  if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !o.overwrite)
-    throw Error("--out: " + o.out + " exists and is not empty (pass --overwrite to replace its plan files)");
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out, ec))
-    throw Error("--out: cannot create the directory '" + o.out + "': " + (ec ? ec.message() : "not a directory"));
+  prepareOutputDirectory(out, o.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
+                         {"plan.json", "plan.txt", "plan.png"}, {o.scene}, "--overwrite to replace its plan files");
 
   PlanningOptions planning;
   planning.grasps = o.grasps;
@@ -104,6 +96,7 @@ int runPlan(const PlanOptions& o) {
   const bool drawn = result.status != tamp::PlanStatus::Timeout &&
                      tamp::writePlanPicture(out / "plan.png", scene, result, picture);
   if (!drawn) {
+    std::error_code ec;
     fs::remove(out / "plan.png", ec);
     if (result.status == tamp::PlanStatus::Timeout) {
       result.reason += "; plan.png is not drawn";
@@ -204,7 +197,9 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"robot", "point-arm"}));
   sub->add_option("--goal-region", o->goal_region,
                   "Also put the target down in this region, xmin,ymin,xmax,ymax in metres in W (default: grasp only)");
-  sub->add_option("--out", o->out, "Output directory for plan.json, plan.txt, plan.png")->required();
+  sub->add_option("--out", o->out, "Output directory for plan.json, plan.txt, plan.png")
+      ->required()
+      ->check(nonEmptyOutput());
   sub->add_flag("--overwrite", o->overwrite, "Replace the plan files in a non-empty --out (default: refuse)");
   sub->add_flag("--drive-around", o->drive_around,
                 "Drive rather than clear: pick each object from the side of the table where the fewest objects "

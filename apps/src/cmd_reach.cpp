@@ -174,9 +174,6 @@ int runReach(const ReachOptions& opt) {
     if (!urdf.is_absolute()) urdf = robotsDir() / urdf;
     robot_path = urdf.replace_extension(".json");
   }
-  if (!opt.out.empty())
-    refuseOverwritingInputs({fs::path(opt.out) / "reach.json", fs::path(opt.out) / "reach.png"}, {scene_path, robot_path},
-                            "--out");
   auto robot = RobotModel::load(robot_path);
   std::shared_ptr<octomap::OcTree> map;
   if (!scene.static_map_file.empty()) {
@@ -193,6 +190,10 @@ int runReach(const ReachOptions& opt) {
   pc.max_checks = opt.max_checks;
   pc.seed = opt.seed;
   pc.ik.seed = opt.seed;
+  // Everything that can be refused is checked before --out is touched, and --out before planning.
+  if (!opt.out.empty())
+    prepareOutputDirectory(opt.out, opt.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
+                           {"reach.json", "reach.png"}, {scene_path, robot_path}, "--overwrite to replace its files");
   MotionPlanner planner(world, pc);
   ReachRequest req;
   req.object_id = target;
@@ -220,7 +221,6 @@ int runReach(const ReachOptions& opt) {
   }
   if (!opt.out.empty()) {
     const fs::path out = opt.out;
-    prepareOutputDirectory(out, opt.overwrite, "files");
     SweepConfig sc;
     sc.resolution_m = opt.resolution_m;
     const wm::VoxelSet swept = r.grasp ? sweepArmPath(world, r.fullPath(), sc) : wm::VoxelSet(opt.resolution_m);
@@ -273,7 +273,8 @@ void registerReachCommand(CLI::App& app, Runner& run) {
                   "Work limit per planner call in state validity checks (default: 0 = derived from --time-limit)");
   cmd->add_option("--robot", opt->robot, "Robot config JSON (default: the scene's URDF with .json, in datasets/robots)");
   cmd->add_option("--resolution", opt->resolution_m, "Swept-volume voxel size for the picture, metres (default: 0.01)");
-  cmd->add_option("--out", opt->out, "Output directory for reach.json and reach.png (default: none); refused when not empty");
+  cmd->add_option("--out", opt->out, "Output directory for reach.json and reach.png (default: none); refused when not empty")
+      ->check(nonEmptyOutput());
   cmd->add_flag("--overwrite", opt->overwrite, "Write into an existing non-empty output directory (default: off)");
   cmd->add_flag("--quiet", opt->quiet, "Print nothing (default: off)");
   cmd->callback([opt, &run] { run = [opt] { return runReach(*opt); }; });

@@ -5,6 +5,7 @@
 
 #include "bench_runner.h"
 #include "command.h"
+#include "run_common.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/scene_generator.h"
 #include "run_single.h"
@@ -148,7 +149,8 @@ void addRunCommand(CLI::App& app, Runner& run) {
                 "(default: " + ro->planning.unknown_space + ")")
       ->check(CLI::IsMember({"obstacle", "free"}));
   r->add_option("--out", *out, "Output directory; refused when it exists and is not empty (default: " +
-                                    *out + ")");
+                                    *out + ")")
+      ->check(nonEmptyOutput());
   r->add_flag("--overwrite", ro->overwrite,
               "Replace the outputs of an earlier run in a non-empty --out; other files stay (default: off)");
   r->add_flag("--no-pictures{false}", ro->pictures,
@@ -185,7 +187,8 @@ CLI::App* addBenchMergeCommand(CLI::App* b, Runner& run) {
       "columns. Refuses shards of different settings, missing or repeated shards.");
   bm->add_option("dirs", *merge_dirs, "the shards' output directories (required)")->required();
   bm->add_option("--out", *merge_out, "Output directory (required); refused when not empty unless --overwrite")
-      ->required();
+      ->required()
+      ->check(nonEmptyOutput());
   bm->add_flag("--overwrite", mc->overwrite, "Replace the outputs in a non-empty --out (default: off)");
   bm->callback([&run, mc, merge_dirs, merge_out]() {
     run = [mc, merge_dirs, merge_out]() {
@@ -238,7 +241,8 @@ void addBenchCommand(CLI::App& app, Runner& run) {
                     std::to_string(bc->repeats) + ")")
       ->check(positiveCount());
   addPlanningFlags(b, bc->planning);
-  b->add_option("--out", *bout, "Output directory (required); refused when not empty unless --overwrite or --resume");
+  b->add_option("--out", *bout, "Output directory (required); refused when not empty unless --overwrite or --resume")
+      ->check(nonEmptyOutput());
   auto shard = std::make_shared<std::string>();
   b->add_option("--shard", *shard,
                 "Run only shard I of N (1 <= I <= N) of the jobs, for a cluster: the scenes in job order are "

@@ -49,10 +49,11 @@ CloudOutput cloudOutput(const std::string& name) {
   throw Error("--format: unknown format '" + name + "' (expected pcd, pcd-ascii, pcd-compressed, ply or ply-ascii)");
 }
 
-/// The --out directory of a scene command: required, then made ready as prepareOutputDirectory says.
-void prepareSceneOutput(const fs::path& out, bool overwrite) {
-  if (out.empty()) throw Error("--out: an output directory is required");
-  prepareOutputDirectory(out, overwrite, "scene files");
+/// The --out directory of a scene command, made ready for scene.json and its cloud file (either
+/// format's, so that --overwrite leaves no cloud of the other format beside the new scene.json).
+void prepareSceneOutput(const fs::path& out, bool overwrite, const std::vector<fs::path>& inputs) {
+  prepareOutputDirectory(out, overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
+                         {"scene.json", "cloud.pcd", "cloud.ply"}, inputs, "--overwrite to replace its scene files");
 }
 
 }  // namespace
@@ -115,7 +116,7 @@ int runSceneGenerate(const SceneGenerateOptions& opt) {
   scene.generator->cloud_file = cloud_out.file;
   const wm::PointCloud cloud = wm::renderDepthCloud(scene, camera_config);
 
-  prepareSceneOutput(opt.out, opt.overwrite);
+  prepareSceneOutput(opt.out, opt.overwrite, {});
   wm::saveCloud(opt.out / cloud_out.file, cloud, cloud_out.format);
   wm::saveScene(opt.out / "scene.json", scene);
   if (!opt.quiet) {
@@ -145,10 +146,7 @@ int runSceneRender(const SceneRenderOptions& opt) {
     if (ext != ".bag" && ext != ".db3")
       throw Error("--bag: '" + opt.bag.string() + "': expected a name ending in .bag (ROS 1) or .db3 (rosbag2)");
   }
-  if (!opt.out.empty()) {
-    refuseInputDirectory(opt.out, {opt.scene}, "--out");
-    refuseOverwritingInputs({opt.out / "scene.json", opt.out / "cloud.pcd", opt.out / "cloud.ply"}, {opt.scene}, "--out");
-  }
+  if (!opt.out.empty()) refuseInputDirectory(opt.out, {opt.scene}, "--out");
   if (!opt.bag.empty()) refuseOverwritingInputs({opt.bag}, {opt.scene}, "--bag");
   wm::DepthCameraConfig camera_config;
   camera_config.noise = wm::depthNoiseModelFromName(opt.noise);
@@ -161,7 +159,7 @@ int runSceneRender(const SceneRenderOptions& opt) {
   }
   const wm::PointCloud cloud = wm::renderDepthCloud(scene, camera_config);
   if (!opt.out.empty()) {
-    prepareSceneOutput(opt.out, opt.overwrite);
+    prepareSceneOutput(opt.out, opt.overwrite, {opt.scene});
     wm::saveCloud(opt.out / cloud_out.file, cloud, cloud_out.format);
     wm::saveScene(opt.out / "scene.json", scene);
   }
@@ -237,7 +235,9 @@ void registerSceneCommands(CLI::App& app, Runner& run) {
   CLI::Option* o_cy = gen->add_option("--cy", *cy, "Principal point y, pixels (default: (height - 1) / 2 = 239.5)");
   gen->add_option("--min-range", opt->min_range_m, "Nearest depth the camera measures, metres (default: 0.4)");
   gen->add_option("--max-range", opt->max_range_m, "Farthest depth the camera measures, metres (default: 4.0)");
-  gen->add_option("--out", opt->out, "Output directory (required); refused when it exists and is not empty")->required();
+  gen->add_option("--out", opt->out, "Output directory (required); refused when it exists and is not empty")
+      ->required()
+      ->check(nonEmptyOutput());
   gen->add_flag("--overwrite", opt->overwrite, "Write into an existing non-empty output directory (default: off)");
   gen->add_flag("--quiet", opt->quiet, "Print no summary (default: off)");
 
@@ -255,7 +255,8 @@ void registerSceneCommands(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"pcd", "pcd-ascii", "pcd-compressed", "ply", "ply-ascii"}));
   render->add_option("--out", ropt->out,
                      "Output directory for scene.json and the cloud file; not the input's directory (required "
-                     "unless --bag)");
+                     "unless --bag)")
+      ->check(nonEmptyOutput());
   render->add_option("--bag", ropt->bag,
                      "Also write the cloud into a bag: .bag (ROS 1) or .db3 (rosbag2, with metadata.yaml beside "
                      "it), topic /camera/depth/points in camera_optical_frame, the camera pose on /tf_static "

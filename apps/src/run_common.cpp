@@ -8,46 +8,8 @@
 #include <sstream>
 
 #include "octoclear/world_model/error.h"
-#include "octoclear/world_model/file_guard.h"
 
 namespace octoclear::apps {
-namespace fs = std::filesystem;
-
-void prepareOutputDir(const fs::path& dir, ExistingOutput mode,
-                      const std::vector<std::string>& owned_outputs,
-                      const std::vector<fs::path>& inputs, const std::string& flag_hint) {
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw Error("output '" + dir.string() + "' exists and is not a directory");
-  auto isInput = [&](const fs::path& p) {
-    for (const auto& in : inputs)
-      if (samePath(in, p)) return true;
-    return false;
-  };
-  for (const auto& name : owned_outputs) {
-    if (isInput(dir / name))
-      throw Error("the output '" + (dir / name).string() +
-                  "' is an input of this run; choose another --out directory");
-  }
-  if (!fs::exists(dir, ec)) {
-    fs::create_directories(dir, ec);
-    if (ec) throw Error("cannot create output directory '" + dir.string() + "': " + ec.message());
-    return;
-  }
-  const bool empty = fs::is_empty(dir, ec);
-  if (empty) return;
-  if (mode == ExistingOutput::Refuse)
-    throw Error("output directory '" + dir.string() + "' exists and is not empty; pass " +
-                flag_hint + " or choose another --out");
-  if (mode == ExistingOutput::Resume) return;
-  for (const auto& name : owned_outputs) {
-    const fs::path p = dir / name;
-    if (fs::exists(p, ec) && !isInput(p)) {
-      fs::remove(p, ec);
-      if (ec) throw Error("cannot remove old output '" + p.string() + "': " + ec.message());
-    }
-  }
-}
 
 CLI::Validator unsignedInteger(std::uint64_t max) {
   return CLI::Validator(
@@ -59,6 +21,11 @@ CLI::Validator unsignedInteger(std::uint64_t max) {
         return std::string();
       },
       "UINT");
+}
+
+CLI::Validator nonEmptyOutput(const std::string& what) {
+  return CLI::Validator([what](std::string& s) { return s.empty() ? what + " is required, got ''" : std::string(); },
+                        "");
 }
 
 std::string hostName() {

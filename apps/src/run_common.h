@@ -1,33 +1,24 @@
 #pragma once
-/// Small helpers shared by the `run` and `bench` subcommands (apps only): output directories,
-/// CSV fields, checksums, the terminal.
+/// Small helpers shared by the `run` and `bench` subcommands (apps only): CSV fields, checksums,
+/// the terminal (the output directory: core/output_directory.h).
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "core/output_directory.h"
 #include "octoclear/tamp/plan.h"
 
 namespace octoclear::apps {
 
-/// How an existing output directory is treated.
-enum class ExistingOutput { Refuse, Overwrite, Resume };
-
-/// Makes sure `dir` can take the outputs: creates it when missing; when it exists and is not
-/// empty, throws octoclear::Error unless `mode` is Overwrite (then the files named in
-/// `owned_outputs` that exist are removed first, so no stale result mixes with new ones; other
-/// files are left alone) or Resume (nothing removed). `inputs` are files the run reads: they are
-/// never removed, and an output name that is one of them is refused. `flag_hint` names the
-/// flags that allow reuse (for the message).
-void prepareOutputDir(const std::filesystem::path& dir, ExistingOutput mode,
-                      const std::vector<std::string>& owned_outputs,
-                      const std::vector<std::filesystem::path>& inputs,
-                      const std::string& flag_hint);
-
 /// A CLI11 check for seeds and other unsigned options: digits only, at most `max`. (CLI11 alone
 /// would wrap "-1" into 2^64 - 1 for an unsigned option.)
 CLI::Validator unsignedInteger(std::uint64_t max = UINT64_MAX);
+
+/// A CLI11 check for an output option (--out): an empty value is refused ("--out: WHAT is
+/// required, got ''"), as it would quietly mean "no output" or "here".
+CLI::Validator nonEmptyOutput(const std::string& what = "an output directory");
 
 /// This machine's host name ("unknown" when it cannot be read).
 std::string hostName();

@@ -137,8 +137,9 @@ void chooseTarget(const std::vector<std::string>& spec, const wm::Scene& planned
   rec.target_rule = "given on the command line";
 }
 
-/// Checks the options and makes --out ready (refusing to write over an input); without
-/// pictures, removes earlier ones (they would no longer match the other outputs).
+/// Checks the options and makes --out ready (refusing to write over an input). Under --overwrite
+/// the outputs of the earlier run go first, its pictures too when this run draws none (they would
+/// no longer match the other outputs).
 void prepareRun(const RunOptions& o) {
   if (o.cloud && o.scene) throw Error("give --cloud or --scene, not both");
   bool known = false;
@@ -152,12 +153,8 @@ void prepareRun(const RunOptions& o) {
   if (o.cloud) inputs.push_back(*o.cloud);
   if (o.scene) inputs.push_back(*o.scene);
   if (o.perception_config) inputs.push_back(*o.perception_config);
-  prepareOutputDir(o.out, o.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse,
-                   outputs, inputs, "--overwrite");
-  if (!o.pictures) {
-    std::error_code ec;
-    for (const char* name : {"perception.png", "report.png"}) fs::remove(o.out / name, ec);
-  }
+  prepareOutputDirectory(o.out, o.overwrite ? ExistingOutput::Overwrite : ExistingOutput::Refuse, outputs, inputs,
+                         "--overwrite to replace the outputs of an earlier run");
 }
 
 /// The input: a cloud (a file or a bag's message), a scene.json, or the embedded generated

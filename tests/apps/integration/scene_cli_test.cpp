@@ -157,6 +157,21 @@ TEST(SceneCli, RefusesNonEmptyOutputWithoutOverwrite) {
   EXPECT_EQ(octoclear::readFile(out / "keep.txt"), "mine");
 }
 
+TEST(SceneCli, OverwriteLeavesNoCloudOfTheOtherFormat) {
+  // scene.json names one cloud file; an earlier run's cloud in the other format would not match it.
+  const fs::path out = octoclear::test::scratchDir("scene_cli_overwrite_format");
+  RunResult r = runOctoclear("scene generate --objects 3 --seed 4 --out " + quoted(out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(out / "cloud.pcd"));
+  octoclear::writeFileAtomic(out / "keep.txt", "mine");
+  r = runOctoclear("scene generate --objects 3 --seed 5 --format ply --out " + quoted(out) + " --overwrite");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "cloud.ply"));
+  EXPECT_FALSE(fs::exists(out / "cloud.pcd"));
+  EXPECT_EQ(wm::loadScene(out / "scene.json").generator->cloud_file, "cloud.ply");
+  EXPECT_EQ(octoclear::readFile(out / "keep.txt"), "mine");
+}
+
 TEST(SceneCli, BadSceneFilesGetClearErrors) {
   const fs::path dir = octoclear::test::scratchDir("scene_cli_files");
   ASSERT_EQ(runOctoclear("scene generate --objects 4 --seed 2 --noise none --out " + quoted(dir / "ok")).exit_code, 0);

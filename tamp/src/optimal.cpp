@@ -848,6 +848,26 @@ PlanResult OptimalRun::run() {
     graph_s += std::chrono::duration<double>(Clock::now() - t).count();
     return ok;
   };
+  // The loop's ngr plan of the same scene and seed, first: a validated plan too, so an upper
+  // bound; the search then tries certificate plans only for sets smaller than it. And a check
+  // of the model: a plan that moves fewer objects than the lower bound uses paths outside the
+  // model, and then nothing is proven.
+  int loop_moved = -1;
+  PlanResult loop;
+  if (opt_.loop_plan && !budgetSpent()) {
+    TampConfig lc = cfg_;
+    lc.method = Method::Ngr;
+    lc.time_budget_used_s = cfg_.time_budget_used_s + elapsed();
+    if (cfg_.max_motion_calls > 0) lc.max_motion_calls = std::max(1L, cfg_.max_motion_calls - motionCalls());
+    const auto tp = makeEmbeddedTaskPlanner();
+    loop = planClearance(scene_, lc, motion_, *tp);
+    if (loop.success()) {
+      ValidatorConfig vc;
+      vc.require_goal = true;
+      if (validatePlan(scene_, loop, motion_, vc).valid) loop_moved = loop.stats.obstacles_moved;
+    }
+  }
+  bool stand_in = false;  // the search's set had the loop's plan's size or more: that plan stands
   complete = timed({target_});
   for (long nodes = 0; complete;) {
     std::vector<int> unknown;
@@ -856,6 +876,12 @@ PlanResult OptimalRun::run() {
     if (sc.max_nodes > 0) sc.max_nodes = std::max(1L, sc.max_nodes - nodes);
     sr = solveMinimumClearance(graph(), sc, [&](const ClearanceSolution& s) {
       // At most max_accept_calls sets get a certificate attempt over all the searches.
+      // No set of the loop's plan's size or more can improve on it: its plan stands for this
+      // one, and the search has its lower bound.
+      if (loop_moved >= 0 && s.size() >= loop_moved) {
+        stand_in = true;
+        return true;
+      }
       const bool spent = opt_.search.max_accept_calls > 0 && static_cast<int>(rejected.size()) >= opt_.search.max_accept_calls;
       if (spent) return false;
       if (!s.unknown.empty()) {
@@ -903,6 +929,7 @@ PlanResult OptimalRun::run() {
     std::vector<int> grow = seed_grow;
     for (int round = 0; round < opt_.max_grown_sets && !grow.empty() && !budgetSpent(); ++round) {
       R.insert(grow.begin(), grow.end());
+      if (loop_moved >= 0 && static_cast<int>(R.size()) >= loop_moved) break;  // no better than the loop's plan
       if (!timed(grow)) {
         complete = false;
         break;
@@ -938,26 +965,7 @@ PlanResult OptimalRun::run() {
       grow = outside_blockers_;
     }
   }
-  // The loop's ngr plan of the same scene and seed: a validated plan too, so an upper bound
-  // when it moves fewer objects than the certificate (or there is none), and a check of the
-  // model: a plan that moves fewer objects than the lower bound uses paths outside the model,
-  // and then nothing is proven.
-  int loop_moved = -1;
-  PlanResult loop;
-  if (opt_.loop_plan && !budgetSpent()) {
-    TampConfig lc = cfg_;
-    lc.method = Method::Ngr;
-    lc.time_budget_used_s = cfg_.time_budget_used_s + elapsed();
-    if (cfg_.max_motion_calls > 0) lc.max_motion_calls = std::max(1L, cfg_.max_motion_calls - motionCalls());
-    const auto tp = makeEmbeddedTaskPlanner();
-    loop = planClearance(scene_, lc, motion_, *tp);
-    if (loop.success()) {
-      ValidatorConfig vc;
-      vc.require_goal = true;
-      if (validatePlan(scene_, loop, motion_, vc).valid) loop_moved = loop.stats.obstacles_moved;
-    }
-  }
-  const bool use_loop = loop_moved >= 0 && (!sr.accepted || loop_moved < sr.accepted->size());
+  const bool use_loop = loop_moved >= 0 && (stand_in || !sr.accepted || loop_moved < sr.accepted->size());
   res_.stats.motion_planning_s += graph_s;
   rep_.closure_objects = static_cast<int>(alts_.size());
   rep_.search_nodes = sr.nodes;
@@ -977,7 +985,7 @@ PlanResult OptimalRun::run() {
     os << "the upper bound is the loop's ngr plan (" << loop_moved << " object(s) to move)";
     if (!failures.empty()) os << "; the certificate plans of the optimal sets failed (first: " << failures.front() << ")";
     why.push_back(os.str());
-    rr.outcome = "optimum: at most " + std::to_string(loop_moved) + " object(s) to move, the loop's ngr plan";
+    rr.outcome = "optimum: " + std::to_string(loop_moved) + " object(s) to move, the loop's ngr plan";
   } else if (sr.accepted) {
     rep_.upper_bound = sr.accepted->size();
     ValidatorConfig vc;

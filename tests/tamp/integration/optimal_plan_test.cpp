@@ -123,10 +123,17 @@ TEST(OptimalPlan, OnlyTheObjectsOfAnOptimalSetAreAsked) {
   // Some grasps of the target pass only one of its neighbours 2 and 3, others pass both: the
   // graph is asked lazily, so the object the optimal set does not use is never asked.
   auto s = twoBlockersScene();
-  const Outcome o = planOpt(s);
+  OptimalConfig certificate_only;
+  certificate_only.loop_plan = false;
+  const Outcome o = planOpt(s, certificate_only);
   expectProven(o, 1);
   ASSERT_TRUE(o.result.optimum);
   EXPECT_EQ(o.result.optimum->closure_objects, 2);  // the target and the object moved
+  // With the loop's plan of one object, the first set of one object ends the search: its
+  // object need not even be asked (the relaxation's minimum is 1 with it counted as free).
+  const Outcome l = planOpt(s);
+  expectProven(l, 1);
+  EXPECT_EQ(l.result.optimum->closure_objects, 1);
 }
 
 TEST(OptimalPlan, AnObjectWhosePutDownsAreBlockedWaitsForTheOtherMember) {
@@ -136,7 +143,9 @@ TEST(OptimalPlan, AnObjectWhosePutDownsAreBlockedWaitsForTheOtherMember) {
   FrontGraspArm motion(s, 2, 3);
   TampConfig cfg;
   cfg.method = Method::Optimal;
-  const PlanResult r = planOptimal(s, cfg, motion);
+  OptimalConfig certificate_only;  // the certificate's own order, not the loop's plan
+  certificate_only.loop_plan = false;
+  const PlanResult r = planOptimal(s, cfg, motion, certificate_only);
   ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
   ASSERT_TRUE(r.optimum);
   EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
@@ -151,7 +160,7 @@ TEST(OptimalPlan, AnObjectWhosePutDownsAreBlockedWaitsForTheOtherMember) {
   EXPECT_TRUE(v.valid) << v.summary();
   // Without the scripted put-down, 2 goes first (the same set, the order of the picks).
   FrontGraspArm free_spots(s, 9, 3);  // 9 is never moved
-  const PlanResult plain = planOptimal(s, cfg, free_spots);
+  const PlanResult plain = planOptimal(s, cfg, free_spots, certificate_only);
   ASSERT_TRUE(plain.optimum);
   EXPECT_TRUE(plain.optimum->proven) << plain.optimum->why_not_proven;
   EXPECT_EQ(plain.optimum->upper_bound, 2);
@@ -172,7 +181,9 @@ TEST(OptimalPlan, ASetWhoseObjectHasNoPutDownIsExcludedFromTheBound) {
   TampConfig cfg;
   cfg.method = Method::Optimal;
   cfg.grid_refinements = 0;  // the 4 x 4 grid: every spot is asked within the check's budget
-  const PlanResult r = planOptimal(s, cfg, motion);
+  OptimalConfig oc;
+  oc.loop_plan = false;  // the upper bound from the excluded set grown, not the loop's plan
+  const PlanResult r = planOptimal(s, cfg, motion, oc);
   ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
   ASSERT_TRUE(r.optimum);
   EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
@@ -186,7 +197,7 @@ TEST(OptimalPlan, ASetWhoseObjectHasNoPutDownIsExcludedFromTheBound) {
   const ValidationReport v = validatePlan(s, planFromJson(planToJson(r)), geometry);
   EXPECT_TRUE(v.valid) << v.summary();
   // Without the put-downs in the bound the same plan is found, but only bounded 1 .. 2.
-  OptimalConfig plain;
+  OptimalConfig plain = oc;
   plain.put_down_exclusion = false;
   FrontGraspArm again(s, 36, 7);
   const PlanResult b = planOptimal(s, cfg, again, plain);
@@ -194,6 +205,35 @@ TEST(OptimalPlan, ASetWhoseObjectHasNoPutDownIsExcludedFromTheBound) {
   EXPECT_FALSE(b.optimum->proven);
   EXPECT_EQ(b.optimum->lower_bound, 1);
   EXPECT_EQ(b.optimum->upper_bound, 2);
+}
+
+TEST(OptimalPlan, TheLoopsPlanStandsInWhenItMeetsTheBound) {
+  // The loop's ngr plan moves the one blocker: it is the upper bound, no certificate plan is
+  // made, and the optimum is proven with the loop's plan.
+  const auto s = test::oneBlockerScene();
+  PointArmMotion motion(s);
+  auto tp = makeEmbeddedTaskPlanner();
+  TampConfig ngr_cfg;
+  ngr_cfg.method = Method::Ngr;
+  const PlanResult ngr = planClearance(s, ngr_cfg, motion, *tp);
+  PointArmMotion motion2(s);
+  TampConfig cfg;
+  cfg.method = Method::Optimal;
+  const PlanResult r = planOptimal(s, cfg, motion2);
+  ASSERT_TRUE(r.optimum);
+  EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
+  EXPECT_EQ(r.optimum->certificate_attempts, 0);
+  EXPECT_EQ(r.optimum->upper_bound, ngr.stats.obstacles_moved);
+  ASSERT_EQ(r.actions.size(), ngr.actions.size());
+  for (std::size_t i = 0; i < r.actions.size(); ++i) EXPECT_EQ(r.actions[i].object_id, ngr.actions[i].object_id);
+  // Without it the certificate plan is made.
+  OptimalConfig oc;
+  oc.loop_plan = false;
+  PointArmMotion motion3(s);
+  const PlanResult c = planOptimal(s, cfg, motion3, oc);
+  ASSERT_TRUE(c.optimum);
+  EXPECT_TRUE(c.optimum->proven);
+  EXPECT_EQ(c.optimum->certificate_attempts, 1);
 }
 
 TEST(OptimalPlan, EveryBasePoseIsALowerBoundToo) {

@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include "octoclear/world_model/error.h"
 
@@ -70,7 +71,17 @@ JointVector lerp(const RobotModel& r, const JointVector& a, const JointVector& b
   return q;
 }
 
-// Silences OMPL's console (library code never prints) for the lifetime of the object.
+// OMPL's console handler and the generator that seeds every new RNG (samplers, planners) are
+// process-wide. A sampling query holds this lock from its seed to the end of its search, so
+// that queries of other threads (`bench --jobs N`) neither draw from its seed sequence nor
+// restore the console while it runs: the answer depends on the query alone.
+std::mutex& omplMutex() {
+  static std::mutex m;
+  return m;
+}
+
+// Silences OMPL's console (library code never prints) for the lifetime of the object; taken
+// only under omplMutex().
 class QuietOmpl {
  public:
   QuietOmpl() : previous_(ompl::msg::getOutputHandler()) { ompl::msg::noOutputHandler(); }
@@ -362,6 +373,8 @@ ArmPlanResult sampleArmPath(const CollisionWorld& world, const PlannerConfig& co
   ArmPlanResult result;
   const RobotModel& robot = world.robot();
   const int n = robot.armDof();
+  std::lock_guard<std::mutex> ompl_lock(omplMutex());
+  const auto t_search = Clock::now();  // the wall-clock cap counts from when the search may run
   QuietOmpl quiet;
   seedOmpl(config.seed);
   auto space = std::make_shared<ob::RealVectorStateSpace>(n);
@@ -404,7 +417,7 @@ ArmPlanResult sampleArmPath(const CollisionWorld& world, const PlannerConfig& co
   planner->setProblemDefinition(pdef);
   planner->setup();
   bool capped = false;
-  ob::PlannerStatus st = planner->solve(workTermination(checks, workLimit(config), wallDeadline(t0, config), capped));
+  ob::PlannerStatus st = planner->solve(workTermination(checks, workLimit(config), wallDeadline(t_search, config), capped));
   if (st != ob::PlannerStatus::EXACT_SOLUTION) {
     result.status = PlanStatus::Timeout;
     result.planning_time_s = secondsSince(t0);
@@ -1190,6 +1203,8 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
     result.validity_checks = checks;
     return result;
   }
+  std::lock_guard<std::mutex> ompl_lock(omplMutex());
+  const auto t_search = Clock::now();  // the wall-clock cap counts from when the search may run
   QuietOmpl quiet;
   seedOmpl(config_.seed);
   auto space = std::make_shared<ob::SE2StateSpace>();
@@ -1233,7 +1248,7 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   planner->setProblemDefinition(pdef);
   planner->setup();
   bool capped = false;
-  if (planner->solve(workTermination(checks, workLimit(config_), wallDeadline(t0, config_), capped)) !=
+  if (planner->solve(workTermination(checks, workLimit(config_), wallDeadline(t_search, config_), capped)) !=
       ob::PlannerStatus::EXACT_SOLUTION) {
     result.status = PlanStatus::Timeout;
     result.planning_time_s = secondsSince(t0);

@@ -238,7 +238,6 @@ class Grounder {
   std::vector<Schema> schemas_;
   // Atoms (static and fluent) reached so far.
   std::vector<std::pair<int, std::vector<int>>> atoms_;
-  std::unordered_map<std::string, int> atom_ids_;
   std::vector<std::vector<int>> by_pred_;
   std::vector<std::vector<std::vector<std::vector<int>>>> index_;  // [pred][pos][obj] -> atoms
   std::vector<std::unordered_map<std::string, bool>> seen_bindings_;
@@ -247,36 +246,64 @@ class Grounder {
   std::vector<int> fact_of_atom_;
   int limit_ = 0;
 
-  // The key of atom (pred, args) in atom_ids_: the raw bytes of pred and the object ids. Built
-  // in one reused buffer (no allocation per lookup); valid until the next key() call.
-  mutable std::string key_buf_;
-  const std::string& key(int pred, const std::vector<int>& args) const {
-    key_buf_.resize(sizeof(int) * (args.size() + 1));
-    std::memcpy(key_buf_.data(), &pred, sizeof pred);
-    if (!args.empty()) std::memcpy(key_buf_.data() + sizeof pred, args.data(), sizeof(int) * args.size());
-    return key_buf_;
+  // The atoms reached so far, found by (pred, args) in an open-addressing table of
+  // atom ids (linear probing, at most half full); an atom's hash is kept with it. Lookups
+  // take the arguments as objects (>= 0) or as slots of a binding (< 0), without building a key.
+  std::vector<int> atom_slots_;             // -1: empty
+  std::vector<std::uint64_t> atom_hashes_;  // per atom id
+  static std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+    h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    return h * 0xff51afd7ed558ccdull;
   }
-  // The same for an atom whose arguments are objects (>= 0) or slots of `bind` (< 0).
-  const std::string& key(int pred, const std::vector<int>& args, const std::vector<int>& bind) const {
-    key_buf_.resize(sizeof(int) * (args.size() + 1));
-    char* out = key_buf_.data();
-    std::memcpy(out, &pred, sizeof pred);
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const int o = args[i] >= 0 ? args[i] : bind[-args[i] - 1];
-      std::memcpy(out + sizeof(int) * (i + 1), &o, sizeof o);
+  static std::uint64_t finalHash(std::uint64_t h) {
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ull;
+    return h ^ (h >> 33);
+  }
+  static int argOf(const std::vector<int>& args, std::size_t i, const std::vector<int>* bind) {
+    return args[i] >= 0 || !bind ? args[i] : (*bind)[-args[i] - 1];
+  }
+  static std::uint64_t hashOf(int pred, const std::vector<int>& args, const std::vector<int>* bind) {
+    std::uint64_t h = mix(0x243f6a8885a308d3ull, static_cast<std::uint32_t>(pred));
+    for (std::size_t i = 0; i < args.size(); ++i) h = mix(h, static_cast<std::uint32_t>(argOf(args, i, bind)));
+    return finalHash(h);
+  }
+  int lookupAtom(int pred, const std::vector<int>& args, const std::vector<int>* bind) const {
+    if (atom_slots_.empty()) return -1;
+    const std::uint64_t h = hashOf(pred, args, bind);
+    const std::size_t mask = atom_slots_.size() - 1;
+    for (std::size_t i = static_cast<std::size_t>(h) & mask;; i = (i + 1) & mask) {
+      const int id = atom_slots_[i];
+      if (id < 0) return -1;
+      if (atom_hashes_[id] != h || atoms_[id].first != pred) continue;
+      const std::vector<int>& have = atoms_[id].second;
+      if (have.size() != args.size()) continue;
+      bool same = true;
+      for (std::size_t k = 0; k < args.size() && same; ++k) same = have[k] == argOf(args, k, bind);
+      if (same) return id;
     }
-    return key_buf_;
   }
-  int findAtom(const std::pair<int, std::vector<int>>& a) const {
-    auto it = atom_ids_.find(key(a.first, a.second));
-    return it == atom_ids_.end() ? -1 : it->second;
+  void placeAtom(int id) {
+    const std::size_t mask = atom_slots_.size() - 1;
+    std::size_t i = static_cast<std::size_t>(atom_hashes_[id]) & mask;
+    while (atom_slots_[i] >= 0) i = (i + 1) & mask;
+    atom_slots_[i] = id;
+  }
+  int findAtom(const std::pair<int, std::vector<int>>& a) const { return lookupAtom(a.first, a.second, nullptr); }
+  int findAtom(int pred, const std::vector<int>& args, const std::vector<int>& bind) const {
+    return lookupAtom(pred, args, &bind);
   }
   void addAtom(const std::pair<int, std::vector<int>>& a) {
-    const std::string& k = key(a.first, a.second);
-    if (atom_ids_.count(k)) return;
+    if (findAtom(a) >= 0) return;
     const int id = static_cast<int>(atoms_.size());
-    atom_ids_.emplace(k, id);
     atoms_.push_back(a);
+    atom_hashes_.push_back(hashOf(a.first, a.second, nullptr));
+    if (2 * atoms_.size() > atom_slots_.size()) {
+      atom_slots_.assign(std::max<std::size_t>(64, atom_slots_.size() * 2), -1);
+      for (int k = 0; k <= id; ++k) placeAtom(k);
+    } else {
+      placeAtom(id);
+    }
     by_pred_[a.first].push_back(id);
     for (std::size_t i = 0; i < a.second.size(); ++i) index_[a.first][i][a.second[i]].push_back(id);
   }
@@ -458,8 +485,8 @@ class Grounder {
       if (ground[i] < 0) all = false; else if (first_bound < 0) first_bound = static_cast<int>(i);
     }
     if (all) {
-      auto it = atom_ids_.find(key(pred, ground));
-      if (it != atom_ids_.end() && it->second <= limit_) join(s, bind, done, ndone + 1);
+      const int id = lookupAtom(pred, ground, nullptr);
+      if (id >= 0 && id <= limit_) join(s, bind, done, ndone + 1);
     } else {
       const std::vector<int>& cands = first_bound >= 0 ? index_[pred][first_bound][ground[first_bound]] : by_pred_[pred];
       // Candidates may grow while we recurse (new atoms are only added after the binding is
@@ -538,15 +565,15 @@ class Grounder {
       }
       case LF::Lit: {
         if (!fluent_[f.pred]) {
-          const bool holds = atom_ids_.count(key(f.pred, f.args, bind)) > 0;
+          const bool holds = findAtom(f.pred, f.args, bind) >= 0;
           r.kind = (holds != f.neg) ? GF::True : GF::False;
           return r;
         }
         if (relaxed) { r.kind = GF::True; return r; }
-        auto it = atom_ids_.find(key(f.pred, f.args, bind));
-        if (it == atom_ids_.end()) { r.kind = f.neg ? GF::True : GF::False; return r; }
+        const int id = findAtom(f.pred, f.args, bind);
+        if (id < 0) { r.kind = f.neg ? GF::True : GF::False; return r; }
         r.kind = GF::Lit;
-        r.lit = fact_of_atom_[it->second] * 2 + (f.neg ? 1 : 0);
+        r.lit = fact_of_atom_[id] * 2 + (f.neg ? 1 : 0);
         return r;
       }
       case LF::And:
@@ -671,7 +698,7 @@ class Grounder {
       forEach(e.qslots, e.qdomains, 0, bind, [&] {
         std::vector<int> a(e.args.size());
         for (std::size_t i = 0; i < a.size(); ++i) a[i] = e.args[i] >= 0 ? e.args[i] : bind[-e.args[i] - 1];
-        const int aid = findAtom({e.pred, a});
+        const int aid = lookupAtom(e.pred, a, nullptr);
         if (aid < 0) return;  // a delete of a fact never reached (or an unreachable add)
         const int fact = fact_of_atom_[aid];
         GF c = inst(e.cond, bind, false);

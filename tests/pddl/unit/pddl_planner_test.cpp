@@ -231,3 +231,19 @@ TEST(PddlPlanner, BudgetsAreStatusesAndSearchIsDeterministic) {
 }
 
 }  // namespace
+
+// Many more atoms than the grounder's first atom table holds (it grows several times while
+// grounding): every cell, every move and the one shortest plan are still found.
+namespace {
+TEST(PddlPlanner, LongLineGroundsEveryAtomThroughTableGrowth) {
+  Domain d = parseDomain(tasks::kLineDomain, "line.pddl");
+  Problem p = parseProblem(tasks::lineProblem(300), "p.pddl", d);
+  GroundedTask t(d, p);
+  EXPECT_EQ(t.numFacts(), 301u);
+  EXPECT_EQ(t.numActions(), 600u);
+  SolveResult r = solve(d, p, cfg("ff"));
+  ASSERT_EQ(r.status, SolveStatus::Solved) << r.message;
+  EXPECT_EQ(r.plan.size(), 300u);
+  EXPECT_TRUE(validatePlan(d, p, r.plan).valid);
+}
+}  // namespace

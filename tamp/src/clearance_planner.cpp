@@ -19,22 +19,6 @@
 
 namespace octoclear::tamp {
 
-GraspSet graspSetFromString(const std::string& s) {
-  if (s == "side") return GraspSet::Side;
-  if (s == "top") return GraspSet::Top;
-  if (s == "all") return GraspSet::All;
-  throw Error("unknown grasp set '" + s + "': expected side, top or all");
-}
-
-const char* toString(GraspSet g) {
-  switch (g) {
-    case GraspSet::Side: return "side";
-    case GraspSet::Top: return "top";
-    case GraspSet::All: return "all";
-  }
-  return "?";
-}
-
 const char* toString(TaskPlan::Status s) {
   switch (s) {
     case TaskPlan::Status::Solved: return "solved";

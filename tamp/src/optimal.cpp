@@ -13,6 +13,7 @@
 #include "octoclear/tamp/pose_generation.h"
 #include "octoclear/tamp/validator.h"
 #include "octoclear/world_model/error.h"
+#include "grid_query.h"
 
 namespace octoclear::tamp {
 namespace {
@@ -503,15 +504,8 @@ bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& r
     if (blocked_id == target_ && std::find(a.blockers.begin(), a.blockers.end(), id) != a.blockers.end()) blocked_id = o;
   }
   for (const auto& [o, X_WO] : avoid_) ngr.addObject(scene_.findObject(o)->shape, X_WO);
-  CandidateQuery q;
-  q.rows = cfg_.grid_rows;
-  q.cols = cfg_.grid_cols;
-  q.margin_m = cfg_.grid_margin_m;
-  q.gap_m = cfg_.placement_gap_m;
-  q.max_refinements = cfg_.grid_refinements;
+  CandidateQuery q = gridQueryOf(cfg_, opt_.max_put_down_attempts);
   q.ngr = &ngr;
-  q.ngr_inflate_m = cfg_.ngr_inflate_m;
-  q.max_candidates = static_cast<std::size_t>(std::max(1, opt_.max_put_down_attempts));
   PutDownRecord rec;
   rec.object_id = id;
   const auto cands = putDownCandidates(scene_, world_, id, world_.base, motion_, q, &rec.considered_W);
@@ -637,14 +631,8 @@ bool OptimalRun::excludedByPutDowns(const ClearanceSolution& s) {
   // where it stands at first (they never move).
   WorldState w_r = initial_;
   for (int x : R) w_r.X_WO.erase(x);
-  CandidateQuery q;
-  q.rows = cfg_.grid_rows;
-  q.cols = cfg_.grid_cols;
-  q.margin_m = cfg_.grid_margin_m;
-  q.gap_m = cfg_.placement_gap_m;
-  q.max_refinements = cfg_.grid_refinements;
+  CandidateQuery q = gridQueryOf(cfg_, opt_.max_exclusion_spots);
   q.ngr_inflate_m = 0.0;  // touching the inflation margin still leaves the target's path free
-  q.max_candidates = static_cast<std::size_t>(std::max(1, opt_.max_exclusion_spots));
   for (int o : s.order) {
     bool can = false, complete = true;
     std::vector<int> fewest;

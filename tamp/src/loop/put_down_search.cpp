@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "grid_query.h"
 #include "loop/ngr.h"
 #include "loop/put_down_policy.h"
 #include "octoclear/tamp/plan_rules.h"
@@ -11,17 +12,7 @@ namespace octoclear::tamp::loop {
 namespace {
 
 /// The candidate query of the run's placement grid.
-CandidateQuery candidateQuery(const LoopState& s) {
-  CandidateQuery q;
-  q.rows = s.cfg.grid_rows;
-  q.cols = s.cfg.grid_cols;
-  q.margin_m = s.cfg.grid_margin_m;
-  q.gap_m = s.cfg.placement_gap_m;
-  q.max_refinements = s.cfg.grid_refinements;
-  q.ngr_inflate_m = s.cfg.ngr_inflate_m;
-  q.max_candidates = static_cast<std::size_t>(std::max(1, s.cfg.max_put_down_attempts));
-  return q;
-}
+CandidateQuery candidateQuery(const LoopState& s) { return gridQueryOf(s.cfg, s.cfg.max_put_down_attempts); }
 
 /// Spots on a grid over the goal region (refined until one is free), with the base pose each needs.
 std::vector<PutDownCandidate> goalCandidates(LoopState& s, int id, PutDownRecord& rec) {

@@ -22,11 +22,6 @@
 
 namespace octoclear::tamp {
 
-/// Parses "side", "top", "all". Throws octoclear::Error otherwise.
-GraspSet graspSetFromString(const std::string& s);
-/// "side", "top", "all".
-const char* toString(GraspSet g);
-
 /// Everything one run of planClearance needs; every field has a default (units in the names).
 struct TampConfig {
   Method method = Method::Ngr;

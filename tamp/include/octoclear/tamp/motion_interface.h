@@ -39,6 +39,10 @@ struct BaseTrajectory {
 
 /// Which grasp families to generate (the paper's experiment: side only).
 enum class GraspSet { Side, Top, All };
+/// "side", "top", "all".
+const char* toString(GraspSet g);
+/// Parses "side", "top", "all". Throws octoclear::Error otherwise.
+GraspSet graspSetFromString(const std::string& s);
 
 /// One candidate grasp: the tool centre point's pose in the object's frame.
 struct GraspCandidate {

@@ -19,6 +19,14 @@ struct Outcome {
   ValidationReport report;
 };
 
+/// The objects the plan picks, in order.
+std::vector<int> pickOrder(const PlanResult& r) {
+  std::vector<int> picks;
+  for (const auto& a : r.actions)
+    if (a.kind == ActionKind::PickUp) picks.push_back(a.object_id);
+  return picks;
+}
+
 Outcome planOpt(const world_model::Scene& scene, const OptimalConfig& oc = {}) {
   PointArmMotion motion(scene);
   TampConfig cfg;
@@ -63,9 +71,7 @@ TEST(OptimalPlan, AChainOfTwoIsTheMinimum) {
   const Outcome o = planOpt(test::chainScene());
   expectProven(o, 2);
   // 3 first (it blocks 2), then 2, then the target.
-  std::vector<int> picks;
-  for (const auto& a : o.result.actions)
-    if (a.kind == ActionKind::PickUp) picks.push_back(a.object_id);
+  const std::vector<int> picks = pickOrder(o.result);
   EXPECT_EQ(picks, (std::vector<int>{3, 2, 1}));
 }
 
@@ -151,9 +157,7 @@ TEST(OptimalPlan, AnObjectWhosePutDownsAreBlockedWaitsForTheOtherMember) {
   EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
   EXPECT_EQ(r.optimum->lower_bound, 2);
   EXPECT_EQ(r.optimum->upper_bound, 2);
-  std::vector<int> picks;
-  for (const auto& a : r.actions)
-    if (a.kind == ActionKind::PickUp) picks.push_back(a.object_id);
+  const std::vector<int> picks = pickOrder(r);
   EXPECT_EQ(picks, (std::vector<int>{3, 2, 1}));
   FrontGraspArm geometry(s, 2, 3);
   const ValidationReport v = validatePlan(s, planFromJson(planToJson(r)), geometry);
@@ -189,9 +193,7 @@ TEST(OptimalPlan, ASetWhoseObjectHasNoPutDownIsExcludedFromTheBound) {
   EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
   EXPECT_EQ(r.optimum->lower_bound, 2);
   EXPECT_EQ(r.optimum->upper_bound, 2);
-  std::vector<int> picks;
-  for (const auto& a : r.actions)
-    if (a.kind == ActionKind::PickUp) picks.push_back(a.object_id);
+  const std::vector<int> picks = pickOrder(r);
   EXPECT_EQ(picks, (std::vector<int>{7, 36, 1}));
   FrontGraspArm geometry(s, 36, 7);
   const ValidationReport v = validatePlan(s, planFromJson(planToJson(r)), geometry);

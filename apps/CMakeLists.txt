@@ -18,6 +18,8 @@ target_link_libraries(octoclear_cli PRIVATE octoclear_apps_core
   octoclear::world_model octoclear::perception octoclear::motion octoclear::pddl octoclear::tamp
   CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   opencv_core opencv_imgproc)
+# The run report writes its JSON fields with the private JSON field helper (world_model/json_field/).
+target_link_libraries(octoclear_cli PRIVATE $<BUILD_INTERFACE:octoclear_json_field>)
 target_compile_definitions(octoclear_cli PRIVATE
   OCTOCLEAR_VERSION="${PROJECT_VERSION}"
   OCTOCLEAR_DATASETS_DIR="${OCTOCLEAR_DATASETS_DIR}")

@@ -118,3 +118,23 @@ set_tests_properties(install_consumer PROPERTIES LABELS integration SKIP_REGULAR
 
 # The world model's unit tests include the private JSON field reader (world_model/json_field/).
 target_link_libraries(octoclear_world_model_unit_tests PRIVATE octoclear_json_field)
+
+# Function lengths (docs/architecture.md): no function outside tests is over 120 lines, and the
+# loop's (clearance_planner.cpp) and perception's (perceive.cpp) top-level functions are under
+# 80. The checker scans the sources as text (tests/build/function_lengths.cpp); its self-test
+# proves on a fixture that it reports a function one line too long.
+add_executable(octoclear_function_lengths ${CMAKE_CURRENT_SOURCE_DIR}/build/function_lengths.cpp)
+add_test(NAME function_length_checker_finds_long_functions
+         COMMAND ${CMAKE_COMMAND} -DCHECKER=$<TARGET_FILE:octoclear_function_lengths>
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/function_lengths
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/build/function_lengths_self_test.cmake)
+add_test(NAME functions_within_length_limits
+         COMMAND octoclear_function_lengths 120 ${OCTOCLEAR_SOURCE_DIR} apps world_model motion perception tamp
+                 --file-limit tamp/src/clearance_planner.cpp:79 perception/src/perceive.cpp:79)
+set_tests_properties(function_length_checker_finds_long_functions functions_within_length_limits
+                     PROPERTIES LABELS unit)
+
+# The apps integration and regression tests read runs.csv with the apps' own CSV reader
+# (apps/src/core/csv.h, through apps/integration/e2e_cli_support.h).
+target_link_libraries(octoclear_apps_integration_tests PRIVATE octoclear_apps_core)
+target_link_libraries(octoclear_regression_tests PRIVATE octoclear_apps_core)

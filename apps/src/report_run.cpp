@@ -12,6 +12,7 @@
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 #include "octoclear/world_model/png_writer.h"
+#include "json_field.h"
 #include "run_common.h"
 
 namespace octoclear::apps {
@@ -155,17 +156,9 @@ std::string runReportJson(const RunRecord& r) {
   j["method"] = r.method;
   Json p;
   p["ran"] = r.planned;
-  p["status"] = r.plan.status;
-  p["success"] = r.plan.success;
-  p["validated"] = r.plan.validated;
-  p["reason"] = r.plan.reason;
-  p["plan_actions"] = r.plan.plan_actions;
-  p["obstacles_moved"] = r.plan.obstacles_moved;
-  p["moved_twice"] = r.plan.moved_twice;
-  p["obstacle_moves"] = r.plan.obstacle_moves;
-  p["replans"] = r.plan.replans;
-  p["task_planner_calls"] = r.plan.task_planner_calls;
-  p["motion_planner_calls"] = r.plan.motion_planner_calls;
+  OCTOCLEAR_JSON_PUT_MEMBERS(p, r.plan, status, success, validated, reason, plan_actions, obstacles_moved,
+                             moved_twice, obstacle_moves, replans, task_planner_calls,
+                             motion_planner_calls);
   j["plan"] = p;
   if (r.plan.static_map.used) {
     const auto& sm = r.plan.static_map;

@@ -1,12 +1,13 @@
 #pragma once
-/// Small helpers shared by the `run` and `bench` subcommands (apps only): CSV fields, checksums,
-/// the terminal (the output directory: core/output_directory.h).
+/// Small helpers shared by the `run` and `bench` subcommands (apps only): checksums, the
+/// terminal (CSV fields: core/csv.h; the output directory: core/output_directory.h).
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
 #include "core/output_directory.h"
 #include "octoclear/tamp/plan.h"
 
@@ -28,13 +29,6 @@ std::string versionString();
 
 /// True when stderr is a terminal (progress bars only then).
 bool stderrIsTerminal();
-
-/// One CSV field, quoted when it holds a comma, a quote or a line break (RFC 4180).
-std::string csvField(const std::string& s);
-
-/// Splits one CSV line (no trailing newline) into fields (RFC 4180 quoting). Returns false
-/// when the quoting is unbalanced.
-bool splitCsvLine(const std::string& line, std::vector<std::string>& fields);
 
 /// CRC-32 (IEEE 802.3, as zlib's crc32) of `bytes`.
 std::uint32_t crc32(const std::string& bytes);

@@ -13,7 +13,7 @@
 #include "loop/ngr.h"
 #include "loop/obstruction_learner.h"
 #include "loop/put_down_policy.h"
-#include "octoclear/tamp/optimal.h"
+#include "planned_states.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 
@@ -264,12 +264,10 @@ PlanResult Loop::run() {
 
 PlanResult planClearance(const world_model::Scene& scene, const TampConfig& config,
                          MotionInterface& motion, TaskPlanner& task_planner) {
-  if (config.method == Method::Optimal) return planOptimal(scene, config, motion);
+  if (const loop::OwnPlanner own = loop::ownPlannerFor(config.method)) return own(scene, config, motion);
   Loop run(scene, config, motion, task_planner);
   PlanResult result = run.run();
-  std::vector<WorldState> states{result.initial};
-  for (const auto& a : result.actions) states.push_back(a.after);
-  result.assumptions = motion.assumptions(states);
+  result.assumptions = motion.assumptions(plannedStates(result));
   return result;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <tuple>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "octoclear/tamp/validator.h"
 #include "octoclear/world_model/error.h"
 #include "grid_query.h"
+#include "planned_states.h"
 
 namespace octoclear::tamp {
 namespace {
@@ -169,6 +171,13 @@ class OptimalRun {
   /// Asks the alternatives of `ids` (those not asked yet); false when the budget ran out first.
   bool expandAll(const std::vector<int>& ids);
   bool execute(const ClearanceSolution& s);
+  /// No optimal set had a certificate plan: sets grown from the rejected and excluded ones
+  /// (run()'s second phase); `sr.accepted` gets the first that has one.
+  void growFromRejected(ClearanceSearchResult& sr, bool& complete, int loop_moved, std::vector<std::string>& failures,
+                        const std::function<bool(const std::vector<int>&)>& timed);
+  /// Fills res_ and rep_ from the search's outcome and the loop's plan (run()'s last phase).
+  void settle(const ClearanceSearchResult& sr, bool complete, bool stand_in, int loop_moved, const PlanResult& loop,
+              const std::vector<std::string>& failures, double graph_s, RoundRecord rr);
   /// Whether the set of `s` is infeasible in the model with put-downs: one of its objects has
   /// no put-down spot outside a usable path of the target with a free place path in the world
   /// where only the objects outside the set stand (docs/optimal.md). Remembered per set.
@@ -895,11 +904,19 @@ PlanResult OptimalRun::run() {
     sr.accepted.reset();
     complete = timed(unknown);
   }
-  // No optimal set had a certificate plan: an upper bound from the first rejected set, grown
-  // by the objects outside it that blocked the put-down that ended its plan (each round asks
-  // those objects, orders the grown set and tries it; a few rounds at most).
-  // The sets excluded by a put-down come first, those whose put-down has the fewest blockers
-  // first: grown by them, a set of the lower bound's size can result.
+  growFromRejected(sr, complete, loop_moved, failures, timed);
+  settle(sr, complete, stand_in, loop_moved, loop, failures, graph_s, rr);
+  return std::move(res_);
+}
+
+// No optimal set had a certificate plan: an upper bound from the first rejected set, grown
+// by the objects outside it that blocked the put-down that ended its plan (each round asks
+// those objects, orders the grown set and tries it; a few rounds at most).
+// The sets excluded by a put-down come first, those whose put-down has the fewest blockers
+// first: grown by them, a set of the lower bound's size can result.
+void OptimalRun::growFromRejected(ClearanceSearchResult& sr, bool& complete, int loop_moved,
+                                  std::vector<std::string>& failures,
+                                  const std::function<bool(const std::vector<int>&)>& timed) {
   std::vector<std::tuple<std::vector<int>, std::vector<int>, int>> seeds;
   for (const auto& key : excluded_order_) {
     const Exclusion& ex = exclusions_.at(key);
@@ -953,6 +970,13 @@ PlanResult OptimalRun::run() {
       grow = outside_blockers_;
     }
   }
+}
+
+// The result from the search and the loop's plan: the plan that stands, its status, the
+// bounds and why they are not proven, and the statistics.
+void OptimalRun::settle(const ClearanceSearchResult& sr, bool complete, bool stand_in, int loop_moved,
+                        const PlanResult& loop, const std::vector<std::string>& failures, double graph_s,
+                        RoundRecord rr) {
   const bool use_loop = loop_moved >= 0 && (stand_in || !sr.accepted || loop_moved < sr.accepted->size());
   res_.stats.motion_planning_s += graph_s;
   rep_.closure_objects = static_cast<int>(alts_.size());
@@ -1043,7 +1067,6 @@ PlanResult OptimalRun::run() {
   for (const auto& w : why) rep_.why_not_proven += (rep_.why_not_proven.empty() ? "" : "; ") + w;
   if (rep_.proven) rep_.why_not_proven.clear();
   res_.optimum = rep_;
-  return std::move(res_);
 }
 
 }  // namespace
@@ -1052,9 +1075,7 @@ PlanResult planOptimal(const world_model::Scene& scene, const TampConfig& config
                        const OptimalConfig& optimal) {
   OptimalRun run(scene, config, motion, optimal);
   PlanResult result = run.run();
-  std::vector<WorldState> states{result.initial};
-  for (const auto& a : result.actions) states.push_back(a.after);
-  result.assumptions = motion.assumptions(states);
+  result.assumptions = motion.assumptions(plannedStates(result));
   return result;
 }
 

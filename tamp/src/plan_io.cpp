@@ -206,24 +206,11 @@ std::string planToJson(const PlanResult& p, bool include_timing) {
   j["actions"] = acts;
   const PlanStats& s = p.stats;
   ordered_json st;
-  st["obstacles_moved"] = s.obstacles_moved;
-  st["moved_twice_or_more"] = s.moved_twice_or_more;
-  st["obstacle_moves"] = s.obstacle_moves;
-  st["replanning_rounds"] = s.replanning_rounds;
-  st["task_planner_calls"] = s.task_planner_calls;
-  st["motion_planner_calls"] = s.motion_planner_calls;
-  st["path_reuses"] = s.path_reuses;
-  st["ngr_relaxed"] = s.ngr_relaxed;
-  st["put_down_blockers_learned"] = s.put_down_blockers_learned;
-  st["motion_rejected"] = s.motion_rejected;
-  st["obstruction_rechecks"] = s.obstruction_rechecks;
-  st["cycles_broken"] = s.cycles_broken;
-  st["paths_around_cleared"] = s.paths_around_cleared;
-  st["obstructions_dropped"] = s.obstructions_dropped;
-  st["base_moves_merged"] = s.base_moves_merged;
-  st["grasp_base_queries"] = s.grasp_base_queries;
-  st["grasp_bases_chosen"] = s.grasp_bases_chosen;
-  st["actions"] = s.actions;
+  OCTOCLEAR_JSON_PUT_MEMBERS(st, s, obstacles_moved, moved_twice_or_more, obstacle_moves, replanning_rounds,
+                             task_planner_calls, motion_planner_calls, path_reuses, ngr_relaxed,
+                             put_down_blockers_learned, motion_rejected, obstruction_rechecks,
+                             cycles_broken, paths_around_cleared, obstructions_dropped, base_moves_merged,
+                             grasp_base_queries, grasp_bases_chosen, actions);
   if (include_timing)
     st["time_s"] = {{"task_planning", s.task_planning_s}, {"motion_planning", s.motion_planning_s},
                     {"pose_generation", s.pose_generation_s}, {"total", s.total_s}};

@@ -4,6 +4,7 @@
 #include "octoclear/world_model/depth_camera.h"
 #include "octoclear/world_model/robot_conventions.h"
 #include "octoclear/world_model/scene.h"
+#include "standing_objects.h"
 
 namespace octoclear::test {
 
@@ -22,21 +23,11 @@ inline world_model::Scene tableScene(std::vector<world_model::MovableObject> obj
 }
 
 inline world_model::MovableObject cylinderAt(int id, double x, double y, double r, double h) {
-  world_model::MovableObject o;
-  o.id = id;
-  o.name = "object" + std::to_string(id);
-  o.shape = world_model::Shape::cylinder(r, h);
-  o.X_WO = poseFromXYZYaw(x, y, h / 2, 0.0);
-  return o;
+  return standingCylinder(id, x, y, r, h);
 }
 
 inline world_model::MovableObject boxAt(int id, double x, double y, double sx, double sy, double h, double yaw) {
-  world_model::MovableObject o;
-  o.id = id;
-  o.name = "object" + std::to_string(id);
-  o.shape = world_model::Shape::box(sx, sy, h);
-  o.X_WO = poseFromXYZYaw(x, y, h / 2, yaw);
-  return o;
+  return standingBox(id, x, y, sx, sy, h, yaw);
 }
 
 /// Three objects: two cylinders and a box, well apart.

@@ -31,6 +31,17 @@ namespace octoclear::json_field {
 /// the one reported.
 using Json = nlohmann::ordered_json;
 
+/// The one writer of plain fields: writes members of `object` into the JSON object `json` under
+/// the members' own names, in the order given, e.g.
+/// OCTOCLEAR_JSON_PUT_MEMBERS(j, camera, fx, fy) does j["fx"] = camera.fx; j["fy"] = camera.fy;
+/// (up to 63 members; nlohmann's own macro of the field list).
+#define OCTOCLEAR_JSON_PUT_MEMBERS(json, object, ...)                         \
+  do {                                                                        \
+    auto& nlohmann_json_j = (json);                                           \
+    const auto& nlohmann_json_t = (object);                                   \
+    NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(NLOHMANN_JSON_TO, __VA_ARGS__)) \
+  } while (false)
+
 /// A number as messages show it: 6 significant digits.
 inline std::string formatNumber(double v) {
   char buf[64];

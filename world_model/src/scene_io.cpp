@@ -221,14 +221,7 @@ Camera readCamera(Object r) {
 
 Json writeCamera(const Camera& c) {
   Json j;
-  j["width_px"] = c.width_px;
-  j["height_px"] = c.height_px;
-  j["fx"] = c.fx;
-  j["fy"] = c.fy;
-  j["cx"] = c.cx;
-  j["cy"] = c.cy;
-  j["min_range_m"] = c.min_range_m;
-  j["max_range_m"] = c.max_range_m;
+  OCTOCLEAR_JSON_PUT_MEMBERS(j, c, width_px, height_px, fx, fy, cx, cy, min_range_m, max_range_m);
   j["X_WC"] = writePose(c.X_WC);
   return j;
 }
@@ -249,14 +242,8 @@ GeneratorInfo readGenerator(Object r) {
 
 Json writeGenerator(const GeneratorInfo& g) {
   Json j;
-  j["preset"] = g.preset;
-  j["seed"] = g.seed;
-  j["requested_objects"] = g.requested_objects;
-  j["min_gap_m"] = g.min_gap_m;
-  j["shapes"] = g.shapes;
-  j["target_choice"] = g.target_choice;
-  j["noise_model"] = g.noise_model;
-  j["cloud_file"] = g.cloud_file;
+  OCTOCLEAR_JSON_PUT_MEMBERS(j, g, preset, seed, requested_objects, min_gap_m, shapes, target_choice,
+                             noise_model, cloud_file);
   return j;
 }
 

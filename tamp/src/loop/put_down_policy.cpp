@@ -1,6 +1,7 @@
 #include "loop/put_down_policy.h"
 
 #include "loop/ngr.h"
+#include "octoclear/tamp/optimal.h"
 #include "octoclear/world_model/error.h"
 
 namespace octoclear::tamp::loop {
@@ -80,9 +81,23 @@ std::unique_ptr<PutDownPolicy> putDownPolicyFor(Method m) {
     case Method::Srivastava: return std::make_unique<SrivastavaPolicy>();
     case Method::Dogar: return std::make_unique<DogarPolicy>();
     case Method::DogarWaiting: return std::make_unique<DogarWaitingPolicy>();
-    case Method::Optimal: break;  // not a put-down policy: planOptimal plans it (optimal.h)
+    case Method::Optimal: break;  // not a put-down policy: ownPlannerFor(m) plans it
   }
   throw Error("no put-down policy for method " + std::to_string(static_cast<int>(m)));
+}
+
+OwnPlanner ownPlannerFor(Method m) {
+  switch (m) {
+    case Method::Optimal:
+      return [](const world_model::Scene& scene, const TampConfig& config, MotionInterface& motion) {
+        return planOptimal(scene, config, motion);
+      };
+    case Method::Ngr:
+    case Method::Srivastava:
+    case Method::Dogar:
+    case Method::DogarWaiting: break;  // the loop plans them with putDownPolicyFor(m)
+  }
+  return nullptr;
 }
 
 }  // namespace octoclear::tamp::loop

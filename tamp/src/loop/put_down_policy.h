@@ -43,4 +43,12 @@ class PutDownPolicy {
 /// The put-down policy of a method (the registry of the methods: one entry per Method).
 std::unique_ptr<PutDownPolicy> putDownPolicyFor(Method m);
 
+/// A method that plans without the clearance loop, by a planner of its own (Method::Optimal:
+/// planOptimal). planClearance calls it instead of the loop.
+using OwnPlanner = PlanResult (*)(const world_model::Scene& scene, const TampConfig& config,
+                                  MotionInterface& motion);
+/// The own planner of a method (the registry's second half); nullptr for the methods the loop
+/// plans with putDownPolicyFor(m).
+OwnPlanner ownPlannerFor(Method m);
+
 }  // namespace octoclear::tamp::loop

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
 #include "octoclear_test_paths.h"
 
 namespace octoclear::test {
@@ -73,32 +74,10 @@ inline std::vector<std::string> readLines(const std::filesystem::path& p) {
 
 namespace octoclear::test {
 
-/// Splits one CSV line (RFC 4180 quoting).
+/// Splits one CSV line (RFC 4180 quoting), with the apps' own reader (core/csv.h, unit-tested).
 inline std::vector<std::string> csvSplit(const std::string& line) {
   std::vector<std::string> f;
-  std::string cur;
-  bool q = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (q) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cur += '"';
-        ++i;
-      } else if (c == '"') {
-        q = false;
-      } else {
-        cur += c;
-      }
-    } else if (c == '"') {
-      q = true;
-    } else if (c == ',') {
-      f.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  f.push_back(cur);
+  apps::splitCsvLine(line, f);
   return f;
 }
 

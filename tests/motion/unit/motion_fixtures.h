@@ -6,6 +6,7 @@
 #include "octoclear/motion/collision_world.h"
 #include "octoclear/motion/robot_model.h"
 #include "octoclear_test_paths.h"
+#include "standing_objects.h"
 
 namespace octoclear::test {
 
@@ -28,21 +29,11 @@ inline Pose forward(double x, double y, double z) {
 inline Pose2D defaultBase() { return Pose2D{0.0, -0.85, M_PI / 2}; }
 
 inline world_model::MovableObject cylinder(int id, double x, double y, double radius, double height) {
-  world_model::MovableObject o;
-  o.id = id;
-  o.name = "object" + std::to_string(id);
-  o.shape = world_model::Shape::cylinder(radius, height);
-  o.X_WO = poseFromXYZYaw(x, y, height / 2, 0.0);
-  return o;
+  return standingCylinder(id, x, y, radius, height);
 }
 
 inline world_model::MovableObject box(int id, double x, double y, double sx, double sy, double h, double yaw = 0.0) {
-  world_model::MovableObject o;
-  o.id = id;
-  o.name = "object" + std::to_string(id);
-  o.shape = world_model::Shape::box(sx, sy, h);
-  o.X_WO = poseFromXYZYaw(x, y, h / 2, yaw);
-  return o;
+  return standingBox(id, x, y, sx, sy, h, yaw);
 }
 
 inline motion::CollisionWorld defaultWorld(double torso = 0.2) {

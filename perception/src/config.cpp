@@ -91,6 +91,8 @@ const std::map<std::string, Setter>& fields() {
       {"stack_contact_m", num(&PerceptionConfig::stack_contact_m)},
       {"stack_split_min_step_m", num(&PerceptionConfig::stack_split_min_step_m)},
       {"neighbour_split_min_extent_m", num(&PerceptionConfig::neighbour_split_min_extent_m)},
+      {"front_notch_min_depth_m", num(&PerceptionConfig::front_notch_min_depth_m)},
+      {"stack_depth_step_m", num(&PerceptionConfig::stack_depth_step_m)},
       {"min_object_points", integer(&PerceptionConfig::min_object_points)},
       {"normal_window_px", integer(&PerceptionConfig::normal_window_px)},
       {"normal_knn", integer(&PerceptionConfig::normal_knn)},
@@ -177,6 +179,8 @@ void validateConfigOf(const PerceptionConfig& c, const std::string& source) {
   require(c.stack_split_min_step_m >= 0, "stack_split_min_step_m", c.stack_split_min_step_m, ">= 0 m (0: off)");
   require(c.neighbour_split_min_extent_m >= 0, "neighbour_split_min_extent_m", c.neighbour_split_min_extent_m,
           ">= 0 m (0: off)");
+  require(c.stack_depth_step_m >= 0, "stack_depth_step_m", c.stack_depth_step_m, ">= 0 m (0: off)");
+  require(c.front_notch_min_depth_m >= 0, "front_notch_min_depth_m", c.front_notch_min_depth_m, ">= 0 m (0: off)");
   require(c.min_object_points >= 1, "min_object_points", c.min_object_points, ">= 1");
   require(c.normal_window_px >= 1 && c.normal_window_px <= 10, "normal_window_px", c.normal_window_px, "in [1, 10]");
   require(c.normal_knn >= 4 && c.normal_knn <= 100, "normal_knn", c.normal_knn, "in [4, 100]");

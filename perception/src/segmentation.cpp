@@ -25,9 +25,11 @@ bool occludedBeside(const SegmentationInput& in, const Segments& s, int split_ro
   return false;
 }
 
-// The positions of `members` split off by the stack split, else by the neighbour split.
+// The positions of `members` split off by the stack split, else by the neighbour split, else
+// at a step in depth of the sides, else at a notch of the front.
 std::vector<bool> splitOff(const SegmentationInput& in, const Segments& s, int root, const std::vector<int>& members,
-                           const detail::StackSplitConfig& sc, const detail::NeighbourSplitConfig& nc_cfg) {
+                           const detail::StackSplitConfig& sc, const detail::NeighbourSplitConfig& nc_cfg,
+                           const detail::DepthStepConfig& dc, const detail::FrontNotchConfig& fc) {
   const Eigen::Matrix3d R_WS = in.tp.X_WS.linear();
   const Vec2 sensor_xy_W = (in.tp.X_WS * in.pre.origin_S).head<2>();
   std::vector<detail::StackPoint> sp(members.size());
@@ -41,6 +43,8 @@ std::vector<bool> splitOff(const SegmentationInput& in, const Segments& s, int r
   if (in.pre.organized) occluded = [&](int pixel) { return occludedBeside(in, s, root, pixel); };
   std::vector<bool> off = detail::splitStackAtSupportTop(sp, sensor_xy_W, occluded, sc);
   if (std::find(off.begin(), off.end(), true) == off.end()) off = detail::splitShorterNeighbour(sp, sensor_xy_W, nc_cfg);
+  if (std::find(off.begin(), off.end(), true) == off.end()) off = detail::splitStackAtDepthStep(sp, sensor_xy_W, dc);
+  if (std::find(off.begin(), off.end(), true) == off.end()) off = detail::splitAtFrontNotch(sp, sensor_xy_W, fc);
   return off;
 }
 
@@ -64,13 +68,20 @@ std::vector<std::vector<int>> sizeable(const SegmentationInput& in, std::map<int
 // segment, rooted at an id no segment has.
 void splitStacksAndNeighbours(const SegmentationInput& in, Segments& s) {
   const auto& cfg = in.cfg;
-  if (!(cfg.stack_split_min_step_m > 0 || cfg.neighbour_split_min_extent_m > 0)) return;
+  if (!(cfg.stack_split_min_step_m > 0 || cfg.neighbour_split_min_extent_m > 0 || cfg.stack_depth_step_m > 0 ||
+        cfg.front_notch_min_depth_m > 0))
+    return;
   const int nc = static_cast<int>(in.sp.cand.size());
   detail::StackSplitConfig sc;
   sc.min_step_m = cfg.stack_split_min_step_m;
   sc.min_support_height_m = cfg.stack_min_lift_m > 0 ? cfg.stack_min_lift_m : sc.min_support_height_m;
   detail::NeighbourSplitConfig nc_cfg;
   nc_cfg.min_extent_m = cfg.neighbour_split_min_extent_m;
+  detail::DepthStepConfig dc;
+  dc.min_step_m = cfg.stack_depth_step_m;
+  dc.min_support_height_m = sc.min_support_height_m;
+  detail::FrontNotchConfig fc;
+  fc.min_depth_m = cfg.front_notch_min_depth_m;
   int next_root = 0;  // the next id below nc that roots no segment
   auto freeRoot = [&]() {
     while (next_root < nc && s.segs.count(next_root)) ++next_root;
@@ -84,7 +95,7 @@ void splitStacksAndNeighbours(const SegmentationInput& in, Segments& s) {
     for (int root : work) {
       std::vector<int>& members = s.segs[root];
       if (static_cast<int>(members.size()) < 2 * sc.min_piece_points) continue;
-      const std::vector<bool> off = splitOff(in, s, root, members, sc, nc_cfg);
+      const std::vector<bool> off = splitOff(in, s, root, members, sc, nc_cfg, dc, fc);
       std::vector<int> kept, piece;
       for (std::size_t m = 0; m < members.size(); ++m) (off[m] ? piece : kept).push_back(members[m]);
       if (piece.empty()) continue;

@@ -255,3 +255,210 @@ std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, cons
 }
 
 }  // namespace octoclear::perception::detail
+
+namespace octoclear::perception::detail {
+
+namespace {
+
+// The lower convex hull (least d) of front[i0, i1), sorted by u: indices, monotone chain.
+std::vector<int> lowerHull(const std::vector<Vec2>& front, int i0, int i1) {
+  std::vector<int> hull;
+  for (int i = i0; i < i1; ++i) {
+    while (hull.size() >= 2) {
+      const Vec2 a = front[hull[hull.size() - 2]], b = front[hull.back()];
+      const double cross = (b - a).x() * (front[i] - a).y() - (b - a).y() * (front[i] - a).x();
+      if (cross > 0) break;  // a left turn in (u, d): b stays on the lower hull
+      hull.pop_back();
+    }
+    hull.push_back(i);
+  }
+  return hull;
+}
+
+// How far front[i0, i1) lies at most behind its own lower hull (0 with fewer than 3 bins).
+double hullDeviation(const std::vector<Vec2>& front, int i0, int i1) {
+  if (i1 - i0 < 3) return 0.0;
+  const std::vector<int> hull = lowerHull(front, i0, i1);
+  double dev = 0.0;
+  for (std::size_t h = 0; h + 1 < hull.size(); ++h) {
+    const Vec2 a = front[hull[h]], b = front[hull[h + 1]];
+    for (int i = hull[h] + 1; i < hull[h + 1]; ++i) {
+      const double t = (front[i].x() - a.x()) / (b.x() - a.x());
+      dev = std::max(dev, front[i].y() - (a.y() + t * (b.y() - a.y())));
+    }
+  }
+  return dev;
+}
+
+}  // namespace
+
+std::vector<bool> splitAtFrontNotch(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                    const FrontNotchConfig& cfg) {
+  std::vector<bool> beyond(pts.size(), false);
+  if (cfg.min_depth_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return beyond;
+  const std::optional<SegmentView> view = segmentView(pts, sensor_xy_W);
+  if (!view) return beyond;
+  const Vec2 c = view->c, v = view->v, l = view->l;
+  std::vector<double> u_all(pts.size());
+  std::vector<std::pair<double, double>> sides;  // (u, d)
+  sides.reserve(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec2 q = pts[i].p_W.head<2>() - c;
+    u_all[i] = q.dot(l);
+    if (std::abs(pts[i].nz_W) <= 0.5) sides.emplace_back(u_all[i], q.dot(v));
+  }
+  if (static_cast<int>(sides.size()) < 2 * cfg.min_piece_points) return beyond;
+  std::vector<double> us;
+  us.reserve(sides.size());
+  for (const auto& s : sides) us.push_back(s.first);
+  const double u0 = quantile(us, 0.01), u1 = quantile(us, 0.99);
+  const int nb = static_cast<int>(std::floor((u1 - u0) / cfg.bin_m)) + 1;
+  if (nb < 3 || nb > 400) return beyond;
+  std::vector<std::vector<double>> bins(nb);
+  for (const auto& [u, d] : sides) {
+    const int b = static_cast<int>(std::floor((u - u0) / cfg.bin_m));
+    if (b >= 0 && b < nb) bins[b].push_back(d);
+  }
+  // The front per bin, then its lower convex hull (monotone chain).
+  std::vector<Vec2> front;  // (bin centre u, front d)
+  for (int b = 0; b < nb; ++b)
+    if (static_cast<int>(bins[b].size()) >= cfg.min_bin_points)
+      front.emplace_back(u0 + (b + 0.5) * cfg.bin_m, quantile(bins[b], cfg.front_quantile));
+  if (front.size() < 3) return beyond;
+  const std::vector<int> hull = lowerHull(front, 0, static_cast<int>(front.size()));
+  double best = 0.0, cut_u = 0.0;
+  for (std::size_t h = 0; h + 1 < hull.size(); ++h) {
+    const Vec2 a = front[hull[h]], b = front[hull[h + 1]];
+    for (int i = hull[h] + 1; i < hull[h + 1]; ++i) {
+      const double t = (front[i].x() - a.x()) / (b.x() - a.x());
+      const double depth = front[i].y() - (a.y() + t * (b.y() - a.y()));
+      // Both sides of the junction must be wide enough to be an object.
+      if (front[i].x() - u0 < cfg.min_piece_width_m || u1 - front[i].x() < cfg.min_piece_width_m) continue;
+      if (depth > best) {
+        best = depth;
+        cut_u = front[i].x();
+      }
+    }
+  }
+  if (best < cfg.min_depth_m) return beyond;
+  // Each piece the front of one convex object: its own front (without the bin next to the
+  // junction) keeps to its own hull. The inside of a container seen over its rim recedes
+  // towards its middle too, but each half of it is concave.
+  int cut_i = 0;
+  while (front[cut_i].x() < cut_u) ++cut_i;
+  const double dev_left = hullDeviation(front, 0, cut_i - 1), dev_right = hullDeviation(front, cut_i + 2, static_cast<int>(front.size()));
+  if (std::max(dev_left, dev_right) > std::max(cfg.max_piece_concavity_m, cfg.max_piece_concavity_fraction * best)) return beyond;
+  int n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    beyond[i] = u_all[i] > cut_u;
+    n += beyond[i] ? 1 : 0;
+  }
+  if (n < cfg.min_piece_points || static_cast<int>(pts.size()) - n < cfg.min_piece_points) beyond.assign(pts.size(), false);
+  return beyond;
+}
+
+}  // namespace octoclear::perception::detail
+
+namespace octoclear::perception::detail {
+
+std::vector<bool> splitStackAtDepthStep(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                        const DepthStepConfig& cfg) {
+  std::vector<bool> upper(pts.size(), false);
+  if (cfg.min_step_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return upper;
+  const std::optional<SegmentView> view = segmentView(pts, sensor_xy_W);
+  if (!view) return upper;
+  const auto& [z, c, top, v, l] = *view;
+  std::vector<Side> sides;
+  for (const auto& s : pts) {
+    if (std::abs(s.nz_W) > 0.5) continue;
+    const Vec2 q = s.p_W.head<2>() - c;
+    sides.push_back({q.dot(l), q.dot(v), s.p_W.z(), s.pixel});
+  }
+  if (static_cast<int>(sides.size()) < 2 * cfg.min_piece_points) return upper;
+  double umin = sides.front().u, umax = umin;
+  for (const Side& s : sides) {
+    umin = std::min(umin, s.u);
+    umax = std::max(umax, s.u);
+  }
+  const int nc = static_cast<int>(std::floor((umax - umin) / cfg.column_m)) + 1;
+  if (nc > 200) return upper;
+  // Per column and 5 mm height bin: the count and the summed depth of the side points, the
+  // points farther than 4 cm from their column's median depth (a mixed pixel at a silhouette)
+  // left out.
+  std::vector<std::vector<double>> col_d(nc);
+  for (const Side& s : sides) col_d[static_cast<int>((s.u - umin) / cfg.column_m)].push_back(s.d);
+  std::vector<double> col_med(nc, 0.0);
+  for (int k = 0; k < nc; ++k)
+    if (!col_d[k].empty()) col_med[k] = quantile(col_d[k], 0.5);
+  std::vector<int> cnt(static_cast<std::size_t>(nc) * kBins, 0);
+  std::vector<double> sum(cnt.size(), 0.0);
+  for (const Side& s : sides) {
+    const int k = static_cast<int>((s.u - umin) / cfg.column_m);
+    if (std::abs(s.d - col_med[k]) > 0.04) continue;
+    const std::size_t cell = static_cast<std::size_t>(k) * kBins + binOf(s.z);
+    ++cnt[cell];
+    sum[cell] += s.d;
+  }
+  // A band [z0, z1) of column k: count and summed depth.
+  auto band = [&](int k, double z0, double z1, int& n, double& sd) {
+    n = 0;
+    sd = 0.0;
+    const int b0 = binOf(z0 + 0.5 * kBin), b1 = binOf(z1 + 0.5 * kBin);
+    for (int b = std::max(0, b0); b < b1; ++b) {
+      n += cnt[static_cast<std::size_t>(k) * kBins + b];
+      sd += sum[static_cast<std::size_t>(k) * kBins + b];
+    }
+  };
+  // The step from band [a0, a1) to band [b0, b1): the weighted mean over the columns seen in
+  // both of (depth in a - depth in b), and the share of those columns whose own step is at
+  // least `half` in magnitude; columns = 0 when too few are seen.
+  struct Step {
+    double mean = 0.0, share = 0.0;
+    int columns = 0;
+  };
+  auto step = [&](double a0, double a1, double b0, double b1, double half) {
+    Step st;
+    double w = 0.0, acc = 0.0;
+    int n_cols = 0, stepping = 0;
+    for (int k = 0; k < nc; ++k) {
+      int na, nb;
+      double sa, sb;
+      band(k, a0, a1, na, sa);
+      if (na < cfg.min_cell_points) continue;
+      band(k, b0, b1, nb, sb);
+      if (nb < cfg.min_cell_points) continue;
+      const double dk = sa / na - sb / nb, wk = std::min(na, nb);
+      acc += wk * dk;
+      w += wk;
+      ++n_cols;
+      stepping += std::abs(dk) >= half ? 1 : 0;
+    }
+    if (n_cols < cfg.min_columns) return st;
+    st.mean = acc / w;
+    st.columns = n_cols;
+    st.share = static_cast<double>(stepping) / n_cols;
+    return st;
+  };
+  const double W = cfg.window_m, g = cfg.gap_m;
+  double best_cut = 0.0, best_step = 0.0;
+  for (double cut = cfg.min_support_height_m; cut <= top - cfg.min_upper_height_m + 1e-9; cut += 0.005) {
+    const Step s = step(cut + g, cut + W, cut - W, cut - g, 0.5 * cfg.min_step_m);
+    if (s.columns == 0 || std::abs(s.mean) < cfg.min_step_m || std::abs(s.mean) <= best_step) continue;
+    if (s.share < cfg.min_stepping_share) continue;
+    const double drift = std::max(cfg.max_drift_m, cfg.max_drift_fraction * std::abs(s.mean));
+    const Step below = step(cut - W, cut - g, cut - 2 * W, cut - W, 1.0);
+    const Step above = step(cut + W, cut + 2 * W, cut + g, cut + W, 1.0);
+    if (below.columns == 0 || std::abs(below.mean) > drift) continue;
+    if (above.columns == 0 || std::abs(above.mean) > drift) continue;
+    best_step = std::abs(s.mean);
+    best_cut = cut;
+  }
+  if (best_step < cfg.min_step_m) return upper;
+  int n_upper = 0;
+  for (double zi : z) n_upper += zi > best_cut ? 1 : 0;
+  if (n_upper < cfg.min_piece_points || static_cast<int>(pts.size()) - n_upper < cfg.min_piece_points) return upper;
+  for (std::size_t i = 0; i < pts.size(); ++i) upper[i] = z[i] > best_cut;
+  return upper;
+}
+
+}  // namespace octoclear::perception::detail

@@ -77,3 +77,63 @@ std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, cons
                                         const NeighbourSplitConfig& cfg);
 
 }  // namespace octoclear::perception::detail
+
+namespace octoclear::perception::detail {
+
+/// Limits of splitAtFrontNotch.
+struct FrontNotchConfig {
+  double min_depth_m = 0.012;     ///< the front recedes at least this behind its convex hull; 0: off
+  double bin_m = 0.005;           ///< width of the bins across the viewing direction
+  int min_bin_points = 6;         ///< side points a bin needs to count
+  double front_quantile = 0.25;   ///< a bin's front: this quantile of its depths
+  double min_piece_width_m = 0.025;  ///< each piece spans at least this across the view
+  int min_piece_points = 150;     ///< each piece keeps at least this many points
+  double max_piece_concavity_m = 0.0015;      ///< each piece's front keeps to its own hull within
+  double max_piece_concavity_fraction = 0.1;  ///< this, or this share of the notch
+};
+
+/// A segment that holds two upright objects side by side as the sensor sees them: the front
+/// of one object's sides (per bin across the viewing direction, the near quantile of the side
+/// points' depth along it, over the whole height) is a convex function, because an upright
+/// prism's visible sides are part of its convex outline; where two objects meet, the front
+/// recedes at the junction (two cylinders, two faces meeting at a concave angle, an edge in
+/// front of a face behind it). Finds the bin whose front lies deepest behind the lower convex
+/// hull of the front; when that is at least min_depth_m and the front on either side of it
+/// is convex itself (within max_piece_concavity_m or that share of the notch; a container's
+/// inside seen over its rim recedes towards its middle too, but is concave), returns, per point, whether it lies
+/// beyond the junction across the view (all false when there is none or a piece is too small).
+std::vector<bool> splitAtFrontNotch(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                    const FrontNotchConfig& cfg);
+
+}  // namespace octoclear::perception::detail
+
+namespace octoclear::perception::detail {
+
+/// Limits of splitStackAtDepthStep.
+struct DepthStepConfig {
+  double min_step_m = 0.004;          ///< the sides step at least this along the view; 0: off
+  double max_drift_m = 0.0015;        ///< ... while each piece drifts by at most this
+  double max_drift_fraction = 0.3;    ///< or by at most this share of the step
+  double min_support_height_m = 0.03; ///< the cut at least this above the table
+  double min_upper_height_m = 0.03;   ///< and at least this below the segment's top
+  double window_m = 0.025;            ///< height of the bands compared on each side
+  double gap_m = 0.005;               ///< band left out on each side of the cut
+  double column_m = 0.01;             ///< width of the columns across the view
+  int min_cell_points = 5;            ///< side points a column needs in a band
+  int min_columns = 3;                ///< columns seen in both bands
+  double min_stepping_share = 0.6;    ///< of those, the share that steps by half the step or more
+  int min_piece_points = 150;         ///< each piece keeps at least this many points
+};
+
+/// A segment that is a stack seen as one, told by depth: an upright object's sides seen along
+/// one column across the viewing direction lie at one depth along it over the whole height;
+/// where an object rests on another that is wider, narrower or shifted, the sides seen in the
+/// same columns step in depth at the support's top. For each cut height (the grid and limits
+/// of splitStackAtSupportTop), the mean depth per column of the band above and the band below
+/// are compared over the columns seen in both; the cut is where that step is largest, at
+/// least min_step_m, most columns step, and the band beyond each band lies at its band's
+/// depth. Returns, per point, whether it lies above the cut; all false when there is none.
+std::vector<bool> splitStackAtDepthStep(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                        const DepthStepConfig& cfg);
+
+}  // namespace octoclear::perception::detail

@@ -78,3 +78,23 @@ TEST(PerceiveClutter, ChainsOfRimSliversJoinTheirLastHost) {
 
 }  // namespace
 }  // namespace octoclear::perception
+
+namespace octoclear::perception {
+namespace {
+
+// Stacks whose sides step in depth at the support's top and touching neighbours whose front
+// recedes where they meet: both splits find objects the other rules merge.
+TEST(PerceiveClutter, DepthStepsAndNotchesOfTheFrontSplitMergedObjects) {
+  const auto [objects, found] = foundInClutter(PerceptionConfig{});
+  ASSERT_GT(objects, 60);
+  EXPECT_GE(found, 0.89 * objects) << found << " of " << objects;
+  PerceptionConfig no_step;
+  no_step.stack_depth_step_m = 0.0;
+  EXPECT_LT(foundInClutter(no_step).second, found);
+  PerceptionConfig no_notch;
+  no_notch.front_notch_min_depth_m = 0.0;
+  EXPECT_LT(foundInClutter(no_notch).second, found);
+}
+
+}  // namespace
+}  // namespace octoclear::perception

@@ -47,5 +47,13 @@ TEST(PerceptionConfig, ObjectPartFieldsAreReadAndChecked) {
   EXPECT_NE(errorOf(R"({"part_footprint_margin_m": -0.1})").find("part_footprint_margin_m"), std::string::npos);
 }
 
+TEST(PerceptionConfig, DepthStepAndFrontNotchFieldsAreReadAndChecked) {
+  const auto c = perceptionConfigFromJson(R"({"stack_depth_step_m": 0, "front_notch_min_depth_m": 0.02})");
+  EXPECT_DOUBLE_EQ(c.stack_depth_step_m, 0.0);
+  EXPECT_DOUBLE_EQ(c.front_notch_min_depth_m, 0.02);
+  EXPECT_NE(errorOf(R"({"stack_depth_step_m": -0.001})").find("stack_depth_step_m"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"front_notch_min_depth_m": -1})").find("front_notch_min_depth_m"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace octoclear::perception

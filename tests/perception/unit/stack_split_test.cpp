@@ -150,3 +150,127 @@ TEST(NeighbourSplit, AHandleOrALoneObjectIsNoNeighbour) {
 
 }  // namespace
 }  // namespace octoclear::perception::detail
+
+namespace octoclear::perception::detail {
+namespace {
+
+// A cone's side facing the sensor: radius r0 at z0 to r1 at z1 (a tapered bottle, a cup).
+void addCone(std::vector<StackPoint>& pts, const Vec2& c, double r0, double r1, double z0, double z1) {
+  const Vec2 to_sensor = (kSensorXY - c).normalized();
+  for (double z = z0 + 0.001; z < z1; z += 0.002) {
+    const double r = r0 + (r1 - r0) * (z - z0) / (z1 - z0);
+    for (int a = 0; a < 120; ++a) {
+      const double t = a * M_PI / 60.0;
+      const Vec2 n(std::cos(t), std::sin(t));
+      if (n.dot(to_sensor) <= 0.05) continue;
+      StackPoint p;
+      p.p_W = Vec3(c.x() + r * n.x(), c.y() + r * n.y(), z);
+      pts.push_back(p);
+    }
+  }
+}
+
+TEST(DepthStepSplit, ACylinderOnASlightlyNarrowerOneIsCutWhereItsSidesStepInDepth) {
+  std::vector<StackPoint> pts;
+  addCylinder(pts, {0.0, 0.1}, 0.030, 0.0, 0.10, false);   // the support, its top covered
+  addCylinder(pts, {0.0, 0.1}, 0.035, 0.10, 0.22, true);   // 5 mm wider, resting on it
+  numberPixels(pts);
+  // The outline steps by 5 mm at either edge and the front: too little for the outline split.
+  EXPECT_EQ(countUpper(splitStackAtSupportTop(pts, kSensorXY, nullptr, StackSplitConfig{})), 0);
+  const auto up = splitStackAtDepthStep(pts, kSensorXY, DepthStepConfig{});
+  ASSERT_GT(countUpper(up), 0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double z = pts[i].p_W.z();
+    if (z > 0.11) {
+      EXPECT_TRUE(up[i]) << z;
+    }
+    if (z < 0.09) {
+      EXPECT_FALSE(up[i]) << z;
+    }
+  }
+  DepthStepConfig off;
+  off.min_step_m = 0.0;
+  EXPECT_EQ(countUpper(splitStackAtDepthStep(pts, kSensorXY, off)), 0);
+}
+
+TEST(DepthStepSplit, ALoneCylinderOrATaperIsNotCut) {
+  std::vector<StackPoint> lone;
+  addCylinder(lone, {0.0, 0.1}, 0.035, 0.0, 0.22, true);
+  EXPECT_EQ(countUpper(splitStackAtDepthStep(lone, kSensorXY, DepthStepConfig{})), 0);
+  // A cup widening by 1 cm over 12 cm: its sides drift in depth, but step nowhere.
+  std::vector<StackPoint> cup;
+  addCone(cup, {0.0, 0.1}, 0.03, 0.04, 0.0, 0.12);
+  EXPECT_EQ(countUpper(splitStackAtDepthStep(cup, kSensorXY, DepthStepConfig{})), 0);
+}
+
+// The face of a box facing the sensor, from (x0, y0) to (x1, y1), 0 to h: a point every 2 mm.
+void addFace(std::vector<StackPoint>& pts, const Vec2& a, const Vec2& b, double h) {
+  const double len = (b - a).norm();
+  for (double z = 0.001; z < h; z += 0.002)
+    for (double s = 0.0; s <= len; s += 0.002) {
+      StackPoint p;
+      const Vec2 q = a + (b - a) * (s / len);
+      p.p_W = Vec3(q.x(), q.y(), z);
+      pts.push_back(p);
+    }
+}
+
+TEST(FrontNotchSplit, TwoCylindersSideBySideAreSplitBetweenThem) {
+  std::vector<StackPoint> pts;
+  addCylinder(pts, {-0.035, 0.1}, 0.035, 0.0, 0.15, true);
+  addCylinder(pts, {0.0355, 0.1}, 0.035, 0.0, 0.15, true);  // touching, the same height
+  const auto piece = splitAtFrontNotch(pts, kSensorXY, FrontNotchConfig{});
+  ASSERT_GT(countUpper(piece), 0);
+  // Every point of one cylinder (away from the junction) on one side, the other's on the other.
+  int left_in = 0, left_out = 0, right_in = 0, right_out = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double x = pts[i].p_W.x();
+    if (x < -0.005) (piece[i] ? left_in : left_out)++;
+    if (x > 0.005) (piece[i] ? right_in : right_out)++;
+  }
+  EXPECT_TRUE((left_in == 0 && right_out == 0) || (left_out == 0 && right_in == 0))
+      << left_in << " " << left_out << " " << right_in << " " << right_out;
+  FrontNotchConfig off;
+  off.min_depth_m = 0.0;
+  EXPECT_EQ(countUpper(splitAtFrontNotch(pts, kSensorXY, off)), 0);
+}
+
+TEST(FrontNotchSplit, TwoFacesMeetingConcavelyAreSplitAConvexCornerIsNot) {
+  // Two boxes' faces meeting at 150 degrees, opening towards the sensor (a valley).
+  std::vector<StackPoint> valley;
+  addFace(valley, {-0.08, 0.08}, {0.0, 0.1}, 0.12);
+  addFace(valley, {0.0, 0.1}, {0.08, 0.08}, 0.12);
+  EXPECT_GT(countUpper(splitAtFrontNotch(valley, kSensorXY, FrontNotchConfig{})), 0);
+  // One box's corner pointing at the sensor.
+  std::vector<StackPoint> corner;
+  addFace(corner, {-0.08, 0.12}, {0.0, 0.1}, 0.12);
+  addFace(corner, {0.0, 0.1}, {0.08, 0.12}, 0.12);
+  EXPECT_EQ(countUpper(splitAtFrontNotch(corner, kSensorXY, FrontNotchConfig{})), 0);
+  std::vector<StackPoint> lone;
+  addCylinder(lone, {0.0, 0.1}, 0.04, 0.0, 0.15, true);
+  EXPECT_EQ(countUpper(splitAtFrontNotch(lone, kSensorXY, FrontNotchConfig{})), 0);
+}
+
+TEST(FrontNotchSplit, TheInsideOfAContainerIsNotSplit) {
+  // The far half of a cup's inner wall, seen over its rim: it recedes towards its middle, but
+  // is concave throughout, not two convex fronts.
+  std::vector<StackPoint> inside;
+  const Vec2 c(0.0, 0.1);
+  for (double z = 0.061; z < 0.10; z += 0.002)
+    for (int a = 0; a < 120; ++a) {
+      const double t = a * M_PI / 60.0;
+      const Vec2 n(std::cos(t), std::sin(t));
+      if (n.y() <= 0.05) continue;  // the far half
+      StackPoint p;
+      p.p_W = Vec3(c.x() + 0.045 * n.x(), c.y() + 0.045 * n.y(), z);
+      inside.push_back(p);
+    }
+  EXPECT_EQ(countUpper(splitAtFrontNotch(inside, kSensorXY, FrontNotchConfig{})), 0);
+  // Its front does recede towards the middle: the test of each half's convexity keeps it.
+  FrontNotchConfig any_half;
+  any_half.max_piece_concavity_m = 1.0;
+  EXPECT_GT(countUpper(splitAtFrontNotch(inside, kSensorXY, any_half)), 0);
+}
+
+}  // namespace
+}  // namespace octoclear::perception::detail

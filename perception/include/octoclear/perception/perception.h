@@ -123,6 +123,16 @@ struct PerceptionConfig {
   /// put and the shorter one's top face shows just below that height beyond the edge, the
   /// points beyond the taller one's edge up to that height are split off. 0: off.
   double neighbour_split_min_extent_m = 0.02;
+  /// Upright objects side by side seen as one segment: where the front of the segment's sides
+  /// (across the viewing direction, their nearest depths over the whole height) recedes at
+  /// least this behind its convex hull, two objects meet there and the segment is split
+  /// across the view at that place. 0: off.
+  double front_notch_min_depth_m = 0.012;
+  /// Stacks seen as one segment, told by depth: where the sides seen in the same columns
+  /// across the view step by at least this in depth along it between the bands below and
+  /// above a height, and each band's beyond lies at its band's depth, the segment is split
+  /// there. 0: off.
+  double stack_depth_step_m = 0.004;
   
   int min_object_points = 60;             ///< smaller segments are dropped (label 0)
   int normal_window_px = 3;               ///< organized normals: half window, pixels

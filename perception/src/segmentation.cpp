@@ -28,8 +28,7 @@ bool occludedBeside(const SegmentationInput& in, const Segments& s, int split_ro
 // The positions of `members` split off by the stack split, else by the neighbour split, else
 // at a step in depth of the sides, else at a notch of the front.
 std::vector<bool> splitOff(const SegmentationInput& in, const Segments& s, int root, const std::vector<int>& members,
-                           const detail::StackSplitConfig& sc, const detail::NeighbourSplitConfig& nc_cfg,
-                           const detail::DepthStepConfig& dc, const detail::FrontNotchConfig& fc) {
+                           const detail::SegmentSplitConfig& cfg) {
   const Eigen::Matrix3d R_WS = in.tp.X_WS.linear();
   const Vec2 sensor_xy_W = (in.tp.X_WS * in.pre.origin_S).head<2>();
   std::vector<detail::StackPoint> sp(members.size());
@@ -41,11 +40,7 @@ std::vector<bool> splitOff(const SegmentationInput& in, const Segments& s, int r
   }
   detail::OccludedBeside occluded;
   if (in.pre.organized) occluded = [&](int pixel) { return occludedBeside(in, s, root, pixel); };
-  std::vector<bool> off = detail::splitStackAtSupportTop(sp, sensor_xy_W, occluded, sc);
-  if (std::find(off.begin(), off.end(), true) == off.end()) off = detail::splitShorterNeighbour(sp, sensor_xy_W, nc_cfg);
-  if (std::find(off.begin(), off.end(), true) == off.end()) off = detail::splitStackAtDepthStep(sp, sensor_xy_W, dc);
-  if (std::find(off.begin(), off.end(), true) == off.end()) off = detail::splitAtFrontNotch(sp, sensor_xy_W, fc);
-  return off;
+  return detail::splitSegment(sp, sensor_xy_W, occluded, cfg);
 }
 
 // Keeps the segments of at least min_object_points, ordered by their first point index.
@@ -82,6 +77,7 @@ void splitStacksAndNeighbours(const SegmentationInput& in, Segments& s) {
   dc.min_support_height_m = sc.min_support_height_m;
   detail::FrontNotchConfig fc;
   fc.min_depth_m = cfg.front_notch_min_depth_m;
+  const detail::SegmentSplitConfig split_cfg{sc, nc_cfg, dc, fc};
   int next_root = 0;  // the next id below nc that roots no segment
   auto freeRoot = [&]() {
     while (next_root < nc && s.segs.count(next_root)) ++next_root;
@@ -95,7 +91,7 @@ void splitStacksAndNeighbours(const SegmentationInput& in, Segments& s) {
     for (int root : work) {
       std::vector<int>& members = s.segs[root];
       if (static_cast<int>(members.size()) < 2 * sc.min_piece_points) continue;
-      const std::vector<bool> off = splitOff(in, s, root, members, sc, nc_cfg, dc, fc);
+      const std::vector<bool> off = splitOff(in, s, root, members, split_cfg);
       std::vector<int> kept, piece;
       for (std::size_t m = 0; m < members.size(); ++m) (off[m] ? piece : kept).push_back(members[m]);
       if (piece.empty()) continue;

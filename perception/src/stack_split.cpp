@@ -85,12 +85,16 @@ double maxDiff(const Outline& a, const Outline& b) {
 
 /// A segment as the sensor sees it: its points' heights, its centroid (top view), its top (the
 /// heights' 98th percentile) and the view frame there (v from the sensor through the centroid,
-/// l to v's left); nullopt when the sensor stands above the centroid.
+/// l to v's left), each point's position across the view (u, from the centroid) and its side
+/// points (normal within 60 degrees of horizontal: not a top) in bin order; nullopt when the
+/// sensor stands above the centroid.
 struct SegmentView {
   std::vector<double> z;
   Vec2 c;
   double top;
   Vec2 v, l;
+  std::vector<double> u;
+  std::vector<Side> sides;
 };
 
 std::optional<SegmentView> segmentView(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W) {
@@ -108,25 +112,27 @@ std::optional<SegmentView> segmentView(const std::vector<StackPoint>& pts, const
   if (out.v.norm() < 1e-6) return std::nullopt;
   out.v.normalize();
   out.l = Vec2(-out.v.y(), out.v.x());
+  out.u.resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec2 q = pts[i].p_W.head<2>() - out.c;
+    out.u[i] = q.dot(out.l);
+    if (std::abs(pts[i].nz_W) > 0.5) continue;  // tops and other faces seen from above
+    out.sides.push_back({out.u[i], q.dot(out.v), out.z[i], pts[i].pixel});
+  }
+  sortByBin(out.sides);
   return out;
 }
 
 }  // namespace
 
-std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
-                                         const OccludedBeside& occluded_beside, const StackSplitConfig& cfg) {
+namespace {
+std::vector<bool> stackAtSupportTop(const std::vector<StackPoint>& pts, const SegmentView& view_in,
+                                    const OccludedBeside& occluded_beside, const StackSplitConfig& cfg) {
   std::vector<bool> upper(pts.size(), false);
   if (cfg.min_step_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return upper;
-  const std::optional<SegmentView> view = segmentView(pts, sensor_xy_W);
-  if (!view) return upper;
-  const auto& [z, c, top, v, l] = *view;
-  std::vector<Side> sides;
-  for (const auto& s : pts) {
-    if (std::abs(s.nz_W) > 0.5) continue;  // tops and other faces seen from above
-    const Vec2 q = s.p_W.head<2>() - c;
-    sides.push_back({q.dot(l), q.dot(v), s.p_W.z(), s.pixel});
-  }
-  sortByBin(sides);
+  const std::vector<double>& z = view_in.z;
+  const double top = view_in.top;
+  const std::vector<Side>& sides = view_in.sides;
   const double W = cfg.window_m, g = cfg.gap_m;
   // Whether the lower band's points at edge k (0 left, 1 right, 2 front) within 3 mm of its
   // outline `e` mostly have an occluder beside them.
@@ -193,22 +199,14 @@ std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, con
   return upper;
 }
 
-std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
-                                        const NeighbourSplitConfig& cfg) {
+std::vector<bool> shorterNeighbour(const std::vector<StackPoint>& pts, const SegmentView& view_in,
+                                   const NeighbourSplitConfig& cfg) {
   std::vector<bool> shorter(pts.size(), false);
   if (cfg.min_extent_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return shorter;
-  const std::optional<SegmentView> view = segmentView(pts, sensor_xy_W);
-  if (!view) return shorter;
-  const auto& [z, c, top, v, l] = *view;
-  std::vector<Side> sides;
-  std::vector<double> u_all(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const Vec2 q = pts[i].p_W.head<2>() - c;
-    u_all[i] = q.dot(l);
-    if (std::abs(pts[i].nz_W) > 0.5) continue;
-    sides.push_back({u_all[i], q.dot(v), z[i], pts[i].pixel});
-  }
-  sortByBin(sides);
+  const std::vector<double>& z = view_in.z;
+  const double top = view_in.top;
+  const std::vector<double>& u_all = view_in.u;
+  const std::vector<Side>& sides = view_in.sides;
   const double W = cfg.window_m, g = cfg.gap_m;
   const double cos_face = std::cos(cfg.face_max_tilt_deg * M_PI / 180.0);
   double best_extent = 0.0, best_cut = 0.0, best_edge_u = 0.0;
@@ -254,11 +252,32 @@ std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, cons
   return shorter;
 }
 
+}  // namespace
 }  // namespace octoclear::perception::detail
 
 namespace octoclear::perception::detail {
 
 namespace {
+
+// The values grouped by their key in [0, n) (a counting sort): `start` (n + 1 offsets) and the
+// values in key order.
+void groupByKey(const std::vector<int>& key, const std::vector<double>& value, int n, std::vector<int>& start,
+                std::vector<double>& grouped) {
+  start.assign(n + 1, 0);
+  for (int k : key) ++start[k + 1];
+  for (int k = 0; k < n; ++k) start[k + 1] += start[k];
+  grouped.resize(value.size());
+  std::vector<int> pos(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < key.size(); ++i) grouped[pos[key[i]]++] = value[i];
+}
+
+// The q-quantile of v[b, e) (reordered in place).
+double rangeQuantile(std::vector<double>& v, int b, int e, double q) {
+  const auto first = v.begin() + b;
+  const auto k = first + static_cast<std::ptrdiff_t>(q * static_cast<double>(e - b - 1));
+  std::nth_element(first, k, v.begin() + e);
+  return *k;
+}
 
 // The lower convex hull (least d) of front[i0, i1), sorted by u: indices, monotone chain.
 std::vector<int> lowerHull(const std::vector<Vec2>& front, int i0, int i1) {
@@ -290,40 +309,38 @@ double hullDeviation(const std::vector<Vec2>& front, int i0, int i1) {
   return dev;
 }
 
-}  // namespace
 
-std::vector<bool> splitAtFrontNotch(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
-                                    const FrontNotchConfig& cfg) {
+std::vector<bool> frontNotch(const std::vector<StackPoint>& pts, const SegmentView& view,
+                             const FrontNotchConfig& cfg) {
   std::vector<bool> beyond(pts.size(), false);
   if (cfg.min_depth_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return beyond;
-  const std::optional<SegmentView> view = segmentView(pts, sensor_xy_W);
-  if (!view) return beyond;
-  const Vec2 c = view->c, v = view->v, l = view->l;
-  std::vector<double> u_all(pts.size());
-  std::vector<std::pair<double, double>> sides;  // (u, d)
-  sides.reserve(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const Vec2 q = pts[i].p_W.head<2>() - c;
-    u_all[i] = q.dot(l);
-    if (std::abs(pts[i].nz_W) <= 0.5) sides.emplace_back(u_all[i], q.dot(v));
-  }
+  const std::vector<double>& u_all = view.u;
+  const std::vector<Side>& sides = view.sides;
   if (static_cast<int>(sides.size()) < 2 * cfg.min_piece_points) return beyond;
   std::vector<double> us;
   us.reserve(sides.size());
-  for (const auto& s : sides) us.push_back(s.first);
+  for (const Side& s : sides) us.push_back(s.u);
   const double u0 = quantile(us, 0.01), u1 = quantile(us, 0.99);
   const int nb = static_cast<int>(std::floor((u1 - u0) / cfg.bin_m)) + 1;
   if (nb < 3 || nb > 400) return beyond;
-  std::vector<std::vector<double>> bins(nb);
-  for (const auto& [u, d] : sides) {
-    const int b = static_cast<int>(std::floor((u - u0) / cfg.bin_m));
-    if (b >= 0 && b < nb) bins[b].push_back(d);
+  std::vector<int> key;
+  std::vector<double> dv;
+  key.reserve(sides.size());
+  dv.reserve(sides.size());
+  for (const Side& s : sides) {
+    const int b = static_cast<int>(std::floor((s.u - u0) / cfg.bin_m));
+    if (b < 0 || b >= nb) continue;
+    key.push_back(b);
+    dv.push_back(s.d);
   }
+  std::vector<int> start;
+  std::vector<double> bins;
+  groupByKey(key, dv, nb, start, bins);
   // The front per bin, then its lower convex hull (monotone chain).
   std::vector<Vec2> front;  // (bin centre u, front d)
   for (int b = 0; b < nb; ++b)
-    if (static_cast<int>(bins[b].size()) >= cfg.min_bin_points)
-      front.emplace_back(u0 + (b + 0.5) * cfg.bin_m, quantile(bins[b], cfg.front_quantile));
+    if (start[b + 1] - start[b] >= cfg.min_bin_points)
+      front.emplace_back(u0 + (b + 0.5) * cfg.bin_m, rangeQuantile(bins, start[b], start[b + 1], cfg.front_quantile));
   if (front.size() < 3) return beyond;
   const std::vector<int> hull = lowerHull(front, 0, static_cast<int>(front.size()));
   double best = 0.0, cut_u = 0.0;
@@ -357,23 +374,19 @@ std::vector<bool> splitAtFrontNotch(const std::vector<StackPoint>& pts, const Ve
   return beyond;
 }
 
+}  // namespace
 }  // namespace octoclear::perception::detail
 
 namespace octoclear::perception::detail {
 
-std::vector<bool> splitStackAtDepthStep(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
-                                        const DepthStepConfig& cfg) {
+namespace {
+std::vector<bool> stackAtDepthStep(const std::vector<StackPoint>& pts, const SegmentView& view_in,
+                                   const DepthStepConfig& cfg) {
   std::vector<bool> upper(pts.size(), false);
   if (cfg.min_step_m <= 0 || static_cast<int>(pts.size()) < 2 * cfg.min_piece_points) return upper;
-  const std::optional<SegmentView> view = segmentView(pts, sensor_xy_W);
-  if (!view) return upper;
-  const auto& [z, c, top, v, l] = *view;
-  std::vector<Side> sides;
-  for (const auto& s : pts) {
-    if (std::abs(s.nz_W) > 0.5) continue;
-    const Vec2 q = s.p_W.head<2>() - c;
-    sides.push_back({q.dot(l), q.dot(v), s.p_W.z(), s.pixel});
-  }
+  const std::vector<double>& z = view_in.z;
+  const double top = view_in.top;
+  const std::vector<Side>& sides = view_in.sides;
   if (static_cast<int>(sides.size()) < 2 * cfg.min_piece_points) return upper;
   double umin = sides.front().u, umax = umin;
   for (const Side& s : sides) {
@@ -385,11 +398,18 @@ std::vector<bool> splitStackAtDepthStep(const std::vector<StackPoint>& pts, cons
   // Per column and 5 mm height bin: the count and the summed depth of the side points, the
   // points farther than 4 cm from their column's median depth (a mixed pixel at a silhouette)
   // left out.
-  std::vector<std::vector<double>> col_d(nc);
-  for (const Side& s : sides) col_d[static_cast<int>((s.u - umin) / cfg.column_m)].push_back(s.d);
+  std::vector<int> key(sides.size());
+  std::vector<double> dv(sides.size());
+  for (std::size_t i = 0; i < sides.size(); ++i) {
+    key[i] = static_cast<int>((sides[i].u - umin) / cfg.column_m);
+    dv[i] = sides[i].d;
+  }
+  std::vector<int> start;
+  std::vector<double> col_d;
+  groupByKey(key, dv, nc, start, col_d);
   std::vector<double> col_med(nc, 0.0);
   for (int k = 0; k < nc; ++k)
-    if (!col_d[k].empty()) col_med[k] = quantile(col_d[k], 0.5);
+    if (start[k + 1] > start[k]) col_med[k] = rangeQuantile(col_d, start[k], start[k + 1], 0.5);
   std::vector<int> cnt(static_cast<std::size_t>(nc) * kBins, 0);
   std::vector<double> sum(cnt.size(), 0.0);
   for (const Side& s : sides) {
@@ -459,6 +479,48 @@ std::vector<bool> splitStackAtDepthStep(const std::vector<StackPoint>& pts, cons
   if (n_upper < cfg.min_piece_points || static_cast<int>(pts.size()) - n_upper < cfg.min_piece_points) return upper;
   for (std::size_t i = 0; i < pts.size(); ++i) upper[i] = z[i] > best_cut;
   return upper;
+}
+
+}  // namespace
+}  // namespace octoclear::perception::detail
+
+namespace octoclear::perception::detail {
+
+std::vector<bool> splitStackAtSupportTop(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                         const OccludedBeside& occluded_beside, const StackSplitConfig& cfg) {
+  const std::optional<SegmentView> view = pts.empty() ? std::nullopt : segmentView(pts, sensor_xy_W);
+  return view ? stackAtSupportTop(pts, *view, occluded_beside, cfg) : std::vector<bool>(pts.size(), false);
+}
+
+std::vector<bool> splitShorterNeighbour(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                        const NeighbourSplitConfig& cfg) {
+  const std::optional<SegmentView> view = pts.empty() ? std::nullopt : segmentView(pts, sensor_xy_W);
+  return view ? shorterNeighbour(pts, *view, cfg) : std::vector<bool>(pts.size(), false);
+}
+
+std::vector<bool> splitStackAtDepthStep(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                        const DepthStepConfig& cfg) {
+  const std::optional<SegmentView> view = pts.empty() ? std::nullopt : segmentView(pts, sensor_xy_W);
+  return view ? stackAtDepthStep(pts, *view, cfg) : std::vector<bool>(pts.size(), false);
+}
+
+std::vector<bool> splitAtFrontNotch(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                                    const FrontNotchConfig& cfg) {
+  const std::optional<SegmentView> view = pts.empty() ? std::nullopt : segmentView(pts, sensor_xy_W);
+  return view ? frontNotch(pts, *view, cfg) : std::vector<bool>(pts.size(), false);
+}
+
+std::vector<bool> splitSegment(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                               const OccludedBeside& occluded_beside, const SegmentSplitConfig& cfg) {
+  std::vector<bool> off(pts.size(), false);
+  const std::optional<SegmentView> view = pts.empty() ? std::nullopt : segmentView(pts, sensor_xy_W);
+  if (!view) return off;
+  auto none = [](const std::vector<bool>& v) { return std::find(v.begin(), v.end(), true) == v.end(); };
+  off = stackAtSupportTop(pts, *view, occluded_beside, cfg.stack);
+  if (none(off)) off = shorterNeighbour(pts, *view, cfg.neighbour);
+  if (none(off)) off = stackAtDepthStep(pts, *view, cfg.depth_step);
+  if (none(off)) off = frontNotch(pts, *view, cfg.front_notch);
+  return off;
 }
 
 }  // namespace octoclear::perception::detail

@@ -137,3 +137,20 @@ std::vector<bool> splitStackAtDepthStep(const std::vector<StackPoint>& pts, cons
                                         const DepthStepConfig& cfg);
 
 }  // namespace octoclear::perception::detail
+
+namespace octoclear::perception::detail {
+
+/// The limits of the four splits of a segment.
+struct SegmentSplitConfig {
+  StackSplitConfig stack;
+  NeighbourSplitConfig neighbour;
+  DepthStepConfig depth_step;
+  FrontNotchConfig front_notch;
+};
+
+/// The first of splitStackAtSupportTop, splitShorterNeighbour, splitStackAtDepthStep and
+/// splitAtFrontNotch that splits the segment (the view of the segment computed once).
+std::vector<bool> splitSegment(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W,
+                               const OccludedBeside& occluded_beside, const SegmentSplitConfig& cfg);
+
+}  // namespace octoclear::perception::detail

@@ -269,10 +269,13 @@ TEST(PerceiveStacks, AStackSeenAsOneSegmentIsSplitAtTheSupportsTop) {
     EXPECT_EQ(*up->support_id, seg_of.at(lower));
   }
   EXPECT_NO_THROW(world_model::validateScene(r.scene, "perceived"));
-  // Without the split the cylinders are one segment and the lower one is not found (the
-  // boxes stay apart either way: the support's top shows, and meets the upper box concavely).
+  // Without the split (and the depth tests that would cut the cylinders too) they are one
+  // segment and the lower one is not found (the boxes stay apart either way: the support's
+  // top shows, and meets the upper box concavely).
   PerceptionConfig off;
   off.stack_split_min_step_m = 0.0;
+  off.stack_depth_step_m = 0.0;
+  off.front_notch_min_depth_m = 0.0;
   PerceptionResult r_off;
   const auto seg_off = found(off, r_off);
   EXPECT_EQ(seg_off.count(0), 0u);
@@ -305,6 +308,8 @@ TEST(PerceiveNeighbours, AShorterObjectTouchingATallerOneIsSplitOff) {
   EXPECT_EQ(found(PerceptionConfig{}).size(), 4u);
   PerceptionConfig off;
   off.neighbour_split_min_extent_m = 0.0;
+  off.stack_depth_step_m = 0.0;
+  off.front_notch_min_depth_m = 0.0;  // the fronts of the pairs recede where they meet too
   EXPECT_LT(found(off).size(), 4u);
 }
 

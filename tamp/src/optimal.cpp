@@ -200,6 +200,12 @@ class OptimalRun {
   std::string robot_at_ = refs::kRobotInit;
   std::map<int, std::vector<Alternative>> alts_;
   std::set<int> expanded_;
+  /// The first pick of each object in the loop's validated plan (path, base, grasp): added to
+  /// the object's alternatives when it is asked (OptimalConfig::loop_paths_in_model).
+  std::map<int, PlanAction> loop_picks_;
+  /// Adds the loop's first pick of `id` as an alternative, its blockers what the path passes
+  /// in the initial world.
+  void addLoopPick(int id);
   /// Spots (object, pose) where a put-down of this certificate blocked every put-down of a
   /// later object: the next attempt of the same set keeps them free.
   std::vector<std::pair<int, Pose>> avoid_;
@@ -425,11 +431,43 @@ BlockingGraph OptimalRun::graph() const {
   return g;
 }
 
+void OptimalRun::addLoopPick(int id) {
+  const auto it = loop_picks_.find(id);
+  if (it == loop_picks_.end()) return;
+  const PlanAction& p = it->second;
+  const auto blockers = pathBlockers(id, p.base, p.arm_trajectory);
+  if (!blockers) return;
+  Alternative a;
+  a.object_id = id;
+  a.base = p.base;
+  bool found = false;
+  for (const auto& g : graspsOf(id, initial_.X_WO.at(id)))
+    if (g.index == p.grasp_index) {
+      a.grasp = g;
+      found = true;
+    }
+  if (!found) return;
+  a.reach.status = blockers->empty() ? MotionStatus::Ok : MotionStatus::Blocked;
+  a.reach.trajectory = p.arm_trajectory;
+  a.reach.grasp_index = p.grasp_index;
+  a.reach.X_OG = p.X_OG;
+  a.reach.blockers = *blockers;
+  a.blockers = *blockers;
+  // Held to the validator's rules with its blockers gone, as every alternative.
+  WorldState cleared = initial_;
+  cleared.base = p.base;
+  for (int b : *blockers) cleared.X_WO.erase(b);
+  std::string why;
+  if (!valid(cleared, 0, {pickAction(id, cleared, a.reach)}, why)) return;
+  alts_[id].push_back(std::move(a));
+}
+
 bool OptimalRun::expandAll(const std::vector<int>& ids) {
   for (int o : ids) {
     if (expanded_.count(o)) continue;
     if (budgetSpent()) return false;
     expand(o);
+    if (!budgetSpent()) addLoopPick(o);
     if (budgetSpent()) {
       alts_.erase(o);  // half asked: leave it unknown (the search treats it as free)
       expanded_.erase(o);
@@ -854,6 +892,11 @@ PlanResult OptimalRun::run() {
       vc.require_goal = true;
       if (validatePlan(scene_, loop, motion_, vc).valid) loop_moved = loop.stats.obstacles_moved;
     }
+    // Its paths belong to the model: each object's first pick, from where the object stood at
+    // first (its blockers in the initial world were all moved before it, as in every plan).
+    if (loop_moved >= 0 && opt_.loop_paths_in_model)
+      for (const auto& a : loop.actions)
+        if (a.kind == ActionKind::PickUp && !loop_picks_.count(a.object_id)) loop_picks_.emplace(a.object_id, a);
   }
   bool stand_in = false;  // the search's set had the loop's plan's size or more: that plan stands
   complete = timed({target_});

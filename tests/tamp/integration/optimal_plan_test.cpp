@@ -2,6 +2,8 @@
 // optimum is proven, the certificate plan moves exactly that many objects and validates.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../unit/tamp_test_scenes.h"
 #include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/optimal.h"
@@ -302,6 +304,61 @@ TEST(OptimalPlan, ABudgetLeavesBoundsMarkedAsSuch) {
   EXPECT_FALSE(r.optimum->proven);
   EXPECT_FALSE(r.optimum->why_not_proven.empty());
   EXPECT_LE(r.optimum->lower_bound, 2);
+}
+
+/// The point arm, except that a reach of the target (1) asked with a single grasp while
+/// `extra_id` stands where it stood at first also reports `extra_id` in the way (a sampled path
+/// that swings wide): the model asks one grasp at a time, the loop all of them at once, so the
+/// loop finds a path the model's own questions miss. Answers are only made worse.
+class OneGraspSwingsWide : public PointArmMotion {
+ public:
+  OneGraspSwingsWide(const world_model::Scene& s, int extra_id)
+      : PointArmMotion(s), extra_id_(extra_id), X_WE0_(s.findObject(extra_id)->X_WO) {}
+  MotionResult reach(const WorldState& st, int id, const std::vector<GraspCandidate>& grasps,
+                     const MotionQuery& q) override {
+    MotionResult r = PointArmMotion::reach(st, id, grasps, q);
+    const auto e = st.X_WO.find(extra_id_);
+    if (id == 1 && grasps.size() == 1 && e != st.X_WO.end() && e->second.isApprox(X_WE0_) &&
+        (r.status == MotionStatus::Ok || r.status == MotionStatus::Blocked)) {
+      r.status = MotionStatus::Blocked;
+      r.blockers.push_back(extra_id_);
+      std::sort(r.blockers.begin(), r.blockers.end());
+      r.blockers.erase(std::unique(r.blockers.begin(), r.blockers.end()), r.blockers.end());
+    }
+    return r;
+  }
+
+ private:
+  int extra_id_;
+  Pose X_WE0_;
+};
+
+TEST(OptimalPlan, TheLoopsPathsBelongToTheModel) {
+  // The model's own questions see the target behind 36 and 7; the loop's plan moves only 36.
+  // With the loop's paths in the model the bound is 1 and the loop's plan proves it; without
+  // them the bound (2) lies above a validated plan, and nothing is proven.
+  const auto s = test::oneBlockerScene();
+  TampConfig cfg;
+  cfg.method = Method::Optimal;
+  OptimalConfig oc;
+  oc.shrink_blocker_sets = false;  // only the one-grasp questions of the model
+  OneGraspSwingsWide motion(s, 7);
+  const PlanResult r = planOptimal(s, cfg, motion, oc);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  ASSERT_TRUE(r.optimum);
+  EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
+  EXPECT_EQ(r.optimum->lower_bound, 1);
+  EXPECT_EQ(r.optimum->upper_bound, 1);
+  OneGraspSwingsWide geometry(s, 7);
+  EXPECT_TRUE(validatePlan(s, planFromJson(planToJson(r)), geometry).valid);
+  OptimalConfig without = oc;
+  without.loop_paths_in_model = false;
+  OneGraspSwingsWide again(s, 7);
+  const PlanResult b = planOptimal(s, cfg, again, without);
+  ASSERT_TRUE(b.optimum);
+  EXPECT_FALSE(b.optimum->proven);
+  EXPECT_EQ(b.optimum->lower_bound, 2);
+  EXPECT_EQ(b.optimum->upper_bound, 1);
 }
 
 }  // namespace

@@ -120,6 +120,11 @@ struct OptimalConfig {
   /// the upper bound when it moves fewer objects than the certificate, and when it moves fewer
   /// than the lower bound (paths outside the model) the optimum is not proven.
   bool loop_plan = true;
+  /// The loop's validated plan's paths are alternatives of the model too: each object's first
+  /// pick (its path, base and grasp), with the objects that path passes in the initial world.
+  /// Every plan's moved set, ordered by first pick, is a solution of the relaxation with its own
+  /// paths, so the lower bound never exceeds the loop's count (docs/optimal.md).
+  bool loop_paths_in_model = true;
 };
 
 /// `--method optimal`: builds the blocking graph from `motion` (every grasp candidate on the

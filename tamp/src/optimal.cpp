@@ -182,6 +182,11 @@ class OptimalRun {
   bool executeOnce(const ClearanceSolution& s, std::map<int, std::set<int>>& waits_for,
                    std::vector<std::pair<int, Pose>>& avoid);
   bool pickObject(int id, int alt_index, const std::set<int>& moved);
+  /// Picks `id` again from where this plan put it down for now (from the current base, else
+  /// from a base of its alternatives, with a base move); false when no valid pick is found.
+  bool repickObject(int id);
+  PutDownRegion put_down_region_ = PutDownRegion::FullNgr;  ///< the region the next put-downs honour
+  int put_down_k_ = 1;  ///< which put-down of the object the next put-down is (its location symbol)
   /// Puts the held object `id` down outside the paths of `remaining` and the spots in
   /// `avoid_`; on failure, `need` gets the blockers of the blocked spot with the fewest when
   /// all of them are in `mine` (objects of the set: still standing, which a different order
@@ -546,15 +551,35 @@ bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& r
   q.ngr = &ngr;
   PutDownRecord rec;
   rec.object_id = id;
-  const auto cands = putDownCandidates(scene_, world_, id, world_.base, motion_, q, &rec.considered_W);
+  auto cands = putDownCandidates(scene_, world_, id, world_.base, motion_, q, &rec.considered_W);
   for (const auto& c : cands) rec.candidates_W.push_back(c.X_WO.translation().head<2>());
   rec.ngr = ngr;
   res_.put_downs.push_back(std::move(rec));
   res_.stats.pose_generation_s += std::chrono::duration<double>(Clock::now() - t_pose).count();
-  const std::string loc = refs::putDownLocation(id, 1);
+  const std::string loc = refs::putDownLocation(id, put_down_k_);
   std::vector<PlanAction> picked(res_.actions.begin() + static_cast<std::ptrdiff_t>(pick_prefix), res_.actions.end());
   int tried = 0;
-  for (std::size_t ci = 0; ci < cands.size() && !budgetSpent(); ++ci) {
+  bool widened = q.ngr_inflate_m <= 0.0;
+  for (std::size_t ci = 0; !budgetSpent(); ++ci) {
+    if (ci == cands.size() && !widened) {
+      // None of them: then the spots that only the inflation margin around the paths took
+      // (the validator still holds every later pick to the objects where they stand).
+      widened = true;
+      CandidateQuery q0 = q;
+      q0.ngr_inflate_m = 0.0;
+      const auto t_more = Clock::now();
+      const auto more = putDownCandidates(scene_, world_, id, world_.base, motion_, q0);
+      for (const auto& c : more) {
+        const Vec2 p = c.X_WO.translation().head<2>();
+        if (std::none_of(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(ci),
+                         [&](const PutDownCandidate& d) { return (d.X_WO.translation().head<2>() - p).norm() < 1e-9; })) {
+          cands.push_back(c);
+          res_.put_downs.back().candidates_W.push_back(p);
+        }
+      }
+      res_.stats.pose_generation_s += std::chrono::duration<double>(Clock::now() - t_more).count();
+    }
+    if (ci >= cands.size()) break;
     const auto& c = cands[ci];
     ++tried;
     std::vector<PlanAction> seg;
@@ -590,7 +615,7 @@ bool OptimalRun::putDownObject(int id, const std::vector<std::pair<int, int>>& r
     act.base = w.base;
     act.arm_trajectory = pl.trajectory;
     act.retreat_trajectory = pl.retreat;
-    act.put_down_region = PutDownRegion::FullNgr;  // outside every path still to be used
+    act.put_down_region = put_down_region_;  // FullNgr: outside every path still to be used
     act.X_WO_put = pl.X_WO_placed;
     act.X_WG = act.X_WO_put * w.X_GO.inverse();
     for (const auto& qq : pl.trajectory.waypoints) act.tcp_path_W.push_back(motion_.tcpPose(w.base, qq).translation());
@@ -773,6 +798,7 @@ bool OptimalRun::executeOnce(const ClearanceSolution& s, std::map<int, std::set<
   // yet waited for, so this ends).
   std::set<int> moved;
   std::vector<int> pending = s.order;
+  std::vector<int> relayed;  // put down on the target's path for now
   auto pickable = [&](int o) -> int {
     const auto& list = alts_.at(o);
     auto gone = [&](int k) {
@@ -819,6 +845,28 @@ bool OptimalRun::executeOnce(const ClearanceSolution& s, std::map<int, std::set<
     outside_blockers_.clear();
     for (int b : put_down_blockers_)
       if (!mine.count(b)) outside_blockers_.push_back(b);
+    // Waiting helps only for objects of the set still standing that can be picked before it.
+    const bool can_wait =
+        std::any_of(need.begin(), need.end(), [&](int x) { return moved.count(x) > 0 || pickable(x) >= 0; });
+    if (!can_wait && opt_.relay_put_downs && !budgetSpent()) {
+      // No spot outside the paths still to be used, and none blocked only by objects of the
+      // set that can go first: put it down for now outside the paths of the other objects
+      // still to be moved (on the target's path, perhaps), and again, outside the target's
+      // path, once every other object of the set has been moved (the optimum counts objects,
+      // not moves).
+      std::vector<std::pair<int, int>> others(remaining.begin(), remaining.end() - 1);
+      std::vector<int> unused;
+      res_.put_downs.resize(downs);  // the record of the put-down that failed
+      put_down_region_ = PutDownRegion::None;
+      const bool down = putDownObject(o, others, prefix, before, mine, unused);
+      put_down_region_ = PutDownRegion::FullNgr;
+      if (down) {
+        relayed.push_back(o);
+        moved.insert(o);
+        pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(pi));
+        continue;
+      }
+    }
     if (need.empty() || budgetSpent() || ++failed_put_downs_ >= opt_.max_failed_put_downs) return false;
     bool put_in_way = false;
     for (int b : need)
@@ -835,7 +883,59 @@ bool OptimalRun::executeOnce(const ClearanceSolution& s, std::map<int, std::set<
     world_ = before;
     robot_at_ = at;
   }
+  // The objects put down for now on the target's path: picked again, and put down outside it.
+  std::set<int> all(s.order.begin(), s.order.end());
+  for (int o : relayed) {
+    const std::size_t prefix = res_.actions.size();
+    const WorldState before = world_;
+    if (!repickObject(o)) return false;
+    std::vector<int> need;
+    put_down_k_ = 2;
+    const bool down = putDownObject(o, {{target_, s.choice.at(target_)}}, prefix, before, all, need);
+    put_down_k_ = 1;
+    if (!down) return false;
+  }
   return pickObject(target_, s.choice.at(target_), moved);
+}
+
+bool OptimalRun::repickObject(int id) {
+  std::vector<Pose2D> bases{world_.base};
+  for (const auto& a : alts_.at(id))
+    if (std::none_of(bases.begin(), bases.end(), [&](const Pose2D& b) { return b == a.base; })) bases.push_back(a.base);
+  const auto grasps = graspsOf(id, world_.X_WO.at(id));
+  for (std::size_t bi = 0; bi < bases.size() && !budgetSpent(); ++bi) {
+    std::vector<PlanAction> seg;
+    WorldState w = world_;
+    const std::string sym = robot_at_;
+    if (!(w.base == bases[bi])) {
+      const auto mv = baseMove(w, bases[bi], refs::graspBase(id), refs::baseMotionToGrasp(id));
+      if (!mv) continue;
+      seg.push_back(*mv);
+      w = mv->after;
+      robot_at_ = refs::graspBase(id);
+    }
+    MotionQuery q;
+    q.timeout_s = cfg_.motion_timeout_s;
+    q.seed = seedFor(id, static_cast<std::int64_t>(bi), static_cast<std::int64_t>(res_.actions.size()), 4);
+    q.fixed_ids = {target_};
+    const MotionResult r = motion_.reach(w, id, grasps, q);
+    if (r.status == MotionStatus::Ok) {
+      PlanAction pick = pickAction(id, w, r);
+      pick.args.back() = refs::putDownLocation(id, 1);  // picked from where this plan put it
+      seg.push_back(pick);
+      std::string why;
+      if (valid(world_, res_.actions.size(), seg, why)) {
+        for (auto& a : seg) res_.actions.push_back(std::move(a));
+        world_ = res_.actions.back().after;
+        return true;
+      }
+      ++res_.stats.motion_rejected;
+      last_failure_ = "the pick of " + refs::object(id) + " from its first put-down failed the validator's rules (" + why + ")";
+    }
+    robot_at_ = sym;
+  }
+  if (last_failure_.empty()) last_failure_ = "no path to pick " + refs::object(id) + " again from its first put-down";
+  return false;
 }
 
 PlanResult OptimalRun::run() {

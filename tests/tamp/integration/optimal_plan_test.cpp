@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "../unit/tamp_test_scenes.h"
 #include "octoclear/tamp/clearance_planner.h"
@@ -359,6 +360,100 @@ TEST(OptimalPlan, TheLoopsPathsBelongToTheModel) {
   EXPECT_FALSE(b.optimum->proven);
   EXPECT_EQ(b.optimum->lower_bound, 2);
   EXPECT_EQ(b.optimum->upper_bound, 1);
+}
+
+/// The point arm, except that the target (1) has only its grasp from the robot's side, and
+/// while object `standing_id` stands where it stood at first, every put-down of `held_id` off
+/// the strip |x| <= 0.1 in front of the robot is Blocked by `blocker_id`: the free spots of the
+/// held object lie on the target's corridor until `standing_id` has been moved. Answers are
+/// only made worse.
+class StripUntilMovedArm : public PointArmMotion {
+ public:
+  StripUntilMovedArm(const world_model::Scene& s, int held_id, int standing_id, int blocker_id)
+      : PointArmMotion(s), held_id_(held_id), standing_id_(standing_id), blocker_id_(blocker_id),
+        X_WS0_(s.findObject(standing_id)->X_WO) {}
+  MotionResult reach(const WorldState& st, int id, const std::vector<GraspCandidate>& grasps,
+                     const MotionQuery& q) override {
+    if (id != 1) return PointArmMotion::reach(st, id, grasps, q);
+    std::vector<GraspCandidate> front;
+    for (const auto& g : grasps)
+      if ((st.X_WO.at(id).linear() * g.X_OG.linear().col(0)).y() > 0.8) front.push_back(g);
+    return PointArmMotion::reach(st, id, front, q);
+  }
+  MotionResult place(const WorldState& st, const Pose& X_WO_goal, const MotionQuery& q) override {
+    MotionResult r = PointArmMotion::place(st, X_WO_goal, q);
+    const auto b = st.X_WO.find(standing_id_);
+    if (st.held_id == held_id_ && b != st.X_WO.end() && b->second.isApprox(X_WS0_) &&
+        std::abs(X_WO_goal.translation().x()) > 0.1 && r.status == MotionStatus::Ok) {
+      r.status = MotionStatus::Blocked;
+      r.blockers = {blocker_id_};
+    }
+    return r;
+  }
+
+ private:
+  int held_id_, standing_id_, blocker_id_;
+  Pose X_WS0_;
+};
+
+TEST(OptimalPlan, AnObjectWithoutAPutDownYetIsPutDownForNowAndAgainLater) {
+  // The target (1) far back behind 2 and 3 in a row (every path to 2 passes 3, so 3 goes
+  // first). While 2 stands, 3 can be put down only on the strip in front of the robot, which
+  // the target's corridor covers; so the certificate puts 3 there for now, moves 2, and puts 3
+  // down again off the corridor: two objects, proven, 3 moved twice.
+  auto s = test::emptyScene();
+  test::addCylinder(s, 1, 0.0, 0.27);
+  test::addCylinder(s, 2, 0.0, 0.0);
+  test::addCylinder(s, 3, 0.0, -0.15);
+  test::addCylinder(s, 9, -0.40, 0.05);
+  s.target_id = 1;
+  TampConfig cfg;
+  cfg.method = Method::Optimal;
+  OptimalConfig oc;
+  oc.loop_plan = false;  // the certificate's own plan
+  StripUntilMovedArm motion(s, 3, 2, 9);
+  const PlanResult r = planOptimal(s, cfg, motion, oc);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  ASSERT_TRUE(r.optimum);
+  EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
+  EXPECT_EQ(r.optimum->lower_bound, 2);
+  EXPECT_EQ(r.optimum->upper_bound, 2);
+  EXPECT_EQ(pickOrder(r), (std::vector<int>{3, 2, 3, 1}));
+  EXPECT_EQ(r.stats.obstacles_moved, 2);
+  EXPECT_EQ(r.stats.moved_twice_or_more, 1);
+  StripUntilMovedArm geometry(s, 3, 2, 9);
+  const ValidationReport v = validatePlan(s, planFromJson(planToJson(r)), geometry);
+  EXPECT_TRUE(v.valid) << v.summary();
+  // Without it no certificate plan of two objects is found.
+  OptimalConfig plain = oc;
+  plain.relay_put_downs = false;
+  StripUntilMovedArm again(s, 3, 2, 9);
+  const PlanResult b = planOptimal(s, cfg, again, plain);
+  ASSERT_TRUE(b.optimum);
+  EXPECT_FALSE(b.optimum->proven);
+  EXPECT_EQ(b.optimum->lower_bound, 2);
+  EXPECT_NE(b.optimum->upper_bound, 2);
+}
+
+TEST(OptimalPlan, SpotsTakenOnlyByTheMarginAroundThePathsAreTriedLast) {
+  // A margin around the paths still to be used so wide that it covers the whole table: no
+  // put-down candidate is left outside it, but the spots outside the paths themselves keep
+  // the target's path free, and the certificate plan uses one of them (the validator checks).
+  const auto s = test::oneBlockerScene();
+  TampConfig cfg;
+  cfg.method = Method::Optimal;
+  cfg.ngr_inflate_m = 1.5;
+  OptimalConfig oc;
+  oc.loop_plan = false;  // the certificate's own plan
+  PointArmMotion motion(s);
+  const PlanResult r = planOptimal(s, cfg, motion, oc);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.reason;
+  ASSERT_TRUE(r.optimum);
+  EXPECT_TRUE(r.optimum->proven) << r.optimum->why_not_proven;
+  EXPECT_EQ(r.optimum->upper_bound, 1);
+  PointArmMotion geometry(s);
+  const ValidationReport v = validatePlan(s, planFromJson(planToJson(r)), geometry);
+  EXPECT_TRUE(v.valid) << v.summary();
 }
 
 }  // namespace

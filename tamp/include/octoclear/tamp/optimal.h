@@ -125,6 +125,11 @@ struct OptimalConfig {
   /// Every plan's moved set, ordered by first pick, is a solution of the relaxation with its own
   /// paths, so the lower bound never exceeds the loop's count (docs/optimal.md).
   bool loop_paths_in_model = true;
+  /// In the certificate plan, an object without a put-down outside the paths still to be used
+  /// (and none blocked by objects of the set alone) is put down for now outside the paths of
+  /// the other objects still to be moved, and again outside the target's path once they are
+  /// all moved: the same objects, one more move (the optimum counts objects).
+  bool relay_put_downs = true;
 };
 
 /// `--method optimal`: builds the blocking graph from `motion` (every grasp candidate on the

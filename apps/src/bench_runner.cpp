@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "core/bench_schedule.h"
 #include "octoclear/world_model/atomic_file.h"
 #include "octoclear/world_model/error.h"
 #include "report_summary.h"
@@ -462,18 +463,23 @@ std::size_t resumeFromJournal(const BenchConfig& c, const fs::path& journal_path
 }
 
 /// Work units: the unfinished jobs of one scene, so that the scene is generated (and
-/// perceived) once for all its methods and repeats.
+/// perceived) once for all its methods and repeats; in the order the workers start them, the
+/// expected-longest first (benchStartOrder), so that both workers stay busy to the end.
 std::vector<std::vector<std::size_t>> workUnits(const std::vector<SceneJob>& jobs,
                                                 const std::vector<std::optional<RunRow>>& results) {
-  std::vector<std::vector<std::size_t>> todo;
+  std::vector<std::vector<std::size_t>> units;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (results[i]) continue;
-    if (!todo.empty() && jobs[todo.back().front()].objects == jobs[i].objects &&
-        jobs[todo.back().front()].scene_index == jobs[i].scene_index)
-      todo.back().push_back(i);
+    if (!units.empty() && jobs[units.back().front()].objects == jobs[i].objects &&
+        jobs[units.back().front()].scene_index == jobs[i].scene_index)
+      units.back().push_back(i);
     else
-      todo.push_back({i});
+      units.push_back({i});
   }
+  std::vector<BenchUnit> costs;
+  for (const auto& u : units) costs.push_back({jobs[u.front()].objects, static_cast<int>(u.size())});
+  std::vector<std::vector<std::size_t>> todo;
+  for (std::size_t k : benchStartOrder(costs)) todo.push_back(std::move(units[k]));
   return todo;
 }
 

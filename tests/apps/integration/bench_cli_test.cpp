@@ -351,6 +351,19 @@ TEST_F(BenchCli, TwoJobsGiveTheSameRowsAsOne) {
   EXPECT_EQ(deterministicCsv(dir / "out" / "runs.csv"), deterministicCsv(refOut() / "runs.csv"));
 }
 
+// The larger scenes run first (the journal is in finishing order), runs.csv stays in job order.
+TEST_F(BenchCli, LargerScenesRunFirstAndRunsCsvKeepsJobOrder) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const auto journal = readLines(refOut() / "runs.journal");
+  ASSERT_EQ(journal.size(), 9u);
+  std::vector<std::string> ran;
+  for (std::size_t i = 1; i < journal.size(); ++i) ran.push_back(csvSplit(journal[i]).at(0));
+  EXPECT_EQ(ran, (std::vector<std::string>{"20", "20", "20", "20", "15", "15", "15", "15"}));
+  std::vector<std::string> listed;
+  for (const auto& row : csvRows(refOut() / "runs.csv")) listed.push_back(row.at("objects") + "/" + row.at("scene"));
+  EXPECT_EQ(listed, (std::vector<std::string>{"15/0", "15/0", "15/1", "15/1", "20/0", "20/0", "20/1", "20/1"}));
+}
+
 TEST_F(BenchCli, ResumeRedoesAHalfWrittenLineAndKeepsTheRest) {
   ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
   const fs::path dir = scratchDir("bench_cli_resume_cut");

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
 
 #include "octoclear/perception/perception.h"
 #include "octoclear/tamp/clearance_planner.h"
@@ -255,6 +257,8 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
   }
   const double shared_ms = msSince(t_start);
   std::vector<RunRow> rows;
+  // ngr's result per planning seed: optimal plans ngr first on the same scene and seed.
+  std::map<std::uint64_t, std::shared_ptr<const tamp::PlanResult>> ngr_results;
   for (const auto& run : runs) {
     RunRow row = base;
     row.method = run.method;
@@ -262,7 +266,11 @@ std::vector<RunRow> runScenePlans(const SceneJob& job, const std::vector<PlanRun
     row.plan_seed = run.plan_seed;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      copyOutcome(planScene(planned, map ? &*map : nullptr, run.method, run.plan_seed, job.planning), row);
+      const auto ngr = run.method == "optimal" ? ngr_results.find(run.plan_seed) : ngr_results.end();
+      PlanOutcome outcome = planScene(planned, map ? &*map : nullptr, run.method, run.plan_seed, job.planning,
+                                      std::nullopt, ngr != ngr_results.end() ? ngr->second.get() : nullptr);
+      if (outcome.ngr_result) ngr_results[run.plan_seed] = outcome.ngr_result;
+      copyOutcome(outcome, row);
     } catch (const Error& e) {
       row.status = "error";
       row.reason = e.what();

@@ -4,6 +4,7 @@
 /// planning step is behind planScene() (run_planning.cpp), which shares plan_core.h with
 /// `octoclear plan`.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,10 @@
 #include "octoclear/tamp/static_map.h"
 #include "octoclear/world_model/occupancy_map.h"
 #include "octoclear/world_model/scene.h"
+
+namespace octoclear::tamp {
+struct PlanResult;
+}  // namespace octoclear::tamp
 
 namespace octoclear::apps {
 
@@ -129,6 +134,9 @@ struct PlanOutcome {
   std::string listing;             ///< the readable listing ("" when there is no plan)
   PlanPicture picture;             ///< what report.png draws of the plan
   StaticMapSummary static_map;     ///< the static map planned against (used = false: none)
+  /// Method ngr without a static map: the planner's result, for planScene's `ngr_plan` of the
+  /// same scene's optimal run with the same seed (null otherwise).
+  std::shared_ptr<const tamp::PlanResult> ngr_result;
 };
 
 /// Plans `scene` (its target_id must be set) with `method`, then validates the plan on the
@@ -137,9 +145,13 @@ struct PlanOutcome {
 /// metres; nullopt: the translation of scene.perception->X_WS) for both the planner's and the
 /// validator's motion level. Expected failures are statuses in the outcome; throws
 /// octoclear::Error for bad input.
+/// `ngr_plan`: for method optimal without a static map, the ngr_result of planScene with
+/// method ngr on the same scene, seed and planning options, which optimal then does not plan
+/// again (tamp::OptimalConfig::loop_result; the same outcome).
 PlanOutcome planScene(const world_model::Scene& scene, const world_model::OccupancyMap* map,
                       const std::string& method, std::uint64_t seed, const PlanningOptions& planning,
-                      std::optional<Vec3> sensor_origin_W = std::nullopt);
+                      std::optional<Vec3> sensor_origin_W = std::nullopt,
+                      const tamp::PlanResult* ngr_plan = nullptr);
 
 /// One row of runs.csv.
 struct RunRow {

@@ -12,6 +12,7 @@
 
 #include "octoclear/tamp/clearance_planner.h"
 #include "octoclear/tamp/motion_adapter.h"
+#include "octoclear/tamp/optimal.h"
 #include "octoclear/tamp/plan_io.h"
 #include "octoclear/tamp/point_arm_motion.h"
 #include "octoclear/tamp/task_planner.h"
@@ -286,7 +287,7 @@ tamp::ValidationReport validateWrittenPlan(const wm::Scene& scene, const std::st
 
 PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
                       const std::string& method, std::uint64_t seed, const PlanningOptions& planning,
-                      std::optional<Vec3> sensor_origin_W) {
+                      std::optional<Vec3> sensor_origin_W, const tamp::PlanResult* ngr_plan) {
   if (!scene.target_id) throw Error("planning needs a target (scene.target_id is not set)");
   const tamp::TampConfig config = tampConfigOf(scene, method, seed, planning);
   PlanOutcome out;
@@ -297,7 +298,12 @@ PlanOutcome planScene(const wm::Scene& scene, const wm::OccupancyMap* map,
   auto motion = makeMotion(planning.motion, scene, seed, static_map);
   auto task_planner = tamp::makeEmbeddedTaskPlanner();
   const auto t0 = std::chrono::steady_clock::now();
-  const tamp::PlanResult r_first = tamp::planClearance(scene, config, *motion, *task_planner);
+  tamp::OptimalConfig optimal;
+  optimal.loop_result = ngr_plan;
+  const tamp::PlanResult r_first = config.method == tamp::Method::Optimal && ngr_plan && !static_map
+                                       ? tamp::planOptimal(scene, config, *motion, optimal)
+                                       : tamp::planClearance(scene, config, *motion, *task_planner);
+  if (config.method == tamp::Method::Ngr && !static_map) out.ngr_result = std::make_shared<tamp::PlanResult>(r_first);
   std::optional<tamp::PlanResult> fallback;
   out.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (static_map && !r_first.assumptions.empty()) out.static_map.assumptions = r_first.assumptions;

@@ -848,7 +848,13 @@ PlanResult OptimalRun::run() {
     lc.time_budget_used_s = cfg_.time_budget_used_s + elapsed();
     if (cfg_.max_motion_calls > 0) lc.max_motion_calls = std::max(1L, cfg_.max_motion_calls - motionCalls());
     const auto tp = makeEmbeddedTaskPlanner();
-    loop = planClearance(scene_, lc, motion_, *tp);
+    if (opt_.loop_result) {  // planned by the caller with cfg_'s settings
+      loop = *opt_.loop_result;
+      calls0_ -= loop.stats.motion_planner_calls;
+      t0_ -= std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(loop.stats.total_s));
+    } else {
+      loop = planClearance(scene_, lc, motion_, *tp);
+    }
     if (loop.success()) {
       ValidatorConfig vc;
       vc.require_goal = true;

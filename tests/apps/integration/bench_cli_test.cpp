@@ -444,6 +444,29 @@ TEST_F(BenchCli, RefusesToResumeWithOtherSettings) {
   EXPECT_NE(r.err.find("[15,20]"), std::string::npos) << r.err;
 }
 
+// optimal takes the ngr plan of the same scene and seed from the bench instead of planning it
+// again: its rows are the same as in a bench without ngr.
+TEST(BenchCliOptimal, OptimalRowsAreTheSameWithOrWithoutNgrBeforeIt) {
+  const fs::path dir = scratchDir("bench_cli_optimal_ngr");
+  auto bench = [&](const std::string& methods, const std::string& out) {
+    return std::vector<std::string>{"bench", "--objects", "15,20", "--scenes", "2", "--methods", methods,
+                                    "--motion", "point-arm", "--jobs", "1", "--out", (dir / out).string()};
+  };
+  const auto with = runOctoclear(bench("ngr,optimal", "with"), dir);
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  const auto alone = runOctoclear(bench("optimal", "alone"), dir);
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  auto optimalRows = [](const fs::path& csv) {
+    std::vector<std::string> rows;
+    for (const auto& r : deterministicCsv(csv))
+      if (r.find("|optimal|") != std::string::npos) rows.push_back(r);
+    return rows;
+  };
+  const auto a = optimalRows(dir / "with" / "runs.csv");
+  EXPECT_EQ(a.size(), 4u);
+  EXPECT_EQ(a, optimalRows(dir / "alone" / "runs.csv"));
+}
+
 TEST(BenchCliInput, RefusesANonEmptyOutputDirectory) {
   const fs::path dir = scratchDir("bench_cli_nonempty");
   fs::create_directories(dir / "out");

@@ -120,6 +120,11 @@ struct OptimalConfig {
   /// the upper bound when it moves fewer objects than the certificate, and when it moves fewer
   /// than the lower bound (paths outside the model) the optimum is not proven.
   bool loop_plan = true;
+  /// With loop_plan: the result of planClearance with Method::Ngr on the same scene, seed,
+  /// settings and motion level (max_motion_calls and time budget as this run's; `bench` plans
+  /// ngr anyway), taken as the loop's plan instead of planning it again; its motion calls and
+  /// time count against this run's budget as if planned here. Null: planned here.
+  const PlanResult* loop_result = nullptr;
 };
 
 /// `--method optimal`: builds the blocking graph from `motion` (every grasp candidate on the

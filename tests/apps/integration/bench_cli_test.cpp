@@ -351,6 +351,19 @@ TEST_F(BenchCli, TwoJobsGiveTheSameRowsAsOne) {
   EXPECT_EQ(deterministicCsv(dir / "out" / "runs.csv"), deterministicCsv(refOut() / "runs.csv"));
 }
 
+// The larger scenes run first (the journal is in finishing order), runs.csv stays in job order.
+TEST_F(BenchCli, LargerScenesRunFirstAndRunsCsvKeepsJobOrder) {
+  ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
+  const auto journal = readLines(refOut() / "runs.journal");
+  ASSERT_EQ(journal.size(), 9u);
+  std::vector<std::string> ran;
+  for (std::size_t i = 1; i < journal.size(); ++i) ran.push_back(csvSplit(journal[i]).at(0));
+  EXPECT_EQ(ran, (std::vector<std::string>{"20", "20", "20", "20", "15", "15", "15", "15"}));
+  std::vector<std::string> listed;
+  for (const auto& row : csvRows(refOut() / "runs.csv")) listed.push_back(row.at("objects") + "/" + row.at("scene"));
+  EXPECT_EQ(listed, (std::vector<std::string>{"15/0", "15/0", "15/1", "15/1", "20/0", "20/0", "20/1", "20/1"}));
+}
+
 TEST_F(BenchCli, ResumeRedoesAHalfWrittenLineAndKeepsTheRest) {
   ASSERT_EQ(ref_result_->exit_code, 0) << ref_result_->err;
   const fs::path dir = scratchDir("bench_cli_resume_cut");
@@ -429,6 +442,29 @@ TEST_F(BenchCli, RefusesToResumeWithOtherSettings) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("objects"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("[15,20]"), std::string::npos) << r.err;
+}
+
+// optimal takes the ngr plan of the same scene and seed from the bench instead of planning it
+// again: its rows are the same as in a bench without ngr.
+TEST(BenchCliOptimal, OptimalRowsAreTheSameWithOrWithoutNgrBeforeIt) {
+  const fs::path dir = scratchDir("bench_cli_optimal_ngr");
+  auto bench = [&](const std::string& methods, const std::string& out) {
+    return std::vector<std::string>{"bench", "--objects", "15,20", "--scenes", "2", "--methods", methods,
+                                    "--motion", "point-arm", "--jobs", "1", "--out", (dir / out).string()};
+  };
+  const auto with = runOctoclear(bench("ngr,optimal", "with"), dir);
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  const auto alone = runOctoclear(bench("optimal", "alone"), dir);
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  auto optimalRows = [](const fs::path& csv) {
+    std::vector<std::string> rows;
+    for (const auto& r : deterministicCsv(csv))
+      if (r.find("|optimal|") != std::string::npos) rows.push_back(r);
+    return rows;
+  };
+  const auto a = optimalRows(dir / "with" / "runs.csv");
+  EXPECT_EQ(a.size(), 4u);
+  EXPECT_EQ(a, optimalRows(dir / "alone" / "runs.csv"));
 }
 
 TEST(BenchCliInput, RefusesANonEmptyOutputDirectory) {

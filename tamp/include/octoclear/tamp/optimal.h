@@ -130,6 +130,11 @@ struct OptimalConfig {
   /// the other objects still to be moved, and again outside the target's path once they are
   /// all moved: the same objects, one more move (the optimum counts objects).
   bool relay_put_downs = true;
+  /// With loop_plan: the result of planClearance with Method::Ngr on the same scene, seed,
+  /// settings and motion level (max_motion_calls and time budget as this run's; `bench` plans
+  /// ngr anyway), taken as the loop's plan instead of planning it again; its motion calls and
+  /// time count against this run's budget as if planned here. Null: planned here.
+  const PlanResult* loop_result = nullptr;
 };
 
 /// `--method optimal`: builds the blocking graph from `motion` (every grasp candidate on the

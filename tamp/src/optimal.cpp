@@ -194,6 +194,9 @@ class OptimalRun {
   /// Picks `id` again from where this plan put it down for now (from the current base, else
   /// from a base of its alternatives, with a base move); false when no valid pick is found.
   bool repickObject(int id);
+  /// Picks the objects put down for now on the target's path (executeOnce) again, once every
+  /// other object of the set is moved, and puts them down outside it; false when one fails.
+  bool putRelayedDownAgain(const ClearanceSolution& s, const std::vector<int>& relayed);
   PutDownRegion put_down_region_ = PutDownRegion::FullNgr;  ///< the region the next put-downs honour
   int put_down_k_ = 1;  ///< which put-down of the object the next put-down is (its location symbol)
   /// Puts the held object `id` down outside the paths of `remaining` and the spots in
@@ -892,7 +895,11 @@ bool OptimalRun::executeOnce(const ClearanceSolution& s, std::map<int, std::set<
     world_ = before;
     robot_at_ = at;
   }
-  // The objects put down for now on the target's path: picked again, and put down outside it.
+  if (!putRelayedDownAgain(s, relayed)) return false;
+  return pickObject(target_, s.choice.at(target_), moved);
+}
+
+bool OptimalRun::putRelayedDownAgain(const ClearanceSolution& s, const std::vector<int>& relayed) {
   std::set<int> all(s.order.begin(), s.order.end());
   for (int o : relayed) {
     const std::size_t prefix = res_.actions.size();
@@ -904,7 +911,7 @@ bool OptimalRun::executeOnce(const ClearanceSolution& s, std::map<int, std::set<
     put_down_k_ = 1;
     if (!down) return false;
   }
-  return pickObject(target_, s.choice.at(target_), moved);
+  return true;
 }
 
 bool OptimalRun::repickObject(int id) {

@@ -1,6 +1,7 @@
 #include "loop/loop_state.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "loop/put_down_policy.h"
@@ -122,7 +123,10 @@ MotionResult LoopState::timedReach(int id) {
   // The first question about an object where it stands: when its path from the first grasp
   // base is blocked (or there is none), ask from its other grasp bases too and stand where
   // the fewest objects are in the way. Ties keep the earlier base (the home side first).
-  if (cfg.drive_around && r.status != MotionStatus::Ok && r.status != MotionStatus::Timeout) {
+  // Without drive_around (grasp_base_by_blockers), only the bases on the home side: the robot
+  // still clears from the side of the table it works from.
+  const bool choose_base = cfg.drive_around || cfg.grasp_base_by_blockers;
+  if (choose_base && r.status != MotionStatus::Ok && r.status != MotionStatus::Timeout) {
     auto& bases = grasp_bases[id];
     const auto seen = based.find(id);
     if (bases.size() > 1 && (seen == based.end() || !samePose(seen->second, world.X_WO.at(id)))) {
@@ -134,6 +138,7 @@ MotionResult LoopState::timedReach(int id) {
       };
       std::size_t best = 0;
       for (std::size_t k = 1; k < bases.size() && cost(r) > 0 && !budgetSpent(); ++k) {
+        if (!cfg.drive_around && std::abs(wrapAngle(bases[k].yaw - home.yaw)) > 1e-6) continue;
         WorldState wk = world;
         wk.base = bases[k];
         MotionResult rk = motion.reach(wk, id, graspsOf(id), query(wk, id));

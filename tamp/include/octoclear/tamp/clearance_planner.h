@@ -74,6 +74,12 @@ struct TampConfig {
   /// C. Fewer obstacles moved, more base moves. Off in the paper's experiment, whose robot
   /// clears from where it stands.
   bool drive_around = false;
+  /// The grasp base pose of each object's first path where it stands (the target's and every
+  /// obstacle's path, whose swept volumes make up the NGR): when that path is blocked from the
+  /// object's first grasp base, ask from its other grasp bases on the robot's own side of the
+  /// table too (a base move along that edge) and stand where the fewest objects are in the way
+  /// (ties: the earlier base). Every method; drive_around also asks from the other sides.
+  bool grasp_base_by_blockers = true;
   /// How often one fact obstructs(b, traj, x) may be dropped by a re-check (it can be learned
   /// again when a later pick of x finds b in the way): bounds the loop.
   int max_obstruction_drops = 2;

@@ -47,7 +47,9 @@ TEST(TargetBaseChoice, TheTargetIsPickedFromTheBaseAlongTheEdgeWithNothingInTheW
   const auto s = diagonalBlockersScene();
   for (Method m : {Method::Ngr, Method::Srivastava, Method::Dogar}) {
     SCOPED_TRACE(toString(m));
-    const Outcome r = plan(s, m, TampConfig{});
+    TampConfig cfg;
+    cfg.grasp_base_by_blockers = true;
+    const Outcome r = plan(s, m, cfg);
     ASSERT_EQ(r.result.status, PlanStatus::Success) << r.result.reason;
     EXPECT_TRUE(r.report.valid) << r.report.summary();
     EXPECT_EQ(r.result.stats.obstacles_moved, 0);
@@ -78,7 +80,9 @@ TEST(TargetBaseChoice, WithoutTheChoiceTheObjectsOnItsLeftAreCleared) {
 // home base, and the blocker is cleared as in the paper (the other sides are drive_around's).
 TEST(TargetBaseChoice, TheBlockerStraightAheadIsStillCleared) {
   const auto s = test::oneBlockerScene();
-  const Outcome r = plan(s, Method::Ngr, TampConfig{});
+  TampConfig cfg;
+  cfg.grasp_base_by_blockers = true;
+  const Outcome r = plan(s, Method::Ngr, cfg);
   ASSERT_EQ(r.result.status, PlanStatus::Success) << r.result.reason;
   EXPECT_TRUE(r.report.valid) << r.report.summary();
   EXPECT_EQ(r.result.stats.obstacles_moved, 1);

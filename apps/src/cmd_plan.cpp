@@ -39,6 +39,7 @@ struct PlanOptions {
   bool overwrite = false;
   bool no_timing = false;
   bool drive_around = false;
+  bool base_by_blockers = false;
 };
 
 
@@ -64,6 +65,7 @@ int runPlan(const PlanOptions& o) {
   planning.max_motion_calls = o.max_motion_calls;
   planning.max_replans = o.max_replans;
   planning.drive_around = o.drive_around;
+  planning.base_by_blockers = o.base_by_blockers;
   tamp::TampConfig cfg = tampConfigOf(scene, o.method, o.seed, planning);
   cfg.target_id.reset();  // --target, else the scene's (the planner's own default)
   if (o.target >= 0) cfg.target_id = o.target;
@@ -205,6 +207,11 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
                 "Drive rather than clear: pick each object from the side of the table where the fewest objects "
                 "are in its way, and before moving an obstacle try the object waiting for it from another side "
                 "(default: off, as in the paper)");
+  sub->add_flag("--base-by-blockers", o->base_by_blockers,
+                "Stand where the fewest objects are in the way: the first time an object's path is asked and "
+                "its first grasp base is blocked, also ask from its other grasp bases along the robot's side of "
+                "the table (a base move along that edge) and keep the one whose path passes the fewest objects; "
+                "every method (default: off, the first grasp base)");
   sub->add_flag("--no-timing", o->no_timing,
                 "Leave the times out of plan.json and plan.txt so that reruns give byte-identical files (default: times included)");
   sub->callback([o, &run]() { run = [o]() { return runPlan(*o); }; });

@@ -35,6 +35,9 @@ struct PlanningOptions {
   /// Before moving an obstacle, try the waiting object's other grasp base poses (a base move
   /// instead of a clearance; tamp::TampConfig::drive_around).
   bool drive_around = false;
+  /// The first path of each object from the grasp base along the robot's side of the table
+  /// where the fewest objects are in the way (tamp::TampConfig::grasp_base_by_blockers).
+  bool base_by_blockers = false;
   std::string motion = "robot"; ///< motion level: "robot" (URDF, IK, FCL, OMPL) or "point-arm"
   std::string grasps = "side";  ///< grasp families: "side" (the paper's experiment), "top", "all"
   /// Plan against perception's static map (tamp/static_map.h) when a map is given: `run` sets

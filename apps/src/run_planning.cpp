@@ -273,6 +273,7 @@ tamp::TampConfig tampConfigOf(const wm::Scene& scene, const std::string& method,
   config.max_motion_calls = planning.max_motion_calls;
   config.max_replans = planning.max_replans;
   config.drive_around = planning.drive_around;
+  config.grasp_base_by_blockers = planning.base_by_blockers;
   return config;
 }
 

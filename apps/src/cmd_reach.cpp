@@ -204,8 +204,8 @@ int runReach(const ReachOptions& opt) {
   if (!opt.quiet) {
     const wm::MovableObject* o = scene.findObject(target);
     std::cout << "object " << target << " (" << o->name << "): ";
-    if (r.status == PlanStatus::Solved) std::cout << "can be grasped (" << r.grasp->name() << ")\n";
-    else if (r.status == PlanStatus::Blocked)
+    if (r.status == ArmPlanStatus::Solved) std::cout << "can be grasped (" << r.grasp->name() << ")\n";
+    else if (r.status == ArmPlanStatus::Blocked)
       std::cout << "blocked; fewest blockers with grasp " << r.grasp->name() << ": " << idList(r.blocking_ids) << "\n";
     else std::cout << "cannot be grasped (" << toString(r.status) << ")\n";
     if (r.time_capped)
@@ -213,8 +213,8 @@ int runReach(const ReachOptions& opt) {
                    "(raise --time-limit or lower --max-checks)\n";
     for (const auto& g : r.per_grasp) {
       std::cout << "  " << std::left << std::setw(6) << g.grasp.name() << " " << std::setw(16) << toString(g.status);
-      if (g.status == PlanStatus::Blocked) std::cout << " blocked by " << idList(g.blocking_ids);
-      if (g.status == PlanStatus::Solved || g.status == PlanStatus::Blocked)
+      if (g.status == ArmPlanStatus::Blocked) std::cout << " blocked by " << idList(g.blocking_ids);
+      if (g.status == ArmPlanStatus::Solved || g.status == ArmPlanStatus::Blocked)
         std::cout << "  (path " << std::fixed << std::setprecision(2) << g.path_length << " rad)";
       std::cout << "\n";
     }
@@ -249,7 +249,7 @@ int runReach(const ReachOptions& opt) {
     writeFileAtomic(out / "reach.png", renderTopView(scene, world, r, target, swept));
     if (!opt.quiet) std::cout << "wrote " << (out / "reach.json").string() << " and " << (out / "reach.png").string() << "\n";
   }
-  return r.status == PlanStatus::Solved ? kExitOk : kExitNoResult;
+  return r.status == ArmPlanStatus::Solved ? kExitOk : kExitNoResult;
 }
 
 }  // namespace

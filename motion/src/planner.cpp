@@ -35,14 +35,14 @@ namespace octoclear::motion {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-const char* toString(PlanStatus s) {
+const char* toString(ArmPlanStatus s) {
   switch (s) {
-    case PlanStatus::Solved: return "Solved";
-    case PlanStatus::NoIk: return "NoIk";
-    case PlanStatus::StartInCollision: return "StartInCollision";
-    case PlanStatus::GoalInCollision: return "GoalInCollision";
-    case PlanStatus::Timeout: return "Timeout";
-    case PlanStatus::Blocked: return "Blocked";
+    case ArmPlanStatus::Solved: return "Solved";
+    case ArmPlanStatus::NoIk: return "NoIk";
+    case ArmPlanStatus::StartInCollision: return "StartInCollision";
+    case ArmPlanStatus::GoalInCollision: return "GoalInCollision";
+    case ArmPlanStatus::Timeout: return "Timeout";
+    case ArmPlanStatus::Blocked: return "Blocked";
   }
   return "?";
 }
@@ -407,7 +407,7 @@ ArmPlanResult sampleArmPath(const CollisionWorld& world, const PlannerConfig& co
     if (si->satisfiesBounds(s.get())) goal->addState(s);
   }
   if (goal->getStateCount() == 0) {
-    result.status = PlanStatus::GoalInCollision;
+    result.status = ArmPlanStatus::GoalInCollision;
     result.planning_time_s = secondsSince(t0);
     result.validity_checks = checks;
     return result;
@@ -419,7 +419,7 @@ ArmPlanResult sampleArmPath(const CollisionWorld& world, const PlannerConfig& co
   bool capped = false;
   ob::PlannerStatus st = planner->solve(workTermination(checks, workLimit(config), wallDeadline(t_search, config), capped));
   if (st != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.status = PlanStatus::Timeout;
+    result.status = ArmPlanStatus::Timeout;
     result.planning_time_s = secondsSince(t0);
     result.validity_checks = checks;
     result.time_capped = capped;
@@ -429,7 +429,7 @@ ArmPlanResult sampleArmPath(const CollisionWorld& world, const PlannerConfig& co
   std::vector<JointVector> wps;
   for (std::size_t i = 0; i < path->getStateCount(); ++i) wps.push_back(fromState(path->getState(i), n));
   if (config.simplify) wps = shortcut(wps, motionValid);
-  result.status = PlanStatus::Solved;
+  result.status = ArmPlanStatus::Solved;
   result.path.waypoints = std::move(wps);
   result.planning_time_s = secondsSince(t0);
   result.validity_checks = checks;
@@ -439,7 +439,7 @@ ArmPlanResult sampleArmPath(const CollisionWorld& world, const PlannerConfig& co
 
 }  // namespace
 
-std::optional<PlanStatus> MotionPlanner::armGoals(const ArmPlanRequest& request, const CheckOptions& opts,
+std::optional<ArmPlanStatus> MotionPlanner::armGoals(const ArmPlanRequest& request, const CheckOptions& opts,
                                                   std::vector<JointVector>& goals) const {
   const int n = world_.robot().armDof();
   bool any_goal = false;
@@ -452,10 +452,10 @@ std::optional<PlanStatus> MotionPlanner::armGoals(const ArmPlanRequest& request,
     any_goal = true;
     IkResult ikr = ik(*request.goal_pose_W, request.start, opts);
     if (ikr.status == IkStatus::Solved) goals.push_back(ikr.q);
-    else if (ikr.rejected_by_filter == 0 && goals.empty()) return PlanStatus::NoIk;
+    else if (ikr.rejected_by_filter == 0 && goals.empty()) return ArmPlanStatus::NoIk;
   }
   if (!any_goal) throw Error("planArm: no goal (give goals or goal_pose_W)");
-  if (goals.empty()) return PlanStatus::GoalInCollision;
+  if (goals.empty()) return ArmPlanStatus::GoalInCollision;
   return std::nullopt;
 }
 
@@ -469,7 +469,7 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   CheckOptions opts = request.check;
   opts.first_only = true;
   if (!world_.isFree(request.start, opts)) {
-    result.status = PlanStatus::StartInCollision;
+    result.status = ArmPlanStatus::StartInCollision;
     result.planning_time_s = secondsSince(t0);
     return result;
   }
@@ -492,7 +492,7 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
   // through the robot's ready pose.
   for (const auto& g : goals)
     if (motionValid(request.start, g)) {
-      result.status = PlanStatus::Solved;
+      result.status = ArmPlanStatus::Solved;
       result.path.waypoints = {request.start, g};
       result.planning_time_s = secondsSince(t0);
       result.validity_checks = checks;
@@ -504,7 +504,7 @@ ArmPlanResult MotionPlanner::planArm(const ArmPlanRequest& request) {
     if (world_.isFree(ready, opts) && motionValid(request.start, ready))
       for (const auto& g : goals)
         if (motionValid(ready, g)) {
-          result.status = PlanStatus::Solved;
+          result.status = ArmPlanStatus::Solved;
           result.path.waypoints = {request.start, ready, g};
           result.planning_time_s = secondsSince(t0);
           result.validity_checks = checks;
@@ -563,20 +563,20 @@ LinearResult MotionPlanner::planLinear(const JointVector& q_start, const Pose& X
   CheckOptions fixed = fixedOnly(options);
   fixed.first_only = true;
   if (!world_.isFree(q_start, fixed)) {
-    result.status = PlanStatus::StartInCollision;
+    result.status = ArmPlanStatus::StartInCollision;
     return result;
   }
   std::vector<JointVector> wps;
   if (!followLine(q_start, X_WT_end, wps)) {
-    result.status = PlanStatus::NoIk;
+    result.status = ArmPlanStatus::NoIk;
     return result;
   }
   PathCheckReport rep = world_.checkPath(wps, options, config_.max_step_m);
   if (rep.fixed_obstacle) {
-    result.status = PlanStatus::GoalInCollision;
+    result.status = ArmPlanStatus::GoalInCollision;
     return result;
   }
-  result.status = PlanStatus::Solved;
+  result.status = ArmPlanStatus::Solved;
   result.object_ids = rep.object_ids;
   result.path.waypoints = std::move(wps);
   return result;
@@ -591,11 +591,11 @@ std::vector<int> unite(std::vector<int> a, const std::vector<int>& b) {
   return a;
 }
 // Status of a set of failed candidates: the most informative one wins.
-PlanStatus aggregate(const std::vector<PlanStatus>& s) {
-  auto has = [&](PlanStatus x) { return std::find(s.begin(), s.end(), x) != s.end(); };
-  if (has(PlanStatus::Timeout)) return PlanStatus::Timeout;
-  if (has(PlanStatus::GoalInCollision)) return PlanStatus::GoalInCollision;
-  return PlanStatus::NoIk;
+ArmPlanStatus aggregate(const std::vector<ArmPlanStatus>& s) {
+  auto has = [&](ArmPlanStatus x) { return std::find(s.begin(), s.end(), x) != s.end(); };
+  if (has(ArmPlanStatus::Timeout)) return ArmPlanStatus::Timeout;
+  if (has(ArmPlanStatus::GoalInCollision)) return ArmPlanStatus::GoalInCollision;
+  return ArmPlanStatus::NoIk;
 }
 }  // namespace
 
@@ -665,7 +665,7 @@ class ReachSearch {
   CheckOptions objects_;
   CheckOptions fixed_and_target_;
   std::vector<Cand> cands_;
-  std::vector<PlanStatus> failures_;
+  std::vector<ArmPlanStatus> failures_;
   std::vector<JointVector> pre_q_;
   std::vector<bool> pre_ok_;
   std::vector<std::vector<int>> approach_blockers_;
@@ -678,7 +678,7 @@ void ReachSearch::evaluateGrasp(size_t gi) {
   gr.grasp = g;
   IkResult pre = mp_.ik(g.X_WP, start_, fixed_and_target_);
   if (pre.status != IkStatus::Solved) {
-    gr.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
+    gr.status = pre.rejected_by_filter > 0 ? ArmPlanStatus::GoalInCollision : ArmPlanStatus::NoIk;
     failures_.push_back(gr.status);
     return;
   }
@@ -686,7 +686,7 @@ void ReachSearch::evaluateGrasp(size_t gi) {
   if (request_.include_approach) {
     LinearResult lin = mp_.planLinear(pre.q, g.X_WT, objects_);
     ++result_.motion_planner_calls;
-    if (lin.status != PlanStatus::Solved) {
+    if (lin.status != ArmPlanStatus::Solved) {
       gr.status = lin.status;
       failures_.push_back(gr.status);
       return;
@@ -704,8 +704,8 @@ void ReachSearch::evaluateGrasp(size_t gi) {
     Pose X_up = world_.tcpInWorld(approach.waypoints.back());
     X_up.translation().z() += request_.lift_m;
     const LinearResult up = mp_.planLinear(approach.waypoints.back(), X_up, objects_);
-    if (up.status != PlanStatus::Solved) {
-      gr.status = up.status == PlanStatus::NoIk ? PlanStatus::NoIk : PlanStatus::GoalInCollision;
+    if (up.status != ArmPlanStatus::Solved) {
+      gr.status = up.status == ArmPlanStatus::NoIk ? ArmPlanStatus::NoIk : ArmPlanStatus::GoalInCollision;
       failures_.push_back(gr.status);
       return;
     }
@@ -714,13 +714,13 @@ void ReachSearch::evaluateGrasp(size_t gi) {
   pre_q_[gi] = pre.q;
   pre_ok_[gi] = true;
   Cand best;
-  PlanStatus last = PlanStatus::Timeout;
+  ArmPlanStatus last = ArmPlanStatus::Timeout;
   for (int k = 0; k < std::max(1, request_.paths_per_grasp); ++k) {
     PlannerConfig c = saved_;
     c.seed = saved_.seed + 7919ull * gi + 104729ull * k;
     const ArmPlanResult pr = mp_.planArmCounted(c, start_, pre.q, fixed_and_target_, result_);
     last = pr.status;
-    if (pr.status != PlanStatus::Solved) continue;
+    if (pr.status != ArmPlanStatus::Solved) continue;
     PathCheckReport rep = world_.checkPath(pr.path.waypoints, objects_, saved_.max_step_m);
     Cand cand;
     cand.ok = true;
@@ -737,7 +737,7 @@ void ReachSearch::evaluateGrasp(size_t gi) {
     failures_.push_back(last);
     return;
   }
-  gr.status = best.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
+  gr.status = best.blockers.empty() ? ArmPlanStatus::Solved : ArmPlanStatus::Blocked;
   gr.blocking_ids = best.blockers;
   gr.path_length = best.length;
   cands_[gi] = best;
@@ -756,7 +756,7 @@ void ReachSearch::planAroundObjects() {
     PlannerConfig c = avoidConfig(saved_, request_.avoid_time_s);
     c.seed = saved_.seed + 31337ull + 7919ull * gi;
     const ArmPlanResult pr = mp_.planArmCounted(c, start_, pre_q_[gi], with, result_);
-    if (pr.status != PlanStatus::Solved) continue;
+    if (pr.status != ArmPlanStatus::Solved) continue;
     Cand cand;
     cand.ok = true;
     cand.arm = pr.path;
@@ -768,7 +768,7 @@ void ReachSearch::planAroundObjects() {
     cand.length = cand.arm.length() + cand.approach.length();
     cands_[gi] = cand;
     GraspReport& gr = result_.per_grasp[gi];
-    gr.status = PlanStatus::Solved;
+    gr.status = ArmPlanStatus::Solved;
     gr.blocking_ids.clear();
     gr.path_length = cand.length;
     found_free_ = true;
@@ -785,10 +785,10 @@ void ReachSearch::run() {
   // grasps never evaluated (stopped early) keep their grasp but no status change
   for (size_t gi = 0; gi < candidates_.size(); ++gi) result_.per_grasp[gi].grasp = candidates_[gi];
   if (best < 0) {
-    result_.status = candidates_.empty() ? PlanStatus::NoIk : aggregate(failures_);
+    result_.status = candidates_.empty() ? ArmPlanStatus::NoIk : aggregate(failures_);
   } else {
     const Cand& c = cands_[best];
-    result_.status = c.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
+    result_.status = c.blockers.empty() ? ArmPlanStatus::Solved : ArmPlanStatus::Blocked;
     result_.blocking_ids = c.blockers;
     result_.grasp = candidates_[best];
     result_.arm_path = c.arm;
@@ -815,7 +815,7 @@ ReachResult MotionPlanner::reach(const ReachRequest& request) {
   fixed.movable_objects = false;
   fixed.first_only = true;
   if (!world_.isFree(start, fixed)) {
-    result.status = PlanStatus::StartInCollision;
+    result.status = ArmPlanStatus::StartInCollision;
     result.planning_time_s = secondsSince(t0);
     return result;
   }
@@ -890,15 +890,15 @@ class PlaceSearch {
   /// Pass 1: put-down configurations that touch no object, reached by paths that touch none
   /// (a put-down's blockers are not cleared, so only free put-downs are useful). The first yaw
   /// aims the gripper's approach from the arm's base, the way a side grasp comes in.
-  Cand freePutDown(const std::vector<double>& yaws, std::vector<PlanStatus>& failures);
+  Cand freePutDown(const std::vector<double>& yaws, std::vector<ArmPlanStatus>& failures);
   /// Pass 2, only to say what is in the way: the first yaw with a goal that touches no fixed
   /// obstacle, planned with the movable objects ignored; its path's objects are the blockers.
-  Cand blockedPutDown(const std::vector<double>& yaws, std::vector<PlanStatus>& failures);
+  Cand blockedPutDown(const std::vector<double>& yaws, std::vector<ArmPlanStatus>& failures);
 
  private:
   /// The pre-place configuration and the straight descent for one yaw.
   struct PrePlace {
-    PlanStatus status = PlanStatus::NoIk;
+    ArmPlanStatus status = ArmPlanStatus::NoIk;
     JointVector q;
     ArmPath descent;
     std::vector<int> descent_blockers;
@@ -959,7 +959,7 @@ std::optional<PlaceSearch::Cand> PlaceSearch::highCarry(const JointVector& q_fro
     X_up.translation().z() = carry_z;
     LinearResult lin = mp_.planLinear(q_from, X_up, all);
     ++res.motion_planner_calls;
-    if (lin.status != PlanStatus::Solved || !lin.object_ids.empty()) return std::nullopt;
+    if (lin.status != ArmPlanStatus::Solved || !lin.object_ids.empty()) return std::nullopt;
     up = lin.path;
   }
   Pose X_over = X_WT;
@@ -970,12 +970,12 @@ std::optional<PlaceSearch::Cand> PlaceSearch::highCarry(const JointVector& q_fro
   if (over.status != IkStatus::Solved) return std::nullopt;
   LinearResult down = mp_.planLinear(over.q, X_WT, all);
   ++res.motion_planner_calls;
-  if (down.status != PlanStatus::Solved || !down.object_ids.empty()) return std::nullopt;
+  if (down.status != ArmPlanStatus::Solved || !down.object_ids.empty()) return std::nullopt;
   if (!canBackOff(down.path.waypoints.back())) return std::nullopt;
   PlannerConfig cc = avoidConfig(saved_, std::max(request_.avoid_time_s, 0.005));
   cc.seed = saved_.seed + 4241ull;
   const ArmPlanResult across = mp_.planArmCounted(cc, up.waypoints.back(), over.q, all, res);
-  if (across.status != PlanStatus::Solved) return std::nullopt;
+  if (across.status != ArmPlanStatus::Solved) return std::nullopt;
   Cand c;
   c.ok = true;
   c.arm = joinPaths({&up, &across.path});
@@ -1003,7 +1003,7 @@ PlaceSearch::PrePlace PlaceSearch::prePlace(const Pose& X_WT, const Pose& X_WP, 
   for (const JointVector& seed : seeds) {
     IkResult pre = mp_.ik(X_WP, seed, ik_check);
     if (pre.status != IkStatus::Solved) {
-      out.status = pre.rejected_by_filter > 0 ? PlanStatus::GoalInCollision : PlanStatus::NoIk;
+      out.status = pre.rejected_by_filter > 0 ? ArmPlanStatus::GoalInCollision : ArmPlanStatus::NoIk;
       continue;
     }
     ArmPath descent;
@@ -1011,18 +1011,18 @@ PlaceSearch::PrePlace PlaceSearch::prePlace(const Pose& X_WT, const Pose& X_WP, 
     if (request_.include_descent) {
       LinearResult lin = mp_.planLinear(pre.q, X_WT, objects_);
       ++result_.motion_planner_calls;
-      if (lin.status != PlanStatus::Solved || (descent_free && !lin.object_ids.empty())) {
-        out.status = lin.status == PlanStatus::Solved ? PlanStatus::GoalInCollision : lin.status;
+      if (lin.status != ArmPlanStatus::Solved || (descent_free && !lin.object_ids.empty())) {
+        out.status = lin.status == ArmPlanStatus::Solved ? ArmPlanStatus::GoalInCollision : lin.status;
         continue;
       }
       descent = lin.path;
       descent_blockers = lin.object_ids;
     }
     if (!canBackOff(descent.waypoints.empty() ? pre.q : descent.waypoints.back())) {
-      out.status = PlanStatus::NoIk;
+      out.status = ArmPlanStatus::NoIk;
       continue;
     }
-    out.status = PlanStatus::Solved;
+    out.status = ArmPlanStatus::Solved;
     out.q = pre.q;
     out.descent = std::move(descent);
     out.descent_blockers = std::move(descent_blockers);
@@ -1031,19 +1031,19 @@ PlaceSearch::PrePlace PlaceSearch::prePlace(const Pose& X_WT, const Pose& X_WP, 
   return out;
 }
 
-PlaceSearch::Cand PlaceSearch::freePutDown(const std::vector<double>& yaws, std::vector<PlanStatus>& failures) {
+PlaceSearch::Cand PlaceSearch::freePutDown(const std::vector<double>& yaws, std::vector<ArmPlanStatus>& failures) {
   Cand best;
   int planned_yaws = 0;
   for (size_t yi = 0; yi < yaws.size() && !best.ok; ++yi) {
     const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
     const PrePlace pp = prePlace(X_WT, X_WP, objects_, true);
-    if (pp.status != PlanStatus::Solved) {
+    if (pp.status != ArmPlanStatus::Solved) {
       failures.push_back(pp.status);
       continue;
     }
     const ArmPath& descent = pp.descent;
     if (!lift_blockers_.empty()) {
-      failures.push_back(PlanStatus::Blocked);
+      failures.push_back(ArmPlanStatus::Blocked);
       continue;
     }
     if (planned_yaws >= std::max(1, request_.max_planned_yaws)) continue;
@@ -1053,7 +1053,7 @@ PlaceSearch::Cand PlaceSearch::freePutDown(const std::vector<double>& yaws, std:
     PlannerConfig c = avoidConfig(saved_, std::max(request_.avoid_time_s, 0.005));
     c.seed = saved_.seed + 31337ull + 7919ull * yi;
     const ArmPlanResult pr = planFromLift(c, pp.q, objects_);
-    if (pr.status == PlanStatus::Solved) {
+    if (pr.status == ArmPlanStatus::Solved) {
       best.ok = true;
       best.blockers.clear();
       best.arm = pr.path;
@@ -1069,23 +1069,23 @@ PlaceSearch::Cand PlaceSearch::freePutDown(const std::vector<double>& yaws, std:
         break;
       }
     }
-    failures.push_back(PlanStatus::Timeout);
+    failures.push_back(ArmPlanStatus::Timeout);
   }
   return best;
 }
 
-PlaceSearch::Cand PlaceSearch::blockedPutDown(const std::vector<double>& yaws, std::vector<PlanStatus>& failures) {
+PlaceSearch::Cand PlaceSearch::blockedPutDown(const std::vector<double>& yaws, std::vector<ArmPlanStatus>& failures) {
   Cand best;
   for (size_t yi = 0; yi < yaws.size(); ++yi) {
     const auto [X_WO, X_WT, X_WP] = goalAt(yaws[yi]);
     const PrePlace pp = prePlace(X_WT, X_WP, fixed_, false);
-    if (pp.status != PlanStatus::Solved) continue;
+    if (pp.status != ArmPlanStatus::Solved) continue;
     const std::vector<int>& descent_blockers = pp.descent_blockers;
     const ArmPath& descent = pp.descent;
     PlannerConfig c = saved_;
     c.seed = saved_.seed + 7919ull * yi;
     const ArmPlanResult pr = planFromLift(c, pp.q, fixed_);
-    if (pr.status != PlanStatus::Solved) {
+    if (pr.status != ArmPlanStatus::Solved) {
       failures.push_back(pr.status);
       continue;
     }
@@ -1116,7 +1116,7 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
   fixed.first_only = true;
   CheckOptions objects;
   if (!world_.isFree(start, fixed)) {
-    result.status = PlanStatus::StartInCollision;
+    result.status = ArmPlanStatus::StartInCollision;
     result.planning_time_s = secondsSince(t0);
     return result;
   }
@@ -1128,8 +1128,8 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     X.translation().z() += request.lift_m;
     LinearResult lin = planLinear(start, X, objects);
     ++result.motion_planner_calls;
-    if (lin.status != PlanStatus::Solved) {
-      result.status = lin.status == PlanStatus::GoalInCollision ? PlanStatus::StartInCollision : lin.status;
+    if (lin.status != ArmPlanStatus::Solved) {
+      result.status = lin.status == ArmPlanStatus::GoalInCollision ? ArmPlanStatus::StartInCollision : lin.status;
       result.planning_time_s = secondsSince(t0);
       return result;
     }
@@ -1138,14 +1138,14 @@ PlaceResult MotionPlanner::place(const PlaceRequest& request) {
     q0 = lift.waypoints.back();
   }
   PlaceSearch search(*this, request, held, q0, lift_blockers, result);
-  std::vector<PlanStatus> failures;
+  std::vector<ArmPlanStatus> failures;
   const std::vector<double> yaws = placeYawsFor(request, held, world_.armBaseInWorld());
   PlaceSearch::Cand best = search.freePutDown(yaws, failures);
   if (!best.ok) best = search.blockedPutDown(yaws, failures);
   if (!best.ok) {
     result.status = aggregate(failures);
   } else {
-    result.status = best.blockers.empty() ? PlanStatus::Solved : PlanStatus::Blocked;
+    result.status = best.blockers.empty() ? ArmPlanStatus::Solved : ArmPlanStatus::Blocked;
     result.blocking_ids = best.blockers;
     result.X_WO = best.X_WO;
     result.lift_path = lift;
@@ -1165,12 +1165,12 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   CheckOptions opts;
   opts.movable_objects = request.check_objects;
   if (!world_.baseFree(request.start, arm, opts)) {
-    result.status = PlanStatus::StartInCollision;
+    result.status = ArmPlanStatus::StartInCollision;
     result.planning_time_s = secondsSince(t0);
     return result;
   }
   if (!world_.baseFree(request.goal, arm, opts)) {
-    result.status = PlanStatus::GoalInCollision;
+    result.status = ArmPlanStatus::GoalInCollision;
     result.planning_time_s = secondsSince(t0);
     return result;
   }
@@ -1197,7 +1197,7 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
     return true;
   };
   if (motionValid(request.start, request.goal)) {
-    result.status = PlanStatus::Solved;
+    result.status = ArmPlanStatus::Solved;
     result.path = {request.start, request.goal};
     result.planning_time_s = secondsSince(t0);
     result.validity_checks = checks;
@@ -1238,7 +1238,7 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   space->enforceBounds(s.get());
   space->enforceBounds(g.get());
   if (!si->satisfiesBounds(g.get())) {
-    result.status = PlanStatus::GoalInCollision;
+    result.status = ArmPlanStatus::GoalInCollision;
     result.planning_time_s = secondsSince(t0);
     result.validity_checks = checks;
     return result;
@@ -1250,7 +1250,7 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   bool capped = false;
   if (planner->solve(workTermination(checks, workLimit(config_), wallDeadline(t_search, config_), capped)) !=
       ob::PlannerStatus::EXACT_SOLUTION) {
-    result.status = PlanStatus::Timeout;
+    result.status = ArmPlanStatus::Timeout;
     result.planning_time_s = secondsSince(t0);
     result.validity_checks = checks;
     result.time_capped = capped;
@@ -1259,7 +1259,7 @@ BasePlanResult MotionPlanner::planBase(const BasePlanRequest& request) {
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   std::vector<Pose2D> poses;
   for (std::size_t i = 0; i < path->getStateCount(); ++i) poses.push_back(toPose(path->getState(i)));
-  result.status = PlanStatus::Solved;
+  result.status = ArmPlanStatus::Solved;
   result.path = shortcut(poses, motionValid);  // with our own dense check
   result.planning_time_s = secondsSince(t0);
   result.validity_checks = checks;

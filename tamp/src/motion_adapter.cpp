@@ -32,11 +32,11 @@ ArmTrajectory toTraj(const motion::ArmPath& p) {
   return t;
 }
 
-MotionStatus toStatus(motion::PlanStatus s) {
+MotionStatus toStatus(motion::ArmPlanStatus s) {
   switch (s) {
-    case motion::PlanStatus::Solved: return MotionStatus::Ok;
-    case motion::PlanStatus::Blocked: return MotionStatus::Blocked;
-    case motion::PlanStatus::Timeout: return MotionStatus::Timeout;
+    case motion::ArmPlanStatus::Solved: return MotionStatus::Ok;
+    case motion::ArmPlanStatus::Blocked: return MotionStatus::Blocked;
+    case motion::ArmPlanStatus::Timeout: return MotionStatus::Timeout;
     default: return MotionStatus::Unreachable;
   }
 }
@@ -120,7 +120,7 @@ class RobotMotion : public MotionInterface {
       std::vector<int> keep_index;
       for (std::size_t i = 0; i < last_reports_.size() && i < cands.size(); ++i)
         if (!touchesFixed(last_reports_[i].blocking_ids, query.fixed_ids) &&
-            (last_reports_[i].status == motion::PlanStatus::Solved || last_reports_[i].status == motion::PlanStatus::Blocked)) {
+            (last_reports_[i].status == motion::ArmPlanStatus::Solved || last_reports_[i].status == motion::ArmPlanStatus::Blocked)) {
           keep.push_back(cands[i]);
           keep_index.push_back(cand_index[i]);
         }
@@ -156,18 +156,18 @@ class RobotMotion : public MotionInterface {
     req.retreat_m = cfg_.retreat_m;
     motion::PlaceResult pr = planner_->place(req);
     motion::ArmPath prefix;  // a back-off before the place path, when one was needed
-    if (pr.status == motion::PlanStatus::Blocked) {
+    if (pr.status == motion::ArmPlanStatus::Blocked) {
       // Lifting straight up from the grasp touches something: first pull the object back out
       // along the approach axis (the way the gripper came in), then place from there.
       const Pose X_WT = world_.tcpInWorld(toJ(state.arm_q));
       const Pose X_back = Eigen::Translation3d(-cfg_.retreat_m * X_WT.linear().col(0)) * X_WT;
       const motion::LinearResult back = planner_->planLinear(toJ(state.arm_q), X_back, motion::CheckOptions{});
-      if (back.status == motion::PlanStatus::Solved && back.object_ids.empty()) {
+      if (back.status == motion::ArmPlanStatus::Solved && back.object_ids.empty()) {
         motion::PlaceRequest req2 = req;
         req2.start = back.path.waypoints.back();
         motion::PlaceResult pr2 = planner_->place(req2);
-        if (pr2.status == motion::PlanStatus::Solved ||
-            (pr2.status == motion::PlanStatus::Blocked && pr2.blocking_ids.size() < pr.blocking_ids.size())) {
+        if (pr2.status == motion::ArmPlanStatus::Solved ||
+            (pr2.status == motion::ArmPlanStatus::Blocked && pr2.blocking_ids.size() < pr.blocking_ids.size())) {
           pr = pr2;
           prefix = back.path;
         }
@@ -176,7 +176,7 @@ class RobotMotion : public MotionInterface {
     MotionResult r;
     r.status = toStatus(pr.status);
     r.blockers = pr.blocking_ids;
-    if (pr.status != motion::PlanStatus::Solved) {
+    if (pr.status != motion::ArmPlanStatus::Solved) {
       r.message = std::string("place: ") + motion::toString(pr.status);
       return r;
     }
@@ -193,7 +193,7 @@ class RobotMotion : public MotionInterface {
     motion::CheckOptions others;
     others.ignore_object_ids = {*state.held_id};
     const motion::LinearResult back = planner_->planLinear(q_put, X_back, others);
-    if (back.status != motion::PlanStatus::Solved || !back.object_ids.empty()) {
+    if (back.status != motion::ArmPlanStatus::Solved || !back.object_ids.empty()) {
       r.status = back.object_ids.empty() ? MotionStatus::Unreachable : MotionStatus::Blocked;
       r.blockers = back.object_ids;
       r.message = "no retreat from the put-down";
@@ -203,7 +203,7 @@ class RobotMotion : public MotionInterface {
     ar.start = back.path.waypoints.back();
     ar.goals = {robot_->home()};
     const motion::ArmPlanResult home = planner_->planArm(ar);
-    if (home.status != motion::PlanStatus::Solved) {
+    if (home.status != motion::ArmPlanStatus::Solved) {
       r.status = MotionStatus::Unreachable;
       r.message = std::string("no path back to ready: ") + motion::toString(home.status);
       return r;
@@ -247,7 +247,7 @@ class RobotMotion : public MotionInterface {
     const motion::BasePlanResult br = planner_->planBase(req);
     planner_->setConfig(saved);
     r.status = toStatus(br.status);
-    if (br.status == motion::PlanStatus::Solved) r.trajectory.waypoints = br.path;
+    if (br.status == motion::ArmPlanStatus::Solved) r.trajectory.waypoints = br.path;
     else r.message = std::string("base: ") + motion::toString(br.status);
     return r;
   }
@@ -372,7 +372,7 @@ class RobotMotion : public MotionInterface {
         return planner_->planLinear(from, X, motion::CheckOptions{});
       };
       motion::LinearResult up = lift(q0);
-      if (up.status != motion::PlanStatus::Solved || !up.object_ids.empty()) {
+      if (up.status != motion::ArmPlanStatus::Solved || !up.object_ids.empty()) {
         // Straight up touches something: pull the object back along the approach axis first,
         // or back and up at once, or lift less.
         const Pose X_WT = world_.tcpInWorld(q0);
@@ -380,9 +380,9 @@ class RobotMotion : public MotionInterface {
         bool found = false;
         const motion::LinearResult back =
             planner_->planLinear(q0, Eigen::Translation3d(cfg_.retreat_m * back_dir) * X_WT, motion::CheckOptions{});
-        if (back.status == motion::PlanStatus::Solved && back.object_ids.empty()) {
+        if (back.status == motion::ArmPlanStatus::Solved && back.object_ids.empty()) {
           up = lift(back.path.waypoints.back());
-          if (up.status == motion::PlanStatus::Solved && up.object_ids.empty()) {
+          if (up.status == motion::ArmPlanStatus::Solved && up.object_ids.empty()) {
             prefix = back.path;
             found = true;
           }
@@ -391,7 +391,7 @@ class RobotMotion : public MotionInterface {
           for (const Vec3& d : {Vec3(cfg_.retreat_m * back_dir + Vec3(0, 0, cfg_.place_lift_m)),
                                 Vec3(0, 0, 0.5 * cfg_.place_lift_m)}) {
             up = planner_->planLinear(q0, Eigen::Translation3d(d) * X_WT, motion::CheckOptions{});
-            if (up.status == motion::PlanStatus::Solved && up.object_ids.empty()) {
+            if (up.status == motion::ArmPlanStatus::Solved && up.object_ids.empty()) {
               found = true;
               break;
             }
@@ -408,7 +408,7 @@ class RobotMotion : public MotionInterface {
     ar.start = prefix.waypoints.back();
     ar.goals = {robot_->home()};
     motion::ArmPlanResult home = planner_->planArm(ar);
-    if (home.status != motion::PlanStatus::Solved && state.held_id) {
+    if (home.status != motion::ArmPlanStatus::Solved && state.held_id) {
       // Ready with an object in the hand often touches the robot or the table: carry it
       // instead above the table's near edge, higher than every object, the gripper as it is.
       double top = 0.0;
@@ -438,12 +438,12 @@ class RobotMotion : public MotionInterface {
           cr.start = ar.start;
           cr.goal_pose_W = X_carry;
           home = planner_->planArm(cr);
-          if (home.status == motion::PlanStatus::Solved) break;
+          if (home.status == motion::ArmPlanStatus::Solved) break;
         }
-        if (home.status == motion::PlanStatus::Solved) break;
+        if (home.status == motion::ArmPlanStatus::Solved) break;
       }
     }
-    if (home.status != motion::PlanStatus::Solved) {
+    if (home.status != motion::ArmPlanStatus::Solved) {
       why = std::string("no path back to ready or to a carry pose: ") + motion::toString(home.status);
       return false;
     }

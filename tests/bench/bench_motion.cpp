@@ -140,8 +140,8 @@ void BM_ReachSide40(benchmark::State& state) {
   for (auto _ : state) set = &reachSet(world40());
   int solved = 0, blocked = 0;
   for (const auto& r : set->results) {
-    solved += r.status == PlanStatus::Solved;
-    blocked += r.status == PlanStatus::Blocked;
+    solved += r.status == ArmPlanStatus::Solved;
+    blocked += r.status == ArmPlanStatus::Blocked;
   }
   state.counters["reach_median_ms"] = median(set->times_ms);
   state.counters["reach_max_ms"] = *std::max_element(set->times_ms.begin(), set->times_ms.end());
@@ -175,7 +175,7 @@ void BM_PlannerCheckRate40(benchmark::State& state) {
       const ArmPlanResult a = p.planArm(ar);
       cpu_s += Clock::now() - t0;
       checks += a.validity_checks;
-      solved += a.status == PlanStatus::Solved;
+      solved += a.status == ArmPlanStatus::Solved;
       ++calls;
     }
   }

@@ -44,7 +44,7 @@ TEST(Determinism, ArmPlanIsIdenticalTwiceAndFromAFreshWorld) {
   MotionPlanner p1(w1, c);
   const ArmPlanResult a = p1.planArm(walledRequest(w1));
   const ArmPlanResult b = p1.planArm(walledRequest(w1));
-  ASSERT_EQ(a.status, PlanStatus::Solved);
+  ASSERT_EQ(a.status, ArmPlanStatus::Solved);
   EXPECT_FALSE(a.time_capped);
   EXPECT_GT(a.validity_checks, 0);
   EXPECT_EQ(a.validity_checks, b.validity_checks);
@@ -64,7 +64,7 @@ TEST(Determinism, TheWorkLimitEndsACallDeterministically) {
   CollisionWorld w = walledWorld();
   MotionPlanner free_run(w);
   const ArmPlanResult full = free_run.planArm(walledRequest(w));
-  ASSERT_EQ(full.status, PlanStatus::Solved);
+  ASSERT_EQ(full.status, ArmPlanStatus::Solved);
   ASSERT_GT(full.path.waypoints.size(), 2u) << "the wall should force a search";
   // The search alone needs more than this many checks: stop it there.
   PlannerConfig c;
@@ -72,12 +72,12 @@ TEST(Determinism, TheWorkLimitEndsACallDeterministically) {
   c.wall_cap_factor = 1000.0;  // the work limit, not the clock, must end the call
   MotionPlanner p(w, c);
   const ArmPlanResult a = p.planArm(walledRequest(w));
-  ASSERT_EQ(a.status, PlanStatus::Timeout) << full.validity_checks << " checks for the full plan";
+  ASSERT_EQ(a.status, ArmPlanStatus::Timeout) << full.validity_checks << " checks for the full plan";
   EXPECT_FALSE(a.time_capped);
   EXPECT_GE(a.validity_checks, c.max_checks);
   EXPECT_LT(a.validity_checks, full.validity_checks);
   const ArmPlanResult b = p.planArm(walledRequest(w));
-  EXPECT_EQ(b.status, PlanStatus::Timeout);
+  EXPECT_EQ(b.status, ArmPlanStatus::Timeout);
   EXPECT_EQ(a.validity_checks, b.validity_checks);
   PlannerConfig bad;
   bad.max_checks = -1;
@@ -112,7 +112,7 @@ TEST(Determinism, ReachWithAvoidPlanningIsIdentical) {
   CollisionWorld w2 = clutteredWorld();
   MotionPlanner p2(w2, c);
   const ReachResult d = p2.reach(rr);
-  ASSERT_TRUE(a.status == PlanStatus::Solved || a.status == PlanStatus::Blocked) << toString(a.status);
+  ASSERT_TRUE(a.status == ArmPlanStatus::Solved || a.status == ArmPlanStatus::Blocked) << toString(a.status);
   EXPECT_FALSE(a.time_capped);
   for (const ReachResult* r : {&b, &d}) {
     EXPECT_EQ(r->status, a.status);
@@ -139,7 +139,7 @@ TEST(Determinism, PlaceAndBasePlanAreIdentical) {
     ReachRequest rr;
     rr.object_id = 1;
     const ReachResult r = p.reach(rr);
-    ASSERT_EQ(r.status, PlanStatus::Solved);
+    ASSERT_EQ(r.status, ArmPlanStatus::Solved);
     const JointVector q = r.approach_path.waypoints.back();
     w.attachObject(1, q);
     PlaceRequest pr;
@@ -158,13 +158,13 @@ TEST(Determinism, PlaceAndBasePlanAreIdentical) {
   BasePlanResult ba, bb;
   run(pa, ba);
   run(pb, bb);
-  ASSERT_TRUE(pa.status == PlanStatus::Solved || pa.status == PlanStatus::Blocked) << toString(pa.status);
+  ASSERT_TRUE(pa.status == ArmPlanStatus::Solved || pa.status == ArmPlanStatus::Blocked) << toString(pa.status);
   EXPECT_EQ(pa.status, pb.status);
   EXPECT_EQ(pa.blocking_ids, pb.blocking_ids);
   EXPECT_EQ(pa.validity_checks, pb.validity_checks);
   EXPECT_TRUE(pa.X_WO.isApprox(pb.X_WO, 0.0));
   expectSamePath(pa.fullPath(), pb.fullPath());
-  ASSERT_EQ(ba.status, PlanStatus::Solved);
+  ASSERT_EQ(ba.status, ArmPlanStatus::Solved);
   EXPECT_FALSE(ba.time_capped);
   EXPECT_GT(ba.validity_checks, 0);
   EXPECT_EQ(ba.validity_checks, bb.validity_checks);
@@ -191,7 +191,7 @@ TEST(PlaceHighCarry, LiftsOverATallNeighbourAndDescendsVertically) {
   ReachRequest rr;
   rr.object_id = 1;
   const ReachResult r = p.reach(rr);
-  ASSERT_EQ(r.status, PlanStatus::Solved);
+  ASSERT_EQ(r.status, ArmPlanStatus::Solved);
   const JointVector q = r.approach_path.waypoints.back();
   w.attachObject(1, q);
   w.addObject(cylinder(2, 0.31, -0.04, 0.035, 0.10));  // beside the way from the grasp to the put-down, low
@@ -204,11 +204,11 @@ TEST(PlaceHighCarry, LiftsOverATallNeighbourAndDescendsVertically) {
   const PlaceResult low = p.place(pr);
   pr.high_carry = true;
   const PlaceResult high = p.place(pr);
-  ASSERT_EQ(high.status, PlanStatus::Solved) << "low carry: " << toString(low.status);
+  ASSERT_EQ(high.status, ArmPlanStatus::Solved) << "low carry: " << toString(low.status);
   EXPECT_TRUE(w.checkPath(high.fullPath().waypoints).free);
   const Pose X_end = w.tcpInWorld(high.fullPath().waypoints.back()) * w.heldObject()->X_TO;
   EXPECT_LT((X_end.translation() - pr.X_WO_goal.translation()).norm(), 2e-3);
-  if (low.status == PlanStatus::Blocked) {
+  if (low.status == ArmPlanStatus::Blocked) {
     // the high carry went over: the held object's bottom cleared the 10 cm objects
     double max_bottom = -1.0;
     for (const auto& qq : high.fullPath().waypoints)

@@ -30,7 +30,7 @@ TEST(Planner, SolvesAnOpenSpaceMotion) {
   req.start = w.robot().home();
   req.goal_pose_W = forward(0.19, -0.2, 0.12);
   const ArmPlanResult r = p.planArm(req);
-  ASSERT_EQ(r.status, PlanStatus::Solved);
+  ASSERT_EQ(r.status, ArmPlanStatus::Solved);
   ASSERT_GE(r.path.waypoints.size(), 2u);
   EXPECT_EQ(r.path.waypoints.front(), req.start);
   EXPECT_LT((w.tcpInWorld(r.path.waypoints.back()).translation() - req.goal_pose_W->translation()).norm(), 1e-3);
@@ -74,7 +74,7 @@ TEST(Planner, EveryStatusCanBeProvoked) {
     ArmPlanRequest req;
     req.start = home;
     req.goal_pose_W = forward(0.19, 1.5, 0.1);
-    EXPECT_EQ(p.planArm(req).status, PlanStatus::NoIk);
+    EXPECT_EQ(p.planArm(req).status, ArmPlanStatus::NoIk);
   }
   // GoalInCollision: a goal configuration inside the table
   IkResult under = solveIk(w.robot(), w.armBaseInWorld().inverse() * forward(0.19, -0.25, -0.02), home, IkConfig{});
@@ -83,14 +83,14 @@ TEST(Planner, EveryStatusCanBeProvoked) {
     ArmPlanRequest req;
     req.start = home;
     req.goals = {under.q};
-    EXPECT_EQ(p.planArm(req).status, PlanStatus::GoalInCollision);
+    EXPECT_EQ(p.planArm(req).status, ArmPlanStatus::GoalInCollision);
   }
   // StartInCollision
   {
     ArmPlanRequest req;
     req.start = under.q;
     req.goals = {home};
-    EXPECT_EQ(p.planArm(req).status, PlanStatus::StartInCollision);
+    EXPECT_EQ(p.planArm(req).status, ArmPlanStatus::StartInCollision);
   }
   // Timeout: the goal lies at the end of a tight tunnel through a solid static map
   {
@@ -117,7 +117,7 @@ TEST(Planner, EveryStatusCanBeProvoked) {
     ArmPlanRequest req;
     req.start = home;
     req.goals = {goal.q};
-    EXPECT_EQ(cp.planArm(req).status, PlanStatus::Timeout);
+    EXPECT_EQ(cp.planArm(req).status, ArmPlanStatus::Timeout);
   }
   // unknown planner name and object id: misuse
   PlannerConfig bad;
@@ -140,8 +140,8 @@ TEST(Planner, OtherPlannersByName) {
     req.start = w.robot().home();
     req.goal_pose_W = forward(0.19, -0.15, 0.20);
     const ArmPlanResult r = p.planArm(req);
-    EXPECT_EQ(r.status, PlanStatus::Solved) << name;
-    if (r.status == PlanStatus::Solved) {
+    EXPECT_EQ(r.status, ArmPlanStatus::Solved) << name;
+    if (r.status == ArmPlanStatus::Solved) {
       EXPECT_TRUE(w.checkPath(r.path.waypoints).free) << name;
     }
   }
@@ -158,7 +158,7 @@ TEST(Planner, DeterministicForASeed) {
   MotionPlanner p1(w, c);
   const ArmPlanResult a = p1.planArm(req);
   const ArmPlanResult b = p1.planArm(req);
-  ASSERT_EQ(a.status, PlanStatus::Solved);
+  ASSERT_EQ(a.status, ArmPlanStatus::Solved);
   ASSERT_EQ(a.path.waypoints.size(), b.path.waypoints.size());
   for (size_t i = 0; i < a.path.waypoints.size(); ++i) EXPECT_EQ(a.path.waypoints[i], b.path.waypoints[i]);
 }
@@ -171,7 +171,7 @@ TEST(Reach, FreeTargetIsSolvedWithAnApproachAlongTheGraspAxis) {
   ReachRequest rr;
   rr.object_id = 1;
   const ReachResult r = p.reach(rr);
-  ASSERT_EQ(r.status, PlanStatus::Solved);
+  ASSERT_EQ(r.status, ArmPlanStatus::Solved);
   EXPECT_TRUE(r.blocking_ids.empty());
   ASSERT_TRUE(r.grasp.has_value());
   EXPECT_EQ(r.grasp->object_id, 1);
@@ -200,20 +200,20 @@ TEST(Reach, NamesTheObjectRightInFrontOfTheTarget) {
   rr.grasps = {facingGrasp(target)};
   rr.avoid_time_s = 0.0;
   const ReachResult r = p.reach(rr);
-  ASSERT_EQ(r.status, PlanStatus::Blocked);
+  ASSERT_EQ(r.status, ArmPlanStatus::Blocked);
   EXPECT_EQ(r.blocking_ids, (std::vector<int>{2}));
   ASSERT_EQ(r.per_grasp.size(), 1u);
-  EXPECT_EQ(r.per_grasp[0].status, PlanStatus::Blocked);
+  EXPECT_EQ(r.per_grasp[0].status, ArmPlanStatus::Blocked);
   // the TAMP loop moves the blocker away: now free
   w.moveObject(2, poseFromXYZYaw(-0.6, 0.3, 0.1, 0.0));
   const ReachResult r2 = p.reach(rr);
-  EXPECT_EQ(r2.status, PlanStatus::Solved);
+  EXPECT_EQ(r2.status, ArmPlanStatus::Solved);
   EXPECT_TRUE(r2.blocking_ids.empty());
   // two in a row: both named
   w.moveObject(2, poseFromXYZYaw(0.19, -0.20, 0.1, 0.0));
   w.addObject(cylinder(4, 0.19, -0.33, 0.035, 0.20));
   const ReachResult r3 = p.reach(rr);
-  ASSERT_EQ(r3.status, PlanStatus::Blocked);
+  ASSERT_EQ(r3.status, ArmPlanStatus::Blocked);
   EXPECT_EQ(r3.blocking_ids, (std::vector<int>{2, 4}));
 }
 
@@ -239,9 +239,9 @@ TEST(Reach, PrefersTheGraspWithFewestBlockers) {
   rr.grasps = cands;
   rr.avoid_time_s = 0.0;
   const ReachResult r = p.reach(rr);
-  ASSERT_TRUE(r.status == PlanStatus::Blocked || r.status == PlanStatus::Solved);
+  ASSERT_TRUE(r.status == ArmPlanStatus::Blocked || r.status == ArmPlanStatus::Solved);
   ASSERT_EQ(r.per_grasp.size(), 2u);
-  if (r.per_grasp[1].status == PlanStatus::Blocked || r.per_grasp[1].status == PlanStatus::Solved) {
+  if (r.per_grasp[1].status == ArmPlanStatus::Blocked || r.per_grasp[1].status == ArmPlanStatus::Solved) {
     EXPECT_LE(r.blocking_ids.size(), r.per_grasp[0].blocking_ids.size());
     EXPECT_LE(r.blocking_ids.size(), r.per_grasp[1].blocking_ids.size());
   }
@@ -255,21 +255,21 @@ TEST(Place, CarriesTheHeldObjectAndReportsWhatItHits) {
   ReachRequest rr;
   rr.object_id = 1;
   const ReachResult r = p.reach(rr);
-  ASSERT_EQ(r.status, PlanStatus::Solved);
+  ASSERT_EQ(r.status, ArmPlanStatus::Solved);
   const JointVector q_grasp = r.approach_path.waypoints.back();
   w.attachObject(1, q_grasp);
   PlaceRequest pr;
   pr.start = q_grasp;
   pr.X_WO_goal = poseFromXYZYaw(0.40, -0.10, 0.08, 0.0);
   const PlaceResult res = p.place(pr);
-  ASSERT_EQ(res.status, PlanStatus::Solved);
+  ASSERT_EQ(res.status, ArmPlanStatus::Solved);
   const Pose X_end = w.tcpInWorld(res.fullPath().waypoints.back()) * w.heldObject()->X_TO;
   EXPECT_LT((X_end.translation() - pr.X_WO_goal.translation()).norm(), 2e-3);
   // an object standing at the put-down spot is reported as a blocker
   w.addObject(cylinder(7, 0.40, -0.10, 0.03, 0.16));
   pr.avoid_time_s = 0.0;
   const PlaceResult res2 = p.place(pr);
-  EXPECT_EQ(res2.status, PlanStatus::Blocked);
+  EXPECT_EQ(res2.status, ArmPlanStatus::Blocked);
   EXPECT_NE(std::find(res2.blocking_ids.begin(), res2.blocking_ids.end(), 7), res2.blocking_ids.end());
   w.removeObject(7);
   w.detachObject(res.fullPath().waypoints.back());
@@ -284,11 +284,11 @@ TEST(BasePlanner, DrivesAroundTheTable) {
   req.goal = Pose2D{0.0, 0.85, -M_PI / 2};  // the other side
   req.arm = w.robot().home();
   const BasePlanResult r = p.planBase(req);
-  ASSERT_EQ(r.status, PlanStatus::Solved);
+  ASSERT_EQ(r.status, ArmPlanStatus::Solved);
   ASSERT_GE(r.path.size(), 3u);  // not straight through the table
   for (const auto& b : r.path) EXPECT_TRUE(w.baseFree(b, req.arm));
   req.goal = Pose2D{0.0, 0.0, 0.0};
-  EXPECT_EQ(p.planBase(req).status, PlanStatus::GoalInCollision);
+  EXPECT_EQ(p.planBase(req).status, ArmPlanStatus::GoalInCollision);
 }
 
 // A yaw of exactly pi (the base facing -x from the +x edge) is outside what OMPL's SO(2)
@@ -306,7 +306,7 @@ TEST(BasePlanner, GoalYawOfPiIsPlanned) {
   req.arm = w.robot().home();
   ASSERT_TRUE(w.baseFree(req.goal, req.arm));
   const BasePlanResult r = p.planBase(req);
-  ASSERT_EQ(r.status, PlanStatus::Solved);
+  ASSERT_EQ(r.status, ArmPlanStatus::Solved);
   EXPECT_FALSE(r.time_capped);
   ASSERT_GE(r.path.size(), 2u);
   EXPECT_NEAR(r.path.back().x, req.goal.x, 1e-9);
@@ -326,10 +326,10 @@ TEST(BasePlanner, KeepsInFrontOfTheWall) {
   req.start = test::defaultBase();
   req.arm = w.robot().home();
   req.goal = Pose2D{0.0, 0.85, -M_PI / 2};
-  EXPECT_EQ(p.planBase(req).status, PlanStatus::GoalInCollision);
+  EXPECT_EQ(p.planBase(req).status, ArmPlanStatus::GoalInCollision);
   req.goal = Pose2D{0.5 * t.length_m + 0.45, 0.0, M_PI};
   const BasePlanResult r = p.planBase(req);
-  ASSERT_EQ(r.status, PlanStatus::Solved);
+  ASSERT_EQ(r.status, ArmPlanStatus::Solved);
   for (const auto& b : r.path) {
     EXPECT_TRUE(w.baseFree(b, req.arm));
     EXPECT_LT(b.y, 0.5 * t.width_m);
@@ -361,22 +361,22 @@ TEST(Reach, AGraspThatCannotLiftIsNoPick) {
       const ReachResult lifted = p.reach(rr);
       ASSERT_EQ(plain.per_grasp.size(), lifted.per_grasp.size());
       for (std::size_t gi = 0; gi < plain.per_grasp.size(); ++gi) {
-        if (plain.per_grasp[gi].status != PlanStatus::Solved) continue;
-        if (lifted.per_grasp[gi].status == PlanStatus::Solved) {
+        if (plain.per_grasp[gi].status != ArmPlanStatus::Solved) continue;
+        if (lifted.per_grasp[gi].status == ArmPlanStatus::Solved) {
           ++kept;
           continue;
         }
-        ASSERT_EQ(lifted.per_grasp[gi].status, PlanStatus::NoIk) << x << ", " << y << " grasp " << gi;
+        ASSERT_EQ(lifted.per_grasp[gi].status, ArmPlanStatus::NoIk) << x << ", " << y << " grasp " << gi;
         ReachRequest one;
         one.object_id = 1;
         one.avoid_time_s = 0.0;
         one.grasps = {plain.per_grasp[gi].grasp};
         const ReachResult r = p.reach(one);
-        ASSERT_EQ(r.status, PlanStatus::Solved);
+        ASSERT_EQ(r.status, ArmPlanStatus::Solved);
         const JointVector q = r.fullPath().waypoints.back();
         Pose X_up = w.tcpInWorld(q);
         X_up.translation().z() += 0.10;
-        EXPECT_NE(p.planLinear(q, X_up, none).status, PlanStatus::Solved) << x << ", " << y << " grasp " << gi;
+        EXPECT_NE(p.planLinear(q, X_up, none).status, ArmPlanStatus::Solved) << x << ", " << y << " grasp " << gi;
         ++rejected;
       }
     }

@@ -20,7 +20,7 @@
 
 namespace octoclear::motion {
 
-enum class PlanStatus {
+enum class ArmPlanStatus {
   Solved,             ///< a collision-free path (or: found, with blockers = none)
   NoIk,               ///< no (collision-free w.r.t. table/self/map) IK solution for any goal
   StartInCollision,   ///< the start collides with the table, itself or the static map
@@ -29,7 +29,7 @@ enum class PlanStatus {
   Blocked,            ///< paths exist only through movable objects (see blocking ids)
 };
 /// "Solved", "NoIk", ...
-const char* toString(PlanStatus status);
+const char* toString(ArmPlanStatus status);
 
 /// A joint-space path of the arm, base fixed (waypoints: arm joints; first = start).
 struct ArmPath {
@@ -79,7 +79,7 @@ struct ArmPlanRequest {
 };
 
 struct ArmPlanResult {
-  PlanStatus status = PlanStatus::Timeout;  ///< Timeout: the work limit (or the wall cap) ran out
+  ArmPlanStatus status = ArmPlanStatus::Timeout;  ///< Timeout: the work limit (or the wall cap) ran out
   ArmPath path;                        ///< start .. goal when Solved
   double planning_time_s = 0.0;        ///< wall time (informative only; never decides anything)
   std::int64_t validity_checks = 0;    ///< work done, in state validity checks
@@ -88,7 +88,7 @@ struct ArmPlanResult {
 
 /// A straight TCP line (approach or retreat), densely checked.
 struct LinearResult {
-  PlanStatus status = PlanStatus::NoIk;  ///< Solved, NoIk (IK failed along the line),
+  ArmPlanStatus status = ArmPlanStatus::NoIk;  ///< Solved, NoIk (IK failed along the line),
                                          ///< GoalInCollision (a fixed obstacle on the line),
                                          ///< StartInCollision
   ArmPath path;                          ///< from the start configuration to the end pose
@@ -127,13 +127,13 @@ struct ReachRequest {
 /// What one candidate grasp gave.
 struct GraspReport {
   Grasp grasp;
-  PlanStatus status = PlanStatus::NoIk;
+  ArmPlanStatus status = ArmPlanStatus::NoIk;
   std::vector<int> blocking_ids;   ///< movable objects on its best path (approach included)
   double path_length = 0.0;
 };
 
 struct ReachResult {
-  PlanStatus status = PlanStatus::NoIk;  ///< Solved (free path), Blocked (names blockers),
+  ArmPlanStatus status = ArmPlanStatus::NoIk;  ///< Solved (free path), Blocked (names blockers),
                                          ///< NoIk, StartInCollision, GoalInCollision, Timeout
   std::vector<int> blocking_ids;   ///< of the chosen path, ascending (empty when Solved)
   std::optional<Grasp> grasp;      ///< chosen grasp (Solved or Blocked)
@@ -182,7 +182,7 @@ struct PlaceRequest {
 };
 
 struct PlaceResult {
-  PlanStatus status = PlanStatus::NoIk;
+  ArmPlanStatus status = ArmPlanStatus::NoIk;
   std::vector<int> blocking_ids;
   Pose X_WO = Pose::Identity();       ///< the chosen put-down pose of the object
   ArmPath lift_path;                  ///< start -> lifted (straight up), empty when lift_m = 0
@@ -207,7 +207,7 @@ struct BasePlanRequest {
 };
 
 struct BasePlanResult {
-  PlanStatus status = PlanStatus::Timeout;
+  ArmPlanStatus status = ArmPlanStatus::Timeout;
   std::vector<Pose2D> path;
   double planning_time_s = 0.0;
   std::int64_t validity_checks = 0;  ///< work done, in base-pose validity checks
@@ -269,7 +269,7 @@ class MotionPlanner {
   bool followLine(const JointVector& q_start, const Pose& X_WT_end, std::vector<JointVector>& waypoints) const;
   /// planArm's free goals (the given ones and the IK solution of goal_pose_W) into `goals`; the
   /// status when there is none to plan to (NoIk, GoalInCollision). Throws for a wrong size.
-  std::optional<PlanStatus> armGoals(const ArmPlanRequest& request, const CheckOptions& opts,
+  std::optional<ArmPlanStatus> armGoals(const ArmPlanRequest& request, const CheckOptions& opts,
                                      std::vector<JointVector>& goals) const;
 
   CollisionWorld& world_;

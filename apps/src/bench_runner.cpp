@@ -113,7 +113,7 @@ Json benchJson(const BenchConfig& c) {
   j["max_motion_calls"] = c.planning.max_motion_calls;
   j["max_replans"] = c.planning.max_replans;
   j["drive_around"] = c.planning.drive_around;
-  if (c.planning.base_by_blockers) j["base_by_blockers"] = true;  // absent: off (settings of older benches)
+  j["grasp_base_by_blockers"] = c.planning.base_by_blockers;
   if (c.shard_count > 1) j["shard"] = std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count);
   return j;
 }

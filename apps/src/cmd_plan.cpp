@@ -39,7 +39,7 @@ struct PlanOptions {
   bool overwrite = false;
   bool no_timing = false;
   bool drive_around = false;
-  bool base_by_blockers = false;
+  bool base_by_blockers = true;
 };
 
 
@@ -207,11 +207,11 @@ void registerPlanCommand(CLI::App& app, Runner& run) {
                 "Drive rather than clear: pick each object from the side of the table where the fewest objects "
                 "are in its way, and before moving an obstacle try the object waiting for it from another side "
                 "(default: off, as in the paper)");
-  sub->add_flag("--base-by-blockers", o->base_by_blockers,
-                "Stand where the fewest objects are in the way: the first time an object's path is asked and "
-                "its first grasp base is blocked, also ask from its other grasp bases along the robot's side of "
-                "the table (a base move along that edge) and keep the one whose path passes the fewest objects; "
-                "every method (default: off, the first grasp base)");
+  sub->add_flag_callback("--first-grasp-base", [o]() { o->base_by_blockers = false; },
+                "Ask each object's first path only from its first grasp base, as in the paper's experiment "
+                "(default: off: when that path is blocked, the object's other grasp bases along the robot's "
+                "side of the table are asked too, a base move along that edge, and the one whose path passes "
+                "the fewest objects is kept; every method)");
   sub->add_flag("--no-timing", o->no_timing,
                 "Leave the times out of plan.json and plan.txt so that reruns give byte-identical files (default: times included)");
   sub->callback([o, &run]() { run = [o]() { return runPlan(*o); }; });

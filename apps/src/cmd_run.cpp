@@ -63,11 +63,11 @@ void addPlanningFlags(CLI::App* sub, PlanningOptions& planning) {
                 "Drive rather than clear: pick each object from the side of the table where the fewest "
                 "objects are in its way, and before moving an obstacle try the object waiting for it from "
                 "another side (default: off, the robot clears as in the paper's experiment)");
-  sub->add_flag("--base-by-blockers", planning.base_by_blockers,
-                "Stand where the fewest objects are in the way: the first time an object's path is asked and "
-                "its first grasp base is blocked, also ask from its other grasp bases along the robot's side of "
-                "the table (a base move along that edge) and keep the one whose path passes the fewest objects; "
-                "every method (default: off, the first grasp base)");
+  sub->add_flag_callback("--first-grasp-base", [&planning]() { planning.base_by_blockers = false; },
+                "Ask each object's first path only from its first grasp base, as in the paper's experiment "
+                "(default: off: when that path is blocked, the object's other grasp bases along the robot's "
+                "side of the table are asked too, a base move along that edge, and the one whose path passes "
+                "the fewest objects is kept; every method)");
 }
 
 /// `octoclear run`: its options and the call of runSingle.
@@ -279,7 +279,7 @@ void addBenchCommand(CLI::App& app, Runner& run) {
           << c.planning.grasps << " --max-motion-calls " << c.planning.max_motion_calls
           << " --time-budget " << c.planning.time_budget_s
           << " --max-replans " << c.planning.max_replans << (c.planning.drive_around ? " --drive-around" : "")
-          << (c.planning.base_by_blockers ? " --base-by-blockers" : "")
+          << (c.planning.base_by_blockers ? "" : " --first-grasp-base")
           << " --out " << c.out.string();
       if (c.shard_count > 1) cmd << " --shard " << c.shard_index << "/" << c.shard_count;
       c.command_line = cmd.str();

@@ -36,8 +36,9 @@ struct PlanningOptions {
   /// instead of a clearance; tamp::TampConfig::drive_around).
   bool drive_around = false;
   /// The first path of each object from the grasp base along the robot's side of the table
-  /// where the fewest objects are in the way (tamp::TampConfig::grasp_base_by_blockers).
-  bool base_by_blockers = false;
+  /// where the fewest objects are in the way (tamp::TampConfig::grasp_base_by_blockers); off
+  /// with --first-grasp-base.
+  bool base_by_blockers = true;
   std::string motion = "robot"; ///< motion level: "robot" (URDF, IK, FCL, OMPL) or "point-arm"
   std::string grasps = "side";  ///< grasp families: "side" (the paper's experiment), "top", "all"
   /// Plan against perception's static map (tamp/static_map.h) when a map is given: `run` sets

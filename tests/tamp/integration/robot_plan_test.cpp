@@ -54,7 +54,7 @@ struct PlannedScene {
 };
 PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Method::Ngr,
                            const std::string& preset = "paper", bool drive_around = false,
-                           std::uint64_t motion_seed = RobotMotionConfig{}.seed) {
+                           std::uint64_t motion_seed = RobotMotionConfig{}.seed, bool first_grasp_base = false) {
   auto gc = world_model::generatorPreset(preset);
   gc.objects = objects;
   gc.seed = seed;
@@ -69,6 +69,7 @@ PlannedScene planPaperScene(int objects, std::uint64_t seed, Method method = Met
   cfg.seed = seed;
   cfg.method = method;
   cfg.drive_around = drive_around;
+  cfg.grasp_base_by_blockers = !first_grasp_base;
   p.result = planClearance(p.scene, cfg, *motion, *tp);
   auto geometry = makeRobotMotion(p.scene, mc);
   p.report = validatePlan(p.scene, planFromJson(planToJson(p.result)), *geometry);
@@ -142,9 +143,10 @@ TEST(RobotPlan, ReCheckKeepsTheCheaperOfTwoWaysAround) {
 // Seed 40046: from the home side five objects stand in the target's way, from the far side
 // none. The paper's robot clears from where it stands; with drive_around the first question
 // about the target is asked from each grasp base and the robot stands where the fewest objects
-// are in the way: it drives round and moves nothing.
+// are in the way: it drives round and moves nothing. (The robot that clears asks only from each
+// object's first grasp base, as in the paper's experiment.)
 TEST(RobotPlan, DriveAroundStandsWhereTheFewestObjectsAreInTheWay) {
-  const PlannedScene clears = planPaperScene(40, 40046);
+  const PlannedScene clears = planPaperScene(40, 40046, Method::Ngr, "paper", false, RobotMotionConfig{}.seed, true);
   ASSERT_EQ(clears.result.status, PlanStatus::Success) << clears.result.reason;
   EXPECT_GE(clears.result.stats.obstacles_moved, 3);
   EXPECT_EQ(clears.result.stats.grasp_base_queries, 0);
@@ -262,9 +264,10 @@ TEST(RobotPlan, MethodsAskingTheSameQuestionsGetTheSameAnswers) {
 // path turns out to need no more than OBJECT3 and OBJECT11: OBJECT19 and OBJECT10 stay, and 2
 // obstacles or fewer are moved instead of 4 (`octoclear plan`'s motion seed moves OBJECT3 and
 // OBJECT11, this test's only OBJECT11). Seed 25048 showed this until the pick's lift check
-// found it a path with one obstacle.
+// found it a path with one obstacle. Each object's path from its first grasp base only (the
+// grasp base chosen by the objects in the way finds the target a path needing fewer anyway).
 TEST(RobotPlan, ReCheckGoesTopDownAndMovesNothingNeedlessly) {
-  const PlannedScene p = planPaperScene(25, 25021);
+  const PlannedScene p = planPaperScene(25, 25021, Method::Ngr, "paper", false, RobotMotionConfig{}.seed, true);
   ASSERT_EQ(p.result.status, PlanStatus::Success) << p.result.reason;
   EXPECT_TRUE(p.report.valid) << p.report.summary();
   EXPECT_LE(p.result.stats.obstacles_moved, 2);

@@ -79,8 +79,8 @@ struct TampConfig {
   /// object's first grasp base, ask from its other grasp bases on the robot's own side of the
   /// table too (a base move along that edge) and stand where the fewest objects are in the way
   /// (ties: the earlier base). Every method; drive_around also asks from the other sides.
-  /// Off by default: it changes the stored regression answers and the optimum's proofs.
-  bool grasp_base_by_blockers = false;
+  /// On by default; off: each object's first grasp base only.
+  bool grasp_base_by_blockers = true;
   /// How often one fact obstructs(b, traj, x) may be dropped by a re-check (it can be learned
   /// again when a later pick of x finds b in the way): bounds the loop.
   int max_obstruction_drops = 2;

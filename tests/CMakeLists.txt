@@ -122,17 +122,21 @@ target_link_libraries(octoclear_world_model_unit_tests PRIVATE octoclear_json_fi
 # Function lengths (docs/architecture.md): no function outside tests is over 120 lines, and the
 # loop's (clearance_planner.cpp) and perception's (perceive.cpp) top-level functions are under
 # 80. The checker scans the sources as text (tests/build/function_lengths.cpp); its self-test
-# proves on a fixture that it reports a function one line too long.
-add_executable(octoclear_function_lengths ${CMAKE_CURRENT_SOURCE_DIR}/build/function_lengths.cpp)
-add_test(NAME function_length_checker_finds_long_functions
-         COMMAND ${CMAKE_COMMAND} -DCHECKER=$<TARGET_FILE:octoclear_function_lengths>
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/function_lengths
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/build/function_lengths_self_test.cmake)
-add_test(NAME functions_within_length_limits
-         COMMAND octoclear_function_lengths 120 ${OCTOCLEAR_SOURCE_DIR} apps world_model motion perception tamp
-                 --file-limit tamp/src/clearance_planner.cpp:79 perception/src/perceive.cpp:79)
-set_tests_properties(function_length_checker_finds_long_functions functions_within_length_limits
-                     PROPERTIES LABELS unit)
+# proves on a fixture that it reports a function one line too long. Not in a sanitizer build
+# (which builds only the unit-test executables): a scan of the sources as text would repeat
+# the same test.
+if(NOT OCTOCLEAR_SANITIZE)
+  add_executable(octoclear_function_lengths ${CMAKE_CURRENT_SOURCE_DIR}/build/function_lengths.cpp)
+  add_test(NAME function_length_checker_finds_long_functions
+           COMMAND ${CMAKE_COMMAND} -DCHECKER=$<TARGET_FILE:octoclear_function_lengths>
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/function_lengths
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/build/function_lengths_self_test.cmake)
+  add_test(NAME functions_within_length_limits
+           COMMAND octoclear_function_lengths 120 ${OCTOCLEAR_SOURCE_DIR} apps world_model motion perception tamp
+                   --file-limit tamp/src/clearance_planner.cpp:79 perception/src/perceive.cpp:79)
+  set_tests_properties(function_length_checker_finds_long_functions functions_within_length_limits
+                       PROPERTIES LABELS unit)
+endif()
 
 # The apps integration and regression tests read runs.csv with the apps' own CSV reader
 # (apps/src/core/csv.h, through apps/integration/e2e_cli_support.h).

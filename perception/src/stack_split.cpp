@@ -97,6 +97,14 @@ struct SegmentView {
   std::vector<Side> sides;
 };
 
+// `mask` when both of its pieces (the points it marks and the others) have at least
+// `min_piece` points, else no split (all false).
+std::vector<bool> keptIfBothPiecesLarge(std::vector<bool> mask, int min_piece) {
+  const int n = static_cast<int>(std::count(mask.begin(), mask.end(), true));
+  if (n < min_piece || static_cast<int>(mask.size()) - n < min_piece) mask.assign(mask.size(), false);
+  return mask;
+}
+
 std::optional<SegmentView> segmentView(const std::vector<StackPoint>& pts, const Vec2& sensor_xy_W) {
   SegmentView out;
   out.z.reserve(pts.size());
@@ -123,9 +131,6 @@ std::optional<SegmentView> segmentView(const std::vector<StackPoint>& pts, const
   return out;
 }
 
-}  // namespace
-
-namespace {
 std::vector<bool> stackAtSupportTop(const std::vector<StackPoint>& pts, const SegmentView& view_in,
                                     const OccludedBeside& occluded_beside, const StackSplitConfig& cfg) {
   std::vector<bool> upper(pts.size(), false);
@@ -192,11 +197,8 @@ std::vector<bool> stackAtSupportTop(const std::vector<StackPoint>& pts, const Se
     best_cut = cut;
   }
   if (best_step < cfg.min_step_m) return upper;
-  int n_upper = 0;
-  for (double zi : z) n_upper += zi > best_cut ? 1 : 0;
-  if (n_upper < cfg.min_piece_points || static_cast<int>(pts.size()) - n_upper < cfg.min_piece_points) return upper;
   for (std::size_t i = 0; i < pts.size(); ++i) upper[i] = z[i] > best_cut;
-  return upper;
+  return keptIfBothPiecesLarge(std::move(upper), cfg.min_piece_points);
 }
 
 std::vector<bool> shorterNeighbour(const std::vector<StackPoint>& pts, const SegmentView& view_in,
@@ -242,22 +244,13 @@ std::vector<bool> shorterNeighbour(const std::vector<StackPoint>& pts, const Seg
     }
   }
   if (best_k < 0) return shorter;
-  int n = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const double beyond = best_k == 0 ? best_edge_u - u_all[i] : u_all[i] - best_edge_u;
     shorter[i] = beyond > cfg.edge_margin_m && z[i] <= best_cut + cfg.gap_m;
-    n += shorter[i] ? 1 : 0;
   }
-  if (n < cfg.min_piece_points || static_cast<int>(pts.size()) - n < cfg.min_piece_points) shorter.assign(pts.size(), false);
-  return shorter;
+  return keptIfBothPiecesLarge(std::move(shorter), cfg.min_piece_points);
 }
 
-}  // namespace
-}  // namespace octoclear::perception::detail
-
-namespace octoclear::perception::detail {
-
-namespace {
 
 // The values grouped by their key in [0, n) (a counting sort): `start` (n + 1 offsets) and the
 // values in key order.
@@ -365,21 +358,10 @@ std::vector<bool> frontNotch(const std::vector<StackPoint>& pts, const SegmentVi
   while (front[cut_i].x() < cut_u) ++cut_i;
   const double dev_left = hullDeviation(front, 0, cut_i - 1), dev_right = hullDeviation(front, cut_i + 2, static_cast<int>(front.size()));
   if (std::max(dev_left, dev_right) > std::max(cfg.max_piece_concavity_m, cfg.max_piece_concavity_fraction * best)) return beyond;
-  int n = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    beyond[i] = u_all[i] > cut_u;
-    n += beyond[i] ? 1 : 0;
-  }
-  if (n < cfg.min_piece_points || static_cast<int>(pts.size()) - n < cfg.min_piece_points) beyond.assign(pts.size(), false);
-  return beyond;
+  for (std::size_t i = 0; i < pts.size(); ++i) beyond[i] = u_all[i] > cut_u;
+  return keptIfBothPiecesLarge(std::move(beyond), cfg.min_piece_points);
 }
 
-}  // namespace
-}  // namespace octoclear::perception::detail
-
-namespace octoclear::perception::detail {
-
-namespace {
 std::vector<bool> stackAtDepthStep(const std::vector<StackPoint>& pts, const SegmentView& view_in,
                                    const DepthStepConfig& cfg) {
   std::vector<bool> upper(pts.size(), false);
@@ -474,11 +456,8 @@ std::vector<bool> stackAtDepthStep(const std::vector<StackPoint>& pts, const Seg
     best_cut = cut;
   }
   if (best_step < cfg.min_step_m) return upper;
-  int n_upper = 0;
-  for (double zi : z) n_upper += zi > best_cut ? 1 : 0;
-  if (n_upper < cfg.min_piece_points || static_cast<int>(pts.size()) - n_upper < cfg.min_piece_points) return upper;
   for (std::size_t i = 0; i < pts.size(); ++i) upper[i] = z[i] > best_cut;
-  return upper;
+  return keptIfBothPiecesLarge(std::move(upper), cfg.min_piece_points);
 }
 
 }  // namespace
